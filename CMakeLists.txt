@@ -1,0 +1,114 @@
+cmake_minimum_required(VERSION 3.25)
+project(granmd VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# -O3 without -ffast-math: the physics tests and the bit-for-bit reproducibility rely on
+# IEEE semantics (no reassociation, no FMA contraction across thread layouts).
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=x86-64-v2 -ffp-contract=off")
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(GTest REQUIRED)
+
+# Git revision and version, recorded in every run directory.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GRANMD_GIT_REV
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GRANMD_GIT_REV)
+  set(GRANMD_GIT_REV "unknown")
+endif()
+configure_file(src/granmd/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granmd/version.hpp @ONLY)
+
+# One static library per module; folders are the architecture (ARCHITECTURE.md).
+# granmd_module(NAME FOLDERS f1 f2 ... DEPS m1 m2 ...)
+function(granmd_module name)
+  cmake_parse_arguments(M "" "" "FOLDERS;DEPS" ${ARGN})
+  set(srcs "")
+  foreach(f ${M_FOLDERS})
+    file(GLOB s CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/granmd/${f}/*.cpp)
+    list(APPEND srcs ${s})
+  endforeach()
+  set(deps "")
+  foreach(d ${M_DEPS})
+    list(APPEND deps granmd_${d})
+  endforeach()
+  if(srcs)
+    add_library(granmd_${name} STATIC ${srcs})
+    target_include_directories(granmd_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src
+      ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
+    target_compile_definitions(granmd_${name} PUBLIC ${HDF5_DEFINITIONS})
+    target_link_libraries(granmd_${name} PUBLIC ${deps} OpenMP::OpenMP_CXX fmt::fmt
+      CLI11::CLI11 PkgConfig::TOMLPP PkgConfig::FFTW3 ${HDF5_C_LIBRARIES})
+  else()
+    add_library(granmd_${name} INTERFACE)
+    target_include_directories(granmd_${name} INTERFACE ${CMAKE_SOURCE_DIR}/src
+      ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
+    target_link_libraries(granmd_${name} INTERFACE ${deps} OpenMP::OpenMP_CXX fmt::fmt
+      CLI11::CLI11 PkgConfig::TOMLPP PkgConfig::FFTW3 ${HDF5_C_LIBRARIES})
+  endif()
+endfunction()
+
+granmd_module(core FOLDERS core)
+granmd_module(config FOLDERS config DEPS core)
+granmd_module(io FOLDERS io DEPS core config)
+granmd_module(analysis FOLDERS analysis DEPS core io config)
+granmd_module(engine FOLDERS model neighbor force integrate init observe run
+  DEPS core config io analysis)
+granmd_module(cli FOLDERS cli DEPS engine)
+add_library(granmd_lib INTERFACE)
+target_link_libraries(granmd_lib INTERFACE granmd_cli granmd_engine)
+
+add_executable(granmd apps/granmd.cpp)
+target_link_libraries(granmd PRIVATE granmd_lib)
+
+# Tests: one executable per folder under tests/. A folder named like a module (config, io,
+# analysis) links only that module, physics/ and unit/ the engine, cli/ the whole program.
+enable_testing()
+include(GoogleTest)
+file(GLOB GRANMD_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/tests/*)
+foreach(dir ${GRANMD_TEST_DIRS})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(name ${dir} NAME)
+    file(GLOB test_sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+    if(test_sources)
+      add_executable(test_${name} ${test_sources})
+      if(name STREQUAL "physics" OR name STREQUAL "unit")
+        target_link_libraries(test_${name} PRIVATE granmd_engine GTest::gtest_main)
+      elseif(TARGET granmd_${name})
+        target_link_libraries(test_${name} PRIVATE granmd_${name} GTest::gtest_main)
+      else()
+        target_link_libraries(test_${name} PRIVATE granmd_lib GTest::gtest_main)
+        add_dependencies(test_${name} granmd)
+      endif()
+      target_compile_definitions(test_${name} PRIVATE
+        GRANMD_BINARY="${CMAKE_BINARY_DIR}/granmd"
+        GRANMD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+        GRANMD_PYTHON="/usr/bin/python3")
+      gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+    endif()
+  endif()
+endforeach()
+
+# Benchmarks (Google Benchmark) are built on request: cmake -DGRANMD_BENCH=ON
+option(GRANMD_BENCH "build micro-benchmarks in bench/" OFF)
+if(GRANMD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS bench/*.cpp)
+  foreach(src ${bench_sources})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE granmd_lib benchmark::benchmark)
+  endforeach()
+endif()

@@ -1,0 +1,26 @@
+# granmd: the two commands of README.md.
+#   make run   installs missing Debian packages, builds, runs the demo preset, prints the output path
+#   make test  installs missing Debian packages, builds and runs every test
+BUILD ?= build
+JOBS ?= $(shell nproc)
+CONFIG ?= configs/demo.toml
+OUT ?= runs/demo
+
+.PHONY: deps build run test clean bench
+
+deps:
+	@bash scripts/install_deps.sh
+
+build: deps
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+	@cmake --build $(BUILD) -j $(JOBS)
+
+run: build
+	@$(BUILD)/granmd run $(CONFIG) --out $(OUT) --force
+	@echo "granmd: output of the demo run is in $(OUT)/"
+
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+clean:
+	rm -rf $(BUILD)

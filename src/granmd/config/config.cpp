@@ -1,0 +1,14 @@
+#include "granmd/config/config.hpp"
+
+#include <cmath>
+
+namespace granmd {
+
+double Config::box_length() const {
+  if (system.box_length) return *system.box_length;
+  // sigma = N / L^2; a hand-built Config may leave both unset, which means the default density.
+  const double density = system.number_density.value_or(kDefaultNumberDensity);
+  return std::sqrt(static_cast<double>(system.n_particles) / density);
+}
+
+}  // namespace granmd

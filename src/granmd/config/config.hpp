@@ -1,0 +1,121 @@
+#pragma once
+// The run configuration: what is simulated and how. Read from TOML (config_io.hpp), every value
+// overridable from the command line with --set section.key=value, validated before anything runs.
+// Units are the paper's reduced units (docs/config.md): lengths in R1 (the hard-core diameter),
+// mass m = 1, k_B = 1, energies in the units in which V0 is given (V0 = 10 by default), time in
+// tau = R1 sqrt(m / energy unit); the paper's dt = 5e-4 is in these units.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace granmd {
+
+// Number density used when neither system.number_density nor system.box_length is given.
+inline constexpr double kDefaultNumberDensity = 0.30;
+// Largest area fraction N pi r2^2 / (4 L^2) accepted: the initial placement is random sequential
+// addition with no pair closer than r2, which stalls near the 2D jamming fraction 0.547; 0.45
+// leaves enough room for it to finish quickly.
+inline constexpr double kMaxPlacementFraction = 0.45;
+
+struct SystemConfig {
+  std::int64_t n_particles = 10000;
+  // Exactly one of number_density (sigma = N / L^2) and box_length may be set; if neither is,
+  // number_density = kDefaultNumberDensity. parse_config and default_config fill that default in,
+  // so a Config they return has exactly one of the two set.
+  std::optional<double> number_density;
+  std::optional<double> box_length;
+
+  bool operator==(const SystemConfig&) const = default;
+};
+
+struct PotentialConfig {
+  double r1 = 1.0;   // hard-core diameter (contact distance)
+  double r2 = 1.1;   // outer edge of the shell; 0 < r2 - r1 < r1
+  double v0 = 10.0;  // amplitude: V(r) = v0 (r - r2)^2 / (r - r1)^2 on [r1, r2)
+
+  bool operator==(const PotentialConfig&) const = default;
+};
+
+struct FrictionConfig {
+  double mu = 0.10;  // friction coefficient, >= 0
+  // How the direction g/|g| of the relative velocity g = v_i - v_j is evaluated (docs/friction.md):
+  //  "cap":   the paper's law, with the friction impulse of a pair capped so that it cannot
+  //           reverse the pair's relative velocity within one step (removes chatter); default.
+  //  "none":  the paper's law exactly (sign-like, chatters in lasting contacts).
+  //  "smooth": g / sqrt(|g|^2 + epsilon^2).
+  std::string regularization = "cap";
+  double epsilon = 1e-3;  // velocity scale of "smooth", > 0
+
+  bool operator==(const FrictionConfig&) const = default;
+};
+
+struct IntegratorConfig {
+  double dt = 5e-4;  // time step, > 0
+
+  bool operator==(const IntegratorConfig&) const = default;
+};
+
+struct NeighborConfig {
+  double skin = 0.3;            // Verlet skin; rebuild when a particle moved more than skin/2
+  std::int64_t sort_every = 2000;  // steps between spatial re-sorts of particle memory (0 = never)
+
+  bool operator==(const NeighborConfig&) const = default;
+};
+
+struct InitialConfig {
+  std::uint64_t seed = 1;
+  double speed = 1.0;        // every disk starts with this speed (T ~ speed^2 / 2)
+  double relax_time = 50.0;  // elastic (mu = 0) stage before friction; t = 0 at its end; >= 0
+  std::string file;          // optional H5MD state to start from (skips placement and relaxation)
+
+  bool operator==(const InitialConfig&) const = default;
+};
+
+struct RunConfig {
+  double duration = 500.0;  // time after t = 0 to simulate, > 0
+  int threads = 0;          // OpenMP threads; 0 = OMP_NUM_THREADS or all cores
+
+  bool operator==(const RunConfig&) const = default;
+};
+
+struct OutputConfig {
+  double thermo_every = 0.5;               // time between thermo log rows, > 0
+  std::vector<double> trajectory_times;    // H5MD frames at these times (within [0, duration])
+  double checkpoint_every = 50.0;          // time between checkpoints (0 = only at the end)
+  std::string progress = "auto";           // "auto" (only on a terminal), "always", "never"
+
+  bool operator==(const OutputConfig&) const = default;
+};
+
+struct AnalysisConfig {
+  bool enabled = true;                     // in-situ analysis during the run
+  double cell_side = 7.125;                // coarse-graining box side; M = round(L / cell_side)
+  int lattice = 0;                         // M x M lattice; 0 = derived from cell_side
+  std::vector<double> distribution_times = {50.0, 150.0, 300.0, 500.0};
+  int times_per_decade = 20;               // log-spaced analysis times for L(t)
+  double first_time = 1.0;                 // first log-spaced analysis time
+  double cluster_cut = 1.1;                // friends-of-friends distance for clusters
+
+  bool operator==(const AnalysisConfig&) const = default;
+};
+
+struct Config {
+  SystemConfig system;
+  PotentialConfig potential;
+  FrictionConfig friction;
+  IntegratorConfig integrator;
+  NeighborConfig neighbor;
+  InitialConfig initial;
+  RunConfig run;
+  OutputConfig output;
+  AnalysisConfig analysis;
+
+  // Derived quantities (valid after validation).
+  // From box_length or sqrt(N / number_density); kDefaultNumberDensity if neither is set.
+  double box_length() const;
+
+  bool operator==(const Config&) const = default;  // every field
+};
+
+}  // namespace granmd

@@ -1,0 +1,245 @@
+// validate(): every value in range, and the constraints between values. Messages read
+// "<key> must be <expectation>, got <value>" so that the user sees what to change and to what.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "granmd/config/config_io.hpp"
+#include "granmd/config/config_keys.hpp"
+#include "granmd/core/error.hpp"
+
+namespace granmd {
+namespace {
+
+using config_detail::dotted;
+using config_detail::toml_value;
+
+template <class T>
+void require(bool ok, std::string_view key, const T& value, std::string_view expected) {
+  if (!ok) throw InputError(fmt::format("{} must be {}, got {}", key, expected, toml_value(value)));
+}
+
+void require_one_of(std::string_view key, const std::string& value,
+                    std::initializer_list<std::string_view> allowed) {
+  for (const auto a : allowed) {
+    if (value == a) return;
+  }
+  std::string list;
+  for (const auto a : allowed) list += (list.empty() ? "" : ", ") + toml_value(std::string(a));
+  require(false, key, value, "one of " + list);
+}
+
+// ---- NaN / inf, for every floating-point key (the key table knows which they are) ---------------
+// Values read from TOML are already checked; this catches a Config built or edited in code.
+
+void check_finite(std::string_view key, double v) {
+  require(std::isfinite(v), key, v, "a finite number");
+}
+void check_finite(std::string_view key, const std::optional<double>& v) {
+  if (v) check_finite(key, *v);
+}
+void check_finite(std::string_view key, const std::vector<double>& v) {
+  for (std::size_t i = 0; i < v.size(); ++i) check_finite(fmt::format("{}[{}]", key, i), v[i]);
+}
+template <class T>
+void check_finite(std::string_view, const T&) {}  // integers, booleans, strings
+
+void check_all_finite(const Config& c) {
+  config_detail::for_each_key(
+      c, [](std::string_view section, std::string_view key, const auto& value) {
+        check_finite(dotted(section, key), value);
+      });
+}
+
+// ---- Per section --------------------------------------------------------------------------------
+
+void check_system(const SystemConfig& s) {
+  config_detail::check_box_spec(s);
+  require(s.n_particles >= 2, "system.n_particles", s.n_particles, ">= 2");
+  if (s.number_density) {
+    require(*s.number_density > 0, "system.number_density", *s.number_density, "> 0");
+  }
+  if (s.box_length) require(*s.box_length > 0, "system.box_length", *s.box_length, "> 0");
+}
+
+void check_potential(const PotentialConfig& p) {
+  require(p.r1 > 0, "potential.r1", p.r1, "> 0");
+  if (!(p.r2 > p.r1)) {
+    throw InputError(fmt::format("potential.r2 must exceed potential.r1 = {}, got {}",
+                                 toml_value(p.r1), toml_value(p.r2)));
+  }
+  // A shell thicker than the core would let a third disk sit inside a pair's shell overlap, which
+  // the model (and the paper) excludes.
+  require(p.r2 - p.r1 < p.r1, "potential.r2", p.r2,
+          fmt::format("< 2 * potential.r1 = {} (shell width r2 - r1 below the core diameter r1)",
+                      toml_value(2 * p.r1)));
+  require(p.v0 > 0, "potential.v0", p.v0, "> 0");
+}
+
+void check_friction(const FrictionConfig& f) {
+  require(f.mu >= 0, "friction.mu", f.mu, ">= 0");
+  require_one_of("friction.regularization", f.regularization, {"cap", "none", "smooth"});
+  require(f.epsilon > 0, "friction.epsilon", f.epsilon, "> 0");
+}
+
+void check_stepping(const IntegratorConfig& i, const NeighborConfig& n) {
+  require(i.dt > 0, "integrator.dt", i.dt, "> 0");
+  require(n.skin > 0, "neighbor.skin", n.skin, "> 0");
+  require(n.sort_every >= 0, "neighbor.sort_every", n.sort_every, ">= 0 (0 = never)");
+}
+
+void check_initial(const InitialConfig& i) {
+  // TOML integers are signed 64-bit: a larger seed could not be written back by to_toml.
+  constexpr auto kMaxSeed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+  require(i.seed <= kMaxSeed, "initial.seed", i.seed,
+          fmt::format("a non-negative integer <= {}", kMaxSeed));
+  require(i.speed > 0, "initial.speed", i.speed, "> 0");
+  require(i.relax_time >= 0, "initial.relax_time", i.relax_time, ">= 0");
+}
+
+void check_run(const RunConfig& r) {
+  require(r.duration > 0, "run.duration", r.duration, "> 0");
+  require(r.threads >= 0, "run.threads", r.threads, ">= 0 (0 = OMP_NUM_THREADS or all cores)");
+}
+
+// Times at which something is written: each >= 0 (and <= the run's end when given), strictly
+// increasing, so that the writers can walk the list once.
+void check_times(std::string_view key, const std::vector<double>& times,
+                 std::optional<double> duration) {
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const std::string item = fmt::format("{}[{}]", key, i);
+    require(times[i] >= 0, item, times[i], ">= 0");
+    if (duration) {
+      require(times[i] <= *duration, item, times[i],
+              fmt::format("<= run.duration = {}", toml_value(*duration)));
+    }
+    if (i > 0 && times[i] <= times[i - 1]) {
+      require(false, key, times,
+              fmt::format("sorted ascending without duplicates ({} = {} does not exceed {})", item,
+                          toml_value(times[i]), toml_value(times[i - 1])));
+    }
+  }
+}
+
+void check_output(const OutputConfig& o, double duration) {
+  require(o.thermo_every > 0, "output.thermo_every", o.thermo_every, "> 0");
+  check_times("output.trajectory_times", o.trajectory_times, duration);
+  require(o.checkpoint_every >= 0, "output.checkpoint_every", o.checkpoint_every,
+          ">= 0 (0 = only at the end)");
+  require_one_of("output.progress", o.progress, {"auto", "always", "never"});
+}
+
+void check_analysis(const AnalysisConfig& a) {
+  require(a.cell_side > 0, "analysis.cell_side", a.cell_side, "> 0");
+  require(a.lattice >= 0, "analysis.lattice", a.lattice, ">= 0 (0 = derived from cell_side)");
+  check_times("analysis.distribution_times", a.distribution_times, std::nullopt);
+  require(a.times_per_decade >= 1, "analysis.times_per_decade", a.times_per_decade, ">= 1");
+  require(a.first_time > 0, "analysis.first_time", a.first_time, "> 0");
+  require(a.cluster_cut > 0, "analysis.cluster_cut", a.cluster_cut, "> 0");
+}
+
+// ---- The box against the particles and the grids ------------------------------------------------
+
+// Rounds x to 4 significant digits towards `down` or up, so that a limit quoted in a message is
+// itself accepted when the user copies it.
+double round_limit(double x, bool down) {
+  const double scale = std::pow(10.0, 3 - std::floor(std::log10(x)));
+  return (down ? std::floor(x * scale) : std::ceil(x * scale)) / scale;
+}
+
+std::string box_spec(const SystemConfig& s) {
+  if (s.box_length) return fmt::format("system.box_length = {}", toml_value(*s.box_length));
+  return fmt::format("system.number_density = {}",
+                     toml_value(s.number_density.value_or(kDefaultNumberDensity)));
+}
+
+// Random sequential addition with no pair closer than r2 jams near area fraction 0.547.
+void check_placement(const Config& c, double L) {
+  const double n = static_cast<double>(c.system.n_particles);
+  const double r2 = c.potential.r2;
+  const double disk_area = std::numbers::pi * r2 * r2 / 4;
+  const double fraction = n / (L * L) * disk_area;
+  if (fraction <= kMaxPlacementFraction) return;
+  const double max_density = kMaxPlacementFraction / disk_area;
+  const std::string why = fmt::format(
+      "the area fraction at diameter potential.r2 = {}, "
+      "N pi r2^2 / (4 L^2) = {:.4g}, exceeds {} (random placement jams near 0.547); for "
+      "r2 = {} the maximum number density is {}",
+      toml_value(r2), fraction, kMaxPlacementFraction, toml_value(r2),
+      round_limit(max_density, true));
+  if (c.system.box_length) {
+    throw InputError(fmt::format(
+        "{} is too small to place system.n_particles = {} disks: {} (box_length >= {})",
+        box_spec(c.system), c.system.n_particles, why,
+        round_limit(std::sqrt(n / max_density), false)));
+  }
+  throw InputError(fmt::format("{} is too high to place the disks: {}", box_spec(c.system), why));
+}
+
+// The cell list needs 3 cells per side for its 3 x 3 stencil to see distinct neighbours.
+void check_neighbor_grid(const Config& c, double L) {
+  const double cell = c.potential.r2 + c.neighbor.skin;
+  if (L >= 3 * cell) return;
+  throw InputError(fmt::format(
+      "the box is too small for the neighbour cells: L = {:.6g} (system.n_particles = {}, {}) "
+      "but 3 cells of side potential.r2 + neighbor.skin = {:.6g} need L >= {:.6g}; increase "
+      "system.n_particles (or the box size)",
+      L, c.system.n_particles, box_spec(c.system), cell, 3 * cell));
+}
+
+// Coarse-graining cells narrower than a disk would make the local density field meaningless, and
+// a 1 x 1 lattice has no spatial structure; the analysis refuses both (analysis/lattice.hpp), so
+// they are caught here, before the run, naming the key. The derived lattice M = round(L /
+// cell_side) is only checked when the analysis runs: a tiny test box with analysis off is valid.
+void check_lattice(const Config& c, double L) {
+  const AnalysisConfig& a = c.analysis;
+  const double r1 = c.potential.r1;
+  if (a.lattice > 0) {
+    require(L / a.lattice >= r1, "analysis.lattice", a.lattice,
+            fmt::format("<= L / potential.r1 = {:.6g} (cells of side L / lattice at least r1)",
+                        std::floor(L / r1)));
+  }
+  if (!a.enabled) return;
+  if (a.lattice > 0) {
+    require(a.lattice >= 2, "analysis.lattice", a.lattice, "0 (derived) or >= 2");
+    return;
+  }
+  const double m = std::round(L / a.cell_side);
+  require(m >= 2, "analysis.cell_side", a.cell_side,
+          fmt::format("<= L / 1.5 = {:.6g} so that the lattice round(L / cell_side) has at least "
+                      "2 x 2 cells (or set analysis.enabled = false)",
+                      L / 1.5));
+  require(L / m >= r1, "analysis.cell_side", a.cell_side,
+          fmt::format("large enough for cells of side L / round(L / cell_side) >= potential.r1 "
+                      "= {} (that side is {:.6g} here)",
+                      toml_value(r1), L / m));
+}
+
+}  // namespace
+
+void validate(const Config& c) {
+  check_all_finite(c);
+  check_system(c.system);
+  check_potential(c.potential);
+  check_friction(c.friction);
+  check_stepping(c.integrator, c.neighbor);
+  check_initial(c.initial);
+  check_run(c.run);
+  check_output(c.output, c.run.duration);
+  check_analysis(c.analysis);
+  // Cross checks last: they rely on the single values being sane.
+  const double L = c.box_length();
+  check_placement(c, L);
+  check_neighbor_grid(c, L);
+  check_lattice(c, L);
+}
+
+}  // namespace granmd

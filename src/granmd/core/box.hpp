@@ -1,0 +1,26 @@
+#pragma once
+// Periodic square box [0, L) x [0, L) in reduced units (lengths in R1).
+#include <cmath>
+
+namespace granmd {
+
+struct Box {
+  double length = 0.0;  // side L
+  double inv_length = 0.0;
+
+  Box() = default;
+  explicit Box(double side) : length(side), inv_length(1.0 / side) {}
+
+  double area() const { return length * length; }
+
+  // Minimum-image separation component: d in (-L/2, L/2].
+  double minimum_image(double d) const { return d - length * std::nearbyint(d * inv_length); }
+
+  // Position folded back into [0, L).
+  double wrap(double x) const {
+    x -= length * std::floor(x * inv_length);
+    return x >= length ? x - length : x;  // guard the x = -tiny case that floors to L
+  }
+};
+
+}  // namespace granmd

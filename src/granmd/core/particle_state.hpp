@@ -1,0 +1,32 @@
+#pragma once
+// The mutable state of the gas: structure of arrays, float64, unit mass.
+// Particles may be reordered in memory (spatial sorting); `id` keeps their identity, and every
+// output is written in id order.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "granmd/core/box.hpp"
+
+namespace granmd {
+
+struct ParticleState {
+  Box box;
+  std::int64_t step = 0;  // steps since t = 0 (the end of the elastic stage); negative during it
+  double time = 0.0;      // t, in units of sqrt(m R1^2 / V0) scaled as the paper (see docs)
+  double dissipated = 0.0;  // W: cumulative energy removed by friction, total (not per particle)
+
+  std::vector<double> x, y;    // positions, wrapped into [0, L)
+  std::vector<double> vx, vy;  // velocities
+  std::vector<double> fx, fy;  // forces at the current positions (acceleration, m = 1)
+  std::vector<std::int64_t> id;  // identity 0..N-1
+
+  std::size_t size() const { return x.size(); }
+
+  void resize(std::size_t n) {
+    x.resize(n); y.resize(n); vx.resize(n); vy.resize(n); fx.resize(n); fy.resize(n);
+    id.resize(n);
+  }
+};
+
+}  // namespace granmd

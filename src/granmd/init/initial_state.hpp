@@ -1,0 +1,22 @@
+#pragma once
+// The paper's initial state before the elastic stage:
+//  - positions: random sequential addition, no pair closer than `min_distance` (R2: pairs inside
+//    the shell would carry potential energies ~100x the kinetic energy, physics-notes);
+//  - velocities: the same speed for every disk, in random directions, with the total momentum
+//    exactly zero (directions come in opposite pairs, one 120-degree triple if N is odd).
+#include <cstdint>
+
+#include "granmd/core/particle_state.hpp"
+#include "granmd/core/rng.hpp"
+
+namespace granmd {
+
+// Throws InputError if the disks cannot be placed (density too high for random addition).
+void place_randomly(ParticleState& s, double min_distance, Rng& rng);
+void assign_equal_speeds(ParticleState& s, double speed, Rng& rng);
+
+// Both, with ids 0..N-1, step 0, time 0, forces zero.
+ParticleState random_initial_state(std::int64_t n, double box_length, double min_distance,
+                                   double speed, std::uint64_t seed);
+
+}  // namespace granmd

@@ -1,0 +1,38 @@
+#pragma once
+// In-situ analysis: at log-spaced times (analysis.times_per_decade from analysis.first_time to
+// run.duration, plus t = 0 and analysis.distribution_times) the frame is analysed in memory
+// (analysis/frame_analysis.hpp) and its tables written to <run>/analysis/frame_<step>.h5, so a
+// 250 000-disk run need not store hundreds of trajectory frames. Particles are passed in id
+// order, as in H5MD frames, so `granmd analyze` on a stored frame gives the same numbers.
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "granmd/config/config.hpp"
+#include "granmd/core/particle_state.hpp"
+#include "granmd/observe/trigger.hpp"
+
+namespace granmd {
+
+// The analysis times of a configuration (sorted, unique, within [0, duration]), as steps.
+std::vector<std::int64_t> analysis_steps(const Config& config);
+
+class InSituAnalysis {
+ public:
+  InSituAnalysis(const Config& config, std::filesystem::path dir);
+  bool due(std::int64_t step) const { return trigger_(step); }
+  void analyze(const ParticleState& state);
+  // A restart redoes the frames after its checkpoint: drop the files of later steps.
+  void forget_after(std::int64_t step);
+  // The end of the run: reduce the frame files and the thermo log into the run's analysis.
+  void finish();
+
+  static std::filesystem::path frame_file(const std::filesystem::path& dir, std::int64_t step);
+
+ private:
+  Config config_;
+  std::filesystem::path dir_;
+  Trigger trigger_;
+};
+
+}  // namespace granmd

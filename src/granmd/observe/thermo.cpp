@@ -1,0 +1,51 @@
+#include "granmd/observe/thermo.hpp"
+
+#include "granmd/core/reduce.hpp"
+
+namespace granmd {
+
+Thermo measure_thermo(const ParticleState& s, const PairTotals& pairs) {
+  const std::size_t n = s.size();
+  const auto sums = deterministic_sum<5>(n, [&](std::size_t i, std::array<double, 5>& a) {
+    const double vx2 = s.vx[i] * s.vx[i];
+    a[0] += vx2 + s.vy[i] * s.vy[i];
+    a[1] += s.vx[i];
+    a[2] += s.vy[i];
+    a[3] += vx2;
+    a[4] += vx2 * vx2;
+  });
+  const double inv_n = 1.0 / static_cast<double>(n);
+  Thermo t;
+  t.step = s.step;
+  t.time = s.time;
+  t.kinetic_energy = 0.5 * sums[0] * inv_n;
+  t.temperature = t.kinetic_energy;  // <v^2>/d with d = 2, m = 1
+  t.potential_energy = pairs.potential_energy * inv_n;
+  t.dissipated_energy = s.dissipated * inv_n;
+  t.total_energy = t.kinetic_energy + t.potential_energy + t.dissipated_energy;
+  t.dissipated_power = pairs.dissipated_power * inv_n;
+  t.pressure = (static_cast<double>(n) * t.temperature + 0.5 * pairs.virial) / s.box.area();
+  t.momentum_x = sums[1];
+  t.momentum_y = sums[2];
+  t.contacts = pairs.contacts;
+  const double m2 = sums[3] * inv_n;
+  t.kurtosis_vx = m2 > 0.0 ? (sums[4] * inv_n) / (m2 * m2) : 0.0;
+  return t;
+}
+
+const std::vector<std::string>& thermo_columns() {
+  static const std::vector<std::string> columns = {
+      "step", "time", "temperature", "kinetic_energy", "potential_energy", "total_energy",
+      "dissipated_energy", "dissipated_power", "pressure", "momentum_x", "momentum_y",
+      "contacts", "kurtosis_vx"};
+  return columns;
+}
+
+std::vector<double> thermo_row(const Thermo& t) {
+  return {static_cast<double>(t.step), t.time, t.temperature, t.kinetic_energy,
+          t.potential_energy, t.total_energy, t.dissipated_energy, t.dissipated_power,
+          t.pressure, t.momentum_x, t.momentum_y, static_cast<double>(t.contacts),
+          t.kurtosis_vx};
+}
+
+}  // namespace granmd

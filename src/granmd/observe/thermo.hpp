@@ -1,0 +1,36 @@
+#pragma once
+// Thermodynamic observables of the gas at the end of a step. Energies are PER PARTICLE
+// (divide totals by N); d = 2 and m = 1, so T = <|v|^2>/2 = kinetic energy per particle.
+//   pressure P = (N T + (1/2) sum_pairs r |F_n|) / L^2   (virial theorem in 2D, normal forces)
+//   kurtosis_vx = <vx^4> / <vx^2>^2   (3 for Maxwell-Boltzmann, 1.5 for equal speeds)
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "granmd/core/particle_state.hpp"
+#include "granmd/force/pair_force.hpp"
+
+namespace granmd {
+
+struct Thermo {
+  std::int64_t step = 0;
+  double time = 0.0;
+  double temperature = 0.0;
+  double kinetic_energy = 0.0;    // per particle
+  double potential_energy = 0.0;  // per particle
+  double dissipated_energy = 0.0; // W per particle, cumulative since the start of the run
+  double total_energy = 0.0;      // KE + PE + W per particle: constant up to integrator error
+  double dissipated_power = 0.0;  // per particle
+  double pressure = 0.0;
+  double momentum_x = 0.0, momentum_y = 0.0;  // totals
+  std::int64_t contacts = 0;      // pairs with r < R2
+  double kurtosis_vx = 0.0;
+};
+
+Thermo measure_thermo(const ParticleState& s, const PairTotals& pairs);
+
+// Column names and values for the thermo CSV, in one place so header and row cannot disagree.
+const std::vector<std::string>& thermo_columns();
+std::vector<double> thermo_row(const Thermo& t);
+
+}  // namespace granmd

@@ -1,0 +1,44 @@
+#pragma once
+// When an observer acts: at every multiple of a stride, or at a given set of steps.
+// Steps are absolute (t = step * dt, t = 0 at the end of the elastic stage), so a restarted run
+// fires at the same steps as an uninterrupted one.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace granmd {
+
+class Trigger {
+ public:
+  static Trigger every(std::int64_t stride) {
+    Trigger t;
+    t.stride_ = stride;
+    return t;
+  }
+  static Trigger at_steps(std::vector<std::int64_t> steps) {
+    std::sort(steps.begin(), steps.end());
+    steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+    Trigger t;
+    t.steps_ = std::move(steps);
+    return t;
+  }
+  // Times -> nearest steps.
+  static Trigger at_times(const std::vector<double>& times, double dt) {
+    std::vector<std::int64_t> steps;
+    for (double time : times) steps.push_back(std::llround(time / dt));
+    return at_steps(std::move(steps));
+  }
+
+  bool operator()(std::int64_t step) const {
+    if (stride_ > 0) return step % stride_ == 0;
+    return std::binary_search(steps_.begin(), steps_.end(), step);
+  }
+  const std::vector<std::int64_t>& steps() const { return steps_; }
+
+ private:
+  std::int64_t stride_ = 0;
+  std::vector<std::int64_t> steps_;
+};
+
+}  // namespace granmd

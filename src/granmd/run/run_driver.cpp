@@ -1,0 +1,371 @@
+#include "granmd/run/run_driver.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "granmd/config/config_io.hpp"
+#include "granmd/core/error.hpp"
+#include "granmd/init/initial_state.hpp"
+#include "granmd/io/atomic_file.hpp"
+#include "granmd/io/checkpoint.hpp"
+#include "granmd/io/csv_writer.hpp"
+#include "granmd/io/h5md.hpp"
+#include "granmd/observe/in_situ_analysis.hpp"
+#include "granmd/observe/progress.hpp"
+#include "granmd/observe/trigger.hpp"
+#include "granmd/run/simulation.hpp"
+#include "granmd/version.hpp"
+
+namespace granmd {
+namespace fs = std::filesystem;
+namespace {
+
+SimulationSetup setup_from(const Config& c) {
+  SimulationSetup s;
+  s.forces.potential = {c.potential.r1, c.potential.r2, c.potential.v0};
+  s.forces.mu = c.friction.mu;
+  s.forces.law = parse_friction_law(c.friction.regularization);
+  s.forces.epsilon = c.friction.epsilon;
+  s.forces.dt = c.integrator.dt;
+  s.skin = c.neighbor.skin;
+  s.sort_every = c.neighbor.sort_every;
+  return s;
+}
+
+std::int64_t steps_of(double time, double dt) { return std::llround(time / dt); }
+
+// Keys a restart may change: how long, how many threads, how chatty. Everything else would
+// make the continuation a different run.
+Config comparable(Config c) {
+  c.run.duration = 0.0;
+  c.run.threads = 0;
+  c.output.progress = "auto";
+  c.output.checkpoint_every = 0.0;
+  return c;
+}
+
+std::string now_iso8601() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    if (static_cast<unsigned char>(ch) < 0x20) { out += fmt::format("\\u{:04x}", ch); continue; }
+    out += ch;
+  }
+  return out;
+}
+
+class RunDriver {
+ public:
+  explicit RunDriver(const RunRequest& request) : request_(request), dir_(request.out_dir) {}
+
+  RunSummary execute() {
+    if (request_.restart) {
+      prepare_restart();
+    } else {
+      prepare_fresh();
+    }
+    return loop();
+  }
+
+ private:
+  // ---- setting up -------------------------------------------------------------------------
+  void prepare_fresh() {
+    config_ = load_config(request_.config_file, request_.overrides);
+    prepare_directory();
+    apply_threads();
+    ParticleState state = initial_state();
+    write_text_atomically(dir_ / "config.toml", to_toml(config_));
+    write_run_json();
+    make_observers(/*restarting=*/false, state.step);
+    sim_ = std::make_unique<Simulation>(std::move(state), setup_from(config_));
+    sim_->set_friction(sim_->state().step >= 0);
+    if (sim_->state().step < 0) sim_->recompute_forces();  // elastic stage: forces without friction
+    observe();  // the initial state
+  }
+
+  void prepare_restart() {
+    const fs::path ckpt_path = dir_ / "checkpoint.h5";
+    if (!fs::exists(dir_ / "config.toml")) {
+      throw InputError(fmt::format("--restart {}: no config.toml in this directory (not a granmd "
+                                   "run directory?)", dir_.string()));
+    }
+    if (!fs::exists(ckpt_path)) {
+      throw InputError(fmt::format("--restart {}: no checkpoint.h5 to continue from",
+                                   dir_.string()));
+    }
+    config_ = load_config(dir_ / "config.toml", request_.overrides);
+    Checkpoint ckpt = read_checkpoint(ckpt_path);
+    const Config saved = parse_config(ckpt.extra.config_toml, ckpt_path.string());
+    if (!(comparable(saved) == comparable(config_))) {
+      throw InputError(fmt::format(
+          "--restart {}: the configuration differs from the checkpoint's in a key other than "
+          "run.duration, run.threads, output.progress, output.checkpoint_every; start a new run "
+          "instead", dir_.string()));
+    }
+    if (steps_of(config_.run.duration, config_.integrator.dt) < ckpt.state.step) {
+      throw InputError(fmt::format("run.duration = {} is before the checkpoint's time {}",
+                                   config_.run.duration, ckpt.state.time));
+    }
+    apply_threads();
+    write_text_atomically(dir_ / "config.toml", to_toml(config_));
+    restore_thermo(ckpt.extra);
+    make_observers(/*restarting=*/true, ckpt.state.step);
+    PairTotals totals;
+    totals.potential_energy = ckpt.extra.scalars.at("pair/potential_energy");
+    totals.dissipated_power = ckpt.extra.scalars.at("pair/dissipated_power");
+    totals.virial = ckpt.extra.scalars.at("pair/virial");
+    totals.contacts = static_cast<std::int64_t>(ckpt.extra.scalars.at("pair/contacts"));
+    sim_ = std::make_unique<Simulation>(std::move(ckpt.state), setup_from(config_),
+                                        /*forces_valid=*/true, totals);
+    sim_->set_friction(sim_->state().step >= 0);
+  }
+
+  void prepare_directory() {
+    if (fs::exists(dir_) && !fs::is_empty(dir_)) {
+      if (!request_.force) {
+        throw InputError(fmt::format(
+            "--out {}: the directory exists and is not empty; use --restart {} to continue that "
+            "run, or --force to replace it", dir_.string(), dir_.string()));
+      }
+      for (const char* name : {"thermo.csv", "trajectory.h5", "checkpoint.h5", "timing.json",
+                               "analysis.h5", "summary.json"}) {
+        fs::remove(dir_ / name);
+      }
+      fs::remove_all(dir_ / "analysis");
+    }
+    fs::create_directories(dir_);
+  }
+
+  void apply_threads() {
+    if (config_.run.threads > 0) omp_set_num_threads(config_.run.threads);
+  }
+
+  ParticleState initial_state() {
+    const double dt = config_.integrator.dt;
+    ParticleState s;
+    if (!config_.initial.file.empty()) {
+      s = read_h5md_frame(config_.initial.file);
+      // The file defines N and the box; the resolved config says so.
+      config_.system.n_particles = static_cast<std::int64_t>(s.size());
+      config_.system.box_length = s.box.length;
+      config_.system.number_density.reset();
+      validate(config_);
+      s.dissipated = 0.0;
+    } else {
+      s = random_initial_state(config_.system.n_particles, config_.box_length(),
+                               config_.potential.r2, config_.initial.speed, config_.initial.seed);
+    }
+    s.step = -steps_of(config_.initial.relax_time, dt);
+    s.time = static_cast<double>(s.step) * dt;
+    return s;
+  }
+
+  void write_run_json() const {
+    write_text_atomically(
+        dir_ / "run.json",
+        fmt::format("{{\n  \"program\": \"granmd\",\n  \"version\": \"{}\",\n"
+                    "  \"git_revision\": \"{}\",\n  \"seed\": {},\n  \"threads\": {},\n"
+                    "  \"command_line\": \"{}\",\n  \"started\": \"{}\"\n}}\n",
+                    kVersion, kGitRevision, config_.initial.seed, omp_get_max_threads(),
+                    json_escape(request_.command_line), now_iso8601()));
+  }
+
+  void make_observers(bool restarting, std::int64_t current_step) {
+    const double dt = config_.integrator.dt;
+    last_step_ = steps_of(config_.run.duration, dt);
+    thermo_every_ = Trigger::every(std::max<std::int64_t>(1, steps_of(config_.output.thermo_every, dt)));
+    frames_at_ = Trigger::at_times(config_.output.trajectory_times, dt);
+    checkpoint_every_ = Trigger::every(config_.output.checkpoint_every > 0
+                                           ? std::max<std::int64_t>(1, steps_of(config_.output.checkpoint_every, dt))
+                                           : last_step_ + 1);
+    metadata_ = {to_toml(config_), kVersion, kGitRevision, "", config_.initial.seed};
+
+    std::vector<ParticleState> kept_frames;
+    if (restarting) kept_frames = frames_up_to(current_step);
+    thermo_csv_.open(dir_ / "thermo.csv", thermo_columns());
+    for (const auto& row : thermo_rows_) write_thermo_row(row);
+    if (!frames_at_.steps().empty()) {
+      trajectory_.open(dir_ / "trajectory.h5", static_cast<std::size_t>(config_.system.n_particles),
+                       config_.box_length(), metadata_);
+      for (const ParticleState& f : kept_frames) trajectory_.append(f);
+    }
+    if (config_.analysis.enabled) {
+      analysis_ = std::make_unique<InSituAnalysis>(config_, dir_ / "analysis");
+      if (restarting) analysis_->forget_after(current_step);
+    }
+  }
+
+  // Frames an interrupted leg already wrote, up to the checkpoint (later ones are redone).
+  std::vector<ParticleState> frames_up_to(std::int64_t step) const {
+    std::vector<ParticleState> frames;
+    for (const fs::path& p : {dir_ / "trajectory.h5", partial_path(dir_ / "trajectory.h5")}) {
+      if (!fs::exists(p)) continue;
+      const int n = h5md_frame_count(p);
+      for (int k = 0; k < n; ++k) {
+        ParticleState f = read_h5md_frame(p, k);
+        if (f.step <= step) frames.push_back(std::move(f));
+      }
+      break;
+    }
+    return frames;
+  }
+
+  // ---- the loop ---------------------------------------------------------------------------
+  RunSummary loop() {
+    const auto start = std::chrono::steady_clock::now();
+    const std::int64_t first = sim_->state().step;
+    ProgressLine progress(config_.output.progress, first, last_step_, sim_->state().size(),
+                          config_.integrator.dt);
+    while (sim_->state().step < last_step_) {
+      sim_->set_friction(sim_->state().step >= 0);  // friction acts from t > 0 on
+      sim_->step();
+      observe();
+      progress.update(sim_->state().step);
+    }
+    progress.finish();
+    {
+      ScopedTimer timer(sim_->timers(), Activity::output);
+      if (!checkpoint_every_(sim_->state().step)) write_checkpoint_now();
+      thermo_csv_.close();
+      if (trajectory_.is_open()) trajectory_.close();
+    }
+    if (analysis_) {
+      ScopedTimer timer(sim_->timers(), Activity::analysis);
+      analysis_->finish();
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    RunSummary summary;
+    summary.out_dir = dir_;
+    summary.steps = sim_->state().step - first;
+    summary.wall_seconds = wall;
+    summary.particle_steps_per_second =
+        wall > 0 ? static_cast<double>(summary.steps) * static_cast<double>(sim_->state().size()) / wall : 0.0;
+    report_timing(summary);
+    return summary;
+  }
+
+  void observe() {
+    const ParticleState& s = sim_->state();
+    const std::int64_t step = s.step;
+    ScopedTimer timer(sim_->timers(), Activity::output);
+    if (thermo_every_(step) || step == last_step_) {
+      const Thermo t = sim_->thermo();
+      if (!std::isfinite(t.total_energy)) {
+        throw PhysicsError(fmt::format("the energy is not finite at step {} (t = {}). Hint: "
+                                       "reduce integrator.dt (now {})",
+                                       step, s.time, config_.integrator.dt));
+      }
+      thermo_rows_.push_back(thermo_row(t));
+      write_thermo_row(thermo_rows_.back());
+    }
+    if (trajectory_.is_open() && frames_at_(step)) trajectory_.append(s);
+    if (analysis_ && analysis_->due(step)) {
+      ScopedTimer analysis_timer(sim_->timers(), Activity::analysis);
+      analysis_->analyze(s);
+    }
+    if (checkpoint_every_(step)) write_checkpoint_now();
+  }
+
+  void write_thermo_row(const std::vector<double>& row) {
+    std::vector<CsvCell> cells;
+    cells.reserve(row.size());
+    const auto& names = thermo_columns();
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      if (names[k] == "step" || names[k] == "contacts") {
+        cells.emplace_back(static_cast<std::int64_t>(row[k]));
+      } else {
+        cells.emplace_back(row[k]);
+      }
+    }
+    thermo_csv_.row(cells);
+  }
+
+  void write_checkpoint_now() {
+    CheckpointExtra extra;
+    extra.config_toml = to_toml(config_);
+    const NeighborList& list = sim_->neighbor_list();
+    extra.neighbor_build_step = list.build_step;
+    const PairTotals& p = sim_->pair_totals();
+    extra.scalars["pair/potential_energy"] = p.potential_energy;
+    extra.scalars["pair/dissipated_power"] = p.dissipated_power;
+    extra.scalars["pair/virial"] = p.virial;
+    extra.scalars["pair/contacts"] = static_cast<double>(p.contacts);
+    const auto& names = thermo_columns();
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      std::vector<double> column;
+      column.reserve(thermo_rows_.size());
+      for (const auto& row : thermo_rows_) column.push_back(row[k]);
+      extra.arrays["thermo/" + names[k]] = std::move(column);
+    }
+    write_checkpoint(dir_ / "checkpoint.h5", sim_->state(), extra);
+  }
+
+  void restore_thermo(const CheckpointExtra& extra) {
+    const auto& names = thermo_columns();
+    const std::size_t rows = extra.arrays.at("thermo/" + names[0]).size();
+    thermo_rows_.assign(rows, std::vector<double>(names.size()));
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const auto& column = extra.arrays.at("thermo/" + names[k]);
+      for (std::size_t r = 0; r < rows; ++r) thermo_rows_[r][k] = column[r];
+    }
+  }
+
+  void report_timing(const RunSummary& summary) const {
+    Timers& t = sim_->timers();
+    const double accounted = t.total();
+    t.add(Activity::other, std::max(0.0, summary.wall_seconds - accounted));
+    std::string table = fmt::format("\nTiming breakdown ({} steps, {} particles, {} threads):\n",
+                                    summary.steps, sim_->state().size(), omp_get_max_threads());
+    table += fmt::format("  {:<12} {:>10} {:>7}\n", "section", "seconds", "%");
+    std::string json = "{\n";
+    for (int a = 0; a < static_cast<int>(Activity::count); ++a) {
+      const auto act = static_cast<Activity>(a);
+      const double sec = t.get(act);
+      table += fmt::format("  {:<12} {:>10.3f} {:>6.1f}%\n", Timers::name(act), sec,
+                           summary.wall_seconds > 0 ? 100.0 * sec / summary.wall_seconds : 0.0);
+      json += fmt::format("  \"{}_seconds\": {},\n", Timers::name(act), sec);
+    }
+    table += fmt::format("  {:<12} {:>10.3f}\n", "total", summary.wall_seconds);
+    table += fmt::format("Performance: {:.4g} particle-steps/s, {:.4g} steps/s\n",
+                         summary.particle_steps_per_second,
+                         summary.wall_seconds > 0 ? summary.steps / summary.wall_seconds : 0.0);
+    json += fmt::format("  \"wall_seconds\": {},\n  \"steps\": {},\n  \"particles\": {},\n"
+                        "  \"threads\": {},\n  \"particle_steps_per_second\": {}\n}}\n",
+                        summary.wall_seconds, summary.steps, sim_->state().size(),
+                        omp_get_max_threads(), summary.particle_steps_per_second);
+    fmt::print("{}", table);
+    write_text_atomically(dir_ / "timing.json", json);
+  }
+
+  RunRequest request_;
+  fs::path dir_;
+  Config config_;
+  std::unique_ptr<Simulation> sim_;
+  std::int64_t last_step_ = 0;
+  Trigger thermo_every_, frames_at_, checkpoint_every_;
+  H5mdMetadata metadata_;
+  std::vector<std::vector<double>> thermo_rows_;
+  CsvWriter thermo_csv_;
+  H5mdTrajectoryWriter trajectory_;
+  std::unique_ptr<InSituAnalysis> analysis_;
+};
+
+}  // namespace
+
+RunSummary run_simulation(const RunRequest& request) { return RunDriver(request).execute(); }
+
+}  // namespace granmd
