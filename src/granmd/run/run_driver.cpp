@@ -125,10 +125,10 @@ class RunDriver {
     restore_thermo(ckpt.extra);
     make_observers(/*restarting=*/true, ckpt.state.step);
     PairTotals totals;
-    totals.potential_energy = ckpt.extra.scalars.at("pair/potential_energy");
-    totals.dissipated_power = ckpt.extra.scalars.at("pair/dissipated_power");
-    totals.virial = ckpt.extra.scalars.at("pair/virial");
-    totals.contacts = static_cast<std::int64_t>(ckpt.extra.scalars.at("pair/contacts"));
+    totals.potential_energy = ckpt.extra.scalars.at("pair_potential_energy");
+    totals.dissipated_power = ckpt.extra.scalars.at("pair_dissipated_power");
+    totals.virial = ckpt.extra.scalars.at("pair_virial");
+    totals.contacts = static_cast<std::int64_t>(ckpt.extra.scalars.at("pair_contacts"));
     sim_ = std::make_unique<Simulation>(std::move(ckpt.state), setup_from(config_),
                                         /*forces_valid=*/true, totals);
     sim_->set_friction(sim_->state().step >= 0);
@@ -281,17 +281,7 @@ class RunDriver {
   }
 
   void write_thermo_row(const std::vector<double>& row) {
-    std::vector<CsvCell> cells;
-    cells.reserve(row.size());
-    const auto& names = thermo_columns();
-    for (std::size_t k = 0; k < row.size(); ++k) {
-      if (names[k] == "step" || names[k] == "contacts") {
-        cells.emplace_back(static_cast<std::int64_t>(row[k]));
-      } else {
-        cells.emplace_back(row[k]);
-      }
-    }
-    thermo_csv_.row(cells);
+    thermo_csv_.row(std::span<const double>(row));  // integral values print as integers
   }
 
   void write_checkpoint_now() {
@@ -300,26 +290,26 @@ class RunDriver {
     const NeighborList& list = sim_->neighbor_list();
     extra.neighbor_build_step = list.build_step;
     const PairTotals& p = sim_->pair_totals();
-    extra.scalars["pair/potential_energy"] = p.potential_energy;
-    extra.scalars["pair/dissipated_power"] = p.dissipated_power;
-    extra.scalars["pair/virial"] = p.virial;
-    extra.scalars["pair/contacts"] = static_cast<double>(p.contacts);
+    extra.scalars["pair_potential_energy"] = p.potential_energy;
+    extra.scalars["pair_dissipated_power"] = p.dissipated_power;
+    extra.scalars["pair_virial"] = p.virial;
+    extra.scalars["pair_contacts"] = static_cast<double>(p.contacts);
     const auto& names = thermo_columns();
     for (std::size_t k = 0; k < names.size(); ++k) {
       std::vector<double> column;
       column.reserve(thermo_rows_.size());
       for (const auto& row : thermo_rows_) column.push_back(row[k]);
-      extra.arrays["thermo/" + names[k]] = std::move(column);
+      extra.arrays["thermo_" + names[k]] = std::move(column);
     }
     write_checkpoint(dir_ / "checkpoint.h5", sim_->state(), extra);
   }
 
   void restore_thermo(const CheckpointExtra& extra) {
     const auto& names = thermo_columns();
-    const std::size_t rows = extra.arrays.at("thermo/" + names[0]).size();
+    const std::size_t rows = extra.arrays.at("thermo_" + names[0]).size();
     thermo_rows_.assign(rows, std::vector<double>(names.size()));
     for (std::size_t k = 0; k < names.size(); ++k) {
-      const auto& column = extra.arrays.at("thermo/" + names[k]);
+      const auto& column = extra.arrays.at("thermo_" + names[k]);
       for (std::size_t r = 0; r < rows; ++r) thermo_rows_[r][k] = column[r];
     }
   }

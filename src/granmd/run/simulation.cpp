@@ -17,6 +17,8 @@ Simulation::Simulation(ParticleState state, SimulationSetup setup, bool forces_v
     : state_(std::move(state)), setup_(setup), totals_(totals) {
   list_.cutoff = setup_.forces.potential.cutoff();
   list_.skin = setup_.skin;
+  // A fresh state starts spatially sorted (a restart keeps the memory order it was saved in).
+  if (!forces_valid && setup_.sort_every > 0) sort_particles();
   rebuild_list();
   if (!forces_valid) compute_forces();
 }

@@ -1,0 +1,38 @@
+#pragma once
+// Output files appear whole or not at all. A run can be killed at any moment (wall-clock limit,
+// Ctrl-C, a PhysicsError); a reader must then find either the previous complete file or the new
+// complete file, never a half-written one. Everything is written under a temporary name in the
+// same directory (rename is atomic only within one file system), fsync'ed, then renamed over the
+// target, and the directory is fsync'ed so the rename itself survives a power cut.
+//
+// Two temporary names are used (docs/file-formats.md):
+//   <path>.tmp.<pid>  write_file_atomically: short-lived, removed if the writer throws.
+//   <path>.partial    long-lived outputs that grow during a run (trajectory, thermo log); left
+//                     behind after a crash on purpose, because it holds every frame/row so far.
+//
+// Failures of the operating system calls throw std::system_error naming the paths.
+#include <filesystem>
+#include <functional>
+#include <string_view>
+
+namespace granmd {
+
+// Calls writer(tmp) to produce the whole file at tmp = "<path>.tmp.<pid>", then commits it over
+// `path`. If the writer (or the commit) throws, the temporary is removed, `path` keeps its old
+// content, and the exception propagates. Not for two threads writing the same path at once.
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(const std::filesystem::path& tmp)>& writer);
+
+// write_file_atomically for a text (or any byte) content.
+void write_text_atomically(const std::filesystem::path& path, std::string_view content);
+
+// "<path>.tmp.<pid>"
+std::filesystem::path temporary_path(const std::filesystem::path& path);
+
+// "<path>.partial": where a growing output lives until its writer closes it.
+std::filesystem::path partial_path(const std::filesystem::path& path);
+
+// fsync `from`, rename it over `to`, fsync the directory. `from` must be closed already.
+void commit_file(const std::filesystem::path& from, const std::filesystem::path& to);
+
+}  // namespace granmd

@@ -1,0 +1,86 @@
+#pragma once
+// H5MD 1.1 trajectories (https://www.nongnu.org/h5md/h5md.html): the writer used by a run for
+// its frames, and the reader used for an initial state (initial.file) and by analysis.
+// The layout is documented in docs/file-formats.md.
+//
+// Frames are always stored in id order: row k of particles/all/position/value is particle id k,
+// whatever order the particles have in memory (spatial sorting reorders them).
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "granmd/core/particle_state.hpp"
+
+namespace granmd {
+
+// Provenance written into every trajectory.
+struct H5mdMetadata {
+  std::string config_toml;   // the resolved configuration -> parameters/config_toml
+  std::string version;       // granmd version -> h5md/creator@version, parameters@version
+  std::string git_revision;  // -> parameters@git_revision
+  std::string author;        // -> h5md/author@name ("unknown" when empty; H5MD requires one)
+  std::uint64_t seed = 0;    // -> parameters@seed
+};
+
+// Appends frames to an H5MD file during a run.
+//
+// Crash safety: frames go to "<path>.partial" and are flushed to the operating system after
+// every append (H5Fflush); only close() renames the file to `path` (after fsync). So `path` exists
+// only when complete, and a run that dies leaves "<path>.partial" holding every frame appended so
+// far (readable by read_h5md_frame and h5py; while the writer holds it open, readers need
+// HDF5_USE_FILE_LOCKING=FALSE). A crash in the middle of one append can leave that last frame
+// inconsistent; the frames before it are intact.
+//
+// Write failures throw std::runtime_error naming the file; misuse (append before open, a state of
+// another size or box, ids that are not a permutation of 0..N-1) throws std::logic_error /
+// std::invalid_argument.
+class H5mdTrajectoryWriter {
+ public:
+  H5mdTrajectoryWriter();
+  // Closes the HDF5 file without publishing it: "<path>.partial" stays (see above).
+  ~H5mdTrajectoryWriter();
+  H5mdTrajectoryWriter(H5mdTrajectoryWriter&&) noexcept;
+  H5mdTrajectoryWriter& operator=(H5mdTrajectoryWriter&&) noexcept;
+  H5mdTrajectoryWriter(const H5mdTrajectoryWriter&) = delete;
+  H5mdTrajectoryWriter& operator=(const H5mdTrajectoryWriter&) = delete;
+
+  // Creates "<path>.partial" (truncating a stale one) with the static part of the layout.
+  void open(const std::filesystem::path& path, std::size_t n_particles, double box_length,
+            const H5mdMetadata& metadata);
+  // One frame: step, time, positions, velocities (id order), dissipated energy W.
+  void append(const ParticleState& state);
+  // Flushes, closes and renames "<path>.partial" to `path`. Does nothing when not open.
+  void close();
+
+  bool is_open() const;
+  std::size_t frames() const;  // frames appended so far
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Reads one frame of an H5MD file as a state in id order (memory order = id, forces zero).
+//
+//  - particles/all/position/value and particles/all/velocity/value: [N, 2] (fixed in time) or
+//    [frames, N, 2] (time-dependent), float32 or float64; both required, same N and frame count.
+//  - particles/all/box/edges: [L, L] (a square 2D box); box@dimension must be 2 and
+//    box@boundary "periodic" where present.
+//  - step/time of the position element if present (datasets [frames], or H5MD's scalar interval
+//    with an optional `offset` attribute), else 0; observables/dissipated_energy/value if present,
+//    else 0.
+//  - positions must be finite and are wrapped into [0, L); velocities must be finite.
+// frame = -1 is the last frame; other negative values count from the end as in Python.
+// Any problem -> InputError naming the file and the dataset.
+ParticleState read_h5md_frame(const std::filesystem::path& path, int frame = -1);
+
+// Number of frames of particles/all/position (1 for a fixed-in-time element).
+int h5md_frame_count(const std::filesystem::path& path);
+
+// Time of each frame (0 where the file records no time).
+std::vector<double> h5md_frame_times(const std::filesystem::path& path);
+
+}  // namespace granmd
