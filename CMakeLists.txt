@@ -96,7 +96,10 @@ foreach(dir ${GRANMD_TEST_DIRS})
         GRANMD_BINARY="${CMAKE_BINARY_DIR}/granmd"
         GRANMD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
         GRANMD_PYTHON="/usr/bin/python3")
-      gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+      # ctest runs tests side by side (-j): one thread each, passive waiting, so OpenMP threads
+      # never spin against each other. Tests of thread-count independence set threads themselves.
+      gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name}
+        ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
     endif()
   endif()
 endforeach()

@@ -1,0 +1,121 @@
+#pragma once
+// Generic, self-describing output of analysis results: named columns and scalars, each with
+// `units` and `definition` strings, grouped in tables; written as HDF5, CSV or JSON.
+//
+// HDF5 layout (write_hdf5): one group per table at the table's path (e.g. "psi/correlation";
+// intermediate groups are created, a group may hold sub-tables). In it:
+//   - one 1-D float64 dataset per column, attributes `units`, `definition` (UTF-8 strings)
+//   - one scalar float64 dataset per scalar, same attributes
+//   - the table's string attributes as group attributes, plus `definition` if set
+// File attributes go on the root group, with `granmd_analysis_format` = "1".
+// CSV (write_csv): '#' comment lines (table name, definition, attributes, scalars with units,
+// one line per column "name [units]: definition"), then a header row of column names and one
+// row per index; all columns must have the same length. Numbers use the shortest decimal form
+// that reads back to the same double; NaN is written "nan".
+// JSON (write_json): a Json value, pretty-printed; NaN and infinities become null.
+// Every writer writes to "<file>.tmp.<pid>.<n>" in the same directory and renames it over the
+// target, so a reader never sees a partial file. Failures throw InputError naming the file.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace granmd::analysis {
+
+struct Column {
+  std::string name, units, definition;
+  std::vector<double> values;
+};
+
+struct Scalar {
+  std::string name, units, definition;
+  double value = 0.0;
+};
+
+struct Table {
+  std::string name;        // group path, components separated by '/'
+  std::string definition;  // optional description
+  std::vector<Column> columns;
+  std::vector<Scalar> scalars;
+  std::vector<std::pair<std::string, std::string>> attributes;
+
+  Table() = default;
+  explicit Table(std::string table_name, std::string table_definition = {})
+      : name(std::move(table_name)), definition(std::move(table_definition)) {}
+  Table& column(std::string n, std::string u, std::string d, std::vector<double> v);
+  Table& column(std::string n, std::string u, std::string d, std::span<const std::size_t> v);
+  Table& scalar(std::string n, std::string u, std::string d, double v);
+  Table& attribute(std::string key, std::string value);
+  const Column* find_column(std::string_view n) const;
+  const Scalar* find_scalar(std::string_view n) const;
+};
+
+using Attributes = std::vector<std::pair<std::string, std::string>>;
+
+// Throws InputError naming the table / column: empty or duplicate names, '/' in a column or
+// scalar name, a table path that is empty or has empty components.
+void write_hdf5(const std::filesystem::path& file, std::span<const Table> tables,
+                const Attributes& file_attributes = {});
+void write_csv(const std::filesystem::path& file, const Table& table);
+
+// A small JSON value (no dependency): null, bool, number, string, array, object (keys kept in
+// insertion order).
+class Json {
+ public:
+  enum class Kind { Null, Bool, Number, Integer, String, Array, Object };
+  Json() = default;
+  Json(std::nullptr_t) {}
+  Json(bool b) : kind_(Kind::Bool), bool_(b) {}
+  Json(double d) : kind_(Kind::Number), number_(d) {}
+  Json(int i) : kind_(Kind::Integer), integer_(i) {}
+  Json(long i) : kind_(Kind::Integer), integer_(i) {}
+  Json(long long i) : kind_(Kind::Integer), integer_(i) {}
+  Json(unsigned i) : kind_(Kind::Integer), integer_(i) {}
+  Json(unsigned long i) : kind_(Kind::Integer), integer_(static_cast<std::int64_t>(i)) {}
+  Json(unsigned long long i) : kind_(Kind::Integer), integer_(static_cast<std::int64_t>(i)) {}
+  Json(const char* s) : kind_(Kind::String), string_(s) {}
+  Json(std::string s) : kind_(Kind::String), string_(std::move(s)) {}
+  Json(std::span<const double> v);
+  Json(const std::vector<double>& v) : Json(std::span<const double>(v)) {}
+
+  static Json array() { Json j; j.kind_ = Kind::Array; return j; }
+  static Json object() { Json j; j.kind_ = Kind::Object; return j; }
+
+  Kind kind() const { return kind_; }
+  // Object access: inserts a null member if absent (turns a null value into an object).
+  Json& operator[](const std::string& key);
+  const Json* find(std::string_view key) const;
+  // Array append (turns a null value into an array).
+  Json& push_back(Json value);
+  std::size_t size() const { return items_.size(); }
+
+  double number() const;  // Number or Integer
+  const std::string& string() const { return string_; }
+  bool boolean() const { return bool_; }
+  const Json& at(std::size_t i) const { return items_.at(i); }
+
+  std::string dump(int indent = 2) const;
+
+ private:
+  void dump_to(std::string& out, int indent, int depth) const;
+  Kind kind_ = Kind::Null;
+  bool bool_ = false;
+  double number_ = 0.0;
+  std::int64_t integer_ = 0;
+  std::string string_;
+  std::vector<std::string> keys_;
+  std::vector<Json> items_;
+};
+
+void write_json(const std::filesystem::path& file, const Json& value);
+
+// The local temp-file + rename helper (to be unified with the io module): `write` receives the
+// temporary path and must create the file there.
+void write_atomically(const std::filesystem::path& file,
+                      const std::function<void(const std::filesystem::path&)>& write);
+void write_text_atomically(const std::filesystem::path& file, std::string_view text);
+
+}  // namespace granmd::analysis

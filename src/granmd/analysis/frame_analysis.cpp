@@ -1,0 +1,238 @@
+#include "granmd/analysis/frame_analysis.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "granmd/analysis/checks.hpp"
+
+namespace granmd::analysis {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+FrameAnalysis::FrameAnalysis(FrameAnalysisParams params) : params_(params) {
+  detail::require_positive("FrameAnalysis", "cell_side", params.cell_side);
+  detail::require_positive("FrameAnalysis", "cluster_cut", params.cluster_cut);
+  detail::require_positive("FrameAnalysis", "porod_kl_min", params.porod_kl_min);
+  detail::require_positive("FrameAnalysis", "porod_kmax_fraction", params.porod_kmax_fraction);
+  VelocityDistribution check(params.velocity);  // validates bins and range
+}
+
+FrameResult FrameAnalysis::operator()(std::span<const double> x, std::span<const double> y,
+                                      std::span<const double> vx, std::span<const double> vy,
+                                      double L, int M, double time) const {
+  using clock = std::chrono::steady_clock;
+  const auto t_start = clock::now();
+  if (M <= 0) M = default_lattice(L, params_.cell_side);
+  const Lattice lattice(L, M);
+
+  FrameResult r;
+  r.time = time;
+  r.box_length = L;
+  r.lattice = M;
+  r.particles = x.size();
+
+  auto t = clock::now();
+  CoarseGrid grid = coarse_grain(x, y, vx, vy, lattice);
+  r.mean_count = grid.mean_count;
+  r.empty_boxes = grid.empty_boxes;
+  r.timings.coarse_grain = seconds_since(t);
+
+  t = clock::now();
+  const FieldCorrelation corr(lattice, CorrelationOptions{params_.keep_maps});
+  r.psi = corr.scalar(grid.psi);
+  r.u = corr.vector(grid.ux, grid.uy);
+  auto porod = [&](const CorrelationResult& c) {
+    if (!c.lengths.quarter.crossed) return PorodFit{};
+    return porod_fit(c.k, c.s, c.lengths.quarter.length, params_.porod_kl_min,
+                     params_.porod_kmax_fraction);
+  };
+  r.psi_porod = porod(r.psi);
+  r.u_porod = porod(r.u);
+  r.timings.correlation = seconds_since(t);
+
+  t = clock::now();
+  r.velocity = velocity_distribution(vx, vy, params_.velocity);
+  r.timings.velocity = seconds_since(t);
+
+  t = clock::now();
+  r.vortices = count_vortices(grid.ux, grid.uy, lattice);
+  if (!params_.keep_vortex_charges) r.vortices.charge = {};
+  r.timings.vortices = seconds_since(t);
+
+  if (params_.clusters) {
+    t = clock::now();
+    r.clusters = find_clusters(x, y, L, ClusterParams{params_.cluster_cut, false});
+    r.timings.clusters = seconds_since(t);
+  }
+  if (params_.keep_grid) r.grid = std::move(grid);
+  r.timings.total = seconds_since(t_start);
+  return r;
+}
+
+namespace {
+
+void add_lengths(Table& t, const CorrelationLengths& l) {
+  const std::pair<const LengthScale*, std::string> ls[3] = {
+      {&l.quarter, "0.25"}, {&l.half, "0.5"}, {&l.zero, "zero"}};
+  for (const auto& [p, tag] : ls) {
+    const std::string what = tag == "zero" ? "the first zero of C/C(0)"
+                                           : "where C/C(0) first falls to " + tag;
+    t.scalar("L_" + tag, "R1", "correlation length: " + what +
+                                   ", linear interpolation between unit shells; NaN if not crossed",
+             p->length);
+    t.scalar("L_" + tag + "_lattice", "lattice units", "the same length in units of the box side a = L/M",
+             p->lattice);
+  }
+}
+
+void add_field(std::vector<Table>& out, const std::string& prefix, const std::string& field,
+               const CorrelationResult& c, const PorodFit& porod) {
+  const std::string sym = field == "psi" ? "psi" : "u";
+  Table tc(prefix + field + "/correlation",
+           "spherically averaged equal-time correlation C(r) = <a(R).a(R+r)> - <a>.<a> of the "
+           "hardened field " + sym + ", by FFT on the periodic M x M lattice; shell n collects "
+           "n - 1/2 <= |r|/a < n + 1/2");
+  tc.column("r_lattice", "lattice units", "shell centre n", c.r_lattice)
+      .column("r", "R1", "shell centre n a, a = L/M", c.r)
+      .column("C", "1", "C(r)/C(0)", c.c)
+      .column("C_raw", "1", "C(r), un-normalised", c.c_raw)
+      .column("shell_count", "1", "lattice vectors in the shell", std::span<const std::size_t>(c.r_count))
+      .scalar("C0", "1", "un-normalised C(0) = variance of the field (summed over components)", c.c0);
+  for (std::size_t i = 0; i < c.mean.size(); ++i)
+    tc.scalar(c.mean.size() == 1 ? "mean" : "mean_" + std::string(1, "xy"[i % 2]), "1",
+              "lattice average <a> of the component", c.mean[i]);
+  add_lengths(tc, c.lengths);
+  out.push_back(std::move(tc));
+
+  Table ts(prefix + field + "/structure_factor",
+           "structure factor S(k) = sum_c |FFT(a_c - <a_c>)|^2 / M^2 (per lattice site), averaged "
+           "over shells of width 2 pi / L centred on k = 2 pi n / L, k = 0 excluded");
+  ts.column("k", "1/R1", "shell centre 2 pi n / L", c.k)
+      .column("S", "lattice sites", "shell-averaged S(k); multiply by a^2 for R1^2", c.s)
+      .column("shell_count", "1", "wavevectors in the shell", std::span<const std::size_t>(c.k_count))
+      .scalar("porod_p", "1", "Porod exponent p of S ~ k^-p, least squares in log-log over [k_min, k_max]", porod.p)
+      .scalar("porod_p_stderr", "1", "standard error of porod_p", porod.p_stderr)
+      .scalar("porod_k_min", "1/R1", "Porod window start: kl_min / L_0.25", porod.k_min)
+      .scalar("porod_k_max", "1/R1", "Porod window end: kmax_fraction * largest k", porod.k_max)
+      .scalar("porod_points", "1", "shells in the Porod window", static_cast<double>(porod.points));
+  out.push_back(std::move(ts));
+}
+
+}  // namespace
+
+std::vector<Table> frame_tables(const FrameResult& f, const std::string& prefix) {
+  std::vector<Table> out;
+  Table fr(prefix + "frame", "frame analysed and its coarse-graining lattice");
+  fr.scalar("time", "sqrt(m R1^2/V0)", "time since friction was switched on", f.time)
+      .scalar("L", "R1", "box side", f.box_length)
+      .scalar("M", "1", "boxes per side of the coarse-graining lattice", f.lattice)
+      .scalar("cell_side", "R1", "box side a = L/M", f.box_length / f.lattice)
+      .scalar("N", "1", "particles", static_cast<double>(f.particles))
+      .scalar("mean_count", "1", "mean particles per box N/M^2 (psi = +1 above it)", f.mean_count)
+      .scalar("empty_boxes", "1", "boxes without particles (u = 0 there)", static_cast<double>(f.empty_boxes));
+  out.push_back(std::move(fr));
+  add_field(out, prefix, "psi", f.psi, f.psi_porod);
+  add_field(out, prefix, "u", f.u, f.u_porod);
+
+  const VelocityStats& v = f.velocity;
+  Table vh(prefix + "velocity/histogram",
+           "distribution of the velocity components vx and vy pooled, as densities: scaled bins "
+           "in c = v_i / sqrt(T) (columns c, f_c, f_MB_c) and raw bins in v (columns v, f_v, "
+           "f_MB_v); sum f dc = 1 - outside_fraction");
+  vh.column("c", "1", "bin centre in units of sqrt(T)", v.c)
+      .column("f_c", "1", "density of c", v.f)
+      .column("f_MB_c", "1", "Maxwell-Boltzmann density exp(-c^2/2)/sqrt(2 pi)", v.f_mb)
+      .column("v", "sqrt(V0/m)", "raw bin centre", v.v)
+      .column("f_v", "1/velocity", "density of v_i", v.f_raw)
+      .column("f_MB_v", "1/velocity", "Maxwell-Boltzmann density at T", v.f_mb_raw);
+  out.push_back(std::move(vh));
+  Table vs(prefix + "velocity/stats", "moments of the pooled velocity components");
+  vs.scalar("T", "V0/k_B", "granular temperature <v^2>/2", v.temperature)
+      .scalar("kurtosis", "1", "<v_i^4>/<v_i^2>^2, x and y pooled (3 Gaussian, 1.5 equal speeds)", v.kurtosis)
+      .scalar("kurtosis_x", "1", "<vx^4>/<vx^2>^2", v.kurtosis_x)
+      .scalar("kurtosis_y", "1", "<vy^4>/<vy^2>^2", v.kurtosis_y)
+      .scalar("tail_weight", "1", "P(|v_i| > 3 sqrt(T)) (0.0027 Gaussian)", v.tail_weight)
+      .scalar("outside_fraction", "1", "fraction of components outside the histogram range", v.outside_fraction)
+      .scalar("chi2", "1", "Pearson chi^2 against MB over bins with expected count >= 10", v.chi2)
+      .scalar("chi2_bins", "1", "bins in chi2", static_cast<double>(v.chi2_bins))
+      .scalar("samples", "1", "pooled components 2N", static_cast<double>(v.samples));
+  out.push_back(std::move(vs));
+
+  const VortexCount& q = f.vortices;
+  Table vt(prefix + "vortices",
+           "winding numbers of u around the lattice plaquettes; plaquettes touching a u = 0 box "
+           "are skipped");
+  vt.scalar("plus", "1", "plaquettes with winding +1", static_cast<double>(q.plus))
+      .scalar("minus", "1", "plaquettes with winding -1", static_cast<double>(q.minus))
+      .scalar("other", "1", "plaquettes with |winding| >= 2", static_cast<double>(q.other))
+      .scalar("skipped", "1", "plaquettes touching an empty box", static_cast<double>(q.skipped))
+      .scalar("plaquettes", "1", "M^2", static_cast<double>(q.plaquettes))
+      .scalar("density_plus", "1/R1^2", "plus / L^2", q.density_plus)
+      .scalar("density_minus", "1/R1^2", "minus / L^2", q.density_minus)
+      .scalar("valid_area", "R1^2", "area of the plaquettes not skipped", q.valid_area);
+  out.push_back(std::move(vt));
+
+  if (f.clusters.particles > 0) {
+    const ClusterResult& c = f.clusters;
+    std::vector<double> sizes, counts;
+    for (std::size_t s = 1; s < c.size_count.size(); ++s)
+      if (c.size_count[s] > 0) {
+        sizes.push_back(static_cast<double>(s));
+        counts.push_back(static_cast<double>(c.size_count[s]));
+      }
+    Table ct(prefix + "clusters",
+             "friends-of-friends clusters: particles closer than cut are friends (periodic)");
+    ct.column("size", "particles", "cluster size s (sizes present only)", std::move(sizes))
+        .column("count", "1", "number of clusters of size s", std::move(counts))
+        .scalar("cut", "R1", "friendship distance", c.cut)
+        .scalar("clusters", "1", "number of clusters (singletons included)", static_cast<double>(c.clusters))
+        .scalar("largest", "particles", "largest cluster", static_cast<double>(c.largest))
+        .scalar("mean_size", "particles", "N / clusters", c.mean_size)
+        .scalar("weight_mean_size", "particles", "sum s^2 n_s / N", c.weight_mean_size);
+    out.push_back(std::move(ct));
+  }
+  return out;
+}
+
+Json frame_summary(const FrameResult& f) {
+  Json j = Json::object();
+  j["time"] = f.time;
+  j["L"] = f.box_length;
+  j["M"] = f.lattice;
+  j["N"] = f.particles;
+  j["T"] = f.velocity.temperature;
+  j["kurtosis"] = f.velocity.kurtosis;
+  j["tail_weight"] = f.velocity.tail_weight;
+  auto field = [](const CorrelationResult& c, const PorodFit& p) {
+    Json o = Json::object();
+    o["C0"] = c.c0;
+    o["L_0.25"] = c.lengths.quarter.length;
+    o["L_0.5"] = c.lengths.half.length;
+    o["L_zero"] = c.lengths.zero.length;
+    o["porod_p"] = p.p;
+    o["porod_p_stderr"] = p.p_stderr;
+    return o;
+  };
+  j["psi"] = field(f.psi, f.psi_porod);
+  j["u"] = field(f.u, f.u_porod);
+  Json v = Json::object();
+  v["plus"] = f.vortices.plus;
+  v["minus"] = f.vortices.minus;
+  v["skipped"] = f.vortices.skipped;
+  j["vortices"] = v;
+  if (f.clusters.particles > 0) {
+    Json c = Json::object();
+    c["clusters"] = f.clusters.clusters;
+    c["largest"] = f.clusters.largest;
+    c["mean_size"] = f.clusters.mean_size;
+    c["weight_mean_size"] = f.clusters.weight_mean_size;
+    j["clusters"] = c;
+  }
+  return j;
+}
+
+}  // namespace granmd::analysis

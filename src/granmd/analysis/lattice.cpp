@@ -1,0 +1,52 @@
+#include "granmd/analysis/lattice.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "granmd/core/error.hpp"
+
+namespace granmd::analysis {
+
+int default_lattice(double box_length, double cell_side) {
+  if (!std::isfinite(box_length) || box_length <= 0.0)
+    throw InputError(fmt::format(
+        "default_lattice: box_length L = {} must be finite and > 0", box_length));
+  if (!std::isfinite(cell_side) || cell_side <= 0.0)
+    throw InputError(fmt::format(
+        "default_lattice: cell_side = {} must be finite and > 0", cell_side));
+  const double m = std::round(box_length / cell_side);
+  if (m < 2.0)
+    throw InputError(fmt::format(
+        "default_lattice: box_length L = {} and cell_side = {} give M = round(L/cell_side) = {} "
+        "boxes per side; expected M >= 2",
+        box_length, cell_side, m));
+  if (m > kMaxLatticeSize)
+    throw InputError(fmt::format(
+        "default_lattice: box_length L = {} and cell_side = {} give M = {} > {} boxes per side",
+        box_length, cell_side, m, kMaxLatticeSize));
+  return static_cast<int>(m);
+}
+
+Lattice::Lattice(double box_length, int boxes_per_side) : m_(boxes_per_side), l_(box_length) {
+  if (boxes_per_side < 2)
+    throw InputError(fmt::format(
+        "lattice size M = {}: expected M >= 2 boxes per side", boxes_per_side));
+  if (boxes_per_side > kMaxLatticeSize)
+    throw InputError(fmt::format(
+        "lattice size M = {}: expected M <= {} boxes per side", boxes_per_side, kMaxLatticeSize));
+  if (!std::isfinite(box_length) || box_length <= 0.0)
+    throw InputError(fmt::format(
+        "box_length L = {}: expected a finite box side > 0", box_length));
+  if (box_length / boxes_per_side < kMinCellSide)
+    throw InputError(fmt::format(
+        "lattice size M = {} does not fit box side L = {}: cell side L/M = {} is below the "
+        "minimum {} (one particle diameter R1); use M <= {}",
+        boxes_per_side, box_length, box_length / boxes_per_side, kMinCellSide,
+        static_cast<long long>(std::floor(box_length / kMinCellSide))));
+}
+
+double Lattice::dk() const { return 2.0 * std::numbers::pi / l_; }
+
+}  // namespace granmd::analysis
