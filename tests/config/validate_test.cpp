@@ -77,8 +77,6 @@ const BadCase kBadCases[] = {
      {"output.progress", "\"auto\", \"always\", \"never\"", "\"sometimes\""}},
     {"trajectory_negative", "[output]\ntrajectory_times = [-1]",
      {"output.trajectory_times[0]", ">= 0"}},
-    {"trajectory_after_end", "[output]\ntrajectory_times = [50, 600]",
-     {"output.trajectory_times[1]", "<= run.duration = 500.0", "600.0"}},
     {"trajectory_unsorted", "[output]\ntrajectory_times = [50, 20]",
      {"output.trajectory_times", "sorted ascending"}},
     {"trajectory_duplicate", "[output]\ntrajectory_times = [50, 50]",
@@ -185,6 +183,18 @@ TEST(ConfigValidate, BothBoxSpecsInCode) {
   Config c = default_config();
   c.system.box_length = 200;
   EXPECT_INPUT_ERROR(validate(c), {"system.number_density", "system.box_length"});
+}
+
+}  // namespace
+}  // namespace granmd
+
+namespace granmd {
+namespace {
+
+// A run extended by a restart writes the frames that lie beyond its first duration then.
+TEST(Validate, TrajectoryTimesAfterTheDurationAreAccepted) {
+  EXPECT_NO_THROW(parse_config("[run]\nduration = 10\n[output]\ntrajectory_times = [5, 20]\n",
+                               "config.toml"));
 }
 
 }  // namespace

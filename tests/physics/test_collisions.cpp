@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
+
+#include "granmd/core/error.hpp"
 
 #include "engine_fixtures.hpp"
 
@@ -61,6 +65,40 @@ TEST(Collision, ObliqueCollisionConvergesAsDtShrinks) {
   // Momentum is conserved exactly by the pair (third law).
   EXPECT_NEAR(ref.vx[0] + ref.vx[1], 0.0, 1e-14);
   EXPECT_NEAR(ref.vy[0] + ref.vy[1], 0.0, 1e-14);
+}
+
+}  // namespace
+}  // namespace granmd
+
+namespace granmd {
+namespace {
+
+TEST(BrokenState, CoreOverlapStopsWithStepIdsAndHint) {
+  // At relative speed 40 and dt = 5e-3 the step is far too coarse: the disks cross R1.
+  Simulation sim(testing::two_disks(40.0, 0.0), testing::setup_with(0.1, 5e-3));
+  try {
+    for (int k = 0; k < 1000; ++k) sim.step();
+    FAIL() << "no error raised";
+  } catch (const PhysicsError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("core overlap at step"), std::string::npos) << m;
+    EXPECT_NE(m.find("particles 0 and 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("reduce integrator.dt"), std::string::npos) << m;
+  }
+}
+
+TEST(BrokenState, NonFiniteVelocityStopsWithTheParticle) {
+  ParticleState s = testing::gas(500, 0.3, 3);
+  s.vx[17] = std::numeric_limits<double>::quiet_NaN();
+  const std::int64_t id = s.id[17];
+  Simulation sim(s, testing::setup_with(0.1, 5e-4));
+  try {
+    for (int k = 0; k < 10; ++k) sim.step();
+    FAIL() << "no error raised";
+  } catch (const PhysicsError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("particle " + std::to_string(id) + " was lost"), std::string::npos) << m;
+  }
 }
 
 }  // namespace

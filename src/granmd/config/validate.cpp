@@ -110,17 +110,13 @@ void check_run(const RunConfig& r) {
   require(r.threads >= 0, "run.threads", r.threads, ">= 0 (0 = OMP_NUM_THREADS or all cores)");
 }
 
-// Times at which something is written: each >= 0 (and <= the run's end when given), strictly
-// increasing, so that the writers can walk the list once.
-void check_times(std::string_view key, const std::vector<double>& times,
-                 std::optional<double> duration) {
+// Times at which something is written: each >= 0, strictly increasing, so that the writers can
+// walk the list once. Times after run.duration are allowed: a run is often extended by a
+// restart with a longer duration, and those frames are written then.
+void check_times(std::string_view key, const std::vector<double>& times) {
   for (std::size_t i = 0; i < times.size(); ++i) {
     const std::string item = fmt::format("{}[{}]", key, i);
     require(times[i] >= 0, item, times[i], ">= 0");
-    if (duration) {
-      require(times[i] <= *duration, item, times[i],
-              fmt::format("<= run.duration = {}", toml_value(*duration)));
-    }
     if (i > 0 && times[i] <= times[i - 1]) {
       require(false, key, times,
               fmt::format("sorted ascending without duplicates ({} = {} does not exceed {})", item,
@@ -129,9 +125,9 @@ void check_times(std::string_view key, const std::vector<double>& times,
   }
 }
 
-void check_output(const OutputConfig& o, double duration) {
+void check_output(const OutputConfig& o) {
   require(o.thermo_every > 0, "output.thermo_every", o.thermo_every, "> 0");
-  check_times("output.trajectory_times", o.trajectory_times, duration);
+  check_times("output.trajectory_times", o.trajectory_times);
   require(o.checkpoint_every >= 0, "output.checkpoint_every", o.checkpoint_every,
           ">= 0 (0 = only at the end)");
   require_one_of("output.progress", o.progress, {"auto", "always", "never"});
@@ -140,7 +136,7 @@ void check_output(const OutputConfig& o, double duration) {
 void check_analysis(const AnalysisConfig& a) {
   require(a.cell_side > 0, "analysis.cell_side", a.cell_side, "> 0");
   require(a.lattice >= 0, "analysis.lattice", a.lattice, ">= 0 (0 = derived from cell_side)");
-  check_times("analysis.distribution_times", a.distribution_times, std::nullopt);
+  check_times("analysis.distribution_times", a.distribution_times);
   require(a.times_per_decade >= 1, "analysis.times_per_decade", a.times_per_decade, ">= 1");
   require(a.first_time > 0, "analysis.first_time", a.first_time, "> 0");
   require(a.cluster_cut > 0, "analysis.cluster_cut", a.cluster_cut, "> 0");
@@ -233,7 +229,7 @@ void validate(const Config& c) {
   check_stepping(c.integrator, c.neighbor);
   check_initial(c.initial);
   check_run(c.run);
-  check_output(c.output, c.run.duration);
+  check_output(c.output);
   check_analysis(c.analysis);
   // Cross checks last: they rely on the single values being sane.
   const double L = c.box_length();

@@ -1,0 +1,225 @@
+// `granmd run` as a user drives it: bad input gives a clear error naming the key or file and a
+// non-zero exit, and leaves nothing half-written; a seed fixes the output bit for bit for 1 and
+// 2 threads; 2000 steps == 1000 + restart + 1000.
+#include <gtest/gtest.h>
+
+#include "cli_support.hpp"
+#include "granmd/io/checkpoint.hpp"
+#include "granmd/io/h5md.hpp"
+
+namespace granmd {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::fresh_dir;
+using testing::granmd;
+using testing::read_file;
+using testing::write_file;
+
+// 2000 disks, no elastic stage, friction on: 1000 steps per time unit 0.5.
+const char* kSmall = R"(
+[system]
+n_particles = 2000
+number_density = 0.3
+[friction]
+mu = 0.2
+[initial]
+seed = 7
+speed = 1.5
+relax_time = 0.1
+[run]
+duration = 1.0
+[output]
+thermo_every = 0.05
+trajectory_times = [0.25, 0.5, 1.0]
+checkpoint_every = 0.25
+progress = "never"
+[analysis]
+enabled = true
+first_time = 0.1
+times_per_decade = 4
+)";
+
+fs::path small_config(const fs::path& dir) {
+  write_file(dir / "small.toml", kSmall);
+  return dir / "small.toml";
+}
+
+void expect_same_state(const fs::path& a, const fs::path& b) {
+  const Checkpoint ca = read_checkpoint(a), cb = read_checkpoint(b);
+  EXPECT_EQ(ca.state.step, cb.state.step);
+  EXPECT_EQ(ca.state.id, cb.state.id);
+  EXPECT_EQ(ca.state.x, cb.state.x);
+  EXPECT_EQ(ca.state.y, cb.state.y);
+  EXPECT_EQ(ca.state.vx, cb.state.vx);
+  EXPECT_EQ(ca.state.vy, cb.state.vy);
+  EXPECT_EQ(ca.state.fx, cb.state.fx);
+  EXPECT_EQ(ca.state.dissipated, cb.state.dissipated);
+}
+
+void expect_same_frames(const fs::path& a, const fs::path& b) {
+  ASSERT_EQ(h5md_frame_count(a), h5md_frame_count(b));
+  for (int f = 0; f < h5md_frame_count(a); ++f) {
+    const ParticleState sa = read_h5md_frame(a, f), sb = read_h5md_frame(b, f);
+    EXPECT_EQ(sa.step, sb.step);
+    EXPECT_EQ(sa.x, sb.x);
+    EXPECT_EQ(sa.vx, sb.vx);
+  }
+}
+
+TEST(RunCli, WritesTheRunDirectory) {
+  const fs::path dir = fresh_dir("run-layout");
+  const auto r = granmd("run " + small_config(dir).string() + " --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"config.toml", "run.json", "thermo.csv", "trajectory.h5", "checkpoint.h5",
+                        "timing.json"}) {
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  }
+  EXPECT_NE(r.output.find("Timing breakdown"), std::string::npos);
+  EXPECT_NE(r.output.find("particle-steps/s"), std::string::npos);
+  const std::string json = read_file(dir / "out" / "run.json");
+  EXPECT_NE(json.find("\"seed\": 7"), std::string::npos) << json;
+  EXPECT_NE(json.find("git_revision"), std::string::npos);
+  // The resolved config reads back and records every section.
+  const std::string toml = read_file(dir / "out" / "config.toml");
+  for (const char* s : {"[system]", "[potential]", "[friction]", "[integrator]", "[neighbor]",
+                        "[initial]", "[run]", "[output]", "[analysis]"}) {
+    EXPECT_NE(toml.find(s), std::string::npos) << s;
+  }
+  // The thermo log starts in the elastic stage (t < 0) and has a header.
+  const std::string thermo = read_file(dir / "out" / "thermo.csv");
+  EXPECT_EQ(thermo.rfind("step,time,temperature", 0), 0u) << thermo.substr(0, 80);
+  EXPECT_EQ(h5md_frame_count(dir / "out" / "trajectory.h5"), 3);
+  // Progress is quiet when stderr is not a terminal (auto) or "never".
+  EXPECT_EQ(r.output.find("ETA"), std::string::npos);
+}
+
+TEST(RunCli, SameSeedSameBitsForOneAndTwoThreads) {
+  const fs::path dir = fresh_dir("run-threads");
+  const fs::path cfg = small_config(dir);
+  // Large enough that the parallel loops really split (> 4096 particles).
+  for (int t : {1, 2}) {
+    const auto r = granmd("run " + cfg.string() + " --set system.n_particles=9000 --threads " +
+                          std::to_string(t) + " --out " + (dir / std::to_string(t)).string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  EXPECT_EQ(read_file(dir / "1" / "thermo.csv"), read_file(dir / "2" / "thermo.csv"));
+  expect_same_state(dir / "1" / "checkpoint.h5", dir / "2" / "checkpoint.h5");
+  expect_same_frames(dir / "1" / "trajectory.h5", dir / "2" / "trajectory.h5");
+}
+
+TEST(RunCli, RestartContinuesBitForBit) {
+  const fs::path dir = fresh_dir("run-restart");
+  const fs::path cfg = small_config(dir);
+  // 2000 steps straight (dt = 5e-4, duration 1.0) ...
+  auto r = granmd("run " + cfg.string() + " --out " + (dir / "straight").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // ... against 1000 steps, then a restart for the other 1000.
+  r = granmd("run " + cfg.string() + " --set run.duration=0.5 --out " + (dir / "split").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = granmd("run --restart " + (dir / "split").string() + " --set run.duration=1.0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_same_state(dir / "straight" / "checkpoint.h5", dir / "split" / "checkpoint.h5");
+  EXPECT_EQ(read_file(dir / "straight" / "thermo.csv"), read_file(dir / "split" / "thermo.csv"));
+  expect_same_frames(dir / "straight" / "trajectory.h5", dir / "split" / "trajectory.h5");
+}
+
+TEST(RunCli, RestartRefusesAChangedPhysicsKey) {
+  const fs::path dir = fresh_dir("run-restart-changed");
+  auto r = granmd("run " + small_config(dir).string() + " --set run.duration=0.2 --out " +
+                  (dir / "a").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = granmd("run --restart " + (dir / "a").string() + " --set friction.mu=0.5");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("differs from the checkpoint"), std::string::npos) << r.output;
+}
+
+struct BadInput {
+  const char* name;
+  const char* set;        // an override that breaks the config
+  const char* expected;   // must appear in the message
+};
+
+class RunCliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(RunCliBadInput, ClearErrorNonZeroExitNothingWritten) {
+  const BadInput& bad = GetParam();
+  const fs::path dir = fresh_dir(std::string("bad-") + bad.name);
+  const fs::path out = dir / "out";
+  const auto r = granmd("run " + small_config(dir).string() + " --set '" + bad.set + "' --out " +
+                        out.string());
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(bad.expected), std::string::npos) << r.output;
+  EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out)) << "something was written to " << out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Keys, RunCliBadInput,
+    ::testing::Values(BadInput{"unknown", "friction.muu=0.1", "friction.muu"},
+                      BadInput{"type", "integrator.dt=\"abc\"", "integrator.dt"},
+                      BadInput{"r2", "potential.r2=0.9", "potential.r2"},
+                      BadInput{"shell", "potential.r2=2.5", "potential.r2"},
+                      BadInput{"dt", "integrator.dt=0", "integrator.dt"},
+                      BadInput{"mu", "friction.mu=-0.1", "friction.mu"},
+                      BadInput{"density", "system.number_density=0.6", "system.number_density"},
+                      BadInput{"law", "friction.regularization=sometimes", "friction.regularization"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(RunCli, MissingConfigFileIsNamed) {
+  const auto r = granmd("run /nonexistent/granmd.toml --out /tmp/granmd-tests/never");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("/nonexistent/granmd.toml"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists("/tmp/granmd-tests/never"));
+}
+
+TEST(RunCli, ExistingRunDirectoryIsNotOverwritten) {
+  const fs::path dir = fresh_dir("run-exists");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  write_file(out / "precious.txt", "keep me");
+  const auto r = granmd("run " + small_config(dir).string() + " --out " + out.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--restart"), std::string::npos) << r.output;
+  EXPECT_EQ(read_file(out / "precious.txt"), "keep me");
+}
+
+TEST(RunCli, MissingInitialStateFileIsNamed) {
+  const fs::path dir = fresh_dir("run-initial-missing");
+  const auto r = granmd("run " + small_config(dir).string() +
+                        " --set initial.file=/nonexistent/state.h5 --out " + (dir / "out").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("/nonexistent/state.h5"), std::string::npos) << r.output;
+}
+
+TEST(RunCli, StartsFromAnH5mdFileWrittenByH5py) {
+  const fs::path dir = fresh_dir("run-initial-h5py");
+  const fs::path state = dir / "state.h5";
+  // A square lattice of 1600 disks, spacing 1.5 (no contacts), random velocities.
+  const std::string script =
+      "import h5py, numpy as np\n"
+      "n = 40; a = 1.5; L = n * a\n"
+      "g = (np.arange(n) + 0.5) * a\n"
+      "X, Y = np.meshgrid(g, g)\n"
+      "pos = np.stack([X.ravel(), Y.ravel()], axis=1)\n"
+      "rng = np.random.default_rng(1)\n"
+      "vel = rng.normal(0, 0.7, pos.shape); vel -= vel.mean(axis=0)\n"
+      "with h5py.File('" + state.string() + "', 'w') as f:\n"
+      "    b = f.create_group('particles/all/box')\n"
+      "    b.attrs['dimension'] = 2\n"
+      "    b.attrs['boundary'] = ['periodic', 'periodic']\n"
+      "    b.create_dataset('edges', data=[L, L])\n"
+      "    f.create_dataset('particles/all/position/value', data=pos)\n"
+      "    f.create_dataset('particles/all/velocity/value', data=vel)\n";
+  write_file(dir / "make_state.py", script);
+  ASSERT_EQ(std::system((std::string(GRANMD_PYTHON) + " " + (dir / "make_state.py").string()).c_str()), 0);
+  const auto r = granmd("run " + small_config(dir).string() + " --set initial.file=" +
+                        state.string() + " --set initial.relax_time=0 --out " +
+                        (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string toml = read_file(dir / "out" / "config.toml");
+  EXPECT_NE(toml.find("n_particles = 1600"), std::string::npos) << toml;
+  EXPECT_NE(toml.find("box_length = 60"), std::string::npos) << toml;
+}
+
+}  // namespace
+}  // namespace granmd
