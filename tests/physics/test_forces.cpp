@@ -32,8 +32,13 @@ NeighborList fresh_list(const ParticleState& s, double skin) {
   return l;
 }
 
+PairTotals compute(ParticleState& s, const NeighborList& l, const ForceField& ff) {
+  PairWorkspace ws;
+  return ff.compute(s, l, ws);
+}
+
 double potential_energy(ParticleState s, const NeighborList& l, const ForceField& ff) {
-  return ff.compute(s, l).potential_energy;
+  return compute(s, l, ff).potential_energy;
 }
 
 TEST(Forces, EqualMinusFiniteDifferenceGradientOfEnergy) {
@@ -42,7 +47,7 @@ TEST(Forces, EqualMinusFiniteDifferenceGradientOfEnergy) {
   ff.mu = 0.0;
   const NeighborList l = fresh_list(s, 0.3);
   ParticleState with_forces = s;
-  const PairTotals t = ff.compute(with_forces, l);
+  const PairTotals t = compute(with_forces, l, ff);
   ASSERT_GT(t.contacts, 50) << "the test needs many contacts";
   const double h = 1e-6;
   int checked = 0;
@@ -68,7 +73,7 @@ TEST(Forces, MomentumConservedToRoundOffWithFriction) {
     ff.mu = 0.3;
     ff.law = parse_friction_law(law);
     const NeighborList l = fresh_list(s, 0.3);
-    const PairTotals t = ff.compute(s, l);
+    const PairTotals t = compute(s, l, ff);
     ASSERT_GT(t.contacts, 100);
     EXPECT_GT(t.dissipated_power, 0.0);
     double sx = 0, sy = 0, scale = 0;
@@ -90,9 +95,9 @@ TEST(NeighborList, CellListMatchesAllPairs) {
     slow.cutoff = 1.1;
     slow.skin = 0.4;
     build_all_pairs_list(s, slow);
-    ASSERT_EQ(fast.count, slow.count) << density;
+    ASSERT_EQ(fast.offset, slow.offset) << density;
     for (std::size_t i = 0; i < s.size(); ++i) {
-      for (int k = 0; k < fast.count[i]; ++k) {
+      for (int k = 0; k < fast.count(i); ++k) {
         ASSERT_EQ(fast.of(i)[k], slow.of(i)[k]) << "particle " << i << " density " << density;
       }
     }
@@ -104,12 +109,12 @@ TEST(NeighborList, ForcesIndependentOfListAndSkin) {
   ForceField ff;
   ff.mu = 0.2;
   ParticleState a = s, b = s;
-  ff.compute(a, fresh_list(s, 0.1));
+  compute(a, fresh_list(s, 0.1), ff);
   NeighborList slow;
   slow.cutoff = 1.1;
   slow.skin = 0.9;
   build_all_pairs_list(s, slow);
-  ff.compute(b, slow);
+  compute(b, slow, ff);
   EXPECT_EQ(a.fx, b.fx);  // bit for bit: same pairs summed in the same (ascending j) order
   EXPECT_EQ(a.fy, b.fy);
 }

@@ -13,6 +13,17 @@
 //
 // A pair at r <= R1 (core overlap) or a non-finite distance is a broken state: the loop
 // records the first such pair (lowest i) and the caller stops the run with it.
+//
+// Friction work. The force F(t+dt) computed here acts in two half kicks: the closing one of
+// this step (v_half -> v_full = v_half + F dt/2) and the opening one of the next
+// (v_full -> v_half' = v_full + F dt/2). The kinetic energy a half kick gives a particle is
+// exactly F . (v_before + v_after)/2 dt/2; the friction part of it, summed over particles and
+// negated, is the energy the scheme really dissipates in that half kick:
+//   closing_work = -dt/2 sum_i F_f,i . (v_half + v_full)/2,
+//   opening_work = -dt/2 sum_i F_f,i . (v_full + v_half')/2.
+// Accumulating these (run/simulation.cpp) makes KE + PE + W conserved up to the conservative
+// integrator's own O(dt^2) error, whatever the friction law. Only particles with friction
+// enter the sum; they are collected per block in the workspace.
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -27,7 +38,9 @@ namespace granmd {
 
 struct PairTotals {
   double potential_energy = 0.0;  // sum over pairs of V(r)
-  double dissipated_power = 0.0;  // sum over pairs of the friction power, >= 0
+  double dissipated_power = 0.0;  // sum over pairs of the law's power s |g|^2 >= 0
+  double closing_work = 0.0;      // friction work of the closing half kick (see above)
+  double opening_work = 0.0;      // friction work of the next opening half kick
   double virial = 0.0;            // sum over pairs of r |F_n| (for the pressure)
   std::int64_t contacts = 0;      // pairs with r < R2
   // First broken pair, if any (bad_i < 0: none).
@@ -39,12 +52,25 @@ namespace detail {
 inline constexpr std::size_t kReductionBlock = 2048;
 }
 
+// Scratch reused from step to step: per-block totals and the particles that felt friction.
+struct PairWorkspace {
+  struct Frictional {
+    std::int32_t i;
+    double fx, fy;  // friction force on i
+  };
+  std::vector<PairTotals> blocks;
+  std::vector<std::vector<Frictional>> frictional;  // per block
+};
+
 template <class Friction>
 PairTotals compute_pair_forces(ParticleState& s, const NeighborList& list,
-                               const ShellPotential& pot, const Friction& friction) {
+                               const ShellPotential& pot, const Friction& friction,
+                               double dt, PairWorkspace& ws) {
   const std::size_t n = s.size();
   const std::size_t n_blocks = (n + detail::kReductionBlock - 1) / detail::kReductionBlock;
-  std::vector<PairTotals> blocks(n_blocks);
+  ws.blocks.assign(n_blocks, PairTotals{});
+  ws.frictional.resize(n_blocks);
+  std::vector<PairTotals>& blocks = ws.blocks;
   const double r1 = pot.r1;
   const double cut2 = pot.r2 * pot.r2;
   const double* __restrict x = s.x.data();
@@ -58,11 +84,14 @@ PairTotals compute_pair_forces(ParticleState& s, const NeighborList& list,
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t b = 0; b < n_blocks; ++b) {
     PairTotals t;
+    auto& frictional = ws.frictional[b];
+    frictional.clear();
     const std::size_t end = std::min(n, (b + 1) * detail::kReductionBlock);
     for (std::size_t i = b * detail::kReductionBlock; i < end; ++i) {
       double fxi = 0.0, fyi = 0.0;
+      [[maybe_unused]] double ffx = 0.0, ffy = 0.0;  // the friction part
       const std::int32_t* nb = list.of(i);
-      const int count = list.count[i];
+      const int count = list.count(i);
       for (int k = 0; k < count; ++k) {
         const std::int32_t j = nb[k];
         const double dx = box.minimum_image(x[i] - x[j]);
@@ -89,13 +118,27 @@ PairTotals compute_pair_forces(ParticleState& s, const NeighborList& list,
           const double gy = vy[i] - vy[j];
           const double g2 = gx * gx + gy * gy;
           const double sc = friction.scale(e.force, g2);
-          fxi -= sc * gx;
-          fyi -= sc * gy;
+          ffx -= sc * gx;
+          ffy -= sc * gy;
           t.dissipated_power += 0.5 * sc * g2;
         }
       }
+      if constexpr (Friction::active) {
+        fxi += ffx;
+        fyi += ffy;
+        if (ffx != 0.0 || ffy != 0.0) frictional.push_back({static_cast<std::int32_t>(i), ffx, ffy});
+      }
       fx[i] = fxi;
       fy[i] = fyi;
+    }
+    // The friction work of the two half kicks this force will drive (expressions identical to
+    // the kicks', so v_full and v_half' here are the velocities the kicks will produce).
+    const double h = 0.5 * dt;
+    for (const auto& f : frictional) {
+      const double ux = vx[f.i] + h * fx[f.i], uy = vy[f.i] + h * fy[f.i];  // v_full
+      const double wx = ux + h * fx[f.i], wy = uy + h * fy[f.i];           // v_half'
+      t.closing_work -= h * 0.5 * (f.fx * (vx[f.i] + ux) + f.fy * (vy[f.i] + uy));
+      t.opening_work -= h * 0.5 * (f.fx * (ux + wx) + f.fy * (uy + wy));
     }
     blocks[b] = t;
   }
@@ -104,6 +147,8 @@ PairTotals compute_pair_forces(ParticleState& s, const NeighborList& list,
   for (const PairTotals& t : blocks) {
     total.potential_energy += t.potential_energy;
     total.dissipated_power += t.dissipated_power;
+    total.closing_work += t.closing_work;
+    total.opening_work += t.opening_work;
     total.virial += t.virial;
     total.contacts += t.contacts;
     if (total.bad_i < 0 && t.bad_i >= 0) {

@@ -127,6 +127,7 @@ class RunDriver {
     PairTotals totals;
     totals.potential_energy = ckpt.extra.scalars.at("pair_potential_energy");
     totals.dissipated_power = ckpt.extra.scalars.at("pair_dissipated_power");
+    totals.opening_work = ckpt.extra.scalars.at("pair_opening_work");
     totals.virial = ckpt.extra.scalars.at("pair_virial");
     totals.contacts = static_cast<std::int64_t>(ckpt.extra.scalars.at("pair_contacts"));
     sim_ = std::make_unique<Simulation>(std::move(ckpt.state), setup_from(config_),
@@ -288,10 +289,11 @@ class RunDriver {
     CheckpointExtra extra;
     extra.config_toml = to_toml(config_);
     const NeighborList& list = sim_->neighbor_list();
-    extra.neighbor_build_step = list.build_step;
+    extra.neighbor_build_step = list.build_step;  // informative: lists are rebuilt on restart
     const PairTotals& p = sim_->pair_totals();
     extra.scalars["pair_potential_energy"] = p.potential_energy;
     extra.scalars["pair_dissipated_power"] = p.dissipated_power;
+    extra.scalars["pair_opening_work"] = p.opening_work;
     extra.scalars["pair_virial"] = p.virial;
     extra.scalars["pair_contacts"] = static_cast<double>(p.contacts);
     const auto& names = thermo_columns();

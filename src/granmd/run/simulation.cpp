@@ -1,7 +1,6 @@
 #include "granmd/run/simulation.hpp"
 
 #include <cmath>
-#include <numeric>
 #include <utility>
 
 #include <fmt/format.h>
@@ -20,43 +19,54 @@ Simulation::Simulation(ParticleState state, SimulationSetup setup, bool forces_v
   // A fresh state starts spatially sorted (a restart keeps the memory order it was saved in).
   if (!forces_valid && setup_.sort_every > 0) sort_particles();
   rebuild_list();
-  if (!forces_valid) compute_forces();
+  if (!forces_valid) recompute_forces();
 }
 
-void Simulation::step() {
+void Simulation::advance(std::int64_t steps) {
+  for (std::int64_t k = 0; k < steps; ++k) one_step(/*closing_kick_pending=*/k > 0);
+  if (steps > 0) {
+    ScopedTimer timer(timers_, Activity::integration);
+    half_kick(state_, setup_.forces.dt);  // the last closing kick: full-step velocities
+  }
+}
+
+// One step without its closing half kick (applied by the next step's pass or by advance()).
+void Simulation::one_step(bool closing_kick_pending) {
   const double dt = setup_.forces.dt;
   {
     ScopedTimer timer(timers_, Activity::integration);
-    half_kick(state_, dt);
-    drift(state_, dt);
+    const DriftStats drift = kick_drift(state_, dt, closing_kick_pending ? 2 : 1);
+    state_.dissipated += totals_.opening_work;  // the friction work of the opening half kick
     ++state_.step;
     state_.time = static_cast<double>(state_.step) * dt;  // exact, no accumulated rounding
+    if (!drift.finite) fail_non_finite();
+    list_.moved_bound += std::sqrt(drift.max_speed2) * dt;
   }
   {
     ScopedTimer timer(timers_, Activity::neighbor);
-    const double moved2 = max_displacement2(state_, list_);
-    if (std::isnan(moved2)) fail_non_finite();
-    const double half_skin = 0.5 * list_.skin;
     if (setup_.sort_every > 0 && state_.step % setup_.sort_every == 0) {
       sort_particles();
       rebuild_list();
-    } else if (moved2 > half_skin * half_skin) {
+    } else if (!list_.valid()) {
       rebuild_list();
     }
   }
   compute_forces();
-  ScopedTimer timer(timers_, Activity::integration);
-  state_.dissipated += dt * totals_.dissipated_power;
-  half_kick(state_, dt);
+  state_.dissipated += totals_.closing_work;  // the closing half kick's, applied next
 }
 
-void Simulation::recompute_forces() { compute_forces(); }
+// On a synchronized state (full-step velocities) the next half kick starts from v itself,
+// which is the closing-kick expression of the pair loop's work accounting.
+void Simulation::recompute_forces() {
+  compute_forces();
+  totals_.opening_work = totals_.closing_work;
+}
 
 void Simulation::rebuild_list() { build_verlet_list(state_, cells_, list_); }
 
 void Simulation::compute_forces() {
   ScopedTimer timer(timers_, Activity::forces);
-  totals_ = setup_.forces.compute(state_, list_);
+  totals_ = setup_.forces.compute(state_, list_, workspace_);
   if (totals_.bad_i < 0) return;
   const auto i = static_cast<std::size_t>(totals_.bad_i);
   const auto j = static_cast<std::size_t>(totals_.bad_j);

@@ -2,7 +2,7 @@
 // The simulation: one state, one force law, one neighbour list, stepped by velocity Verlet.
 // System definition (ForceField), mutable state (ParticleState) and integrator (velocity_verlet)
 // are kept apart; this class only sequences them. Observers (thermo log, frames, analysis,
-// checkpoints) live outside and look at the state between steps (run/run_driver.cpp).
+// checkpoints) live outside and look at the state between calls of advance().
 #include <cstdint>
 
 #include "granmd/core/particle_state.hpp"
@@ -27,11 +27,13 @@ class Simulation {
   Simulation(ParticleState state, SimulationSetup setup, bool forces_valid = false,
              const PairTotals& totals = {});
 
-  // One velocity-Verlet step. Throws PhysicsError on a broken state.
-  void step();
+  // `steps` velocity-Verlet steps; between them the closing and the next opening half kick are
+  // applied in one pass. Returns with full-step velocities. Throws PhysicsError on a broken
+  // state.
+  void advance(std::int64_t steps);
+  void step() { advance(1); }
 
   const ParticleState& state() const { return state_; }
-  ParticleState& mutable_state() { return state_; }
   const PairTotals& pair_totals() const { return totals_; }
   const NeighborList& neighbor_list() const { return list_; }
   Thermo thermo() const { return measure_thermo(state_, totals_); }
@@ -43,6 +45,7 @@ class Simulation {
   void recompute_forces();
 
  private:
+  void one_step(bool closing_kick_pending);
   void rebuild_list();
   void sort_particles();
   void compute_forces();
@@ -53,6 +56,7 @@ class Simulation {
   NeighborList list_;
   CellList cells_;
   PairTotals totals_;
+  PairWorkspace workspace_;
   Timers timers_;
 };
 
