@@ -26,10 +26,10 @@ int main(int argc, char** argv) {
   setup.forces.mu = mu;
   setup.forces.dt = 5e-4;
   Simulation sim(random_initial_state(n, std::sqrt(n / sigma), 1.1, speed, 1), setup);
-  for (long k = 0; k < warmup; ++k) sim.step();
+  sim.advance(warmup);
   sim.timers() = Timers{};
   const double t0 = omp_get_wtime();
-  for (long k = 0; k < timed; ++k) sim.step();
+  sim.advance(timed);
   const double wall = omp_get_wtime() - t0;
   Timers& t = sim.timers();
   std::printf("N %ld sigma %g mu %g threads %d steps %ld wall %.3f s  %.4g particle-steps/s  "

@@ -6,6 +6,7 @@
 
 #include "granmd/force/force_field.hpp"
 #include "granmd/init/initial_state.hpp"
+#include "granmd/neighbor/contact_list.hpp"
 #include "granmd/neighbor/verlet_builder.hpp"
 #include "granmd/observe/thermo.hpp"
 
@@ -32,9 +33,14 @@ NeighborList fresh_list(const ParticleState& s, double skin) {
   return l;
 }
 
+// Forces over the contact list derived from an outer list (inner skin 0.02).
 PairTotals compute(ParticleState& s, const NeighborList& l, const ForceField& ff) {
+  ContactList contacts;
+  contacts.contact_skin = 0.02;
+  contacts.range = l.cutoff + contacts.contact_skin;
+  build_contact_list(s, l, contacts);
   PairWorkspace ws;
-  return ff.compute(s, l, ws);
+  return ff.compute(s, contacts, ws);
 }
 
 double potential_energy(ParticleState s, const NeighborList& l, const ForceField& ff) {

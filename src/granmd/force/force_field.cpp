@@ -12,7 +12,7 @@ FrictionLaw parse_friction_law(const std::string& name) {
                    name + "\"");
 }
 
-PairTotals ForceField::compute(ParticleState& s, const NeighborList& list,
+PairTotals ForceField::compute(ParticleState& s, const ContactList& list,
                               PairWorkspace& ws) const {
   if (!friction_on || mu == 0.0) return compute_pair_forces(s, list, potential, NoFriction{}, dt, ws);
   switch (law) {

@@ -20,7 +20,7 @@ struct ForceField {
   double dt = 5e-4;
   bool friction_on = true;  // off during the elastic relaxation stage
 
-  PairTotals compute(ParticleState& s, const NeighborList& list, PairWorkspace& ws) const;
+  PairTotals compute(ParticleState& s, const ContactList& contacts, PairWorkspace& ws) const;
 };
 
 }  // namespace granmd

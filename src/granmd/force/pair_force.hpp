@@ -1,6 +1,7 @@
 #pragma once
-// The one pair loop: normal shell force + a friction law, accumulated per particle over a
-// full, j-sorted neighbour list (deterministic for any thread count; neighbor_list.hpp).
+// The one pair loop: normal shell force + a friction law, accumulated per particle over the
+// contact list (the inner, i-grouped, j-sorted level of the two-level Verlet list,
+// neighbor/contact_list.hpp), block by block: deterministic for any thread count.
 //
 // For each contact (R1 < r < R2) of particle i with j, with n = (r_i - r_j)/r and
 // g = v_i - v_j (the velocities held in the state: the half-step velocities inside a
@@ -24,6 +25,7 @@
 // Accumulating these (run/simulation.cpp) makes KE + PE + W conserved up to the conservative
 // integrator's own O(dt^2) error, whatever the friction law. Only particles with friction
 // enter the sum; they are collected per block in the workspace.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -32,7 +34,7 @@
 #include "granmd/core/reduce.hpp"
 #include "granmd/model/shell_potential.hpp"
 #include "granmd/model/solid_friction.hpp"
-#include "granmd/neighbor/neighbor_list.hpp"
+#include "granmd/neighbor/contact_list.hpp"
 
 namespace granmd {
 
@@ -48,10 +50,6 @@ struct PairTotals {
   double bad_r = 0.0;
 };
 
-namespace detail {
-inline constexpr std::size_t kReductionBlock = 2048;
-}
-
 // Scratch reused from step to step: per-block totals and the particles that felt friction.
 struct PairWorkspace {
   struct Frictional {
@@ -63,11 +61,11 @@ struct PairWorkspace {
 };
 
 template <class Friction>
-PairTotals compute_pair_forces(ParticleState& s, const NeighborList& list,
+PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
                                const ShellPotential& pot, const Friction& friction,
                                double dt, PairWorkspace& ws) {
   const std::size_t n = s.size();
-  const std::size_t n_blocks = (n + detail::kReductionBlock - 1) / detail::kReductionBlock;
+  const std::size_t n_blocks = contacts.blocks();
   ws.blocks.assign(n_blocks, PairTotals{});
   ws.frictional.resize(n_blocks);
   std::vector<PairTotals>& blocks = ws.blocks;
@@ -86,21 +84,24 @@ PairTotals compute_pair_forces(ParticleState& s, const NeighborList& list,
     PairTotals t;
     auto& frictional = ws.frictional[b];
     frictional.clear();
-    const std::size_t end = std::min(n, (b + 1) * detail::kReductionBlock);
-    for (std::size_t i = b * detail::kReductionBlock; i < end; ++i) {
+    const std::size_t begin = b * ContactList::kBlock;
+    const std::size_t end = std::min(n, begin + ContactList::kBlock);
+    std::fill(fx + begin, fx + end, 0.0);
+    std::fill(fy + begin, fy + end, 0.0);
+    const std::vector<std::int32_t>& pi = contacts.i[b];
+    const std::vector<std::int32_t>& pj = contacts.j[b];
+    const std::size_t pairs = pi.size();
+    std::size_t p = 0;
+    while (p < pairs) {  // one group of pairs per particle i
+      const std::int32_t i = pi[p];
       double fxi = 0.0, fyi = 0.0;
       [[maybe_unused]] double ffx = 0.0, ffy = 0.0;  // the friction part
-      const std::int32_t* nb = list.of(i);
-      const int count = list.count(i);
-      for (int k = 0; k < count; ++k) {
-        const std::int32_t j = nb[k];
+      for (; p < pairs && pi[p] == i; ++p) {
+        const std::int32_t j = pj[p];
         const double dx = box.minimum_image(x[i] - x[j]);
         const double dy = box.minimum_image(y[i] - y[j]);
         const double r2 = dx * dx + dy * dy;
-        if (!(r2 < cut2)) {
-          if (r2 != r2 && t.bad_i < 0) { t.bad_i = i; t.bad_j = j; t.bad_r = r2; }
-          continue;
-        }
+        if (!(r2 < cut2)) continue;
         const double r = std::sqrt(r2);
         if (!(r > r1)) {
           if (t.bad_i < 0) { t.bad_i = i; t.bad_j = j; t.bad_r = r; }
@@ -126,7 +127,7 @@ PairTotals compute_pair_forces(ParticleState& s, const NeighborList& list,
       if constexpr (Friction::active) {
         fxi += ffx;
         fyi += ffy;
-        if (ffx != 0.0 || ffy != 0.0) frictional.push_back({static_cast<std::int32_t>(i), ffx, ffy});
+        if (ffx != 0.0 || ffy != 0.0) frictional.push_back({i, ffx, ffy});
       }
       fx[i] = fxi;
       fy[i] = fyi;

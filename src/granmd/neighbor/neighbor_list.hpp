@@ -29,7 +29,6 @@ struct NeighborList {
   std::size_t size() const { return offset.empty() ? 0 : offset.size() - 1; }
   int count(std::size_t i) const { return static_cast<int>(offset[i + 1] - offset[i]); }
   const std::int32_t* of(std::size_t i) const { return neighbors.data() + offset[i]; }
-  bool valid() const { return moved_bound <= 0.5 * skin; }
 };
 
 }  // namespace granmd

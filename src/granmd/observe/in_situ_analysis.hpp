@@ -21,6 +21,7 @@ class InSituAnalysis {
  public:
   InSituAnalysis(const Config& config, std::filesystem::path dir);
   bool due(std::int64_t step) const { return trigger_(step); }
+  std::int64_t next_after(std::int64_t step) const { return trigger_.next_after(step); }
   void analyze(const ParticleState& state);
   // A restart redoes the frames after its checkpoint: drop the files of later steps.
   void forget_after(std::int64_t step);

@@ -26,7 +26,7 @@ std::string ProgressLine::format_duration(double s) {
 }
 
 void ProgressLine::update(std::int64_t step) {
-  if (!enabled_ || (step & 63) != 0) return;
+  if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
   if (now - last_print_ < std::chrono::milliseconds(500)) return;
   last_print_ = now;

@@ -15,7 +15,7 @@ class ProgressLine {
  public:
   ProgressLine(std::string mode, std::int64_t first_step, std::int64_t last_step,
                std::size_t particles, double dt);
-  // Cheap to call every step: only reads the clock every 64 steps, prints at most twice a second.
+  // Cheap to call often: reads the clock, prints at most twice a second.
   void update(std::int64_t step);
   void finish();
   static std::string format_duration(double seconds);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace granmd {
@@ -33,6 +34,15 @@ class Trigger {
   bool operator()(std::int64_t step) const {
     if (stride_ > 0) return step % stride_ == 0;
     return std::binary_search(steps_.begin(), steps_.end(), step);
+  }
+  // The first step after `step` at which the trigger fires (INT64_MAX if none).
+  std::int64_t next_after(std::int64_t step) const {
+    if (stride_ > 0) {
+      const std::int64_t q = step / stride_ - (step % stride_ < 0 ? 1 : 0);  // floor division
+      return (q + 1) * stride_;
+    }
+    const auto it = std::upper_bound(steps_.begin(), steps_.end(), step);
+    return it == steps_.end() ? std::numeric_limits<std::int64_t>::max() : *it;
   }
   const std::vector<std::int64_t>& steps() const { return steps_; }
 

@@ -232,8 +232,9 @@ class RunDriver {
     ProgressLine progress(config_.output.progress, first, last_step_, sim_->state().size(),
                           config_.integrator.dt);
     while (sim_->state().step < last_step_) {
-      sim_->set_friction(sim_->state().step >= 0);  // friction acts from t > 0 on
-      sim_->step();
+      const std::int64_t step = sim_->state().step;
+      sim_->set_friction(step >= 0);  // friction acts from t > 0 on
+      sim_->advance(next_event(step) - step);
       observe();
       progress.update(sim_->state().step);
     }
@@ -257,6 +258,18 @@ class RunDriver {
         wall > 0 ? static_cast<double>(summary.steps) * static_cast<double>(sim_->state().size()) / wall : 0.0;
     report_timing(summary);
     return summary;
+  }
+
+  // Steps run in one advance() until an observer, the end, t = 0 or a progress update is due.
+  std::int64_t next_event(std::int64_t step) const {
+    constexpr std::int64_t kChunk = 250;  // keeps the progress line and ETA fresh
+    std::int64_t next = std::min(last_step_, step + kChunk);
+    if (step < 0) next = std::min<std::int64_t>(next, 0);
+    next = std::min(next, thermo_every_.next_after(step));
+    next = std::min(next, frames_at_.next_after(step));
+    next = std::min(next, checkpoint_every_.next_after(step));
+    if (analysis_) next = std::min(next, analysis_->next_after(step));
+    return next;
   }
 
   void observe() {

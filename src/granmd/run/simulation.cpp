@@ -1,5 +1,6 @@
 #include "granmd/run/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -16,6 +17,8 @@ Simulation::Simulation(ParticleState state, SimulationSetup setup, bool forces_v
     : state_(std::move(state)), setup_(setup), totals_(totals) {
   list_.cutoff = setup_.forces.potential.cutoff();
   list_.skin = setup_.skin;
+  contacts_.contact_skin = std::min(setup_.contact_skin, 0.5 * setup_.skin);
+  contacts_.range = list_.cutoff + contacts_.contact_skin;
   // A fresh state starts spatially sorted (a restart keeps the memory order it was saved in).
   if (!forces_valid && setup_.sort_every > 0) sort_particles();
   rebuild_list();
@@ -40,15 +43,17 @@ void Simulation::one_step(bool closing_kick_pending) {
     ++state_.step;
     state_.time = static_cast<double>(state_.step) * dt;  // exact, no accumulated rounding
     if (!drift.finite) fail_non_finite();
-    list_.moved_bound += std::sqrt(drift.max_speed2) * dt;
+    const double moved = std::sqrt(drift.max_speed2) * dt;
+    list_.moved_bound += moved;
+    contacts_.moved_bound += moved;
   }
   {
     ScopedTimer timer(timers_, Activity::neighbor);
     if (setup_.sort_every > 0 && state_.step % setup_.sort_every == 0) {
       sort_particles();
       rebuild_list();
-    } else if (!list_.valid()) {
-      rebuild_list();
+    } else if (!contacts_.valid()) {
+      rebuild_contacts();
     }
   }
   compute_forces();
@@ -62,11 +67,23 @@ void Simulation::recompute_forces() {
   totals_.opening_work = totals_.closing_work;
 }
 
-void Simulation::rebuild_list() { build_verlet_list(state_, cells_, list_); }
+void Simulation::rebuild_list() {
+  build_verlet_list(state_, cells_, list_);
+  build_contact_list(state_, list_, contacts_);
+}
+
+void Simulation::rebuild_contacts() {
+  // The outer list must still hold every pair within the inner range (contact_list.hpp).
+  if (list_.moved_bound > 0.5 * (list_.skin - contacts_.contact_skin)) {
+    rebuild_list();
+  } else {
+    build_contact_list(state_, list_, contacts_);
+  }
+}
 
 void Simulation::compute_forces() {
   ScopedTimer timer(timers_, Activity::forces);
-  totals_ = setup_.forces.compute(state_, list_, workspace_);
+  totals_ = setup_.forces.compute(state_, contacts_, workspace_);
   if (totals_.bad_i < 0) return;
   const auto i = static_cast<std::size_t>(totals_.bad_i);
   const auto j = static_cast<std::size_t>(totals_.bad_j);

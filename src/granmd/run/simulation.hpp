@@ -8,6 +8,7 @@
 #include "granmd/core/particle_state.hpp"
 #include "granmd/force/force_field.hpp"
 #include "granmd/neighbor/cell_list.hpp"
+#include "granmd/neighbor/contact_list.hpp"
 #include "granmd/neighbor/neighbor_list.hpp"
 #include "granmd/observe/thermo.hpp"
 #include "granmd/run/timers.hpp"
@@ -16,7 +17,8 @@ namespace granmd {
 
 struct SimulationSetup {
   ForceField forces;
-  double skin = 0.3;
+  double skin = 0.3;          // outer Verlet skin (cell-list build)
+  double contact_skin = 0.05; // inner skin (contact list, rebuilt from the outer list)
   std::int64_t sort_every = 2000;  // steps between spatial sorts of particle memory (0 = never)
 };
 
@@ -36,6 +38,7 @@ class Simulation {
   const ParticleState& state() const { return state_; }
   const PairTotals& pair_totals() const { return totals_; }
   const NeighborList& neighbor_list() const { return list_; }
+  const ContactList& contact_list() const { return contacts_; }
   Thermo thermo() const { return measure_thermo(state_, totals_); }
   Timers& timers() { return timers_; }
   double dt() const { return setup_.forces.dt; }
@@ -46,7 +49,8 @@ class Simulation {
 
  private:
   void one_step(bool closing_kick_pending);
-  void rebuild_list();
+  void rebuild_list();      // outer, then inner
+  void rebuild_contacts();  // inner only (or both when the outer list has moved too far)
   void sort_particles();
   void compute_forces();
   [[noreturn]] void fail_non_finite() const;
@@ -54,6 +58,7 @@ class Simulation {
   ParticleState state_;
   SimulationSetup setup_;
   NeighborList list_;
+  ContactList contacts_;
   CellList cells_;
   PairTotals totals_;
   PairWorkspace workspace_;

@@ -1,0 +1,43 @@
+#include "granmd/neighbor/contact_list.hpp"
+
+#include <algorithm>
+
+#include "granmd/core/reduce.hpp"
+
+namespace granmd {
+
+void build_contact_list(const ParticleState& s, const NeighborList& outer, ContactList& inner) {
+  const std::size_t n = s.size();
+  const std::size_t n_blocks = (n + ContactList::kBlock - 1) / ContactList::kBlock;
+  inner.i.resize(n_blocks);
+  inner.j.resize(n_blocks);
+  const double range2 = inner.range * inner.range;
+  const Box box = s.box;
+  const double* __restrict x = s.x.data();
+  const double* __restrict y = s.y.data();
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (std::size_t b = 0; b < n_blocks; ++b) {
+    auto& bi = inner.i[b];
+    auto& bj = inner.j[b];
+    bi.clear();
+    bj.clear();
+    const std::size_t end = std::min(n, (b + 1) * ContactList::kBlock);
+    for (std::size_t i = b * ContactList::kBlock; i < end; ++i) {
+      const std::int32_t* nb = outer.of(i);
+      const int count = outer.count(i);
+      for (int k = 0; k < count; ++k) {
+        const std::int32_t j = nb[k];
+        const double dx = box.minimum_image(x[i] - x[j]);
+        const double dy = box.minimum_image(y[i] - y[j]);
+        if (dx * dx + dy * dy < range2) {
+          bi.push_back(static_cast<std::int32_t>(i));
+          bj.push_back(j);
+        }
+      }
+    }
+  }
+  inner.moved_bound = 0.0;
+  ++inner.builds;
+}
+
+}  // namespace granmd

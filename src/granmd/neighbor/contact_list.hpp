@@ -1,0 +1,35 @@
+#pragma once
+// The inner level of a two-level Verlet list: the pairs of the (outer) neighbour list that are
+// within cutoff + contact_skin, grouped by fixed blocks of particles, and within a block by i
+// then ascending j. The pair loop runs over these only: in this dilute gas most listed pairs
+// are far from contact, and the inner list is rebuilt from the outer one (not from cells) every
+// few steps, when `moved_bound` exceeds contact_skin/2.
+//
+// Validity: built when every pair within cutoff + contact_skin is in the outer list (the
+// outer list must have moved at most (skin - contact_skin)/2 since its build), it holds every
+// pair within the cutoff while no particle moved more than contact_skin/2 since.
+// Sums over it are in the same order as over the outer list (i, then ascending j), and pairs
+// beyond the cutoff add nothing, so forces do not depend on when either list was built.
+#include <cstdint>
+#include <vector>
+
+#include "granmd/core/particle_state.hpp"
+#include "granmd/neighbor/neighbor_list.hpp"
+
+namespace granmd {
+
+struct ContactList {
+  static constexpr std::size_t kBlock = 2048;  // particles per block
+  double range = 0.0;                          // cutoff + contact_skin
+  double contact_skin = 0.0;
+  std::vector<std::vector<std::int32_t>> i, j; // per block: pairs (i, j)
+  double moved_bound = 0.0;
+  std::int64_t builds = 0;
+
+  std::size_t blocks() const { return i.size(); }
+  bool valid() const { return moved_bound <= 0.5 * contact_skin; }
+};
+
+void build_contact_list(const ParticleState& s, const NeighborList& outer, ContactList& inner);
+
+}  // namespace granmd
