@@ -1,6 +1,7 @@
 // Energy: mu = 0 conserves KE + PE to the integrator's O(dt^2) level; with friction the
 // dissipated power is never negative and KE + PE + W is constant to an error that shrinks
-// with dt (first order: friction uses the half-step velocity, docs/friction.md).
+// with dt (W is the scheme's own friction work per half kick, docs/friction.md, so the error
+// is the conservative integrator's).
 #include <gtest/gtest.h>
 
 #include <algorithm>
