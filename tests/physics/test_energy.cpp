@@ -96,3 +96,25 @@ TEST(Relaxation, KurtosisGoesFromOneAndAHalfToThreeInTheElasticStage) {
 
 }  // namespace
 }  // namespace granmd
+
+namespace granmd {
+namespace {
+
+// The regularisation of the friction law is a numerical device: the cooling it produces must
+// not depend on it beyond the statistical scatter of T (~1/sqrt(N)).
+TEST(FrictionLaw, CoolingDoesNotDependOnTheRegularisation) {
+  double temperature[3];
+  int k = 0;
+  for (const char* law : {"cap", "none", "smooth"}) {
+    Simulation sim(testing::gas(4000, 0.3, 41, 1.0), testing::setup_with(0.3, 5e-4, law, 2000));
+    sim.advance(10000);  // t = 5: T has fallen to about a third
+    temperature[k++] = sim.thermo().temperature;
+  }
+  EXPECT_LT(temperature[0], 0.6 * 0.5) << "the gas must have cooled";
+  for (int m = 1; m < 3; ++m) {
+    EXPECT_NEAR(temperature[m] / temperature[0], 1.0, 0.03) << m;
+  }
+}
+
+}  // namespace
+}  // namespace granmd
