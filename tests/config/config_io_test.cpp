@@ -66,6 +66,12 @@ distribution_times = [1.0, 2.0]
 times_per_decade = 10
 first_time = 0.5
 cluster_cut = 1.25
+haff_start = 1.0
+haff_end = 30.0
+growth_start = 50.0
+growth_end = 250.0
+porod_kl_min = 2.5
+porod_kmax_fraction = 0.4
 )";
 
 // "section.key" -> value text, from to_toml output.
@@ -136,12 +142,18 @@ TEST(ConfigIo, FullFileIsReadIntoEveryField) {
   EXPECT_EQ(c.analysis.times_per_decade, 10);
   EXPECT_EQ(c.analysis.first_time, 0.5);
   EXPECT_EQ(c.analysis.cluster_cut, 1.25);
+  EXPECT_EQ(c.analysis.haff_start, 1.0);
+  EXPECT_EQ(c.analysis.haff_end, 30.0);
+  EXPECT_EQ(c.analysis.growth_start, 50.0);
+  EXPECT_EQ(c.analysis.growth_end, 250.0);
+  EXPECT_EQ(c.analysis.porod_kl_min, 2.5);
+  EXPECT_EQ(c.analysis.porod_kmax_fraction, 0.4);
 }
 
 TEST(ConfigIo, EveryKeyDiffersFromDefault) {
   const auto full = key_values(to_toml(parse_config(kFullFile, "full.toml")));
   const auto defaults = key_values(to_toml(default_config()));
-  EXPECT_EQ(defaults.size(), 28u);  // every key but the unset one of number_density/box_length
+  EXPECT_EQ(defaults.size(), 34u);  // every key but the unset one of number_density/box_length
   for (const auto& [key, value] : defaults) {
     EXPECT_NE(full.count(key) ? full.at(key) : "(unset)", value) << key;
   }

@@ -102,6 +102,16 @@ const BadCase kBadCases[] = {
     {"times_per_decade", "[analysis]\ntimes_per_decade = 0", {"analysis.times_per_decade", ">= 1"}},
     {"first_time", "[analysis]\nfirst_time = 0", {"analysis.first_time", "> 0"}},
     {"cluster_cut", "[analysis]\ncluster_cut = 0", {"analysis.cluster_cut", "> 0"}},
+    {"haff_start", "[analysis]\nhaff_start = -1", {"analysis.haff_start", ">= 0"}},
+    {"haff_end_negative", "[analysis]\nhaff_end = -1", {"analysis.haff_end", ">= 0"}},
+    {"haff_end_before_start", "[analysis]\nhaff_start = 10\nhaff_end = 5",
+     {"analysis.haff_end", "> analysis.haff_start = 10.0"}},
+    {"growth_start", "[analysis]\ngrowth_start = -1", {"analysis.growth_start", ">= 0"}},
+    {"growth_end_before_start", "[analysis]\ngrowth_start = 100\ngrowth_end = 50",
+     {"analysis.growth_end", "> analysis.growth_start = 100.0"}},
+    {"porod_kl_min", "[analysis]\nporod_kl_min = 0", {"analysis.porod_kl_min", "> 0"}},
+    {"porod_kmax_fraction", "[analysis]\nporod_kmax_fraction = 1.5",
+     {"analysis.porod_kmax_fraction", "in (0, 1]"}},
 };
 
 INSTANTIATE_TEST_SUITE_P(Config, ImpossibleValue, ::testing::ValuesIn(kBadCases),
@@ -133,6 +143,11 @@ trajectory_times = [0, 500]
 lattice = 6
 distribution_times = []
 times_per_decade = 1
+haff_start = 0
+haff_end = 0
+growth_start = 0
+growth_end = 0.001
+porod_kmax_fraction = 1.0
 )";
   EXPECT_NO_THROW(parse_config(kEdges, "edges.toml"));
 }

@@ -1,6 +1,8 @@
 #include "granmd/cli/cli.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,28 @@ std::string joined(int argc, char** argv) {
   std::string s;
   for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
   return s;
+}
+
+std::string estimate(double value, double error) {
+  if (!std::isfinite(value)) return "n/a";
+  if (!std::isfinite(error)) return fmt::format("{:.4g}", value);
+  return fmt::format("{:.4g} +- {:.2g}", value, error);
+}
+
+void print_reduction(const analysis::RunReduction& r) {
+  fmt::print("granmd: {} analysed ({} run{}, {} analysis times) -> {}\n",
+             r.runs > 1 ? "ensemble" : "run", r.runs, r.runs > 1 ? "s" : "", r.times.size(),
+             r.out_dir.string());
+  fmt::print("  tau (Haff)   {}\n", r.haff.ok ? estimate(r.haff.fit.tau, r.haff.tau_error)
+                                              : "n/a: " + r.haff.reason);
+  fmt::print("  t0           {}\n", r.crossover.found
+                                        ? estimate(r.crossover.crossover.t0, r.crossover.t0_error)
+                                        : "n/a: " + r.crossover.reason);
+  fmt::print("  theta_psi    {}\n", r.theta_psi.ok ? estimate(r.theta_psi.fit.exponent, r.theta_psi.theta_error)
+                                                   : "n/a: " + r.theta_psi.reason);
+  fmt::print("  theta_u      {}\n", r.theta_u.ok ? estimate(r.theta_u.fit.exponent, r.theta_u.theta_error)
+                                                 : "n/a: " + r.theta_u.reason);
+  fmt::print("  summary: {}\n", (r.out_dir / "summary.json").string());
 }
 
 }  // namespace
@@ -42,10 +66,21 @@ int cli_main(int argc, char** argv) {
 
   std::vector<std::string> analyze_dirs;
   std::string analyze_out;
+  bool from_trajectory = false;
+  analysis::ReductionOptions reduction;
   CLI::App* analyze_cmd =
-      app.add_subcommand("analyze", "analyse run directories: one run, or several as an ensemble");
+      app.add_subcommand("analyze", "analyse run directories: one run, or several as an ensemble "
+                                    "(docs/analysis.md, \"Run and ensemble reduction\")");
   analyze_cmd->add_option("runs", analyze_dirs, "run directories")->required();
-  analyze_cmd->add_option("--out", analyze_out, "output directory for an ensemble (default: the run itself)");
+  analyze_cmd->add_option("--out", analyze_out,
+                          "output directory: required for an ensemble; with --from-trajectory "
+                          "default RUN/analysis_posthoc; one run without it is reduced into itself");
+  analyze_cmd->add_flag("--from-trajectory", from_trajectory,
+                        "analyse the frames of RUN/trajectory.h5 post hoc (ignoring in-situ frame "
+                        "files) into RUN/analysis_posthoc (or --out)");
+  analyze_cmd->add_option("--set", reduction.overrides,
+                          "change a fit window, e.g. analysis.growth_start=100 (only analysis.haff_*, "
+                          "analysis.growth_*, analysis.porod_*)");
 
   try {
     app.parse(argc, argv);
@@ -68,17 +103,25 @@ int cli_main(int argc, char** argv) {
       const RunSummary s = run_simulation(run);
       fmt::print("granmd: run finished: {}\n", s.out_dir.string());
     } else if (*analyze_cmd) {
-      if (analyze_dirs.size() == 1 && analyze_out.empty()) {
-        analysis::reduce_run_directory(analyze_dirs[0]);
-        fmt::print("granmd: analysis written to {}\n", analyze_dirs[0]);
+      analysis::RunReduction r;
+      if (from_trajectory) {
+        if (analyze_dirs.size() != 1) {
+          throw InputError("granmd analyze --from-trajectory: give one run directory");
+        }
+        const std::filesystem::path dir = analyze_dirs[0];
+        const std::filesystem::path out =
+            analyze_out.empty() ? dir / "analysis_posthoc" : std::filesystem::path(analyze_out);
+        r = analysis::reduce_run_from_trajectory(dir, out, reduction);
+      } else if (analyze_dirs.size() == 1 && analyze_out.empty()) {
+        r = analysis::reduce_run_directory(analyze_dirs[0], reduction);
       } else {
         if (analyze_out.empty()) {
           throw InputError("granmd analyze: several runs form an ensemble; give --out DIR");
         }
         std::vector<std::filesystem::path> dirs(analyze_dirs.begin(), analyze_dirs.end());
-        analysis::reduce_ensemble(dirs, analyze_out);
-        fmt::print("granmd: ensemble analysis written to {}\n", analyze_out);
+        r = analysis::reduce_ensemble(dirs, analyze_out, reduction);
       }
+      print_reduction(r);
     }
   } catch (const InputError& e) {
     std::fprintf(stderr, "granmd: error: %s\n", e.what());

@@ -96,6 +96,14 @@ struct AnalysisConfig {
   int times_per_decade = 20;               // log-spaced analysis times for L(t)
   double first_time = 1.0;                 // first log-spaced analysis time
   double cluster_cut = 1.1;                // friends-of-friends distance for clusters
+  // Fit windows of the run / ensemble reduction (docs/analysis.md, "Run and ensemble reduction").
+  // Times in tau; 0 means the automatic rule.
+  double haff_start = 0.0;     // Haff fit T0/(1+t/tau)^2 on [haff_start, haff_end]
+  double haff_end = 0.0;       // 0 = auto: half the time of the maximum of alpha(t)
+  double growth_start = 0.0;   // L ~ t^theta on [growth_start, growth_end]; 0 = auto: max(t0, t_last/10)
+  double growth_end = 0.0;     // 0 = auto: the last analysis time
+  double porod_kl_min = 3.0;   // Porod fit of the run's S(k) on k in [kl_min / L, kmax_fraction k_max]
+  double porod_kmax_fraction = 0.5;
 
   bool operator==(const AnalysisConfig&) const = default;
 };

@@ -59,6 +59,12 @@ void for_each_key(C& c, Visit&& visit) {
   visit("analysis", "times_per_decade", c.analysis.times_per_decade);
   visit("analysis", "first_time", c.analysis.first_time);
   visit("analysis", "cluster_cut", c.analysis.cluster_cut);
+  visit("analysis", "haff_start", c.analysis.haff_start);
+  visit("analysis", "haff_end", c.analysis.haff_end);
+  visit("analysis", "growth_start", c.analysis.growth_start);
+  visit("analysis", "growth_end", c.analysis.growth_end);
+  visit("analysis", "porod_kl_min", c.analysis.porod_kl_min);
+  visit("analysis", "porod_kmax_fraction", c.analysis.porod_kmax_fraction);
 }
 
 // "section.key", the name used in every message.

@@ -140,6 +140,22 @@ void check_analysis(const AnalysisConfig& a) {
   require(a.times_per_decade >= 1, "analysis.times_per_decade", a.times_per_decade, ">= 1");
   require(a.first_time > 0, "analysis.first_time", a.first_time, "> 0");
   require(a.cluster_cut > 0, "analysis.cluster_cut", a.cluster_cut, "> 0");
+  require(a.haff_start >= 0, "analysis.haff_start", a.haff_start, ">= 0");
+  require(a.haff_end >= 0, "analysis.haff_end", a.haff_end, ">= 0 (0 = automatic)");
+  if (a.haff_end > 0) {
+    require(a.haff_end > a.haff_start, "analysis.haff_end", a.haff_end,
+            fmt::format("0 (automatic) or > analysis.haff_start = {}", toml_value(a.haff_start)));
+  }
+  require(a.growth_start >= 0, "analysis.growth_start", a.growth_start, ">= 0 (0 = automatic)");
+  require(a.growth_end >= 0, "analysis.growth_end", a.growth_end, ">= 0 (0 = automatic)");
+  if (a.growth_end > 0 && a.growth_start > 0) {
+    require(a.growth_end > a.growth_start, "analysis.growth_end", a.growth_end,
+            fmt::format("0 (automatic) or > analysis.growth_start = {}",
+                        toml_value(a.growth_start)));
+  }
+  require(a.porod_kl_min > 0, "analysis.porod_kl_min", a.porod_kl_min, "> 0");
+  require(a.porod_kmax_fraction > 0 && a.porod_kmax_fraction <= 1, "analysis.porod_kmax_fraction",
+          a.porod_kmax_fraction, "in (0, 1]");
 }
 
 // ---- The box against the particles and the grids ------------------------------------------------

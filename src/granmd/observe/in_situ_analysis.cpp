@@ -1,11 +1,13 @@
 #include "granmd/observe/in_situ_analysis.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include <fmt/format.h>
 
 #include "granmd/analysis/frame_analysis.hpp"
 #include "granmd/analysis/run_reduction.hpp"
+#include "granmd/core/error.hpp"
 
 namespace granmd {
 namespace fs = std::filesystem;
@@ -37,7 +39,7 @@ InSituAnalysis::InSituAnalysis(const Config& config, fs::path dir)
 }
 
 fs::path InSituAnalysis::frame_file(const fs::path& dir, std::int64_t step) {
-  return dir / fmt::format("frame_{:012d}.h5", step);
+  return analysis::frame_file_path(dir, step);
 }
 
 void InSituAnalysis::analyze(const ParticleState& s) {
@@ -47,10 +49,7 @@ void InSituAnalysis::analyze(const ParticleState& s) {
     const auto k = static_cast<std::size_t>(s.id[i]);
     x[k] = s.x[i]; y[k] = s.y[i]; vx[k] = s.vx[i]; vy[k] = s.vy[i];
   }
-  analysis::FrameAnalysisParams params;
-  params.cell_side = config_.analysis.cell_side;
-  params.cluster_cut = config_.analysis.cluster_cut;
-  const analysis::FrameAnalysis analyse(params);
+  const analysis::FrameAnalysis analyse(analysis::frame_analysis_params(config_));
   const analysis::FrameResult r =
       analyse(x, y, vx, vy, s.box.length, config_.analysis.lattice, s.time);
   analysis::write_frame_file(frame_file(dir_, s.step), r, s.step);
@@ -66,6 +65,15 @@ void InSituAnalysis::forget_after(std::int64_t step) {
   }
 }
 
-void InSituAnalysis::finish() { analysis::reduce_run_directory(dir_.parent_path()); }
+// A finished run stays finished: a reduction that cannot be done is a warning, and
+// `granmd analyze` can redo it.
+void InSituAnalysis::finish() {
+  try {
+    analysis::reduce_run_directory(dir_.parent_path());
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "granmd: warning: the run finished but its analysis failed: %s\n"
+                 "  (rerun it with: granmd analyze %s)\n", e.what(), dir_.parent_path().c_str());
+  }
+}
 
 }  // namespace granmd

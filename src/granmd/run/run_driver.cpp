@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "granmd/analysis/run_reduction.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/init/initial_state.hpp"
@@ -142,11 +143,12 @@ class RunDriver {
             "--out {}: the directory exists and is not empty; use --restart {} to continue that "
             "run, or --force to replace it", dir_.string(), dir_.string()));
       }
-      for (const char* name : {"thermo.csv", "trajectory.h5", "checkpoint.h5", "timing.json",
-                               "analysis.h5", "summary.json"}) {
-        fs::remove(dir_ / name);
+      for (const char* name : {"thermo.csv", "thermo.csv.partial", "trajectory.h5",
+                               "trajectory.h5.partial", "checkpoint.h5", "timing.json", "run.json",
+                               "config.toml", "analysis"}) {
+        fs::remove_all(dir_ / name);
       }
-      fs::remove_all(dir_ / "analysis");
+      for (const std::string& name : analysis::reduction_outputs()) fs::remove_all(dir_ / name);
     }
     fs::create_directories(dir_);
   }

@@ -1,0 +1,255 @@
+// Frame files (analysis/frame_<step>.h5): naming, writing, reading back, and the post-hoc
+// analysis of trajectory frames. Declared in run_reduction.hpp.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "granmd/analysis/analysis_reader.hpp"
+#include "granmd/analysis/run_reduction.hpp"
+#include "granmd/config/config_io.hpp"
+#include "granmd/core/error.hpp"
+#include "granmd/io/atomic_file.hpp"
+#include "granmd/io/h5md.hpp"
+#include "granmd/version.hpp"
+
+namespace granmd::analysis {
+
+namespace fs = std::filesystem;
+
+FrameAnalysisParams frame_analysis_params(const Config& config) {
+  FrameAnalysisParams params;
+  params.cell_side = config.analysis.cell_side;
+  params.cluster_cut = config.analysis.cluster_cut;
+  return params;
+}
+
+fs::path frame_file_path(const fs::path& dir, std::int64_t step) {
+  return dir / fmt::format("frame_{:012d}.h5", step);
+}
+
+void write_frame_file(const fs::path& file, const FrameResult& frame, std::int64_t step) {
+  write_hdf5(file, frame_tables(frame), {{"step", std::to_string(step)}});
+}
+
+namespace {
+
+std::vector<std::size_t> counts_of(const std::vector<double>& v) {
+  std::vector<std::size_t> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = static_cast<std::size_t>(std::llround(v[i]));
+  return out;
+}
+
+LengthScale length_of(const AnalysisFileContent& f, const std::string& table, const std::string& tag,
+                      double threshold) {
+  LengthScale l;
+  l.threshold = threshold;
+  l.length = f.scalar(table, "L_" + tag);
+  l.lattice = f.scalar(table, "L_" + tag + "_lattice");
+  l.crossed = std::isfinite(l.length);
+  return l;
+}
+
+CorrelationResult read_field(const AnalysisFileContent& f, const std::string& field,
+                             const Lattice& lattice, PorodFit& porod) {
+  const std::string tc = field + "/correlation", ts = field + "/structure_factor";
+  CorrelationResult c;
+  c.lattice = lattice;
+  c.components = field == "psi" ? 1 : 2;
+  c.r_lattice = f.column(tc, "r_lattice");
+  c.r = f.column(tc, "r");
+  c.c = f.column(tc, "C");
+  c.c_raw = f.column(tc, "C_raw");
+  c.r_count = counts_of(f.column(tc, "shell_count"));
+  c.c0 = f.scalar(tc, "C0");
+  if (c.components == 1) {
+    c.mean = {f.scalar(tc, "mean")};
+  } else {
+    c.mean = {f.scalar(tc, "mean_x"), f.scalar(tc, "mean_y")};
+  }
+  c.lengths.quarter = length_of(f, tc, "0.25", 0.25);
+  c.lengths.half = length_of(f, tc, "0.5", 0.5);
+  c.lengths.zero = length_of(f, tc, "zero", 0.0);
+  c.k = f.column(ts, "k");
+  c.s = f.column(ts, "S");
+  c.k_count = counts_of(f.column(ts, "shell_count"));
+  const std::size_t shells = static_cast<std::size_t>(lattice.max_shell()) + 1;
+  for (const auto* col : {&c.r_lattice, &c.r, &c.c, &c.c_raw})
+    if (col->size() != shells)
+      throw InputError(fmt::format("{}: '{}' has {} shells but the lattice M = {} has {}",
+                                   f.file.string(), tc, col->size(), lattice.size(), shells));
+  if (c.k.size() != shells - 1 || c.s.size() != shells - 1)
+    throw InputError(fmt::format("{}: '{}' has {} k shells but the lattice M = {} has {}",
+                                 f.file.string(), ts, c.k.size(), lattice.size(), shells - 1));
+  porod = PorodFit{};
+  porod.p = f.scalar(ts, "porod_p");
+  porod.p_stderr = f.scalar(ts, "porod_p_stderr");
+  porod.k_min = f.scalar(ts, "porod_k_min");
+  porod.k_max = f.scalar(ts, "porod_k_max");
+  porod.points = static_cast<std::size_t>(std::max(0.0, f.scalar(ts, "porod_points")));
+  porod.ok = std::isfinite(porod.p);
+  return c;
+}
+
+}  // namespace
+
+FrameFile read_frame_file(const fs::path& file) {
+  const AnalysisFileContent f = read_hdf5(file, /*descriptions=*/false);
+  FrameFile out;
+  out.file = file;
+  const std::string* step = f.attribute("step");
+  if (!step) throw InputError(fmt::format("{}: missing file attribute 'step' (not a granmd frame file?)", file.string()));
+  try {
+    out.step = std::stoll(*step);
+  } catch (const std::exception&) {
+    throw InputError(fmt::format("{}: file attribute step = '{}' is not an integer", file.string(), *step));
+  }
+  FrameResult& r = out.frame;
+  r.time = f.scalar("frame", "time");
+  r.box_length = f.scalar("frame", "L");
+  const double m = f.scalar("frame", "M");
+  r.lattice = static_cast<int>(std::llround(m));
+  r.particles = static_cast<std::size_t>(std::llround(f.scalar("frame", "N")));
+  r.mean_count = f.scalar("frame", "mean_count");
+  r.empty_boxes = static_cast<std::size_t>(std::llround(f.scalar("frame", "empty_boxes")));
+  Lattice lattice;
+  try {
+    lattice = Lattice(r.box_length, r.lattice);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: the frame's lattice (L = {}, M = {}) is invalid: {}",
+                                 file.string(), r.box_length, m, e.what()));
+  }
+  r.psi = read_field(f, "psi", lattice, r.psi_porod);
+  r.u = read_field(f, "u", lattice, r.u_porod);
+
+  VelocityStats& v = r.velocity;
+  v.frames = 1;
+  v.temperature = f.scalar("velocity/stats", "T");
+  v.kurtosis = f.scalar("velocity/stats", "kurtosis");
+  v.kurtosis_x = f.scalar("velocity/stats", "kurtosis_x");
+  v.kurtosis_y = f.scalar("velocity/stats", "kurtosis_y");
+  v.tail_weight = f.scalar("velocity/stats", "tail_weight");
+  v.outside_fraction = f.scalar("velocity/stats", "outside_fraction");
+  v.chi2 = f.scalar("velocity/stats", "chi2");
+  v.chi2_bins = static_cast<std::size_t>(std::llround(f.scalar("velocity/stats", "chi2_bins")));
+  v.samples = static_cast<std::size_t>(std::llround(f.scalar("velocity/stats", "samples")));
+  v.c = f.column("velocity/histogram", "c");
+  v.f = f.column("velocity/histogram", "f_c");
+  v.f_mb = f.column("velocity/histogram", "f_MB_c");
+  v.v = f.column("velocity/histogram", "v");
+  v.f_raw = f.column("velocity/histogram", "f_v");
+  v.f_mb_raw = f.column("velocity/histogram", "f_MB_v");
+  if (v.c.size() >= 2) v.bin_width = v.c[1] - v.c[0];
+  if (v.v.size() >= 2) v.raw_bin_width = v.v[1] - v.v[0];
+
+  VortexCount& q = r.vortices;
+  auto count = [&](const char* name) {
+    return static_cast<std::size_t>(std::llround(f.scalar("vortices", name)));
+  };
+  q.plus = count("plus");
+  q.minus = count("minus");
+  q.other = count("other");
+  q.skipped = count("skipped");
+  q.plaquettes = count("plaquettes");
+  q.density_plus = f.scalar("vortices", "density_plus");
+  q.density_minus = f.scalar("vortices", "density_minus");
+  q.valid_area = f.scalar("vortices", "valid_area");
+
+  if (f.find("clusters")) {
+    ClusterResult& c = r.clusters;
+    c.particles = r.particles;
+    c.cut = f.scalar("clusters", "cut");
+    c.clusters = static_cast<std::size_t>(std::llround(f.scalar("clusters", "clusters")));
+    c.largest = static_cast<std::size_t>(std::llround(f.scalar("clusters", "largest")));
+    c.mean_size = f.scalar("clusters", "mean_size");
+    c.weight_mean_size = f.scalar("clusters", "weight_mean_size");
+    const auto& sizes = f.column("clusters", "size");
+    const auto& counts = f.column("clusters", "count");
+    if (sizes.size() != counts.size())
+      throw InputError(fmt::format("{}: clusters/size and clusters/count differ in length", file.string()));
+    c.size_count.assign(c.largest + 1, 0);
+    for (std::size_t i = 0; i < sizes.size(); ++i) {
+      const auto s = static_cast<std::size_t>(std::llround(sizes[i]));
+      if (s >= c.size_count.size()) c.size_count.resize(s + 1, 0);
+      c.size_count[s] = static_cast<std::size_t>(std::llround(counts[i]));
+    }
+  }
+  return out;
+}
+
+std::vector<fs::path> list_frame_files(const fs::path& dir) {
+  std::vector<std::pair<long long, fs::path>> found;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return {};
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    // exactly "frame_" digits ".h5" (a leading '-' for negative steps)
+    if (name.size() < 10 || name.rfind("frame_", 0) != 0 || name.substr(name.size() - 3) != ".h5")
+      continue;
+    const std::string digits = name.substr(6, name.size() - 9);
+    if (digits.empty()) continue;
+    bool ok = true;
+    for (std::size_t i = 0; i < digits.size(); ++i)
+      if (!std::isdigit(static_cast<unsigned char>(digits[i])) && !(i == 0 && digits[i] == '-')) ok = false;
+    if (!ok || !entry.is_regular_file()) continue;
+    found.emplace_back(std::stoll(digits), entry.path());
+  }
+  std::sort(found.begin(), found.end());
+  std::vector<fs::path> out;
+  for (auto& [s, p] : found) out.push_back(std::move(p));
+  return out;
+}
+
+std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path& frames_dir) {
+  const fs::path config_file = run_dir / "config.toml";
+  if (!fs::exists(config_file))
+    throw InputError(fmt::format("{}: not found; the post-hoc analysis needs the run's "
+                                 "configuration (is {} a granmd run directory?)",
+                                 config_file.string(), run_dir.string()));
+  const Config config = load_config(config_file);
+  const fs::path traj = run_dir / "trajectory.h5";
+  if (!fs::exists(traj)) {
+    if (fs::exists(partial_path(traj)))
+      throw InputError(fmt::format(
+          "{}: not found, but {} is: the run did not finish (continue it with granmd run "
+          "--restart {})",
+          traj.string(), partial_path(traj).filename().string(), run_dir.string()));
+    throw InputError(fmt::format("{}: not found; nothing to analyse post hoc (set "
+                                 "output.trajectory_times, or keep analysis.enabled = true)",
+                                 traj.string()));
+  }
+  const int frames = h5md_frame_count(traj);
+  const FrameAnalysisParams params = frame_analysis_params(config);
+  const FrameAnalysis analyse(params);
+  fs::create_directories(frames_dir);
+  for (const fs::path& stale : list_frame_files(frames_dir)) fs::remove(stale);
+  std::vector<fs::path> written;
+  for (int k = 0; k < frames; ++k) {
+    const ParticleState s = read_h5md_frame(traj, k);
+    if (s.step < 0) continue;
+    if (static_cast<std::int64_t>(s.size()) != config.system.n_particles)
+      throw InputError(fmt::format("{}: frame {} has {} particles but {} says system.n_particles "
+                                   "= {}",
+                                   traj.string(), k, s.size(), config_file.string(),
+                                   config.system.n_particles));
+    FrameResult r;
+    try {
+      // read_h5md_frame returns the particles in id order, as the in-situ observer passes them.
+      r = analyse(s.x, s.y, s.vx, s.vy, s.box.length, config.analysis.lattice, s.time);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format(
+          "{}: frame {} (t = {}): {} (coarse-graining lattice from {}: analysis.lattice = {}, "
+          "analysis.cell_side = {}, box L = {})",
+          traj.string(), k, s.time, e.what(), config_file.string(), config.analysis.lattice,
+          config.analysis.cell_side, s.box.length));
+    }
+    const fs::path file = frame_file_path(frames_dir, s.step);
+    write_frame_file(file, r, s.step);
+    written.push_back(file);
+  }
+  return written;
+}
+
+}  // namespace granmd::analysis
