@@ -67,6 +67,8 @@ granmd_module(analysis FOLDERS analysis DEPS core io config)
 granmd_module(engine FOLDERS model neighbor force integrate init observe run
   DEPS core config io analysis)
 granmd_module(cli FOLDERS cli DEPS engine)
+# Where `granmd plot` / `granmd reproduce` find their Python scripts (GRANMD_PYTHON_DIR overrides).
+target_compile_definitions(granmd_cli PRIVATE GRANMD_PYTHON_DIR_DEFAULT="${CMAKE_SOURCE_DIR}/python")
 add_library(granmd_lib INTERFACE)
 target_link_libraries(granmd_lib INTERFACE granmd_cli granmd_engine)
 

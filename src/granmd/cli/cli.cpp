@@ -1,7 +1,12 @@
 #include "granmd/cli/cli.hpp"
 
 #include <cmath>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -45,6 +50,25 @@ void print_reduction(const analysis::RunReduction& r) {
   fmt::print("  summary: {}\n", (r.out_dir / "summary.json").string());
 }
 
+// Replaces this process by /usr/bin/python3 python/<script> args... (Debian's python3, which
+// has numpy, matplotlib and h5py). GRANMD_PYTHON_DIR overrides where the scripts are.
+int run_python(const std::string& script, const std::vector<std::string>& args,
+               const char* self) {
+  const char* dir_env = std::getenv("GRANMD_PYTHON_DIR");
+  const std::string dir = dir_env ? dir_env : GRANMD_PYTHON_DIR_DEFAULT;
+  const std::string path = dir + "/" + script;
+  const std::string python = "/usr/bin/python3";
+  std::vector<std::string> words = {python, path, "--granmd", self};
+  if (script == "granmd_plot.py") words.pop_back(), words.pop_back();  // plot needs no binary
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> c_args;
+  for (std::string& w : words) c_args.push_back(w.data());
+  c_args.push_back(nullptr);
+  execv(python.c_str(), c_args.data());
+  throw InputError(fmt::format("could not start {} {}: {} (install python3 with scripts/install_deps.sh)",
+                               python, path, std::strerror(errno)));
+}
+
 }  // namespace
 
 int cli_main(int argc, char** argv) {
@@ -82,6 +106,17 @@ int cli_main(int argc, char** argv) {
                           "change a fit window, e.g. analysis.growth_start=100 (only analysis.haff_*, "
                           "analysis.growth_*, analysis.porod_*)");
 
+  // plot and reproduce are Python (matplotlib) programs in python/: forwarded with their arguments.
+  CLI::App* plot_cmd = app.add_subcommand(
+      "plot", "figures and report of a run or ensemble directory (python/granmd_plot.py; --help there)");
+  CLI::App* reproduce_cmd = app.add_subcommand(
+      "reproduce", "run, analyse and plot a preset: paper, paper-small, demo (docs/reproduce.md)");
+  for (CLI::App* cmd : {plot_cmd, reproduce_cmd}) {
+    cmd->allow_extras();
+    cmd->set_help_flag();  // --help goes to the script
+    cmd->prefix_command();
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -102,6 +137,9 @@ int cli_main(int argc, char** argv) {
       run.config_file = config_file;
       const RunSummary s = run_simulation(run);
       fmt::print("granmd: run finished: {}\n", s.out_dir.string());
+    } else if (*plot_cmd || *reproduce_cmd) {
+      const char* script = *plot_cmd ? "granmd_plot.py" : "granmd_reproduce.py";
+      return run_python(script, (*plot_cmd ? plot_cmd : reproduce_cmd)->remaining(), argv[0]);
     } else if (*analyze_cmd) {
       analysis::RunReduction r;
       if (from_trajectory) {
