@@ -1,5 +1,7 @@
 #include "granmd/analysis/analysis_file.hpp"
 
+#include "granmd/io/atomic_file.hpp"
+
 #include <unistd.h>
 
 #include <atomic>
@@ -77,14 +79,6 @@ void validate_table(const Table& t) {
   for (const auto& s : t.scalars) check(s.name, "scalar");
 }
 
-// ---------------------------------------------------------------------- atomic file writes --
-
-std::filesystem::path temp_path(const std::filesystem::path& file) {
-  static std::atomic<unsigned long> counter{0};
-  return file.parent_path() /
-         fmt::format("{}.tmp.{}.{}", file.filename().string(), static_cast<long>(::getpid()),
-                     counter.fetch_add(1));
-}
 
 // ----------------------------------------------------------------------------- HDF5 helpers --
 
@@ -181,39 +175,10 @@ void write_table_h5(hid_t fid, const Table& t, const std::filesystem::path& file
 
 }  // namespace
 
-// ------------------------------------------------------------------------- atomic writes --
-
-void write_atomically(const std::filesystem::path& file,
-                      const std::function<void(const std::filesystem::path&)>& write) {
-  const std::filesystem::path tmp = temp_path(file);
-  try {
-    write(tmp);
-    std::error_code ec;
-    std::filesystem::rename(tmp, file, ec);
-    if (ec)
-      throw InputError(fmt::format("cannot rename {} to {}: {}", tmp.string(), file.string(),
-                                   ec.message()));
-  } catch (...) {
-    std::error_code ignore;
-    std::filesystem::remove(tmp, ignore);
-    throw;
-  }
-}
-
-void write_text_atomically(const std::filesystem::path& file, std::string_view text) {
-  write_atomically(file, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(fmt::format("cannot open {} for writing", tmp.string()));
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) throw InputError(fmt::format("cannot write {}", tmp.string()));
-  });
-}
-
 void write_hdf5(const std::filesystem::path& file, std::span<const Table> tables,
                 const Attributes& file_attributes) {
   for (const auto& t : tables) validate_table(t);
-  write_atomically(file, [&](const std::filesystem::path& tmp) {
+  write_file_atomically(file, [&](const std::filesystem::path& tmp) {
     hid_t fid_raw;
     H5E_BEGIN_TRY { fid_raw = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT); }
     H5E_END_TRY;

@@ -13,8 +13,9 @@
 // row per index; all columns must have the same length. Numbers use the shortest decimal form
 // that reads back to the same double; NaN is written "nan".
 // JSON (write_json): a Json value, pretty-printed; NaN and infinities become null.
-// Every writer writes to "<file>.tmp.<pid>.<n>" in the same directory and renames it over the
-// target, so a reader never sees a partial file. Failures throw InputError naming the file.
+// Every writer writes through io/atomic_file.hpp (a temporary in the same directory, renamed
+// over the target), so a reader never sees a partial file. HDF5 failures throw InputError
+// naming the file; operating-system failures std::system_error naming the paths.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -112,10 +113,5 @@ class Json {
 
 void write_json(const std::filesystem::path& file, const Json& value);
 
-// The local temp-file + rename helper (to be unified with the io module): `write` receives the
-// temporary path and must create the file there.
-void write_atomically(const std::filesystem::path& file,
-                      const std::function<void(const std::filesystem::path&)>& write);
-void write_text_atomically(const std::filesystem::path& file, std::string_view text);
 
 }  // namespace granmd::analysis
