@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "granmd/analysis/analysis_file.hpp"
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
@@ -57,16 +58,6 @@ std::string now_iso8601() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
   return buf;
-}
-
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    if (static_cast<unsigned char>(ch) < 0x20) { out += fmt::format("\\u{:04x}", ch); continue; }
-    out += ch;
-  }
-  return out;
 }
 
 class RunDriver {
@@ -178,13 +169,15 @@ class RunDriver {
   }
 
   void write_run_json() const {
-    write_text_atomically(
-        dir_ / "run.json",
-        fmt::format("{{\n  \"program\": \"granmd\",\n  \"version\": \"{}\",\n"
-                    "  \"git_revision\": \"{}\",\n  \"seed\": {},\n  \"threads\": {},\n"
-                    "  \"command_line\": \"{}\",\n  \"started\": \"{}\"\n}}\n",
-                    kVersion, kGitRevision, config_.initial.seed, omp_get_max_threads(),
-                    json_escape(request_.command_line), now_iso8601()));
+    analysis::Json j = analysis::Json::object();
+    j["program"] = "granmd";
+    j["version"] = kVersion;
+    j["git_revision"] = kGitRevision;
+    j["seed"] = static_cast<unsigned long long>(config_.initial.seed);
+    j["threads"] = omp_get_max_threads();
+    j["command_line"] = request_.command_line;
+    j["started"] = now_iso8601();
+    analysis::write_json(dir_ / "run.json", j);
   }
 
   void make_observers(bool restarting, std::int64_t current_step) {
@@ -338,24 +331,25 @@ class RunDriver {
     std::string table = fmt::format("\nTiming breakdown ({} steps, {} particles, {} threads):\n",
                                     summary.steps, sim_->state().size(), omp_get_max_threads());
     table += fmt::format("  {:<12} {:>10} {:>7}\n", "section", "seconds", "%");
-    std::string json = "{\n";
+    analysis::Json j = analysis::Json::object();
     for (int a = 0; a < static_cast<int>(Activity::count); ++a) {
       const auto act = static_cast<Activity>(a);
       const double sec = t.get(act);
       table += fmt::format("  {:<12} {:>10.3f} {:>6.1f}%\n", Timers::name(act), sec,
                            summary.wall_seconds > 0 ? 100.0 * sec / summary.wall_seconds : 0.0);
-      json += fmt::format("  \"{}_seconds\": {},\n", Timers::name(act), sec);
+      j[std::string(Timers::name(act)) + "_seconds"] = sec;
     }
+    const double steps_per_s = summary.wall_seconds > 0 ? summary.steps / summary.wall_seconds : 0.0;
     table += fmt::format("  {:<12} {:>10.3f}\n", "total", summary.wall_seconds);
     table += fmt::format("Performance: {:.4g} particle-steps/s, {:.4g} steps/s\n",
-                         summary.particle_steps_per_second,
-                         summary.wall_seconds > 0 ? summary.steps / summary.wall_seconds : 0.0);
-    json += fmt::format("  \"wall_seconds\": {},\n  \"steps\": {},\n  \"particles\": {},\n"
-                        "  \"threads\": {},\n  \"particle_steps_per_second\": {}\n}}\n",
-                        summary.wall_seconds, summary.steps, sim_->state().size(),
-                        omp_get_max_threads(), summary.particle_steps_per_second);
+                         summary.particle_steps_per_second, steps_per_s);
+    j["wall_seconds"] = summary.wall_seconds;
+    j["steps"] = static_cast<long long>(summary.steps);
+    j["particles"] = static_cast<unsigned long>(sim_->state().size());
+    j["threads"] = omp_get_max_threads();
+    j["particle_steps_per_second"] = summary.particle_steps_per_second;
     fmt::print("{}", table);
-    write_text_atomically(dir_ / "timing.json", json);
+    analysis::write_json(dir_ / "timing.json", j);
   }
 
   RunRequest request_;
