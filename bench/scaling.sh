@@ -1,0 +1,127 @@
+#!/usr/bin/env bash
+# granmd cost per particle-step against N, and memory per particle (docs/benchmarks.md).
+#
+#   bench/scaling.sh                                  # N = 1e4 ... 4e6, sigma 0.3, mu 0.1, 1 thread
+#   NS="10000 100000" PARTICLE_STEPS=2e8 bench/scaling.sh     # quick
+#
+# Each point is one bench/engine_steps run (the time-step loop alone, no I/O, no analysis) from
+# granmd's random initial state (random sequential addition, no pair closer than r2, all speeds
+# 1): WARMUP steps untimed, then TIMED steps timed, with TIMED = PARTICLE_STEPS / N (at least
+# MIN_STEPS) and WARMUP = TIMED / 5 (at least MIN_WARMUP). The random state has no contacts at
+# first; the contact number levels off after ~0.5 tau (1000 steps), hence the warm-up floor. Every run is wrapped in /usr/bin/time -v,
+# whose "Maximum resident set size" gives the bytes per particle. At the largest N, a short
+# `granmd run` (analysis off, final checkpoint on) gives the peak RSS of the whole program too.
+#
+# Environment (defaults in brackets):
+#   ENGINE_STEPS    bench binary                         [build/engine_steps]
+#   GRANMD          granmd binary (for the RSS of a run)  [build/granmd]; GRANMD_RSS=0 skips it
+#   NS              particle numbers                      ["10000 30000 100000 300000 1000000 4000000"]
+#   SIGMA, MU       number density, friction coefficient  [0.3, 0.1]
+#   THREADS         OpenMP threads                        [1]
+#   PARTICLE_STEPS  timed particle-steps per point        [1e9]
+#   MIN_STEPS       fewest timed steps per point          [500]
+#   MIN_WARMUP      fewest warm-up steps per point        [1000]
+#   WORK            work dir (results.csv, run dirs)      [build/bench-work]
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/.." && pwd)"
+ENGINE_STEPS="${ENGINE_STEPS:-$root/build/engine_steps}"
+GRANMD="${GRANMD:-$root/build/granmd}"
+GRANMD_RSS="${GRANMD_RSS:-1}"
+NS="${NS:-10000 30000 100000 300000 1000000 4000000}"
+SIGMA="${SIGMA:-0.3}"
+MU="${MU:-0.1}"
+THREADS="${THREADS:-1}"
+PARTICLE_STEPS="${PARTICLE_STEPS:-1e9}"
+MIN_STEPS="${MIN_STEPS:-500}"
+MIN_WARMUP="${MIN_WARMUP:-1000}"
+WORK="${WORK:-$root/build/bench-work}"
+PYTHON="${PYTHON:-/usr/bin/python3}"
+TIME=/usr/bin/time
+
+die() { echo "scaling: error: $*" >&2; exit 1; }
+log() { echo "[$(date +%H:%M:%S)] $*" >&2; }
+
+[[ -x "$ENGINE_STEPS" ]] || die "'$ENGINE_STEPS' not found: build with -DGRANMD_BENCH=ON (cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DGRANMD_BENCH=ON && cmake --build build) or set ENGINE_STEPS=..."
+[[ -x "$TIME" ]] || die "$TIME not found (Debian: apt-get install time)"
+[[ -x "$PYTHON" ]] || die "python '$PYTHON' not found (set PYTHON=...)"
+if [[ "$GRANMD_RSS" != 0 ]]; then
+  [[ -x "$GRANMD" ]] || die "granmd binary '$GRANMD' not found (set GRANMD=..., or GRANMD_RSS=0)"
+fi
+mkdir -p "$WORK"
+WORK="$(cd "$WORK" && pwd)"
+run_id="$(date -u +%Y%m%dT%H%M%SZ)-$$"
+dir="$WORK/scaling/$run_id"
+mkdir -p "$dir"
+csv="$WORK/scaling.csv"
+[[ -f "$csv" ]] || echo "run_id,host,program,n,sigma,mu,threads,warmup,steps,wall_s,particle_steps_per_s,ns_per_particle_step,max_rss_kb,bytes_per_particle,omp_wait_policy" > "$csv"
+host="$(hostname)"
+
+rss_kb() { sed -n 's/^[[:space:]]*Maximum resident set size (kbytes): //p' "$1"; }
+
+rows=()
+largest=0
+declare -A rss_of
+for n in $NS; do
+  [[ "$n" =~ ^[0-9]+$ ]] || die "NS holds '$n', not a particle number"
+  (( n > largest )) && largest=$n
+  read -r timed warmup < <("$PYTHON" -c "
+n, ps, lo, wlo = $n, float('$PARTICLE_STEPS'), $MIN_STEPS, $MIN_WARMUP
+t = max(lo, int(round(ps / n)))
+print(t, max(wlo, t // 5))")
+  log "engine_steps N=$n sigma=$SIGMA mu=$MU threads=$THREADS warmup=$warmup timed=$timed"
+  out="$dir/engine_steps-N$n.txt"
+  OMP_NUM_THREADS="$THREADS" "$TIME" -v -o "$dir/time-N$n.txt" \
+    "$ENGINE_STEPS" "$n" "$SIGMA" "$MU" "$warmup" "$timed" > "$out" 2>&1 \
+    || { cat "$out" >&2; die "engine_steps failed for N=$n"; }
+  line="$(grep '^N ' "$out" | tail -1)"
+  [[ -n "$line" ]] || die "no result line in $out"
+  wall="$(sed -n 's/.* wall \([0-9.eE+-]*\) s .*/\1/p' <<< "$line")"
+  ps="$(sed -n 's/.* s  \([0-9.eE+-]*\) particle-steps\/s.*/\1/p' <<< "$line")"
+  [[ -n "$wall" && -n "$ps" ]] || die "cannot parse '$line'"
+  rss="$(rss_kb "$dir/time-N$n.txt")"
+  rss_of[$n]=$rss
+  read -r nsps bpp < <("$PYTHON" -c "print(f'{1e9 / $ps:.3f} {$rss * 1024 / $n:.1f}')")
+  echo "$run_id,$host,engine_steps,$n,$SIGMA,$MU,$THREADS,$warmup,$timed,$wall,$ps,$nsps,$rss,$bpp,${OMP_WAIT_POLICY:-}" >> "$csv"
+  rows+=("| $n | $ps | $nsps | $bpp |")
+  log "   $ps particle-steps/s, $nsps ns per particle-step, peak RSS $rss kB = $bpp B/particle ($line)"
+done
+
+run_rss=""
+if [[ "$GRANMD_RSS" != 0 ]]; then
+  : > "$dir/empty.toml"
+  log "granmd run N=$largest (100 steps, analysis off, final checkpoint) for its peak RSS"
+  OMP_NUM_THREADS="$THREADS" "$TIME" -v -o "$dir/time-granmd-N$largest.txt" \
+    "$GRANMD" run "$dir/empty.toml" --out "$dir/granmd-N$largest" --force --threads "$THREADS" \
+    --set system.n_particles="$largest" --set system.number_density="$SIGMA" \
+    --set friction.mu="$MU" --set initial.relax_time=0 --set run.duration=0.05 \
+    --set analysis.enabled=false --set output.checkpoint_every=0 --set output.progress=never \
+    --set output.thermo_every=0.05 > "$dir/granmd-N$largest.log" 2>&1 \
+    || { tail -20 "$dir/granmd-N$largest.log" >&2; die "granmd run failed for N=$largest"; }
+  rss="$(rss_kb "$dir/time-granmd-N$largest.txt")"
+  bpp="$("$PYTHON" -c "print(f'{$rss * 1024 / $largest:.1f}')")"
+  echo "$run_id,$host,granmd_run,$largest,$SIGMA,$MU,$THREADS,0,100,,,,$rss,$bpp,${OMP_WAIT_POLICY:-}" >> "$csv"
+  run_rss="Peak RSS of \`granmd run\` at N = $largest (100 steps, analysis off, one checkpoint written): $rss kB = $bpp bytes per particle."
+  # The run directory holds a checkpoint of all particles; it is not needed.
+  rm -rf "$dir/granmd-N$largest"
+fi
+
+echo
+echo "## granmd scaling with N, $(date -u +%Y-%m-%dT%H:%MZ)"
+echo
+echo "- machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "- engine_steps: $ENGINE_STEPS; sigma = $SIGMA, mu = $MU, $THREADS thread(s), OMP_WAIT_POLICY='${OMP_WAIT_POLICY:-}'; ~$PARTICLE_STEPS timed particle-steps per point; raw rows: $csv (run_id $run_id)"
+echo "- bytes per particle = peak RSS of the engine_steps process / N (includes the fixed size of the program, which dominates at small N)"
+echo
+echo "| N | particle-steps/s | ns per particle-step | bytes per particle (peak RSS / N) |"
+echo "|---|---|---|---|"
+printf '%s\n' "${rows[@]}"
+# Marginal memory per particle between the two largest N: the fixed part of the process cancels.
+mapfile -t sorted_n < <(printf '%s\n' "${!rss_of[@]}" | sort -n)
+if (( ${#sorted_n[@]} >= 2 )); then
+  n_hi=${sorted_n[-1]} n_lo=${sorted_n[-2]}
+  echo
+  "$PYTHON" -c "print(f'Marginal memory between N = $n_lo and N = $n_hi: {(${rss_of[$n_hi]} - ${rss_of[$n_lo]}) * 1024 / ($n_hi - $n_lo):.1f} bytes per particle (engine_steps).')"
+fi
+[[ -z "$run_rss" ]] || { echo; echo "$run_rss"; }
