@@ -1,6 +1,6 @@
 // Engine throughput without I/O: particle-steps per second of the time step alone.
 //   engine_steps N SIGMA MU WARMUP_STEPS TIMED_STEPS [SPEED]
-// The whole-run benchmark (bench/run_benchmark.sh) measures `granmd run` end to end; this one
+// The whole-run benchmarks (bench/compare_lammps.sh, bench/scaling.sh) measure `granmd run`; this one
 // isolates the loop for profiling (valgrind --tool=callgrind, perf).
 #include <omp.h>
 

@@ -24,25 +24,34 @@ inline void sort_small(std::int32_t* a, std::int64_t n) {
   }
 }
 
-// visit(i, emit) calls emit(j) for every neighbour j of i. Run twice: to count, then to fill.
+// visit(i, emit) calls emit(j) for every neighbour j of i. One pass: each block of particles
+// fills a buffer of its own (reused between builds), then the buffers are concatenated in
+// block order after a prefix sum of the counts.
 template <class Visit>
 void fill_list(const ParticleState& s, NeighborList& list, Visit visit) {
+  constexpr std::size_t kBlock = 2048;
   const std::size_t n = s.size();
+  const std::size_t n_blocks = (n + kBlock - 1) / kBlock;
   list.offset.assign(n + 1, 0);
+  list.scratch.resize(n_blocks);
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::int64_t c = 0;
-    visit(i, [&](std::int32_t) { ++c; });
-    list.offset[i + 1] = c;
+  for (std::size_t b = 0; b < n_blocks; ++b) {
+    std::vector<std::int32_t>& buf = list.scratch[b];
+    buf.clear();
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
+      const std::size_t first = buf.size();
+      visit(i, [&](std::int32_t j) { buf.push_back(j); });
+      sort_small(buf.data() + first, static_cast<std::int64_t>(buf.size() - first));
+      list.offset[i + 1] = static_cast<std::int64_t>(buf.size() - first);
+    }
   }
   for (std::size_t i = 0; i < n; ++i) list.offset[i + 1] += list.offset[i];
   list.neighbors.resize(static_cast<std::size_t>(list.offset[n]));
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::int32_t* out = list.neighbors.data() + list.offset[i];
-    std::int64_t c = 0;
-    visit(i, [&](std::int32_t j) { out[c++] = j; });
-    sort_small(out, c);
+  for (std::size_t b = 0; b < n_blocks; ++b) {
+    std::copy(list.scratch[b].begin(), list.scratch[b].end(),
+              list.neighbors.begin() + list.offset[b * kBlock]);
   }
   list.build_step = s.step;
   list.moved_bound = 0.0;
@@ -55,16 +64,19 @@ void build_verlet_list(const ParticleState& s, CellList& cells, NeighborList& li
   const double range = list.list_range();
   const double range2 = range * range;
   cells.build(s.x, s.y, s.box, range);
-  const int side = cells.cells_per_side();
+  const double* __restrict x = s.x.data();
+  const double* __restrict y = s.y.data();
+  const std::int32_t* order = cells.order().data();
   fill_list(s, list, [&](std::size_t i, auto&& emit) {
-    const int cell = cells.cell_of(s.x[i], s.y[i]);
-    const int cx = cell % side;
-    const int cy = cell / side;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        for (const std::int32_t j : cells.particles_in(cx + dx, cy + dy)) {
-          if (static_cast<std::size_t>(j) != i && within(s, i, j, range2)) emit(j);
-        }
+    const double xi = x[i], yi = y[i];
+    CellList::Run runs[6];
+    const int n_runs = cells.stencil(cells.cell_of(xi, yi), s.box.length, runs);
+    for (int r = 0; r < n_runs; ++r) {
+      const double ox = runs[r].shift_x - xi, oy = runs[r].shift_y - yi;
+      for (std::int32_t k = runs[r].begin; k < runs[r].end; ++k) {
+        const std::int32_t j = order[k];
+        const double dx = x[j] + ox, dy = y[j] + oy;
+        if (dx * dx + dy * dy < range2 && static_cast<std::size_t>(j) != i) emit(j);
       }
     }
   });
