@@ -1,10 +1,9 @@
 # granmd: the two commands of README.md.
-#   make run   installs missing Debian packages, builds, runs the demo preset, prints the output path
+#   make run   installs missing Debian packages, builds, runs the demo preset (run, analysis,
+#              figures, report; a second call re-plots only) and prints the report's path
 #   make test  installs missing Debian packages, builds and runs every test
 BUILD ?= build
 JOBS ?= $(shell nproc)
-CONFIG ?= configs/demo.toml
-OUT ?= runs/demo
 
 .PHONY: deps build run test clean bench
 
@@ -16,8 +15,7 @@ build: deps
 	@cmake --build $(BUILD) -j $(JOBS)
 
 run: build
-	@$(BUILD)/granmd run $(CONFIG) --out $(OUT) --force
-	@echo "granmd: output of the demo run is in $(OUT)/"
+	@$(BUILD)/granmd reproduce demo --runs-dir runs --threads $(JOBS)
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600

@@ -1,0 +1,306 @@
+"""Readers for granmd's analysis outputs (docs/analysis.md, docs/file-formats.md).
+
+Everything here *reads*: summary.json, the reduction's CSV tables (temperature.csv, lengths.csv,
+curves/*.csv, ...), thermo.csv, config.toml and, for the snapshots only, the particle frames of
+trajectory.h5. No physics is computed in this package: the correlation functions, lengths,
+exponents, fits and verdict inputs all come from the C++ reduction (`granmd analyze`).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+
+class DataError(RuntimeError):
+    """An analysis output is missing or malformed; the message names the file."""
+
+
+# --------------------------------------------------------------------------- CSV tables --
+@dataclass
+class Table:
+    """One granmd CSV table: columns (numpy arrays), scalars, attributes, from its # header."""
+
+    path: Path
+    name: str = ""
+    definition: str = ""
+    columns: dict = field(default_factory=dict)
+    scalars: dict = field(default_factory=dict)
+    units: dict = field(default_factory=dict)
+    attributes: dict = field(default_factory=dict)
+
+    def __getitem__(self, key):
+        try:
+            return self.columns[key]
+        except KeyError:
+            raise DataError(f"{self.path}: no column '{key}' (columns: {', '.join(self.columns)})") from None
+
+    def __contains__(self, key):
+        return key in self.columns
+
+    def scalar(self, key, default=math.nan):
+        return self.scalars.get(key, default)
+
+    def __len__(self):
+        return len(next(iter(self.columns.values()))) if self.columns else 0
+
+
+def _number(text: str) -> float:
+    text = text.strip()
+    if text in ("nan", "-nan", ""):
+        return math.nan
+    return float(text)
+
+
+def read_table(path) -> Table:
+    """Reads a CSV written by granmd (analysis tables: '#' header lines, then a header row)."""
+    path = Path(path)
+    if not path.is_file():
+        raise DataError(f"{path}: not found")
+    t = Table(path=path)
+    rows = []
+    header = None
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            line = line.rstrip("\n")
+            if line.startswith("#"):
+                body = line[1:].strip()
+                if body.startswith("granmd analysis table:"):
+                    t.name = body.split(":", 1)[1].strip()
+                elif body.startswith("definition:"):
+                    t.definition = body.split(":", 1)[1].strip()
+                elif body.startswith("scalar "):
+                    # scalar NAME = VALUE [UNITS]: DEFINITION
+                    rest = body[len("scalar "):]
+                    name, _, rest = rest.partition(" = ")
+                    value, _, rest = rest.partition(" [")
+                    units = rest.split("]", 1)[0]
+                    t.scalars[name.strip()] = _number(value)
+                    t.units[name.strip()] = units
+                elif body.startswith("column "):
+                    rest = body[len("column "):]
+                    name, _, rest = rest.partition(" [")
+                    t.units[name.strip()] = rest.split("]", 1)[0]
+                else:
+                    key, _, value = body.partition(":")
+                    t.attributes[key.strip()] = value.strip()
+                continue
+            if not line.strip():
+                continue
+            if header is None:
+                header = [h.strip() for h in line.split(",")]
+                continue
+            rows.append([_number(c) for c in line.split(",")])
+    if header is None:
+        raise DataError(f"{path}: no header row")
+    data = np.array(rows, dtype=float).reshape(len(rows), len(header))
+    for j, h in enumerate(header):
+        t.columns[h] = data[:, j]
+    return t
+
+
+def read_thermo(path) -> Table:
+    """thermo.csv (or thermo.csv.partial): a plain CSV with a header row."""
+    return read_table(path)
+
+
+# ---------------------------------------------------------------------------- summary --
+def read_json(path):
+    path = Path(path)
+    if not path.is_file():
+        raise DataError(f"{path}: not found")
+    with open(path, encoding="utf-8") as f:
+        try:
+            return json.load(f)
+        except json.JSONDecodeError as e:
+            raise DataError(f"{path}: not valid JSON ({e})") from None
+
+
+def lookup(obj, dotted: str, default=None):
+    """summary['a']['b'] for 'a.b'; list indices as numbers ('velocity.at.0.kurtosis')."""
+    # Keys may contain dots themselves ("growth.psi_0.25.theta"): at each level the longest
+    # run of parts that is a key of the object wins.
+    parts = dotted.split(".")
+    cur = obj
+    i = 0
+    while i < len(parts):
+        if isinstance(cur, dict):
+            for j in range(len(parts), i, -1):
+                key = ".".join(parts[i:j])
+                if key in cur:
+                    cur = cur[key]
+                    i = j
+                    break
+            else:
+                return default
+        elif isinstance(cur, list) and parts[i].lstrip("-").isdigit() and -len(cur) <= int(parts[i]) < len(cur):
+            cur = cur[int(parts[i])]
+            i += 1
+        else:
+            return default
+    return cur
+
+
+def num(v) -> float:
+    """A summary value as a float (JSON null -> NaN)."""
+    if v is None or isinstance(v, (dict, list, str)):
+        return math.nan
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def read_config(path) -> dict:
+    path = Path(path)
+    if not path.is_file():
+        raise DataError(f"{path}: not found")
+    with open(path, "rb") as f:
+        return tomllib.load(f)
+
+
+# ------------------------------------------------------------------ a reduced directory --
+class Reduced:
+    """A directory reduced by `granmd analyze`: a run (reduced into itself) or an ensemble."""
+
+    def __init__(self, directory):
+        self.dir = Path(directory)
+        if not self.dir.is_dir():
+            raise DataError(f"{self.dir}: not a directory")
+        sj = self.dir / "summary.json"
+        if not sj.is_file():
+            raise DataError(f"{sj}: not found: run `granmd analyze {self.dir}` first "
+                            "(a run or ensemble directory reduced by granmd analyze is expected)")
+        self.summary = read_json(sj)
+        self._tables = {}
+
+    # -- identity
+    def get(self, dotted, default=None):
+        return lookup(self.summary, dotted, default)
+
+    @property
+    def sigma(self) -> float:
+        return num(self.get("system.number_density"))
+
+    @property
+    def mu(self) -> float:
+        return num(self.get("system.mu"))
+
+    @property
+    def label(self) -> str:
+        s, m = self.sigma, self.mu
+        k = self.get("run_count", 1)
+        n = self.get("system.N", "?")
+        return f"σ = {s:.2f}, μ = {m:.2f} (N = {n}, {k} run{'s' if k != 1 else ''})"
+
+    @property
+    def short_label(self) -> str:
+        return f"σ = {self.sigma:.2f}, μ = {self.mu:.2f}"
+
+    # -- tables
+    def table(self, name) -> Table:
+        if name not in self._tables:
+            self._tables[name] = read_table(self.dir / name)
+        return self._tables[name]
+
+    def has(self, name) -> bool:
+        return (self.dir / name).is_file()
+
+    def curve_files(self, prefix):
+        """curves/<prefix>_<step>.csv sorted by step -> [(step, path)]."""
+        out = []
+        cdir = self.dir / "curves"
+        if not cdir.is_dir():
+            return out
+        for p in cdir.glob(f"{prefix}_*.csv"):
+            tail = p.stem[len(prefix) + 1:]
+            if tail.isdigit():
+                out.append((int(tail), p))
+        return sorted(out)
+
+    def curve(self, prefix, step) -> Table:
+        return self.table(f"curves/{prefix}_{step:012d}.csv")
+
+    # -- the runs behind it
+    def run_dirs(self):
+        """The run directories of the reduction (summary.json 'runs'), resolved as paths.
+
+        Relative paths are taken relative to the current directory, then relative to the
+        parent of this directory, then relative to this directory."""
+        out = []
+        for r in self.get("runs", []) or []:
+            d = Path(r.get("dir", ""))
+            cands = [d] if d.is_absolute() else [Path.cwd() / d, self.dir.parent / d, self.dir / d]
+            for c in cands:
+                if c.is_dir():
+                    out.append(c.resolve())
+                    break
+        if not out and (self.dir / "config.toml").is_file():
+            out.append(self.dir.resolve())
+        return out
+
+    def first_run(self):
+        runs = self.run_dirs()
+        return runs[0] if runs else None
+
+
+# -------------------------------------------------------------------------- trajectory --
+def trajectory_path(run_dir):
+    """trajectory.h5, or trajectory.h5.partial of an unfinished run; None if neither."""
+    for name in ("trajectory.h5", "trajectory.h5.partial"):
+        p = Path(run_dir) / name
+        if p.is_file():
+            return p
+    return None
+
+
+class Trajectory:
+    """The H5MD frames of a run (positions and velocities in id order)."""
+
+    def __init__(self, path):
+        import h5py  # only needed for snapshots
+
+        self.path = Path(path)
+        os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
+        try:
+            self._f = h5py.File(self.path, "r")
+        except OSError as e:
+            raise DataError(f"{self.path}: cannot open ({e})") from None
+        try:
+            self.box = float(self._f["particles/all/box/edges"][0])
+            self.times = np.asarray(self._f["particles/all/position/time"][:], dtype=float)
+        except KeyError as e:
+            raise DataError(f"{self.path}: not an H5MD trajectory ({e})") from None
+
+    def close(self):
+        self._f.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *a):
+        self.close()
+
+    def frame(self, index):
+        pos = np.asarray(self._f["particles/all/position/value"][index], dtype=float)
+        vel = np.asarray(self._f["particles/all/velocity/value"][index], dtype=float)
+        return float(self.times[index]), pos, vel
+
+    def pick(self, wanted_times):
+        """Indices of the frames nearest to each wanted time (t >= 0 frames), duplicates removed."""
+        ok = np.flatnonzero(self.times >= 0)
+        if ok.size == 0:
+            return []
+        if not wanted_times:
+            return [int(i) for i in ok]
+        picked = []
+        for t in wanted_times:
+            i = int(ok[np.argmin(np.abs(self.times[ok] - t))])
+            if i not in picked:
+                picked.append(i)
+        return picked

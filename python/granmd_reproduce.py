@@ -1,0 +1,457 @@
+#!/usr/bin/python3
+"""granmd_reproduce.py: one command from a preset to every figure and a verdict.
+
+    granmd_reproduce.py PRESET [--runs-dir DIR] [--threads N] [--jobs J] [--granmd PATH]
+                        [--set section.key=value ...] [--no-figures] [--reanalyze] [--dry-run]
+
+PRESET is a name (configs/presets/<name>.toml: paper, paper-small, demo) or the path of a preset
+file (docs/reproduce.md, "Preset files"). For every (set, seed) of the preset the run lives in
+DIR/<preset>/<set>/seed<seed> (DIR defaults to ./runs):
+
+- a finished run (timing.json present, thermo.csv complete up to run.duration) is skipped;
+- an unfinished run with a checkpoint.h5 is continued with `granmd run --restart`;
+- an unfinished run without a checkpoint is started again (`granmd run --force`);
+- a missing run is started.
+
+Then `granmd analyze` reduces each run (when its summary.json is missing or older than the run)
+and each set into DIR/<preset>/<set>/ensemble, granmd_plot.py draws the figures and writes the
+report into DIR/<preset>/report/, and the path of report.md is printed as the last line.
+A killed reproduce loses at most the runs in progress since their last checkpoint: run it again.
+`granmd reproduce ARGS` forwards its arguments here (with --granmd set to itself).
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+SOURCE = HERE.parent
+sys.path.insert(0, str(HERE))
+
+# Keys that may differ between the preset and an existing run directory without making it a
+# different run (the same keys granmd run --restart accepts, and those the ensemble ignores).
+IGNORED_KEYS = {"run.duration", "run.threads", "output.progress", "output.checkpoint_every"}
+
+
+class ReproduceError(RuntimeError):
+    pass
+
+
+# ------------------------------------------------------------------------------ preset --
+def find_preset(name):
+    p = Path(name)
+    if p.suffix == ".toml" or p.is_file():
+        if not p.is_file():
+            raise ReproduceError(f"{p}: preset file not found")
+        return p.resolve()
+    cand = SOURCE / "configs" / "presets" / f"{name}.toml"
+    if cand.is_file():
+        return cand
+    known = sorted(q.stem for q in (SOURCE / "configs" / "presets").glob("*.toml"))
+    raise ReproduceError(f"unknown preset '{name}' (known: {', '.join(known)}; or give the path of a preset file)")
+
+
+def parse_value(text):
+    """A --set value as TOML (bare words that are not TOML are strings), as granmd does."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def parse_override(o, where):
+    if "=" not in o or "." not in o.split("=", 1)[0]:
+        raise ReproduceError(f"{where}: '{o}': expected section.key=value")
+    k, v = o.split("=", 1)
+    return k.strip(), parse_value(v.strip())
+
+
+class Preset:
+    def __init__(self, path):
+        self.path = Path(path)
+        try:
+            with open(self.path, "rb") as f:
+                d = tomllib.load(f)
+        except tomllib.TOMLDecodeError as e:
+            raise ReproduceError(f"{self.path}: not valid TOML ({e})") from None
+        self.name = str(d.get("name") or self.path.stem)
+        self.description = str(d.get("description", ""))
+        self.overrides = [str(o) for o in d.get("overrides", [])]
+        plot = d.get("plot", {})
+        self.times = [float(t) for t in plot.get("times", [])]
+        self.corner = float(plot.get("corner", 600.0))
+        self.velocity_corner = int(plot.get("velocity_corner", 48))
+        sets = d.get("sets", [])
+        if not sets:
+            raise ReproduceError(f"{self.path}: no [[sets]]: a preset needs at least one set "
+                                 "(name, config, seeds)")
+        self.sets = []
+        names = set()
+        for i, s in enumerate(sets):
+            for key in ("name", "config", "seeds"):
+                if key not in s:
+                    raise ReproduceError(f"{self.path}: sets[{i}] has no '{key}'")
+            name = str(s["name"])
+            if name in names or "/" in name or name in ("report", "logs"):
+                raise ReproduceError(f"{self.path}: sets[{i}]: bad or repeated name '{name}'")
+            names.add(name)
+            cfg = Path(s["config"])
+            if not cfg.is_absolute():
+                cfg = (SOURCE / cfg) if (SOURCE / cfg).is_file() else (self.path.parent / cfg)
+            if not cfg.is_file():
+                raise ReproduceError(f"{self.path}: sets[{i}] ('{name}'): config {s['config']} not found")
+            seeds = [int(x) for x in s["seeds"]]
+            if not seeds or len(set(seeds)) != len(seeds):
+                raise ReproduceError(f"{self.path}: sets[{i}] ('{name}'): seeds must be distinct and non-empty")
+            self.sets.append({"name": name, "config": cfg.resolve(), "seeds": seeds,
+                              "overrides": [str(o) for o in s.get("overrides", [])]})
+        primary = d.get("primary", self.sets[0]["name"])
+        if primary not in names:
+            raise ReproduceError(f"{self.path}: primary = '{primary}' is not one of the sets ({', '.join(names)})")
+        self.primary = primary
+
+
+# ---------------------------------------------------------------------- run directories --
+def flatten(d, prefix=""):
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(flatten(v, f"{prefix}{k}."))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
+
+
+def same_value(a, b):
+    if isinstance(a, bool) or isinstance(b, bool):
+        return a == b
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return math.isclose(float(a), float(b), rel_tol=1e-12, abs_tol=0.0)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(same_value(x, y) for x, y in zip(a, b))
+    return a == b
+
+
+class Run:
+    def __init__(self, preset, pset, seed, runs_dir, extra):
+        self.set = pset["name"]
+        self.seed = seed
+        self.config = pset["config"]
+        self.dir = runs_dir / preset.name / self.set / f"seed{seed}"
+        self.overrides = list(preset.overrides) + list(pset["overrides"]) + list(extra) + [f"initial.seed={seed}"]
+        with open(self.config, "rb") as f:
+            self.expected = flatten(tomllib.load(f))
+        for o in self.overrides:
+            k, v = parse_override(o, f"preset {preset.path.name}, set {self.set}")
+            self.expected[k] = v
+            # the box is one of number_density / box_length: an override of one drops the other
+            other = {"system.number_density": "system.box_length",
+                     "system.box_length": "system.number_density"}.get(k)
+            if other:
+                self.expected.pop(other, None)
+        self.expected.setdefault("run.duration", 500.0)
+        self.duration = float(self.expected["run.duration"])
+
+    @property
+    def label(self):
+        return f"{self.set}/seed{self.seed}"
+
+    def state(self):
+        """('missing' | 'finished' | 'restart' | 'rerun', reason)."""
+        d = self.dir
+        if not d.exists() or (d.is_dir() and not any(d.iterdir())):
+            return "missing", "no run directory yet"
+        cfg = d / "config.toml"
+        if not cfg.is_file():
+            if (d / "checkpoint.h5").is_file():
+                raise ReproduceError(f"{d}: a checkpoint but no config.toml: not a granmd run directory?")
+            return "rerun", "no config.toml (the run died at its start)"
+        with open(cfg, "rb") as f:
+            have = flatten(tomllib.load(f))
+        for k, v in self.expected.items():
+            if k in IGNORED_KEYS:
+                continue
+            if k not in have:
+                raise ReproduceError(f"{cfg}: no key {k}; not a run of this granmd (remove {d} to start it again)")
+            if not same_value(have[k], v):
+                raise ReproduceError(
+                    f"{d} is a different run: {k} = {have[k]!r} there but the preset asks for {v!r}; "
+                    f"remove the directory (or give another --runs-dir) to start it again")
+        finished = (d / "timing.json").is_file() and (d / "thermo.csv").is_file()
+        last = last_thermo_time(d / "thermo.csv") if (d / "thermo.csv").is_file() else math.nan
+        if finished and last >= self.duration - 1e-9 * max(1.0, self.duration):
+            return "finished", f"finished (thermo.csv to t = {last:g})"
+        if (d / "checkpoint.h5").is_file():
+            if finished:
+                return "restart", f"finished at t = {last:g}; the preset asks for t = {self.duration:g}"
+            return "restart", "unfinished, continuing from checkpoint.h5"
+        return "rerun", "unfinished and no checkpoint.h5 (killed before its first checkpoint)"
+
+    def command(self, granmd, kind, threads):
+        if kind == "restart":
+            cmd = [granmd, "run", "--restart", str(self.dir), "--set", f"run.duration={self.duration!r}"]
+        else:
+            cmd = [granmd, "run", str(self.config), "--out", str(self.dir)]
+            for o in self.overrides:
+                cmd += ["--set", o]
+            if kind == "rerun":
+                cmd.append("--force")
+        if threads:
+            cmd += ["--threads", str(threads)]
+        return cmd
+
+
+def last_thermo_time(path):
+    """The time column of the last row of thermo.csv (read, not computed)."""
+    try:
+        with open(path, "rb") as f:
+            header = f.readline().decode().strip().split(",")
+            col = header.index("time")
+            f.seek(0, os.SEEK_END)
+            size = f.tell()
+            f.seek(max(0, size - 4096))
+            lines = f.read().decode(errors="replace").strip().split("\n")
+        last = lines[-1].split(",")
+        return float(last[col]) if len(last) == len(header) else math.nan
+    except (OSError, ValueError, IndexError):
+        return math.nan
+
+
+# ------------------------------------------------------------------------------ driver --
+class Reproduce:
+    def __init__(self, args):
+        self.args = args
+        self.preset = Preset(find_preset(args.preset))
+        self.runs_dir = Path(args.runs_dir).resolve()
+        self.base = self.runs_dir / self.preset.name
+        self.granmd = self.find_granmd(args.granmd)
+        self.children = []
+        self.log_path = self.base / "reproduce.log"
+
+    @staticmethod
+    def find_granmd(given):
+        cands = [given, os.environ.get("GRANMD_BINARY"), str(SOURCE / "build" / "granmd")]
+        for c in cands:
+            if not c:
+                continue
+            p = Path(c)
+            if p.is_file() and os.access(p, os.X_OK):
+                return str(p.resolve())
+            w = shutil.which(c)
+            if w:
+                return w
+        w = shutil.which("granmd")
+        if w:
+            return w
+        raise ReproduceError("granmd binary not found: give --granmd PATH (or set GRANMD_BINARY; "
+                             f"or build it: cmake -S {SOURCE} -B build && cmake --build build)")
+
+    def log(self, msg):
+        line = f"granmd reproduce: {msg}"
+        print(line, flush=True)
+        if self.args.dry_run:
+            return
+        try:
+            self.base.mkdir(parents=True, exist_ok=True)
+            with open(self.log_path, "a", encoding="utf-8") as f:
+                f.write(time.strftime("%Y-%m-%d %H:%M:%S ") + msg + "\n")
+        except OSError:
+            pass
+
+    def terminate(self, signum, frame):
+        for p in self.children:
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+        for p in self.children:
+            try:
+                p.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        self.log(f"stopped by signal {signum}: the runs in progress continue from their last "
+                 "checkpoint when you run this again")
+        sys.exit(128 + signum)
+
+    def run_cmd(self, cmd, log_file=None, echo=True):
+        """Runs a command; its output goes to log_file (and to stdout when echo). Returns rc."""
+        out = open(log_file, "a", encoding="utf-8") if log_file else None
+        try:
+            if out:
+                out.write("$ " + " ".join(cmd) + "\n")
+                out.flush()
+            p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                 errors="replace")
+            self.children.append(p)
+            for line in p.stdout:
+                if out:
+                    out.write(line)
+                if echo:
+                    sys.stdout.write("    " + line)
+                    sys.stdout.flush()
+            return p.wait()
+        finally:
+            if out:
+                out.close()
+
+    def main(self):
+        a = self.args
+        signal.signal(signal.SIGTERM, self.terminate)
+        signal.signal(signal.SIGINT, self.terminate)
+        p = self.preset
+        runs = [Run(p, s, seed, self.runs_dir, a.set) for s in p.sets for seed in s["seeds"]]
+        self.log(f"preset {p.name} ({p.path}): {len(p.sets)} set(s), {len(runs)} run(s) in {self.base}")
+        self.log(f"granmd: {self.granmd}")
+        # 1. runs
+        todo = []
+        for r in runs:
+            kind, why = r.state()
+            if kind == "finished":
+                self.log(f"[skip]    {r.label}: {why}")
+            else:
+                todo.append((r, kind, why))
+        if a.dry_run:
+            for r, kind, why in todo:
+                self.log(f"[{kind}] {r.label}: {why}: " + " ".join(r.command(self.granmd, kind, a.threads)))
+            return 0
+        failed = self.run_all(todo)
+        if failed:
+            for r, rc in failed:
+                self.log(f"[failed]  {r.label}: granmd exited with {rc} (log: {self.run_log(r)})")
+            self.log("some runs failed; no ensemble analysis, figures or report. Fix and run again "
+                     "(finished runs are kept)")
+            return 1
+        # 2. analysis of each run, then of each set
+        ensembles = {}
+        for s in p.sets:
+            set_runs = [r for r in runs if r.set == s["name"]]
+            for r in set_runs:
+                if a.reanalyze or self.stale(r.dir):
+                    self.log(f"[analyze] {r.label}")
+                    rc = self.run_cmd([self.granmd, "analyze", str(r.dir)], self.run_log(r), echo=False)
+                    if rc != 0:
+                        self.log(f"[failed]  granmd analyze {r.dir} exited with {rc} (log: {self.run_log(r)})")
+                        return 1
+                else:
+                    self.log(f"[skip]    analysis of {r.label}: summary.json is up to date")
+            ens = self.base / s["name"] / "ensemble"
+            self.log(f"[analyze] ensemble {s['name']} ({len(set_runs)} run(s)) -> {ens}")
+            cmd = [self.granmd, "analyze"] + [str(r.dir) for r in set_runs] + ["--out", str(ens)]
+            rc = self.run_cmd(cmd, self.base / "logs" / f"{s['name']}-ensemble.log", echo=True)
+            if rc != 0:
+                self.log(f"[failed]  ensemble analysis of {s['name']} exited with {rc}")
+                return 1
+            ensembles[s["name"]] = ens
+        # 3. figures and report
+        order = [p.primary] + [s["name"] for s in p.sets if s["name"] != p.primary]
+        out = self.base / "report"
+        argv = [str(ensembles[n]) for n in order] + ["--out", str(out), "--preset", p.name,
+                                                     "--corner", str(p.corner),
+                                                     "--velocity-corner", str(p.velocity_corner),
+                                                     "--title", f"granmd reproduction report: preset {p.name}"]
+        if p.times:
+            argv += ["--times", ",".join(f"{t:g}" for t in p.times)]
+        if a.no_figures:
+            argv.append("--report-only")
+        self.log("[plot]    " + " ".join(["granmd_plot.py"] + argv))
+        import granmd_plot
+
+        rc = granmd_plot.main(argv)
+        report = out / "report.md"
+        if not report.is_file():
+            self.log("[failed]  no report was written")
+            return 1
+        if rc != 0:
+            self.log("some figures could not be drawn (see above); the report lists those that were")
+        self.log(f"done: {report}")
+        print(report)
+        return 0
+
+    def run_log(self, r):
+        d = self.base / "logs"
+        d.mkdir(parents=True, exist_ok=True)
+        return d / f"{r.set}-seed{r.seed}.log"
+
+    @staticmethod
+    def stale(d):
+        s = d / "summary.json"
+        if not s.is_file():
+            return True
+        # the run reduces itself after closing thermo.csv (before writing timing.json)
+        t = d / "thermo.csv"
+        return not t.is_file() or s.stat().st_mtime < t.stat().st_mtime
+
+    def run_all(self, todo):
+        """Runs the pending runs, --jobs at a time; returns [(run, rc)] of the failures."""
+        a = self.args
+        failed = []
+        pending = list(todo)
+        active = []  # (run, popen, start, logfile handle)
+        n_total = len(todo)
+        done = 0
+        while pending or active:
+            while pending and len(active) < max(1, a.jobs):
+                r, kind, why = pending.pop(0)
+                if kind == "rerun" and r.dir.exists():
+                    # granmd --force replaces its own files; the reason is logged
+                    pass
+                cmd = r.command(self.granmd, kind, a.threads)
+                self.log(f"[{kind:7s}] {r.label}: {why}")
+                self.log("          " + " ".join(cmd))
+                r.dir.parent.mkdir(parents=True, exist_ok=True)
+                lf = open(self.run_log(r), "a", encoding="utf-8")
+                lf.write("$ " + " ".join(cmd) + "\n")
+                lf.flush()
+                proc = subprocess.Popen(cmd, stdout=lf, stderr=subprocess.STDOUT)
+                self.children.append(proc)
+                active.append((r, proc, time.time(), lf))
+            time.sleep(0.2)
+            still = []
+            for r, proc, t0, lf in active:
+                rc = proc.poll()
+                if rc is None:
+                    still.append((r, proc, t0, lf))
+                    continue
+                lf.close()
+                done += 1
+                if rc == 0:
+                    self.log(f"[done]    {r.label} in {time.time() - t0:.0f} s ({done}/{n_total})")
+                else:
+                    failed.append((r, rc))
+                    self.log(f"[failed]  {r.label}: exit code {rc} ({done}/{n_total})")
+            active = still
+        return failed
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="granmd_reproduce.py", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    ap.add_argument("preset", help="paper, paper-small, demo, or the path of a preset .toml")
+    ap.add_argument("--runs-dir", default="runs", help="where the runs go: RUNS_DIR/<preset>/... (default ./runs)")
+    ap.add_argument("--threads", type=int, default=0, help="OpenMP threads per run (default: granmd's default)")
+    ap.add_argument("--jobs", type=int, default=1, help="runs at the same time (default 1)")
+    ap.add_argument("--granmd", default=None, help="the granmd binary (default: $GRANMD_BINARY, "
+                                                   "<source>/build/granmd, or granmd on PATH)")
+    ap.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                    help="extra override for every run (changes the runs: use another --runs-dir)")
+    ap.add_argument("--no-figures", action="store_true", help="report only, no figures")
+    ap.add_argument("--reanalyze", action="store_true", help="run granmd analyze on every run again")
+    ap.add_argument("--dry-run", action="store_true", help="say what would be run, run nothing")
+    args = ap.parse_args(argv)
+    try:
+        for o in args.set:
+            parse_override(o, "--set")
+        return Reproduce(args).main()
+    except ReproduceError as e:
+        print(f"granmd reproduce: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

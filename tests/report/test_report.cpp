@@ -1,0 +1,318 @@
+// The reproduction's Python layer (python/granmd_plot.py, python/granmd_reproduce.py) on tiny
+// real runs: every figure is written as a real PNG and PDF; the report prints the numbers of
+// summary.json (and follows a perturbed summary.json, so it reads rather than recomputes); the
+// plotting code contains no fitting or correlation; granmd_reproduce.py skips a finished run,
+// continues an unfinished one from its checkpoint (bit for bit) and restarts one without a
+// checkpoint. Scripts run with Debian's python3 (GRANMD_PYTHON). Each test makes its own tiny run
+// (N = 3000 or fewer, --threads 1, about a second) in its own temporary directory.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int rc = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result shell(const std::string& cmd) {
+  Result r;
+  const std::string full = "OMP_NUM_THREADS=1 MPLBACKEND=Agg " + cmd + " 2>&1";
+  FILE* p = ::popen(full.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string q(const fs::path& p) { return fmt::format("'{}'", p.string()); }
+
+const fs::path kSource = GRANMD_SOURCE_DIR;
+const fs::path kPlot = kSource / "python" / "granmd_plot.py";
+const fs::path kReproduce = kSource / "python" / "granmd_reproduce.py";
+const fs::path kCheck = kSource / "tests" / "report" / "check_report_numbers.py";
+
+Result python(const fs::path& script, const std::string& args) {
+  return shell(fmt::format("{} {} {}", GRANMD_PYTHON, q(script), args));
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The tiny run of the figure and report tests: N = 3000 at sigma = 0.30, mu = 0.20, elastic stage
+// 3, then t up to 30, trajectory frames at the four plot times.
+const char* const kRunOverrides =
+    "--set system.n_particles=3000 --set initial.relax_time=3 --set run.duration=30 "
+    "--set 'output.trajectory_times=[3,10,20,30]' --set 'analysis.distribution_times=[3,10,20,30]' "
+    "--set output.checkpoint_every=10 --set output.progress=never";
+
+const std::vector<std::string> kFigures = {
+    "fig1_density", "fig2_velocity_field", "fig3_temperature", "fig4_velocity_distribution",
+    "fig5_L_psi",   "fig6_psi_scaling",    "fig7_L_u",         "fig8_u_scaling",
+    "energy_budget", "vortices",           "clusters"};
+
+class Report : public ::testing::Test {
+ protected:
+  fs::path root;
+  fs::path run_dir;
+
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root = fs::temp_directory_path() /
+           fmt::format("granmd_report_{}_{}", info->name(), static_cast<long>(::getpid()));
+    fs::remove_all(root);
+    fs::create_directories(root);
+    run_dir = root / "run";
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(root);
+    else std::fprintf(stderr, "test files kept in %s\n", root.string().c_str());
+  }
+
+  void make_run() {
+    const Result r = shell(fmt::format("{} run {} --out {} --threads 1 {}", GRANMD_BINARY,
+                                       q(kSource / "configs" / "demo.toml"), q(run_dir), kRunOverrides));
+    ASSERT_EQ(r.rc, 0) << r.output;
+    const Result a = shell(fmt::format("{} analyze {}", GRANMD_BINARY, q(run_dir)));
+    ASSERT_EQ(a.rc, 0) << a.output;
+    ASSERT_TRUE(fs::exists(run_dir / "summary.json"));
+  }
+
+  // Sets summary.json values of a directory with Python's json module: {"a.b": value}.
+  void edit_summary(const fs::path& dir, const std::string& assignments) {
+    const fs::path script = root / "edit.py";
+    std::ofstream(script) << "import json, sys\n"
+                             "p = sys.argv[1]\n"
+                             "s = json.load(open(p))\n"
+                             "for path, v in " << assignments << ".items():\n"
+                             "    o = s\n"
+                             "    keys = path.split('/')\n"
+                             "    for k in keys[:-1]:\n"
+                             "        o = o[int(k)] if isinstance(o, list) else o[k]\n"
+                             "    o[keys[-1]] = v\n"
+                             "json.dump(s, open(p, 'w'), indent=1)\n";
+    const Result r = python(script, q(dir / "summary.json"));
+    ASSERT_EQ(r.rc, 0) << r.output;
+  }
+};
+
+bool is_png(const std::string& bytes) {
+  return bytes.size() > 8 && std::memcmp(bytes.data(), "\x89PNG\r\n\x1a\n", 8) == 0;
+}
+
+// ------------------------------------------------------------------------------ figures --
+TEST_F(Report, PlotWritesEveryFigureAsPngAndPdf) {
+  make_run();
+  const fs::path figs = root / "figs";
+  const Result r = python(kPlot, fmt::format("{} --out {} --times 3,10,20,30", q(run_dir), q(figs)));
+  ASSERT_EQ(r.rc, 0) << r.output;
+  for (const std::string& f : kFigures) {
+    const std::string png = read(figs / (f + ".png"));
+    EXPECT_TRUE(is_png(png)) << f << ".png missing or not a PNG";
+    EXPECT_GT(png.size(), 20u * 1024) << f << ".png is suspiciously small";
+    const std::string pdf = read(figs / (f + ".pdf"));
+    EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u) << f << ".pdf missing or not a PDF";
+    EXPECT_GT(pdf.size(), 5u * 1024) << f << ".pdf is suspiciously small";
+  }
+  // readable at a glance: no title or label runs off the figure
+  const Result edges = python(kSource / "tests" / "report" / "check_figure_edges.py", q(figs));
+  EXPECT_EQ(edges.rc, 0) << edges.output;
+  const std::string md = read(figs / "report.md");
+  const std::string html = read(figs / "report.html");
+  for (const std::string& f : kFigures) {
+    EXPECT_NE(md.find("](" + f + ".png)"), std::string::npos) << "report.md does not embed " << f;
+    EXPECT_NE(html.find("src=\"" + f + ".png\""), std::string::npos) << "report.html does not embed " << f;
+  }
+  EXPECT_NE(r.output.find("report: "), std::string::npos) << r.output;
+}
+
+TEST_F(Report, PlotOfADirectoryWithoutAnalysisNamesTheProblem) {
+  fs::create_directories(root / "empty");
+  const Result r = python(kPlot, q(root / "empty"));
+  EXPECT_EQ(r.rc, 2) << r.output;
+  EXPECT_NE(r.output.find("summary.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("granmd analyze"), std::string::npos) << r.output;
+}
+
+// ------------------------------------------------------------------------------ report --
+TEST_F(Report, ReportNumbersEqualTheSummary) {
+  make_run();
+  const fs::path out = root / "report";
+  const Result r = python(kPlot, fmt::format("{} --out {} --report-only", q(run_dir), q(out)));
+  ASSERT_EQ(r.rc, 0) << r.output;
+  const Result c = python(kCheck, fmt::format("{} --min-rows 15", q(out)));
+  EXPECT_EQ(c.rc, 0) << c.output;
+  // and every claim of the paper has a verdict row
+  const std::string md = read(out / "report.md");
+  for (const char* claim : {"alpha = 3/2", "alpha = 1", "L_psi ~ t^1/3", "L_u ~ t^1/3", "k^-3", "k^-4",
+                            "Maxwell-Boltzmann", "deviations from MB"})
+    EXPECT_NE(md.find(claim), std::string::npos) << "no row for " << claim;
+  EXPECT_NE(md.find("Haff is t^-2"), std::string::npos) << "the t^-1 slip is not pointed out";
+}
+
+TEST_F(Report, ReportFollowsAPerturbedSummary) {
+  make_run();
+  // a copy of the reduced run with made-up numbers in summary.json only
+  const fs::path copy = root / "copy";
+  fs::copy(run_dir, copy, fs::copy_options::recursive);
+  edit_summary(copy,
+               "{'growth/psi_0.25/theta': 0.123456, 'growth/psi_0.25/theta_stderr': 0.0101, "
+               "'growth/psi_0.25/ok': True, 'growth/psi_0.25/points': 12, 'growth/window': [2.0, 30.0], "
+               "'growth/psi_0.25/warning': '', 'haff/tau': 77.7777, 'velocity/at/0/kurtosis': 4.5, "
+               "'velocity/at/0/kurtosis_stderr': 0.01, 'porod/u/p': 4.04321, 'porod/u/p_stderr': 0.05, "
+               "'porod/u/ok': True, 'porod/u/points': 9, 'porod/u/k_window': [0.1, 0.5]}");
+  const fs::path out = root / "report";
+  const Result r = python(kPlot, fmt::format("{} --out {} --report-only", q(copy), q(out)));
+  ASSERT_EQ(r.rc, 0) << r.output;
+  const std::string md = read(out / "report.md");
+  EXPECT_NE(md.find("0.1235 ± 0.01"), std::string::npos) << md;
+  EXPECT_NE(md.find("77.78"), std::string::npos);
+  EXPECT_NE(md.find("4.043 ± 0.05: **agrees**"), std::string::npos) << "the perturbed Porod p should agree";
+  // theta = 0.12 +- 0.01 is far from 1/3: the verdict follows the summary, not the data
+  EXPECT_NE(md.find("0.1235 ± 0.01: **disagrees**"), std::string::npos);
+  EXPECT_NE(md.find("4.5 ± 0.01: **disagrees**"), std::string::npos) << "kurtosis 4.5 is not MB";
+  const Result c = python(kCheck, q(out));
+  EXPECT_EQ(c.rc, 0) << c.output;
+}
+
+TEST_F(Report, PlottingCodeFitsNothing) {
+  // The Python layer reads the reduction; fits, FFTs and correlations belong to the C++ analysis.
+  std::vector<fs::path> files = {kPlot, kReproduce, kSource / "python" / "granmd_report.py"};
+  for (const auto& e : fs::directory_iterator(kSource / "python" / "granmd_figures"))
+    if (e.path().extension() == ".py") files.push_back(e.path());
+  const char* forbidden[] = {"polyfit", "curve_fit", "lstsq", "linregress", "scipy", "np.fft",
+                             "numpy.fft", "least_squares", "optimize", "correlate(", "convolve(",
+                             "np.polynomial", "statsmodels"};
+  int scanned = 0;
+  for (const fs::path& f : files) {
+    if (!fs::exists(f)) continue;
+    ++scanned;
+    const std::string text = read(f);
+    for (const char* word : forbidden)
+      EXPECT_EQ(text.find(word), std::string::npos) << f << " uses " << word;
+  }
+  EXPECT_GE(scanned, 5);
+}
+
+TEST_F(Report, GranmdPlotAndReproduceForwardToTheScripts) {
+  make_run();
+  // granmd plot ARGS = python3 python/granmd_plot.py ARGS
+  const fs::path out = root / "via_cli";
+  const Result p = shell(fmt::format("{} plot {} --out {} --report-only", GRANMD_BINARY, q(run_dir), q(out)));
+  EXPECT_EQ(p.rc, 0) << p.output;
+  EXPECT_TRUE(fs::exists(out / "report.md")) << p.output;
+  // granmd reproduce ARGS = python3 python/granmd_reproduce.py --granmd <granmd> ARGS
+  // (from a directory holding a folder named like the preset: the name still means the preset)
+  fs::create_directories(root / "demo");
+  const Result r = shell(fmt::format("cd {} && {} reproduce demo --runs-dir {} --dry-run", q(root),
+                                     GRANMD_BINARY, q(root / "runs")));
+  EXPECT_EQ(r.rc, 0) << r.output;
+  EXPECT_NE(r.output.find("[missing] s030-mu020/seed1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(fs::path(GRANMD_BINARY).filename().string() + " run "), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(root / "runs")) << "a dry run wrote files";
+}
+
+// ---------------------------------------------------------------------------- reproduce --
+TEST_F(Report, ReproduceSkipsFinishedRestartsUnfinishedAndRerunsUncheckpointed) {
+  // a preset of one set with three tiny runs
+  const fs::path preset = root / "tiny.toml";
+  std::ofstream(preset) << fmt::format(R"(name = "tiny"
+primary = "s"
+overrides = ["system.n_particles=1500", "initial.relax_time=2", "run.duration=10",
+             "output.trajectory_times=[5,10]", "analysis.distribution_times=[5,10]",
+             "output.checkpoint_every=2.5", "output.progress=never"]
+[plot]
+times = [5, 10]
+[[sets]]
+name = "s"
+config = "{}"
+seeds = [1, 2, 3]
+)", (kSource / "configs" / "demo.toml").string());
+  const fs::path runs = root / "runs";
+  const std::string args = fmt::format("{} --runs-dir {} --threads 1 --granmd {} --no-figures", q(preset),
+                                       q(runs), GRANMD_BINARY);
+  const Result first = python(kReproduce, args);
+  ASSERT_EQ(first.rc, 0) << first.output;
+  const fs::path base = runs / "tiny" / "s";
+  for (int s = 1; s <= 3; ++s) ASSERT_TRUE(fs::exists(base / fmt::format("seed{}", s) / "timing.json"));
+  const std::string report_path = (runs / "tiny" / "report" / "report.md").string();
+  EXPECT_NE(first.output.find(report_path + "\n"), std::string::npos) << first.output;
+  EXPECT_EQ(first.output.substr(first.output.size() - report_path.size() - 1), report_path + "\n");
+
+  const std::string timing1 = read(base / "seed1" / "timing.json");
+  const std::string thermo2 = read(base / "seed2" / "thermo.csv");
+  const std::string thermo3 = read(base / "seed3" / "thermo.csv");
+
+  // seed 2: killed at t = 5 (a checkpoint there, growing files still .partial, no timing.json)
+  const fs::path d2 = base / "seed2";
+  {
+    const Result r = shell(fmt::format(
+        "{} run {} --out {} --force --threads 1 --set system.n_particles=1500 --set initial.relax_time=2 "
+        "--set run.duration=5 --set 'output.trajectory_times=[5,10]' --set "
+        "'analysis.distribution_times=[5,10]' --set output.checkpoint_every=2.5 --set output.progress=never "
+        "--set initial.seed=2",
+        GRANMD_BINARY, q(kSource / "configs" / "demo.toml"), q(d2)));
+    ASSERT_EQ(r.rc, 0) << r.output;
+    fs::remove(d2 / "timing.json");
+    fs::rename(d2 / "thermo.csv", d2 / "thermo.csv.partial");
+    fs::rename(d2 / "trajectory.h5", d2 / "trajectory.h5.partial");
+    fs::remove(d2 / "summary.json");
+  }
+  // seed 3: killed before its first checkpoint
+  const fs::path d3 = base / "seed3";
+  fs::remove(d3 / "checkpoint.h5");
+  fs::remove(d3 / "timing.json");
+  fs::rename(d3 / "thermo.csv", d3 / "thermo.csv.partial");
+
+  const Result second = python(kReproduce, args);
+  ASSERT_EQ(second.rc, 0) << second.output;
+  EXPECT_NE(second.output.find("[skip]    s/seed1: finished"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("[restart] s/seed2"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("--restart " + d2.string()), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("[rerun  ] s/seed3"), std::string::npos) << second.output;
+  EXPECT_EQ(read(base / "seed1" / "timing.json"), timing1) << "the finished run was run again";
+  // the continued run ends where the uninterrupted one did, bit for bit (granmd's restart promise)
+  EXPECT_EQ(read(d2 / "thermo.csv"), thermo2);
+  EXPECT_TRUE(fs::exists(d2 / "timing.json"));
+  EXPECT_EQ(read(d3 / "thermo.csv"), thermo3);
+  EXPECT_TRUE(fs::exists(runs / "tiny" / "s" / "ensemble" / "summary.json"));
+  EXPECT_EQ(second.output.substr(second.output.size() - report_path.size() - 1), report_path + "\n");
+
+  // a third time: everything is finished and nothing runs
+  const Result third = python(kReproduce, args);
+  ASSERT_EQ(third.rc, 0) << third.output;
+  EXPECT_EQ(third.output.find("[restart]"), std::string::npos) << third.output;
+  EXPECT_EQ(third.output.find("[missing]"), std::string::npos) << third.output;
+  EXPECT_EQ(third.output.find("[rerun"), std::string::npos) << third.output;
+
+  // a preset that no longer matches the runs on disk is refused, naming the key; nothing is touched
+  std::string text = read(preset);
+  text.replace(text.find("n_particles=1500"), 16, "n_particles=1600");
+  std::ofstream(preset) << text;
+  const Result changed = python(kReproduce, args);
+  EXPECT_EQ(changed.rc, 2) << changed.output;
+  EXPECT_NE(changed.output.find("system.n_particles"), std::string::npos) << changed.output;
+  EXPECT_EQ(read(base / "seed1" / "timing.json"), timing1);
+}
+
+}  // namespace
