@@ -83,20 +83,5 @@ TEST(FrameAnalysis, RejectsBadInput) {
   expect_input_error([] { FrameAnalysis({.cluster_cut = -1.0}); }, {"cluster_cut"});
 }
 
-// The in-situ cost at the paper's size. Run with --gtest_also_run_disabled_tests.
-TEST(FrameAnalysis, DISABLED_TimingAtPaperSize) {
-  const double L = std::sqrt(250000 / 0.30);
-  const auto g = testing::random_gas(250000, L, 3);
-  const FrameAnalysis fa;
-  for (int rep = 0; rep < 3; ++rep) {
-    const FrameResult r = fa(g.x, g.y, g.vx, g.vy, L, 128, 0.0);
-    const FrameTimings& t = r.timings;
-    std::printf("N=250000 M=128: total %.4f s (coarse %.4f, C+S %.4f, velocity %.4f, vortices %.4f, "
-                "clusters %.4f); %zu clusters\n",
-                t.total, t.coarse_grain, t.correlation, t.velocity, t.vortices, t.clusters,
-                r.clusters.clusters);
-  }
-}
-
 }  // namespace
 }  // namespace granmd::analysis
