@@ -1,4 +1,5 @@
 #include "granmd/analysis/analysis_file.hpp"
+#include "granmd/io/hdf5_handle.hpp"
 
 #include "granmd/io/atomic_file.hpp"
 
@@ -82,21 +83,7 @@ void validate_table(const Table& t) {
 
 // ----------------------------------------------------------------------------- HDF5 helpers --
 
-class Handle {
- public:
-  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() {
-    if (id_ >= 0) close_(id_);
-  }
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
+using Handle = h5::Handle;  // io/hdf5_handle.hpp: one RAII wrapper for the whole program
 
 void h5_check(bool ok, const std::filesystem::path& file, std::string_view what) {
   if (!ok) throw InputError(fmt::format("write_hdf5 {}: HDF5 failed to {}", file.string(), what));
@@ -105,13 +92,13 @@ void h5_check(bool ok, const std::filesystem::path& file, std::string_view what)
 void write_string_attribute(hid_t obj, const std::string& key, const std::string& value,
                             const std::filesystem::path& file) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  h5_check(type.ok(), file, "create a string type");
+  h5_check(static_cast<bool>(type), file, "create a string type");
   H5Tset_size(type.get(), H5T_VARIABLE);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle attr(H5Acreate2(obj, key.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
               H5Aclose);
-  h5_check(attr.ok(), file, fmt::format("create attribute '{}'", key));
+  h5_check(static_cast<bool>(attr), file, fmt::format("create attribute '{}'", key));
   const char* p = value.c_str();
   h5_check(H5Awrite(attr.get(), type.get(), &p) >= 0, file, fmt::format("write attribute '{}'", key));
 }
@@ -120,11 +107,11 @@ void write_dataset(hid_t group, const std::string& name, const double* data, hsi
                    bool scalar, const std::string& units, const std::string& definition,
                    const std::filesystem::path& file) {
   Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
-  h5_check(space.ok(), file, fmt::format("create the dataspace of '{}'", name));
+  h5_check(static_cast<bool>(space), file, fmt::format("create the dataspace of '{}'", name));
   Handle ds(H5Dcreate2(group, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
                        H5P_DEFAULT),
             H5Dclose);
-  h5_check(ds.ok(), file, fmt::format("create dataset '{}'", name));
+  h5_check(static_cast<bool>(ds), file, fmt::format("create dataset '{}'", name));
   if (scalar || n > 0)
     h5_check(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0, file,
              fmt::format("write dataset '{}'", name));

@@ -1,4 +1,5 @@
 #include "granmd/analysis/analysis_reader.hpp"
+#include "granmd/io/hdf5_handle.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -14,21 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Id {
- public:
-  Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  Id(const Id&) = delete;
-  Id& operator=(const Id&) = delete;
-  ~Id() {
-    if (id_ >= 0) close_(id_);
-  }
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
+using Id = h5::Handle;  // io/hdf5_handle.hpp: one RAII wrapper for the whole program
 
 [[noreturn]] void fail(const fs::path& file, const std::string& what) {
   throw InputError(fmt::format("{}: {}", file.string(), what));
@@ -37,9 +24,9 @@ class Id {
 // A string attribute (variable- or fixed-length); nullopt-like empty flag for other types.
 bool read_string_attribute(hid_t attr, std::string& out) {
   Id type(H5Aget_type(attr), H5Tclose);
-  if (!type.ok() || H5Tget_class(type.get()) != H5T_STRING) return false;
+  if (!static_cast<bool>(type) || H5Tget_class(type.get()) != H5T_STRING) return false;
   Id space(H5Aget_space(attr), H5Sclose);
-  if (!space.ok() || H5Sget_simple_extent_npoints(space.get()) != 1) return false;
+  if (!static_cast<bool>(space) || H5Sget_simple_extent_npoints(space.get()) != 1) return false;
   if (H5Tis_variable_str(type.get()) > 0) {
     Id mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), H5T_VARIABLE);
@@ -67,7 +54,7 @@ struct AttrVisit {
 herr_t attr_callback(hid_t obj, const char* name, const H5A_info_t*, void* data) {
   auto* v = static_cast<AttrVisit*>(data);
   Id attr(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
-  if (!attr.ok()) return -1;
+  if (!static_cast<bool>(attr)) return -1;
   std::string value;
   if (read_string_attribute(attr.get(), value)) v->out->emplace_back(name, std::move(value));
   return 0;
@@ -96,7 +83,7 @@ struct Walk {
 herr_t link_visit(hid_t group, const char* name, Walk* w) {
   Id obj(H5Oopen(group, name, H5P_DEFAULT), H5Oclose);
   const std::string full = w->path.empty() ? name : w->path + "/" + name;
-  if (!obj.ok()) {
+  if (!static_cast<bool>(obj)) {
     w->error = fmt::format("cannot open '{}' (truncated or corrupt file?)", full);
     return -1;
   }
@@ -108,7 +95,7 @@ herr_t link_visit(hid_t group, const char* name, Walk* w) {
   if (kind != H5I_DATASET) return 0;  // named datatypes: ignored
   Id type(H5Dget_type(obj.get()), H5Tclose);
   Id space(H5Dget_space(obj.get()), H5Sclose);
-  if (!type.ok() || !space.ok()) {
+  if (!static_cast<bool>(type) || !static_cast<bool>(space)) {
     w->error = fmt::format("cannot read dataset '{}'", full);
     return -1;
   }
@@ -184,7 +171,7 @@ void walk_group(hid_t group, const std::string& path, const fs::path& file,
   for (const auto& sub : w.subgroups) {
     Id g(H5Gopen2(group, sub.c_str(), H5P_DEFAULT), H5Gclose);
     const std::string sub_path = path.empty() ? sub : path + "/" + sub;
-    if (!g.ok()) fail(file, fmt::format("cannot open group '{}'", sub_path));
+    if (!static_cast<bool>(g)) fail(file, fmt::format("cannot open group '{}'", sub_path));
     walk_group(g.get(), sub_path, file, tables, false, nullptr, descriptions);
   }
 }
@@ -239,9 +226,9 @@ AnalysisFileContent read_hdf5(const fs::path& file, bool descriptions) {
   } restore{old_func, old_data};
   if (H5Fis_hdf5(file.c_str()) <= 0) fail(file, "not an HDF5 file (or truncated)");
   Id fid(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!fid.ok()) fail(file, "cannot open the HDF5 file: truncated, corrupt, or locked by a writer");
+  if (!static_cast<bool>(fid)) fail(file, "cannot open the HDF5 file: truncated, corrupt, or locked by a writer");
   Id root(H5Gopen2(fid.get(), "/", H5P_DEFAULT), H5Gclose);
-  if (!root.ok()) fail(file, "cannot open the root group");
+  if (!static_cast<bool>(root)) fail(file, "cannot open the root group");
   walk_group(root.get(), "", file, out.tables, true, &out.attributes, descriptions);
   return out;
 }
