@@ -20,7 +20,9 @@ void require_lengths(std::string_view where, const std::vector<std::vector<doubl
           "{}: run {} has {} points but run 0 has {}; expected curves of equal length", where, k,
           runs[k].size(), runs[0].size()));
 }
-std::vector<double> mean_curve(const std::vector<std::vector<double>>& runs, std::size_t skip) {
+}  // namespace
+
+std::vector<double> mean_curve_without(const std::vector<std::vector<double>>& runs, std::size_t skip) {
   std::vector<double> m(runs[0].size(), 0.0);
   std::size_t used = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -31,7 +33,6 @@ std::vector<double> mean_curve(const std::vector<std::vector<double>>& runs, std
   for (double& v : m) v /= static_cast<double>(used);
   return m;
 }
-}  // namespace
 
 ScalarStats ensemble_scalar(std::span<const double> values) {
   require_runs("ensemble_scalar", values.size());
@@ -58,7 +59,7 @@ CurveStats ensemble_curves(const std::vector<std::vector<double>>& runs) {
   c.runs = runs.size();
   const std::size_t n = runs[0].size();
   const double K = static_cast<double>(runs.size());
-  c.mean = mean_curve(runs, runs.size());
+  c.mean = mean_curve_without(runs, runs.size());
   c.std_dev.assign(n, std::numeric_limits<double>::quiet_NaN());
   c.standard_error = c.std_dev;
   if (runs.size() > 1)
@@ -86,13 +87,13 @@ JackknifeResult jackknife(const std::vector<std::vector<double>>& runs,
   require_lengths("jackknife", runs);
   JackknifeResult j;
   j.runs = runs.size();
-  j.value = estimator(mean_curve(runs, runs.size()));
+  j.value = estimator(mean_curve_without(runs, runs.size()));
   const std::size_t K = runs.size();
   if (K < 2) return j;
   std::vector<double> f(K);
   double fm = 0;
   for (std::size_t i = 0; i < K; ++i) {
-    f[i] = estimator(mean_curve(runs, i));
+    f[i] = estimator(mean_curve_without(runs, i));
     fm += f[i];
   }
   fm /= static_cast<double>(K);

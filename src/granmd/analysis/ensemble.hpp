@@ -37,6 +37,11 @@ struct CurveStats {
 ScalarStats ensemble_scalar(std::span<const double> values);
 CurveStats ensemble_curves(const std::vector<std::vector<double>>& runs);
 
+// Mean curve over the runs except run `skip` (skip >= runs.size(): over all runs); the
+// leave-one-out means of the jackknife.
+std::vector<double> mean_curve_without(const std::vector<std::vector<double>>& runs,
+                                       std::size_t skip);
+
 // accumulate -> reduce versions of the above.
 class EnsembleScalar {
  public:

@@ -263,17 +263,6 @@ void check_same_times(const std::vector<RunInput>& runs) {
 
 // ------------------------------------------------------------------------ statistics --
 
-std::vector<double> mean_without(const std::vector<std::vector<double>>& runs, std::size_t skip) {
-  std::vector<double> m(runs[0].size(), 0.0);
-  std::size_t used = 0;
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    if (k == skip) continue;
-    ++used;
-    for (std::size_t i = 0; i < m.size(); ++i) m[i] += runs[k][i];
-  }
-  for (double& v : m) v /= static_cast<double>(used);
-  return m;
-}
 
 // Point-by-point jackknife standard error of a curve derived from the mean of the runs' curves.
 std::vector<double> jackknife_curve(
@@ -284,7 +273,7 @@ std::vector<double> jackknife_curve(
   if (K < 2) return se;
   std::vector<std::vector<double>> fi(K);
   for (std::size_t i = 0; i < K; ++i) {
-    fi[i] = f(mean_without(runs, i));
+    fi[i] = f(mean_curve_without(runs, i));
     if (fi[i].size() != n) return se;
   }
   for (std::size_t j = 0; j < n; ++j) {
