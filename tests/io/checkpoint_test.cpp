@@ -44,15 +44,10 @@ ParticleState awkward_state() {
   return s;
 }
 
-CheckpointExtra awkward_extra(std::size_t n) {
+CheckpointExtra awkward_extra() {
   CheckpointExtra e;
   e.config_toml = "[system]\nn_particles = 10 # ünïcode\n\n[output]\ntrajectory_times = [0.5]\n";
-  e.neighbor_build_step = 9876543210;
   const std::vector<double> v = awkward_values();
-  e.x_ref.assign(v.rbegin(), v.rend());
-  e.y_ref = v;
-  e.x_ref.resize(n);
-  e.y_ref.resize(n);
   e.scalars = {{"thermo.next_time", 12.5}, {"frames.next_index", 3.0}, {"tiny", -0.0}};
   e.arrays = {{"analysis.times", v}, {"empty", {}}};
   return e;
@@ -73,9 +68,6 @@ void expect_same(const Checkpoint& c, const ParticleState& s, const CheckpointEx
   EXPECT_EQ(bits(c.state.box.inv_length), bits(s.box.inv_length));
 
   EXPECT_EQ(c.extra.config_toml, e.config_toml);
-  EXPECT_EQ(c.extra.neighbor_build_step, e.neighbor_build_step);
-  expect_same_bits(c.extra.x_ref, e.x_ref, "x_ref");
-  expect_same_bits(c.extra.y_ref, e.y_ref, "y_ref");
   ASSERT_EQ(c.extra.scalars.size(), e.scalars.size());
   for (const auto& [key, value] : e.scalars) {
     ASSERT_TRUE(c.extra.scalars.count(key)) << key;
@@ -92,7 +84,7 @@ using CheckpointTest = IoTest;
 
 TEST_F(CheckpointTest, RoundTripIsBitExactInMemoryOrder) {
   const ParticleState s = awkward_state();
-  const CheckpointExtra e = awkward_extra(s.size());
+  const CheckpointExtra e = awkward_extra();
   const fs::path path = file("checkpoint.h5");
   write_checkpoint(path, s, e);
   EXPECT_EQ(listing(), std::vector<std::string>{"checkpoint.h5"});  // no temporary left
@@ -118,10 +110,6 @@ TEST_F(CheckpointTest, OverwriteReplacesAndBadInputKeepsTheOldFile) {
   CheckpointExtra bad;
   bad.scalars["a/b"] = 1.0;
   EXPECT_THROW(write_checkpoint(path, first, bad), std::invalid_argument);
-  CheckpointExtra bad_ref;
-  bad_ref.x_ref = {1.0};
-  bad_ref.y_ref = {1.0};
-  EXPECT_THROW(write_checkpoint(path, first, bad_ref), std::invalid_argument);
   expect_same(read_checkpoint(path), second, {});
   EXPECT_EQ(listing(), std::vector<std::string>{"checkpoint.h5"});
 }
@@ -137,7 +125,7 @@ TEST_F(CheckpointTest, ATrajectoryIsNotACheckpoint) {
 
 TEST_F(CheckpointTest, DamagedCheckpointsNameFileAndDataset) {
   const fs::path path = file("checkpoint.h5");
-  write_checkpoint(path, awkward_state(), awkward_extra(awkward_state().size()));
+  write_checkpoint(path, awkward_state(), awkward_extra());
 
   // One damaged copy <dir>/<variant>.h5 per variant, all in one Python run.
   const std::string script = R"(

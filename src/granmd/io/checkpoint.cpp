@@ -57,9 +57,6 @@ void write_checkpoint(const std::filesystem::path& path, const ParticleState& st
                                               a.name, (state.*a.member).size(), n));
   if (state.id.size() != n)
     throw std::invalid_argument("write_checkpoint: state.id and state.x differ in length");
-  if (extra.x_ref.size() != extra.y_ref.size() || (!extra.x_ref.empty() && extra.x_ref.size() != n))
-    throw std::invalid_argument(
-        "write_checkpoint: x_ref and y_ref must both be empty or both have N entries");
   for (const auto& [key, value] : extra.scalars) check_key(key, "scalars");
   for (const auto& [key, value] : extra.arrays) check_key(key, "arrays");
 
@@ -80,9 +77,6 @@ void write_checkpoint(const std::filesystem::path& path, const ParticleState& st
     h5::write_dataset(f, "state/id", state.id);
 
     h5::write_string_dataset(f, "config_toml", extra.config_toml);
-    h5::write_scalar<std::int64_t>(f, "neighbor/build_step", extra.neighbor_build_step);
-    h5::write_dataset(f, "neighbor/x_ref", extra.x_ref);
-    h5::write_dataset(f, "neighbor/y_ref", extra.y_ref);
     h5::create_group(f, "scalars");
     for (const auto& [key, value] : extra.scalars) h5::write_scalar(f, "scalars/" + key, value);
     h5::create_group(f, "arrays");
@@ -129,14 +123,6 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
 
   CheckpointExtra& e = c.extra;
   e.config_toml = reader.read_string_dataset("config_toml");
-  e.neighbor_build_step = reader.read_scalar<std::int64_t>("neighbor/build_step", kExpected);
-  e.x_ref = read_vector(reader, "neighbor/x_ref", -1);
-  e.y_ref = read_vector(reader, "neighbor/y_ref", -1);
-  if (e.x_ref.size() != e.y_ref.size() ||
-      (!e.x_ref.empty() && e.x_ref.size() != s.id.size()))
-    reader.fail(fmt::format("datasets 'neighbor/x_ref' [{}] and 'neighbor/y_ref' [{}] must both "
-                            "be empty or have N = {} entries",
-                            e.x_ref.size(), e.y_ref.size(), n));
   for (const std::string& key : reader.children("scalars"))
     e.scalars[key] = reader.read_scalar<double>("scalars/" + key);
   for (const std::string& key : reader.children("arrays"))

@@ -20,8 +20,6 @@ namespace granmd {
 // What a checkpoint carries besides the particle state.
 struct CheckpointExtra {
   std::string config_toml;              // the resolved configuration of the run
-  std::int64_t neighbor_build_step = 0;  // step of the last neighbour-list build
-  std::vector<double> x_ref, y_ref;     // positions at that build (memory order); may be empty
   // Observer state, e.g. "thermo.next_time" -> 12.5. Keys: non-empty, no '/', not "." or "..".
   std::map<std::string, double> scalars;
   std::map<std::string, std::vector<double>> arrays;

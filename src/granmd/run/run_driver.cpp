@@ -296,8 +296,8 @@ class RunDriver {
   void write_checkpoint_now() {
     CheckpointExtra extra;
     extra.config_toml = to_toml(config_);
-    const NeighborList& list = sim_->neighbor_list();
-    extra.neighbor_build_step = list.build_step;  // informative: lists are rebuilt on restart
+    // No neighbour lists: a restart rebuilds them, and forces do not depend on when they were
+    // built (neighbor_list.hpp), so the continuation is still bit for bit.
     const PairTotals& p = sim_->pair_totals();
     extra.scalars["pair_potential_energy"] = p.potential_energy;
     extra.scalars["pair_dissipated_power"] = p.dissipated_power;
