@@ -23,7 +23,6 @@ struct NeighborList {
   std::vector<std::int32_t> neighbors;
   double moved_bound = 0.0;  // bound on any particle's displacement since the build
   std::vector<std::vector<std::int32_t>> scratch;  // per-block build buffers, reused
-  std::int64_t build_step = 0;
   std::int64_t builds = 0;
 
   double list_range() const { return cutoff + skin; }

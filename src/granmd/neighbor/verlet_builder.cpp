@@ -53,7 +53,6 @@ void fill_list(const ParticleState& s, NeighborList& list, Visit visit) {
     std::copy(list.scratch[b].begin(), list.scratch[b].end(),
               list.neighbors.begin() + list.offset[b * kBlock]);
   }
-  list.build_step = s.step;
   list.moved_bound = 0.0;
   ++list.builds;
 }
