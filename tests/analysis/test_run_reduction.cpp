@@ -3,7 +3,6 @@
 // random gases, some with manufactured C(r) and S(k) of known lengths and Porod exponents.
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -279,6 +278,10 @@ TEST(RunReduction, RecoversTauThetaAndPorodOfManufacturedRun) {
   // a pure Haff curve has no t0 (alpha -> 2 never falls back through 1.25)
   EXPECT_FALSE(r.crossover.found);
   EXPECT_NE(r.crossover.reason.find("does not fall back"), std::string::npos) << r.crossover.reason;
+  // the late exponent is Haff's 2t/(t+tau) at the end of the alpha grid
+  ASSERT_TRUE(std::isfinite(r.crossover.t_alpha_end));
+  EXPECT_NEAR(r.crossover.alpha_end,
+              2 * r.crossover.t_alpha_end / (r.crossover.t_alpha_end + 20.0), 2e-3);
   // growth window: t0 not found -> [t_last / 10, t_last]
   EXPECT_EQ(r.growth_start, 10.0);
   EXPECT_EQ(r.growth_end, 100.0);
@@ -452,6 +455,9 @@ TEST(EnsembleReduction, MeansAndStandardErrorsOfKnownInputs) {
   // T0 is linear in the amplitude: its jackknife error is the standard error of the mean
   EXPECT_NEAR(r.haff.fit.tau, 20.0, 1e-6);
   EXPECT_LT(r.haff.tau_error, 1e-6);
+  // alpha does not depend on the amplitude either: jackknife errors of its max and end vanish
+  EXPECT_LT(r.crossover.alpha_max_error, 1e-9);
+  EXPECT_LT(r.crossover.alpha_end_error, 1e-9);
   EXPECT_NEAR(r.haff.fit.T0, 0.5 * sc.mean, 1e-8);
   EXPECT_NEAR(r.haff.T0_error, 0.5 * sc.standard_error, 1e-7);
   // C averaged before L: the mean of lines of slopes 1/(2 ell_k) is the line of the mean slope,
@@ -627,9 +633,10 @@ TEST(RunReduction, PostHocFromTrajectory) {
                      {"trajectory.h5", "analysis.cell_side = 0.5", "does not fit"});
 }
 
-// 60 analysis times on a 128 x 128 lattice reduce in about a second.
-TEST(RunReduction, SixtyFramesAtM128AreFast) {
-  TempDir tmp("speed");
+// 60 analysis times on a 128 x 128 lattice: every time is reduced, with a length at each.
+// (Its cost is a benchmark matter: docs/benchmarks.md, not asserted here.)
+TEST(RunReduction, SixtyFramesAtM128AreAllReduced) {
+  TempDir tmp("m128");
   SyntheticRun s;
   s.M = 128;
   s.box = 256.0;
@@ -637,13 +644,11 @@ TEST(RunReduction, SixtyFramesAtM128AreFast) {
   s.duration = 500.0;
   s.times_per_decade = 21;  // 1 .. 500: 57 times, + 0, 50 and the end
   write_run(tmp.path(), s);
-  EXPECT_GE(list_frame_files(tmp.path() / "analysis").size(), 59u);
-  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t frames = list_frame_files(tmp.path() / "analysis").size();
+  EXPECT_GE(frames, 59u);
   const RunReduction r = reduce_run_directory(tmp.path());
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("reduction of %zu analysis times at M = 128: %.3f s (read %.3f, reduce %.3f, write %.3f)\n",
-              r.times.size(), seconds, r.read_seconds, r.reduce_seconds, r.write_seconds);
-  EXPECT_LT(seconds, 5.0);
+  EXPECT_EQ(r.times.size(), frames);
+  EXPECT_TRUE(r.theta_psi.ok) << r.theta_psi.reason;
 }
 
 }  // namespace

@@ -444,6 +444,16 @@ class Reducer {
           return c.found ? c.t0 : nan;
         } catch (const InputError&) { return nan; }
       });
+      cs.alpha_max_error = jackknife_se(T_runs_, [&](std::span<const double> m) {
+        try {
+          return crossover_time(exponent_of(m), kCrossoverLevel).alpha_max;
+        } catch (const InputError&) { return nan; }
+      });
+      if (!alpha_.alpha.empty()) {
+        cs.alpha_end = alpha_.alpha.back();
+        cs.t_alpha_end = alpha_.t.back();
+        if (alpha_se_.size() == alpha_.alpha.size()) cs.alpha_end_error = alpha_se_.back();
+      }
     } else {
       cs.reason = "no local exponent: " + alpha_reason_;
     }
@@ -824,7 +834,12 @@ class Reducer {
                  "through 1.25 (the crossing on the way down), alpha from the run-averaged T(t), "
                  "least-squares slope over +-0.1 in ln t on a 0.02 grid, t0 interpolated in ln t";
     co["alpha_max"] = cs.crossover.alpha_max;
+    co["alpha_max_stderr"] = cs.alpha_max_error;
     co["t_alpha_max"] = cs.crossover.t_max;
+    co["alpha_end"] = cs.alpha_end;
+    co["alpha_end_stderr"] = cs.alpha_end_error;
+    co["t_alpha_end"] = cs.t_alpha_end;
+    co["alpha_end_definition"] = "alpha at the last point of its ln t grid (the late-time exponent)";
     co["stderr_method"] = K_ > 1 ? stderr_method() : "none (one run)";
     j["crossover"] = co;
 

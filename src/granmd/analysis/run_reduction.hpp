@@ -87,6 +87,10 @@ struct CrossoverSummary {
   std::string reason;
   Crossover crossover;          // t0, alpha_max, t_max (level 1.25)
   double t0_error = kNaN;       // jackknife over runs (K > 1)
+  double alpha_max_error = kNaN;  // jackknife over runs (K > 1)
+  double alpha_end = kNaN;      // alpha at the last point of its grid (the late-time exponent)
+  double t_alpha_end = kNaN;
+  double alpha_end_error = kNaN;  // jackknife over runs (K > 1)
 };
 
 struct GrowthSummary {
