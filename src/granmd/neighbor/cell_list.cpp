@@ -37,11 +37,4 @@ int CellList::cell_of(double x, double y) const {
   return cy * n_side_ + cx;
 }
 
-std::span<const std::int32_t> CellList::particles_in(int cx, int cy) const {
-  cx = (cx % n_side_ + n_side_) % n_side_;
-  cy = (cy % n_side_ + n_side_) % n_side_;
-  const int c = cy * n_side_ + cx;
-  return {order_.data() + start_[c], static_cast<std::size_t>(start_[c + 1] - start_[c])};
-}
-
 }  // namespace granmd

@@ -19,10 +19,6 @@ class CellList {
   int cells_per_side() const { return n_side_; }
   double cell_side() const { return side_; }
   int cell_of(double x, double y) const;
-  std::span<const std::int32_t> particles_in(int cx, int cy) const;  // periodic indices
-  std::span<const std::int32_t> particles_of(int cell) const {
-    return {order_.data() + start_[cell], static_cast<std::size_t>(start_[cell + 1] - start_[cell])};
-  }
   // The particles of a cell and its 8 periodic neighbours as runs of order(): in each of the
   // three rows the cells cx-1, cx, cx+1 are consecutive in memory, so a row is one run (two
   // at the periodic edge). Each run carries the shift (0 or +-L per axis) that brings its
