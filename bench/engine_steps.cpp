@@ -1,5 +1,6 @@
 // Engine throughput without I/O: particle-steps per second of the time step alone.
-//   engine_steps N SIGMA MU WARMUP_STEPS TIMED_STEPS [SPEED]
+//   engine_steps N SIGMA MU WARMUP_STEPS TIMED_STEPS [SPEED] [INTERLEAVE]
+// INTERLEAVE (default 1): 0 runs the separate drift and force passes (the reference).
 // The whole-run benchmarks (bench/compare_lammps.sh, bench/scaling.sh) measure `granmd run`; this one
 // isolates the loop for profiling (valgrind --tool=callgrind, perf).
 #include <omp.h>
@@ -15,7 +16,7 @@
 int main(int argc, char** argv) {
   using namespace granmd;
   if (argc < 6) {
-    std::fprintf(stderr, "usage: %s N SIGMA MU WARMUP_STEPS TIMED_STEPS [SPEED]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s N SIGMA MU WARMUP_STEPS TIMED_STEPS [SPEED] [INTERLEAVE]\n", argv[0]);
     return 2;
   }
   const long n = std::atol(argv[1]);
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   const long warmup = std::atol(argv[4]), timed = std::atol(argv[5]);
   const double speed = argc > 6 ? std::atof(argv[6]) : 1.0;
   SimulationSetup setup;
+  setup.interleave = argc > 7 ? std::atoi(argv[7]) != 0 : true;
   setup.forces.mu = mu;
   setup.forces.dt = 5e-4;
   Simulation sim(random_initial_state(n, std::sqrt(n / sigma), 1.1, speed, 1), setup);

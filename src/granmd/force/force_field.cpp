@@ -14,16 +14,9 @@ FrictionLaw parse_friction_law(const std::string& name) {
 
 PairTotals ForceField::compute(ParticleState& s, const ContactList& list,
                               PairWorkspace& ws) const {
-  if (!friction_on || mu == 0.0) return compute_pair_forces(s, list, potential, NoFriction{}, dt, ws);
-  switch (law) {
-    case FrictionLaw::paper:
-      return compute_pair_forces(s, list, potential, PaperFriction{mu}, dt, ws);
-    case FrictionLaw::smooth:
-      return compute_pair_forces(s, list, potential, SmoothFriction{mu, epsilon * epsilon}, dt, ws);
-    case FrictionLaw::capped:
-    default:
-      return compute_pair_forces(s, list, potential, CappedFriction{mu, 0.5 / dt}, dt, ws);
-  }
+  return with_friction([&](const auto& friction) {
+    return compute_pair_forces(s, list, potential, friction, dt, ws);
+  });
 }
 
 }  // namespace granmd

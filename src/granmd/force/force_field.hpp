@@ -21,6 +21,19 @@ struct ForceField {
   bool friction_on = true;  // off during the elastic relaxation stage
 
   PairTotals compute(ParticleState& s, const ContactList& contacts, PairWorkspace& ws) const;
+
+  // Calls f(evaluator) with the friction evaluator of this law (NoFriction when off), so a
+  // caller's loop is compiled once per law.
+  template <class F>
+  decltype(auto) with_friction(F&& f) const {
+    if (!friction_on || mu == 0.0) return f(NoFriction{});
+    switch (law) {
+      case FrictionLaw::paper: return f(PaperFriction{mu});
+      case FrictionLaw::smooth: return f(SmoothFriction{mu, epsilon * epsilon});
+      case FrictionLaw::capped:
+      default: return f(CappedFriction{mu, 0.5 / dt});
+    }
+  }
 };
 
 }  // namespace granmd

@@ -25,6 +25,10 @@
 // Accumulating these (run/simulation.cpp) makes KE + PE + W conserved up to the conservative
 // integrator's own O(dt^2) error, whatever the friction law. Only particles with friction
 // enter the sum; they are collected per block in the workspace.
+//
+// The loop is written once, for one block of particles (pair_forces_block); the whole-state
+// pass (compute_pair_forces) and the pass interleaved with the drift
+// (run/interleaved_step.hpp) both call it and reduce the block totals in block order.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -45,6 +49,7 @@ struct PairTotals {
   double opening_work = 0.0;      // friction work of the next opening half kick
   double virial = 0.0;            // sum over pairs of r |F_n| (for the pressure)
   std::int64_t contacts = 0;      // pairs with r < R2
+  double max_force2 = 0.0;         // largest |F_i|^2: bounds the next drift's speed (simulation.cpp)
   // First broken pair, if any (bad_i < 0: none).
   std::int64_t bad_i = -1, bad_j = -1;
   double bad_r = 0.0;
@@ -58,17 +63,21 @@ struct PairWorkspace {
   };
   std::vector<PairTotals> blocks;
   std::vector<std::vector<Frictional>> frictional;  // per block
+
+  void prepare(std::size_t n_blocks) {
+    blocks.assign(n_blocks, PairTotals{});
+    frictional.resize(n_blocks);
+  }
 };
 
+// Forces on the particles of contact block b (all of them written, zero without contacts),
+// with the block's totals. Reads positions and velocities of the block and of its partners
+// (ContactList::j_min .. j_max), writes forces of the block only.
 template <class Friction>
-PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
-                               const ShellPotential& pot, const Friction& friction,
-                               double dt, PairWorkspace& ws) {
+PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList& contacts,
+                             const ShellPotential& pot, const Friction& friction, double dt,
+                             std::vector<PairWorkspace::Frictional>& frictional) {
   const std::size_t n = s.size();
-  const std::size_t n_blocks = contacts.blocks();
-  ws.blocks.assign(n_blocks, PairTotals{});
-  ws.frictional.resize(n_blocks);
-  std::vector<PairTotals>& blocks = ws.blocks;
   const double r1 = pot.r1;
   const double cut2 = pot.r2 * pot.r2;
   const double* __restrict x = s.x.data();
@@ -79,71 +88,72 @@ PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
   double* __restrict fy = s.fy.data();
   const Box box = s.box;
 
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::size_t b = 0; b < n_blocks; ++b) {
-    PairTotals t;
-    auto& frictional = ws.frictional[b];
-    frictional.clear();
-    const std::size_t begin = b * ContactList::kBlock;
-    const std::size_t end = std::min(n, begin + ContactList::kBlock);
-    std::fill(fx + begin, fx + end, 0.0);
-    std::fill(fy + begin, fy + end, 0.0);
-    const std::vector<std::int32_t>& pi = contacts.i[b];
-    const std::vector<std::int32_t>& pj = contacts.j[b];
-    const std::size_t pairs = pi.size();
-    std::size_t p = 0;
-    while (p < pairs) {  // one group of pairs per particle i
-      const std::int32_t i = pi[p];
-      double fxi = 0.0, fyi = 0.0;
-      [[maybe_unused]] double ffx = 0.0, ffy = 0.0;  // the friction part
-      for (; p < pairs && pi[p] == i; ++p) {
-        const std::int32_t j = pj[p];
-        const double dx = box.minimum_image(x[i] - x[j]);
-        const double dy = box.minimum_image(y[i] - y[j]);
-        const double r2 = dx * dx + dy * dy;
-        if (!(r2 < cut2)) continue;
-        const double r = std::sqrt(r2);
-        if (!(r > r1)) {
-          if (t.bad_i < 0) { t.bad_i = i; t.bad_j = j; t.bad_r = r; }
-          continue;
-        }
-        const ShellPotential::Result e = pot.evaluate(r);
-        const double fn_over_r = e.force / r;
-        fxi += fn_over_r * dx;
-        fyi += fn_over_r * dy;
-        t.potential_energy += 0.5 * e.energy;
-        t.virial += 0.5 * e.force * r;
-        ++t.contacts;
-        if constexpr (Friction::active) {
-          const double gx = vx[i] - vx[j];
-          const double gy = vy[i] - vy[j];
-          const double g2 = gx * gx + gy * gy;
-          const double sc = friction.scale(e.force, g2);
-          ffx -= sc * gx;
-          ffy -= sc * gy;
-          t.dissipated_power += 0.5 * sc * g2;
-        }
+  PairTotals t;
+  frictional.clear();
+  const std::size_t begin = b * ContactList::kBlock;
+  const std::size_t end = std::min(n, begin + ContactList::kBlock);
+  std::fill(fx + begin, fx + end, 0.0);
+  std::fill(fy + begin, fy + end, 0.0);
+  const std::int32_t* __restrict pi = contacts.i[b].data();
+  const std::int32_t* __restrict pj = contacts.j[b].data();
+  const std::size_t pairs = contacts.i[b].size();
+  std::size_t p = 0;
+  while (p < pairs) {  // one group of pairs per particle i
+    const std::int32_t i = pi[p];
+    double fxi = 0.0, fyi = 0.0;
+    [[maybe_unused]] double ffx = 0.0, ffy = 0.0;  // the friction part
+    for (; p < pairs && pi[p] == i; ++p) {
+      const std::int32_t j = pj[p];
+      const double dx = box.minimum_image(x[i] - x[j]);
+      const double dy = box.minimum_image(y[i] - y[j]);
+      const double r2 = dx * dx + dy * dy;
+      if (!(r2 < cut2)) continue;
+      const double r = std::sqrt(r2);
+      if (!(r > r1)) {
+        if (t.bad_i < 0) { t.bad_i = i; t.bad_j = j; t.bad_r = r; }
+        continue;
       }
+      const ShellPotential::Result e = pot.evaluate(r);
+      const double fn_over_r = e.force / r;
+      fxi += fn_over_r * dx;
+      fyi += fn_over_r * dy;
+      t.potential_energy += 0.5 * e.energy;
+      t.virial += 0.5 * e.force * r;
+      ++t.contacts;
       if constexpr (Friction::active) {
-        fxi += ffx;
-        fyi += ffy;
-        if (ffx != 0.0 || ffy != 0.0) frictional.push_back({i, ffx, ffy});
+        const double gx = vx[i] - vx[j];
+        const double gy = vy[i] - vy[j];
+        const double g2 = gx * gx + gy * gy;
+        const double sc = friction.scale(e.force, g2);
+        ffx -= sc * gx;
+        ffy -= sc * gy;
+        t.dissipated_power += 0.5 * sc * g2;
       }
-      fx[i] = fxi;
-      fy[i] = fyi;
     }
-    // The friction work of the two half kicks this force will drive (expressions identical to
-    // the kicks', so v_full and v_half' here are the velocities the kicks will produce).
-    const double h = 0.5 * dt;
-    for (const auto& f : frictional) {
-      const double ux = vx[f.i] + h * fx[f.i], uy = vy[f.i] + h * fy[f.i];  // v_full
-      const double wx = ux + h * fx[f.i], wy = uy + h * fy[f.i];           // v_half'
-      t.closing_work -= h * 0.5 * (f.fx * (vx[f.i] + ux) + f.fy * (vy[f.i] + uy));
-      t.opening_work -= h * 0.5 * (f.fx * (ux + wx) + f.fy * (uy + wy));
+    if constexpr (Friction::active) {
+      fxi += ffx;
+      fyi += ffy;
+      if (ffx != 0.0 || ffy != 0.0) frictional.push_back({i, ffx, ffy});
     }
-    blocks[b] = t;
+    fx[i] = fxi;
+    fy[i] = fyi;
+    t.max_force2 = std::max(t.max_force2, fxi * fxi + fyi * fyi);
   }
+  // The friction work of the two half kicks this force will drive (expressions identical to
+  // the kicks', so v_full and v_half' here are the velocities the kicks will produce).
+  const double h = 0.5 * dt;
+  for (const auto& f : frictional) {
+    const double ux = vx[f.i] + h * fx[f.i], uy = vy[f.i] + h * fy[f.i];  // v_full
+    const double wx = ux + h * fx[f.i], wy = uy + h * fy[f.i];           // v_half'
+    t.closing_work -= h * 0.5 * (f.fx * (vx[f.i] + ux) + f.fy * (vy[f.i] + uy));
+    t.opening_work -= h * 0.5 * (f.fx * (ux + wx) + f.fy * (uy + wy));
+  }
+  return t;
+}
 
+// Block totals added in block order: independent of the thread count and of the order in
+// which the blocks were computed.
+inline PairTotals sum_block_totals(const std::vector<PairTotals>& blocks) {
   PairTotals total;
   for (const PairTotals& t : blocks) {
     total.potential_energy += t.potential_energy;
@@ -152,12 +162,27 @@ PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
     total.opening_work += t.opening_work;
     total.virial += t.virial;
     total.contacts += t.contacts;
+    total.max_force2 = std::max(total.max_force2, t.max_force2);
     if (total.bad_i < 0 && t.bad_i >= 0) {
       total.bad_i = t.bad_i; total.bad_j = t.bad_j; total.bad_r = t.bad_r;
     }
   }
   total.contacts /= 2;  // each pair was seen from both sides
   return total;
+}
+
+// Forces on every particle: all blocks, in parallel.
+template <class Friction>
+PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
+                               const ShellPotential& pot, const Friction& friction,
+                               double dt, PairWorkspace& ws) {
+  const std::size_t n_blocks = contacts.blocks();
+  ws.prepare(n_blocks);
+#pragma omp parallel for schedule(static) if (s.size() > kParallelMin)
+  for (std::size_t b = 0; b < n_blocks; ++b) {
+    ws.blocks[b] = pair_forces_block(b, s, contacts, pot, friction, dt, ws.frictional[b]);
+  }
+  return sum_block_totals(ws.blocks);
 }
 
 }  // namespace granmd

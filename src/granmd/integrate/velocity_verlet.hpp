@@ -36,13 +36,18 @@ inline void half_kick(ParticleState& s, double dt) {
 struct DriftStats {
   double max_speed2 = 0.0;  // largest |v|^2 used in the drift
   bool finite = true;       // every new position is finite
+
+  void merge(const DriftStats& o) {
+    max_speed2 = std::max(max_speed2, o.max_speed2);
+    finite = finite && o.finite;
+  }
 };
 
-// `half_kicks` (1 or 2) half kicks, then the drift; returns what the neighbour list and the
-// broken-state check need.
-inline DriftStats kick_drift(ParticleState& s, double dt, int half_kicks) {
+// `half_kicks` (1 or 2) half kicks, then the drift, for particles [begin, end); returns what
+// the neighbour list and the broken-state check need.
+inline DriftStats kick_drift_range(ParticleState& s, double dt, int half_kicks,
+                                   std::size_t begin, std::size_t end) {
   const double h = 0.5 * dt;
-  const std::size_t n = s.size();
   double* __restrict x = s.x.data();
   double* __restrict y = s.y.data();
   double* __restrict vx = s.vx.data();
@@ -53,8 +58,7 @@ inline DriftStats kick_drift(ParticleState& s, double dt, int half_kicks) {
   double max_speed2 = 0.0;
   bool finite = true;
   const bool twice = half_kicks == 2;
-#pragma omp parallel for schedule(static) reduction(max : max_speed2) reduction(&& : finite) if (n > kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     double ux = vx[i] + h * fx[i];
     double uy = vy[i] + h * fy[i];
     if (twice) {
@@ -71,6 +75,41 @@ inline DriftStats kick_drift(ParticleState& s, double dt, int half_kicks) {
     max_speed2 = std::max(max_speed2, ux * ux + uy * uy);
   }
   return {max_speed2, finite};
+}
+
+// The same over all particles, in parallel (max and && do not depend on the order).
+inline DriftStats kick_drift(ParticleState& s, double dt, int half_kicks) {
+  const std::size_t n = s.size();
+  const std::size_t n_chunks = (n + kSumBlock - 1) / kSumBlock;
+  double max_speed2 = 0.0;
+  bool finite = true;
+#pragma omp parallel for schedule(static) reduction(max : max_speed2) reduction(&& : finite) if (n > kParallelMin)
+  for (std::size_t c = 0; c < n_chunks; ++c) {
+    const DriftStats d =
+        kick_drift_range(s, dt, half_kicks, c * kSumBlock, std::min(n, (c + 1) * kSumBlock));
+    max_speed2 = std::max(max_speed2, d.max_speed2);
+    finite = finite && d.finite;
+  }
+  return {max_speed2, finite};
+}
+
+// Largest |v + F dt/2|^2: the speed of the drift that follows one half kick from a
+// synchronized state (full-step velocities), by the kick's own expression.
+inline double next_drift_speed2_from_full_step(const ParticleState& s, double dt) {
+  const double h = 0.5 * dt;
+  const std::size_t n = s.size();
+  const double* __restrict vx = s.vx.data();
+  const double* __restrict vy = s.vy.data();
+  const double* __restrict fx = s.fx.data();
+  const double* __restrict fy = s.fy.data();
+  double m = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : m) if (n > kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ux = vx[i] + h * fx[i];
+    const double uy = vy[i] + h * fy[i];
+    m = std::max(m, ux * ux + uy * uy);
+  }
+  return m;
 }
 
 }  // namespace granmd

@@ -11,6 +11,8 @@ void build_contact_list(const ParticleState& s, const NeighborList& outer, Conta
   const std::size_t n_blocks = (n + ContactList::kBlock - 1) / ContactList::kBlock;
   inner.i.resize(n_blocks);
   inner.j.resize(n_blocks);
+  inner.j_min.resize(n_blocks);
+  inner.j_max.resize(n_blocks);
   const double range2 = inner.range * inner.range;
   const Box box = s.box;
   const double* __restrict x = s.x.data();
@@ -21,8 +23,10 @@ void build_contact_list(const ParticleState& s, const NeighborList& outer, Conta
     auto& bj = inner.j[b];
     bi.clear();
     bj.clear();
+    const std::size_t begin = b * ContactList::kBlock;
     const std::size_t end = std::min(n, (b + 1) * ContactList::kBlock);
-    for (std::size_t i = b * ContactList::kBlock; i < end; ++i) {
+    auto lo = static_cast<std::int32_t>(begin), hi = static_cast<std::int32_t>(end - 1);
+    for (std::size_t i = begin; i < end; ++i) {
       const std::int32_t* nb = outer.of(i);
       const int count = outer.count(i);
       for (int k = 0; k < count; ++k) {
@@ -32,9 +36,13 @@ void build_contact_list(const ParticleState& s, const NeighborList& outer, Conta
         if (dx * dx + dy * dy < range2) {
           bi.push_back(static_cast<std::int32_t>(i));
           bj.push_back(j);
+          lo = std::min(lo, j);
+          hi = std::max(hi, j);
         }
       }
     }
+    inner.j_min[b] = lo;
+    inner.j_max[b] = hi;
   }
   inner.moved_bound = 0.0;
   ++inner.builds;

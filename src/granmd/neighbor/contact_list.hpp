@@ -23,6 +23,10 @@ struct ContactList {
   double range = 0.0;                          // cutoff + contact_skin
   double contact_skin = 0.0;
   std::vector<std::vector<std::int32_t>> i, j; // per block: pairs (i, j)
+  // Per block: the lowest and highest particle index the block's force reads (its own
+  // particles and its partners): what must have drifted before the block's forces can be
+  // computed in the interleaved step (run/interleave_schedule.hpp).
+  std::vector<std::int32_t> j_min, j_max;
   double moved_bound = 0.0;
   std::int64_t builds = 0;
 

@@ -2,13 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
+
+#include <omp.h>
 
 #include <fmt/format.h>
 
 #include "granmd/core/error.hpp"
 #include "granmd/integrate/velocity_verlet.hpp"
 #include "granmd/neighbor/verlet_builder.hpp"
+#include "granmd/run/interleaved_step.hpp"
 
 namespace granmd {
 
@@ -26,19 +30,75 @@ Simulation::Simulation(ParticleState state, SimulationSetup setup, bool forces_v
 }
 
 void Simulation::advance(std::int64_t steps) {
-  for (std::int64_t k = 0; k < steps; ++k) one_step(/*closing_kick_pending=*/k > 0);
-  if (steps > 0) {
-    ScopedTimer timer(timers_, Activity::integration);
-    half_kick(state_, setup_.forces.dt);  // the last closing kick: full-step velocities
-  }
-}
-
-// One step without its closing half kick (applied by the next step's pass or by advance()).
-void Simulation::one_step(bool closing_kick_pending) {
+  if (steps <= 0) return;
   const double dt = setup_.forces.dt;
   {
     ScopedTimer timer(timers_, Activity::integration);
-    const DriftStats drift = kick_drift(state_, dt, closing_kick_pending ? 2 : 1);
+    next_drift_speed_bound_ = std::sqrt(next_drift_speed2_from_full_step(state_, dt));
+  }
+  for (std::int64_t k = 0; k < steps; ++k) {
+    const bool closing_kick_pending = k > 0;
+    // A step may interleave drift and forces when it neither sorts nor can invalidate the
+    // contact list. The test uses a bound on the coming drift's speed; when it fails the
+    // separate passes run, which make the exact test after the drift. Both paths produce the
+    // same bits, so the bound only chooses the faster one.
+    const bool sorts = setup_.sort_every > 0 && (state_.step + 1) % setup_.sort_every == 0;
+    const bool stays_valid =
+        contacts_.moved_bound + next_drift_speed_bound_ * dt <= 0.5 * contacts_.contact_skin;
+    const double speed2 = (setup_.interleave && !sorts && stays_valid)
+                              ? interleaved_step(closing_kick_pending)
+                              : one_step(closing_kick_pending);
+    // |v + F dt/2 + F dt/2| <= |v| + dt |F|; the factor covers the rounding of the kicks.
+    next_drift_speed_bound_ =
+        (std::sqrt(speed2) + dt * std::sqrt(totals_.max_force2)) * (1.0 + 1e-9);
+  }
+  ScopedTimer timer(timers_, Activity::integration);
+  half_kick(state_, setup_.forces.dt);  // the last closing kick: full-step velocities
+}
+
+// The same step as one_step() in one interleaved pass (run/interleaved_step.hpp).
+double Simulation::interleaved_step(bool closing_kick_pending) {
+  const double dt = setup_.forces.dt;
+  const double start = omp_get_wtime();
+  const int threads = state_.size() > kParallelMin ? omp_get_max_threads() : 1;
+  if (!schedule_.matches(contacts_, state_.size(), threads)) {
+    build_interleave_schedule(contacts_, state_.size(), threads, schedule_);
+  }
+  state_.dissipated += totals_.opening_work;  // the friction work of the opening half kick
+  const InterleavedResult r = setup_.forces.with_friction([&](const auto& friction) {
+    return granmd::interleaved_step(state_, contacts_, schedule_, setup_.forces.potential,
+                                    friction, dt, closing_kick_pending ? 2 : 1, workspace_);
+  });
+  totals_ = r.totals;
+  ++interleaved_steps_;
+  ++state_.step;
+  state_.time = static_cast<double>(state_.step) * dt;
+  if (!r.drift.finite) fail_non_finite();
+  const double moved = std::sqrt(r.drift.max_speed2) * dt;
+  list_.moved_bound += moved;
+  contacts_.moved_bound += moved;
+  if (!contacts_.valid()) {
+    throw std::logic_error("interleaved step: the contact list went invalid during the drift");
+  }
+  // The wall time, split between the two parts as thread 0 spent it.
+  const double wall = omp_get_wtime() - start;
+  const double parts = r.drift_seconds + r.force_seconds;
+  const double drift_share = parts > 0.0 ? r.drift_seconds / parts : 0.5;
+  timers_.add(Activity::integration, wall * drift_share);
+  timers_.add(Activity::forces, wall * (1.0 - drift_share));
+  check_pair_totals();
+  state_.dissipated += totals_.closing_work;  // the closing half kick's, applied next
+  return r.drift.max_speed2;
+}
+
+// One step without its closing half kick (applied by the next step's pass or by advance()).
+// Returns the largest |v|^2 of its drift.
+double Simulation::one_step(bool closing_kick_pending) {
+  const double dt = setup_.forces.dt;
+  DriftStats drift;
+  {
+    ScopedTimer timer(timers_, Activity::integration);
+    drift = kick_drift(state_, dt, closing_kick_pending ? 2 : 1);
     state_.dissipated += totals_.opening_work;  // the friction work of the opening half kick
     ++state_.step;
     state_.time = static_cast<double>(state_.step) * dt;  // exact, no accumulated rounding
@@ -58,6 +118,7 @@ void Simulation::one_step(bool closing_kick_pending) {
   }
   compute_forces();
   state_.dissipated += totals_.closing_work;  // the closing half kick's, applied next
+  return drift.max_speed2;
 }
 
 // On a synchronized state (full-step velocities) the next half kick starts from v itself,
@@ -82,8 +143,14 @@ void Simulation::rebuild_contacts() {
 }
 
 void Simulation::compute_forces() {
-  ScopedTimer timer(timers_, Activity::forces);
-  totals_ = setup_.forces.compute(state_, contacts_, workspace_);
+  {
+    ScopedTimer timer(timers_, Activity::forces);
+    totals_ = setup_.forces.compute(state_, contacts_, workspace_);
+  }
+  check_pair_totals();
+}
+
+void Simulation::check_pair_totals() const {
   if (totals_.bad_i < 0) return;
   const auto i = static_cast<std::size_t>(totals_.bad_i);
   const auto j = static_cast<std::size_t>(totals_.bad_j);

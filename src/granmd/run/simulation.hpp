@@ -11,6 +11,7 @@
 #include "granmd/neighbor/contact_list.hpp"
 #include "granmd/neighbor/neighbor_list.hpp"
 #include "granmd/observe/thermo.hpp"
+#include "granmd/run/interleave_schedule.hpp"
 #include "granmd/run/timers.hpp"
 
 namespace granmd {
@@ -20,6 +21,10 @@ struct SimulationSetup {
   double skin = 0.3;          // outer Verlet skin (cell-list build)
   double contact_skin = 0.05; // inner skin (contact list, rebuilt from the outer list)
   std::int64_t sort_every = 2000;  // steps between spatial sorts of particle memory (0 = never)
+  // Interleave the drift and the force pass block by block when the lists stay valid through
+  // the step (run/interleave_schedule.hpp): same bits, less memory traffic. Off: the separate
+  // passes, the reference the interleaved step is tested against.
+  bool interleave = true;
 };
 
 class Simulation {
@@ -41,6 +46,7 @@ class Simulation {
   const ContactList& contact_list() const { return contacts_; }
   Thermo thermo() const { return measure_thermo(state_, totals_); }
   Timers& timers() { return timers_; }
+  std::int64_t interleaved_steps() const { return interleaved_steps_; }  // steps in one pass
   double dt() const { return setup_.forces.dt; }
   void set_friction(bool on) { setup_.forces.friction_on = on; }
 
@@ -48,11 +54,13 @@ class Simulation {
   void recompute_forces();
 
  private:
-  void one_step(bool closing_kick_pending);
+  double one_step(bool closing_kick_pending);          // returns the drift's max |v|^2
+  double interleaved_step(bool closing_kick_pending);  // the same, interleaved
   void rebuild_list();      // outer, then inner
   void rebuild_contacts();  // inner only (or both when the outer list has moved too far)
   void sort_particles();
   void compute_forces();
+  void check_pair_totals() const;
   [[noreturn]] void fail_non_finite() const;
 
   ParticleState state_;
@@ -62,6 +70,9 @@ class Simulation {
   CellList cells_;
   PairTotals totals_;
   PairWorkspace workspace_;
+  InterleaveSchedule schedule_;
+  std::int64_t interleaved_steps_ = 0;
+  double next_drift_speed_bound_ = 0.0;  // >= the next drift's max |v| (inside advance())
   Timers timers_;
 };
 

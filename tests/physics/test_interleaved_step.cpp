@@ -1,0 +1,147 @@
+// The interleaved step (drift and forces block by block, run/interleaved_step.hpp) is a fast
+// path: it must give the bits of the separate passes (the reference), for every friction law
+// and thread count, through contact-list rebuilds, outer-list rebuilds and sorts.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <set>
+
+#include "engine_fixtures.hpp"
+#include "granmd/run/interleave_schedule.hpp"
+
+namespace granmd {
+namespace {
+
+using testing::gas;
+using testing::setup_with;
+
+struct Outcome {
+  ParticleState state;
+  PairTotals totals;
+  std::int64_t interleaved = 0, contact_builds = 0, list_builds = 0;
+};
+
+Outcome run(const char* law, bool interleave, int threads, std::int64_t chunks) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  SimulationSetup setup = setup_with(0.1, 5e-4, law, 300);
+  setup.interleave = interleave;
+  // 12000 disks: 6 contact blocks, above the size at which loops go parallel.
+  Simulation sim(gas(12000, 0.3, 41, 2.0), setup);
+  for (std::int64_t c = 0; c < chunks; ++c) sim.advance(250);  // kicks fused within a chunk
+  omp_set_num_threads(before);
+  return {sim.state(), sim.pair_totals(), sim.interleaved_steps(),
+          sim.contact_list().builds, sim.neighbor_list().builds};
+}
+
+void expect_same_bits(const Outcome& a, const Outcome& b) {
+  EXPECT_EQ(a.state.step, b.state.step);
+  EXPECT_EQ(a.state.id, b.state.id);
+  EXPECT_EQ(a.state.x, b.state.x);
+  EXPECT_EQ(a.state.y, b.state.y);
+  EXPECT_EQ(a.state.vx, b.state.vx);
+  EXPECT_EQ(a.state.vy, b.state.vy);
+  EXPECT_EQ(a.state.fx, b.state.fx);
+  EXPECT_EQ(a.state.fy, b.state.fy);
+  EXPECT_EQ(a.state.dissipated, b.state.dissipated);
+  EXPECT_EQ(a.totals.potential_energy, b.totals.potential_energy);
+  EXPECT_EQ(a.totals.virial, b.totals.virial);
+  EXPECT_EQ(a.totals.contacts, b.totals.contacts);
+  EXPECT_EQ(a.contact_builds, b.contact_builds);
+  EXPECT_EQ(a.list_builds, b.list_builds);
+}
+
+class InterleavedStep : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(InterleavedStep, SameBitsAsSeparatePasses) {
+  const Outcome reference = run(GetParam(), /*interleave=*/false, 1, 4);
+  ASSERT_EQ(reference.interleaved, 0);
+  ASSERT_GT(reference.state.dissipated, 0.0);
+  ASSERT_GT(reference.contact_builds, 20);  // the interleaved path must meet rebuilds ...
+  ASSERT_GT(reference.list_builds, 4);      // ... of both lists, and sorts (every 300 steps)
+  for (int threads : {1, 2, 3}) {
+    SCOPED_TRACE(threads);
+    const Outcome fast = run(GetParam(), /*interleave=*/true, threads, 4);
+    // Most steps take the interleaved path; the others rebuild or sort.
+    EXPECT_GT(fast.interleaved, 1000 * 6 / 10);
+    expect_same_bits(reference, fast);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, InterleavedStep, ::testing::Values("cap", "none", "smooth"));
+
+TEST(InterleavedStep, ElasticSameBitsAsSeparatePasses) {
+  // mu = 0 takes the NoFriction evaluator.
+  auto go = [](bool interleave) {
+    SimulationSetup setup = setup_with(0.0, 5e-4, "cap", 300);
+    setup.interleave = interleave;
+    Simulation sim(gas(9000, 0.3, 42, 2.0), setup);
+    sim.advance(600);
+    return sim.state();
+  };
+  const ParticleState a = go(false), b = go(true);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.fy, b.fy);
+}
+
+// The schedule itself: every block's forces are computed exactly once, by the thread that
+// drifts it, and never before all the particles they read have drifted.
+TEST(InterleaveSchedule, ComputesEveryBlockOnceAfterItsPartnersDrifted) {
+  ParticleState s = gas(40000, 0.3, 43, 1.0);
+  SimulationSetup setup = setup_with(0.1, 5e-4, "cap", 300);
+  Simulation sim(s, setup);
+  sim.advance(50);
+  const ContactList& c = sim.contact_list();
+  const std::size_t n = sim.state().size();
+  const auto block = static_cast<std::int32_t>(ContactList::kBlock);
+  for (int threads : {1, 2, 3, 7}) {
+    SCOPED_TRACE(threads);
+    InterleaveSchedule sched;
+    build_interleave_schedule(c, n, threads, sched);
+    ASSERT_EQ(sched.first_block.front(), 0);
+    ASSERT_EQ(sched.first_block.back(), static_cast<std::int32_t>(c.blocks()));
+    std::multiset<std::int32_t> seen;
+    std::size_t deferred = 0;
+    for (int t = 0; t < threads; ++t) {
+      const std::int32_t b0 = sched.first_block[t], b1 = sched.first_block[t + 1];
+      const std::int32_t p0 = b0 * block, p1 = std::min<std::int32_t>(b1 * block, n);
+      std::int32_t last_after = -1;
+      for (const auto& r : sched.local[t]) {
+        seen.insert(r.force);
+        EXPECT_GE(r.force, b0);
+        EXPECT_LT(r.force, b1);
+        EXPECT_GE(r.after_drift, last_after);  // in drift order
+        last_after = r.after_drift;
+        EXPECT_LT(r.after_drift, b1);
+        // everything the block reads has drifted by then, and lies in this thread's range
+        EXPECT_GE(c.j_min[r.force], p0);
+        EXPECT_LT(c.j_max[r.force], std::min<std::int32_t>((r.after_drift + 1) * block, p1));
+        EXPECT_GE(r.after_drift, r.force);
+      }
+      for (const std::int32_t b : sched.deferred[t]) {
+        seen.insert(b);
+        EXPECT_GE(b, b0);
+        EXPECT_LT(b, b1);
+        ++deferred;
+      }
+    }
+    ASSERT_EQ(seen.size(), c.blocks());
+    for (std::int32_t b = 0; b < static_cast<std::int32_t>(c.blocks()); ++b) {
+      EXPECT_EQ(seen.count(b), 1u) << "block " << b;
+    }
+    // The first block has partners in the last rows (periodic wrap): it waits for the last
+    // drift (one thread) or for the barrier.
+    ASSERT_GE(c.j_max[0], static_cast<std::int32_t>(n) - block);
+    if (threads == 1) {
+      EXPECT_EQ(deferred, 0u);
+      EXPECT_EQ(sched.local[0].back().after_drift, static_cast<std::int32_t>(c.blocks()) - 1);
+    } else {
+      EXPECT_GE(deferred, 1u);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace granmd
