@@ -10,7 +10,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # -O3 without -ffast-math: the physics tests and the bit-for-bit reproducibility rely on
 # IEEE semantics (no reassociation, no FMA contraction across thread layouts).
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=x86-64-v2 -ffp-contract=off")
+# -fno-trapping-math changes no value (we never test floating-point exception flags); it lets
+# the compiler compute both arms of a select, which the vectorised drift loop needs.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=x86-64-v2 -ffp-contract=off -fno-trapping-math")
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_package(OpenMP REQUIRED)

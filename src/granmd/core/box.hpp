@@ -19,7 +19,10 @@ struct Box {
   // Position folded back into [0, L).
   double wrap(double x) const {
     x -= length * std::floor(x * inv_length);
-    return x >= length ? x - length : x;  // guard the x = -tiny case that floors to L
+    // Guard the x = -tiny case that floors to L. Both values are computed and one selected:
+    // no conditional arithmetic, so the drift loop vectorises.
+    const double folded = x - length;
+    return x >= length ? folded : x;
   }
 };
 

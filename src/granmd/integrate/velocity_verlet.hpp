@@ -43,10 +43,9 @@ struct DriftStats {
   }
 };
 
-// `half_kicks` (1 or 2) half kicks, then the drift, for particles [begin, end); returns what
-// the neighbour list and the broken-state check need.
-inline DriftStats kick_drift_range(ParticleState& s, double dt, int half_kicks,
-                                   std::size_t begin, std::size_t end) {
+namespace detail {
+template <bool kTwice>
+DriftStats kick_drift_range(ParticleState& s, double dt, std::size_t begin, std::size_t end) {
   const double h = 0.5 * dt;
   double* __restrict x = s.x.data();
   double* __restrict y = s.y.data();
@@ -56,12 +55,15 @@ inline DriftStats kick_drift_range(ParticleState& s, double dt, int half_kicks,
   const double* __restrict fy = s.fy.data();
   const Box box = s.box;
   double max_speed2 = 0.0;
-  bool finite = true;
-  const bool twice = half_kicks == 2;
+  double poison = 0.0;  // sum of (p - p) over new positions: 0, or NaN if one is not finite
+  // Vectorised: the reductions (max of non-negative numbers, a sum of zeros) do not depend on
+  // the order, and each particle's arithmetic is the scalar one (no contraction:
+  // -ffp-contract=off), so the bits are those of a plain loop.
+#pragma omp simd reduction(max : max_speed2) reduction(+ : poison)
   for (std::size_t i = begin; i < end; ++i) {
     double ux = vx[i] + h * fx[i];
     double uy = vy[i] + h * fy[i];
-    if (twice) {
+    if constexpr (kTwice) {
       ux = ux + h * fx[i];
       uy = uy + h * fy[i];
     }
@@ -69,12 +71,22 @@ inline DriftStats kick_drift_range(ParticleState& s, double dt, int half_kicks,
     vy[i] = uy;
     const double nx = x[i] + ux * dt;
     const double ny = y[i] + uy * dt;
-    finite = finite && std::isfinite(nx) && std::isfinite(ny);
+    poison += (nx - nx) + (ny - ny);
     x[i] = box.wrap(nx);
     y[i] = box.wrap(ny);
-    max_speed2 = std::max(max_speed2, ux * ux + uy * uy);
+    const double u2 = ux * ux + uy * uy;
+    max_speed2 = max_speed2 < u2 ? u2 : max_speed2;
   }
-  return {max_speed2, finite};
+  return {max_speed2, poison == 0.0};
+}
+}  // namespace detail
+
+// `half_kicks` (1 or 2) half kicks, then the drift, for particles [begin, end); returns what
+// the neighbour list and the broken-state check need.
+inline DriftStats kick_drift_range(ParticleState& s, double dt, int half_kicks,
+                                   std::size_t begin, std::size_t end) {
+  return half_kicks == 2 ? detail::kick_drift_range<true>(s, dt, begin, end)
+                         : detail::kick_drift_range<false>(s, dt, begin, end);
 }
 
 // The same over all particles, in parallel (max and && do not depend on the order).
