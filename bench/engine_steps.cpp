@@ -1,6 +1,7 @@
 // Engine throughput without I/O: particle-steps per second of the time step alone.
-//   engine_steps N SIGMA MU WARMUP_STEPS TIMED_STEPS [SPEED] [INTERLEAVE]
+//   engine_steps N SIGMA MU WARMUP_STEPS TIMED_STEPS [SPEED] [INTERLEAVE] [CONTACT_SKIN]
 // INTERLEAVE (default 1): 0 runs the separate drift and force passes (the reference).
+// CONTACT_SKIN (default: SimulationSetup's): the inner list's skin (changes no bits, only speed).
 // The whole-run benchmarks (bench/compare_lammps.sh, bench/scaling.sh) measure `granmd run`; this one
 // isolates the loop for profiling (valgrind --tool=callgrind, perf).
 #include <omp.h>
@@ -16,7 +17,7 @@
 int main(int argc, char** argv) {
   using namespace granmd;
   if (argc < 6) {
-    std::fprintf(stderr, "usage: %s N SIGMA MU WARMUP_STEPS TIMED_STEPS [SPEED] [INTERLEAVE]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s N SIGMA MU WARMUP_STEPS TIMED_STEPS [SPEED] [INTERLEAVE] [CONTACT_SKIN]\n", argv[0]);
     return 2;
   }
   const long n = std::atol(argv[1]);
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   const double speed = argc > 6 ? std::atof(argv[6]) : 1.0;
   SimulationSetup setup;
   setup.interleave = argc > 7 ? std::atoi(argv[7]) != 0 : true;
+  if (argc > 8) setup.contact_skin = std::atof(argv[8]);
   setup.forces.mu = mu;
   setup.forces.dt = 5e-4;
   Simulation sim(random_initial_state(n, std::sqrt(n / sigma), 1.1, speed, 1), setup);
@@ -40,5 +42,13 @@ int main(int argc, char** argv) {
               100 * t.get(Activity::forces) / wall, 100 * t.get(Activity::neighbor) / wall,
               100 * t.get(Activity::integration) / wall,
               static_cast<long long>(sim.neighbor_list().builds));
+  std::size_t inner = 0;
+  for (const auto& b : sim.contact_list().i) inner += b.size();
+  std::printf("  per particle: %.3f outer-list entries, %.3f inner-list entries, %.3f contacts; "
+              "contact-list builds %lld, interleaved steps %lld of %ld\n",
+              double(sim.neighbor_list().neighbors.size()) / n, double(inner) / n,
+              double(sim.pair_totals().contacts) / n,
+              static_cast<long long>(sim.contact_list().builds),
+              static_cast<long long>(sim.interleaved_steps()), warmup + timed);
   return 0;
 }
