@@ -24,14 +24,15 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(GTest REQUIRED)
 
-# Git revision and version, recorded in every run directory.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GRANMD_GIT_REV
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GRANMD_GIT_REV)
-  set(GRANMD_GIT_REV "unknown")
-endif()
-configure_file(src/granmd/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granmd/version.hpp @ONLY)
+# Git revision and version, recorded in every run directory: written at configure time and
+# refreshed at every build (cmake/write_version.cmake), so it names the sources that were built.
+set(GRANMD_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/granmd/version.hpp)
+set(GRANMD_VERSION_COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}
+  -DOUT=${GRANMD_VERSION_HEADER} -DPROJECT_VERSION=${PROJECT_VERSION}
+  -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake)
+execute_process(COMMAND ${GRANMD_VERSION_COMMAND})
+add_custom_target(granmd_version COMMAND ${GRANMD_VERSION_COMMAND}
+  BYPRODUCTS ${GRANMD_VERSION_HEADER} COMMENT "git revision -> version.hpp")
 
 # One static library per module; folders are the architecture (ARCHITECTURE.md).
 # granmd_module(NAME FOLDERS f1 f2 ... DEPS m1 m2 ...)
@@ -48,6 +49,7 @@ function(granmd_module name)
   endforeach()
   if(srcs)
     add_library(granmd_${name} STATIC ${srcs})
+    add_dependencies(granmd_${name} granmd_version)
     target_include_directories(granmd_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src
       ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
     target_compile_definitions(granmd_${name} PUBLIC ${HDF5_DEFINITIONS})
