@@ -19,6 +19,7 @@
 #   SIGMA, MU       number density, friction coefficient  [0.3, 0.1]
 #   THREADS         OpenMP threads                        [1]
 #   PARTICLE_STEPS  timed particle-steps per point        [1e9]
+#   REPEATS         passes over NS (interleaved: all N, then all N again ...); medians reported [3]
 #   MIN_STEPS       fewest timed steps per point          [500]
 #   MIN_WARMUP      fewest warm-up steps per point        [1000]
 #   WORK            work dir (results.csv, run dirs)      [build/bench-work]
@@ -37,6 +38,7 @@ PARTICLE_STEPS="${PARTICLE_STEPS:-1e9}"
 MIN_STEPS="${MIN_STEPS:-500}"
 MIN_WARMUP="${MIN_WARMUP:-1000}"
 WORK="${WORK:-$root/build/bench-work}"
+REPEATS="${REPEATS:-3}"
 PYTHON="${PYTHON:-/usr/bin/python3}"
 TIME=/usr/bin/time
 
@@ -60,19 +62,22 @@ host="$(hostname)"
 
 rss_kb() { sed -n 's/^[[:space:]]*Maximum resident set size (kbytes): //p' "$1"; }
 
-rows=()
+[[ "$REPEATS" =~ ^[1-9][0-9]*$ ]] || die "REPEATS='$REPEATS': expected a positive integer"
 largest=0
 declare -A rss_of
 for n in $NS; do
   [[ "$n" =~ ^[0-9]+$ ]] || die "NS holds '$n', not a particle number"
   (( n > largest )) && largest=$n
+done
+for rep in $(seq "$REPEATS"); do
+for n in $NS; do
   read -r timed warmup < <("$PYTHON" -c "
 n, ps, lo, wlo = $n, float('$PARTICLE_STEPS'), $MIN_STEPS, $MIN_WARMUP
 t = max(lo, int(round(ps / n)))
 print(t, max(wlo, t // 5))")
-  log "engine_steps N=$n sigma=$SIGMA mu=$MU threads=$THREADS warmup=$warmup timed=$timed"
-  out="$dir/engine_steps-N$n.txt"
-  OMP_NUM_THREADS="$THREADS" "$TIME" -v -o "$dir/time-N$n.txt" \
+  log "repeat $rep/$REPEATS: engine_steps N=$n sigma=$SIGMA mu=$MU threads=$THREADS warmup=$warmup timed=$timed"
+  out="$dir/engine_steps-N$n-r$rep.txt"
+  OMP_NUM_THREADS="$THREADS" "$TIME" -v -o "$dir/time-N$n-r$rep.txt" \
     "$ENGINE_STEPS" "$n" "$SIGMA" "$MU" "$warmup" "$timed" > "$out" 2>&1 \
     || { cat "$out" >&2; die "engine_steps failed for N=$n"; }
   line="$(grep '^N ' "$out" | tail -1)"
@@ -80,12 +85,12 @@ print(t, max(wlo, t // 5))")
   wall="$(sed -n 's/.* wall \([0-9.eE+-]*\) s .*/\1/p' <<< "$line")"
   ps="$(sed -n 's/.* s  \([0-9.eE+-]*\) particle-steps\/s.*/\1/p' <<< "$line")"
   [[ -n "$wall" && -n "$ps" ]] || die "cannot parse '$line'"
-  rss="$(rss_kb "$dir/time-N$n.txt")"
-  rss_of[$n]=$rss
+  rss="$(rss_kb "$dir/time-N$n-r$rep.txt")"
+  [[ -n "${rss_of[$n]:-}" ]] || rss_of[$n]=$rss
   read -r nsps bpp < <("$PYTHON" -c "print(f'{1e9 / $ps:.3f} {$rss * 1024 / $n:.1f}')")
   echo "$run_id,$host,engine_steps,$n,$SIGMA,$MU,$THREADS,$warmup,$timed,$wall,$ps,$nsps,$rss,$bpp,${OMP_WAIT_POLICY:-}" >> "$csv"
-  rows+=("| $n | $ps | $nsps | $bpp |")
   log "   $ps particle-steps/s, $nsps ns per particle-step, peak RSS $rss kB = $bpp B/particle ($line)"
+done
 done
 
 run_rss=""
@@ -114,9 +119,27 @@ echo "- machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cor
 echo "- engine_steps: $ENGINE_STEPS; sigma = $SIGMA, mu = $MU, $THREADS thread(s), OMP_WAIT_POLICY='${OMP_WAIT_POLICY:-}'; ~$PARTICLE_STEPS timed particle-steps per point; raw rows: $csv (run_id $run_id)"
 echo "- bytes per particle = peak RSS of the engine_steps process / N (includes the fixed size of the program, which dominates at small N)"
 echo
-echo "| N | particle-steps/s | ns per particle-step | bytes per particle (peak RSS / N) |"
-echo "|---|---|---|---|"
-printf '%s\n' "${rows[@]}"
+# Medians over the repeats of this run, and the spread of the cost per particle-step over N.
+"$PYTHON" - "$csv" "$run_id" <<'PY'
+import csv, statistics, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["run_id"] == sys.argv[2] and r["program"] == "engine_steps"]
+by_n = {}
+for r in rows:
+    by_n.setdefault(int(r["n"]), []).append(r)
+print("| N | particle-steps/s, median (min-max, n) | ns per particle-step, median | bytes per particle (peak RSS / N) |")
+print("|---|---|---|---|")
+med_ns = {}
+for n in sorted(by_n):
+    ps = sorted(float(r["particle_steps_per_s"]) for r in by_n[n])
+    m = statistics.median(ps)
+    med_ns[n] = 1e9 / m
+    print(f"| {n} | {m:.4g} ({ps[0]:.3g}-{ps[-1]:.3g}, n={len(ps)}) | {1e9 / m:.2f} | {float(by_n[n][0]['bytes_per_particle']):.1f} |")
+if len(med_ns) >= 2:
+    lo, hi = min(med_ns.values()), max(med_ns.values())
+    print()
+    print(f"Spread of the median cost per particle-step over N = {min(med_ns)}..{max(med_ns)}: "
+          f"{hi / lo:.2f}x ({lo:.2f} to {hi:.2f} ns).")
+PY
 # Marginal memory per particle between the two largest N: the fixed part of the process cancels.
 mapfile -t sorted_n < <(printf '%s\n' "${!rss_of[@]}" | sort -n)
 if (( ${#sorted_n[@]} >= 2 )); then
