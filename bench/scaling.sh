@@ -6,9 +6,12 @@
 #
 # Each point is one bench/engine_steps run (the time-step loop alone, no I/O, no analysis) from
 # granmd's random initial state (random sequential addition, no pair closer than r2, all speeds
-# 1): WARMUP steps untimed, then TIMED steps timed, with TIMED = PARTICLE_STEPS / N (at least
-# MIN_STEPS) and WARMUP = TIMED / 5 (at least MIN_WARMUP). The random state has no contacts at
-# first; the contact number levels off after ~0.5 tau (1000 steps), hence the warm-up floor. Every run is wrapped in /usr/bin/time -v,
+# 1): WARMUP steps untimed, then the same window of STEPS steps timed at every N. The gas cools
+# (mu > 0), so a longer window at small N would time a colder, slower-moving, cheaper gas: the
+# window is the same for all N and, for small N, timed WINDOWS = PARTICLE_STEPS / (N STEPS)
+# times from copies of the warmed-up simulation (median reported). The random state has no
+# contacts at first; the contact number levels off after ~0.5 tau (1000 steps), hence the
+# default warm-up. Every run is wrapped in /usr/bin/time -v,
 # whose "Maximum resident set size" gives the bytes per particle. At the largest N, a short
 # `granmd run` (analysis off, final checkpoint on) gives the peak RSS of the whole program too.
 #
@@ -18,10 +21,10 @@
 #   NS              particle numbers                      ["10000 30000 100000 300000 1000000 4000000"]
 #   SIGMA, MU       number density, friction coefficient  [0.3, 0.1]
 #   THREADS         OpenMP threads                        [1]
-#   PARTICLE_STEPS  timed particle-steps per point        [1e9]
+#   WARMUP, STEPS   untimed steps, timed window           [1000, 1000]
+#   PARTICLE_STEPS  timed particle-steps per point (sets WINDOWS; at N >= PARTICLE_STEPS/STEPS
+#                   one window, so the peak RSS is the engine's alone)  [1e9]
 #   REPEATS         passes over NS (interleaved: all N, then all N again ...); medians reported [3]
-#   MIN_STEPS       fewest timed steps per point          [500]
-#   MIN_WARMUP      fewest warm-up steps per point        [1000]
 #   WORK            work dir (results.csv, run dirs)      [build/bench-work]
 set -euo pipefail
 
@@ -35,8 +38,8 @@ SIGMA="${SIGMA:-0.3}"
 MU="${MU:-0.1}"
 THREADS="${THREADS:-1}"
 PARTICLE_STEPS="${PARTICLE_STEPS:-1e9}"
-MIN_STEPS="${MIN_STEPS:-500}"
-MIN_WARMUP="${MIN_WARMUP:-1000}"
+WARMUP="${WARMUP:-1000}"
+STEPS="${STEPS:-1000}"
 WORK="${WORK:-$root/build/bench-work}"
 REPEATS="${REPEATS:-3}"
 PYTHON="${PYTHON:-/usr/bin/python3}"
@@ -71,14 +74,12 @@ for n in $NS; do
 done
 for rep in $(seq "$REPEATS"); do
 for n in $NS; do
-  read -r timed warmup < <("$PYTHON" -c "
-n, ps, lo, wlo = $n, float('$PARTICLE_STEPS'), $MIN_STEPS, $MIN_WARMUP
-t = max(lo, int(round(ps / n)))
-print(t, max(wlo, t // 5))")
-  log "repeat $rep/$REPEATS: engine_steps N=$n sigma=$SIGMA mu=$MU threads=$THREADS warmup=$warmup timed=$timed"
+  timed=$STEPS warmup=$WARMUP
+  windows="$("$PYTHON" -c "import math; print(max(1, math.ceil(float('$PARTICLE_STEPS') / ($n * $timed))))")"
+  log "repeat $rep/$REPEATS: engine_steps N=$n sigma=$SIGMA mu=$MU threads=$THREADS warmup=$warmup timed=$timed windows=$windows"
   out="$dir/engine_steps-N$n-r$rep.txt"
   OMP_NUM_THREADS="$THREADS" "$TIME" -v -o "$dir/time-N$n-r$rep.txt" \
-    "$ENGINE_STEPS" "$n" "$SIGMA" "$MU" "$warmup" "$timed" > "$out" 2>&1 \
+    "$ENGINE_STEPS" "$n" "$SIGMA" "$MU" "$warmup" "$timed" 1 1 0 "$windows" > "$out" 2>&1 \
     || { cat "$out" >&2; die "engine_steps failed for N=$n"; }
   line="$(grep '^N ' "$out" | tail -1)"
   [[ -n "$line" ]] || die "no result line in $out"
@@ -116,7 +117,7 @@ echo
 echo "## granmd scaling with N, $(date -u +%Y-%m-%dT%H:%MZ)"
 echo
 echo "- machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "- engine_steps: $ENGINE_STEPS; sigma = $SIGMA, mu = $MU, $THREADS thread(s), OMP_WAIT_POLICY='${OMP_WAIT_POLICY:-}'; ~$PARTICLE_STEPS timed particle-steps per point; raw rows: $csv (run_id $run_id)"
+echo "- engine_steps: $ENGINE_STEPS; sigma = $SIGMA, mu = $MU, $THREADS thread(s), OMP_WAIT_POLICY='${OMP_WAIT_POLICY:-}'; steps $WARMUP untimed + a window of $STEPS timed (t = $WARMUP dt to $((WARMUP + STEPS)) dt), repeated to ~$PARTICLE_STEPS particle-steps per point, median; raw rows: $csv (run_id $run_id)"
 echo "- bytes per particle = peak RSS of the engine_steps process / N (includes the fixed size of the program, which dominates at small N)"
 echo
 # Medians over the repeats of this run, and the spread of the cost per particle-step over N.
