@@ -55,7 +55,13 @@ struct PairTotals {
   double bad_r = 0.0;
 };
 
-// Scratch reused from step to step: per-block totals and the particles that felt friction.
+// Scratch reused from step to step: per-block totals, the particles that felt friction, and
+// the particles that felt any force.
+//
+// Why `forced`: in this dilute gas ~5% of the disks are in contact; all others have F = 0
+// exactly. Knowing which ones are not lets the force pass zero only the forces it set last
+// time (not the whole array), and lets the interleaved step kick only those particles
+// (v + F dt/2 = v for the rest), so the drift streams x and v but not F.
 struct PairWorkspace {
   struct Frictional {
     std::int32_t i;
@@ -63,20 +69,32 @@ struct PairWorkspace {
   };
   std::vector<PairTotals> blocks;
   std::vector<std::vector<Frictional>> frictional;  // per block
+  // Per block, ascending: the particles whose force the last pass set (every other force of
+  // the block is exactly 0). Valid while the forces in the state are that pass's and the
+  // particles have not been reordered; otherwise the next pass zeroes whole blocks.
+  std::vector<std::vector<std::int32_t>> forced;
+  bool forced_valid = false;
 
   void prepare(std::size_t n_blocks) {
     blocks.assign(n_blocks, PairTotals{});
     frictional.resize(n_blocks);
+    if (forced.size() != n_blocks) {
+      forced.assign(n_blocks, {});
+      forced_valid = false;
+    }
   }
 };
 
 // Forces on the particles of contact block b (all of them written, zero without contacts),
 // with the block's totals. Reads positions and velocities of the block and of its partners
 // (ContactList::j_min .. j_max), writes forces of the block only.
+// `forced` holds the block's forced particles of the last pass (if `forced_valid`) and is
+// refilled with this pass's.
 template <class Friction>
 PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList& contacts,
                              const ShellPotential& pot, const Friction& friction, double dt,
-                             std::vector<PairWorkspace::Frictional>& frictional) {
+                             std::vector<PairWorkspace::Frictional>& frictional,
+                             std::vector<std::int32_t>& forced, bool forced_valid) {
   const std::size_t n = s.size();
   const double r1 = pot.r1;
   const double cut2 = pot.r2 * pot.r2;
@@ -92,8 +110,13 @@ PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList&
   frictional.clear();
   const std::size_t begin = b * ContactList::kBlock;
   const std::size_t end = std::min(n, begin + ContactList::kBlock);
-  std::fill(fx + begin, fx + end, 0.0);
-  std::fill(fy + begin, fy + end, 0.0);
+  if (forced_valid) {
+    for (const std::int32_t i : forced) fx[i] = fy[i] = 0.0;
+  } else {
+    std::fill(fx + begin, fx + end, 0.0);
+    std::fill(fy + begin, fy + end, 0.0);
+  }
+  forced.clear();
   const std::int32_t* __restrict pi = contacts.i[b].data();
   const std::int32_t* __restrict pj = contacts.j[b].data();
   const std::size_t pairs = contacts.i[b].size();
@@ -101,6 +124,7 @@ PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList&
   while (p < pairs) {  // one group of pairs per particle i
     const std::int32_t i = pi[p];
     double fxi = 0.0, fyi = 0.0;
+    bool touched = false;                          // a pair within the cutoff
     [[maybe_unused]] double ffx = 0.0, ffy = 0.0;  // the friction part
     for (; p < pairs && pi[p] == i; ++p) {
       const std::int32_t j = pj[p];
@@ -113,6 +137,7 @@ PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList&
         if (t.bad_i < 0) { t.bad_i = i; t.bad_j = j; t.bad_r = r; }
         continue;
       }
+      touched = true;
       const ShellPotential::Result e = pot.evaluate(r);
       const double fn_over_r = e.force / r;
       fxi += fn_over_r * dx;
@@ -135,8 +160,10 @@ PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList&
       fyi += ffy;
       if (ffx != 0.0 || ffy != 0.0) frictional.push_back({i, ffx, ffy});
     }
+    if (!touched) continue;  // F_i = 0, as zeroed above
     fx[i] = fxi;
     fy[i] = fyi;
+    forced.push_back(i);
     t.max_force2 = std::max(t.max_force2, fxi * fxi + fyi * fyi);
   }
   // The friction work of the two half kicks this force will drive (expressions identical to
@@ -180,8 +207,10 @@ PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
   ws.prepare(n_blocks);
 #pragma omp parallel for schedule(static) if (s.size() > kParallelMin)
   for (std::size_t b = 0; b < n_blocks; ++b) {
-    ws.blocks[b] = pair_forces_block(b, s, contacts, pot, friction, dt, ws.frictional[b]);
+    ws.blocks[b] = pair_forces_block(b, s, contacts, pot, friction, dt, ws.frictional[b],
+                                     ws.forced[b], ws.forced_valid);
   }
+  ws.forced_valid = true;
   return sum_block_totals(ws.blocks);
 }
 

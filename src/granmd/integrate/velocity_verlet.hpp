@@ -13,6 +13,8 @@
 // the bits are those of the separate sub-steps.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "granmd/core/particle_state.hpp"
 #include "granmd/core/reduce.hpp"
@@ -79,6 +81,48 @@ DriftStats kick_drift_range(ParticleState& s, double dt, std::size_t begin, std:
   }
   return {max_speed2, poison == 0.0};
 }
+
+// The same with the kicks applied only to `kicked` (ascending, within [begin, end)), for a
+// state where every other particle of the range has F = 0 exactly: their kick v + F dt/2
+// would return v (but for the sign of an exactly -0.0 velocity component, which stays -0.0
+// here), so the drift reads x and v and writes x, and never touches their F.
+template <bool kTwice>
+DriftStats sparse_kick_drift_range(ParticleState& s, double dt, const std::int32_t* kicked,
+                                   std::size_t n_kicked, std::size_t begin, std::size_t end) {
+  const double h = 0.5 * dt;
+  double* __restrict x = s.x.data();
+  double* __restrict y = s.y.data();
+  double* __restrict vx = s.vx.data();
+  double* __restrict vy = s.vy.data();
+  const double* __restrict fx = s.fx.data();
+  const double* __restrict fy = s.fy.data();
+  for (std::size_t k = 0; k < n_kicked; ++k) {
+    const std::int32_t i = kicked[k];
+    double ux = vx[i] + h * fx[i];
+    double uy = vy[i] + h * fy[i];
+    if constexpr (kTwice) {
+      ux = ux + h * fx[i];
+      uy = uy + h * fy[i];
+    }
+    vx[i] = ux;
+    vy[i] = uy;
+  }
+  const Box box = s.box;
+  double max_speed2 = 0.0;
+  double poison = 0.0;
+#pragma omp simd reduction(max : max_speed2) reduction(+ : poison)
+  for (std::size_t i = begin; i < end; ++i) {
+    const double ux = vx[i], uy = vy[i];
+    const double nx = x[i] + ux * dt;
+    const double ny = y[i] + uy * dt;
+    poison += (nx - nx) + (ny - ny);
+    x[i] = box.wrap(nx);
+    y[i] = box.wrap(ny);
+    const double u2 = ux * ux + uy * uy;
+    max_speed2 = max_speed2 < u2 ? u2 : max_speed2;
+  }
+  return {max_speed2, poison == 0.0};
+}
 }  // namespace detail
 
 // `half_kicks` (1 or 2) half kicks, then the drift, for particles [begin, end); returns what
@@ -87,6 +131,15 @@ inline DriftStats kick_drift_range(ParticleState& s, double dt, int half_kicks,
                                    std::size_t begin, std::size_t end) {
   return half_kicks == 2 ? detail::kick_drift_range<true>(s, dt, begin, end)
                          : detail::kick_drift_range<false>(s, dt, begin, end);
+}
+
+inline DriftStats sparse_kick_drift_range(ParticleState& s, double dt, int half_kicks,
+                                          const std::vector<std::int32_t>& kicked,
+                                          std::size_t begin, std::size_t end) {
+  return half_kicks == 2 ? detail::sparse_kick_drift_range<true>(s, dt, kicked.data(),
+                                                                 kicked.size(), begin, end)
+                         : detail::sparse_kick_drift_range<false>(s, dt, kicked.data(),
+                                                                  kicked.size(), begin, end);
 }
 
 // The same over all particles, in parallel (max and && do not depend on the order).

@@ -1,12 +1,15 @@
 #pragma once
 // One velocity-Verlet step with the drift and the force pass interleaved block by block
 // (the schedule and why: run/interleave_schedule.hpp). Same operations on the same values as
-// kick_drift followed by compute_pair_forces, hence the same bits; valid only when the
-// contact list stays valid through this drift (the caller checks that with
-// PairTotals::next_drift_speed2 before the step).
+// kick_drift followed by compute_pair_forces, hence the same bits (but for the sign of an
+// exactly -0.0 velocity component, see sparse_kick_drift_range). Valid only when the contact
+// list stays valid through this drift (the caller checks that from a bound on the drift's
+// speed, run/simulation.cpp) and the workspace knows which particles carry a force
+// (PairWorkspace::forced_valid).
 #include <omp.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "granmd/force/pair_force.hpp"
 #include "granmd/integrate/velocity_verlet.hpp"
@@ -29,17 +32,34 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
   const std::size_t n = s.size();
   const std::size_t block = ContactList::kBlock;
   ws.prepare(contacts.blocks());
+  if (!ws.forced_valid) throw std::logic_error("interleaved step without the forced lists");
   InterleavedResult result;
+  double* vx = s.vx.data();
+  double* vy = s.vy.data();
+  const double* fx = s.fx.data();
+  const double* fy = s.fy.data();
   auto forces = [&](std::int32_t b) {
     ws.blocks[b] = pair_forces_block(static_cast<std::size_t>(b), s, contacts, pot, friction,
-                                     dt, ws.frictional[b]);
+                                     dt, ws.frictional[b], ws.forced[b], /*forced_valid=*/true);
   };
   auto run_local = [&](int t, DriftStats& drift, double& drift_s, double& force_s) {
     const auto& ready = schedule.local[t];
     std::size_t r = 0;
     for (std::int32_t b = schedule.first_block[t]; b < schedule.first_block[t + 1]; ++b) {
+      // The next block's kicks touch scattered lines of v and F: ask for them a block early,
+      // so at large N they do not each wait for memory.
+      if (b + 1 < schedule.first_block[t + 1]) {
+        for (const std::int32_t i : ws.forced[b + 1]) {
+          __builtin_prefetch(vx + i, 1);
+          __builtin_prefetch(vy + i, 1);
+          __builtin_prefetch(fx + i, 0);
+          __builtin_prefetch(fy + i, 0);
+        }
+      }
       const double t0 = omp_get_wtime();
-      drift.merge(kick_drift_range(s, dt, half_kicks, b * block, std::min(n, (b + 1) * block)));
+      // Block b's forced list is still the last pass's: its forces are computed after this.
+      drift.merge(sparse_kick_drift_range(s, dt, half_kicks, ws.forced[b], b * block,
+                                          std::min(n, (b + 1) * block)));
       const double t1 = omp_get_wtime();
       for (; r < ready.size() && ready[r].after_drift == b; ++r) forces(ready[r].force);
       drift_s += t1 - t0;

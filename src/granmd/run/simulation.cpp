@@ -45,7 +45,7 @@ void Simulation::advance(std::int64_t steps) {
     const bool sorts = setup_.sort_every > 0 && (state_.step + 1) % setup_.sort_every == 0;
     const bool stays_valid =
         contacts_.moved_bound + next_drift_speed_bound_ * dt <= 0.5 * contacts_.contact_skin;
-    const double speed2 = (setup_.interleave && !sorts && stays_valid)
+    const double speed2 = (setup_.interleave && !sorts && stays_valid && workspace_.forced_valid)
                               ? interleaved_step(closing_kick_pending)
                               : one_step(closing_kick_pending);
     // |v + F dt/2 + F dt/2| <= |v| + dt |F|; the factor covers the rounding of the kicks.
@@ -190,6 +190,7 @@ void Simulation::sort_particles() {
   permute(state_.vx); permute(state_.vy);
   permute(state_.fx); permute(state_.fy);
   permute(state_.id);
+  workspace_.forced_valid = false;  // the forced lists name particles by their old index
 }
 
 }  // namespace granmd
