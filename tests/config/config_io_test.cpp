@@ -40,6 +40,7 @@ dt = 2.5e-4
 
 [neighbor]
 skin = 0.4
+contact_skin = 0.07
 sort_every = 1000
 
 [initial]
@@ -125,6 +126,7 @@ TEST(ConfigIo, FullFileIsReadIntoEveryField) {
   EXPECT_EQ(c.integrator.dt, 2.5e-4);
   EXPECT_EQ(c.neighbor.skin, 0.4);
   EXPECT_EQ(c.neighbor.sort_every, 1000);
+  EXPECT_EQ(c.neighbor.contact_skin, 0.07);
   EXPECT_EQ(c.initial.seed, 987654321012u);
   EXPECT_EQ(c.initial.speed, 1.5);
   EXPECT_EQ(c.initial.relax_time, 20.0);  // an integer where a double is expected
@@ -153,7 +155,7 @@ TEST(ConfigIo, FullFileIsReadIntoEveryField) {
 TEST(ConfigIo, EveryKeyDiffersFromDefault) {
   const auto full = key_values(to_toml(parse_config(kFullFile, "full.toml")));
   const auto defaults = key_values(to_toml(default_config()));
-  EXPECT_EQ(defaults.size(), 34u);  // every key but the unset one of number_density/box_length
+  EXPECT_EQ(defaults.size(), 35u);  // every key but the unset one of number_density/box_length
   for (const auto& [key, value] : defaults) {
     EXPECT_NE(full.count(key) ? full.at(key) : "(unset)", value) << key;
   }

@@ -66,6 +66,7 @@ const BadCase kBadCases[] = {
     {"dt_inf", "[integrator]\ndt = inf", {"integrator.dt", "finite"}},
     {"skin", "[neighbor]\nskin = 0", {"neighbor.skin", "> 0"}},
     {"sort_every", "[neighbor]\nsort_every = -1", {"neighbor.sort_every", ">= 0"}},
+    {"contact_skin", "[neighbor]\nskin = 0.3\ncontact_skin = 0.2", {"neighbor.contact_skin", "<= skin / 2"}},
     {"seed", "[initial]\nseed = -3", {"initial.seed", "non-negative integer"}},
     {"speed", "[initial]\nspeed = 0", {"initial.speed", "> 0"}},
     {"relax_time", "[initial]\nrelax_time = -1", {"initial.relax_time", ">= 0"}},

@@ -5,9 +5,13 @@
 
 #include <omp.h>
 
+#include <cmath>
 #include <set>
+#include <vector>
 
 #include "engine_fixtures.hpp"
+#include "granmd/force/force_field.hpp"
+#include "granmd/neighbor/verlet_builder.hpp"
 #include "granmd/run/interleave_schedule.hpp"
 
 namespace granmd {
@@ -141,6 +145,62 @@ TEST(InterleaveSchedule, ComputesEveryBlockOnceAfterItsPartnersDrifted) {
       EXPECT_GE(deferred, 1u);
     }
   }
+}
+
+}  // namespace
+}  // namespace granmd
+
+namespace granmd {
+namespace {
+
+// The pair loop zeroes only the forces its last pass set (PairWorkspace::forced). After the
+// particles move, that must leave exactly the forces a pass that zeroes everything gives, and
+// the forced lists must name every particle with a non-zero force (the sparse kicks rely on it).
+TEST(ForcedLists, SparseZeroingGivesTheForcesOfAFullZeroing) {
+  ParticleState s = random_initial_state(9000, std::sqrt(9000 / 0.6), 1.02, 1.0, 44);
+  NeighborList outer;
+  outer.cutoff = 1.1;
+  outer.skin = 0.3;
+  CellList cells;
+  ContactList contacts;
+  contacts.contact_skin = 0.05;
+  contacts.range = outer.cutoff + contacts.contact_skin;
+  ForceField ff;
+  ff.mu = 0.2;
+  PairWorkspace reused;
+  std::int64_t changed = 0;
+  for (int round = 0; round < 4; ++round) {
+    build_verlet_list(s, cells, outer);
+    build_contact_list(s, outer, contacts);
+    ParticleState sparse = s, dense = s;
+    const bool sparse_zeroing = reused.forced_valid;
+    ff.compute(sparse, contacts, reused);
+    PairWorkspace fresh;  // forced_valid = false: zeroes every force
+    ff.compute(dense, contacts, fresh);
+    EXPECT_EQ(sparse.fx, dense.fx);
+    EXPECT_EQ(sparse.fy, dense.fy);
+    EXPECT_EQ(round > 0, sparse_zeroing);
+    // every non-zero force is listed
+    std::vector<char> listed(s.size(), 0);
+    for (const auto& block : reused.forced) {
+      for (const std::int32_t i : block) listed[i] = 1;
+    }
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (sparse.fx[i] != 0.0 || sparse.fy[i] != 0.0) {
+        EXPECT_TRUE(listed[i]) << "particle " << i;
+      }
+    }
+    // Move the particles (keeping the forces of this pass in the state) so that contacts
+    // open and close before the next pass. Not dynamics: a bookkeeping test (a pair pushed
+    // inside the core would be skipped by both passes alike).
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if ((sparse.fx[i] != 0.0) != (s.fx[i] != 0.0)) ++changed;
+      sparse.x[i] = s.box.wrap(sparse.x[i] + 0.03 * sparse.vx[i]);
+      sparse.y[i] = s.box.wrap(sparse.y[i] + 0.03 * sparse.vy[i]);
+    }
+    s = sparse;
+  }
+  EXPECT_GT(changed, 100);  // particles entered and left contact between passes
 }
 
 }  // namespace

@@ -58,6 +58,7 @@ struct IntegratorConfig {
 
 struct NeighborConfig {
   double skin = 0.3;            // Verlet skin; rebuild when a particle moved more than skin/2
+  double contact_skin = 0.05;   // skin of the inner contact list (rebuilt from the outer one)
   std::int64_t sort_every = 2000;  // steps between spatial re-sorts of particle memory (0 = never)
 
   bool operator==(const NeighborConfig&) const = default;

@@ -37,6 +37,7 @@ void for_each_key(C& c, Visit&& visit) {
   visit("integrator", "dt", c.integrator.dt);
 
   visit("neighbor", "skin", c.neighbor.skin);
+  visit("neighbor", "contact_skin", c.neighbor.contact_skin);
   visit("neighbor", "sort_every", c.neighbor.sort_every);
 
   visit("initial", "seed", c.initial.seed);

@@ -93,6 +93,8 @@ void check_friction(const FrictionConfig& f) {
 void check_stepping(const IntegratorConfig& i, const NeighborConfig& n) {
   require(i.dt > 0, "integrator.dt", i.dt, "> 0");
   require(n.skin > 0, "neighbor.skin", n.skin, "> 0");
+  require(n.contact_skin > 0 && n.contact_skin <= 0.5 * n.skin, "neighbor.contact_skin",
+          n.contact_skin, "> 0 and <= skin / 2");
   require(n.sort_every >= 0, "neighbor.sort_every", n.sort_every, ">= 0 (0 = never)");
 }
 

@@ -5,6 +5,9 @@
 #include "granmd/core/reduce.hpp"
 
 namespace granmd {
+namespace {
+constexpr std::size_t kPrefetchAhead = 16;  // particles
+}  // namespace
 
 void build_contact_list(const ParticleState& s, const NeighborList& outer, ContactList& inner) {
   const std::size_t n = s.size();
@@ -27,6 +30,15 @@ void build_contact_list(const ParticleState& s, const NeighborList& outer, Conta
     const std::size_t end = std::min(n, (b + 1) * ContactList::kBlock);
     auto lo = static_cast<std::int32_t>(begin), hi = static_cast<std::int32_t>(end - 1);
     for (std::size_t i = begin; i < end; ++i) {
+      // The partners in the next row of cells lie ~a row ahead in memory, beyond what the
+      // hardware streams in: ask for those of a particle a little ahead (large N only matters).
+      if (i + kPrefetchAhead < end) {
+        const std::int32_t* ahead = outer.of(i + kPrefetchAhead);
+        for (int k = 0; k < outer.count(i + kPrefetchAhead); ++k) {
+          __builtin_prefetch(x + ahead[k]);
+          __builtin_prefetch(y + ahead[k]);
+        }
+      }
       const std::int32_t* nb = outer.of(i);
       const int count = outer.count(i);
       for (int k = 0; k < count; ++k) {

@@ -37,6 +37,7 @@ SimulationSetup setup_from(const Config& c) {
   s.forces.epsilon = c.friction.epsilon;
   s.forces.dt = c.integrator.dt;
   s.skin = c.neighbor.skin;
+  s.contact_skin = c.neighbor.contact_skin;
   s.sort_every = c.neighbor.sort_every;
   return s;
 }
