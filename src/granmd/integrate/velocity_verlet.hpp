@@ -46,8 +46,22 @@ struct DriftStats {
 };
 
 namespace detail {
+// v after one or two half kicks with the same F, as two additions (the bits of separate kicks).
 template <bool kTwice>
-DriftStats kick_drift_range(ParticleState& s, double dt, std::size_t begin, std::size_t end) {
+inline double kicked(double v, double f, double h) {
+  double u = v + h * f;
+  if constexpr (kTwice) u = u + h * f;
+  return u;
+}
+
+// The kicks, then the drift, of particles [begin, end). kDense: every particle is kicked, in
+// the drift's loop. Otherwise only `kick_list` (ascending, within the range) is kicked, for a
+// state where every other particle of the range has F = 0 exactly: their kick v + F dt/2
+// would return v (but for the sign of an exactly -0.0 velocity component, which stays -0.0
+// here), so the drift reads x and v, writes x, and never touches their F.
+template <bool kTwice, bool kDense>
+DriftStats kick_drift_range(ParticleState& s, double dt, const std::int32_t* kick_list,
+                            std::size_t n_kick, std::size_t begin, std::size_t end) {
   const double h = 0.5 * dt;
   double* __restrict x = s.x.data();
   double* __restrict y = s.y.data();
@@ -55,6 +69,13 @@ DriftStats kick_drift_range(ParticleState& s, double dt, std::size_t begin, std:
   double* __restrict vy = s.vy.data();
   const double* __restrict fx = s.fx.data();
   const double* __restrict fy = s.fy.data();
+  if constexpr (!kDense) {
+    for (std::size_t k = 0; k < n_kick; ++k) {
+      const std::int32_t i = kick_list[k];
+      vx[i] = kicked<kTwice>(vx[i], fx[i], h);
+      vy[i] = kicked<kTwice>(vy[i], fy[i], h);
+    }
+  }
   const Box box = s.box;
   double max_speed2 = 0.0;
   double poison = 0.0;  // sum of (p - p) over new positions: 0, or NaN if one is not finite
@@ -63,56 +84,13 @@ DriftStats kick_drift_range(ParticleState& s, double dt, std::size_t begin, std:
   // -ffp-contract=off), so the bits are those of a plain loop.
 #pragma omp simd reduction(max : max_speed2) reduction(+ : poison)
   for (std::size_t i = begin; i < end; ++i) {
-    double ux = vx[i] + h * fx[i];
-    double uy = vy[i] + h * fy[i];
-    if constexpr (kTwice) {
-      ux = ux + h * fx[i];
-      uy = uy + h * fy[i];
+    double ux = vx[i], uy = vy[i];
+    if constexpr (kDense) {
+      ux = kicked<kTwice>(ux, fx[i], h);
+      uy = kicked<kTwice>(uy, fy[i], h);
+      vx[i] = ux;
+      vy[i] = uy;
     }
-    vx[i] = ux;
-    vy[i] = uy;
-    const double nx = x[i] + ux * dt;
-    const double ny = y[i] + uy * dt;
-    poison += (nx - nx) + (ny - ny);
-    x[i] = box.wrap(nx);
-    y[i] = box.wrap(ny);
-    const double u2 = ux * ux + uy * uy;
-    max_speed2 = max_speed2 < u2 ? u2 : max_speed2;
-  }
-  return {max_speed2, poison == 0.0};
-}
-
-// The same with the kicks applied only to `kicked` (ascending, within [begin, end)), for a
-// state where every other particle of the range has F = 0 exactly: their kick v + F dt/2
-// would return v (but for the sign of an exactly -0.0 velocity component, which stays -0.0
-// here), so the drift reads x and v and writes x, and never touches their F.
-template <bool kTwice>
-DriftStats sparse_kick_drift_range(ParticleState& s, double dt, const std::int32_t* kicked,
-                                   std::size_t n_kicked, std::size_t begin, std::size_t end) {
-  const double h = 0.5 * dt;
-  double* __restrict x = s.x.data();
-  double* __restrict y = s.y.data();
-  double* __restrict vx = s.vx.data();
-  double* __restrict vy = s.vy.data();
-  const double* __restrict fx = s.fx.data();
-  const double* __restrict fy = s.fy.data();
-  for (std::size_t k = 0; k < n_kicked; ++k) {
-    const std::int32_t i = kicked[k];
-    double ux = vx[i] + h * fx[i];
-    double uy = vy[i] + h * fy[i];
-    if constexpr (kTwice) {
-      ux = ux + h * fx[i];
-      uy = uy + h * fy[i];
-    }
-    vx[i] = ux;
-    vy[i] = uy;
-  }
-  const Box box = s.box;
-  double max_speed2 = 0.0;
-  double poison = 0.0;
-#pragma omp simd reduction(max : max_speed2) reduction(+ : poison)
-  for (std::size_t i = begin; i < end; ++i) {
-    const double ux = vx[i], uy = vy[i];
     const double nx = x[i] + ux * dt;
     const double ny = y[i] + uy * dt;
     poison += (nx - nx) + (ny - ny);
@@ -129,16 +107,17 @@ DriftStats sparse_kick_drift_range(ParticleState& s, double dt, const std::int32
 // the neighbour list and the broken-state check need.
 inline DriftStats kick_drift_range(ParticleState& s, double dt, int half_kicks,
                                    std::size_t begin, std::size_t end) {
-  return half_kicks == 2 ? detail::kick_drift_range<true>(s, dt, begin, end)
-                         : detail::kick_drift_range<false>(s, dt, begin, end);
+  return half_kicks == 2 ? detail::kick_drift_range<true, true>(s, dt, nullptr, 0, begin, end)
+                         : detail::kick_drift_range<false, true>(s, dt, nullptr, 0, begin, end);
 }
 
+// The same, kicking only `kicked` (see detail::kick_drift_range).
 inline DriftStats sparse_kick_drift_range(ParticleState& s, double dt, int half_kicks,
                                           const std::vector<std::int32_t>& kicked,
                                           std::size_t begin, std::size_t end) {
-  return half_kicks == 2 ? detail::sparse_kick_drift_range<true>(s, dt, kicked.data(),
+  return half_kicks == 2 ? detail::kick_drift_range<true, false>(s, dt, kicked.data(),
                                                                  kicked.size(), begin, end)
-                         : detail::sparse_kick_drift_range<false>(s, dt, kicked.data(),
+                         : detail::kick_drift_range<false, false>(s, dt, kicked.data(),
                                                                   kicked.size(), begin, end);
 }
 
