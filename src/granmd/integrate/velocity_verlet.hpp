@@ -149,8 +149,8 @@ inline double next_drift_speed2_from_full_step(const ParticleState& s, double dt
   double m = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : m) if (n > kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
-    const double ux = vx[i] + h * fx[i];
-    const double uy = vy[i] + h * fy[i];
+    const double ux = detail::kicked<false>(vx[i], fx[i], h);
+    const double uy = detail::kicked<false>(vy[i], fy[i], h);
     m = std::max(m, ux * ux + uy * uy);
   }
   return m;

@@ -64,19 +64,14 @@ double Simulation::interleaved_step(bool closing_kick_pending) {
   if (!schedule_.matches(contacts_, state_.size(), threads)) {
     build_interleave_schedule(contacts_, state_.size(), threads, schedule_);
   }
-  state_.dissipated += totals_.opening_work;  // the friction work of the opening half kick
+  const double opening_work = totals_.opening_work;  // before the step replaces the totals
   const InterleavedResult r = setup_.forces.with_friction([&](const auto& friction) {
     return granmd::interleaved_step(state_, contacts_, schedule_, setup_.forces.potential,
                                     friction, dt, closing_kick_pending ? 2 : 1, workspace_);
   });
   totals_ = r.totals;
   ++interleaved_steps_;
-  ++state_.step;
-  state_.time = static_cast<double>(state_.step) * dt;
-  if (!r.drift.finite) fail_non_finite();
-  const double moved = std::sqrt(r.drift.max_speed2) * dt;
-  list_.moved_bound += moved;
-  contacts_.moved_bound += moved;
+  account_drift(r.drift, opening_work);
   if (!contacts_.valid()) {
     throw std::logic_error("interleaved step: the contact list went invalid during the drift");
   }
@@ -91,6 +86,18 @@ double Simulation::interleaved_step(bool closing_kick_pending) {
   return r.drift.max_speed2;
 }
 
+// What every drift leaves to account for: the opening half kick's friction work, the step
+// and time, the broken-state check, the displacement bounds of both lists.
+void Simulation::account_drift(const DriftStats& drift, double opening_work) {
+  state_.dissipated += opening_work;
+  ++state_.step;
+  state_.time = static_cast<double>(state_.step) * setup_.forces.dt;  // exact, not accumulated
+  if (!drift.finite) fail_non_finite();
+  const double moved = std::sqrt(drift.max_speed2) * setup_.forces.dt;
+  list_.moved_bound += moved;
+  contacts_.moved_bound += moved;
+}
+
 // One step without its closing half kick (applied by the next step's pass or by advance()).
 // Returns the largest |v|^2 of its drift.
 double Simulation::one_step(bool closing_kick_pending) {
@@ -99,13 +106,7 @@ double Simulation::one_step(bool closing_kick_pending) {
   {
     ScopedTimer timer(timers_, Activity::integration);
     drift = kick_drift(state_, dt, closing_kick_pending ? 2 : 1);
-    state_.dissipated += totals_.opening_work;  // the friction work of the opening half kick
-    ++state_.step;
-    state_.time = static_cast<double>(state_.step) * dt;  // exact, no accumulated rounding
-    if (!drift.finite) fail_non_finite();
-    const double moved = std::sqrt(drift.max_speed2) * dt;
-    list_.moved_bound += moved;
-    contacts_.moved_bound += moved;
+    account_drift(drift, totals_.opening_work);
   }
   {
     ScopedTimer timer(timers_, Activity::neighbor);

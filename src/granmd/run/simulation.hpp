@@ -7,6 +7,7 @@
 
 #include "granmd/core/particle_state.hpp"
 #include "granmd/force/force_field.hpp"
+#include "granmd/integrate/velocity_verlet.hpp"
 #include "granmd/neighbor/cell_list.hpp"
 #include "granmd/neighbor/contact_list.hpp"
 #include "granmd/neighbor/neighbor_list.hpp"
@@ -56,6 +57,7 @@ class Simulation {
  private:
   double one_step(bool closing_kick_pending);          // returns the drift's max |v|^2
   double interleaved_step(bool closing_kick_pending);  // the same, interleaved
+  void account_drift(const DriftStats& drift, double opening_work);
   void rebuild_list();      // outer, then inner
   void rebuild_contacts();  // inner only (or both when the outer list has moved too far)
   void sort_particles();
