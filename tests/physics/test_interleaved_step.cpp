@@ -23,7 +23,7 @@ using testing::setup_with;
 struct Outcome {
   ParticleState state;
   PairTotals totals;
-  std::int64_t interleaved = 0, contact_builds = 0, list_builds = 0;
+  std::int64_t interleaved = 0, interleaved_rebuilds = 0, contact_builds = 0, list_builds = 0;
 };
 
 Outcome run(const char* law, bool interleave, int threads, std::int64_t chunks) {
@@ -35,7 +35,7 @@ Outcome run(const char* law, bool interleave, int threads, std::int64_t chunks) 
   Simulation sim(gas(12000, 0.3, 41, 2.0), setup);
   for (std::int64_t c = 0; c < chunks; ++c) sim.advance(250);  // kicks fused within a chunk
   omp_set_num_threads(before);
-  return {sim.state(), sim.pair_totals(), sim.interleaved_steps(),
+  return {sim.state(), sim.pair_totals(), sim.interleaved_steps(), sim.interleaved_rebuilds(),
           sim.contact_list().builds, sim.neighbor_list().builds};
 }
 
@@ -67,8 +67,10 @@ TEST_P(InterleavedStep, SameBitsAsSeparatePasses) {
   for (int threads : {1, 2, 3}) {
     SCOPED_TRACE(threads);
     const Outcome fast = run(GetParam(), /*interleave=*/true, threads, 4);
-    // Most steps take the interleaved path; the others rebuild or sort.
+    // Most steps take the interleaved path, most contact-list rebuilds too; the other steps
+    // rebuild the outer list or sort.
     EXPECT_GT(fast.interleaved, 1000 * 6 / 10);
+    EXPECT_GT(fast.interleaved_rebuilds, reference.contact_builds / 2);
     expect_same_bits(reference, fast);
   }
 }
@@ -88,6 +90,60 @@ TEST(InterleavedStep, ElasticSameBitsAsSeparatePasses) {
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.vx, b.vx);
   EXPECT_EQ(a.fy, b.fy);
+}
+
+// A contact list rebuilt inside the interleaved pass is the list the separate build makes at
+// the same positions (the positions after the step's drift: advance(1) changes only v after).
+TEST(InterleavedStep, RebuildInThePassMakesTheSeparateBuildsList) {
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    Simulation sim(gas(12000, 0.3, 45, 2.0), setup_with(0.1, 5e-4, "cap", 300));
+    int compared = 0;
+    for (int k = 0; k < 400; ++k) {
+      const std::int64_t rebuilds = sim.interleaved_rebuilds();
+      sim.advance(1);
+      if (sim.interleaved_rebuilds() == rebuilds) continue;
+      ContactList separate;
+      separate.contact_skin = sim.contact_list().contact_skin;
+      separate.range = sim.contact_list().range;
+      build_contact_list(sim.state(), sim.neighbor_list(), separate);
+      EXPECT_EQ(sim.contact_list().i, separate.i);
+      EXPECT_EQ(sim.contact_list().j, separate.j);
+      EXPECT_EQ(sim.contact_list().j_min, separate.j_min);
+      EXPECT_EQ(sim.contact_list().j_max, separate.j_max);
+      ++compared;
+    }
+    omp_set_num_threads(before);
+    EXPECT_GT(compared, 5);
+  }
+}
+
+// The ranges the rebuild schedule is made from: per contact block, the lowest and highest index
+// among the block's particles and all their outer-list partners (a plain scan as reference).
+TEST(InterleaveSchedule, OuterBlockRangesCoverEveryOuterPartner) {
+  Simulation sim(gas(30000, 0.3, 46, 1.0), setup_with(0.1, 5e-4, "cap", 300));
+  const NeighborList& outer = sim.neighbor_list();
+  const std::size_t n = sim.state().size();
+  std::vector<std::int32_t> lo, hi;
+  outer_block_ranges(outer, n, lo, hi);
+  const std::size_t block = ContactList::kBlock;
+  ASSERT_EQ(lo.size(), (n + block - 1) / block);
+  for (std::size_t b = 0; b < lo.size(); ++b) {
+    std::int32_t want_lo = static_cast<std::int32_t>(b * block);
+    std::int32_t want_hi = static_cast<std::int32_t>(std::min(n, (b + 1) * block) - 1);
+    for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+      for (int k = 0; k < outer.count(i); ++k) {
+        want_lo = std::min(want_lo, outer.of(i)[k]);
+        want_hi = std::max(want_hi, outer.of(i)[k]);
+      }
+    }
+    EXPECT_EQ(lo[b], want_lo) << "block " << b;
+    EXPECT_EQ(hi[b], want_hi) << "block " << b;
+  }
+  // the periodic wrap: the first rows' partners include the last rows'
+  EXPECT_GE(hi.front(), static_cast<std::int32_t>(n - block));
 }
 
 // The schedule itself: every block's forces are computed exactly once, by the thread that

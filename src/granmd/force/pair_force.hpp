@@ -42,6 +42,28 @@
 
 namespace granmd {
 
+// Lines of memory to request while the pair loop computes (one group of pairs at a time), so
+// the memory system keeps streaming during the arithmetic: the interleaved step asks for the
+// block it drifts next (run/interleaved_step.hpp). Prefetches change no value.
+struct PrefetchStream {
+  static constexpr std::size_t kLine = 8;  // doubles per 64-byte line
+  const double* written[2] = {nullptr, nullptr};  // arrays the next pass writes ...
+  const double* read[2] = {nullptr, nullptr};     // ... and only reads
+  std::size_t next = 0, end = 0;                  // the range still to ask for, in elements
+
+  void step() {
+    if (next >= end) return;
+    __builtin_prefetch(written[0] + next, 1);
+    __builtin_prefetch(written[1] + next, 1);
+    __builtin_prefetch(read[0] + next, 0);
+    __builtin_prefetch(read[1] + next, 0);
+    next += kLine;
+  }
+  void finish() {
+    while (next < end) step();
+  }
+};
+
 struct PairTotals {
   double potential_energy = 0.0;  // sum over pairs of V(r)
   double dissipated_power = 0.0;  // sum over pairs of the law's power s |g|^2 >= 0
@@ -89,12 +111,13 @@ struct PairWorkspace {
 // with the block's totals. Reads positions and velocities of the block and of its partners
 // (ContactList::j_min .. j_max), writes forces of the block only.
 // `forced` holds the block's forced particles of the last pass (if `forced_valid`) and is
-// refilled with this pass's.
+// refilled with this pass's. `ahead` (optional) advances one line per particle's group.
 template <class Friction>
 PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList& contacts,
                              const ShellPotential& pot, const Friction& friction, double dt,
                              std::vector<PairWorkspace::Frictional>& frictional,
-                             std::vector<std::int32_t>& forced, bool forced_valid) {
+                             std::vector<std::int32_t>& forced, bool forced_valid,
+                             PrefetchStream* ahead = nullptr) {
   const std::size_t n = s.size();
   const double r1 = pot.r1;
   const double cut2 = pot.r2 * pot.r2;
@@ -123,6 +146,7 @@ PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList&
   std::size_t p = 0;
   while (p < pairs) {  // one group of pairs per particle i
     const std::int32_t i = pi[p];
+    if (ahead != nullptr) ahead->step();
     double fxi = 0.0, fyi = 0.0;
     bool touched = false;                          // a pair within the cutoff
     [[maybe_unused]] double ffx = 0.0, ffy = 0.0;  // the friction part

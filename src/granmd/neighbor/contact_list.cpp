@@ -9,55 +9,87 @@ namespace {
 constexpr std::size_t kPrefetchAhead = 16;  // particles
 }  // namespace
 
-void build_contact_list(const ParticleState& s, const NeighborList& outer, ContactList& inner) {
-  const std::size_t n = s.size();
+void prepare_contact_blocks(std::size_t n, ContactList& inner) {
   const std::size_t n_blocks = (n + ContactList::kBlock - 1) / ContactList::kBlock;
   inner.i.resize(n_blocks);
   inner.j.resize(n_blocks);
   inner.j_min.resize(n_blocks);
   inner.j_max.resize(n_blocks);
+}
+
+void build_contact_block(std::size_t b, const ParticleState& s, const NeighborList& outer,
+                         ContactList& inner) {
+  const std::size_t n = s.size();
   const double range2 = inner.range * inner.range;
   const Box box = s.box;
   const double* __restrict x = s.x.data();
   const double* __restrict y = s.y.data();
+  auto& bi = inner.i[b];
+  auto& bj = inner.j[b];
+  bi.clear();
+  bj.clear();
+  const std::size_t begin = b * ContactList::kBlock;
+  const std::size_t end = std::min(n, (b + 1) * ContactList::kBlock);
+  auto lo = static_cast<std::int32_t>(begin), hi = static_cast<std::int32_t>(end - 1);
+  for (std::size_t i = begin; i < end; ++i) {
+    // The partners in the next row of cells lie ~a row ahead in memory, beyond what the
+    // hardware streams in: ask for those of a particle a little ahead (large N only matters).
+    if (i + kPrefetchAhead < end) {
+      const std::int32_t* ahead = outer.of(i + kPrefetchAhead);
+      for (int k = 0; k < outer.count(i + kPrefetchAhead); ++k) {
+        __builtin_prefetch(x + ahead[k]);
+        __builtin_prefetch(y + ahead[k]);
+      }
+    }
+    const std::int32_t* nb = outer.of(i);
+    const int count = outer.count(i);
+    for (int k = 0; k < count; ++k) {
+      const std::int32_t j = nb[k];
+      const double dx = box.minimum_image(x[i] - x[j]);
+      const double dy = box.minimum_image(y[i] - y[j]);
+      if (dx * dx + dy * dy < range2) {
+        bi.push_back(static_cast<std::int32_t>(i));
+        bj.push_back(j);
+        lo = std::min(lo, j);
+        hi = std::max(hi, j);
+      }
+    }
+  }
+  inner.j_min[b] = lo;
+  inner.j_max[b] = hi;
+}
+
+void mark_contacts_built(ContactList& inner) {
+  inner.moved_bound = 0.0;
+  ++inner.builds;
+}
+
+void build_contact_list(const ParticleState& s, const NeighborList& outer, ContactList& inner) {
+  const std::size_t n = s.size();
+  prepare_contact_blocks(n, inner);
+  const std::size_t n_blocks = inner.blocks();
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (std::size_t b = 0; b < n_blocks; ++b) build_contact_block(b, s, outer, inner);
+  mark_contacts_built(inner);
+}
+
+void outer_block_ranges(const NeighborList& outer, std::size_t n, std::vector<std::int32_t>& j_min,
+                        std::vector<std::int32_t>& j_max) {
+  const std::size_t n_blocks = (n + ContactList::kBlock - 1) / ContactList::kBlock;
+  j_min.resize(n_blocks);
+  j_max.resize(n_blocks);
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t b = 0; b < n_blocks; ++b) {
-    auto& bi = inner.i[b];
-    auto& bj = inner.j[b];
-    bi.clear();
-    bj.clear();
     const std::size_t begin = b * ContactList::kBlock;
     const std::size_t end = std::min(n, (b + 1) * ContactList::kBlock);
     auto lo = static_cast<std::int32_t>(begin), hi = static_cast<std::int32_t>(end - 1);
-    for (std::size_t i = begin; i < end; ++i) {
-      // The partners in the next row of cells lie ~a row ahead in memory, beyond what the
-      // hardware streams in: ask for those of a particle a little ahead (large N only matters).
-      if (i + kPrefetchAhead < end) {
-        const std::int32_t* ahead = outer.of(i + kPrefetchAhead);
-        for (int k = 0; k < outer.count(i + kPrefetchAhead); ++k) {
-          __builtin_prefetch(x + ahead[k]);
-          __builtin_prefetch(y + ahead[k]);
-        }
-      }
-      const std::int32_t* nb = outer.of(i);
-      const int count = outer.count(i);
-      for (int k = 0; k < count; ++k) {
-        const std::int32_t j = nb[k];
-        const double dx = box.minimum_image(x[i] - x[j]);
-        const double dy = box.minimum_image(y[i] - y[j]);
-        if (dx * dx + dy * dy < range2) {
-          bi.push_back(static_cast<std::int32_t>(i));
-          bj.push_back(j);
-          lo = std::min(lo, j);
-          hi = std::max(hi, j);
-        }
-      }
+    for (auto k = outer.offset[begin]; k < outer.offset[end]; ++k) {
+      lo = std::min(lo, outer.neighbors[k]);
+      hi = std::max(hi, outer.neighbors[k]);
     }
-    inner.j_min[b] = lo;
-    inner.j_max[b] = hi;
+    j_min[b] = lo;
+    j_max[b] = hi;
   }
-  inner.moved_bound = 0.0;
-  ++inner.builds;
 }
 
 }  // namespace granmd

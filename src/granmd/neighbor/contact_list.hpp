@@ -34,6 +34,23 @@ struct ContactList {
   bool valid() const { return moved_bound <= 0.5 * contact_skin; }
 };
 
+// The whole list, in parallel: prepare_contact_blocks, build_contact_block for every block,
+// mark_contacts_built.
 void build_contact_list(const ParticleState& s, const NeighborList& outer, ContactList& inner);
+
+// The same in parts, for a caller that builds blocks at its own times (the interleaved
+// rebuild step, run/interleaved_step.hpp): sizes the per-block arrays for n particles ...
+void prepare_contact_blocks(std::size_t n, ContactList& inner);
+// ... builds block b (its pairs, j_min, j_max) from the outer list at the current positions
+// of the block's particles and of their outer-list partners; blocks are independent ...
+void build_contact_block(std::size_t b, const ParticleState& s, const NeighborList& outer,
+                         ContactList& inner);
+// ... and, once every block is built, records the build.
+void mark_contacts_built(ContactList& inner);
+
+// Per contact block, the lowest and highest particle index that a contact-block build reads
+// (the block's own particles and their outer-list partners).
+void outer_block_ranges(const NeighborList& outer, std::size_t n, std::vector<std::int32_t>& j_min,
+                        std::vector<std::int32_t>& j_max);
 
 }  // namespace granmd

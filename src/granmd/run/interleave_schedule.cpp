@@ -4,13 +4,14 @@
 
 namespace granmd {
 
-void build_interleave_schedule(const ContactList& contacts, std::size_t n, int threads,
-                               InterleaveSchedule& schedule) {
-  const auto n_blocks = static_cast<std::int32_t>(contacts.blocks());
+void build_interleave_schedule(const std::vector<std::int32_t>& j_min,
+                               const std::vector<std::int32_t>& j_max, std::int64_t list_builds,
+                               std::size_t n, int threads, InterleaveSchedule& schedule) {
+  const auto n_blocks = static_cast<std::int32_t>(j_min.size());
   const auto block = static_cast<std::int32_t>(ContactList::kBlock);
   schedule.threads = threads;
   schedule.particles = n;
-  schedule.contact_builds = contacts.builds;
+  schedule.builds = list_builds;
   schedule.first_block.assign(threads + 1, 0);
   for (int t = 0; t <= threads; ++t) {
     schedule.first_block[t] = static_cast<std::int32_t>(
@@ -25,7 +26,7 @@ void build_interleave_schedule(const ContactList& contacts, std::size_t n, int t
                                                    static_cast<std::int64_t>(n));
     auto& local = schedule.local[t];
     for (std::int32_t b = b0; b < b1; ++b) {
-      const std::int32_t lo = contacts.j_min[b], hi = contacts.j_max[b];
+      const std::int32_t lo = j_min[b], hi = j_max[b];
       if (lo >= p0 && hi < p1) {
         local.push_back({std::max(b, hi / block), b});
       } else {

@@ -30,18 +30,27 @@ struct InterleaveSchedule {
   };
   int threads = 0;
   std::size_t particles = 0;
-  std::int64_t contact_builds = -1;  // the contact list it was made for
+  std::int64_t builds = -1;  // the build of the list it was made for
   std::vector<std::int32_t> first_block;        // per thread, + 1: drift blocks [first, next)
   std::vector<std::vector<Ready>> local;        // per thread, ascending after_drift
   std::vector<std::vector<std::int32_t>> deferred;  // per thread, after the barrier
 
-  bool matches(const ContactList& c, std::size_t n, int t) const {
-    return threads == t && particles == n && contact_builds == c.builds;
+  bool matches(std::int64_t list_builds, std::size_t n, int t) const {
+    return threads == t && particles == n && builds == list_builds;
   }
 };
 
-// Builds the schedule of `contacts` (over n particles) for `threads` threads.
-void build_interleave_schedule(const ContactList& contacts, std::size_t n, int threads,
-                               InterleaveSchedule& schedule);
+// Builds the schedule for blocks that read particles j_min[B] .. j_max[B] (over n particles)
+// for `threads` threads; `list_builds` identifies the list the ranges come from.
+void build_interleave_schedule(const std::vector<std::int32_t>& j_min,
+                               const std::vector<std::int32_t>& j_max, std::int64_t list_builds,
+                               std::size_t n, int threads, InterleaveSchedule& schedule);
+
+// The schedule of the force pass over `contacts`.
+inline void build_interleave_schedule(const ContactList& contacts, std::size_t n, int threads,
+                                      InterleaveSchedule& schedule) {
+  build_interleave_schedule(contacts.j_min, contacts.j_max, contacts.builds, n, threads,
+                            schedule);
+}
 
 }  // namespace granmd

@@ -6,6 +6,15 @@
 // list stays valid through this drift (the caller checks that from a bound on the drift's
 // speed, run/simulation.cpp) and the workspace knows which particles carry a force
 // (PairWorkspace::forced_valid).
+//
+// `before_forces(B)` runs just before block B's forces, once B's particles and everything the
+// schedule lists for B have drifted: the step that rebuilds the contact list builds block B's
+// pairs there (from the outer list, with a schedule made from the outer list's ranges), so the
+// rebuild, too, finds its data in cache.
+//
+// While a block's forces are computed, the next block to drift is requested line by line
+// (PrefetchStream): the drift is bound by memory, the pair loop by arithmetic, and this lets
+// the two overlap.
 #include <omp.h>
 
 #include <algorithm>
@@ -21,14 +30,14 @@ struct InterleavedResult {
   DriftStats drift;
   PairTotals totals;
   // Thread 0's seconds in each part, to split the step's wall time in the timing breakdown.
-  double drift_seconds = 0.0, force_seconds = 0.0;
+  double drift_seconds = 0.0, force_seconds = 0.0, before_seconds = 0.0;
 };
 
-template <class Friction>
+template <class Friction, class BeforeForces>
 InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts,
                                    const InterleaveSchedule& schedule, const ShellPotential& pot,
                                    const Friction& friction, double dt, int half_kicks,
-                                   PairWorkspace& ws) {
+                                   PairWorkspace& ws, BeforeForces&& before_forces) {
   const std::size_t n = s.size();
   const std::size_t block = ContactList::kBlock;
   ws.prepare(contacts.blocks());
@@ -38,20 +47,34 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
   double* vy = s.vy.data();
   const double* fx = s.fx.data();
   const double* fy = s.fy.data();
-  auto forces = [&](std::int32_t b) {
-    ws.blocks[b] = pair_forces_block(static_cast<std::size_t>(b), s, contacts, pot, friction,
-                                     dt, ws.frictional[b], ws.forced[b], /*forced_valid=*/true);
+  struct Seconds {
+    double drift = 0.0, force = 0.0, before = 0.0;
   };
-  auto run_local = [&](int t, DriftStats& drift, double& drift_s, double& force_s) {
+  // Block b's forces (after before_forces(b)), with thread 0's time split between the two.
+  auto forces = [&](std::int32_t b, PrefetchStream* ahead, Seconds& sec) {
+    const double t0 = omp_get_wtime();
+    before_forces(b);
+    const double t1 = omp_get_wtime();
+    ws.blocks[b] = pair_forces_block(static_cast<std::size_t>(b), s, contacts, pot, friction,
+                                     dt, ws.frictional[b], ws.forced[b], /*forced_valid=*/true,
+                                     ahead);
+    sec.before += t1 - t0;
+    sec.force += omp_get_wtime() - t1;
+  };
+  auto run_local = [&](int t, DriftStats& drift, Seconds& sec) {
     const auto& ready = schedule.local[t];
+    const std::int32_t last = schedule.first_block[t + 1];
     std::size_t r = 0;
-    for (std::int32_t b = schedule.first_block[t]; b < schedule.first_block[t + 1]; ++b) {
-      // The next block's kicks touch scattered lines of v and F: ask for them a block early,
-      // so at large N they do not each wait for memory.
-      if (b + 1 < schedule.first_block[t + 1]) {
+    PrefetchStream ahead;
+    ahead.written[0] = s.x.data();
+    ahead.written[1] = s.y.data();
+    ahead.read[0] = vx;
+    ahead.read[1] = vy;
+    for (std::int32_t b = schedule.first_block[t]; b < last; ++b) {
+      // The next block's kicks touch scattered lines of F (its v and x stream in with the
+      // block): ask for them a block early, so at large N they do not each wait for memory.
+      if (b + 1 < last) {
         for (const std::int32_t i : ws.forced[b + 1]) {
-          __builtin_prefetch(vx + i, 1);
-          __builtin_prefetch(vy + i, 1);
           __builtin_prefetch(fx + i, 0);
           __builtin_prefetch(fy + i, 0);
         }
@@ -60,16 +83,21 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
       // Block b's forced list is still the last pass's: its forces are computed after this.
       drift.merge(sparse_kick_drift_range(s, dt, half_kicks, ws.forced[b], b * block,
                                           std::min(n, (b + 1) * block)));
-      const double t1 = omp_get_wtime();
-      for (; r < ready.size() && ready[r].after_drift == b; ++r) forces(ready[r].force);
-      drift_s += t1 - t0;
-      force_s += omp_get_wtime() - t1;
+      sec.drift += omp_get_wtime() - t0;
+      // The next block streams in while this one's ready forces are computed.
+      ahead.next = ahead.end = 0;
+      if (b + 1 < last) {
+        ahead.next = static_cast<std::size_t>(b + 1) * block;
+        ahead.end = std::min(n, static_cast<std::size_t>(b + 2) * block);
+      }
+      for (; r < ready.size() && ready[r].after_drift == b; ++r) {
+        forces(ready[r].force, &ahead, sec);
+      }
+      ahead.finish();
     }
   };
-  auto run_deferred = [&](int t, double& force_s) {
-    const double t0 = omp_get_wtime();
-    for (const std::int32_t b : schedule.deferred[t]) forces(b);
-    force_s += omp_get_wtime() - t0;
+  auto run_deferred = [&](int t, Seconds& sec) {
+    for (const std::int32_t b : schedule.deferred[t]) forces(b, nullptr, sec);
   };
 
   double max_speed2 = 0.0;
@@ -78,27 +106,38 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
   {
     const int t = omp_get_thread_num();
     DriftStats drift;
-    double drift_s = 0.0, force_s = 0.0;
+    Seconds sec;
     if (omp_get_num_threads() == schedule.threads) {
-      run_local(t, drift, drift_s, force_s);
+      run_local(t, drift, sec);
 #pragma omp barrier
-      run_deferred(t, force_s);
+      run_deferred(t, sec);
     } else if (t == 0) {
       // The runtime gave fewer threads than asked: one thread does every thread's share, in
       // an order that keeps the rule (all local parts, then all deferred blocks).
-      for (int u = 0; u < schedule.threads; ++u) run_local(u, drift, drift_s, force_s);
-      for (int u = 0; u < schedule.threads; ++u) run_deferred(u, force_s);
+      for (int u = 0; u < schedule.threads; ++u) run_local(u, drift, sec);
+      for (int u = 0; u < schedule.threads; ++u) run_deferred(u, sec);
     }
     max_speed2 = std::max(max_speed2, drift.max_speed2);
     finite = finite && drift.finite;
     if (t == 0) {
-      result.drift_seconds = drift_s;
-      result.force_seconds = force_s;
+      result.drift_seconds = sec.drift;
+      result.force_seconds = sec.force;
+      result.before_seconds = sec.before;
     }
   }
   result.drift = {max_speed2, finite};
   result.totals = sum_block_totals(ws.blocks);
   return result;
+}
+
+// The step with nothing to do before each block's forces.
+template <class Friction>
+InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts,
+                                   const InterleaveSchedule& schedule, const ShellPotential& pot,
+                                   const Friction& friction, double dt, int half_kicks,
+                                   PairWorkspace& ws) {
+  return interleaved_step(s, contacts, schedule, pot, friction, dt, half_kicks, ws,
+                          [](std::int32_t) {});
 }
 
 }  // namespace granmd

@@ -38,16 +38,27 @@ void Simulation::advance(std::int64_t steps) {
   }
   for (std::int64_t k = 0; k < steps; ++k) {
     const bool closing_kick_pending = k > 0;
-    // A step may interleave drift and forces when it neither sorts nor can invalidate the
-    // contact list. The test uses a bound on the coming drift's speed; when it fails the
-    // separate passes run, which make the exact test after the drift. Both paths produce the
-    // same bits, so the bound only chooses the faster one.
+    // A step may interleave drift and forces when it does not sort. Which kind it takes is
+    // decided from a bound on the coming drift's displacement: within the contact skin, the
+    // plain interleaved step; within the outer skin, the interleaved step that also rebuilds
+    // the contact list (possibly a step earlier than the separate passes would, which changes
+    // no force: contact_list.hpp); otherwise the separate passes, which make the exact test
+    // after the drift and may rebuild the outer list. All paths produce the same bits, so the
+    // bound only chooses the fastest one that is safe.
     const bool sorts = setup_.sort_every > 0 && (state_.step + 1) % setup_.sort_every == 0;
-    const bool stays_valid =
-        contacts_.moved_bound + next_drift_speed_bound_ * dt <= 0.5 * contacts_.contact_skin;
-    const double speed2 = (setup_.interleave && !sorts && stays_valid && workspace_.forced_valid)
-                              ? interleaved_step(closing_kick_pending)
-                              : one_step(closing_kick_pending);
+    const double move = next_drift_speed_bound_ * dt;
+    const bool contacts_hold = contacts_.moved_bound + move <= 0.5 * contacts_.contact_skin;
+    const bool outer_holds =
+        list_.moved_bound + move <= 0.5 * (list_.skin - contacts_.contact_skin);
+    const bool interleave = setup_.interleave && !sorts && workspace_.forced_valid;
+    double speed2 = 0.0;
+    if (interleave && contacts_hold) {
+      speed2 = interleaved_step(closing_kick_pending, /*rebuild_contacts=*/false);
+    } else if (interleave && outer_holds) {
+      speed2 = interleaved_step(closing_kick_pending, /*rebuild_contacts=*/true);
+    } else {
+      speed2 = one_step(closing_kick_pending);
+    }
     // |v + F dt/2 + F dt/2| <= |v| + dt |F|; the factor covers the rounding of the kicks.
     next_drift_speed_bound_ =
         (std::sqrt(speed2) + dt * std::sqrt(totals_.max_force2)) * (1.0 + 1e-9);
@@ -56,31 +67,54 @@ void Simulation::advance(std::int64_t steps) {
   half_kick(state_, setup_.forces.dt);  // the last closing kick: full-step velocities
 }
 
-// The same step as one_step() in one interleaved pass (run/interleaved_step.hpp).
-double Simulation::interleaved_step(bool closing_kick_pending) {
+// The same step as one_step() in one interleaved pass (run/interleaved_step.hpp); with
+// `rebuild_contacts`, each block's contact pairs are rebuilt from the outer list in the pass,
+// just before its forces, following a schedule made from the outer list's ranges.
+double Simulation::interleaved_step(bool closing_kick_pending, bool rebuild_contacts) {
   const double dt = setup_.forces.dt;
   const double start = omp_get_wtime();
-  const int threads = state_.size() > kParallelMin ? omp_get_max_threads() : 1;
-  if (!schedule_.matches(contacts_, state_.size(), threads)) {
-    build_interleave_schedule(contacts_, state_.size(), threads, schedule_);
+  const std::size_t n = state_.size();
+  const int threads = n > kParallelMin ? omp_get_max_threads() : 1;
+  InterleaveSchedule& schedule = rebuild_contacts ? rebuild_schedule_ : schedule_;
+  if (rebuild_contacts) {
+    if (!schedule.matches(list_.builds, n, threads)) {
+      outer_block_ranges(list_, n, outer_j_min_, outer_j_max_);
+      build_interleave_schedule(outer_j_min_, outer_j_max_, list_.builds, n, threads, schedule);
+    }
+    prepare_contact_blocks(n, contacts_);
+  } else if (!schedule.matches(contacts_.builds, n, threads)) {
+    build_interleave_schedule(contacts_, n, threads, schedule);
   }
   const double opening_work = totals_.opening_work;  // before the step replaces the totals
   const InterleavedResult r = setup_.forces.with_friction([&](const auto& friction) {
-    return granmd::interleaved_step(state_, contacts_, schedule_, setup_.forces.potential,
-                                    friction, dt, closing_kick_pending ? 2 : 1, workspace_);
+    auto build_block = [&](std::int32_t b) {
+      if (rebuild_contacts) build_contact_block(static_cast<std::size_t>(b), state_, list_, contacts_);
+    };
+    return granmd::interleaved_step(state_, contacts_, schedule, setup_.forces.potential,
+                                    friction, dt, closing_kick_pending ? 2 : 1, workspace_,
+                                    build_block);
   });
   totals_ = r.totals;
   ++interleaved_steps_;
   account_drift(r.drift, opening_work);
-  if (!contacts_.valid()) {
+  if (rebuild_contacts) {
+    // Built at the positions after this drift, from an outer list that must still hold every
+    // pair within the contact range there.
+    if (list_.moved_bound > 0.5 * (list_.skin - contacts_.contact_skin)) {
+      throw std::logic_error("interleaved rebuild: the outer list went invalid during the drift");
+    }
+    mark_contacts_built(contacts_);
+    ++interleaved_rebuilds_;
+  } else if (!contacts_.valid()) {
     throw std::logic_error("interleaved step: the contact list went invalid during the drift");
   }
-  // The wall time, split between the two parts as thread 0 spent it.
+  // The wall time, split between the parts as thread 0 spent it.
   const double wall = omp_get_wtime() - start;
-  const double parts = r.drift_seconds + r.force_seconds;
-  const double drift_share = parts > 0.0 ? r.drift_seconds / parts : 0.5;
-  timers_.add(Activity::integration, wall * drift_share);
-  timers_.add(Activity::forces, wall * (1.0 - drift_share));
+  const double parts = r.drift_seconds + r.force_seconds + r.before_seconds;
+  const double share = parts > 0.0 ? 1.0 / parts : 0.0;
+  timers_.add(Activity::integration, parts > 0.0 ? wall * r.drift_seconds * share : 0.5 * wall);
+  timers_.add(Activity::forces, parts > 0.0 ? wall * r.force_seconds * share : 0.5 * wall);
+  timers_.add(Activity::neighbor, wall * r.before_seconds * share);
   check_pair_totals();
   state_.dissipated += totals_.closing_work;  // the closing half kick's, applied next
   return r.drift.max_speed2;

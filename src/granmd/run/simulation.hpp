@@ -4,6 +4,7 @@
 // are kept apart; this class only sequences them. Observers (thermo log, frames, analysis,
 // checkpoints) live outside and look at the state between calls of advance().
 #include <cstdint>
+#include <vector>
 
 #include "granmd/core/particle_state.hpp"
 #include "granmd/force/force_field.hpp"
@@ -48,6 +49,8 @@ class Simulation {
   Thermo thermo() const { return measure_thermo(state_, totals_); }
   Timers& timers() { return timers_; }
   std::int64_t interleaved_steps() const { return interleaved_steps_; }  // steps in one pass
+  // Of those, the steps that rebuilt the contact list inside the pass.
+  std::int64_t interleaved_rebuilds() const { return interleaved_rebuilds_; }
   double dt() const { return setup_.forces.dt; }
   void set_friction(bool on) { setup_.forces.friction_on = on; }
 
@@ -56,7 +59,8 @@ class Simulation {
 
  private:
   double one_step(bool closing_kick_pending);          // returns the drift's max |v|^2
-  double interleaved_step(bool closing_kick_pending);  // the same, interleaved
+  // The same, interleaved; `rebuild_contacts`: the contact list is rebuilt in the pass.
+  double interleaved_step(bool closing_kick_pending, bool rebuild_contacts);
   void account_drift(const DriftStats& drift, double opening_work);
   void rebuild_list();      // outer, then inner
   void rebuild_contacts();  // inner only (or both when the outer list has moved too far)
@@ -72,8 +76,10 @@ class Simulation {
   CellList cells_;
   PairTotals totals_;
   PairWorkspace workspace_;
-  InterleaveSchedule schedule_;
-  std::int64_t interleaved_steps_ = 0;
+  InterleaveSchedule schedule_;          // the force pass over the contact list
+  InterleaveSchedule rebuild_schedule_;  // building the contact list from the outer list
+  std::vector<std::int32_t> outer_j_min_, outer_j_max_;  // per contact block (outer list)
+  std::int64_t interleaved_steps_ = 0, interleaved_rebuilds_ = 0;
   double next_drift_speed_bound_ = 0.0;  // >= the next drift's max |v| (inside advance())
   Timers timers_;
 };
