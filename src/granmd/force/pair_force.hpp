@@ -42,7 +42,7 @@
 
 namespace granmd {
 
-// Lines of memory to request while the pair loop computes (one group of pairs at a time), so
+// Lines of memory to request while the pair loop computes (a line per listed pair), so
 // the memory system keeps streaming during the arithmetic: the interleaved step asks for the
 // block it drifts next (run/interleaved_step.hpp). Prefetches change no value.
 struct PrefetchStream {
@@ -111,7 +111,7 @@ struct PairWorkspace {
 // with the block's totals. Reads positions and velocities of the block and of its partners
 // (ContactList::j_min .. j_max), writes forces of the block only.
 // `forced` holds the block's forced particles of the last pass (if `forced_valid`) and is
-// refilled with this pass's. `ahead` (optional) advances one line per particle's group.
+// refilled with this pass's. `ahead` (optional) advances one line per listed pair.
 template <class Friction>
 PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList& contacts,
                              const ShellPotential& pot, const Friction& friction, double dt,
@@ -143,20 +143,37 @@ PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList&
   const std::int32_t* __restrict pi = contacts.i[b].data();
   const std::int32_t* __restrict pj = contacts.j[b].data();
   const std::size_t pairs = contacts.i[b].size();
-  std::size_t p = 0;
-  while (p < pairs) {  // one group of pairs per particle i
-    const std::int32_t i = pi[p];
+  auto separation = [&](std::int32_t i, std::int32_t j, double& dx, double& dy) {
+    dx = box.minimum_image(x[i] - x[j]);
+    dy = box.minimum_image(y[i] - y[j]);
+    return dx * dx + dy * dy;
+  };
+  // Pass 1, without branches: which listed pairs are within the cutoff (~1 in 9 is). A branch
+  // on it is mispredicted often enough to throw away the loads of the pairs behind it; with a
+  // select, the loads of many pairs are in flight at once (x[j] is often out of L1).
+  static thread_local std::vector<std::int32_t> close;
+  if (close.size() < pairs) close.resize(pairs);
+  std::int32_t* __restrict within = close.data();
+  std::size_t n_within = 0;
+  for (std::size_t p = 0; p < pairs; ++p) {
     if (ahead != nullptr) ahead->step();
+    double dx, dy;
+    const double r2 = separation(pi[p], pj[p], dx, dy);
+    within[n_within] = static_cast<std::int32_t>(p);
+    n_within += r2 < cut2 ? 1 : 0;
+  }
+  // Pass 2: the forces of those pairs, grouped by i, in list order (ascending j within a
+  // group): the sums are those of one pass over all pairs, whose other terms are zero.
+  std::size_t q = 0;
+  while (q < n_within) {  // one group of pairs per particle i
+    const std::int32_t i = pi[within[q]];
     double fxi = 0.0, fyi = 0.0;
-    bool touched = false;                          // a pair within the cutoff
+    bool touched = false;                          // a pair outside the core
     [[maybe_unused]] double ffx = 0.0, ffy = 0.0;  // the friction part
-    for (; p < pairs && pi[p] == i; ++p) {
-      const std::int32_t j = pj[p];
-      const double dx = box.minimum_image(x[i] - x[j]);
-      const double dy = box.minimum_image(y[i] - y[j]);
-      const double r2 = dx * dx + dy * dy;
-      if (!(r2 < cut2)) continue;
-      const double r = std::sqrt(r2);
+    for (; q < n_within && pi[within[q]] == i; ++q) {
+      const std::int32_t j = pj[within[q]];
+      double dx, dy;
+      const double r = std::sqrt(separation(i, j, dx, dy));
       if (!(r > r1)) {
         if (t.bad_i < 0) { t.bad_i = i; t.bad_j = j; t.bad_r = r; }
         continue;

@@ -26,11 +26,17 @@ void build_contact_block(std::size_t b, const ParticleState& s, const NeighborLi
   const double* __restrict y = s.y.data();
   auto& bi = inner.i[b];
   auto& bj = inner.j[b];
-  bi.clear();
-  bj.clear();
   const std::size_t begin = b * ContactList::kBlock;
   const std::size_t end = std::min(n, (b + 1) * ContactList::kBlock);
-  auto lo = static_cast<std::int32_t>(begin), hi = static_cast<std::int32_t>(end - 1);
+  // Room for every outer pair of the block; each is written and kept (count advanced) only
+  // if within range: a select, not a branch (about 1 outer pair in 5 is kept, too irregular
+  // for the branch predictor).
+  const auto most = static_cast<std::size_t>(outer.offset[end] - outer.offset[begin]);
+  bi.resize(most);
+  bj.resize(most);
+  std::int32_t* __restrict out_i = bi.data();
+  std::int32_t* __restrict out_j = bj.data();
+  std::size_t kept = 0;
   for (std::size_t i = begin; i < end; ++i) {
     // The partners in the next row of cells lie ~a row ahead in memory, beyond what the
     // hardware streams in: ask for those of a particle a little ahead (large N only matters).
@@ -47,13 +53,17 @@ void build_contact_block(std::size_t b, const ParticleState& s, const NeighborLi
       const std::int32_t j = nb[k];
       const double dx = box.minimum_image(x[i] - x[j]);
       const double dy = box.minimum_image(y[i] - y[j]);
-      if (dx * dx + dy * dy < range2) {
-        bi.push_back(static_cast<std::int32_t>(i));
-        bj.push_back(j);
-        lo = std::min(lo, j);
-        hi = std::max(hi, j);
-      }
+      out_i[kept] = static_cast<std::int32_t>(i);
+      out_j[kept] = j;
+      kept += dx * dx + dy * dy < range2 ? 1 : 0;
     }
+  }
+  bi.resize(kept);
+  bj.resize(kept);
+  auto lo = static_cast<std::int32_t>(begin), hi = static_cast<std::int32_t>(end - 1);
+  for (const std::int32_t j : bj) {
+    lo = std::min(lo, j);
+    hi = std::max(hi, j);
   }
   inner.j_min[b] = lo;
   inner.j_max[b] = hi;

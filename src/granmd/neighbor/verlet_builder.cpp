@@ -1,6 +1,7 @@
 #include "granmd/neighbor/verlet_builder.hpp"
 
 #include <algorithm>
+#include <vector>
 
 #include "granmd/core/reduce.hpp"
 
@@ -24,9 +25,9 @@ inline void sort_small(std::int32_t* a, std::int64_t n) {
   }
 }
 
-// visit(i, emit) calls emit(j) for every neighbour j of i. One pass: each block of particles
-// fills a buffer of its own (reused between builds), then the buffers are concatenated in
-// block order after a prefix sum of the counts.
+// visit(i, buf) appends every neighbour j of i to buf (in any order). One pass: each block of
+// particles fills a buffer of its own (reused between builds), then the buffers are
+// concatenated in block order after a prefix sum of the counts.
 template <class Visit>
 void fill_list(const ParticleState& s, NeighborList& list, Visit visit) {
   constexpr std::size_t kBlock = 2048;
@@ -41,7 +42,7 @@ void fill_list(const ParticleState& s, NeighborList& list, Visit visit) {
     const std::size_t end = std::min(n, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i) {
       const std::size_t first = buf.size();
-      visit(i, [&](std::int32_t j) { buf.push_back(j); });
+      visit(i, buf);
       sort_small(buf.data() + first, static_cast<std::int64_t>(buf.size() - first));
       list.offset[i + 1] = static_cast<std::int64_t>(buf.size() - first);
     }
@@ -66,18 +67,28 @@ void build_verlet_list(const ParticleState& s, CellList& cells, NeighborList& li
   const double* __restrict x = s.x.data();
   const double* __restrict y = s.y.data();
   const std::int32_t* order = cells.order().data();
-  fill_list(s, list, [&](std::size_t i, auto&& emit) {
+  fill_list(s, list, [&](std::size_t i, std::vector<std::int32_t>& buf) {
     const double xi = x[i], yi = y[i];
     CellList::Run runs[6];
     const int n_runs = cells.stencil(cells.cell_of(xi, yi), s.box.length, runs);
+    // Room for every candidate; each is written and kept only if within range (and not i):
+    // a select, not a branch (about 1 candidate in 5 is kept, too irregular to predict).
+    std::size_t candidates = 0;
+    for (int r = 0; r < n_runs; ++r) candidates += static_cast<std::size_t>(runs[r].end - runs[r].begin);
+    const std::size_t first = buf.size();
+    buf.resize(first + candidates);
+    std::int32_t* __restrict out = buf.data() + first;
+    std::size_t kept = 0;
     for (int r = 0; r < n_runs; ++r) {
       const double ox = runs[r].shift_x - xi, oy = runs[r].shift_y - yi;
       for (std::int32_t k = runs[r].begin; k < runs[r].end; ++k) {
         const std::int32_t j = order[k];
         const double dx = x[j] + ox, dy = y[j] + oy;
-        if (dx * dx + dy * dy < range2 && static_cast<std::size_t>(j) != i) emit(j);
+        out[kept] = j;
+        kept += (dx * dx + dy * dy < range2) & (static_cast<std::size_t>(j) != i) ? 1 : 0;
       }
     }
+    buf.resize(first + kept);
   });
 }
 
@@ -85,9 +96,9 @@ void build_all_pairs_list(const ParticleState& s, NeighborList& list) {
   const double range = list.list_range();
   const double range2 = range * range;
   const std::size_t n = s.size();
-  fill_list(s, list, [&](std::size_t i, auto&& emit) {
+  fill_list(s, list, [&](std::size_t i, std::vector<std::int32_t>& buf) {
     for (std::size_t j = 0; j < n; ++j) {
-      if (j != i && within(s, i, j, range2)) emit(static_cast<std::int32_t>(j));
+      if (j != i && within(s, i, j, range2)) buf.push_back(static_cast<std::int32_t>(j));
     }
   });
 }
