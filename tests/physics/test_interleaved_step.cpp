@@ -209,9 +209,11 @@ TEST(InterleaveSchedule, ComputesEveryBlockOnceAfterItsPartnersDrifted) {
 namespace granmd {
 namespace {
 
-// The pair loop zeroes only the forces its last pass set (PairWorkspace::forced). After the
-// particles move, that must leave exactly the forces a pass that zeroes everything gives, and
-// the forced lists must name every particle with a non-zero force (the sparse kicks rely on it).
+// The pair loop zeroes only the dense forces its last dense write set (PairWorkspace::dense_set),
+// and a pass that writes only the lists (the interleaved step's) is brought into the dense
+// arrays by materialize_forces. After the particles move, both must leave exactly the forces
+// of a pass that zeroes everything, and the forced lists must hold every non-zero force (the
+// sparse kicks read them).
 TEST(ForcedLists, SparseZeroingGivesTheForcesOfAFullZeroing) {
   ParticleState s = random_initial_state(9000, std::sqrt(9000 / 0.6), 1.02, 1.0, 44);
   NeighborList outer;
@@ -230,7 +232,20 @@ TEST(ForcedLists, SparseZeroingGivesTheForcesOfAFullZeroing) {
     build_contact_list(s, outer, contacts);
     ParticleState sparse = s, dense = s;
     const bool sparse_zeroing = reused.forced_valid;
-    ff.compute(sparse, contacts, reused);
+    if (round % 2 == 1) {  // lists only, as the interleaved step does, then into the arrays
+      const std::vector<double> stale = sparse.fx;
+      reused.prepare(contacts.blocks());
+      for (std::size_t b = 0; b < contacts.blocks(); ++b) {
+        pair_forces_block(b, sparse, contacts, ff.potential, CappedFriction{ff.mu, 0.5 / ff.dt},
+                          ff.dt, reused.frictional[b], reused.forced[b], reused.dense_set[b],
+                          /*forced_valid=*/true, /*write_dense=*/false);
+      }
+      EXPECT_EQ(sparse.fx, stale);  // untouched
+      reused.dense_current = false;
+      materialize_forces(sparse, reused);
+    } else {
+      ff.compute(sparse, contacts, reused);
+    }
     PairWorkspace fresh;  // forced_valid = false: zeroes every force
     ff.compute(dense, contacts, fresh);
     EXPECT_EQ(sparse.fx, dense.fx);
@@ -239,7 +254,11 @@ TEST(ForcedLists, SparseZeroingGivesTheForcesOfAFullZeroing) {
     // every non-zero force is listed
     std::vector<char> listed(s.size(), 0);
     for (const auto& block : reused.forced) {
-      for (const std::int32_t i : block) listed[i] = 1;
+      for (const SparseForce& f : block) {
+        listed[f.i] = 1;
+        EXPECT_EQ(f.fx, sparse.fx[f.i]);
+        EXPECT_EQ(f.fy, sparse.fy[f.i]);
+      }
     }
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (sparse.fx[i] != 0.0 || sparse.fy[i] != 0.0) {

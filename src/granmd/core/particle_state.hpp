@@ -10,6 +10,14 @@
 
 namespace granmd {
 
+// One particle's force, for the ~5 % of disks that feel one (the others have F = 0 exactly):
+// the interleaved step keeps the forces of each block in such a list and kicks from it,
+// writing the dense arrays of the state only when something reads them (run/simulation.cpp).
+struct SparseForce {
+  std::int32_t i;
+  double fx, fy;
+};
+
 struct ParticleState {
   Box box;
   std::int64_t step = 0;  // steps since t = 0 (the end of the elastic stage); negative during it

@@ -81,43 +81,55 @@ struct PairTotals {
 // the particles that felt any force.
 //
 // Why `forced`: in this dilute gas ~5% of the disks are in contact; all others have F = 0
-// exactly. Knowing which ones are not lets the force pass zero only the forces it set last
-// time (not the whole array), and lets the interleaved step kick only those particles
-// (v + F dt/2 = v for the rest), so the drift streams x and v but not F.
+// exactly. Keeping the forces of those few per block lets the interleaved step kick only
+// them, from a short contiguous list (v + F dt/2 = v for the rest), and leave the state's
+// dense F arrays alone: those would cost a scattered line of F per kicked disk. The dense
+// arrays are brought up to date (materialize_forces) when something reads them; a pass that
+// writes them zeroes only the entries the last dense write set (`dense_set`), not the array.
 struct PairWorkspace {
   struct Frictional {
     std::int32_t i;
     double fx, fy;  // friction force on i
+    double total_x, total_y;  // the whole force on i
   };
   std::vector<PairTotals> blocks;
   std::vector<std::vector<Frictional>> frictional;  // per block
-  // Per block, ascending: the particles whose force the last pass set (every other force of
-  // the block is exactly 0). Valid while the forces in the state are that pass's and the
-  // particles have not been reordered; otherwise the next pass zeroes whole blocks.
-  std::vector<std::vector<std::int32_t>> forced;
+  // Per block, ascending i: the non-zero forces of the last pass (every other force of the
+  // block is exactly 0).
+  std::vector<std::vector<SparseForce>> forced;
+  // Per block, ascending: the particles whose entry in the state's fx, fy may be non-zero
+  // (those the last dense write set).
+  std::vector<std::vector<std::int32_t>> dense_set;
+  // `forced` and `dense_set` name the particles in their current memory order (false after a
+  // sort or a restart: the next pass zeroes whole blocks and kicks every disk).
   bool forced_valid = false;
+  // The state's fx, fy hold the forces of `forced` (false after a pass that wrote only the lists).
+  bool dense_current = true;
 
   void prepare(std::size_t n_blocks) {
     blocks.assign(n_blocks, PairTotals{});
     frictional.resize(n_blocks);
     if (forced.size() != n_blocks) {
       forced.assign(n_blocks, {});
+      dense_set.assign(n_blocks, {});
       forced_valid = false;
     }
   }
 };
 
-// Forces on the particles of contact block b (all of them written, zero without contacts),
-// with the block's totals. Reads positions and velocities of the block and of its partners
-// (ContactList::j_min .. j_max), writes forces of the block only.
-// `forced` holds the block's forced particles of the last pass (if `forced_valid`) and is
-// refilled with this pass's. `ahead` (optional) advances one line per listed pair.
+// Forces on the particles of contact block b, with the block's totals: the non-zero ones into
+// `forced` (refilled) and, if `write_dense`, into the state's fx, fy too (all of the block's
+// written, zero without contacts; `dense_set`, the entries the last dense write set, is then
+// zeroed, or the whole block if not `forced_valid`, and refilled). Reads positions and
+// velocities of the block and of its partners (ContactList::j_min .. j_max), writes forces of
+// the block only. `ahead` (optional) advances one line per listed pair.
 template <class Friction>
 PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList& contacts,
                              const ShellPotential& pot, const Friction& friction, double dt,
                              std::vector<PairWorkspace::Frictional>& frictional,
-                             std::vector<std::int32_t>& forced, bool forced_valid,
-                             PrefetchStream* ahead = nullptr) {
+                             std::vector<SparseForce>& forced,
+                             std::vector<std::int32_t>& dense_set, bool forced_valid,
+                             bool write_dense, PrefetchStream* ahead = nullptr) {
   const std::size_t n = s.size();
   const double r1 = pot.r1;
   const double cut2 = pot.r2 * pot.r2;
@@ -133,11 +145,13 @@ PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList&
   frictional.clear();
   const std::size_t begin = b * ContactList::kBlock;
   const std::size_t end = std::min(n, begin + ContactList::kBlock);
-  if (forced_valid) {
-    for (const std::int32_t i : forced) fx[i] = fy[i] = 0.0;
-  } else {
-    std::fill(fx + begin, fx + end, 0.0);
-    std::fill(fy + begin, fy + end, 0.0);
+  if (write_dense) {
+    if (forced_valid) {
+      for (const std::int32_t i : dense_set) fx[i] = fy[i] = 0.0;
+    } else {
+      std::fill(fx + begin, fx + end, 0.0);
+      std::fill(fy + begin, fy + end, 0.0);
+    }
   }
   forced.clear();
   const std::int32_t* __restrict pi = contacts.i[b].data();
@@ -199,20 +213,26 @@ PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList&
     if constexpr (Friction::active) {
       fxi += ffx;
       fyi += ffy;
-      if (ffx != 0.0 || ffy != 0.0) frictional.push_back({i, ffx, ffy});
+      if (ffx != 0.0 || ffy != 0.0) frictional.push_back({i, ffx, ffy, fxi, fyi});
     }
-    if (!touched) continue;  // F_i = 0, as zeroed above
-    fx[i] = fxi;
-    fy[i] = fyi;
-    forced.push_back(i);
+    if (!touched) continue;  // F_i = 0
+    forced.push_back({i, fxi, fyi});
     t.max_force2 = std::max(t.max_force2, fxi * fxi + fyi * fyi);
+  }
+  if (write_dense) {
+    dense_set.clear();
+    for (const SparseForce& f : forced) {
+      fx[f.i] = f.fx;
+      fy[f.i] = f.fy;
+      dense_set.push_back(f.i);
+    }
   }
   // The friction work of the two half kicks this force will drive (expressions identical to
   // the kicks', so v_full and v_half' here are the velocities the kicks will produce).
   const double h = 0.5 * dt;
   for (const auto& f : frictional) {
-    const double ux = vx[f.i] + h * fx[f.i], uy = vy[f.i] + h * fy[f.i];  // v_full
-    const double wx = ux + h * fx[f.i], wy = uy + h * fy[f.i];           // v_half'
+    const double ux = vx[f.i] + h * f.total_x, uy = vy[f.i] + h * f.total_y;  // v_full
+    const double wx = ux + h * f.total_x, wy = uy + h * f.total_y;           // v_half'
     t.closing_work -= h * 0.5 * (f.fx * (vx[f.i] + ux) + f.fy * (vy[f.i] + uy));
     t.opening_work -= h * 0.5 * (f.fx * (ux + wx) + f.fy * (uy + wy));
   }
@@ -249,10 +269,32 @@ PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
 #pragma omp parallel for schedule(static) if (s.size() > kParallelMin)
   for (std::size_t b = 0; b < n_blocks; ++b) {
     ws.blocks[b] = pair_forces_block(b, s, contacts, pot, friction, dt, ws.frictional[b],
-                                     ws.forced[b], ws.forced_valid);
+                                     ws.forced[b], ws.dense_set[b], ws.forced_valid,
+                                     /*write_dense=*/true);
   }
   ws.forced_valid = true;
+  ws.dense_current = true;
   return sum_block_totals(ws.blocks);
+}
+
+// Brings the state's dense fx, fy up to the forces of the last pass (after passes that wrote
+// only the per-block lists): zeroes the entries the last dense write set, writes the listed.
+inline void materialize_forces(ParticleState& s, PairWorkspace& ws) {
+  if (ws.dense_current) return;
+  double* fx = s.fx.data();
+  double* fy = s.fy.data();
+  const std::size_t n_blocks = ws.forced.size();
+#pragma omp parallel for schedule(static) if (s.size() > kParallelMin)
+  for (std::size_t b = 0; b < n_blocks; ++b) {
+    for (const std::int32_t i : ws.dense_set[b]) fx[i] = fy[i] = 0.0;
+    ws.dense_set[b].clear();
+    for (const SparseForce& f : ws.forced[b]) {
+      fx[f.i] = f.fx;
+      fy[f.i] = f.fy;
+      ws.dense_set[b].push_back(f.i);
+    }
+  }
+  ws.dense_current = true;
 }
 
 }  // namespace granmd

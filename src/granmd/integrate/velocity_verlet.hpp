@@ -54,13 +54,14 @@ inline double kicked(double v, double f, double h) {
   return u;
 }
 
-// The kicks, then the drift, of particles [begin, end). kDense: every particle is kicked, in
-// the drift's loop. Otherwise only `kick_list` (ascending, within the range) is kicked, for a
-// state where every other particle of the range has F = 0 exactly: their kick v + F dt/2
-// would return v (but for the sign of an exactly -0.0 velocity component, which stays -0.0
-// here), so the drift reads x and v, writes x, and never touches their F.
+// The kicks, then the drift, of particles [begin, end). kDense: every particle is kicked with
+// the state's F, in the drift's loop. Otherwise only the particles of `kick_list` (ascending,
+// within the range) are kicked, with the forces the list holds, for a state where every other
+// particle of the range has F = 0 exactly: their kick v + F dt/2 would return v (but for the
+// sign of an exactly -0.0 velocity component, which stays -0.0 here), so the drift reads x
+// and v, writes x, and never touches the state's F.
 template <bool kTwice, bool kDense>
-DriftStats kick_drift_range(ParticleState& s, double dt, const std::int32_t* kick_list,
+DriftStats kick_drift_range(ParticleState& s, double dt, const SparseForce* kick_list,
                             std::size_t n_kick, std::size_t begin, std::size_t end) {
   const double h = 0.5 * dt;
   double* __restrict x = s.x.data();
@@ -71,9 +72,9 @@ DriftStats kick_drift_range(ParticleState& s, double dt, const std::int32_t* kic
   const double* __restrict fy = s.fy.data();
   if constexpr (!kDense) {
     for (std::size_t k = 0; k < n_kick; ++k) {
-      const std::int32_t i = kick_list[k];
-      vx[i] = kicked<kTwice>(vx[i], fx[i], h);
-      vy[i] = kicked<kTwice>(vy[i], fy[i], h);
+      const std::int32_t i = kick_list[k].i;
+      vx[i] = kicked<kTwice>(vx[i], kick_list[k].fx, h);
+      vy[i] = kicked<kTwice>(vy[i], kick_list[k].fy, h);
     }
   }
   const Box box = s.box;
@@ -113,7 +114,7 @@ inline DriftStats kick_drift_range(ParticleState& s, double dt, int half_kicks,
 
 // The same, kicking only `kicked` (see detail::kick_drift_range).
 inline DriftStats sparse_kick_drift_range(ParticleState& s, double dt, int half_kicks,
-                                          const std::vector<std::int32_t>& kicked,
+                                          const std::vector<SparseForce>& kicked,
                                           std::size_t begin, std::size_t end) {
   return half_kicks == 2 ? detail::kick_drift_range<true, false>(s, dt, kicked.data(),
                                                                  kicked.size(), begin, end)

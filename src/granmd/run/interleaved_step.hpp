@@ -45,8 +45,6 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
   InterleavedResult result;
   double* vx = s.vx.data();
   double* vy = s.vy.data();
-  const double* fx = s.fx.data();
-  const double* fy = s.fy.data();
   struct Seconds {
     double drift = 0.0, force = 0.0, before = 0.0;
   };
@@ -56,8 +54,8 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
     before_forces(b);
     const double t1 = omp_get_wtime();
     ws.blocks[b] = pair_forces_block(static_cast<std::size_t>(b), s, contacts, pot, friction,
-                                     dt, ws.frictional[b], ws.forced[b], /*forced_valid=*/true,
-                                     ahead);
+                                     dt, ws.frictional[b], ws.forced[b], ws.dense_set[b],
+                                     /*forced_valid=*/true, /*write_dense=*/false, ahead);
     sec.before += t1 - t0;
     sec.force += omp_get_wtime() - t1;
   };
@@ -71,14 +69,6 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
     ahead.read[0] = vx;
     ahead.read[1] = vy;
     for (std::int32_t b = schedule.first_block[t]; b < last; ++b) {
-      // The next block's kicks touch scattered lines of F (its v and x stream in with the
-      // block): ask for them a block early, so at large N they do not each wait for memory.
-      if (b + 1 < last) {
-        for (const std::int32_t i : ws.forced[b + 1]) {
-          __builtin_prefetch(fx + i, 0);
-          __builtin_prefetch(fy + i, 0);
-        }
-      }
       const double t0 = omp_get_wtime();
       // Block b's forced list is still the last pass's: its forces are computed after this.
       drift.merge(sparse_kick_drift_range(s, dt, half_kicks, ws.forced[b], b * block,
@@ -126,6 +116,7 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
     }
   }
   result.drift = {max_speed2, finite};
+  ws.dense_current = false;  // the forces are in the lists only (materialize_forces)
   result.totals = sum_block_totals(ws.blocks);
   return result;
 }

@@ -64,6 +64,7 @@ void Simulation::advance(std::int64_t steps) {
         (std::sqrt(speed2) + dt * std::sqrt(totals_.max_force2)) * (1.0 + 1e-9);
   }
   ScopedTimer timer(timers_, Activity::integration);
+  materialize_forces(state_, workspace_);  // observers read F between calls
   half_kick(state_, setup_.forces.dt);  // the last closing kick: full-step velocities
 }
 
@@ -139,6 +140,7 @@ double Simulation::one_step(bool closing_kick_pending) {
   DriftStats drift;
   {
     ScopedTimer timer(timers_, Activity::integration);
+    materialize_forces(state_, workspace_);  // the dense kicks read the state's F
     drift = kick_drift(state_, dt, closing_kick_pending ? 2 : 1);
     account_drift(drift, totals_.opening_work);
   }
