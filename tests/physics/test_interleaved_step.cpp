@@ -209,7 +209,7 @@ TEST(InterleaveSchedule, ComputesEveryBlockOnceAfterItsPartnersDrifted) {
 namespace granmd {
 namespace {
 
-// The pair loop zeroes only the dense forces its last dense write set (PairWorkspace::dense_set),
+// A dense write zeroes only the forces the last dense write set (PairWorkspace::dense_set),
 // and a pass that writes only the lists (the interleaved step's) is brought into the dense
 // arrays by materialize_forces. After the particles move, both must leave exactly the forces
 // of a pass that zeroes everything, and the forced lists must hold every non-zero force (the
@@ -237,8 +237,7 @@ TEST(ForcedLists, SparseZeroingGivesTheForcesOfAFullZeroing) {
       reused.prepare(contacts.blocks());
       for (std::size_t b = 0; b < contacts.blocks(); ++b) {
         pair_forces_block(b, sparse, contacts, ff.potential, CappedFriction{ff.mu, 0.5 / ff.dt},
-                          ff.dt, reused.frictional[b], reused.forced[b], reused.dense_set[b],
-                          /*forced_valid=*/true, /*write_dense=*/false);
+                          ff.dt, reused.frictional[b], reused.forced[b]);
       }
       EXPECT_EQ(sparse.fx, stale);  // untouched
       reused.dense_current = false;

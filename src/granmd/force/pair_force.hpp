@@ -118,41 +118,24 @@ struct PairWorkspace {
 };
 
 // Forces on the particles of contact block b, with the block's totals: the non-zero ones into
-// `forced` (refilled) and, if `write_dense`, into the state's fx, fy too (all of the block's
-// written, zero without contacts; `dense_set`, the entries the last dense write set, is then
-// zeroed, or the whole block if not `forced_valid`, and refilled). Reads positions and
-// velocities of the block and of its partners (ContactList::j_min .. j_max), writes forces of
-// the block only. `ahead` (optional) advances one line per listed pair.
+// `forced` (refilled; the state's fx, fy are not written, see store_dense_block). Reads
+// positions and velocities of the block and of its partners (ContactList::j_min .. j_max).
+// `ahead` (optional) advances one line per listed pair.
 template <class Friction>
-PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList& contacts,
+PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const ContactList& contacts,
                              const ShellPotential& pot, const Friction& friction, double dt,
                              std::vector<PairWorkspace::Frictional>& frictional,
-                             std::vector<SparseForce>& forced,
-                             std::vector<std::int32_t>& dense_set, bool forced_valid,
-                             bool write_dense, PrefetchStream* ahead = nullptr) {
-  const std::size_t n = s.size();
+                             std::vector<SparseForce>& forced, PrefetchStream* ahead = nullptr) {
   const double r1 = pot.r1;
   const double cut2 = pot.r2 * pot.r2;
   const double* __restrict x = s.x.data();
   const double* __restrict y = s.y.data();
   const double* __restrict vx = s.vx.data();
   const double* __restrict vy = s.vy.data();
-  double* __restrict fx = s.fx.data();
-  double* __restrict fy = s.fy.data();
   const Box box = s.box;
 
   PairTotals t;
   frictional.clear();
-  const std::size_t begin = b * ContactList::kBlock;
-  const std::size_t end = std::min(n, begin + ContactList::kBlock);
-  if (write_dense) {
-    if (forced_valid) {
-      for (const std::int32_t i : dense_set) fx[i] = fy[i] = 0.0;
-    } else {
-      std::fill(fx + begin, fx + end, 0.0);
-      std::fill(fy + begin, fy + end, 0.0);
-    }
-  }
   forced.clear();
   const std::int32_t* __restrict pi = contacts.i[b].data();
   const std::int32_t* __restrict pj = contacts.j[b].data();
@@ -219,14 +202,7 @@ PairTotals pair_forces_block(std::size_t b, ParticleState& s, const ContactList&
     forced.push_back({i, fxi, fyi});
     t.max_force2 = std::max(t.max_force2, fxi * fxi + fyi * fyi);
   }
-  if (write_dense) {
-    dense_set.clear();
-    for (const SparseForce& f : forced) {
-      fx[f.i] = f.fx;
-      fy[f.i] = f.fy;
-      dense_set.push_back(f.i);
-    }
-  }
+
   // The friction work of the two half kicks this force will drive (expressions identical to
   // the kicks', so v_full and v_half' here are the velocities the kicks will produce).
   const double h = 0.5 * dt;
@@ -259,7 +235,32 @@ inline PairTotals sum_block_totals(const std::vector<PairTotals>& blocks) {
   return total;
 }
 
-// Forces on every particle: all blocks, in parallel.
+// Block b's listed forces into the state's dense fx, fy: zeroes the entries the last dense
+// write of the block set (`dense_set`; the whole block if `whole_block`, when that is not
+// known), writes the listed ones, and makes them the dense set. Every other force of the block
+// is then exactly 0, as the list says.
+inline void store_dense_block(std::size_t b, ParticleState& s,
+                              const std::vector<SparseForce>& forced,
+                              std::vector<std::int32_t>& dense_set, bool whole_block) {
+  double* __restrict fx = s.fx.data();
+  double* __restrict fy = s.fy.data();
+  if (whole_block) {
+    const std::size_t begin = b * ContactList::kBlock;
+    const std::size_t end = std::min(s.size(), begin + ContactList::kBlock);
+    std::fill(fx + begin, fx + end, 0.0);
+    std::fill(fy + begin, fy + end, 0.0);
+  } else {
+    for (const std::int32_t i : dense_set) fx[i] = fy[i] = 0.0;
+  }
+  dense_set.clear();
+  for (const SparseForce& f : forced) {
+    fx[f.i] = f.fx;
+    fy[f.i] = f.fy;
+    dense_set.push_back(f.i);
+  }
+}
+
+// Forces on every particle, into the lists and the dense arrays: all blocks, in parallel.
 template <class Friction>
 PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
                                const ShellPotential& pot, const Friction& friction,
@@ -269,30 +270,22 @@ PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
 #pragma omp parallel for schedule(static) if (s.size() > kParallelMin)
   for (std::size_t b = 0; b < n_blocks; ++b) {
     ws.blocks[b] = pair_forces_block(b, s, contacts, pot, friction, dt, ws.frictional[b],
-                                     ws.forced[b], ws.dense_set[b], ws.forced_valid,
-                                     /*write_dense=*/true);
+                                     ws.forced[b]);
+    store_dense_block(b, s, ws.forced[b], ws.dense_set[b], !ws.forced_valid);
   }
   ws.forced_valid = true;
   ws.dense_current = true;
   return sum_block_totals(ws.blocks);
 }
 
-// Brings the state's dense fx, fy up to the forces of the last pass (after passes that wrote
-// only the per-block lists): zeroes the entries the last dense write set, writes the listed.
+// Brings the state's dense fx, fy up to the forces of the last pass, after passes that wrote
+// only the lists (the interleaved step's).
 inline void materialize_forces(ParticleState& s, PairWorkspace& ws) {
   if (ws.dense_current) return;
-  double* fx = s.fx.data();
-  double* fy = s.fy.data();
   const std::size_t n_blocks = ws.forced.size();
 #pragma omp parallel for schedule(static) if (s.size() > kParallelMin)
   for (std::size_t b = 0; b < n_blocks; ++b) {
-    for (const std::int32_t i : ws.dense_set[b]) fx[i] = fy[i] = 0.0;
-    ws.dense_set[b].clear();
-    for (const SparseForce& f : ws.forced[b]) {
-      fx[f.i] = f.fx;
-      fy[f.i] = f.fy;
-      ws.dense_set[b].push_back(f.i);
-    }
+    store_dense_block(b, s, ws.forced[b], ws.dense_set[b], /*whole_block=*/false);
   }
   ws.dense_current = true;
 }

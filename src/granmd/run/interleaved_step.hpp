@@ -54,8 +54,7 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
     before_forces(b);
     const double t1 = omp_get_wtime();
     ws.blocks[b] = pair_forces_block(static_cast<std::size_t>(b), s, contacts, pot, friction,
-                                     dt, ws.frictional[b], ws.forced[b], ws.dense_set[b],
-                                     /*forced_valid=*/true, /*write_dense=*/false, ahead);
+                                     dt, ws.frictional[b], ws.forced[b], ahead);
     sec.before += t1 - t0;
     sec.force += omp_get_wtime() - t1;
   };
