@@ -7,6 +7,17 @@
 namespace granmd {
 namespace {
 constexpr std::size_t kPrefetchAhead = 16;  // particles
+
+// The lowest and highest index among a block's own particles [begin, end) and `partners`.
+void block_range(std::size_t begin, std::size_t end, const std::int32_t* partners,
+                 std::size_t count, std::int32_t& lo, std::int32_t& hi) {
+  lo = static_cast<std::int32_t>(begin);
+  hi = static_cast<std::int32_t>(end - 1);
+  for (std::size_t k = 0; k < count; ++k) {
+    lo = std::min(lo, partners[k]);
+    hi = std::max(hi, partners[k]);
+  }
+}
 }  // namespace
 
 void prepare_contact_blocks(std::size_t n, ContactList& inner) {
@@ -60,13 +71,7 @@ void build_contact_block(std::size_t b, const ParticleState& s, const NeighborLi
   }
   bi.resize(kept);
   bj.resize(kept);
-  auto lo = static_cast<std::int32_t>(begin), hi = static_cast<std::int32_t>(end - 1);
-  for (const std::int32_t j : bj) {
-    lo = std::min(lo, j);
-    hi = std::max(hi, j);
-  }
-  inner.j_min[b] = lo;
-  inner.j_max[b] = hi;
+  block_range(begin, end, bj.data(), bj.size(), inner.j_min[b], inner.j_max[b]);
 }
 
 void mark_contacts_built(ContactList& inner) {
@@ -92,13 +97,9 @@ void outer_block_ranges(const NeighborList& outer, std::size_t n, std::vector<st
   for (std::size_t b = 0; b < n_blocks; ++b) {
     const std::size_t begin = b * ContactList::kBlock;
     const std::size_t end = std::min(n, (b + 1) * ContactList::kBlock);
-    auto lo = static_cast<std::int32_t>(begin), hi = static_cast<std::int32_t>(end - 1);
-    for (auto k = outer.offset[begin]; k < outer.offset[end]; ++k) {
-      lo = std::min(lo, outer.neighbors[k]);
-      hi = std::max(hi, outer.neighbors[k]);
-    }
-    j_min[b] = lo;
-    j_max[b] = hi;
+    const auto first = static_cast<std::size_t>(outer.offset[begin]);
+    const auto last = static_cast<std::size_t>(outer.offset[end]);
+    block_range(begin, end, outer.neighbors.data() + first, last - first, j_min[b], j_max[b]);
   }
 }
 
