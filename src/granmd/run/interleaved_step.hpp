@@ -120,14 +120,4 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
   return result;
 }
 
-// The step with nothing to do before each block's forces.
-template <class Friction>
-InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts,
-                                   const InterleaveSchedule& schedule, const ShellPotential& pot,
-                                   const Friction& friction, double dt, int half_kicks,
-                                   PairWorkspace& ws) {
-  return interleaved_step(s, contacts, schedule, pot, friction, dt, half_kicks, ws,
-                          [](std::int32_t) {});
-}
-
 }  // namespace granmd

@@ -112,10 +112,13 @@ double Simulation::interleaved_step(bool closing_kick_pending, bool rebuild_cont
   // The wall time, split between the parts as thread 0 spent it.
   const double wall = omp_get_wtime() - start;
   const double parts = r.drift_seconds + r.force_seconds + r.before_seconds;
-  const double share = parts > 0.0 ? 1.0 / parts : 0.0;
-  timers_.add(Activity::integration, parts > 0.0 ? wall * r.drift_seconds * share : 0.5 * wall);
-  timers_.add(Activity::forces, parts > 0.0 ? wall * r.force_seconds * share : 0.5 * wall);
-  timers_.add(Activity::neighbor, wall * r.before_seconds * share);
+  if (parts > 0.0) {
+    timers_.add(Activity::integration, wall * r.drift_seconds / parts);
+    timers_.add(Activity::forces, wall * r.force_seconds / parts);
+    timers_.add(Activity::neighbor, wall * r.before_seconds / parts);
+  } else {
+    timers_.add(Activity::integration, wall);  // too short to split
+  }
   check_pair_totals();
   state_.dissipated += totals_.closing_work;  // the closing half kick's, applied next
   return r.drift.max_speed2;
