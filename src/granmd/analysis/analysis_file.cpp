@@ -86,7 +86,10 @@ void validate_table(const Table& t) {
 using Handle = h5::Handle;  // io/hdf5_handle.hpp: one RAII wrapper for the whole program
 
 void h5_check(bool ok, const std::filesystem::path& file, std::string_view what) {
-  if (!ok) throw InputError(fmt::format("write_hdf5 {}: HDF5 failed to {}", file.string(), what));
+  if (ok) return;
+  const std::string hdf5 = h5::last_error();  // e.g. the file system's "No space left on device"
+  throw std::runtime_error(fmt::format("write_hdf5 {}: HDF5 failed to {}{}", file.string(), what,
+                                       hdf5.empty() ? std::string() : " (HDF5: " + hdf5 + ")"));
 }
 
 void write_string_attribute(hid_t obj, const std::string& key, const std::string& value,
@@ -170,15 +173,19 @@ void write_hdf5(const std::filesystem::path& file, std::span<const Table> tables
     H5E_BEGIN_TRY { fid_raw = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT); }
     H5E_END_TRY;
     if (fid_raw < 0)
-      throw InputError(fmt::format("write_hdf5: cannot create {} (does the directory exist?)",
-                                   tmp.string()));
+      throw std::runtime_error(fmt::format(
+          "write_hdf5: cannot create {} (does the directory exist, is it writable?)",
+          tmp.string()));
+    Handle fid(fid_raw, H5Fclose);
     {
-      Handle fid(fid_raw, H5Fclose);
       Handle root(H5Gopen2(fid.get(), "/", H5P_DEFAULT), H5Gclose);
       write_string_attribute(root.get(), "granmd_analysis_format", "1", file);
       for (const auto& [k, v] : file_attributes) write_string_attribute(root.get(), k, v, file);
       for (const auto& t : tables) write_table_h5(fid.get(), t, file);
     }
+    // Closing flushes: on a full disk this is where the write fails, and the file must then not
+    // be committed over the old one.
+    h5::close_file(fid);
   });
 }
 

@@ -1332,10 +1332,10 @@ class Reducer {
       }
     }
 
-    fs::create_directories(out_);
-    std::error_code ec;
-    fs::remove_all(out_ / "curves", ec);
     fs::create_directories(out_ / "curves");
+    // Every output is written before any is replaced (CommitGroup): a failure (a full disk)
+    // leaves the previous reduction whole.
+    CommitGroup outputs;
     for (const auto& [t, name] : csvs) write_csv(out_ / name, t);
     for (const auto& [t, name] : curve_csvs) write_csv(out_ / name, t);
     Attributes attrs = {{"granmd_version", kVersion},
@@ -1357,8 +1357,22 @@ class Reducer {
     attrs.emplace_back("seeds", join_fields(seeds, ","));
     write_hdf5(out_ / "analysis.h5", tables, attrs);
     write_json(out_ / "summary.json", res_.summary);
+    const std::vector<fs::path> written = outputs.targets();
+    outputs.commit();
+    remove_stale_curves(written);
     res_.runs = K_;
     res_.out_dir = out_;
+  }
+
+  // curves/ files of an earlier reduction that this one did not write (other analysis times).
+  void remove_stale_curves(const std::vector<fs::path>& written) const {
+    std::error_code ec;
+    std::vector<fs::path> stale;
+    for (const auto& entry : fs::directory_iterator(out_ / "curves", ec)) {
+      if (std::find(written.begin(), written.end(), entry.path()) == written.end())
+        stale.push_back(entry.path());
+    }
+    for (const fs::path& p : stale) fs::remove(p, ec);
   }
 
   const std::vector<RunInput>& runs_;

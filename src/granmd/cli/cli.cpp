@@ -1,5 +1,6 @@
 #include "granmd/cli/cli.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/core/error.hpp"
+#include "granmd/io/directory_lock.hpp"
 #include "granmd/run/run_driver.hpp"
 #include "granmd/version.hpp"
 
@@ -69,6 +71,26 @@ int run_python(const std::string& script, const std::vector<std::string>& args,
                                python, path, std::strerror(errno)));
 }
 
+// A directory written by `granmd run` (its reduction belongs to that run).
+bool is_run_directory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (!std::filesystem::exists(dir / "config.toml", ec)) return false;
+  for (const char* f : {"run.json", "thermo.csv", "thermo.csv.partial", "checkpoint.h5"})
+    if (std::filesystem::exists(dir / f, ec)) return true;
+  return false;
+}
+
+bool same_directory(const std::filesystem::path& a, const std::filesystem::path& b) {
+  std::error_code ec;
+  return std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec) &&
+         std::filesystem::equivalent(a, b, ec);
+}
+
+// Exit codes (README.md, "Exit codes"): one table, used by every subcommand.
+constexpr int kExitIoFailure = 1;   // a file could not be written or read by the system
+constexpr int kExitBadInput = 2;    // the command line, a config key, an input file
+constexpr int kExitBreakdown = 3;   // a physically broken state during the run
+
 }  // namespace
 
 int cli_main(int argc, char** argv) {
@@ -120,7 +142,9 @@ int cli_main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message (or the help); its own codes (104-109) are replaced by ours.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
   }
 
   try {
@@ -128,6 +152,18 @@ int cli_main(int argc, char** argv) {
       run.command_line = joined(argc, argv);
       if (threads > 0) run.overrides.push_back(fmt::format("run.threads={}", threads));
       if (!restart_dir.empty()) {
+        // A restart continues the run in its directory from its own config.toml; a CONFIG or an
+        // --out would be silently ignored, so they are refused.
+        if (!config_file.empty())
+          throw InputError(fmt::format(
+              "granmd run --restart {}: CONFIG ({}) is not used by a restart (the run's own "
+              "config.toml is); drop it, and change keys that may change with --set",
+              restart_dir, config_file));
+        if (run_cmd->count("--out") > 0)
+          throw InputError(fmt::format(
+              "granmd run --restart {}: --out is not used by a restart (the run continues in its "
+              "own directory); drop --out, or copy the run directory first",
+              restart_dir));
         run.restart = true;
         run.out_dir = restart_dir;
       } else if (config_file.empty()) {
@@ -142,34 +178,69 @@ int cli_main(int argc, char** argv) {
       return run_python(script, (*plot_cmd ? plot_cmd : reproduce_cmd)->remaining(), argv[0]);
     } else if (*analyze_cmd) {
       analysis::RunReduction r;
+      // The outputs of a run's own reduction belong to that run: --out may name a run directory
+      // only when it is the run being analysed (one run, reduced into itself).
+      if (!analyze_out.empty() && is_run_directory(analyze_out)) {
+        const bool is_the_run = analyze_dirs.size() == 1 && !from_trajectory &&
+                                same_directory(analyze_out, analyze_dirs[0]);
+        if (!is_the_run)
+          throw InputError(fmt::format(
+              "granmd analyze --out {}: that is the directory of another run, whose own "
+              "reduction would be overwritten; choose a new directory",
+              analyze_out));
+      }
+      // One writer per output directory: a run still running there, or a second analyze, is
+      // refused instead of mixing files.
+      std::filesystem::path out_dir;
       if (from_trajectory) {
         if (analyze_dirs.size() != 1) {
           throw InputError("granmd analyze --from-trajectory: give one run directory");
         }
-        const std::filesystem::path dir = analyze_dirs[0];
-        const std::filesystem::path out =
-            analyze_out.empty() ? dir / "analysis_posthoc" : std::filesystem::path(analyze_out);
-        r = analysis::reduce_run_from_trajectory(dir, out, reduction);
+        out_dir = analyze_out.empty() ? std::filesystem::path(analyze_dirs[0]) / "analysis_posthoc"
+                                      : std::filesystem::path(analyze_out);
       } else if (analyze_dirs.size() == 1 && analyze_out.empty()) {
-        r = analysis::reduce_run_directory(analyze_dirs[0], reduction);
+        out_dir = analyze_dirs[0];
       } else {
         if (analyze_out.empty()) {
           throw InputError("granmd analyze: several runs form an ensemble; give --out DIR");
         }
+        out_dir = analyze_out;
+      }
+      DirectoryLock lock;
+      const bool inputs_exist = std::all_of(analyze_dirs.begin(), analyze_dirs.end(),
+                                            [](const std::string& d) {
+                                              return std::filesystem::is_directory(d);
+                                            });
+      if (inputs_exist) {  // else the reduction names the missing run
+        lock = DirectoryLock(out_dir, "granmd analyze: output");
+        for (const char* sub : {"", "curves"}) remove_stale_temporaries(out_dir / sub);
+      }
+      if (from_trajectory) {
+        r = analysis::reduce_run_from_trajectory(analyze_dirs[0], out_dir, reduction);
+      } else if (analyze_dirs.size() == 1 && analyze_out.empty()) {
+        r = analysis::reduce_run_directory(analyze_dirs[0], reduction);
+      } else {
         std::vector<std::filesystem::path> dirs(analyze_dirs.begin(), analyze_dirs.end());
         r = analysis::reduce_ensemble(dirs, analyze_out, reduction);
       }
       print_reduction(r);
     }
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "granmd: %s\n", e.what());
+    return 128 + e.signal;
   } catch (const InputError& e) {
     std::fprintf(stderr, "granmd: error: %s\n", e.what());
-    return 2;
+    return kExitBadInput;
   } catch (const PhysicsError& e) {
     std::fprintf(stderr, "\ngranmd: the run stopped: %s\n", e.what());
-    return 3;
+    return kExitBreakdown;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "granmd: error: out of memory (a larger system than this machine's "
+                         "memory holds?)\n");
+    return kExitIoFailure;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granmd: error: %s\n", e.what());
-    return 1;
+    return kExitIoFailure;
   }
   return 0;
 }

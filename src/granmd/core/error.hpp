@@ -15,4 +15,12 @@ struct PhysicsError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A run stopped on request (SIGINT, SIGTERM, SIGHUP) after writing a checkpoint. The CLI exits
+// with 128 + signal, the shell's convention for "ended by that signal".
+struct Interrupted : std::runtime_error {
+  Interrupted(const std::string& message, int signal_number)
+      : std::runtime_error(message), signal(signal_number) {}
+  int signal;
+};
+
 }  // namespace granmd

@@ -55,11 +55,47 @@ void commit_file(const std::filesystem::path& from, const std::filesystem::path&
   fsync_path(dir.empty() ? std::filesystem::path(".") : dir, true);
 }
 
+namespace {
+thread_local CommitGroup* g_group = nullptr;
+}
+
+CommitGroup::CommitGroup() : outer_(g_group) { g_group = this; }
+
+CommitGroup::~CommitGroup() {
+  g_group = outer_;
+  if (done_) return;
+  for (const auto& [tmp, target] : pending_) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+  }
+}
+
+void CommitGroup::commit() {
+  if (done_) return;
+  done_ = true;
+  g_group = outer_;
+  if (outer_) {
+    outer_->pending_.insert(outer_->pending_.end(), pending_.begin(), pending_.end());
+    return;
+  }
+  for (const auto& [tmp, target] : pending_) commit_file(tmp, target);
+}
+
+std::vector<std::filesystem::path> CommitGroup::targets() const {
+  std::vector<std::filesystem::path> out;
+  for (const auto& [tmp, target] : pending_) out.push_back(target);
+  return out;
+}
+
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path& tmp)>& writer) {
   const std::filesystem::path tmp = temporary_path(path);
   try {
     writer(tmp);
+    if (g_group) {
+      g_group->pending_.emplace_back(tmp, path);
+      return;
+    }
     commit_file(tmp, path);
   } catch (...) {
     std::error_code ignored;

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <functional>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace granmd {
 
@@ -22,6 +24,30 @@ namespace granmd {
 // content, and the exception propagates. Not for two threads writing the same path at once.
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path& tmp)>& writer);
+
+// Files that belong together (a reduction's tables, analysis.h5 and summary.json) are replaced
+// together. While a CommitGroup lives on this thread, write_file_atomically writes each file to
+// its temporary but defers the rename; commit() renames them all, in the order written. A group
+// destroyed without commit() (a write failed, the disk is full) removes its temporaries and
+// every old file is untouched. Groups nest: an inner group commits into the outer one.
+class CommitGroup {
+ public:
+  CommitGroup();
+  ~CommitGroup();
+  CommitGroup(const CommitGroup&) = delete;
+  CommitGroup& operator=(const CommitGroup&) = delete;
+
+  void commit();
+  // The final names written so far (relative order kept).
+  std::vector<std::filesystem::path> targets() const;
+
+ private:
+  friend void write_file_atomically(const std::filesystem::path&,
+                                    const std::function<void(const std::filesystem::path&)>&);
+  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> pending_;  // tmp -> final
+  CommitGroup* outer_ = nullptr;
+  bool done_ = false;
+};
 
 // write_file_atomically for a text (or any byte) content.
 void write_text_atomically(const std::filesystem::path& path, std::string_view content);

@@ -6,6 +6,7 @@
 #include <array>
 #include <climits>
 #include <cmath>
+#include <span>
 #include <stdexcept>
 
 #include "granmd/io/atomic_file.hpp"
@@ -188,7 +189,8 @@ bool H5mdTrajectoryWriter::is_open() const { return impl_ && impl_->file; }
 std::size_t H5mdTrajectoryWriter::frames() const { return impl_ ? impl_->frames : 0; }
 
 void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n_particles,
-                                double box_length, const H5mdMetadata& metadata) {
+                                double box_length, const H5mdMetadata& metadata,
+                                std::span<const ParticleState> initial_frames) {
   if (is_open()) throw std::logic_error("H5mdTrajectoryWriter::open: already open");
   if (n_particles == 0) throw std::invalid_argument("H5mdTrajectoryWriter::open: no particles");
   if (!(std::isfinite(box_length) && box_length > 0))
@@ -202,8 +204,12 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
   impl->positions.resize(2 * n_particles);
   impl->velocities.resize(2 * n_particles);
   impl->seen.resize(n_particles);
+  // Built under a temporary name and renamed to "<path>.partial" only once the frames carried
+  // over from an earlier leg are in it: a stale .partial from that leg is replaced whole, never
+  // truncated first (a kill in between would lose its frames).
+  const std::filesystem::path building = temporary_path(impl->partial);
   try {
-    impl->file = h5::create_file(impl->partial);
+    impl->file = h5::create_file(building);
     const hid_t f = impl->file.get();
     using I64 = h5::TypeOf<std::int64_t>;
     using F64 = h5::TypeOf<double>;
@@ -240,16 +246,19 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
     h5::write_attribute<std::uint64_t>(f, "parameters", "seed", metadata.seed);
     h5::write_string_attribute(f, "parameters", "version", metadata.version);
     h5::write_string_attribute(f, "parameters", "git_revision", metadata.git_revision);
-    h5::flush_file(impl->file);
+    impl_ = std::move(impl);
+    for (const ParticleState& frame : initial_frames) append(frame);
+    h5::flush_file(impl_->file);
+    commit_file(building, impl_->partial);  // fsync + rename; HDF5 keeps writing through its fd
   } catch (...) {
-    // Nothing useful was written: do not leave a stub behind.
+    // Nothing useful was written: do not leave a stub behind; an older .partial is untouched.
+    if (!impl) impl = std::move(impl_);
     impl->close_datasets();
     impl->file.reset();
     std::error_code ignored;
-    std::filesystem::remove(impl->partial, ignored);
+    std::filesystem::remove(building, ignored);
     throw;
   }
-  impl_ = std::move(impl);
 }
 
 void H5mdTrajectoryWriter::append(const ParticleState& state) {
@@ -300,19 +309,19 @@ void H5mdTrajectoryWriter::close() {
 
 // ---- Reader ----
 
-ParticleState read_h5md_frame(const std::filesystem::path& path, int frame) {
-  const h5::Reader reader(path);
-  const Element position = open_element(reader, kPosition);
-  const Element velocity = open_element(reader, kVelocity);
+namespace {
+
+Element open_velocity_like(const h5::Reader& reader, const Element& position) {
+  Element velocity = open_element(reader, kVelocity);
   if (velocity.n != position.n)
     reader.fail(fmt::format("dataset '{}' has {} particles but '{}' has {}", position.value.path,
                             position.n, velocity.value.path, velocity.n));
-  if (velocity.frames != position.frames)
-    reader.fail(fmt::format("dataset '{}' has {} frame(s) but '{}' has {}", position.value.path,
-                            position.frames, velocity.value.path, velocity.frames));
-  const double length = read_box_length(reader);
-  const hsize_t f = resolve_frame(reader, position, frame);
+  return velocity;
+}
 
+// Positions and velocities of frame f as a state in id order; step/time/W are the caller's.
+ParticleState frame_state(const h5::Reader& reader, const Element& position,
+                          const Element& velocity, double length, hsize_t f) {
   const std::vector<double> r = read_frame(reader, position, f);
   const std::vector<double> v = read_frame(reader, velocity, f);
   ParticleState state;
@@ -333,10 +342,67 @@ ParticleState read_h5md_frame(const std::filesystem::path& path, int frame) {
     state.vy[k] = v[2 * k + 1];
     state.id[k] = static_cast<std::int64_t>(k);
   }
+  return state;
+}
+
+// The first `count` entries of a 1D series dataset (shorter -> InputError).
+template <class T>
+std::vector<T> series_head(const h5::Reader& reader, const std::string& path, hsize_t count) {
+  const h5::Dataset ds = reader.dataset(path, kExpected);
+  if (ds.rank() != 1 || ds.dims[0] < count)
+    reader.fail(fmt::format("dataset '{}' has shape {}; at least [{}] is expected", path,
+                            h5::format_dims(ds.dims), count));
+  const std::array<hsize_t, 1> start{0}, n{count};
+  return reader.read<T>(ds, start, n);
+}
+
+}  // namespace
+
+ParticleState read_h5md_frame(const std::filesystem::path& path, int frame) {
+  const h5::Reader reader(path);
+  const Element position = open_element(reader, kPosition);
+  const Element velocity = open_velocity_like(reader, position);
+  if (velocity.frames != position.frames)
+    reader.fail(fmt::format("dataset '{}' has {} frame(s) but '{}' has {}", position.value.path,
+                            position.frames, velocity.value.path, velocity.frames));
+  const double length = read_box_length(reader);
+  const hsize_t f = resolve_frame(reader, position, frame);
+  ParticleState state = frame_state(reader, position, velocity, length, f);
   state.step = frame_series<std::int64_t>(reader, position, "step")[f];
   state.time = frame_series<double>(reader, position, "time")[f];
   state.dissipated = read_dissipated(reader, position, f);
   return state;
+}
+
+std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path& path,
+                                                    std::int64_t max_step) {
+  const h5::Reader reader(path);
+  const Element position = open_element(reader, kPosition);
+  const Element velocity = open_velocity_like(reader, position);
+  if (!position.time_dependent)
+    reader.fail(fmt::format("dataset '{}' is not a time series; a granmd trajectory is expected",
+                            position.value.path));
+  const double length = read_box_length(reader);
+  // The writer appends values first and the step last, so the step dataset's length counts the
+  // complete frames; a kill inside an append leaves at most one extra value frame.
+  const h5::Dataset step_ds = reader.dataset(join(kPosition, "step"), kExpected);
+  if (step_ds.rank() != 1)
+    reader.fail(fmt::format("dataset '{}' has shape {}; [frames] is expected", step_ds.path,
+                            h5::format_dims(step_ds.dims)));
+  const hsize_t count = std::min({step_ds.dims[0], position.frames, velocity.frames});
+  const std::vector<std::int64_t> steps = series_head<std::int64_t>(reader, step_ds.path, count);
+  const std::vector<double> times = series_head<double>(reader, join(kPosition, "time"), count);
+  const std::vector<double> w = series_head<double>(reader, join(kDissipated, "value"), count);
+  std::vector<ParticleState> frames;
+  for (hsize_t f = 0; f < count; ++f) {
+    if (steps[f] > max_step) continue;
+    ParticleState state = frame_state(reader, position, velocity, length, f);
+    state.step = steps[f];
+    state.time = times[f];
+    state.dissipated = w[f];
+    frames.push_back(std::move(state));
+  }
+  return frames;
 }
 
 int h5md_frame_count(const std::filesystem::path& path) {

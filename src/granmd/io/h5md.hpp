@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -47,9 +48,11 @@ class H5mdTrajectoryWriter {
   H5mdTrajectoryWriter(const H5mdTrajectoryWriter&) = delete;
   H5mdTrajectoryWriter& operator=(const H5mdTrajectoryWriter&) = delete;
 
-  // Creates "<path>.partial" (truncating a stale one) with the static part of the layout.
+  // Creates "<path>.partial" with the static part of the layout and `initial_frames` (the frames
+  // an earlier leg of the run wrote, on a restart). It is built as "<path>.partial.tmp.<pid>" and
+  // renamed, so a stale "<path>.partial" is replaced only by a file that holds its frames.
   void open(const std::filesystem::path& path, std::size_t n_particles, double box_length,
-            const H5mdMetadata& metadata);
+            const H5mdMetadata& metadata, std::span<const ParticleState> initial_frames = {});
   // One frame: step, time, positions, velocities (id order), dissipated energy W.
   void append(const ParticleState& state);
   // Flushes, closes and renames "<path>.partial" to `path`. Does nothing when not open.
@@ -76,6 +79,12 @@ class H5mdTrajectoryWriter {
 // frame = -1 is the last frame; other negative values count from the end as in Python.
 // Any problem -> InputError naming the file and the dataset.
 ParticleState read_h5md_frame(const std::filesystem::path& path, int frame = -1);
+
+// Every complete frame of a trajectory written by H5mdTrajectoryWriter with step <= max_step, in
+// file order. Tolerates what a kill in the middle of an append leaves (one more value frame than
+// step entries): such a frame is not complete and is not returned. Problems -> InputError.
+std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path& path,
+                                                    std::int64_t max_step);
 
 // Number of frames of particles/all/position (1 for a fixed-in-time element).
 int h5md_frame_count(const std::filesystem::path& path);

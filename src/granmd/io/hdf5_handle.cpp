@@ -149,11 +149,35 @@ std::vector<std::string> read_strings(const Reader& reader, hid_t object, bool i
   return out;
 }
 
+// HDF5 closes every file still open when the process exits (an atexit handler). After a close
+// that failed (a full disk) that handler crashes in H5F__close_cb, so a failed write would end
+// in a segfault, losing the exit code and the message. granmd closes every file it writes
+// explicitly and checks the result, so the handler is not needed: it is switched off before the
+// library is first used (a static initializer of this, the io module's HDF5 layer).
+const bool kNoHdf5AtExit = [] {
+  H5dont_atexit();
+  return true;
+}();
+
 }  // namespace
 
 void silence_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 std::string last_error() {
+  std::string message = innermost_error();
+  // A failed write() is reported with a multi-line dump of its arguments; the system's own
+  // words ("No space left on device") are the part a user needs.
+  const std::string key = "error message = '";
+  const std::size_t at = message.find(key);
+  if (at != std::string::npos) {
+    const std::size_t end = message.find('\'', at + key.size());
+    message = message.substr(at + key.size(), end == std::string::npos ? std::string::npos
+                                                                       : end - at - key.size());
+  }
+  return message;
+}
+
+std::string innermost_error() {
   std::string message;
   // Upward = from the function that detected the error towards the API: the first entry is the
   // most specific ("truncated file: eof = ...").

@@ -92,8 +92,11 @@ using Dims = std::vector<hsize_t>;
 // every entry point calls it; it is cheap).
 void silence_errors();
 
-// The innermost message on HDF5's current error stack, "" if none.
+// The innermost message on HDF5's current error stack, "" if none; for a failed system call
+// only the system's message (e.g. "No space left on device").
 std::string last_error();
+// The innermost message as HDF5 wrote it.
+std::string innermost_error();
 
 // The file an HDF5 object belongs to, as it was named when opened.
 std::string file_name(hid_t object);

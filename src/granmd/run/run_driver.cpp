@@ -3,9 +3,14 @@
 #include <omp.h>
 
 #include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <map>
 #include <memory>
 
 #include <fmt/format.h>
@@ -18,10 +23,12 @@
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/checkpoint.hpp"
 #include "granmd/io/csv_writer.hpp"
+#include "granmd/io/directory_lock.hpp"
 #include "granmd/io/h5md.hpp"
 #include "granmd/observe/in_situ_analysis.hpp"
 #include "granmd/observe/progress.hpp"
 #include "granmd/observe/trigger.hpp"
+#include "granmd/run/interrupt.hpp"
 #include "granmd/run/simulation.hpp"
 #include "granmd/version.hpp"
 
@@ -54,6 +61,30 @@ Config comparable(Config c) {
   return c;
 }
 
+// Fault injection for the fault suite (tests/cli/test_faults.cpp): GRANMD_FAULT_AT_STEP="N" or
+// "N:SIG" raises signal SIG (default 9, SIGKILL) once, at the end of the first chunk of steps
+// that reaches step N, after that chunk's outputs. It lets the tests kill a run at exact points
+// instead of racing a real one; unset, it costs one comparison per chunk.
+struct FaultInjection {
+  std::int64_t step = std::numeric_limits<std::int64_t>::max();
+  int signal = SIGKILL;
+  FaultInjection() {
+    const char* spec = std::getenv("GRANMD_FAULT_AT_STEP");
+    if (!spec || !*spec) return;
+    long long at = 0;
+    int sig = SIGKILL;
+    if (std::sscanf(spec, "%lld:%d", &at, &sig) >= 1) {
+      step = at;
+      signal = sig;
+    }
+  }
+  void maybe_raise(std::int64_t now) {
+    if (now < step) return;
+    step = std::numeric_limits<std::int64_t>::max();
+    std::raise(signal);
+  }
+};
+
 std::string now_iso8601() {
   const std::time_t t = std::time(nullptr);
   char buf[32];
@@ -66,6 +97,7 @@ class RunDriver {
   explicit RunDriver(const RunRequest& request) : request_(request), dir_(request.out_dir) {}
 
   RunSummary execute() {
+    const InterruptGuard polite_stop;  // SIGINT/SIGTERM/SIGHUP -> checkpoint, then Interrupted
     if (request_.restart) {
       prepare_restart();
     } else {
@@ -76,22 +108,47 @@ class RunDriver {
 
  private:
   // ---- setting up -------------------------------------------------------------------------
+  // Everything that bad input can make fail (the config, the initial file, the state's own
+  // consistency) is done before the directory is touched: --force never removes a run for a new
+  // one that cannot start.
   void prepare_fresh() {
     config_ = load_config(request_.config_file, request_.overrides);
-    prepare_directory();
     apply_threads();
     ParticleState state = initial_state();
+    const std::int64_t first_step = state.step;
+    start_simulation(std::move(state));
+    lock_ = DirectoryLock(dir_, "--out");
+    prepare_directory();
     write_text_atomically(dir_ / "config.toml", to_toml(config_));
     write_run_json();
-    make_observers(/*restarting=*/false, state.step);
-    sim_ = std::make_unique<Simulation>(std::move(state), setup_from(config_));
-    sim_->set_friction(sim_->state().step >= 0);
-    if (sim_->state().step < 0) sim_->recompute_forces();  // elastic stage: forces without friction
+    make_observers(/*restarting=*/false, first_step);
     observe();  // the initial state
+  }
+
+  void start_simulation(ParticleState state) {
+    try {
+      sim_ = std::make_unique<Simulation>(std::move(state), setup_from(config_));
+      sim_->set_friction(sim_->state().step >= 0);
+      if (sim_->state().step < 0) sim_->recompute_forces();  // elastic stage: no friction
+    } catch (const PhysicsError& e) {
+      if (config_.initial.file.empty()) throw;
+      // A state that is broken before the first step is bad input, not a breakdown of the run.
+      std::string what = e.what();
+      what = what.substr(0, what.find(" Hint:"));
+      throw InputError(fmt::format(
+          "initial.file {}: the state read from it cannot start a run: {} (every pair of disks "
+          "must be farther apart than potential.r1 = {}; check the file's units and box)",
+          config_.initial.file, what, config_.potential.r1));
+    }
   }
 
   void prepare_restart() {
     const fs::path ckpt_path = dir_ / "checkpoint.h5";
+    if (!fs::is_directory(dir_)) {
+      throw InputError(fmt::format("--restart {}: no such directory", dir_.string()));
+    }
+    lock_ = DirectoryLock(dir_, "--restart");
+    for (const char* sub : {"", "analysis", "curves"}) remove_stale_temporaries(dir_ / sub);
     if (!fs::exists(dir_ / "config.toml")) {
       throw InputError(fmt::format("--restart {}: no config.toml in this directory (not a granmd "
                                    "run directory?)", dir_.string()));
@@ -114,22 +171,32 @@ class RunDriver {
                                    config_.run.duration, ckpt.state.time));
     }
     apply_threads();
+    restore_thermo(ckpt.extra, ckpt_path);
     write_text_atomically(dir_ / "config.toml", to_toml(config_));
-    restore_thermo(ckpt.extra);
     make_observers(/*restarting=*/true, ckpt.state.step);
+    auto scalar = [&](const std::string& key) {
+      const auto it = ckpt.extra.scalars.find(key);
+      if (it == ckpt.extra.scalars.end() || !std::isfinite(it->second))
+        throw InputError(fmt::format("{}: dataset 'scalars/{}' is {}; a finite value is expected "
+                                     "(a granmd checkpoint)", ckpt_path.string(), key,
+                                     it == ckpt.extra.scalars.end() ? "missing"
+                                                                    : fmt::format("{}", it->second)));
+      return it->second;
+    };
     PairTotals totals;
-    totals.potential_energy = ckpt.extra.scalars.at("pair_potential_energy");
-    totals.dissipated_power = ckpt.extra.scalars.at("pair_dissipated_power");
-    totals.opening_work = ckpt.extra.scalars.at("pair_opening_work");
-    totals.virial = ckpt.extra.scalars.at("pair_virial");
-    totals.contacts = static_cast<std::int64_t>(ckpt.extra.scalars.at("pair_contacts"));
+    totals.potential_energy = scalar("pair_potential_energy");
+    totals.dissipated_power = scalar("pair_dissipated_power");
+    totals.opening_work = scalar("pair_opening_work");
+    totals.virial = scalar("pair_virial");
+    totals.contacts = static_cast<std::int64_t>(scalar("pair_contacts"));
     sim_ = std::make_unique<Simulation>(std::move(ckpt.state), setup_from(config_),
                                         /*forces_valid=*/true, totals);
     sim_->set_friction(sim_->state().step >= 0);
   }
 
+  // Called with the directory locked (the lock file is the one entry that may be there).
   void prepare_directory() {
-    if (fs::exists(dir_) && !fs::is_empty(dir_)) {
+    if (!empty_but_lock(dir_)) {
       if (!request_.force) {
         throw InputError(fmt::format(
             "--out {}: the directory exists and is not empty; use --restart {} to continue that "
@@ -142,7 +209,13 @@ class RunDriver {
       }
       for (const std::string& name : analysis::reduction_outputs()) fs::remove_all(dir_ / name);
     }
-    fs::create_directories(dir_);
+    for (const char* sub : {"", "analysis", "curves"}) remove_stale_temporaries(dir_ / sub);
+  }
+
+  static bool empty_but_lock(const fs::path& dir) {
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (entry.path().filename() != DirectoryLock::kFileName) return false;
+    return true;
   }
 
   void apply_threads() {
@@ -197,8 +270,7 @@ class RunDriver {
     for (const auto& row : thermo_rows_) write_thermo_row(row);
     if (!frames_at_.steps().empty()) {
       trajectory_.open(dir_ / "trajectory.h5", static_cast<std::size_t>(config_.system.n_particles),
-                       config_.box_length(), metadata_);
-      for (const ParticleState& f : kept_frames) trajectory_.append(f);
+                       config_.box_length(), metadata_, kept_frames);
     }
     if (config_.analysis.enabled) {
       analysis_ = std::make_unique<InSituAnalysis>(config_, dir_ / "analysis");
@@ -206,17 +278,34 @@ class RunDriver {
     }
   }
 
-  // Frames an interrupted leg already wrote, up to the checkpoint (later ones are redone).
+  // Frames earlier legs wrote, up to the checkpoint (later ones are redone). They may be in the
+  // finished trajectory.h5 of a leg that ended, in the trajectory.h5.partial of a leg that was
+  // killed (which, for an extended run, holds more frames than trajectory.h5), or in both: the
+  // union by step is kept (a frame of a given step is the same bits in every file). A file that
+  // cannot be read (killed inside an HDF5 write) costs only the frames found nowhere else, and
+  // the user is told which.
   std::vector<ParticleState> frames_up_to(std::int64_t step) const {
-    std::vector<ParticleState> frames;
-    for (const fs::path& p : {dir_ / "trajectory.h5", partial_path(dir_ / "trajectory.h5")}) {
+    std::map<std::int64_t, ParticleState> by_step;
+    for (const fs::path& p : {partial_path(dir_ / "trajectory.h5"), dir_ / "trajectory.h5"}) {
       if (!fs::exists(p)) continue;
-      const int n = h5md_frame_count(p);
-      for (int k = 0; k < n; ++k) {
-        ParticleState f = read_h5md_frame(p, k);
-        if (f.step <= step) frames.push_back(std::move(f));
+      try {
+        for (ParticleState& f : read_h5md_written_frames(p, step))
+          by_step.try_emplace(f.step, std::move(f));
+      } catch (const InputError& e) {
+        std::fprintf(stderr, "granmd: warning: --restart: cannot read %s (%s); its frames are "
+                     "taken from the other trajectory file where it has them\n",
+                     p.c_str(), e.what());
       }
-      break;
+    }
+    std::vector<ParticleState> frames;
+    for (auto& [s, f] : by_step) frames.push_back(std::move(f));
+    std::string missing;
+    for (std::int64_t s : frames_at_.steps())
+      if (s <= step && !by_step.count(s)) missing += (missing.empty() ? "" : ", ") + std::to_string(s);
+    if (!missing.empty()) {
+      std::fprintf(stderr, "granmd: warning: --restart: the trajectory frames at step(s) %s are "
+                   "in no readable trajectory file and are before the checkpoint, so they "
+                   "cannot be recomputed; trajectory.h5 will lack them\n", missing.c_str());
     }
     return frames;
   }
@@ -233,6 +322,8 @@ class RunDriver {
       sim_->advance(next_event(step) - step);
       observe();
       progress.update(sim_->state().step);
+      fault_.maybe_raise(sim_->state().step);
+      if (const int sig = interrupt_signal()) stop_on_request(sig);
     }
     progress.finish();
     {
@@ -254,6 +345,22 @@ class RunDriver {
         wall > 0 ? static_cast<double>(summary.steps) * static_cast<double>(sim_->state().size()) / wall : 0.0;
     report_timing(summary);
     return summary;
+  }
+
+  // A requested stop: the steps of this chunk are done and observed; write a checkpoint here
+  // (unless observe() just did) and leave the growing files as .partial, as a kill would, but
+  // with everything flushed. --restart continues bit for bit from this step.
+  [[noreturn]] void stop_on_request(int sig) {
+    const ParticleState& s = sim_->state();
+    {
+      ScopedTimer timer(sim_->timers(), Activity::output);
+      if (!checkpoint_every_(s.step)) write_checkpoint_now();
+    }
+    throw Interrupted(fmt::format("{} received: stopped at step {} (t = {:.6g}) with a checkpoint in "
+                                  "{}; continue with: granmd run --restart {}",
+                                  signal_name(sig), s.step, s.time,
+                                  (dir_ / "checkpoint.h5").string(), dir_.string()),
+                      sig);
   }
 
   // Steps run in one advance() until an observer, the end, t = 0 or a progress update is due.
@@ -315,9 +422,21 @@ class RunDriver {
     write_checkpoint(dir_ / "checkpoint.h5", sim_->state(), extra);
   }
 
-  void restore_thermo(const CheckpointExtra& extra) {
+  void restore_thermo(const CheckpointExtra& extra, const fs::path& file) {
     const auto& names = thermo_columns();
-    const std::size_t rows = extra.arrays.at("thermo_" + names[0]).size();
+    std::size_t rows = 0;
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const auto it = extra.arrays.find("thermo_" + names[k]);
+      if (it == extra.arrays.end())
+        throw InputError(fmt::format("{}: missing dataset 'arrays/thermo_{}' (a granmd checkpoint "
+                                     "is expected)", file.string(), names[k]));
+      if (k == 0) rows = it->second.size();
+      if (it->second.size() != rows)
+        throw InputError(fmt::format("{}: dataset 'arrays/thermo_{}' has {} rows but "
+                                     "'arrays/thermo_{}' has {}; the thermo columns must be of one "
+                                     "length", file.string(), names[k], it->second.size(),
+                                     names[0], rows));
+    }
     thermo_rows_.assign(rows, std::vector<double>(names.size()));
     for (std::size_t k = 0; k < names.size(); ++k) {
       const auto& column = extra.arrays.at("thermo_" + names[k]);
@@ -355,6 +474,8 @@ class RunDriver {
 
   RunRequest request_;
   fs::path dir_;
+  DirectoryLock lock_;  // held from before the first write until the last one
+  FaultInjection fault_;
   Config config_;
   std::unique_ptr<Simulation> sim_;
   std::int64_t last_step_ = 0;

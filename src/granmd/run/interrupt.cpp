@@ -1,0 +1,55 @@
+#include "granmd/run/interrupt.hpp"
+
+#include <unistd.h>
+
+#include <cstring>
+
+namespace granmd {
+namespace {
+
+constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+volatile std::sig_atomic_t g_received = 0;
+
+void on_signal(int sig) {
+  if (g_received != 0) {
+    // Second request: stop now.
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_received = sig;
+  // Only async-signal-safe calls here: write(2) of a constant message.
+  static const char msg[] =
+      "\ngranmd: stop requested: finishing the current steps and writing a checkpoint "
+      "(send the signal again to stop at once)\n";
+  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+}
+
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+  g_received = 0;
+  struct sigaction action;
+  std::memset(&action, 0, sizeof action);
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  for (int k = 0; k < 3; ++k) sigaction(kSignals[k], &action, &previous_[k]);
+}
+
+InterruptGuard::~InterruptGuard() {
+  for (int k = 0; k < 3; ++k) sigaction(kSignals[k], &previous_[k], nullptr);
+}
+
+int interrupt_signal() { return g_received; }
+
+const char* signal_name(int signal_number) {
+  switch (signal_number) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    default: return "a signal";
+  }
+}
+
+}  // namespace granmd
