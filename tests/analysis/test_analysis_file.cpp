@@ -116,7 +116,15 @@ TEST_F(AnalysisFile, Hdf5RejectsBadTablesAndPaths) {
   expect_input_error([&] { write_hdf5(dir_ / "a.h5", std::vector<Table>{Table("a//b")}); }, {"empty path component"});
   const std::vector<Table> twice = {sample_table(), sample_table()};
   expect_input_error([&] { write_hdf5(dir_ / "a.h5", twice); }, {"written twice"});
-  expect_input_error([&] { write_hdf5(dir_ / "missing" / "a.h5", twice); }, {"cannot create"});
+  // A directory that cannot be written is an I/O failure (exit 1), not bad input (exit 2).
+  try {
+    write_hdf5(dir_ / "missing" / "a.h5", twice);
+    ADD_FAILURE() << "expected an I/O error";
+  } catch (const InputError& e) {
+    ADD_FAILURE() << "an I/O failure reported as bad input: " << e.what();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot create"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(files_in_dir(), 0u);  // failed writes leave nothing
 }
 

@@ -181,7 +181,7 @@ TEST(ConfigIo, AwkwardDoublesRoundTripBitForBit) {
   c.potential.v0 = 1e20;        // exponent form
   c.initial.speed = 2.0;        // integral value, written as a float
   c.friction.epsilon = 5e-324;  // smallest subnormal
-  c.run.duration = 1e300;
+  c.run.duration = 1e11;  // within the step limit (validate.cpp), still in exponent form
   c.output.trajectory_times = {1.0 / 7, 2.0 / 7};
   c.initial.file = std::string("ctrl\x01\x7f and unicode \xc3\xa9");
   const Config back = parse_config(to_toml(c), "written.toml");

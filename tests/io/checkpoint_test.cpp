@@ -1,9 +1,11 @@
 // Checkpoints must give back every double bit for bit, in memory order, and be written
-// atomically.
+// atomically; every value read back is validated (a NaN position, a short thermo log, a missing
+// scalar are refused naming the file and the dataset).
 #include <gtest/gtest.h>
 
 #include <limits>
 
+#include "granmd/config/config_io.hpp"
 #include "granmd/io/checkpoint.hpp"
 #include "granmd/io/h5md.hpp"
 #include "io_test_support.hpp"
@@ -11,8 +13,11 @@
 namespace granmd::test {
 namespace {
 
+constexpr double kLength = 37.5;  // box side of awkward_state
+
 // Doubles that a careless format would change: decimal fractions, denormals, signed zero, the
-// largest finite values, infinities and a NaN with a payload.
+// largest finite values, infinities and a NaN with a payload (the extra arrays carry them; the
+// state is validated on reading and gets the finite ones).
 std::vector<double> awkward_values() {
   return {0.1,
           1.0 / 3.0,
@@ -26,13 +31,44 @@ std::vector<double> awkward_values() {
           std::numeric_limits<double>::epsilon()};
 }
 
+// The finite awkward values (velocities and forces).
+std::vector<double> awkward_finite_values() {
+  return {0.1,
+          1.0 / 3.0,
+          -0.0,
+          std::numeric_limits<double>::denorm_min(),
+          -2.5e-310,
+          1e308,
+          -std::numeric_limits<double>::max(),
+          std::numeric_limits<double>::epsilon(),
+          -7.25,
+          123456.789};
+}
+
+// Awkward positions that are inside the box as the run leaves them: the edges of [0, L] (L
+// itself from the placement's L * u rounding up, a few ulps below 0 from Box::wrap), signed zero,
+// denormals.
+std::vector<double> awkward_positions() {
+  return {0.1,
+          1.0 / 3.0,
+          -0.0,
+          std::numeric_limits<double>::denorm_min(),
+          -kPositionSlack * kLength,
+          std::nextafter(kLength, 0.0),
+          kLength,
+          std::numeric_limits<double>::epsilon(),
+          0.0,
+          kLength - 0.1};
+}
+
 ParticleState awkward_state() {
-  const std::vector<double> v = awkward_values();
-  ParticleState s = shuffled_state(v.size(), 37.5, 3);
+  const std::vector<double> v = awkward_finite_values();
+  const std::vector<double> p = awkward_positions();
+  ParticleState s = shuffled_state(v.size(), kLength, 3);
   for (std::size_t i = 0; i < v.size(); ++i) {
     // Every array sees every awkward value, at different places.
-    s.x[i] = v[i];
-    s.y[i] = v[(i + 1) % v.size()];
+    s.x[i] = p[i];
+    s.y[i] = p[(i + 1) % p.size()];
     s.vx[i] = v[(i + 2) % v.size()];
     s.vy[i] = v[(i + 3) % v.size()];
     s.fx[i] = v[(i + 4) % v.size()];
@@ -49,7 +85,7 @@ CheckpointExtra awkward_extra() {
   e.config_toml = "[system]\nn_particles = 10 # ünïcode\n\n[output]\ntrajectory_times = [0.5]\n";
   const std::vector<double> v = awkward_values();
   e.scalars = {{"thermo.next_time", 12.5}, {"frames.next_index", 3.0}, {"tiny", -0.0}};
-  e.arrays = {{"analysis.times", v}, {"empty", {}}};
+  e.arrays = {{"analysis.times", v}, {"empty", {}}};  // NaN and inf: not state, not checked
   return e;
 }
 
@@ -168,6 +204,177 @@ print('ok')
 
   fs::resize_file(path, fs::file_size(path) / 2);
   expect_input_error([&] { read_checkpoint(path); }, {path.string() + ": ", "truncated"});
+}
+
+// Values that would crash or mislead the engine are refused on reading, naming the dataset and
+// the particle: NaN, 1e20 and -1 in a position, inf and NaN in velocities and forces, a NaN time.
+TEST_F(CheckpointTest, NonFiniteOrOutOfBoxStateIsRefused) {
+  const fs::path path = file("checkpoint.h5");
+  write_checkpoint(path, awkward_state(), awkward_extra());
+  const std::string script = R"(
+import math, os, shutil, sys, h5py
+source = sys.argv[1]
+for variant in sys.argv[2:]:
+    path = os.path.join(os.path.dirname(source), variant + '.h5')
+    shutil.copy(source, path)
+    with h5py.File(path, 'a') as f:
+        if variant == 'x_nan':
+            f['state/x'][3] = math.nan
+        elif variant == 'x_huge':
+            f['state/x'][4] = 1e20
+        elif variant == 'y_negative':
+            f['state/y'][5] = -1.0
+        elif variant == 'x_beyond_box':
+            f['state/x'][6] = 37.5 * (1 + 1e-15)
+        elif variant == 'vx_inf':
+            f['state/vx'][7] = math.inf
+        elif variant == 'fy_nan':
+            f['state/fy'][8] = math.nan
+        elif variant == 'time_nan':
+            f['state/time'][()] = math.nan
+        elif variant == 'dissipated_inf':
+            f['state/dissipated'][()] = -math.inf
+        else:
+            raise SystemExit('unknown variant ' + variant)
+print('ok')
+)";
+  struct Case {
+    std::string variant;
+    std::vector<std::string> message;
+  };
+  const std::vector<Case> cases = {
+      {"x_nan", {"dataset 'state/x'", "particle 3", "nan", "inside the box [0, L = 37.5]"}},
+      {"x_huge", {"dataset 'state/x'", "particle 4", "1e+20", "inside the box"}},
+      {"y_negative", {"dataset 'state/y'", "particle 5", "-1", "inside the box"}},
+      {"x_beyond_box", {"dataset 'state/x'", "particle 6", "inside the box"}},
+      {"vx_inf", {"dataset 'state/vx'", "particle 7", "inf", "finite number is expected"}},
+      {"fy_nan", {"dataset 'state/fy'", "particle 8", "nan", "finite number is expected"}},
+      {"time_nan", {"dataset 'state/time'", "finite number is expected"}},
+      {"dissipated_inf", {"dataset 'state/dissipated'", "-inf", "finite number is expected"}}};
+  std::vector<std::string> args{path.string()};
+  for (const Case& c : cases) args.push_back(c.variant);
+  EXPECT_PYTHON_OK(run_python(dir_, script, args));
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.variant);
+    const fs::path damaged = file(c.variant + ".h5");
+    std::vector<std::string> parts = c.message;
+    parts.push_back(damaged.string() + ": ");
+    expect_input_error([&] { read_checkpoint(damaged); }, parts);
+  }
+}
+
+// ---- check_checkpoint_for_run ---------------------------------------------------------------
+
+// The run the checkpoints below belong to: N = 100 at density 0.3 (L = 18.257), dt = 5e-4.
+Config run_config() {
+  Config c = default_config();
+  c.system.n_particles = 100;
+  c.analysis.enabled = false;
+  validate(c);
+  return c;
+}
+
+const std::vector<std::string> kColumns = {"step", "time", "temperature"};
+const std::vector<std::string> kScalars = {"pair_potential_energy", "pair_virial"};
+
+// A checkpoint as the run driver writes it at step 2000 (t = 1), with 3 thermo rows.
+void write_run_checkpoint(const fs::path& path, const Config& c) {
+  ParticleState s = shuffled_state(100, c.box_length(), 5);
+  s.step = 2000;
+  s.time = static_cast<double>(s.step) * c.integrator.dt;
+  CheckpointExtra e;
+  e.config_toml = to_toml(c);
+  e.scalars = {{"pair_potential_energy", 0.25}, {"pair_virial", -1.5}, {"other", 1.0}};
+  e.arrays = {{"thermo_step", {0, 1000, 2000}},
+              {"thermo_time", {0.0, 0.5, 1.0}},
+              {"thermo_temperature", {0.5, 0.49, 0.48}}};
+  write_checkpoint(path, s, e);
+}
+
+void check_for_run(const fs::path& path, const Config& c) {
+  check_checkpoint_for_run(read_checkpoint(path), c, kColumns, kScalars, path);
+}
+
+TEST_F(CheckpointTest, ACheckpointOfTheRunPassesTheRunChecks) {
+  const Config c = run_config();
+  const fs::path path = file("checkpoint.h5");
+  write_run_checkpoint(path, c);
+  EXPECT_NO_THROW(check_for_run(path, c));
+  // A negative step (inside the elastic stage) and an empty log are fine too.
+  ParticleState s = read_checkpoint(path).state;
+  s.step = -7;
+  s.time = -7 * c.integrator.dt;
+  write_checkpoint(path, s, {"", {{"pair_potential_energy", 0}, {"pair_virial", 0}},
+                             {{"thermo_step", {}}, {"thermo_time", {}}, {"thermo_temperature", {}}}});
+  EXPECT_NO_THROW(check_for_run(path, c));
+}
+
+TEST_F(CheckpointTest, ACheckpointOfAnotherRunIsRefusedNamingTheDataset) {
+  const Config c = run_config();
+  const fs::path path = file("checkpoint.h5");
+  write_run_checkpoint(path, c);
+  const std::string script = R"(
+import math, os, shutil, sys, h5py
+source = sys.argv[1]
+for variant in sys.argv[2:]:
+    path = os.path.join(os.path.dirname(source), variant + '.h5')
+    shutil.copy(source, path)
+    with h5py.File(path, 'a') as f:
+        if variant == 'box_changed':
+            f['state/box_length'][()] = f['state/box_length'][()] * (1 + 1e-9)
+        elif variant == 'step_changed':
+            f['state/step'][()] = 2001
+        elif variant == 'scalar_missing':
+            del f['scalars/pair_virial']
+        elif variant == 'scalar_nan':
+            f['scalars/pair_potential_energy'][()] = math.nan
+        elif variant == 'thermo_short':
+            del f['arrays/thermo_time']
+            f['arrays/thermo_time'] = [0.0, 0.5]
+        elif variant == 'thermo_missing':
+            del f['arrays/thermo_temperature']
+        elif variant == 'thermo_steps_decrease':
+            f['arrays/thermo_step'][1] = 3000
+        elif variant == 'thermo_step_nan':
+            f['arrays/thermo_step'][2] = math.nan
+        elif variant == 'thermo_after_checkpoint':
+            f['arrays/thermo_step'][2] = 4000
+        else:
+            raise SystemExit('unknown variant ' + variant)
+print('ok')
+)";
+  struct Case {
+    std::string variant;
+    std::vector<std::string> message;
+  };
+  const std::vector<Case> cases = {
+      {"box_changed", {"dataset 'state/box_length'", "box length", "expected"}},
+      {"step_changed", {"dataset 'state/time'", "state/step = 2001", "1.0005", "expected"}},
+      {"scalar_missing", {"missing dataset 'scalars/pair_virial'"}},
+      {"scalar_nan", {"dataset 'scalars/pair_potential_energy'", "nan", "finite"}},
+      {"thermo_short",
+       {"dataset 'arrays/thermo_time'", "2 rows", "3 rows (as 'arrays/thermo_step') are expected"}},
+      {"thermo_missing", {"missing dataset 'arrays/thermo_temperature'"}},
+      {"thermo_steps_decrease", {"dataset 'arrays/thermo_step'", "row 2", "non-decreasing"}},
+      {"thermo_step_nan", {"dataset 'arrays/thermo_step'", "row 2", "finite step"}},
+      {"thermo_after_checkpoint", {"dataset 'arrays/thermo_step'", "4000", "state/step = 2000"}}};
+  std::vector<std::string> args{path.string()};
+  for (const Case& k : cases) args.push_back(k.variant);
+  EXPECT_PYTHON_OK(run_python(dir_, script, args));
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.variant);
+    const fs::path damaged = file(k.variant + ".h5");
+    std::vector<std::string> parts = k.message;
+    parts.push_back(damaged.string() + ": ");
+    expect_input_error([&] { check_for_run(damaged, c); }, parts);
+  }
+
+  // The same file against a configuration with another N.
+  Config other = c;
+  other.system.n_particles = 101;
+  expect_input_error([&] { check_for_run(path, other); },
+                     {path.string() + ": ", "dataset 'state/x'", "100 particles",
+                      "system.n_particles = 101"});
 }
 
 }  // namespace

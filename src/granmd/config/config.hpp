@@ -18,6 +18,21 @@ inline constexpr double kDefaultNumberDensity = 0.30;
 // leaves enough room for it to finish quickly.
 inline constexpr double kMaxPlacementFraction = 0.45;
 
+// Bounds on the size of a run (validate.cpp, docs/config.md). Every time key divided by
+// integrator.dt is a step count held in int64 (t = step * dt); 1e15 steps keep it, and sums of
+// such counts, far from overflow (2^63 = 9.2e18), and is ~10^6 times the longest run anyone
+// can afford (the paper's run is 1.1e6 steps).
+inline constexpr double kMaxSteps = 1e15;
+// Particle indices are int32 in the neighbour and contact lists and the cell lists.
+inline constexpr std::int64_t kMaxParticles = 2147483647;  // 2^31 - 1
+// The neighbour cell list numbers its cells with int32: at most this many cells per side
+// (46340^2 < 2^31 - 1).
+inline constexpr std::int64_t kMaxNeighborCellsPerSide = 46340;
+// OpenMP threads; more than this is a typo, not a machine.
+inline constexpr int kMaxThreads = 4096;
+// Log-spaced analysis times per decade; each is an analysis frame written to disk.
+inline constexpr int kMaxTimesPerDecade = 10000;
+
 struct SystemConfig {
   std::int64_t n_particles = 10000;
   // Exactly one of number_density (sigma = N / L^2) and box_length may be set; if neither is,

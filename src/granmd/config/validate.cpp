@@ -59,11 +59,39 @@ void check_all_finite(const Config& c) {
       });
 }
 
+// ---- Step counts --------------------------------------------------------------------------------
+// The run converts every time to a step count, llround(t / dt), held in int64 (t = step * dt).
+// A time beyond kMaxSteps steps would overflow that or run for ever (docs/config.md, "Limits").
+
+std::string max_time(double dt) {
+  return fmt::format("<= {:g} * integrator.dt = {:.6g} (at most {:g} steps)", kMaxSteps,
+                     kMaxSteps * dt, kMaxSteps);
+}
+
+void check_steps(std::string_view key, double t, double dt) {
+  require(t / dt <= kMaxSteps, key, t, max_time(dt));
+}
+
+// An interval between two actions (a thermo row, a checkpoint): at least one step, since a
+// shorter one would silently mean every step, and at most kMaxSteps steps. `off` (if given) is
+// the value that switches the action off, and its meaning.
+void check_interval(std::string_view key, double every, double dt,
+                    std::string_view off = {}) {
+  if (!off.empty() && every == 0) return;
+  const std::string alternative = off.empty() ? std::string() : fmt::format("{} or ", off);
+  require(every >= dt, key, every,
+          fmt::format("{}>= integrator.dt = {} (at least one step)", alternative, toml_value(dt)));
+  require(every / dt <= kMaxSteps, key, every, alternative + max_time(dt));
+}
+
 // ---- Per section --------------------------------------------------------------------------------
 
 void check_system(const SystemConfig& s) {
   config_detail::check_box_spec(s);
   require(s.n_particles >= 2, "system.n_particles", s.n_particles, ">= 2");
+  // Particle indices are int32 in the neighbour, contact and cell lists.
+  require(s.n_particles <= kMaxParticles, "system.n_particles", s.n_particles,
+          fmt::format("<= {} (2^31 - 1: particle indices are 32-bit)", kMaxParticles));
   if (s.number_density) {
     require(*s.number_density > 0, "system.number_density", *s.number_density, "> 0");
   }
@@ -95,30 +123,44 @@ void check_stepping(const IntegratorConfig& i, const NeighborConfig& n) {
   require(n.skin > 0, "neighbor.skin", n.skin, "> 0");
   require(n.contact_skin > 0 && n.contact_skin <= 0.5 * n.skin, "neighbor.contact_skin",
           n.contact_skin, "> 0 and <= skin / 2");
-  require(n.sort_every >= 0, "neighbor.sort_every", n.sort_every, ">= 0 (0 = never)");
+  require(n.sort_every >= 0 && static_cast<double>(n.sort_every) <= kMaxSteps,
+          "neighbor.sort_every", n.sort_every, fmt::format(">= 0 (0 = never) and <= {:g}", kMaxSteps));
 }
 
-void check_initial(const InitialConfig& i) {
+void check_initial(const InitialConfig& i, double dt) {
   // TOML integers are signed 64-bit: a larger seed could not be written back by to_toml.
   constexpr auto kMaxSeed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
   require(i.seed <= kMaxSeed, "initial.seed", i.seed,
           fmt::format("a non-negative integer <= {}", kMaxSeed));
   require(i.speed > 0, "initial.speed", i.speed, "> 0");
   require(i.relax_time >= 0, "initial.relax_time", i.relax_time, ">= 0");
+  check_steps("initial.relax_time", i.relax_time, dt);
 }
 
-void check_run(const RunConfig& r) {
-  require(r.duration > 0, "run.duration", r.duration, "> 0");
-  require(r.threads >= 0, "run.threads", r.threads, ">= 0 (0 = OMP_NUM_THREADS or all cores)");
+void check_run(const RunConfig& r, double relax_time, double dt) {
+  // At least one step: a shorter run would be reported as finished without having run.
+  require(r.duration >= dt, "run.duration", r.duration,
+          fmt::format(">= integrator.dt = {} (at least one step)", toml_value(dt)));
+  check_steps("run.duration", r.duration, dt);
+  // The step counter runs from -relax_time / dt to duration / dt.
+  if ((relax_time + r.duration) / dt > kMaxSteps) {
+    throw InputError(fmt::format(
+        "initial.relax_time + run.duration must be {}, got {} + {} = {:.6g}", max_time(dt),
+        toml_value(relax_time), toml_value(r.duration), relax_time + r.duration));
+  }
+  require(r.threads >= 0 && r.threads <= kMaxThreads, "run.threads", r.threads,
+          fmt::format(">= 0 (0 = OMP_NUM_THREADS or all cores) and <= {}", kMaxThreads));
 }
 
 // Times at which something is written: each >= 0, strictly increasing, so that the writers can
 // walk the list once. Times after run.duration are allowed: a run is often extended by a
-// restart with a longer duration, and those frames are written then.
-void check_times(std::string_view key, const std::vector<double>& times) {
+// restart with a longer duration, and those frames are written then; each must still be a step
+// count that fits (check_steps).
+void check_times(std::string_view key, const std::vector<double>& times, double dt) {
   for (std::size_t i = 0; i < times.size(); ++i) {
     const std::string item = fmt::format("{}[{}]", key, i);
     require(times[i] >= 0, item, times[i], ">= 0");
+    check_steps(item, times[i], dt);
     if (i > 0 && times[i] <= times[i - 1]) {
       require(false, key, times,
               fmt::format("sorted ascending without duplicates ({} = {} does not exceed {})", item,
@@ -127,20 +169,24 @@ void check_times(std::string_view key, const std::vector<double>& times) {
   }
 }
 
-void check_output(const OutputConfig& o) {
-  require(o.thermo_every > 0, "output.thermo_every", o.thermo_every, "> 0");
-  check_times("output.trajectory_times", o.trajectory_times);
-  require(o.checkpoint_every >= 0, "output.checkpoint_every", o.checkpoint_every,
-          ">= 0 (0 = only at the end)");
+void check_output(const OutputConfig& o, double dt) {
+  check_interval("output.thermo_every", o.thermo_every, dt);
+  check_times("output.trajectory_times", o.trajectory_times, dt);
+  check_interval("output.checkpoint_every", o.checkpoint_every, dt, "0 (only at the end)");
   require_one_of("output.progress", o.progress, {"auto", "always", "never"});
 }
 
-void check_analysis(const AnalysisConfig& a) {
+void check_analysis(const AnalysisConfig& a, double dt) {
   require(a.cell_side > 0, "analysis.cell_side", a.cell_side, "> 0");
   require(a.lattice >= 0, "analysis.lattice", a.lattice, ">= 0 (0 = derived from cell_side)");
-  check_times("analysis.distribution_times", a.distribution_times);
-  require(a.times_per_decade >= 1, "analysis.times_per_decade", a.times_per_decade, ">= 1");
+  check_times("analysis.distribution_times", a.distribution_times, dt);
+  // Each log-spaced time is an analysis frame (a file): a bound keeps a typo from writing
+  // millions of them.
+  require(a.times_per_decade >= 1 && a.times_per_decade <= kMaxTimesPerDecade,
+          "analysis.times_per_decade", a.times_per_decade,
+          fmt::format(">= 1 and <= {}", kMaxTimesPerDecade));
   require(a.first_time > 0, "analysis.first_time", a.first_time, "> 0");
+  check_steps("analysis.first_time", a.first_time, dt);
   require(a.cluster_cut > 0, "analysis.cluster_cut", a.cluster_cut, "> 0");
   require(a.haff_start >= 0, "analysis.haff_start", a.haff_start, ">= 0");
   require(a.haff_end >= 0, "analysis.haff_end", a.haff_end, ">= 0 (0 = automatic)");
@@ -198,9 +244,18 @@ void check_placement(const Config& c, double L) {
   throw InputError(fmt::format("{} is too high to place the disks: {}", box_spec(c.system), why));
 }
 
-// The cell list needs 3 cells per side for its 3 x 3 stencil to see distinct neighbours.
+// The cell list needs 3 cells per side for its 3 x 3 stencil to see distinct neighbours, and
+// numbers its cells with int32 (at most kMaxNeighborCellsPerSide per side).
 void check_neighbor_grid(const Config& c, double L) {
   const double cell = c.potential.r2 + c.neighbor.skin;
+  if (std::floor(L / cell) > static_cast<double>(kMaxNeighborCellsPerSide)) {
+    throw InputError(fmt::format(
+        "the box is too large for the neighbour cells: L = {:.6g} (system.n_particles = {}, {}) "
+        "holds more than {} cells of side potential.r2 + neighbor.skin = {:.6g} per side; L must "
+        "be < {:.6g} (a denser or smaller system)",
+        L, c.system.n_particles, box_spec(c.system), kMaxNeighborCellsPerSide, cell,
+        static_cast<double>(kMaxNeighborCellsPerSide + 1) * cell));
+  }
   if (L >= 3 * cell) return;
   throw InputError(fmt::format(
       "the box is too small for the neighbour cells: L = {:.6g} (system.n_particles = {}, {}) "
@@ -245,10 +300,12 @@ void validate(const Config& c) {
   check_potential(c.potential);
   check_friction(c.friction);
   check_stepping(c.integrator, c.neighbor);
-  check_initial(c.initial);
-  check_run(c.run);
-  check_output(c.output);
-  check_analysis(c.analysis);
+  // Every time key is checked as a step count, so dt is checked first (check_stepping).
+  const double dt = c.integrator.dt;
+  check_initial(c.initial, dt);
+  check_run(c.run, c.initial.relax_time, dt);
+  check_output(c.output, dt);
+  check_analysis(c.analysis, dt);
   // Cross checks last: they rely on the single values being sane.
   const double L = c.box_length();
   check_placement(c, L);

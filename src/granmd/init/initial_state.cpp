@@ -7,16 +7,36 @@
 
 #include "granmd/core/error.hpp"
 #include <algorithm>
+#include <vector>
 
 namespace granmd {
+
+PlacementGrid placement_grid(double box_length, double min_distance, std::size_t n) {
+  // Cells at least min_distance wide, so that every disk closer than min_distance to a trial
+  // position lies in its own or one of the 8 adjacent cells; but no more than ~2 N cells, so
+  // that the grid is O(N) however dilute the gas (side L / min_distance alone would give
+  // 1e11 cells for 1000 disks at density 1e-5). ~0.5 disks per cell at the end.
+  const double by_distance = std::floor(box_length / min_distance);
+  const double by_count = std::ceil(std::sqrt(2.0 * static_cast<double>(n)));
+  PlacementGrid g;
+  g.side = static_cast<std::int64_t>(std::max(1.0, std::min(by_distance, by_count)));
+  g.cell = box_length / static_cast<double>(g.side);
+  return g;
+}
 
 void place_randomly(ParticleState& s, double min_distance, Rng& rng) {
   const Box box = s.box;
   const std::size_t n = s.size();
-  // A grid of cells at least min_distance wide; each holds the disks placed in it so far.
-  const int side = std::max(1, static_cast<int>(std::floor(box.length / min_distance)));
-  const double cell = box.length / side;
-  std::vector<std::vector<std::int32_t>> grid(static_cast<std::size_t>(side) * side);
+  const PlacementGrid g = placement_grid(box.length, min_distance, n);
+  const std::int64_t side = g.side;
+  const double cell = g.cell;
+  // The disks placed so far, per cell, as linked lists: head[c] is the last disk placed in c,
+  // next[i] the one placed in the same cell before i (-1 ends a list). 4 bytes per cell and
+  // per disk. The order in which a cell's disks are tested does not matter: a trial position is
+  // rejected if any of them is closer than min_distance, so the decisions, and with them the
+  // random sequence and the positions, are those of any other exact neighbour search.
+  std::vector<std::int32_t> head(static_cast<std::size_t>(side * side), -1);
+  std::vector<std::int32_t> next(n, -1);
   const double min2 = min_distance * min_distance;
   // Far beyond what random addition needs below the validated density limit.
   const std::int64_t max_attempts = 100000;
@@ -26,13 +46,13 @@ void place_randomly(ParticleState& s, double min_distance, Rng& rng) {
     for (std::int64_t attempt = 0; attempt < max_attempts && !placed; ++attempt) {
       const double x = box.length * rng.uniform();
       const double y = box.length * rng.uniform();
-      const int cx = std::min(static_cast<int>(x / cell), side - 1);
-      const int cy = std::min(static_cast<int>(y / cell), side - 1);
+      const std::int64_t cx = std::min(static_cast<std::int64_t>(x / cell), side - 1);
+      const std::int64_t cy = std::min(static_cast<std::int64_t>(y / cell), side - 1);
       bool clash = false;
-      for (int dy = -1; dy <= 1 && !clash; ++dy) {
-        for (int dx = -1; dx <= 1 && !clash; ++dx) {
-          const int c = ((cy + dy + side) % side) * side + (cx + dx + side) % side;
-          for (const std::int32_t j : grid[c]) {
+      for (std::int64_t dy = -1; dy <= 1 && !clash; ++dy) {
+        for (std::int64_t dx = -1; dx <= 1 && !clash; ++dx) {
+          const std::int64_t c = ((cy + dy + side) % side) * side + (cx + dx + side) % side;
+          for (std::int32_t j = head[static_cast<std::size_t>(c)]; j >= 0; j = next[j]) {
             const double ddx = box.minimum_image(x - s.x[j]);
             const double ddy = box.minimum_image(y - s.y[j]);
             if (ddx * ddx + ddy * ddy < min2) { clash = true; break; }
@@ -42,7 +62,9 @@ void place_randomly(ParticleState& s, double min_distance, Rng& rng) {
       if (clash) continue;
       s.x[i] = x;
       s.y[i] = y;
-      grid[cy * side + cx].push_back(static_cast<std::int32_t>(i));
+      std::int32_t& first = head[static_cast<std::size_t>(cy * side + cx)];
+      next[i] = first;
+      first = static_cast<std::int32_t>(i);
       placed = true;
     }
     if (!placed) {

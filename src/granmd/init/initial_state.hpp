@@ -4,12 +4,21 @@
 //    the shell would carry potential energies ~100x the kinetic energy, physics-notes);
 //  - velocities: the same speed for every disk, in random directions, with the total momentum
 //    exactly zero (directions come in opposite pairs, one 120-degree triple if N is odd).
+#include <cstddef>
 #include <cstdint>
 
 #include "granmd/core/particle_state.hpp"
 #include "granmd/core/rng.hpp"
 
 namespace granmd {
+
+// The cell grid of place_randomly: side x side cells of side `cell` >= min_distance, at most
+// ceil(sqrt(2 n))^2 ~ 2 n of them (O(N) memory at any density; run/memory_estimate.cpp).
+struct PlacementGrid {
+  std::int64_t side = 1;
+  double cell = 0.0;  // R1
+};
+PlacementGrid placement_grid(double box_length, double min_distance, std::size_t n);
 
 // Throws InputError if the disks cannot be placed (density too high for random addition).
 void place_randomly(ParticleState& s, double min_distance, Rng& rng);

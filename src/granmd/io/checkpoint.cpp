@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
+#include "granmd/core/error.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/hdf5_handle.hpp"
 #include "granmd/version.hpp"
@@ -44,6 +46,31 @@ std::vector<double> read_vector(const h5::Reader& reader, const std::string& pat
                             h5::format_dims(ds.dims),
                             length >= 0 ? fmt::format("[{}]", length) : std::string("[K]")));
   return reader.read<double>(ds);
+}
+
+// A scalar that must be finite (state/time, state/dissipated).
+double read_finite_scalar(const h5::Reader& reader, const std::string& path) {
+  const double v = reader.read_scalar<double>(path, kExpected);
+  if (!std::isfinite(v))
+    reader.fail(fmt::format("dataset '{}' is {}; a finite number is expected", path, v));
+  return v;
+}
+
+// Every entry finite and, for positions, inside the box [0, L] (up to the slack of the wrap).
+void check_state_array(const h5::Reader& reader, const std::string& path,
+                       const std::vector<double>& v, bool position, double length) {
+  const double lo = -kPositionSlack * length;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const bool ok = position ? (v[i] >= lo && v[i] <= length) : std::isfinite(v[i]);
+    if (ok) continue;
+    reader.fail(position
+                    ? fmt::format("dataset '{}': particle {} (memory order) is at {}; a finite "
+                                  "position inside the box [0, L = {}] is expected",
+                                  path, i, v[i], length)
+                    : fmt::format("dataset '{}': particle {} (memory order) has {}; a finite "
+                                  "number is expected",
+                                  path, i, v[i]));
+  }
 }
 
 }  // namespace
@@ -99,8 +126,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   Checkpoint c;
   ParticleState& s = c.state;
   s.step = reader.read_scalar<std::int64_t>("state/step", kExpected);
-  s.time = reader.read_scalar<double>("state/time", kExpected);
-  s.dissipated = reader.read_scalar<double>("state/dissipated", kExpected);
+  s.time = read_finite_scalar(reader, "state/time");
+  s.dissipated = read_finite_scalar(reader, "state/dissipated");
   const double length = reader.read_scalar<double>("state/box_length", kExpected);
   if (!std::isfinite(length) || length <= 0)
     reader.fail(fmt::format("dataset 'state/box_length' is {}; a positive box length is expected",
@@ -118,8 +145,12 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
       reader.fail(fmt::format("dataset 'state/id' is not a permutation of 0..{}", n - 1));
     seen[i] = 1;
   }
-  for (const DoubleArray& a : kStateArrays)
-    s.*a.member = read_vector(reader, std::string("state/") + a.name, n);
+  for (const DoubleArray& a : kStateArrays) {
+    const std::string name = std::string("state/") + a.name;
+    s.*a.member = read_vector(reader, name, n);
+    const bool position = a.member == &ParticleState::x || a.member == &ParticleState::y;
+    check_state_array(reader, name, s.*a.member, position, length);
+  }
 
   CheckpointExtra& e = c.extra;
   e.config_toml = reader.read_string_dataset("config_toml");
@@ -128,6 +159,80 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   for (const std::string& key : reader.children("arrays"))
     e.arrays[key] = read_vector(reader, "arrays/" + key, -1);
   return c;
+}
+
+}  // namespace granmd
+
+namespace granmd {
+
+void check_checkpoint_for_run(const Checkpoint& c, const Config& config,
+                              std::span<const std::string> thermo_columns,
+                              std::span<const std::string> scalar_keys,
+                              const std::filesystem::path& path) {
+  auto fail = [&](const std::string& message) {
+    throw InputError(fmt::format("{}: {}", path.string(), message));
+  };
+  const ParticleState& s = c.state;
+  const auto n = static_cast<std::int64_t>(s.size());
+  if (n != config.system.n_particles)
+    fail(fmt::format("dataset 'state/x' holds {} particles; system.n_particles = {} is expected",
+                     n, config.system.n_particles));
+  const double L = config.box_length();
+  if (!(std::abs(s.box.length - L) <= 1e-12 * L))
+    fail(fmt::format("dataset 'state/box_length' is {}; the configuration's box length {} is "
+                     "expected (relative 1e-12)",
+                     s.box.length, L));
+  // t = step * dt exactly as the run computes it; the tolerance only forgives a dt written with
+  // fewer digits. Near t = 0 a relative test is meaningless: 1e-9 dt absolute there.
+  const double dt = config.integrator.dt;
+  const double expected_time = static_cast<double>(s.step) * dt;
+  if (!(std::abs(s.time - expected_time) <= 1e-9 * std::max(std::abs(expected_time), dt)))
+    fail(fmt::format("dataset 'state/time' is {} at state/step = {}; step * integrator.dt = {} "
+                     "is expected (relative 1e-9)",
+                     s.time, s.step, expected_time));
+
+  for (const std::string& key : scalar_keys) {
+    const auto it = c.extra.scalars.find(key);
+    if (it == c.extra.scalars.end())
+      fail(fmt::format("missing dataset 'scalars/{}'; a granmd run's checkpoint is expected", key));
+    if (!std::isfinite(it->second))
+      fail(fmt::format("dataset 'scalars/{}' is {}; a finite number is expected", key,
+                       it->second));
+  }
+
+  std::optional<std::size_t> rows;
+  std::string first;
+  for (const std::string& column : thermo_columns) {
+    const std::string key = "thermo_" + column;
+    const auto it = c.extra.arrays.find(key);
+    if (it == c.extra.arrays.end())
+      fail(fmt::format("missing dataset 'arrays/{}' (thermo column '{}'); a granmd run's "
+                       "checkpoint is expected",
+                       key, column));
+    const std::vector<double>& v = it->second;
+    if (!rows) {
+      rows = v.size();
+      first = key;
+    } else if (v.size() != *rows) {
+      fail(fmt::format("dataset 'arrays/{}' has {} rows; {} rows (as 'arrays/{}') are expected",
+                       key, v.size(), *rows, first));
+    }
+    if (column != "step") continue;
+    for (std::size_t r = 0; r < v.size(); ++r) {
+      if (!std::isfinite(v[r]))
+        fail(fmt::format("dataset 'arrays/{}': row {} is {}; a finite step is expected", key, r,
+                         v[r]));
+      if (r > 0 && v[r] < v[r - 1])
+        fail(fmt::format("dataset 'arrays/{}': row {} (step {}) comes after step {}; steps in "
+                         "non-decreasing order are expected",
+                         key, r, v[r], v[r - 1]));
+    }
+    // The log ends at or before the checkpoint's step: its rows were written by the run so far.
+    if (!v.empty() && v.back() > static_cast<double>(s.step))
+      fail(fmt::format("dataset 'arrays/{}': the last row is step {}, after the checkpoint's "
+                       "state/step = {}; rows up to that step are expected",
+                       key, v.back(), s.step));
+  }
 }
 
 }  // namespace granmd

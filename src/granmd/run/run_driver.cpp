@@ -29,6 +29,8 @@
 #include "granmd/observe/progress.hpp"
 #include "granmd/observe/trigger.hpp"
 #include "granmd/run/interrupt.hpp"
+#include "granmd/run/memory_estimate.hpp"
+#include "granmd/run/thread_governor.hpp"
 #include "granmd/run/simulation.hpp"
 #include "granmd/version.hpp"
 
@@ -50,6 +52,11 @@ SimulationSetup setup_from(const Config& c) {
 }
 
 std::int64_t steps_of(double time, double dt) { return std::llround(time / dt); }
+
+// The pair totals a checkpoint carries for a bit-for-bit continuation (scalars/<key>).
+const std::vector<std::string> kPairTotalKeys = {"pair_potential_energy", "pair_dissipated_power",
+                                                 "pair_opening_work", "pair_virial",
+                                                 "pair_contacts"};
 
 // Keys a restart may change: how long, how many threads, how chatty. Everything else would
 // make the continuation a different run.
@@ -114,7 +121,8 @@ class RunDriver {
   void prepare_fresh() {
     config_ = load_config(request_.config_file, request_.overrides);
     apply_threads();
-    ParticleState state = initial_state();
+    if (config_.initial.file.empty()) check_memory(config_, config_.system.n_particles);
+    ParticleState state = initial_state();  // a start file is checked once its N is known
     const std::int64_t first_step = state.step;
     start_simulation(std::move(state));
     lock_ = DirectoryLock(dir_, "--out");
@@ -158,7 +166,9 @@ class RunDriver {
                                    dir_.string()));
     }
     config_ = load_config(dir_ / "config.toml", request_.overrides);
+    check_memory(config_, config_.system.n_particles);
     Checkpoint ckpt = read_checkpoint(ckpt_path);
+    check_checkpoint_for_run(ckpt, config_, thermo_columns(), kPairTotalKeys, ckpt_path);
     const Config saved = parse_config(ckpt.extra.config_toml, ckpt_path.string());
     if (!(comparable(saved) == comparable(config_))) {
       throw InputError(fmt::format(
@@ -232,6 +242,7 @@ class RunDriver {
       config_.system.box_length = s.box.length;
       config_.system.number_density.reset();
       validate(config_);
+      check_memory(config_, config_.system.n_particles);
       s.dissipated = 0.0;
     } else {
       s = random_initial_state(config_.system.n_particles, config_.box_length(),
@@ -316,16 +327,32 @@ class RunDriver {
     const std::int64_t first = sim_->state().step;
     ProgressLine progress(config_.output.progress, first, last_step_, sim_->state().size(),
                           config_.integrator.dt);
+    max_threads_ = omp_get_max_threads();
+    ThreadGovernor governor(max_threads_);
+    const double particles = static_cast<double>(sim_->state().size());
     while (sim_->state().step < last_step_) {
       const std::int64_t step = sim_->state().step;
       sim_->set_friction(step >= 0);  // friction acts from t > 0 on
-      sim_->advance(next_event(step) - step);
+      std::int64_t until = next_event(step);
+      if (governor.short_chunk()) until = std::min(until, step + ThreadGovernor::kProbeSteps);
+      omp_set_num_threads(governor.threads());  // any count gives the same bits
+      const auto chunk_start = std::chrono::steady_clock::now();
+      sim_->advance(until - step);
+      governor.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - chunk_start).count(),
+                      static_cast<double>(until - step) * particles);
+      report_thread_switch(governor);
       observe();
       progress.update(sim_->state().step);
       fault_.maybe_raise(sim_->state().step);
       if (const int sig = interrupt_signal()) stop_on_request(sig);
     }
     progress.finish();
+    omp_set_num_threads(max_threads_);
+    steps_on_one_fraction_ = max_threads_ > 1 ? governor.steps_on_one_fraction() : 1.0;
+    thread_note_ = governor.switches() > 0
+                       ? fmt::format(" ({:.0f} % of the steps on 1 thread: the cores were shared)",
+                                     100.0 * governor.steps_on_one_fraction())
+                       : std::string();
     {
       ScopedTimer timer(sim_->timers(), Activity::output);
       if (!checkpoint_every_(sim_->state().step)) write_checkpoint_now();
@@ -345,6 +372,16 @@ class RunDriver {
         wall > 0 ? static_cast<double>(summary.steps) * static_cast<double>(sim_->state().size()) / wall : 0.0;
     report_timing(summary);
     return summary;
+  }
+
+  // Said once, when the first switch happens: the user sees why the run went on fewer threads.
+  void report_thread_switch(const ThreadGovernor& governor) {
+    if (governor.switches() == 0 || thread_switch_reported_) return;
+    thread_switch_reported_ = true;
+    std::fprintf(stderr, "\ngranmd: %d threads ran slower than 1 (other processes share the "
+                 "cores): continuing on %d, trying %d again from time to time (same results "
+                 "either way)\n", max_threads_, governor.threads(),
+                 governor.threads() == 1 ? max_threads_ : 1);
   }
 
   // A requested stop: the steps of this chunk are done and observed; write a checkpoint here
@@ -449,7 +486,7 @@ class RunDriver {
     const double accounted = t.total();
     t.add(Activity::other, std::max(0.0, summary.wall_seconds - accounted));
     std::string table = fmt::format("\nTiming breakdown ({} steps, {} particles, {} threads):\n",
-                                    summary.steps, sim_->state().size(), omp_get_max_threads());
+                                    summary.steps, sim_->state().size(), max_threads_);
     table += fmt::format("  {:<12} {:>10} {:>7}\n", "section", "seconds", "%");
     analysis::Json j = analysis::Json::object();
     for (int a = 0; a < static_cast<int>(Activity::count); ++a) {
@@ -461,12 +498,13 @@ class RunDriver {
     }
     const double steps_per_s = summary.wall_seconds > 0 ? summary.steps / summary.wall_seconds : 0.0;
     table += fmt::format("  {:<12} {:>10.3f}\n", "total", summary.wall_seconds);
-    table += fmt::format("Performance: {:.4g} particle-steps/s, {:.4g} steps/s\n",
-                         summary.particle_steps_per_second, steps_per_s);
+    table += fmt::format("Performance: {:.4g} particle-steps/s, {:.4g} steps/s{}\n",
+                         summary.particle_steps_per_second, steps_per_s, thread_note_);
     j["wall_seconds"] = summary.wall_seconds;
     j["steps"] = static_cast<long long>(summary.steps);
     j["particles"] = static_cast<unsigned long>(sim_->state().size());
-    j["threads"] = omp_get_max_threads();
+    j["threads"] = max_threads_;
+    j["steps_on_one_thread_fraction"] = steps_on_one_fraction_;
     j["particle_steps_per_second"] = summary.particle_steps_per_second;
     fmt::print("{}", table);
     analysis::write_json(dir_ / "timing.json", j);
@@ -476,6 +514,10 @@ class RunDriver {
   fs::path dir_;
   DirectoryLock lock_;  // held from before the first write until the last one
   FaultInjection fault_;
+  int max_threads_ = 1;                 // run.threads (or all cores), what the governor may use
+  double steps_on_one_fraction_ = 0.0;  // of the loop's steps, run on 1 thread by the governor
+  bool thread_switch_reported_ = false;
+  std::string thread_note_;
   Config config_;
   std::unique_ptr<Simulation> sim_;
   std::int64_t last_step_ = 0;
