@@ -25,6 +25,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from granmd_figures import atomic  # noqa: E402
 from granmd_figures import figures as F  # noqa: E402
 from granmd_figures import report as R  # noqa: E402
 from granmd_figures.data import DataError, Reduced  # noqa: E402
@@ -47,9 +48,9 @@ def save(fig, out, stem, pdf=True):
     import matplotlib.pyplot as plt
 
     out.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out / f"{stem}.png")
+    atomic.savefig(fig, out / f"{stem}.png")
     if pdf:
-        fig.savefig(out / f"{stem}.pdf")
+        atomic.savefig(fig, out / f"{stem}.pdf")
     plt.close(fig)
 
 

@@ -15,6 +15,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from . import atomic
 from .data import DataError, lookup, num
 
 AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "not resolved at this size"
@@ -484,8 +485,8 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
     md.append("Summary files: " + ", ".join(f"`{s.red.dir / 'summary.json'}`" for s in sets) + "\n")
 
     text = "\n".join(md) + "\n"
-    (out_dir / "report.md").write_text(text, encoding="utf-8")
-    (out_dir / "report.html").write_text(_html(title, text), encoding="utf-8")
+    atomic.write_text(out_dir / "report.md", text)
+    atomic.write_text(out_dir / "report.html", _html(title, text))
     js = {"title": title, "preset": preset, "generated": now, "sets": []}
     for s in sets:
         js["sets"].append({"label": s.red.short_label, "dir": str(s.red.dir), "claims": [
@@ -495,7 +496,7 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
              "source": c.measured.source if c.measured else "", "window": c.window,
              "verdict": c.verdict, "why": c.why} for c in s.claims]})
     js["t0_ordering"] = {"verdict": order.verdict, "why": order.why}
-    (out_dir / "report.json").write_text(json.dumps(js, indent=1), encoding="utf-8")
+    atomic.write_text(out_dir / "report.json", json.dumps(js, indent=1))
     return out_dir / "report.md"
 
 

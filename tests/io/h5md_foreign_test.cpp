@@ -17,7 +17,7 @@ namespace {
 const char* const kFixture = R"(
 import os, sys, h5py, numpy as np
 VARIANTS = {'plain', 'time_dependent', 'missing_velocity', 'missing_box', 'non_square', 'box_3d',
-            'not_periodic', 'nan_position', 'inf_velocity', 'n_mismatch', 'positions_3d',
+            'not_periodic', 'nan_position', 'far_position', 'inf_velocity', 'n_mismatch', 'positions_3d',
             'integer_positions'}
 def make(path, variant):
   assert variant in VARIANTS, 'unknown fixture variant ' + variant
@@ -29,6 +29,7 @@ def make(path, variant):
   if variant == 'box_3d': edges = np.array([10.0, 10.0, 10.0])
   if variant == 'not_periodic': boundary = ['periodic', 'none']
   if variant == 'nan_position': pos[3, 1] = np.nan
+  if variant == 'far_position': pos[1, 0] = 1e20
   if variant == 'inf_velocity': vel[2, 0] = np.inf
   if variant == 'n_mismatch': vel = vel[:4]
   if variant == 'positions_3d': pos = np.zeros((5, 3), dtype=np.float32)
@@ -147,6 +148,7 @@ TEST_F(H5mdForeignTest, BadFilesNameFileAndDataset) {
       {"n_mismatch", {"'particles/all/position/value' has 5 particles",
                       "'particles/all/velocity/value' has 4"}},
       {"nan_position", {"'particles/all/position/value'", "particle 3", "not finite"}},
+      {"far_position", {"'particles/all/position/value'", "particle 1", "1e6 box lengths"}},
       {"inf_velocity", {"'particles/all/velocity/value'", "particle 2", "not finite"}},
       {"positions_3d", {"'particles/all/position/value'", "shape [5, 3]"}},
       {"integer_positions", {"'particles/all/position/value'", "float32 or float64"}},

@@ -57,6 +57,17 @@ TEST(ThreadGovernor, ContentionMovesToOneThreadAndBackWhenTheLoadEnds) {
     EXPECT_EQ(first[1], 1);
     EXPECT_EQ(first[9], 1);
   }
+  // Loaded and noisy (chunk rates jumping by 2x, as with busy competitors): on one thread the
+  // noise must not set off probes of two threads, each of which costs a slow chunk.
+  {
+    ThreadGovernor noisy(2);
+    drive(noisy, 1000, [](int threads, int c) {
+      const double jump = (c * 2654435761u) % 3 == 0 ? 0.5 : 1.0;
+      return (threads == 2 ? 4e7 : 1.2e8) * jump;
+    });
+    EXPECT_EQ(noisy.threads(), 1);
+    EXPECT_LE(noisy.probes(), 10);
+  }
   // Chunks 0-99 idle, 100-1099 another process on one core (2 threads 20x slower, 1 thread at
   // about half speed), then idle again.
   auto machine = [](int threads, int c) {

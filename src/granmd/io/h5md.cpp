@@ -336,6 +336,13 @@ ParticleState frame_state(const h5::Reader& reader, const Element& position,
       reader.fail(fmt::format("dataset '{}', frame {}: the velocity of particle {} is not finite "
                               "({}, {})",
                               velocity.value.path, f, k, v[2 * k], v[2 * k + 1]));
+    // Unwrapped coordinates (a few box lengths away) are wrapped; a coordinate 1e6 box lengths
+    // away is not a position in this box (and wrapping it would keep none of its digits).
+    if (std::abs(r[2 * k]) > 1e6 * length || std::abs(r[2 * k + 1]) > 1e6 * length)
+      reader.fail(fmt::format("dataset '{}', frame {}: particle {} is at ({}, {}), more than 1e6 "
+                              "box lengths (L = {}) from the box; positions in or near [0, L) are "
+                              "expected",
+                              position.value.path, f, k, r[2 * k], r[2 * k + 1], length));
     state.x[k] = state.box.wrap(r[2 * k]);
     state.y[k] = state.box.wrap(r[2 * k + 1]);
     state.vx[k] = v[2 * k];

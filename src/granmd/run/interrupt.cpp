@@ -3,20 +3,34 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <ctime>
 
 namespace granmd {
 namespace {
 
 constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
 volatile std::sig_atomic_t g_received = 0;
+// When the first request arrived (CLOCK_MONOTONIC seconds). Ctrl-C reaches every process of the
+// terminal's group, so a driver (granmd reproduce, a batch script) that forwards it as SIGTERM
+// makes a second signal within moments of the first: that is the same request, not "stop now".
+volatile double g_first_at = 0.0;
+constexpr double kSameRequestSeconds = 2.0;
+
+double monotonic_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);  // async-signal-safe (POSIX)
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 void on_signal(int sig) {
   if (g_received != 0) {
-    // Second request: stop now.
+    if (monotonic_seconds() - g_first_at < kSameRequestSeconds) return;
+    // A second request: stop now.
     std::signal(sig, SIG_DFL);
     std::raise(sig);
     return;
   }
+  g_first_at = monotonic_seconds();
   g_received = sig;
   // Only async-signal-safe calls here: write(2) of a constant message.
   static const char msg[] =

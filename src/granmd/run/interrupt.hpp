@@ -2,9 +2,11 @@
 // Polite stops. Batch schedulers send SIGTERM some time before the wall-clock limit, terminals
 // send SIGINT (Ctrl-C) and SIGHUP (the session closed). While an InterruptGuard lives, the first
 // of these signals only records itself; the run loop polls interrupt_signal() between chunks of
-// steps, writes a checkpoint and throws Interrupted. A second signal ends the process at once
-// (the default action), for a user who does not want to wait for the checkpoint; the atomic
-// writes leave the previous checkpoint intact and the next start removes the temporary.
+// steps, writes a checkpoint and throws Interrupted. A second signal more than 2 s after the
+// first ends the process at once (the default action), for a user who does not want to wait for
+// the checkpoint; the atomic writes leave the previous checkpoint intact and the next start
+// removes the temporary. (Within 2 s it is taken as the same request: Ctrl-C reaches a whole
+// process group, and a driver may forward it as SIGTERM.)
 #include <csignal>
 
 namespace granmd {

@@ -37,7 +37,9 @@ void ThreadGovernor::record(double seconds, double particle_steps) {
     finish_probe(rate);
     return;
   }
-  const bool dropped = last_rate_ > 0.0 && rate < kDropFactor * last_rate_;
+  // A sudden drop on all threads means the load arrived: probe one thread now. On one thread a
+  // drop means more load, which makes all threads worse still: wait for the periodic probe.
+  const bool dropped = choice_ == max_ && last_rate_ > 0.0 && rate < kDropFactor * last_rate_;
   last_rate_ = rate;
   ++chunks_;
   if (dropped || chunks_ >= interval_) {
