@@ -19,6 +19,7 @@
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
+#include "granmd/core/reduce.hpp"
 #include "granmd/init/initial_state.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/checkpoint.hpp"
@@ -328,7 +329,9 @@ class RunDriver {
     ProgressLine progress(config_.output.progress, first, last_step_, sim_->state().size(),
                           config_.integrator.dt);
     max_threads_ = omp_get_max_threads();
-    ThreadGovernor governor(max_threads_);
+    // Below kParallelMin particles the engine runs on one thread whatever the setting: nothing
+    // to govern.
+    ThreadGovernor governor(sim_->state().size() > kParallelMin ? max_threads_ : 1);
     const double particles = static_cast<double>(sim_->state().size());
     while (sim_->state().step < last_step_) {
       const std::int64_t step = sim_->state().step;
