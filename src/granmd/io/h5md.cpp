@@ -6,9 +6,11 @@
 #include <array>
 #include <climits>
 #include <cmath>
+#include <map>
 #include <span>
 #include <stdexcept>
 
+#include "granmd/core/error.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/hdf5_handle.hpp"
 
@@ -409,6 +411,24 @@ std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path&
     state.dissipated = w[f];
     frames.push_back(std::move(state));
   }
+  return frames;
+}
+
+std::vector<ParticleState> read_frames_of_legs(std::span<const std::filesystem::path> files,
+                                               std::int64_t max_step,
+                                               std::vector<std::string>* unreadable) {
+  std::map<std::int64_t, ParticleState> by_step;
+  for (const std::filesystem::path& p : files) {
+    if (!std::filesystem::exists(p)) continue;
+    try {
+      for (ParticleState& f : read_h5md_written_frames(p, max_step))
+        by_step.try_emplace(f.step, std::move(f));
+    } catch (const InputError& e) {
+      if (unreadable) unreadable->push_back(e.what());
+    }
+  }
+  std::vector<ParticleState> frames;
+  for (auto& [step, f] : by_step) frames.push_back(std::move(f));
   return frames;
 }
 

@@ -86,6 +86,15 @@ ParticleState read_h5md_frame(const std::filesystem::path& path, int frame = -1)
 std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path& path,
                                                     std::int64_t max_step);
 
+// The frames with step <= max_step that the legs of one run wrote, from several of its trajectory
+// files (the trajectory.h5 of a leg that finished, the .partial of one that was killed, which for
+// an extended run holds more frames than trajectory.h5): the union by step, sorted by step (a
+// frame of a given step is the same bits in every file). A file that cannot be read (killed
+// inside an HDF5 write) is skipped and described in `unreadable` ("<file>: <why>").
+std::vector<ParticleState> read_frames_of_legs(std::span<const std::filesystem::path> files,
+                                               std::int64_t max_step,
+                                               std::vector<std::string>* unreadable);
+
 // Number of frames of particles/all/position (1 for a fixed-in-time element).
 int h5md_frame_count(const std::filesystem::path& path);
 

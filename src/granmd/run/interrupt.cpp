@@ -2,7 +2,10 @@
 
 #include <unistd.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <ctime>
 
 namespace granmd {
@@ -56,6 +59,24 @@ InterruptGuard::~InterruptGuard() {
 }
 
 int interrupt_signal() { return g_received; }
+
+FaultInjection::FaultInjection()
+    : step_(std::numeric_limits<std::int64_t>::max()), signal_(SIGKILL) {
+  const char* spec = std::getenv("GRANMD_FAULT_AT_STEP");
+  if (!spec || !*spec) return;
+  long long at = 0;
+  int sig = SIGKILL;
+  if (std::sscanf(spec, "%lld:%d", &at, &sig) >= 1) {
+    step_ = at;
+    signal_ = sig;
+  }
+}
+
+void FaultInjection::maybe_raise(std::int64_t step) {
+  if (step < step_) return;
+  step_ = std::numeric_limits<std::int64_t>::max();
+  std::raise(signal_);
+}
 
 const char* signal_name(int signal_number) {
   switch (signal_number) {

@@ -8,6 +8,7 @@
 // removes the temporary. (Within 2 s it is taken as the same request: Ctrl-C reaches a whole
 // process group, and a driver may forward it as SIGTERM.)
 #include <csignal>
+#include <cstdint>
 
 namespace granmd {
 
@@ -27,5 +28,19 @@ int interrupt_signal();
 
 // "SIGTERM", "SIGINT", "SIGHUP" or "signal N".
 const char* signal_name(int signal_number);
+
+// Fault injection for the fault suite (tests/cli/test_faults.cpp): GRANMD_FAULT_AT_STEP="N" or
+// "N:SIG" raises signal SIG (default 9, SIGKILL) once, at the end of the first chunk of steps
+// that reaches step N, after that chunk's outputs. It lets the tests kill or signal a run at
+// exact points instead of racing a real one; unset, it costs one comparison per chunk.
+class FaultInjection {
+ public:
+  FaultInjection();  // reads GRANMD_FAULT_AT_STEP
+  void maybe_raise(std::int64_t step);
+
+ private:
+  std::int64_t step_;
+  int signal_;
+};
 
 }  // namespace granmd

@@ -3,14 +3,11 @@
 #include <omp.h>
 
 #include <chrono>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
-#include <limits>
 #include <cmath>
 #include <ctime>
 #include <fstream>
-#include <map>
+#include <set>
 #include <memory>
 
 #include <fmt/format.h>
@@ -68,30 +65,6 @@ Config comparable(Config c) {
   c.output.checkpoint_every = 0.0;
   return c;
 }
-
-// Fault injection for the fault suite (tests/cli/test_faults.cpp): GRANMD_FAULT_AT_STEP="N" or
-// "N:SIG" raises signal SIG (default 9, SIGKILL) once, at the end of the first chunk of steps
-// that reaches step N, after that chunk's outputs. It lets the tests kill a run at exact points
-// instead of racing a real one; unset, it costs one comparison per chunk.
-struct FaultInjection {
-  std::int64_t step = std::numeric_limits<std::int64_t>::max();
-  int signal = SIGKILL;
-  FaultInjection() {
-    const char* spec = std::getenv("GRANMD_FAULT_AT_STEP");
-    if (!spec || !*spec) return;
-    long long at = 0;
-    int sig = SIGKILL;
-    if (std::sscanf(spec, "%lld:%d", &at, &sig) >= 1) {
-      step = at;
-      signal = sig;
-    }
-  }
-  void maybe_raise(std::int64_t now) {
-    if (now < step) return;
-    step = std::numeric_limits<std::int64_t>::max();
-    std::raise(signal);
-  }
-};
 
 std::string now_iso8601() {
   const std::time_t t = std::time(nullptr);
@@ -290,30 +263,21 @@ class RunDriver {
     }
   }
 
-  // Frames earlier legs wrote, up to the checkpoint (later ones are redone). They may be in the
-  // finished trajectory.h5 of a leg that ended, in the trajectory.h5.partial of a leg that was
-  // killed (which, for an extended run, holds more frames than trajectory.h5), or in both: the
-  // union by step is kept (a frame of a given step is the same bits in every file). A file that
-  // cannot be read (killed inside an HDF5 write) costs only the frames found nowhere else, and
-  // the user is told which.
+  // Frames earlier legs wrote, up to the checkpoint (later ones are redone), from trajectory.h5
+  // and trajectory.h5.partial together (read_frames_of_legs). A file that cannot be read (killed
+  // inside an HDF5 write) costs only the frames found nowhere else, and the user is told which.
   std::vector<ParticleState> frames_up_to(std::int64_t step) const {
-    std::map<std::int64_t, ParticleState> by_step;
-    for (const fs::path& p : {partial_path(dir_ / "trajectory.h5"), dir_ / "trajectory.h5"}) {
-      if (!fs::exists(p)) continue;
-      try {
-        for (ParticleState& f : read_h5md_written_frames(p, step))
-          by_step.try_emplace(f.step, std::move(f));
-      } catch (const InputError& e) {
-        std::fprintf(stderr, "granmd: warning: --restart: cannot read %s (%s); its frames are "
-                     "taken from the other trajectory file where it has them\n",
-                     p.c_str(), e.what());
-      }
-    }
-    std::vector<ParticleState> frames;
-    for (auto& [s, f] : by_step) frames.push_back(std::move(f));
+    const fs::path legs[] = {partial_path(dir_ / "trajectory.h5"), dir_ / "trajectory.h5"};
+    std::vector<std::string> unreadable;
+    std::vector<ParticleState> frames = read_frames_of_legs(legs, step, &unreadable);
+    for (const std::string& why : unreadable)
+      std::fprintf(stderr, "granmd: warning: --restart: %s; its frames are taken from the other "
+                   "trajectory file where it has them\n", why.c_str());
+    std::set<std::int64_t> have;
+    for (const ParticleState& f : frames) have.insert(f.step);
     std::string missing;
     for (std::int64_t s : frames_at_.steps())
-      if (s <= step && !by_step.count(s)) missing += (missing.empty() ? "" : ", ") + std::to_string(s);
+      if (s <= step && !have.count(s)) missing += (missing.empty() ? "" : ", ") + std::to_string(s);
     if (!missing.empty()) {
       std::fprintf(stderr, "granmd: warning: --restart: the trajectory frames at step(s) %s are "
                    "in no readable trajectory file and are before the checkpoint, so they "
