@@ -46,6 +46,11 @@ class Table:
     def scalar(self, key, default=math.nan):
         return self.scalars.get(key, default)
 
+    def unit(self, key, default=""):
+        """The "[unit]" of a column or scalar from the # header (units.py); default if it has none
+        (thermo.csv carries no units)."""
+        return self.units.get(key) or default
+
     def __len__(self):
         return len(next(iter(self.columns.values()))) if self.columns else 0
 

@@ -22,9 +22,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib import colors as mcolors  # noqa: E402
 from matplotlib.gridspec import GridSpec  # noqa: E402
 
+from . import units  # noqa: E402
 from .data import DataError, Trajectory, num, read_thermo, trajectory_path  # noqa: E402
+from .units import latex  # noqa: E402
 
-TIME = r"$t$  [$\tau = R_1\sqrt{m/V_0}$]"
+# Units come from the "[unit]" of the CSV headers where a figure reads a table (Table.unit), from
+# units.py where the file has none (thermo.csv, trajectory.h5).
+TIME = units.label(r"$t$", units.TIME)
+X_LABEL = units.label(r"$x$", units.LENGTH)
+Y_LABEL = units.label(r"$y$", units.LENGTH)
 SET_COLORS = ["#1f4e9c", "#c2401a", "#2a8a3e", "#8a3aa8", "#6b6b6b", "#b8860b"]
 TIME_CMAP = plt.get_cmap("viridis")
 
@@ -120,6 +126,11 @@ def readable_log_axis(ax, which="y"):
             lab.set_fontsize(7)
 
 
+def time_label(table, column="t"):
+    """The time axis label with the unit of the table's time column."""
+    return units.label(r"$t$", table.unit(column, units.TIME))
+
+
 def set_color(i):
     return SET_COLORS[i % len(SET_COLORS)]
 
@@ -181,8 +192,8 @@ def density_snapshots(red, times, corner):
             d = max(0.45, min(d, w_pt / side))
             ax.scatter(pos[m, 0], pos[m, 1], s=d * d, c="k", marker="o", linewidths=0, rasterized=True)
             ax.set_title(f"({'abcd'[k]}) t = {t:g}")
-            ax.set_xlabel(r"$x$  [$R_1$]")
-            ax.set_ylabel(r"$y$  [$R_1$]")
+            ax.set_xlabel(X_LABEL)
+            ax.set_ylabel(Y_LABEL)
             ax.grid(False)
     what = "the whole box" if whole else f"a {side:g}$^2$ corner of the {L:.1f}$^2$ box"
     fig.suptitle(f"Fig. 1: density snapshots, {red.short_label}, one run ({traj.parent.name});\n"
@@ -256,13 +267,13 @@ def velocity_field(red, times, corner_boxes):
             empty = int((~full).sum())
             ax.set_title(f"({'abcd'[k]}) t = {t:g}" + (f",  T = {T:.3g}" if math.isfinite(T) else "")
                          + f",  {empty} empty box{'es' if empty != 1 else ''}", fontsize=8.5)
-            ax.set_xlabel(r"$x$  [$R_1$]")
-            ax.set_ylabel(r"$y$  [$R_1$]")
+            ax.set_xlabel(X_LABEL)
+            ax.set_ylabel(Y_LABEL)
     sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     cb = fig.colorbar(sm, cax=cax, extend="max")
     cb.set_label(r"box speed $|\mathbf{V}_{box}| / \sqrt{T(t)}$  (darker = slower)")
     what = f"the whole {M}$^2$ lattice" if m >= M else f"a {m}$^2$ corner of the {M}$^2$ lattice"
-    fig.suptitle(f"Fig. 2: coarse-grained velocity field, {red.short_label}, one run; {what}, boxes of side {a:.3g} $R_1$\n"
+    fig.suptitle(f"Fig. 2: coarse-grained velocity field, {red.short_label}, one run; {what}, boxes of side {a:.3g} {latex(units.LENGTH)}\n"
                  "arrow: direction of the box's mean velocity (box means of the frame, for display); empty boxes blank",
                  fontsize=8.5)
     return fig
@@ -352,7 +363,7 @@ def temperature(reds, primary=0):
         tb = tpos[-1] / 3
         guide(ax_t, tb, interp_log(tt["t"], tt["T_over_T0"], tb), -1.0, (tpos[-1] / 20, tpos[-1]),
               r"$t^{-1}$", style="-", color="0.35", factor=1.8)
-    ax_t.set_xlabel(TIME)
+    ax_t.set_xlabel(time_label(tt))
     ax_t.set_ylabel(r"$\tilde T = T(t)/T(0)$")
     ax_t.set_title("(a) cooling; shaded: Haff fit window; dash-dot: t0")
     ax_t.legend(loc="lower left", fontsize=6.8)
@@ -360,7 +371,7 @@ def temperature(reds, primary=0):
         ax_a.axhline(lvl, color="0.45", lw=0.8, ls=st)
         ax_a.text(ax_a.get_xlim()[0] if False else 1.02, lvl, txt, transform=ax_a.get_yaxis_transform(),
                   fontsize=7, va="center", color="0.3", clip_on=False)
-    ax_a.set_xlabel(TIME)
+    ax_a.set_xlabel(time_label(ref.table("local_exponent.csv")))
     ax_a.set_ylabel(r"local exponent $\alpha = -d\ln T/d\ln t$")
     ax_a.set_title(r"(c) $\alpha(t)$, band: ±2 s.e. (runs); circle: $t_0$")
     ax_a.set_ylim(0, 2.3)
@@ -408,7 +419,7 @@ def velocity_distributions(red, times):
         if k == 0:
             ax.set_ylabel(r"$f(v_i)\,\sqrt{T}$  (density of $v_i/\sqrt{T}$)")
         ax.set_title(f"({'abcd'[k]}) t = {time:g}")
-        note(ax, f"T = {t.scalar('T'):.3g}\nkurtosis {fmt_pm(t.scalar('kurtosis'), t.scalar('kurtosis_stderr'))}"
+        note(ax, f"T = {t.scalar('T'):.3g} {latex(t.unit('T', units.TEMPERATURE))}\nkurtosis {fmt_pm(t.scalar('kurtosis'), t.scalar('kurtosis_stderr'))}"
                  f" (MB 3)\nP(|v|>3√T) = {t.scalar('tail_weight'):.2g} (MB 0.0027)", loc="lower center", size=6.3)
         if k == 0:
             ax.legend(loc="upper left", fontsize=6.5)
@@ -424,14 +435,14 @@ def velocity_distributions(red, times):
     ax.axhline(3.0, color="#c2401a", lw=1.0, label="MB: 3")
     for a in chosen:
         ax.axvline(a[0], color="0.6", lw=0.6, ls=":")
-    ax.set_xlabel(TIME)
+    ax.set_xlabel(time_label(vs))
     ax.set_ylabel(r"$\langle c^4\rangle/\langle c^2\rangle^2$")
     ax.set_title("(e) kurtosis of the velocity components (dotted: panels a-d)")
     ax.legend(loc="upper left")
     ax = fig.add_subplot(gs[1, 2:4])
     ax.semilogx(tv[m], vs["tail_weight"][m], "o-", ms=2.5, color="#2a8a3e", label=r"$P(|v_i| > 3\sqrt{T})$")
     ax.axhline(0.0027, color="#c2401a", lw=1.0, label="MB: 0.0027")
-    ax.set_xlabel(TIME)
+    ax.set_xlabel(time_label(vs))
     ax.set_ylabel("tail weight")
     ax.set_title("(f) weight of the tails beyond 3√T")
     ax.legend(loc="upper left")
@@ -492,14 +503,16 @@ def growth(reds, field, primary=0):
             ax.axhline(Lmax, color="0.5", lw=0.8, ls=":")
             ax.text(0.02, Lmax, f" largest shell, {Lmax:.3g}", transform=ax.get_yaxis_transform(), fontsize=7,
                     va="top", color="0.3")
-    ax.set_xlabel(TIME)
-    ax.set_ylabel(rf"$L_{{{sym}}}(t)$  [$R_1$]  ($C_{{{sym}{sym}}}/C(0) = 1/4$)")
+    ax.set_xlabel(time_label(tl))
+    ax.set_ylabel(units.label(rf"$L_{{{sym}}}(t)$", tl.unit(key, units.LENGTH))
+                  + rf"  ($C_{{{sym}{sym}}}/C(0) = 1/4$)")
     readable_log_axis(ax, "y")
     ax.legend(loc="upper left", fontsize=7)
     if math.isfinite(cell) and M > 0:
+        length = latex(tl.unit("box_length", units.LENGTH))
         note(ax, (f"{ref.short_label}: " if len(reds) > 1 else "")
-                 + f"box side {num(ref.get('system.box_length')):.4g} $R_1$, lattice {int(M)}$^2$;\n"
-                 f"largest shell {math.floor((M - 1) / 2) * cell:.3g} $R_1$", loc="lower right", size=7)
+                 + f"box side {num(ref.get('system.box_length')):.4g} {length}, lattice {int(M)}$^2$;\n"
+                 f"largest shell {math.floor((M - 1) / 2) * cell:.3g} {length}", loc="lower right", size=7)
     win = ref.get("growth.window") or [math.nan, math.nan]
     fig.suptitle(rf"Fig. {5 if field == 'psi' else 7}: domain size $L_{{{sym}}}(t)$; filled: points of the fit "
                  rf"$L = A t^\theta$ (thick lines, from summary.json);" + "\n"
@@ -597,7 +610,7 @@ def energy_budget(red):
     a1.plot(t, E, "--", label="KE + PE + W", color="k", lw=1.0)
     a1.axvline(0, color="0.5", lw=0.7, ls=":")
     a1.set_xlabel(TIME + "  (t < 0: elastic stage)")
-    a1.set_ylabel(r"energy per particle  [$V_0$]")
+    a1.set_ylabel(units.label("energy per particle", units.ENERGY))
     a1.set_title("(a) energy budget")
     a1.legend(loc="center right")
     m = t > 0
@@ -605,7 +618,7 @@ def energy_budget(red):
     mp = m & (PE > 0)
     a2.loglog(t[mp], PE[mp], color="#2a8a3e", label="PE")
     a2.set_xlabel(TIME)
-    a2.set_ylabel(r"energy per particle  [$V_0$]")
+    a2.set_ylabel(units.label("energy per particle", units.ENERGY))
     a2.set_title("(b) KE and PE, log-log")
     a2.legend(loc="lower left")
     e0 = E[0]
@@ -638,8 +651,9 @@ def vortices(red):
         guide(a1, xa, ya, 1.0, (x.min(), x.max()), r"$n_v \propto L_u^{-2}$ (through the last time)",
               style="--", factor=1.0)
         a1.legend(loc="upper left")
-    a1.set_xlabel(r"$L_u^{-2}$  [$R_1^{-2}$]")
-    a1.set_ylabel(r"vortex density $n_v$  [$R_1^{-2}$]  (winding ±1)")
+    density = tl.unit("vortex_density", units.AREA_DENSITY)
+    a1.set_xlabel(units.label(r"$L_u^{-2}$", units.AREA_DENSITY))
+    a1.set_ylabel(units.label(r"vortex density $n_v$", density) + "  (winding ±1)")
     a1.set_title("(a) vortex density against the velocity domain size")
     mt = positive(t, nv)
     a2.loglog(t[mt], nv[mt], "o-", ms=2.5, color="#8a3aa8", label="vortices (+ and −)")
@@ -647,8 +661,8 @@ def vortices(red):
     ms = mt & np.isfinite(se)
     if ms.any():
         a2.fill_between(t[ms], np.maximum((nv - 2 * se)[ms], 1e-12), (nv + 2 * se)[ms], color="#8a3aa8", alpha=0.2, lw=0)
-    a2.set_xlabel(TIME)
-    a2.set_ylabel(r"$n_v$  [$R_1^{-2}$]")
+    a2.set_xlabel(time_label(tl))
+    a2.set_ylabel(units.label(r"$n_v$", density))
     a2.set_title("(b) vortex density in time (band: ±2 s.e.)")
     a2.legend(loc="lower left")
     fig.suptitle(f"Vortices of the velocity direction field u, {red.label}", fontsize=9)
@@ -672,7 +686,7 @@ def clusters(red):
     else:
         a1.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
     a1.set_yscale("log")
-    a1.set_xlabel("cluster size s  [particles]")
+    a1.set_xlabel(units.label("cluster size s", cs.unit("size", units.PARTICLES)))
     a1.set_ylabel(r"clusters of size s, $n_s$")
     a1.set_title(f"(a) cluster-size distribution at t = {cs.scalar('time'):g}")
     cl = red.table("clusters.csv")
@@ -684,12 +698,12 @@ def clusters(red):
     a2.loglog(t[mt], cl["mean_size"][mt], "^-", ms=2.5, color="#1f4e9c", label="mean size N/clusters")
     a2.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
     a2.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    a2.set_xlabel(TIME)
-    a2.set_ylabel("size  [particles]")
+    a2.set_xlabel(time_label(cl))
+    a2.set_ylabel(units.label("size", cl.unit("largest", units.PARTICLES)))
     a2.set_title("(b) cluster sizes in time")
     a2.legend(loc="upper left")
     cut = red.get("end.clusters.cut")
-    fig.suptitle(f"Friends-of-friends clusters (pairs closer than {num(cut):g} $R_1$, i.e. in contact), {red.label}", fontsize=9)
+    fig.suptitle(f"Friends-of-friends clusters (pairs closer than {num(cut):g} {latex(units.LENGTH)}, i.e. in contact), {red.label}", fontsize=9)
     return fig
 
 

@@ -16,55 +16,94 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import atomic
-from .data import DataError, lookup, num
+from . import verdicts as V
+from .data import DataError, lookup, num, read_config
 
-AGREES, DISAGREES, UNRESOLVED = "agrees", "disagrees", "not resolved at this size"
+AGREES, DISAGREES, INCONCLUSIVE = V.AGREES, V.DISAGREES, V.INCONCLUSIVE
+UNRESOLVED = INCONCLUSIVE  # the word used before: kept for the HTML colours
 
-# Tolerances: the resolution of the paper's own claims (exponents read off log-log plots against
-# a guide line, distributions compared by eye). Agreement within 2 standard errors *or* within the
-# tolerance counts as agreement; a deviation beyond both is a disagreement.
-TOLERANCE = {"alpha": 0.10, "theta": 0.03, "porod": 0.30, "kurtosis": 0.10}
-# Largest standard error with which a claim can still be decided.
-MAX_STDERR = {"alpha": 0.15, "theta": 0.08, "porod": 0.6, "kurtosis": 0.3}
-# Windows: the paper's own late window (t0 ~ 180 to 500 at sigma = 0.30, mu = 0.10) spans a factor
-# ~2.8 in t, so a window of a factor 2.5 is taken as the least that tests its claims.
+# Resolution of each claim: half the distance to the nearest alternative it is meant to exclude.
+TOLERANCE = {
+    "alpha": 0.10,       # 3/2 against 2 (Haff) and 1 (late); 1 against 3/2
+    "theta": 0.04,       # 1/3 against 1/4 (interface-limited) and 1/2 (diffusive in the strict sense)
+    "porod": 0.30,       # 3 against 4 (and 2)
+    "kurtosis": 0.10,    # MB "by eye" on the paper's linear plots of f(v)
+    "kurtosis_exact": 0.01,  # MB exactly: a 0.3 % deviation of the kurtosis is resolved
+    "lnT": 0.10,         # the collapse of T(t)/T(0) against t/t0: 10 % in T
+    "C": 0.05,           # the collapse of C(r/L)
+    "lnS": 0.40,         # the collapse of S(kL)/L^2: a factor 1.5
+    "ln_vortex": 0.40,   # vortex density x L_u^2 constant: within a factor 1.5
+}
+PLATEAU_RATIO = 2.5      # a regime of alpha spans at least this factor in t (the paper's late window: 2.8)
 MIN_GROWTH_POINTS, MIN_GROWTH_RATIO = 6, 2.5     # growth window: >= 6 times, t_end / t_start >= 2.5
-MIN_POROD_POINTS, MIN_POROD_RATIO = 5, 2.0       # Porod window: >= 5 k shells, k_max / k_min >= 2
-MAX_UNRESOLVED_FRACTION = 0.25                   # of the fitted lengths below one box side
+MIN_L_BOXES = 2.0        # every fitted L at least 2 coarse-graining boxes
+MIN_L_RANGE = 1.3        # L_end / L_start over the fit window (1/3 over a factor 2.5 in t: 1.36)
 MAX_LENGTH_FRACTION = 0.25                       # L at the end over the box side L_box
-LATE_ALPHA_MIN_RATIO = 2.5                       # t_last / t0 for the late exponent
+MIN_POROD_POINTS, MIN_POROD_RATIO = 5, 2.0       # Porod window: >= 5 k shells, k_max / k_min >= 2
 HAFF_MAX_RMS = 0.03                              # rms residual of ln T for "Haff describes the HCS"
+SCALING_R = (0.5, 1.0, 1.5, 2.0)                 # r / L where the C(r/L) collapse is tested
+SCALING_KL = (2.0, 4.0, 8.0)                     # k L where the S(kL)/L^2 collapse is tested
+COLLAPSE_X = (0.5, 1.0, 2.0)                     # t / t0 where the T(t)/T(0) collapse is tested
 
 VERDICT_RULES = f"""\
-- A measured number x with standard error s is compared with the paper's value c.
-  **agrees** if |x - c| <= max(2 s, tol); **disagrees** if |x - c| > 2 s and |x - c| > tol;
-  **not resolved at this size** if x is missing (the fit failed, or the window is empty), if
-  s > s_max, or if the window the number comes from is too short (below). The tolerances tol are
-  the resolution of the paper's own claims (exponents read off log-log plots against a guide
-  line): tol = {TOLERANCE['alpha']} for alpha, {TOLERANCE['theta']} for the growth exponent theta,
-  {TOLERANCE['porod']} for the Porod exponent p, {TOLERANCE['kurtosis']} for the kurtosis;
-  s_max = {MAX_STDERR['alpha']}, {MAX_STDERR['theta']}, {MAX_STDERR['porod']}, {MAX_STDERR['kurtosis']}.
-- s is the jackknife (or run-to-run) standard error over the runs when there are several runs.
-  With one run, the fits' own standard errors are used (theta, p, tau); where one run has no
-  error (alpha, kurtosis) the verdict is decided on the tolerance alone and says so.
-- Growth exponents (L ~ t^theta): not resolved if the fit window has fewer than
-  {MIN_GROWTH_POINTS} analysis times or spans less than a factor {MIN_GROWTH_RATIO:g} in t (the paper's own late
-  window, t0 ~ 180 to 500 at sigma = 0.30, mu = 0.10, is a factor 2.8), if more than
-  {int(MAX_UNRESOLVED_FRACTION * 100)}% of the fitted lengths are below one coarse-graining box
-  (summary.json's warning), or if L at the end exceeds {MAX_LENGTH_FRACTION} of the box side (finite size).
-- Porod exponents: not resolved if the k window holds fewer than {MIN_POROD_POINTS} shells or spans less
-  than a factor {MIN_POROD_RATIO:g} in k.
-- alpha = 3/2 early: x = the maximum of the local exponent alpha(t) (a plateau at 3/2 would make the
-  maximum 3/2). alpha = 1 late: x = alpha at the end of the run; not resolved unless t0 was found and
-  the run lasts at least {LATE_ALPHA_MIN_RATIO:g} t0.
-- MB early: x = kurtosis of the velocity components at the first distribution time, c = 3.
-  Non-MB late: at the last distribution time; agrees if |x - 3| > max(2 s, tol), disagrees if
-  |x - 3| <= tol with 2 s < tol, otherwise not resolved; not resolved if the run never reaches t0.
-- t0 larger for smaller sigma and mu: every pair of sets that differ in one of sigma, mu only
-  must be ordered that way; agrees if every difference exceeds 2 combined standard errors,
-  disagrees if one is reversed by more than 2, otherwise not resolved.
-- Haff's law in the HCS (not a claim of the paper; physics-notes): agrees if the fit converged and the
-  rms residual of ln T in its window is below {HAFF_MAX_RMS}.
+- Every verdict is **agrees**, **disagrees** or **inconclusive**, with its reason. A claim
+  "x = c" has a resolution tol, half the distance to the nearest alternative the claim is meant
+  to exclude. With x +- s (s the standard error): **agrees** if |x - c| + 2 s <= tol (the 2-sigma
+  interval lies inside the band c +- tol); **disagrees** if |x - c| - 2 s > tol (it lies outside);
+  **inconclusive** if it straddles the edge, if there is no error estimate, or if a resolution
+  rule below fails (then the reason starts with "not resolved"). tol = {TOLERANCE['alpha']} for alpha
+  (3/2 against 2 and 1), {TOLERANCE['theta']} for the growth exponent theta (1/3 against 1/4 and 1/2),
+  {TOLERANCE['porod']} for the Porod exponent p, {TOLERANCE['kurtosis']} for the kurtosis read as the
+  paper does (MB by eye), {TOLERANCE['kurtosis_exact']} for "exactly MB".
+- s is the jackknife (or run-to-run) standard error over the runs of an ensemble. With one run,
+  only fits have errors (theta, p, tau: the fit's standard error, which understates the error
+  because the times of one run are correlated); quantities without an error (alpha(t), the
+  kurtosis, the curves) give **inconclusive** with one run.
+- A regime of the local exponent alpha(t) = -dlnT/dlnt (the paper's "T ~ t^-3/2 early" and
+  "T ~ t^-1 late") is a **plateau**: an interval spanning at least a factor {PLATEAU_RATIO:g} in t over
+  which alpha stays in c +- {TOLERANCE['alpha']}. agrees if every point of such an interval has its
+  2-sigma interval inside the band; disagrees if no interval of that span even touches the band;
+  inconclusive otherwise. Early means t <= t0, late t >= t0. A maximum of alpha is not a regime.
+- Growth exponents (L ~ t^theta), resolution rules: the fit window starts at or after t0 (the
+  clustered regime the claim is about), has >= {MIN_GROWTH_POINTS} analysis times and spans a factor
+  >= {MIN_GROWTH_RATIO:g} in t; every fitted L is >= {MIN_L_BOXES:g} coarse-graining boxes; L grows by a factor
+  >= {MIN_L_RANGE:g} over the window; L at the end is <= {MAX_LENGTH_FRACTION} of the box side (finite size).
+  The claim is reported for the three readings of L: C/C(0) = 0.25 (the paper's), 0.5 and the
+  first zero.
+- Porod exponents: the k window holds >= {MIN_POROD_POINTS} shells and spans a factor >= {MIN_POROD_RATIO:g}.
+- Collapses (dynamical scaling): values a scaling claim says are equal are compared at fixed
+  abscissae: T(t)/T(0) at t/t0 = {", ".join(f"{x:g}" for x in COLLAPSE_X)} across the sets (ln T, tol {TOLERANCE['lnT']});
+  C(r/L) at r/L = {", ".join(f"{x:g}" for x in SCALING_R)} (tol {TOLERANCE['C']}) and ln(S/L^2) at kL = {", ".join(f"{x:g}" for x in SCALING_KL)}
+  (tol {TOLERANCE['lnS']}) across the times of the growth window that pass its resolution rules. The
+  spread D (largest minus smallest value, error s_D from those two) agrees if D + 2 s_D <= tol,
+  disagrees if D - 2 s_D > tol, else inconclusive; the worst abscissa decides.
+- The vortex origin of the k^-4 tail of S_u (point defects of the direction field): the number of
+  vortices per area times L_u^2 is constant in the growth window (ln, tol {TOLERANCE['ln_vortex']}).
+- Velocity distributions: MB early = the kurtosis of the components at the first distribution time
+  before t0 against 3, read by eye (tol {TOLERANCE['kurtosis']}) and exactly (tol {TOLERANCE['kurtosis_exact']}); the kinetic
+  theory of inelastic disks predicts a negative Sonine coefficient a2 in the homogeneous state,
+  kurtosis 3 (1 + a2) (row "HCS: Sonine a2"). Non-MB late = the kurtosis at the last distribution
+  time, which must be after t0, differs from 3 by more than tol {TOLERANCE['kurtosis']}: agrees if
+  |x - 3| - 2 s > tol, disagrees if |x - 3| + 2 s <= tol.
+- t0 larger for smaller sigma and mu: every pair of sets that differ in sigma only or mu only;
+  agrees if every difference exceeds 2 combined standard errors, disagrees if one is reversed by
+  more than 2, otherwise (or without errors) inconclusive.
+- Haff's law in the HCS (not a claim of the paper): agrees if the fit converged and the rms
+  residual of ln T in its window is below {HAFF_MAX_RMS}, else disagrees.
+"""
+
+READINGS = """\
+- **L**: the paper's L is where C/C(0) falls to 0.25 ("decays from 1 to 0.25"); C/C(0) = 0.5 and
+  the first zero are reported too (rows "reading: ...").
+- **The time origin**: t is counted from the end of the elastic stage (friction on at t = 0). The
+  paper does not say whether its t includes the elastic stage; counted from its start
+  (t' = t + initial.relax_time), alpha(t) and the fitted exponents change at early times. This
+  report does not yet compute the claims under that reading.
+- **The friction law**: the paper configs run the capped law (`friction.regularization = "cap"`,
+  docs/friction.md); the paper's law exactly is `"none"`. Temperatures differ by ~2 % at
+  mu = 0.2, dt = 5e-4 (an O(dt) effect). The claims under the paper's law need runs with
+  `--set friction.regularization=none`; this report states which law its runs used.
+- **Units**: see docs/analysis.md, "Units".
 """
 
 PAPER_SLIPS = """\
@@ -88,6 +127,11 @@ PAPER_SLIPS = """\
   measure the exponent and report it with its error.
 - **C(0) is not 1**: C_psipsi(0) = 1 - <psi>^2 (and lower for u with empty boxes); our L is read off
   C/C(0) = 1/4, the paper's "decays from 1 to 0.25".
+- **Units**: the paper states its units in terms of V0 and also sets V0 = 10, which cannot both
+  hold; the simulation's numbers are in the energy unit eps in which V0 = 10 eps (the paper's
+  sentence and the reading taken: docs/analysis.md, "Units").
+- **Figs. 6 and 8** show the scaling collapse at t = 50 and 150, before t0 (the clustered regime the
+  growth law is about); we test the collapse over the times of the growth window, after t0.
 """
 
 
@@ -106,7 +150,7 @@ class Claim:
     expected: str               # the paper's value
     measured: Number | None
     window: str = ""
-    verdict: str = UNRESOLVED
+    verdict: str = INCONCLUSIVE
     why: str = ""
     extra: list = field(default_factory=list)   # further Numbers shown in the sources table
 
@@ -135,30 +179,37 @@ def exact(v):
     return f"{v:.10g}"
 
 
-# ------------------------------------------------------------------------ rules --
-def compare(x: Number | None, c: float, kind: str, extra_unresolved: str = ""):
-    """(verdict, why) for a number against the paper's value c (rules in VERDICT_RULES)."""
-    if x is None or not math.isfinite(x.value):
-        return UNRESOLVED, extra_unresolved or "no measured value"
-    if extra_unresolved:
-        return UNRESOLVED, extra_unresolved
-    tol, smax = TOLERANCE[kind], MAX_STDERR[kind]
-    d = abs(x.value - c)
-    s = x.stderr
-    if math.isfinite(s):
-        if s > smax:
-            return UNRESOLVED, f"standard error {fmt(s, 2)} > {smax}"
-        if d <= max(2 * s, tol):
-            how = "within 2 s.e." if d <= 2 * s else f"within the tolerance {tol}"
-            return AGREES, f"|x - {c:g}| = {fmt(d, 2)}, {how}"
-        return DISAGREES, f"|x - {c:g}| = {fmt(d, 2)} > 2 s.e. = {fmt(2 * s, 2)} and > tol = {tol}"
-    if d <= tol:
-        return AGREES, f"|x - {c:g}| = {fmt(d, 2)} <= tol = {tol} (no error estimate: decided on the tolerance alone)"
-    return DISAGREES, f"|x - {c:g}| = {fmt(d, 2)} > tol = {tol} (no error estimate: decided on the tolerance alone)"
+def not_resolved(why):
+    return V.Verdict(INCONCLUSIVE, "not resolved: " + why)
+
+
+def sonine_a2(e, d=2):
+    """The Sonine coefficient a2 of the homogeneous cooling state of inelastic hard spheres with
+    constant normal restitution e in d dimensions (van Noije & Ernst 1998, first Sonine
+    approximation): a2 = 16 (1-e)(1-2e^2) / (9 + 24 d - e (41 - 8 d) + 30 e^2 (1 - e)).
+    The velocity-component kurtosis is 3 (1 + a2). A reference value, not a fit."""
+    return 16 * (1 - e) * (1 - 2 * e * e) / (9 + 24 * d - e * (41 - 8 * d) + 30 * e * e * (1 - e))
+
+
+def _column(table, name):
+    return [float(v) for v in table[name]]
+
+
+def _interp(x, xs, ys):
+    """ys at x by linear interpolation between the neighbours (xs increasing), NaN outside."""
+    import numpy as np
+
+    xs = np.asarray(xs, dtype=float)
+    ys = np.asarray(ys, dtype=float)
+    ok = np.isfinite(xs) & np.isfinite(ys)
+    xs, ys = xs[ok], ys[ok]
+    if len(xs) < 2 or x < xs[0] or x > xs[-1]:
+        return math.nan
+    return float(np.interp(x, xs, ys))
 
 
 class SetReport:
-    """The claims of one (sigma, mu) set, read from its summary.json."""
+    """The claims of one (sigma, mu) set, read from its summary.json and its tables."""
 
     def __init__(self, red, name=None):
         self.red = red
@@ -175,167 +226,259 @@ class SetReport:
     def g(self, key, default=None):
         return lookup(self.s, key, default)
 
-    def _alpha_row(self, t):
-        """The local_exponent.csv row nearest to t: (t_row, alpha, alpha_stderr) - read, not computed."""
+    def table(self, name):
         try:
-            la = self.red.table("local_exponent.csv")
+            return self.red.table(name)
         except DataError:
             return None
-        if not len(la) or not math.isfinite(t):
-            return None
-        import numpy as np
 
-        j = int(np.argmin(np.abs(la["t"] - t)))
-        return float(la["t"][j]), float(la["alpha"][j]), float(la["alpha_stderr"][j]), j
+    def t0(self) -> Number:
+        return self.n("crossover.t0", "crossover.t0_stderr")
 
     # -- the claims
     def _claims(self):
-        out = []
-        K = int(num(self.g("run_count", 1)) or 1)
-        t0 = self.n("crossover.t0", "crossover.t0_stderr")
-        t_end = num(self.g("system.duration"))
+        out = [self._haff()]
+        out += self._alpha()
+        out += self._growth()
+        out += self._porod()
+        out.append(self._vortices())
+        out += self._scaling()
+        out += self._velocity()
+        return out
 
-        # Haff (physics-notes, not the paper)
+    def _haff(self):
         haff = self.n("haff.tau", "haff.tau_stderr")
         rms = self.n("haff.residual_rms_lnT")
         win = self.g("haff.window") or []
         if self.g("haff.ok"):
-            v = (AGREES, f"rms residual of ln T = {fmt(rms.value, 2)} < {HAFF_MAX_RMS}") if rms.value < HAFF_MAX_RMS \
-                else (DISAGREES, f"rms residual of ln T = {fmt(rms.value, 2)} >= {HAFF_MAX_RMS}")
+            v = V.Verdict(AGREES, f"rms residual of ln T = {fmt(rms.value, 2)} < {HAFF_MAX_RMS}") \
+                if rms.value < HAFF_MAX_RMS else \
+                V.Verdict(DISAGREES, f"rms residual of ln T = {fmt(rms.value, 2)} >= {HAFF_MAX_RMS}")
         else:
-            v = (UNRESOLVED, self.g("haff.reason", "fit failed"))
-        out.append(Claim("haff", "HCS: Haff's law T0/(1+t/tau)^2 (physics-notes; the paper writes t^-1)",
-                         "tau (fit)", haff, self._window(win, "t"), *v, extra=[rms, self.n("haff.T0", "haff.T0_stderr")]))
+            v = V.Verdict(INCONCLUSIVE, str(self.g("haff.reason", "fit failed")))
+        return Claim("haff", "HCS: Haff's law T0/(1+t/tau)^2 (not the paper's claim; it writes t^-1)",
+                     "tau (fit)", haff, self._window(win, "t"), v.verdict, v.why,
+                     extra=[rms, self.n("haff.T0", "haff.T0_stderr")])
 
-        # alpha = 3/2 early
+    def _alpha(self):
+        t0 = self.t0()
+        la = self.table("local_exponent.csv")
         am = self.n("crossover.alpha_max", "crossover.alpha_max_stderr")
         tam = num(self.g("crossover.t_alpha_max"))
-        if not math.isfinite(am.stderr) and K > 1:
-            row = self._alpha_row(tam)
-            if row:
-                am.stderr = row[2]
-                am.stderr_source = f"local_exponent.csv: alpha_stderr, row {row[3]} (t = {row[0]:.4g})"
-        v = compare(am, 1.5, "alpha")
-        out.append(Claim("alpha_early", "early: T ~ t^-3/2 (alpha = 3/2, HCS)", "3/2", am,
-                         f"maximum of alpha(t), at t = {fmt(tam)}", *v,
-                         extra=[self.n("crossover.t_alpha_max")]))
-
-        # alpha = 1 late
-        ae = self.n("crossover.alpha_end", "crossover.alpha_end_stderr")
-        t_ae = num(self.g("crossover.t_alpha_end"))
-        if not math.isfinite(ae.value):
-            try:
-                la = self.red.table("local_exponent.csv")
-                if len(la):
-                    j = len(la) - 1
-                    ae = Number(float(la["alpha"][j]), float(la["alpha_stderr"][j]),
-                                f"local_exponent.csv: alpha, last row (t = {float(la['t'][j]):.4g})",
-                                "local_exponent.csv: alpha_stderr, last row")
-                    t_ae = float(la["t"][j])
-            except DataError:
-                pass
-        why = ""
-        if not self.g("crossover.found"):
-            why = "t0 not reached: " + str(self.g("crossover.reason", ""))
-        elif math.isfinite(t_end) and t_end < LATE_ALPHA_MIN_RATIO * t0.value:
-            why = f"the run ends at t = {fmt(t_end)} < {LATE_ALPHA_MIN_RATIO:g} t0 = {fmt(LATE_ALPHA_MIN_RATIO * t0.value)}"
-        v = compare(ae, 1.0, "alpha", why)
-        out.append(Claim("alpha_late", "late: T ~ t^-1 (alpha = 1, ICS)", "1", ae,
-                         f"alpha at t = {fmt(t_ae)}; t0 = {fmt_number(t0)}", *v, extra=[t0]))
-
-        # growth
-        gw = self.g("growth.window") or [math.nan, math.nan]
-        for field_, label in (("psi", "density clusters: L_psi ~ t^1/3"), ("u", "velocity domains: L_u ~ t^1/3")):
-            key = f"growth.{field_}_0.25"
-            th = self.n(f"{key}.theta", f"{key}.theta_stderr")
-            pts = int(num(self.g(f"{key}.points")) or 0)
-            why = ""
-            if not self.g(f"{key}.ok"):
-                why = str(self.g(f"{key}.reason", "fit failed"))
+        out = []
+        for key, label, c, lo, hi in (
+                ("alpha_early", "early: T ~ t^-3/2 (alpha = 3/2, a regime)", 1.5, 0.0,
+                 t0.value if math.isfinite(t0.value) else math.inf),
+                ("alpha_late", "late: T ~ t^-1 (alpha = 1, ICS)", 1.0,
+                 t0.value if math.isfinite(t0.value) else math.inf, math.inf)):
+            if la is None or not len(la):
+                v = V.Verdict(INCONCLUSIVE, "no local_exponent.csv")
+                t, a, s = [], [], []
+            elif key == "alpha_late" and not self.g("crossover.found"):
+                v = not_resolved("t0 not reached: " + str(self.g("crossover.reason", "")))
+                t, a, s = [], [], []
             else:
-                a, b = num(gw[0]), num(gw[1])
-                warn = str(self.g(f"{key}.warning", "") or "")
-                m = re.search(r"(\d+) of the (\d+) fitted lengths are below one box side", warn)
-                if pts < MIN_GROWTH_POINTS:
-                    why = f"{pts} analysis times in the window (< {MIN_GROWTH_POINTS})"
-                elif not (a > 0 and b / a >= MIN_GROWTH_RATIO):
-                    why = f"the window [{fmt(a)}, {fmt(b)}] spans less than a factor {MIN_GROWTH_RATIO:g}"
-                elif m and int(m.group(1)) > MAX_UNRESOLVED_FRACTION * int(m.group(2)):
-                    why = f"{m.group(1)} of {m.group(2)} fitted lengths are below one box side (unresolved domains)"
-                elif warn and not m:
-                    why = "summary.json warns: " + warn
-                else:
-                    Lend = num(self.g(f"end.L_{field_}"))
-                    Lbox = num(self.g("system.box_length"))
-                    if Lend > MAX_LENGTH_FRACTION * Lbox:
-                        why = f"L at the end = {fmt(Lend)} > {MAX_LENGTH_FRACTION} L_box = {fmt(MAX_LENGTH_FRACTION * Lbox)} (finite size)"
-            v = compare(th, 1 / 3, "theta", why)
-            out.append(Claim(f"theta_{field_}", label, "1/3", th,
-                             f"t in [{fmt(num(gw[0]))}, {fmt(num(gw[1]))}], {pts} times", *v,
-                             extra=[self.n(f"end.L_{field_}", f"end.L_{field_}_stderr"), self.n(f"{key}.amplitude")]))
+                t, a, s = _column(la, "t"), _column(la, "alpha"), _column(la, "alpha_stderr")
+                v = V.plateau(t, a, s, c, TOLERANCE["alpha"], PLATEAU_RATIO, lo, hi)
+            window = (f"alpha(t) for t in [{fmt(lo)}, {fmt(hi) if math.isfinite(hi) else 'the end'}] "
+                      "(local_exponent.csv)")
+            shown = am if key == "alpha_early" else self.n("crossover.alpha_end", "crossover.alpha_end_stderr")
+            out.append(Claim(key, label, fmt(c), shown, window, v.verdict, v.why,
+                             extra=[self.n("crossover.t_alpha_max"), t0] if key == "alpha_early" else [t0]))
+        out[0].window += f"; shown: the maximum of alpha, at t = {fmt(tam)}"
+        out[1].window += "; shown: alpha at the end"
+        return out
 
-        # Porod
+    def _growth_rules(self, field_, tag):
+        """(verdict or None, window text): the growth-fit resolution rules for L_<field>_<tag>."""
+        key = f"growth.{field_}_{tag}"
+        gw = self.g("growth.window") or [math.nan, math.nan]
+        a, b = num(gw[0]), num(gw[1])
+        pts = int(num(self.g(f"{key}.points")) or 0)
+        window = f"t in [{fmt(a)}, {fmt(b)}], {pts} times"
+        if not self.g(f"{key}.ok"):
+            return not_resolved(str(self.g(f"{key}.reason", "fit failed"))), window
+        t0 = self.t0().value
+        if not math.isfinite(t0):
+            return not_resolved("t0 not found: the clustered regime is not reached"), window
+        if a < 0.99 * t0:
+            return not_resolved(f"the fit window starts at t = {fmt(a)}, before t0 = {fmt(t0)}"), window
+        if pts < MIN_GROWTH_POINTS:
+            return not_resolved(f"{pts} analysis times in the window (< {MIN_GROWTH_POINTS})"), window
+        if not (a > 0 and b / a >= MIN_GROWTH_RATIO):
+            return not_resolved(f"the window spans a factor {fmt(b / a if a > 0 else math.nan)} < {MIN_GROWTH_RATIO:g}"), window
+        lengths = self.table("lengths.csv")
+        col = f"L_{field_}_{tag}"
+        box = num(self.g("system.cell_side"))
+        if lengths is not None and col in lengths and "growth_fit" in lengths:
+            L = [l for l, f in zip(_column(lengths, col), _column(lengths, "growth_fit")) if f == 1]
+            L = [l for l in L if math.isfinite(l)]
+            if L:
+                window += f", L from {fmt(L[0])} to {fmt(L[-1])} R1 ({fmt(L[0] / box)} to {fmt(L[-1] / box)} boxes)"
+                if min(L) < MIN_L_BOXES * box:
+                    return not_resolved(f"L down to {fmt(min(L) / box)} boxes (< {MIN_L_BOXES:g}): the domains are not resolved"), window
+                if L[-1] / L[0] < MIN_L_RANGE:
+                    return not_resolved(f"L grows by a factor {fmt(L[-1] / L[0])} (< {MIN_L_RANGE:g}) over the window"), window
+        Lend = num(self.g(f"end.L_{field_}"))
+        Lbox = num(self.g("system.box_length"))
+        if Lend > MAX_LENGTH_FRACTION * Lbox:
+            return not_resolved(f"L at the end = {fmt(Lend)} > {MAX_LENGTH_FRACTION} L_box (finite size)"), window
+        return None, window
+
+    def _growth(self):
+        out = []
+        for field_, label in (("psi", "density clusters: L_psi ~ t^1/3"), ("u", "velocity domains: L_u ~ t^1/3")):
+            for tag, reading in (("0.25", ""), ("0.5", " (reading: L at C/C(0) = 0.5)"),
+                                 ("zero", " (reading: L at the first zero of C)")):
+                key = f"growth.{field_}_{tag}"
+                th = self.n(f"{key}.theta", f"{key}.theta_stderr")
+                rule, window = self._growth_rules(field_, tag)
+                v = rule or V.against(th.value, th.stderr, 1 / 3, TOLERANCE["theta"])
+                suffix = "" if tag == "0.25" else f"@{tag}"
+                out.append(Claim(f"theta_{field_}{suffix}", label + reading, "1/3", th, window, v.verdict,
+                                 v.why, extra=[self.n(f"end.L_{field_}", f"end.L_{field_}_stderr"),
+                                               self.n(f"{key}.amplitude")] if not suffix else []))
+        return out
+
+    def _porod(self):
+        out = []
         for field_, c, label in (("psi", 3, "Porod tail S_psi ~ k^-3"), ("u", 4, "generalised Porod tail S_u ~ k^-4")):
             key = f"porod.{field_}"
             p = self.n(f"{key}.p", f"{key}.p_stderr")
             kw = self.g(f"{key}.k_window") or [math.nan, math.nan]
             pts = int(num(self.g(f"{key}.points")) or 0)
-            why = ""
             if not self.g(f"{key}.ok"):
-                why = str(self.g(f"{key}.reason", "fit failed"))
+                v = not_resolved(str(self.g(f"{key}.reason", "fit failed")))
             elif pts < MIN_POROD_POINTS:
-                why = f"{pts} k shells in the window (< {MIN_POROD_POINTS})"
+                v = not_resolved(f"{pts} k shells in the window (< {MIN_POROD_POINTS})")
             elif not (num(kw[0]) > 0 and num(kw[1]) / num(kw[0]) >= MIN_POROD_RATIO):
-                why = f"the k window spans less than a factor {MIN_POROD_RATIO:g}"
-            v = compare(p, c, "porod", why)
+                v = not_resolved(f"the k window spans less than a factor {MIN_POROD_RATIO:g}")
+            else:
+                v = V.against(p.value, p.stderr, c, TOLERANCE["porod"])
             out.append(Claim(f"porod_{field_}", label, str(c), p,
                              f"t = {fmt(num(self.g(f'{key}.time')))}, k in [{fmt(num(kw[0]))}, {fmt(num(kw[1]))}] 1/R1, {pts} shells",
-                             *v, extra=[self.n(f"{key}.late_window_mean", f"{key}.late_window_stderr")]))
-
-        # velocity distributions
-        at = self.g("velocity.at") or []
-        if at:
-            k0 = self.n("velocity.at.0.kurtosis", "velocity.at.0.kurtosis_stderr")
-            tk0 = num(self.g("velocity.at.0.time"))
-            v = compare(k0, 3.0, "kurtosis")
-            out.append(Claim("mb_early", "early: Maxwell-Boltzmann velocities", "kurtosis 3", k0,
-                             f"t = {fmt(tk0)}", *v, extra=[self.n("velocity.at.0.tail_weight")]))
-            last = len(at) - 1
-            kl = self.n(f"velocity.at.{last}.kurtosis", f"velocity.at.{last}.kurtosis_stderr")
-            tkl = num(self.g(f"velocity.at.{last}.time"))
-            v = self._non_mb(kl, t0, tkl)
-            out.append(Claim("mb_late", "late: deviations from MB in the tails", "kurtosis != 3", kl,
-                             f"t = {fmt(tkl)}", *v, extra=[self.n(f"velocity.at.{last}.tail_weight")]))
-        else:
-            out.append(Claim("mb_early", "early: Maxwell-Boltzmann velocities", "kurtosis 3", None, "",
-                             UNRESOLVED, "no distribution times in summary.json"))
-            out.append(Claim("mb_late", "late: deviations from MB in the tails", "kurtosis != 3", None, "",
-                             UNRESOLVED, "no distribution times in summary.json"))
-
-        out.append(Claim("scaling", "dynamical scaling: C(r/L) collapses", "collapse", None,
-                         "Figs. 6a and 8a", UNRESOLVED, "no quantitative test in summary.json: judge the figures"))
+                             v.verdict, v.why, extra=[self.n(f"{key}.late_window_mean", f"{key}.late_window_stderr")]))
         return out
 
-    def _non_mb(self, x, t0, t_last):
-        if x is None or not math.isfinite(x.value):
-            return UNRESOLVED, "no measured value"
+    def _window_rows(self):
+        """Rows of lengths.csv in the growth window that pass its resolution rules for L_u and
+        L_psi (index, step, t)."""
+        lengths = self.table("lengths.csv")
+        if lengths is None or "growth_fit" not in lengths:
+            return []
+        t0 = self.t0().value
+        box = num(self.g("system.cell_side"))
+        rows = []
+        for i, (step, t, f) in enumerate(zip(_column(lengths, "step"), _column(lengths, "t"),
+                                             _column(lengths, "growth_fit"))):
+            if f != 1 or not (math.isfinite(t0) and t >= 0.99 * t0):
+                continue
+            Ls = [float(lengths[f"L_{x}_0.25"][i]) for x in ("psi", "u")]
+            if all(math.isfinite(L) and L >= MIN_L_BOXES * box for L in Ls):
+                rows.append((i, int(step), t))
+        return rows
+
+    def _vortices(self):
+        label = "k^-4 from vortices: vortex density ~ L_u^-2"
+        lengths = self.table("lengths.csv")
+        rows = self._window_rows()
+        if lengths is None or "vortex_density" not in lengths:
+            return Claim("vortices", label, "n_v L_u^2 const", None, "", INCONCLUSIVE, "no vortex counts in lengths.csv")
+        if len(rows) < 2:
+            return Claim("vortices", label, "n_v L_u^2 const", None, "growth window after t0",
+                         *vars(not_resolved("fewer than two resolved times after t0 in the growth window")).values())
+        vals, errs = [], []
+        for i, _, _ in rows:
+            nv, snv = float(lengths["vortex_density"][i]), float(lengths["vortex_density_stderr"][i])
+            L, sL = float(lengths["L_u_0.25"][i]), float(lengths["L_u_0.25_stderr"][i])
+            if nv > 0 and L > 0:
+                vals.append(math.log(nv * L * L))
+                errs.append(math.hypot(snv / nv, 2 * sL / L))
+        v = V.collapse(vals, errs, TOLERANCE["ln_vortex"], "times")
+        t_a, t_b = rows[0][2], rows[-1][2]
+        return Claim("vortices", label, "n_v L_u^2 const", None,
+                     f"ln(n_v L_u^2) at {len(vals)} times, t in [{fmt(t_a)}, {fmt(t_b)}]", v.verdict, v.why)
+
+    def _scaling(self):
+        out = []
+        rows = self._window_rows()
+        for field_, fig in (("psi", "6"), ("u", "8")):
+            tests_c, tests_s = [], []
+            if len(rows) >= 2:
+                curves_c = [self.table(f"curves/{field_}_correlation_{step:012d}.csv") for _, step, _ in rows]
+                curves_s = [self.table(f"curves/{field_}_structure_factor_{step:012d}.csv") for _, step, _ in rows]
+                for x in SCALING_R:
+                    vals, errs = [], []
+                    for c in curves_c:
+                        if c is None:
+                            continue
+                        vals.append(_interp(x, _column(c, "r_over_L"), _column(c, "C")))
+                        errs.append(_interp(x, _column(c, "r_over_L"), _column(c, "C_stderr")))
+                    tests_c.append(V.collapse(vals, errs, TOLERANCE["C"], f"times at r/L = {x:g}"))
+                for x in SCALING_KL:
+                    vals, errs = [], []
+                    for c in curves_s:
+                        if c is None:
+                            continue
+                        kl = _column(c, "kL")
+                        sl = _column(c, "S_over_L2")
+                        rel = [se / s if s > 0 else math.nan for s, se in zip(_column(c, "S"), _column(c, "S_stderr"))]
+                        y = _interp(x, kl, [math.log(v) if v > 0 else math.nan for v in sl])
+                        vals.append(y)
+                        errs.append(_interp(x, kl, rel))
+                    tests_s.append(V.collapse(vals, errs, TOLERANCE["lnS"], f"times at kL = {x:g}"))
+            if len(rows) < 2:
+                vc = vs = not_resolved("fewer than two resolved times after t0 in the growth window")
+            else:
+                vc, vs = V.worst(tests_c), V.worst(tests_s)
+            window = (f"{len(rows)} times in [{fmt(rows[0][2])}, {fmt(rows[-1][2])}]" if rows else "growth window after t0")
+            out.append(Claim(f"scaling_C_{field_}", f"dynamical scaling: C_{field_}(r/L) collapses (Fig. {fig}a)",
+                             "collapse", None, window, vc.verdict, vc.why))
+            out.append(Claim(f"scaling_S_{field_}", f"dynamical scaling: S_{field_}(kL)/L^2 collapses (Fig. {fig}b)",
+                             "collapse", None, window, vs.verdict, vs.why))
+        return out
+
+    def _velocity(self):
+        at = self.g("velocity.at") or []
+        t0 = self.t0().value
+        mu = num(self.g("system.mu"))
+        out = []
+        if not at:
+            for key, label in (("mb_early", "early: Maxwell-Boltzmann velocities"),
+                               ("mb_early_exact", "early: Maxwell-Boltzmann velocities (reading: exactly)"),
+                               ("mb_late", "late: deviations from MB in the tails")):
+                out.append(Claim(key, label, "kurtosis 3", None, "", INCONCLUSIVE, "no distribution times in summary.json"))
+            return out
+        k0 = self.n("velocity.at.0.kurtosis", "velocity.at.0.kurtosis_stderr")
+        tk0 = num(self.g("velocity.at.0.time"))
+        early_ok = not (math.isfinite(t0) and tk0 >= t0)
+        for key, label, tol in (("mb_early", "early: Maxwell-Boltzmann velocities", TOLERANCE["kurtosis"]),
+                                ("mb_early_exact", "early: Maxwell-Boltzmann velocities (reading: exactly)",
+                                 TOLERANCE["kurtosis_exact"])):
+            v = V.against(k0.value, k0.stderr, 3.0, tol) if early_ok else \
+                not_resolved(f"the first distribution time {fmt(tk0)} is after t0 = {fmt(t0)}")
+            out.append(Claim(key, label, "kurtosis 3", k0, f"t = {fmt(tk0)}", v.verdict, v.why,
+                             extra=[self.n("velocity.at.0.tail_weight")] if key == "mb_early" else []))
+        # kinetic theory's reference for the homogeneous state (not a claim of the paper)
+        if math.isfinite(mu) and 0 <= mu < 1:
+            e = math.sqrt((1 - mu) / (1 + mu))
+            ref = 3 * (1 + sonine_a2(e))
+            v = V.against(k0.value, k0.stderr, ref, TOLERANCE["kurtosis_exact"]) if early_ok else \
+                not_resolved("the first distribution time is after t0")
+            out.append(Claim("hcs_sonine", f"HCS: kurtosis 3(1 + a2) of inelastic disks, e = {e:.4f} "
+                             "(kinetic theory, not the paper)", f"{ref:.4f}", k0, f"t = {fmt(tk0)}", v.verdict, v.why))
+        last = len(at) - 1
+        kl = self.n(f"velocity.at.{last}.kurtosis", f"velocity.at.{last}.kurtosis_stderr")
+        tkl = num(self.g(f"velocity.at.{last}.time"))
         if not self.g("crossover.found"):
-            return UNRESOLVED, "the run does not reach the clustered state (t0 not found)"
-        if math.isfinite(t_last) and math.isfinite(t0.value) and t_last < t0.value:
-            return UNRESOLVED, f"the last distribution time {fmt(t_last)} is before t0 = {fmt(t0.value)}"
-        tol = TOLERANCE["kurtosis"]
-        d = abs(x.value - 3.0)
-        s = x.stderr
-        side = "heavier" if x.value > 3 else "lighter"
-        if math.isfinite(s):
-            if d > max(2 * s, tol):
-                return AGREES, f"|kurtosis - 3| = {fmt(d, 2)} > max(2 s.e., {tol}): {side} tails than MB"
-            if d <= tol and 2 * s < tol:
-                return DISAGREES, f"|kurtosis - 3| = {fmt(d, 2)} <= {tol}: still MB within the tolerance"
-            return UNRESOLVED, f"|kurtosis - 3| = {fmt(d, 2)} is not beyond 2 s.e. = {fmt(2 * s, 2)}"
-        if d > tol:
-            return AGREES, f"|kurtosis - 3| = {fmt(d, 2)} > {tol}: {side} tails (no error estimate: tolerance alone)"
-        return DISAGREES, f"|kurtosis - 3| = {fmt(d, 2)} <= {tol}: still MB (no error estimate: tolerance alone)"
+            v = not_resolved("the run does not reach the clustered state (t0 not found)")
+        elif math.isfinite(tkl) and tkl < t0:
+            v = not_resolved(f"the last distribution time {fmt(tkl)} is before t0 = {fmt(t0)}")
+        else:
+            v = V.differs(kl.value, kl.stderr, 3.0, TOLERANCE["kurtosis"])
+        out.append(Claim("mb_late", "late: deviations from MB in the tails", "kurtosis != 3", kl,
+                         f"t = {fmt(tkl)}", v.verdict, v.why, extra=[self.n(f"velocity.at.{last}.tail_weight")]))
+        return out
 
     @staticmethod
     def _window(w, var):
@@ -353,41 +496,52 @@ def t0_ordering(sets):
             same_s, same_m = abs(sa - sb) < 1e-9, abs(ma - mb) < 1e-9
             if same_s == same_m:
                 continue
-            # order so that `lo` has the smaller sigma (or mu): it should have the larger t0
+            # `lo` has the smaller sigma (or mu): it should have the larger t0
             lo, hi = (a, b) if (sa < sb if same_m else ma < mb) else (b, a)
-            pairs.append((lo, hi, "sigma" if same_m else "mu"))
+            x, y = lo.t0(), hi.t0()
+            pairs.append((x.value, x.stderr, y.value, y.stderr,
+                          f"t0({lo.red.short_label}) = {fmt_number(x)} vs t0({hi.red.short_label}) = {fmt_number(y)}"))
     if not pairs:
         return Claim("t0_order", "t0 larger for smaller sigma and mu", "ordering", None,
-                     "needs two sets that differ in sigma or mu only", UNRESOLVED, "only one set")
-    worst = AGREES
-    lines = []
-    for lo, hi, what in pairs:
-        a = lo.n("crossover.t0", "crossover.t0_stderr")
-        b = hi.n("crossover.t0", "crossover.t0_stderr")
-        tag = f"t0({lo.red.short_label}) = {fmt_number(a)} vs t0({hi.red.short_label}) = {fmt_number(b)}"
-        if not (math.isfinite(a.value) and math.isfinite(b.value)):
-            worst = UNRESOLVED if worst != DISAGREES else worst
-            lines.append(tag + ": t0 missing")
-            continue
-        d = a.value - b.value
-        s = math.hypot(a.stderr, b.stderr) if math.isfinite(a.stderr) and math.isfinite(b.stderr) else math.nan
-        if math.isfinite(s):
-            if d > 2 * s:
-                lines.append(tag + ": ordered as claimed")
-            elif d < -2 * s:
-                worst = DISAGREES
-                lines.append(tag + f": reversed ({what})")
-            else:
-                worst = UNRESOLVED if worst != DISAGREES else worst
-                lines.append(tag + ": difference within 2 s.e.")
-        else:
-            if d > 0:
-                lines.append(tag + ": ordered as claimed (no error estimate)")
-            else:
-                worst = DISAGREES
-                lines.append(tag + f": reversed ({what}; no error estimate)")
+                     "needs two sets that differ in sigma or mu only", INCONCLUSIVE, "only one set")
+    v = V.order(pairs)
     return Claim("t0_order", "t0 larger for smaller sigma and mu", "ordering", None,
-                 f"{len(pairs)} pairs", worst, "; ".join(lines))
+                 f"{len(pairs)} pairs", v.verdict, v.why)
+
+
+def friction_law(s):
+    """friction.regularization of the set's first run (config.toml), or why it is unknown."""
+    run = s.red.first_run()
+    try:
+        return str(read_config(run / "config.toml")["friction"]["regularization"]) if run else "unknown (runs not found)"
+    except (DataError, KeyError):
+        return "unknown (no config.toml)"
+
+
+def temperature_collapse(sets):
+    """Fig. 3: T(t)/T(0) against t/t0 is one curve for every (sigma, mu) set."""
+    label = "T(t)/T(0) against t/t0 collapses for all sets (Fig. 3)"
+    curves = []
+    for s in sets:
+        tab = s.table("temperature.csv")
+        if tab is None or not s.g("crossover.found") or "t_over_t0" not in tab:
+            continue
+        curves.append((s, _column(tab, "t_over_t0"), _column(tab, "T_over_T0"), _column(tab, "T_over_T0_stderr")))
+    if len(curves) < 2:
+        return Claim("collapse_T", label, "collapse", None, "", INCONCLUSIVE,
+                     "fewer than two sets with t0 found")
+    tests = []
+    for x in COLLAPSE_X:
+        vals, errs = [], []
+        for s, xs, ys, es in curves:
+            y = _interp(x, xs, ys)
+            e = _interp(x, xs, es)
+            vals.append(math.log(y) if y > 0 else math.nan)
+            errs.append(e / y if y > 0 else math.nan)
+        tests.append(V.collapse(vals, errs, TOLERANCE["lnT"], f"sets at t/t0 = {x:g}"))
+    v = V.worst(tests)
+    return Claim("collapse_T", label, "collapse", None,
+                 f"ln(T/T0) at t/t0 = {', '.join(f'{x:g}' for x in COLLAPSE_X)}, {len(curves)} sets", v.verdict, v.why)
 
 
 # ------------------------------------------------------------------------ output --
@@ -409,6 +563,7 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
     out_dir.mkdir(parents=True, exist_ok=True)
     primary = sets[0]
     order = t0_ordering(sets)
+    collapse_T = temperature_collapse(sets)
     now = _dt.datetime.now().strftime("%Y-%m-%d %H:%M")
     md = []
     md.append(f"# {title}\n")
@@ -430,10 +585,12 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
     md.append("|---|---|" + "---|" * len(sets))
     for i, c in enumerate(primary.claims):
         md.append(f"| {c.paper} | {c.expected} | " + " | ".join(_cell(s.claims[i]) for s in sets) + " |")
-    cells = [f"**{order.verdict}** (across the sets)"] + ["—"] * (len(sets) - 1)
-    md.append(f"| {order.paper} | {order.expected} | " + " | ".join(cells) + " |")
+    for cross in (order, collapse_T):
+        cells = [f"**{cross.verdict}** (across the sets)"] + ["—"] * (len(sets) - 1)
+        md.append(f"| {cross.paper} | {cross.expected} | " + " | ".join(cells) + " |")
     md.append("")
     md.append(f"t0 ordering: {order.why}\n")
+    md.append(f"Collapse of T(t)/T(0) against t/t0: {collapse_T.window}: {collapse_T.why}\n")
 
     # details
     for s in sets:
@@ -465,6 +622,12 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
 
     md.append("## Where the paper is mistaken or ambiguous\n")
     md.append(PAPER_SLIPS)
+    md.append("## Readings of the paper\n")
+    md.append("Where a reasonable reading of the paper differs, the claim is reported under each reading "
+              "that this report computes (rows marked \"reading\"):\n")
+    md.append(READINGS)
+    laws = sorted({friction_law(s_) for s_ in sets})
+    md.append(f"The runs of this report use the friction law(s): {', '.join(laws)}.\n")
     md.append("## Verdict rules\n")
     md.append(VERDICT_RULES)
 
@@ -496,6 +659,7 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
              "source": c.measured.source if c.measured else "", "window": c.window,
              "verdict": c.verdict, "why": c.why} for c in s.claims]})
     js["t0_ordering"] = {"verdict": order.verdict, "why": order.why}
+    js["collapse_T"] = {"verdict": collapse_T.verdict, "why": collapse_T.why}
     atomic.write_text(out_dir / "report.json", json.dumps(js, indent=1))
     return out_dir / "report.md"
 
@@ -508,7 +672,7 @@ def _inline(s):
     s = re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", s)
     s = re.sub(r"\*([^*]+)\*", r"<i>\1</i>", s)
     s = re.sub(r"`([^`]+)`", r"<code>\1</code>", s)
-    for word, cls in ((AGREES, "agree"), (DISAGREES, "disagree"), (UNRESOLVED, "unres")):
+    for word, cls in ((AGREES, "agree"), (DISAGREES, "disagree"), (INCONCLUSIVE, "unres")):
         s = s.replace(f"<b>{word}</b>", f'<b class="{cls}">{word}</b>')
     return s
 

@@ -4,11 +4,15 @@
 // plotting code contains no fitting or correlation; granmd_reproduce.py skips a finished run,
 // continues an unfinished one from its checkpoint (bit for bit) and restarts one without a
 // checkpoint. Scripts run with Debian's python3 (GRANMD_PYTHON). Each test makes its own tiny run
-// (N = 3000 or fewer, --threads 1, about a second) in its own temporary directory.
+// (N = 3000 or fewer, --threads 1, about a second) in its own temporary directory. One test scans
+// the sources and docs for the paper's literal units, which granmd does not use (docs/analysis.md,
+// "Units").
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -188,11 +192,21 @@ TEST_F(Report, ReportFollowsAPerturbedSummary) {
   EXPECT_NE(md.find("0.1235 ± 0.01"), std::string::npos) << md;
   EXPECT_NE(md.find("77.78"), std::string::npos);
   EXPECT_NE(md.find("4.043 ± 0.05: **agrees**"), std::string::npos) << "the perturbed Porod p should agree";
-  // theta = 0.12 +- 0.01 is far from 1/3: the verdict follows the summary, not the data
-  EXPECT_NE(md.find("0.1235 ± 0.01: **disagrees**"), std::string::npos);
+  // theta = 0.12 +- 0.01 is far from 1/3, but this tiny run never reaches t0: the growth claim
+  // is not resolved, whatever the number (the resolution rules come first)
+  EXPECT_NE(md.find("0.1235 ± 0.01: **inconclusive**"), std::string::npos);
   EXPECT_NE(md.find("4.5 ± 0.01: **disagrees**"), std::string::npos) << "kurtosis 4.5 is not MB";
   const Result c = python(kCheck, q(out));
   EXPECT_EQ(c.rc, 0) << c.output;
+}
+
+TEST_F(Report, EveryVerdictFlips) {
+  // tests/report/test_verdicts.py: each claim of the paper, on a synthetic reduction, agrees,
+  // then disagrees, then is inconclusive as its numbers (or their errors) are perturbed; the
+  // resolution rules and the cross-set claims likewise.
+  const Result r = python(kSource / "tests" / "report" / "test_verdicts.py", "");
+  EXPECT_EQ(r.rc, 0) << r.output;
+  EXPECT_NE(r.output.find("0 failure(s)"), std::string::npos) << r.output;
 }
 
 TEST_F(Report, PlottingCodeFitsNothing) {
@@ -212,6 +226,55 @@ TEST_F(Report, PlottingCodeFitsNothing) {
       EXPECT_EQ(text.find(word), std::string::npos) << f << " uses " << word;
   }
   EXPECT_GE(scanned, 5);
+}
+
+TEST(Units, NoFileStatesThePapersLiteralUnits) {
+  // granmd's units are eps = V0/10, eps/k_B and tau = R1 sqrt(m/eps) (src/granmd/analysis/
+  // units.hpp, docs/analysis.md "Units"); a temperature "in V0/k_B" or a time "in
+  // sqrt(m R1^2/V0)" is off by 10 or sqrt(10). The one paragraph that quotes the paper begins
+  // with kQuote and ends at the next blank line; it is skipped, and there must be exactly one.
+  // Whitespace is ignored, so "sqrt(m R1^2 / V0)" and a phrase broken over two lines are found.
+  const char* const kQuote = "Quoting the paper:";
+  const char* const forbidden[] = {"V0/k_B",           "V_0/k_B",          "sqrt(mR1^2/V0)",
+                                   "sqrt(m/V0)",       "sqrt(V0/m)",       "sqrt{mR_1^2/V_0}",
+                                   "sqrt{m/V_0}",      "sqrt{V_0/m}",      "[$V_0$]",
+                                   "unitsofV0",        "unitofV0"};
+  const std::vector<std::string> text_ext = {".cpp", ".hpp", ".h", ".py", ".md", ".toml", ".txt",
+                                             ".sh", ".html", ".json"};
+  std::vector<fs::path> files = {kSource / "README.md", kSource / "ARCHITECTURE.md"};
+  for (const char* dir : {"src", "apps", "python", "docs", "configs"})
+    for (const auto& e : fs::recursive_directory_iterator(kSource / dir))
+      if (e.is_regular_file() && std::find(text_ext.begin(), text_ext.end(), e.path().extension()) != text_ext.end())
+        files.push_back(e.path());
+  std::vector<std::string> quotes;
+  for (const fs::path& f : files) {
+    std::istringstream in(read(f));
+    std::string compact;          // the file without whitespace and without the quote
+    std::vector<int> line_of;     // the line of each character of compact
+    std::string line;
+    bool quoting = false;
+    for (int n = 1; std::getline(in, line); ++n) {
+      if (line.find(kQuote) != std::string::npos) {
+        quoting = true;
+        quotes.push_back(fmt::format("{}:{}", fs::relative(f, kSource).string(), n));
+        EXPECT_NE(line.find("V0/k_B"), std::string::npos) << "the quote lost its subject: " << quotes.back();
+      }
+      if (line.find_first_not_of(" \t\r") == std::string::npos) quoting = false;
+      if (quoting) continue;
+      for (char c : line)
+        if (!std::isspace(static_cast<unsigned char>(c))) {
+          compact += c;
+          line_of.push_back(n);
+        }
+    }
+    for (const char* word : forbidden)
+      for (auto at = compact.find(word); at != std::string::npos; at = compact.find(word, at + 1))
+        ADD_FAILURE() << fs::relative(f, kSource).string() << ":" << line_of[at] << " states the units as "
+                      << word << " (granmd's are eps/k_B, tau = R1 sqrt(m/eps): docs/analysis.md, \"Units\")";
+  }
+  EXPECT_GE(files.size(), 100u);  // the scan found the tree
+  ASSERT_EQ(quotes.size(), 1u) << "the paper's units are quoted once, in docs/analysis.md";
+  EXPECT_EQ(quotes[0].substr(0, quotes[0].find(':')), "docs/analysis.md");
 }
 
 TEST_F(Report, GranmdPlotAndReproduceForwardToTheScripts) {

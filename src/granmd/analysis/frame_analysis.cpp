@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "granmd/analysis/checks.hpp"
+#include "granmd/analysis/units.hpp"
 
 namespace granmd::analysis {
 
@@ -81,10 +82,10 @@ void add_lengths(Table& t, const CorrelationLengths& l) {
   for (const auto& [p, tag] : ls) {
     const std::string what = tag == "zero" ? "the first zero of C/C(0)"
                                            : "where C/C(0) first falls to " + tag;
-    t.scalar("L_" + tag, "R1", "correlation length: " + what +
-                                   ", linear interpolation between unit shells; NaN if not crossed",
+    t.scalar("L_" + tag, units::kLength, "correlation length: " + what +
+                                            ", linear interpolation between unit shells; NaN if not crossed",
              p->length);
-    t.scalar("L_" + tag + "_lattice", "lattice units", "the same length in units of the box side a = L/M",
+    t.scalar("L_" + tag + "_lattice", units::kLatticeLength, "the same length in units of the box side a = L/M",
              p->lattice);
   }
 }
@@ -96,14 +97,14 @@ void add_field(std::vector<Table>& out, const std::string& prefix, const std::st
            "spherically averaged equal-time correlation C(r) = <a(R).a(R+r)> - <a>.<a> of the "
            "hardened field " + sym + ", by FFT on the periodic M x M lattice; shell n collects "
            "n - 1/2 <= |r|/a < n + 1/2");
-  tc.column("r_lattice", "lattice units", "shell centre n", c.r_lattice)
-      .column("r", "R1", "shell centre n a, a = L/M", c.r)
-      .column("C", "1", "C(r)/C(0)", c.c)
-      .column("C_raw", "1", "C(r), un-normalised", c.c_raw)
-      .column("shell_count", "1", "lattice vectors in the shell", std::span<const std::size_t>(c.r_count))
-      .scalar("C0", "1", "un-normalised C(0) = variance of the field (summed over components)", c.c0);
+  tc.column("r_lattice", units::kLatticeLength, "shell centre n", c.r_lattice)
+      .column("r", units::kLength, "shell centre n a, a = L/M", c.r)
+      .column("C", units::kDimensionless, "C(r)/C(0)", c.c)
+      .column("C_raw", units::kDimensionless, "C(r), un-normalised", c.c_raw)
+      .column("shell_count", units::kDimensionless, "lattice vectors in the shell", std::span<const std::size_t>(c.r_count))
+      .scalar("C0", units::kDimensionless, "un-normalised C(0) = variance of the field (summed over components)", c.c0);
   for (std::size_t i = 0; i < c.mean.size(); ++i)
-    tc.scalar(c.mean.size() == 1 ? "mean" : "mean_" + std::string(1, "xy"[i % 2]), "1",
+    tc.scalar(c.mean.size() == 1 ? "mean" : "mean_" + std::string(1, "xy"[i % 2]), units::kDimensionless,
               "lattice average <a> of the component", c.mean[i]);
   add_lengths(tc, c.lengths);
   out.push_back(std::move(tc));
@@ -111,14 +112,14 @@ void add_field(std::vector<Table>& out, const std::string& prefix, const std::st
   Table ts(prefix + field + "/structure_factor",
            "structure factor S(k) = sum_c |FFT(a_c - <a_c>)|^2 / M^2 (per lattice site), averaged "
            "over shells of width 2 pi / L centred on k = 2 pi n / L, k = 0 excluded");
-  ts.column("k", "1/R1", "shell centre 2 pi n / L", c.k)
-      .column("S", "lattice sites", "shell-averaged S(k); multiply by a^2 for R1^2", c.s)
-      .column("shell_count", "1", "wavevectors in the shell", std::span<const std::size_t>(c.k_count))
-      .scalar("porod_p", "1", "Porod exponent p of S ~ k^-p, least squares in log-log over [k_min, k_max]", porod.p)
-      .scalar("porod_p_stderr", "1", "standard error of porod_p", porod.p_stderr)
-      .scalar("porod_k_min", "1/R1", "Porod window start: kl_min / L_0.25", porod.k_min)
-      .scalar("porod_k_max", "1/R1", "Porod window end: kmax_fraction * largest k", porod.k_max)
-      .scalar("porod_points", "1", "shells in the Porod window", static_cast<double>(porod.points));
+  ts.column("k", units::kWavenumber, "shell centre 2 pi n / L", c.k)
+      .column("S", units::kLatticeSites, "shell-averaged S(k); multiply by a^2 for R1^2", c.s)
+      .column("shell_count", units::kDimensionless, "wavevectors in the shell", std::span<const std::size_t>(c.k_count))
+      .scalar("porod_p", units::kDimensionless, "Porod exponent p of S ~ k^-p, least squares in log-log over [k_min, k_max]", porod.p)
+      .scalar("porod_p_stderr", units::kDimensionless, "standard error of porod_p", porod.p_stderr)
+      .scalar("porod_k_min", units::kWavenumber, "Porod window start: kl_min / L_0.25", porod.k_min)
+      .scalar("porod_k_max", units::kWavenumber, "Porod window end: kmax_fraction * largest k", porod.k_max)
+      .scalar("porod_points", units::kDimensionless, "shells in the Porod window", static_cast<double>(porod.points));
   out.push_back(std::move(ts));
 }
 
@@ -127,13 +128,13 @@ void add_field(std::vector<Table>& out, const std::string& prefix, const std::st
 std::vector<Table> frame_tables(const FrameResult& f, const std::string& prefix) {
   std::vector<Table> out;
   Table fr(prefix + "frame", "frame analysed and its coarse-graining lattice");
-  fr.scalar("time", "sqrt(m R1^2/V0)", "time since friction was switched on", f.time)
-      .scalar("L", "R1", "box side", f.box_length)
-      .scalar("M", "1", "boxes per side of the coarse-graining lattice", f.lattice)
-      .scalar("cell_side", "R1", "box side a = L/M", f.box_length / f.lattice)
-      .scalar("N", "1", "particles", static_cast<double>(f.particles))
-      .scalar("mean_count", "1", "mean particles per box N/M^2 (psi = +1 above it)", f.mean_count)
-      .scalar("empty_boxes", "1", "boxes without particles (u = 0 there)", static_cast<double>(f.empty_boxes));
+  fr.scalar("time", units::kTime, "time since friction was switched on", f.time)
+      .scalar("L", units::kLength, "box side", f.box_length)
+      .scalar("M", units::kDimensionless, "boxes per side of the coarse-graining lattice", f.lattice)
+      .scalar("cell_side", units::kLength, "box side a = L/M", f.box_length / f.lattice)
+      .scalar("N", units::kDimensionless, "particles", static_cast<double>(f.particles))
+      .scalar("mean_count", units::kDimensionless, "mean particles per box N/M^2 (psi = +1 above it)", f.mean_count)
+      .scalar("empty_boxes", units::kDimensionless, "boxes without particles (u = 0 there)", static_cast<double>(f.empty_boxes));
   out.push_back(std::move(fr));
   add_field(out, prefix, "psi", f.psi, f.psi_porod);
   add_field(out, prefix, "u", f.u, f.u_porod);
@@ -143,37 +144,37 @@ std::vector<Table> frame_tables(const FrameResult& f, const std::string& prefix)
            "distribution of the velocity components vx and vy pooled, as densities: scaled bins "
            "in c = v_i / sqrt(T) (columns c, f_c, f_MB_c) and raw bins in v (columns v, f_v, "
            "f_MB_v); sum f dc = 1 - outside_fraction");
-  vh.column("c", "1", "bin centre in units of sqrt(T)", v.c)
-      .column("f_c", "1", "density of c", v.f)
-      .column("f_MB_c", "1", "Maxwell-Boltzmann density exp(-c^2/2)/sqrt(2 pi)", v.f_mb)
-      .column("v", "sqrt(V0/m)", "raw bin centre", v.v)
-      .column("f_v", "1/velocity", "density of v_i", v.f_raw)
-      .column("f_MB_v", "1/velocity", "Maxwell-Boltzmann density at T", v.f_mb_raw);
+  vh.column("c", units::kDimensionless, "bin centre in units of sqrt(T)", v.c)
+      .column("f_c", units::kDimensionless, "density of c", v.f)
+      .column("f_MB_c", units::kDimensionless, "Maxwell-Boltzmann density exp(-c^2/2)/sqrt(2 pi)", v.f_mb)
+      .column("v", units::kVelocity, "raw bin centre", v.v)
+      .column("f_v", units::kInverseVelocity, "density of v_i", v.f_raw)
+      .column("f_MB_v", units::kInverseVelocity, "Maxwell-Boltzmann density at T", v.f_mb_raw);
   out.push_back(std::move(vh));
   Table vs(prefix + "velocity/stats", "moments of the pooled velocity components");
-  vs.scalar("T", "V0/k_B", "granular temperature <v^2>/2", v.temperature)
-      .scalar("kurtosis", "1", "<v_i^4>/<v_i^2>^2, x and y pooled (3 Gaussian, 1.5 equal speeds)", v.kurtosis)
-      .scalar("kurtosis_x", "1", "<vx^4>/<vx^2>^2", v.kurtosis_x)
-      .scalar("kurtosis_y", "1", "<vy^4>/<vy^2>^2", v.kurtosis_y)
-      .scalar("tail_weight", "1", "P(|v_i| > 3 sqrt(T)) (0.0027 Gaussian)", v.tail_weight)
-      .scalar("outside_fraction", "1", "fraction of components outside the histogram range", v.outside_fraction)
-      .scalar("chi2", "1", "Pearson chi^2 against MB over bins with expected count >= 10", v.chi2)
-      .scalar("chi2_bins", "1", "bins in chi2", static_cast<double>(v.chi2_bins))
-      .scalar("samples", "1", "pooled components 2N", static_cast<double>(v.samples));
+  vs.scalar("T", units::kTemperature, "granular temperature <v^2>/2", v.temperature)
+      .scalar("kurtosis", units::kDimensionless, "<v_i^4>/<v_i^2>^2, x and y pooled (3 Gaussian, 1.5 equal speeds)", v.kurtosis)
+      .scalar("kurtosis_x", units::kDimensionless, "<vx^4>/<vx^2>^2", v.kurtosis_x)
+      .scalar("kurtosis_y", units::kDimensionless, "<vy^4>/<vy^2>^2", v.kurtosis_y)
+      .scalar("tail_weight", units::kDimensionless, "P(|v_i| > 3 sqrt(T)) (0.0027 Gaussian)", v.tail_weight)
+      .scalar("outside_fraction", units::kDimensionless, "fraction of components outside the histogram range", v.outside_fraction)
+      .scalar("chi2", units::kDimensionless, "Pearson chi^2 against MB over bins with expected count >= 10", v.chi2)
+      .scalar("chi2_bins", units::kDimensionless, "bins in chi2", static_cast<double>(v.chi2_bins))
+      .scalar("samples", units::kDimensionless, "pooled components 2N", static_cast<double>(v.samples));
   out.push_back(std::move(vs));
 
   const VortexCount& q = f.vortices;
   Table vt(prefix + "vortices",
            "winding numbers of u around the lattice plaquettes; plaquettes touching a u = 0 box "
            "are skipped");
-  vt.scalar("plus", "1", "plaquettes with winding +1", static_cast<double>(q.plus))
-      .scalar("minus", "1", "plaquettes with winding -1", static_cast<double>(q.minus))
-      .scalar("other", "1", "plaquettes with |winding| >= 2", static_cast<double>(q.other))
-      .scalar("skipped", "1", "plaquettes touching an empty box", static_cast<double>(q.skipped))
-      .scalar("plaquettes", "1", "M^2", static_cast<double>(q.plaquettes))
-      .scalar("density_plus", "1/R1^2", "plus / L^2", q.density_plus)
-      .scalar("density_minus", "1/R1^2", "minus / L^2", q.density_minus)
-      .scalar("valid_area", "R1^2", "area of the plaquettes not skipped", q.valid_area);
+  vt.scalar("plus", units::kDimensionless, "plaquettes with winding +1", static_cast<double>(q.plus))
+      .scalar("minus", units::kDimensionless, "plaquettes with winding -1", static_cast<double>(q.minus))
+      .scalar("other", units::kDimensionless, "plaquettes with |winding| >= 2", static_cast<double>(q.other))
+      .scalar("skipped", units::kDimensionless, "plaquettes touching an empty box", static_cast<double>(q.skipped))
+      .scalar("plaquettes", units::kDimensionless, "M^2", static_cast<double>(q.plaquettes))
+      .scalar("density_plus", units::kAreaDensity, "plus / L^2", q.density_plus)
+      .scalar("density_minus", units::kAreaDensity, "minus / L^2", q.density_minus)
+      .scalar("valid_area", units::kArea, "area of the plaquettes not skipped", q.valid_area);
   out.push_back(std::move(vt));
 
   if (f.clusters.particles > 0) {
@@ -186,13 +187,13 @@ std::vector<Table> frame_tables(const FrameResult& f, const std::string& prefix)
       }
     Table ct(prefix + "clusters",
              "friends-of-friends clusters: particles closer than cut are friends (periodic)");
-    ct.column("size", "particles", "cluster size s (sizes present only)", std::move(sizes))
-        .column("count", "1", "number of clusters of size s", std::move(counts))
-        .scalar("cut", "R1", "friendship distance", c.cut)
-        .scalar("clusters", "1", "number of clusters (singletons included)", static_cast<double>(c.clusters))
-        .scalar("largest", "particles", "largest cluster", static_cast<double>(c.largest))
-        .scalar("mean_size", "particles", "N / clusters", c.mean_size)
-        .scalar("weight_mean_size", "particles", "sum s^2 n_s / N", c.weight_mean_size);
+    ct.column("size", units::kParticles, "cluster size s (sizes present only)", std::move(sizes))
+        .column("count", units::kDimensionless, "number of clusters of size s", std::move(counts))
+        .scalar("cut", units::kLength, "friendship distance", c.cut)
+        .scalar("clusters", units::kDimensionless, "number of clusters (singletons included)", static_cast<double>(c.clusters))
+        .scalar("largest", units::kParticles, "largest cluster", static_cast<double>(c.largest))
+        .scalar("mean_size", units::kParticles, "N / clusters", c.mean_size)
+        .scalar("weight_mean_size", units::kParticles, "sum s^2 n_s / N", c.weight_mean_size);
     out.push_back(std::move(ct));
   }
   return out;

@@ -9,6 +9,7 @@
 
 #include "granmd/analysis/analysis_reader.hpp"
 #include "granmd/analysis/run_reduction.hpp"
+#include "granmd/analysis/units.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/io/atomic_file.hpp"
@@ -31,7 +32,7 @@ fs::path frame_file_path(const fs::path& dir, std::int64_t step) {
 }
 
 void write_frame_file(const fs::path& file, const FrameResult& frame, std::int64_t step) {
-  write_hdf5(file, frame_tables(frame), {{"step", std::to_string(step)}});
+  write_hdf5(file, frame_tables(frame), {{"step", std::to_string(step)}, {"units", units::kStatement}});
 }
 
 namespace {

@@ -13,6 +13,7 @@
 
 #include "granmd/analysis/ensemble.hpp"
 #include "granmd/analysis/thermo_log.hpp"
+#include "granmd/analysis/units.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/io/atomic_file.hpp"
@@ -994,19 +995,19 @@ class Reducer {
         alpha_se_i.push_back(alpha_ok_ ? interpolate_log(se_curve, t) : nan);
         tt0.push_back(t / t0);
       }
-      tt.column("t", "sqrt(m R1^2/V0)", "time since friction was switched on", t_)
-          .column("t_over_t0", "1", "t / t0 (NaN if t0 was not found)", tt0)
-          .column("T", "V0/k_B", "mean over runs of T(t)", T_mean_)
-          .column("T_stderr", "V0/k_B", se_def, T_se_)
-          .column("T_over_T0", "1", "T(t) / T(0), the paper's reduced temperature (ratio of the run means)", T_ratio_)
-          .column("T_over_T0_stderr", "1", jk_def, T_ratio_se_)
-          .column("alpha", "1", "local exponent -dlnT/dlnt (local_exponent.csv) interpolated linearly in ln t; NaN outside its grid", alpha_i)
-          .column("alpha_stderr", "1", jk_def + ", interpolated", alpha_se_i)
-          .column("kurtosis_vx", "1", "<vx^4>/<vx^2>^2 from thermo.csv, mean over runs", kurt_mean_)
-          .column("kurtosis_vx_stderr", "1", se_def, kurt_se_)
-          .scalar("T0", "V0/k_B", "T at t = 0", res_.T0)
-          .scalar("t0", "sqrt(m R1^2/V0)", "crossover time (alpha = 1.25 on the way down); NaN if not found", t0)
-          .scalar("tau", "sqrt(m R1^2/V0)", "Haff time of the fit T0/(1+t/tau)^2", res_.haff.fit.tau);
+      tt.column("t", units::kTime, "time since friction was switched on", t_)
+          .column("t_over_t0", units::kDimensionless, "t / t0 (NaN if t0 was not found)", tt0)
+          .column("T", units::kTemperature, "mean over runs of T(t)", T_mean_)
+          .column("T_stderr", units::kTemperature, se_def, T_se_)
+          .column("T_over_T0", units::kDimensionless, "T(t) / T(0), the paper's reduced temperature (ratio of the run means)", T_ratio_)
+          .column("T_over_T0_stderr", units::kDimensionless, jk_def, T_ratio_se_)
+          .column("alpha", units::kDimensionless, "local exponent -dlnT/dlnt (local_exponent.csv) interpolated linearly in ln t; NaN outside its grid", alpha_i)
+          .column("alpha_stderr", units::kDimensionless, jk_def + ", interpolated", alpha_se_i)
+          .column("kurtosis_vx", units::kDimensionless, "<vx^4>/<vx^2>^2 from thermo.csv, mean over runs", kurt_mean_)
+          .column("kurtosis_vx_stderr", units::kDimensionless, se_def, kurt_se_)
+          .scalar("T0", units::kTemperature, "T at t = 0", res_.T0)
+          .scalar("t0", units::kTime, "crossover time (alpha = 1.25 on the way down); NaN if not found", t0)
+          .scalar("tau", units::kTime, "Haff time of the fit T0/(1+t/tau)^2", res_.haff.fit.tau);
       tables.push_back(tt);
       csvs.emplace_back(tt, "temperature.csv");
     }
@@ -1015,15 +1016,15 @@ class Reducer {
       Table ta("local_exponent",
                "alpha(t) = -d ln T / d ln t of the run-averaged T(t): ln T resampled on a uniform ln t "
                "grid of step 0.02, least-squares slope over a centred window of +-0.1 in ln t");
-      ta.column("t", "sqrt(m R1^2/V0)", "grid time", alpha_ok_ ? alpha_.t : std::vector<double>{})
-          .column("alpha", "1", "local exponent", alpha_ok_ ? alpha_.alpha : std::vector<double>{})
-          .column("alpha_stderr", "1", jk_def, alpha_ok_ ? alpha_se_ : std::vector<double>{})
-          .scalar("window", "1", "half width of the window in ln t", kAlphaParams.window)
-          .scalar("step", "1", "grid step in ln t", kAlphaParams.step)
-          .scalar("alpha_max", "1", "global maximum of alpha", res_.crossover.crossover.alpha_max)
-          .scalar("t_alpha_max", "sqrt(m R1^2/V0)", "where alpha is largest", res_.crossover.crossover.t_max)
-          .scalar("t0", "sqrt(m R1^2/V0)", "alpha = 1.25 after the maximum; NaN if not found", t0)
-          .scalar("t0_stderr", "sqrt(m R1^2/V0)", jk_def, res_.crossover.t0_error);
+      ta.column("t", units::kTime, "grid time", alpha_ok_ ? alpha_.t : std::vector<double>{})
+          .column("alpha", units::kDimensionless, "local exponent", alpha_ok_ ? alpha_.alpha : std::vector<double>{})
+          .column("alpha_stderr", units::kDimensionless, jk_def, alpha_ok_ ? alpha_se_ : std::vector<double>{})
+          .scalar("window", units::kDimensionless, "half width of the window in ln t", kAlphaParams.window)
+          .scalar("step", units::kDimensionless, "grid step in ln t", kAlphaParams.step)
+          .scalar("alpha_max", units::kDimensionless, "global maximum of alpha", res_.crossover.crossover.alpha_max)
+          .scalar("t_alpha_max", units::kTime, "where alpha is largest", res_.crossover.crossover.t_max)
+          .scalar("t0", units::kTime, "alpha = 1.25 after the maximum; NaN if not found", t0)
+          .scalar("t0_stderr", units::kTime, jk_def, res_.crossover.t0_error);
       if (!alpha_ok_) ta.attribute("reason", alpha_reason_);
       tables.push_back(ta);
       csvs.emplace_back(ta, "local_exponent.csv");
@@ -1041,10 +1042,10 @@ class Reducer {
         lg.push_back(p.log_grid ? 1.0 : 0.0);
         gf.push_back(p.growth_fit ? 1.0 : 0.0);
       }
-      tl.column("step", "1", "step of the analysis time", step)
-          .column("t", "sqrt(m R1^2/V0)", "analysis time", t)
-          .column("log_grid", "1", "1 if t is one of the log-spaced analysis times", lg)
-          .column("growth_fit", "1", "1 if t is used by the growth-exponent fits", gf);
+      tl.column("step", units::kDimensionless, "step of the analysis time", step)
+          .column("t", units::kTime, "analysis time", t)
+          .column("log_grid", units::kDimensionless, "1 if t is one of the log-spaced analysis times", lg)
+          .column("growth_fit", units::kDimensionless, "1 if t is used by the growth-exponent fits", gf);
       for (bool psi : {true, false}) {
         const std::string f = psi ? "psi" : "u";
         const std::pair<const char*, int> tags[] = {{"0.25", 0}, {"0.5", 1}, {"zero", 2}};
@@ -1057,8 +1058,8 @@ class Reducer {
             se.push_back(which == 0 ? c.quarter_stderr : which == 1 ? c.half_stderr : c.zero_stderr);
           }
           const std::string what = which == 2 ? "first zero of C/C(0)" : std::string("C/C(0) = ") + tag;
-          tl.column("L_" + f + "_" + tag, "R1", "length of " + f + " at " + what + "; NaN if not crossed", L)
-              .column("L_" + f + "_" + tag + "_stderr", "R1", jk_def, se);
+          tl.column("L_" + f + "_" + tag, units::kLength, "length of " + f + " at " + what + "; NaN if not crossed", L)
+              .column("L_" + f + "_" + tag + "_stderr", units::kLength, jk_def, se);
         }
         std::vector<double> c0, c0se;
         for (const auto& p : points_) {
@@ -1066,18 +1067,18 @@ class Reducer {
           c0.push_back(c.c0.mean);
           c0se.push_back(c.c0.standard_error);
         }
-        tl.column("C0_" + f, "1", "C(0) of " + f + " (variance), mean over runs", c0)
-            .column("C0_" + f + "_stderr", "1", se_def, c0se);
+        tl.column("C0_" + f, units::kDimensionless, "C(0) of " + f + " (variance), mean over runs", c0)
+            .column("C0_" + f + "_stderr", units::kDimensionless, se_def, c0se);
       }
-      tl.column("vortex_density", "1/R1^2", "(plus + minus) / L^2: plaquettes of u with winding +-1 per area, mean over runs",
+      tl.column("vortex_density", units::kAreaDensity, "(plus + minus) / L^2: plaquettes of u with winding +-1 per area, mean over runs",
                 means(points_, &TimePoint::vortex_density, false))
-          .column("vortex_density_stderr", "1/R1^2", se_def, means(points_, &TimePoint::vortex_density, true))
-          .column("vortices_plus", "1", "plaquettes with winding +1, mean over runs", means(points_, &TimePoint::vortex_plus, false))
-          .column("vortices_minus", "1", "plaquettes with winding -1, mean over runs", means(points_, &TimePoint::vortex_minus, false))
-          .column("plaquettes_skipped", "1", "plaquettes touching an empty box, mean over runs", means(points_, &TimePoint::vortex_skipped, false))
-          .scalar("M", "1", "boxes per side of the coarse-graining lattice", M_)
-          .scalar("cell_side", "R1", "box side a = L/M", cell_)
-          .scalar("box_length", "R1", "box side L", box_);
+          .column("vortex_density_stderr", units::kAreaDensity, se_def, means(points_, &TimePoint::vortex_density, true))
+          .column("vortices_plus", units::kDimensionless, "plaquettes with winding +1, mean over runs", means(points_, &TimePoint::vortex_plus, false))
+          .column("vortices_minus", units::kDimensionless, "plaquettes with winding -1, mean over runs", means(points_, &TimePoint::vortex_minus, false))
+          .column("plaquettes_skipped", units::kDimensionless, "plaquettes touching an empty box, mean over runs", means(points_, &TimePoint::vortex_skipped, false))
+          .scalar("M", units::kDimensionless, "boxes per side of the coarse-graining lattice", M_)
+          .scalar("cell_side", units::kLength, "box side a = L/M", cell_)
+          .scalar("box_length", units::kLength, "box side L", box_);
       tables.push_back(tl);
       csvs.emplace_back(tl, "lengths.csv");
     }
@@ -1090,7 +1091,7 @@ class Reducer {
                            "the window", set_.porod_kl_min, set_.porod_kmax_fraction));
       std::vector<double> step, t;
       for (const auto& p : points_) { step.push_back(static_cast<double>(p.step)); t.push_back(p.t); }
-      tp.column("step", "1", "step", step).column("t", "sqrt(m R1^2/V0)", "analysis time", t);
+      tp.column("step", units::kDimensionless, "step", step).column("t", units::kTime, "analysis time", t);
       for (bool psi : {true, false}) {
         const std::string f = psi ? "psi" : "u";
         std::vector<double> pp, se, kmin, kmax, npts;
@@ -1102,11 +1103,11 @@ class Reducer {
           kmax.push_back(fit.k_max);
           npts.push_back(static_cast<double>(fit.points));
         }
-        tp.column("p_" + f, "1", "Porod exponent of " + f + " (expected " + (psi ? "3" : "4") + ")", pp)
-            .column("p_" + f + "_stderr", "1", K_ > 1 ? jk_def : "fit standard error (one run)", se)
-            .column("k_min_" + f, "1/R1", "window start", kmin)
-            .column("k_max_" + f, "1/R1", "window end", kmax)
-            .column("points_" + f, "1", "k shells in the window", npts);
+        tp.column("p_" + f, units::kDimensionless, "Porod exponent of " + f + " (expected " + (psi ? "3" : "4") + ")", pp)
+            .column("p_" + f + "_stderr", units::kDimensionless, K_ > 1 ? jk_def : "fit standard error (one run)", se)
+            .column("k_min_" + f, units::kWavenumber, "window start", kmin)
+            .column("k_max_" + f, units::kWavenumber, "window end", kmax)
+            .column("points_" + f, units::kDimensionless, "k shells in the window", npts);
       }
       tables.push_back(tp);
       csvs.emplace_back(tp, "porod.csv");
@@ -1120,19 +1121,19 @@ class Reducer {
         t.push_back(p.t);
         dist.push_back(p.distribution ? 1.0 : 0.0);
       }
-      tv.column("step", "1", "step", step)
-          .column("t", "sqrt(m R1^2/V0)", "analysis time", t)
-          .column("distribution_time", "1", "1 if t is one of analysis.distribution_times", dist)
-          .column("T", "V0/k_B", "<v^2>/2", means(points_, &TimePoint::T, false))
-          .column("T_stderr", "V0/k_B", se_def, means(points_, &TimePoint::T, true))
-          .column("kurtosis", "1", "<c^4>/<c^2>^2, x and y pooled (3 for MB)", means(points_, &TimePoint::kurtosis, false))
-          .column("kurtosis_stderr", "1", se_def, means(points_, &TimePoint::kurtosis, true))
-          .column("kurtosis_x", "1", "<vx^4>/<vx^2>^2", means(points_, &TimePoint::kurtosis_x, false))
-          .column("kurtosis_y", "1", "<vy^4>/<vy^2>^2", means(points_, &TimePoint::kurtosis_y, false))
-          .column("tail_weight", "1", "P(|v_i| > 3 sqrt(T)) (0.0027 for MB)", means(points_, &TimePoint::tail, false))
-          .column("tail_weight_stderr", "1", se_def, means(points_, &TimePoint::tail, true))
-          .column("chi2_per_bin", "1", "Pearson chi^2 against MB per bin (bins with >= 10 expected)", means(points_, &TimePoint::chi2_per_bin, false))
-          .column("chi2_per_bin_stderr", "1", se_def, means(points_, &TimePoint::chi2_per_bin, true));
+      tv.column("step", units::kDimensionless, "step", step)
+          .column("t", units::kTime, "analysis time", t)
+          .column("distribution_time", units::kDimensionless, "1 if t is one of analysis.distribution_times", dist)
+          .column("T", units::kTemperature, "<v^2>/2", means(points_, &TimePoint::T, false))
+          .column("T_stderr", units::kTemperature, se_def, means(points_, &TimePoint::T, true))
+          .column("kurtosis", units::kDimensionless, "<c^4>/<c^2>^2, x and y pooled (3 for MB)", means(points_, &TimePoint::kurtosis, false))
+          .column("kurtosis_stderr", units::kDimensionless, se_def, means(points_, &TimePoint::kurtosis, true))
+          .column("kurtosis_x", units::kDimensionless, "<vx^4>/<vx^2>^2", means(points_, &TimePoint::kurtosis_x, false))
+          .column("kurtosis_y", units::kDimensionless, "<vy^4>/<vy^2>^2", means(points_, &TimePoint::kurtosis_y, false))
+          .column("tail_weight", units::kDimensionless, "P(|v_i| > 3 sqrt(T)) (0.0027 for MB)", means(points_, &TimePoint::tail, false))
+          .column("tail_weight_stderr", units::kDimensionless, se_def, means(points_, &TimePoint::tail, true))
+          .column("chi2_per_bin", units::kDimensionless, "Pearson chi^2 against MB per bin (bins with >= 10 expected)", means(points_, &TimePoint::chi2_per_bin, false))
+          .column("chi2_per_bin_stderr", units::kDimensionless, se_def, means(points_, &TimePoint::chi2_per_bin, true));
       tables.push_back(tv);
       csvs.emplace_back(tv, "velocity_stats.csv");
     }
@@ -1142,16 +1143,16 @@ class Reducer {
                                        runs_[0].frames[0].frame.clusters.cut));
       std::vector<double> step, t;
       for (const auto& p : points_) { step.push_back(static_cast<double>(p.step)); t.push_back(p.t); }
-      tc.column("step", "1", "step", step)
-          .column("t", "sqrt(m R1^2/V0)", "analysis time", t)
-          .column("clusters", "1", "number of clusters (singletons included)", means(points_, &TimePoint::n_clusters, false))
-          .column("clusters_stderr", "1", se_def, means(points_, &TimePoint::n_clusters, true))
-          .column("largest", "particles", "largest cluster", means(points_, &TimePoint::largest, false))
-          .column("largest_stderr", "particles", se_def, means(points_, &TimePoint::largest, true))
-          .column("mean_size", "particles", "N / clusters", means(points_, &TimePoint::mean_size, false))
-          .column("mean_size_stderr", "particles", se_def, means(points_, &TimePoint::mean_size, true))
-          .column("weight_mean_size", "particles", "sum s^2 n_s / N", means(points_, &TimePoint::weight_mean_size, false))
-          .column("weight_mean_size_stderr", "particles", se_def, means(points_, &TimePoint::weight_mean_size, true));
+      tc.column("step", units::kDimensionless, "step", step)
+          .column("t", units::kTime, "analysis time", t)
+          .column("clusters", units::kDimensionless, "number of clusters (singletons included)", means(points_, &TimePoint::n_clusters, false))
+          .column("clusters_stderr", units::kDimensionless, se_def, means(points_, &TimePoint::n_clusters, true))
+          .column("largest", units::kParticles, "largest cluster", means(points_, &TimePoint::largest, false))
+          .column("largest_stderr", units::kParticles, se_def, means(points_, &TimePoint::largest, true))
+          .column("mean_size", units::kParticles, "N / clusters", means(points_, &TimePoint::mean_size, false))
+          .column("mean_size_stderr", units::kParticles, se_def, means(points_, &TimePoint::mean_size, true))
+          .column("weight_mean_size", units::kParticles, "sum s^2 n_s / N", means(points_, &TimePoint::weight_mean_size, false))
+          .column("weight_mean_size_stderr", units::kParticles, se_def, means(points_, &TimePoint::weight_mean_size, true));
       tables.push_back(tc);
       csvs.emplace_back(tc, "clusters.csv");
       // size distribution at the end
@@ -1173,10 +1174,10 @@ class Reducer {
           se.push_back(cs.standard_error[s]);
         }
       Table ts("cluster_sizes", "cluster size distribution at the last analysis time: number of clusters of each size, mean over runs (sizes present in some run)");
-      ts.column("size", "particles", "cluster size s", size)
-          .column("count", "1", "clusters of size s, mean over runs", mean)
-          .column("count_stderr", "1", se_def, se)
-          .scalar("time", "sqrt(m R1^2/V0)", "the last analysis time", points_.back().t);
+      ts.column("size", units::kParticles, "cluster size s", size)
+          .column("count", units::kDimensionless, "clusters of size s, mean over runs", mean)
+          .column("count_stderr", units::kDimensionless, se_def, se)
+          .scalar("time", units::kTime, "the last analysis time", points_.back().t);
       tables.push_back(ts);
       csvs.emplace_back(ts, "cluster_sizes.csv");
     }
@@ -1191,9 +1192,9 @@ class Reducer {
         tr.attribute(fmt::format("dir_{}", k), runs_[k].dir.string());
         tr.attribute(fmt::format("seed_{}", k), std::to_string(runs_[k].config.initial.seed));
       }
-      tr.column("run", "1", "run index k (attribute dir_k is its directory)", idx)
-          .column("seed", "1", "initial.seed of the run (exact value in attribute seed_k)", seed)
-          .column("frames_from_trajectory", "1", "1 if the frames were analysed post hoc from trajectory.h5", posthoc);
+      tr.column("run", units::kDimensionless, "run index k (attribute dir_k is its directory)", idx)
+          .column("seed", units::kDimensionless, "initial.seed of the run (exact value in attribute seed_k)", seed)
+          .column("frames_from_trajectory", units::kDimensionless, "1 if the frames were analysed post hoc from trajectory.h5", posthoc);
       tables.push_back(tr);
       csvs.emplace_back(tr, "runs.csv");
     }
@@ -1201,39 +1202,39 @@ class Reducer {
     {
       const HaffSummary& h = res_.haff;
       Table th("fits/haff", "Haff fit T(t) = T0/(1+t/tau)^2 of the run-averaged T(t), least squares on ln T");
-      th.scalar("tau", "sqrt(m R1^2/V0)", "Haff time", h.fit.tau)
-          .scalar("tau_stderr", "sqrt(m R1^2/V0)", K_ > 1 ? jk_def : "fit standard error", h.tau_error)
-          .scalar("tau_fit_stderr", "sqrt(m R1^2/V0)", "fit standard error", h.fit.tau_stderr)
-          .scalar("T0", "V0/k_B", "fitted T(0)", h.fit.T0)
-          .scalar("T0_stderr", "V0/k_B", K_ > 1 ? jk_def : "fit standard error", h.T0_error)
-          .scalar("t_min", "sqrt(m R1^2/V0)", "window start", h.window_start)
-          .scalar("t_max", "sqrt(m R1^2/V0)", "window end", h.window_end)
-          .scalar("points", "1", "thermo rows in the window", static_cast<double>(h.fit.points))
-          .scalar("residual_rms", "1", "rms residual in ln T", h.fit.residual_rms)
-          .scalar("ok", "1", "1 if the fit succeeded", h.ok ? 1.0 : 0.0)
+      th.scalar("tau", units::kTime, "Haff time", h.fit.tau)
+          .scalar("tau_stderr", units::kTime, K_ > 1 ? jk_def : "fit standard error", h.tau_error)
+          .scalar("tau_fit_stderr", units::kTime, "fit standard error", h.fit.tau_stderr)
+          .scalar("T0", units::kTemperature, "fitted T(0)", h.fit.T0)
+          .scalar("T0_stderr", units::kTemperature, K_ > 1 ? jk_def : "fit standard error", h.T0_error)
+          .scalar("t_min", units::kTime, "window start", h.window_start)
+          .scalar("t_max", units::kTime, "window end", h.window_end)
+          .scalar("points", units::kDimensionless, "thermo rows in the window", static_cast<double>(h.fit.points))
+          .scalar("residual_rms", units::kDimensionless, "rms residual in ln T", h.fit.residual_rms)
+          .scalar("ok", units::kDimensionless, "1 if the fit succeeded", h.ok ? 1.0 : 0.0)
           .attribute("window_rule", h.window_rule);
       if (!h.reason.empty()) th.attribute("reason", h.reason);
       tables.push_back(th);
       const CrossoverSummary& cs = res_.crossover;
       Table tc("fits/crossover", "crossover time t0: alpha = 1.25 on the way down, after the maximum of alpha");
-      tc.scalar("t0", "sqrt(m R1^2/V0)", "crossover time; NaN if not found", t0)
-          .scalar("t0_stderr", "sqrt(m R1^2/V0)", jk_def, cs.t0_error)
-          .scalar("level", "1", "alpha level", kCrossoverLevel)
-          .scalar("alpha_max", "1", "maximum of alpha", cs.crossover.alpha_max)
-          .scalar("t_alpha_max", "sqrt(m R1^2/V0)", "where alpha is largest", cs.crossover.t_max)
-          .scalar("found", "1", "1 if t0 was found", cs.found ? 1.0 : 0.0);
+      tc.scalar("t0", units::kTime, "crossover time; NaN if not found", t0)
+          .scalar("t0_stderr", units::kTime, jk_def, cs.t0_error)
+          .scalar("level", units::kDimensionless, "alpha level", kCrossoverLevel)
+          .scalar("alpha_max", units::kDimensionless, "maximum of alpha", cs.crossover.alpha_max)
+          .scalar("t_alpha_max", units::kTime, "where alpha is largest", cs.crossover.t_max)
+          .scalar("found", units::kDimensionless, "1 if t0 was found", cs.found ? 1.0 : 0.0);
       if (!cs.reason.empty()) tc.attribute("reason", cs.reason);
       tables.push_back(tc);
       for (const auto& e : growth_) {
         Table tg("fits/growth/" + e.name, "growth exponent: L(t) = A t^theta, least squares of ln L on ln t over the log-spaced analysis times in the window");
-        tg.scalar("theta", "1", "growth exponent", e.g.fit.exponent)
-            .scalar("theta_stderr", "1", K_ > 1 ? jk_def : "fit standard error", e.g.theta_error)
-            .scalar("theta_fit_stderr", "1", "fit standard error", e.g.fit.exponent_stderr)
-            .scalar("amplitude", "R1", "A", e.g.fit.amplitude)
-            .scalar("t_min", "sqrt(m R1^2/V0)", "window start", res_.growth_start)
-            .scalar("t_max", "sqrt(m R1^2/V0)", "window end", res_.growth_end)
-            .scalar("points", "1", "times used", static_cast<double>(e.g.fit.points))
-            .scalar("ok", "1", "1 if the fit succeeded", e.g.ok ? 1.0 : 0.0)
+        tg.scalar("theta", units::kDimensionless, "growth exponent", e.g.fit.exponent)
+            .scalar("theta_stderr", units::kDimensionless, K_ > 1 ? jk_def : "fit standard error", e.g.theta_error)
+            .scalar("theta_fit_stderr", units::kDimensionless, "fit standard error", e.g.fit.exponent_stderr)
+            .scalar("amplitude", units::kLength, "A", e.g.fit.amplitude)
+            .scalar("t_min", units::kTime, "window start", res_.growth_start)
+            .scalar("t_max", units::kTime, "window end", res_.growth_end)
+            .scalar("points", units::kDimensionless, "times used", static_cast<double>(e.g.fit.points))
+            .scalar("ok", units::kDimensionless, "1 if the fit succeeded", e.g.ok ? 1.0 : 0.0)
             .attribute("window_rule", res_.growth_rule);
         if (!e.g.reason.empty()) tg.attribute("reason", e.g.reason);
         if (!e.g.warning.empty()) tg.attribute("warning", e.g.warning);
@@ -1243,17 +1244,17 @@ class Reducer {
         const PorodSummary& s = psi ? res_.porod_psi : res_.porod_u;
         Table tp(std::string("fits/porod/") + (psi ? "psi" : "u"),
                  "Porod exponent at the last analysis time, on the (run-averaged) S(k)");
-        tp.scalar("p", "1", "S ~ k^-p", s.fit.p)
-            .scalar("p_stderr", "1", K_ > 1 ? jk_def : "fit standard error", s.p_error)
-            .scalar("p_fit_stderr", "1", "fit standard error", s.fit.p_stderr)
-            .scalar("time", "sqrt(m R1^2/V0)", "the time of the fit", s.time)
-            .scalar("k_min", "1/R1", "window start kl_min / L_0.25", s.fit.k_min)
-            .scalar("k_max", "1/R1", "window end kmax_fraction * k_max", s.fit.k_max)
-            .scalar("points", "1", "k shells used", static_cast<double>(s.fit.points))
-            .scalar("late_window_mean", "1", "mean of the per-time p over the growth window", s.late_mean)
-            .scalar("late_window_stderr", "1", "standard deviation / sqrt(count) of those", s.late_error)
-            .scalar("late_window_points", "1", "times with a Porod fit in the growth window", static_cast<double>(s.late_points))
-            .scalar("ok", "1", "1 if the fit succeeded", s.ok ? 1.0 : 0.0);
+        tp.scalar("p", units::kDimensionless, "S ~ k^-p", s.fit.p)
+            .scalar("p_stderr", units::kDimensionless, K_ > 1 ? jk_def : "fit standard error", s.p_error)
+            .scalar("p_fit_stderr", units::kDimensionless, "fit standard error", s.fit.p_stderr)
+            .scalar("time", units::kTime, "the time of the fit", s.time)
+            .scalar("k_min", units::kWavenumber, "window start kl_min / L_0.25", s.fit.k_min)
+            .scalar("k_max", units::kWavenumber, "window end kmax_fraction * k_max", s.fit.k_max)
+            .scalar("points", units::kDimensionless, "k shells used", static_cast<double>(s.fit.points))
+            .scalar("late_window_mean", units::kDimensionless, "mean of the per-time p over the growth window", s.late_mean)
+            .scalar("late_window_stderr", units::kDimensionless, "standard deviation / sqrt(count) of those", s.late_error)
+            .scalar("late_window_points", units::kDimensionless, "times with a Porod fit in the growth window", static_cast<double>(s.late_points))
+            .scalar("ok", units::kDimensionless, "1 if the fit succeeded", s.ok ? 1.0 : 0.0);
         if (!s.reason.empty()) tp.attribute("reason", s.reason);
         tables.push_back(tp);
       }
@@ -1273,29 +1274,29 @@ class Reducer {
         for (double s : c.s) SL.push_back(s / (Llat * Llat));
         Table tc(prefix + f + "/correlation",
                  "C(r)/C(0) of " + f + ", C_raw averaged over the runs and divided by its r = 0 value; unit shells");
-        tc.column("r_lattice", "lattice units", "shell centre n", c.r_lattice)
-            .column("r", "R1", "shell centre n a", c.r)
-            .column("C", "1", "C(r)/C(0)", c.c)
-            .column("C_stderr", "1", "run-to-run standard error of the per-run C/C(0)" + std::string(K_ > 1 ? "" : " (NaN: one run)"), c.c_stderr)
-            .column("C_raw", "1", "un-normalised C(r), mean over runs", c.c_raw)
-            .column("r_over_L", "1", "r / L_0.25 (scaling variable)", rL)
-            .scalar("time", "sqrt(m R1^2/V0)", "analysis time", p.t)
-            .scalar("L_0.25", "R1", "C/C(0) = 0.25", c.lengths.quarter.length)
-            .scalar("L_0.25_stderr", "R1", jk_def, c.quarter_stderr);
+        tc.column("r_lattice", units::kLatticeLength, "shell centre n", c.r_lattice)
+            .column("r", units::kLength, "shell centre n a", c.r)
+            .column("C", units::kDimensionless, "C(r)/C(0)", c.c)
+            .column("C_stderr", units::kDimensionless, "run-to-run standard error of the per-run C/C(0)" + std::string(K_ > 1 ? "" : " (NaN: one run)"), c.c_stderr)
+            .column("C_raw", units::kDimensionless, "un-normalised C(r), mean over runs", c.c_raw)
+            .column("r_over_L", units::kDimensionless, "r / L_0.25 (scaling variable)", rL)
+            .scalar("time", units::kTime, "analysis time", p.t)
+            .scalar("L_0.25", units::kLength, "C/C(0) = 0.25", c.lengths.quarter.length)
+            .scalar("L_0.25_stderr", units::kLength, jk_def, c.quarter_stderr);
         tables.push_back(tc);
         curve_csvs.emplace_back(tc, "curves/" + f + "_correlation_" + step + ".csv");
         const PorodFit& pf = psi ? p.porod_psi : p.porod_u;
         Table ts(prefix + f + "/structure_factor",
                  "S(k) of " + f + " per lattice site, mean over runs; shells of width 2 pi / L");
-        ts.column("k", "1/R1", "shell centre 2 pi n / L", c.k)
-            .column("S", "lattice sites", "S(k), mean over runs (multiply by a^2 for R1^2)", c.s)
-            .column("S_stderr", "lattice sites", se_def, c.s_stderr)
-            .column("kL", "1", "k L_0.25 (scaling variable)", kL)
-            .column("S_over_L2", "1", "S / (L_0.25 / a)^2: the scaling form S/L^d with L in lattice units", SL)
-            .scalar("time", "sqrt(m R1^2/V0)", "analysis time", p.t)
-            .scalar("L_0.25", "R1", "C/C(0) = 0.25", L)
-            .scalar("porod_p", "1", "Porod exponent", pf.p)
-            .scalar("porod_p_stderr", "1", K_ > 1 ? jk_def : "fit standard error", psi ? p.porod_psi_error : p.porod_u_error);
+        ts.column("k", units::kWavenumber, "shell centre 2 pi n / L", c.k)
+            .column("S", units::kLatticeSites, "S(k), mean over runs (multiply by a^2 for R1^2)", c.s)
+            .column("S_stderr", units::kLatticeSites, se_def, c.s_stderr)
+            .column("kL", units::kDimensionless, "k L_0.25 (scaling variable)", kL)
+            .column("S_over_L2", units::kDimensionless, "S / (L_0.25 / a)^2: the scaling form S/L^d with L in lattice units", SL)
+            .scalar("time", units::kTime, "analysis time", p.t)
+            .scalar("L_0.25", units::kLength, "C/C(0) = 0.25", L)
+            .scalar("porod_p", units::kDimensionless, "Porod exponent", pf.p)
+            .scalar("porod_p_stderr", units::kDimensionless, K_ > 1 ? jk_def : "fit standard error", psi ? p.porod_psi_error : p.porod_u_error);
         tables.push_back(ts);
         curve_csvs.emplace_back(ts, "curves/" + f + "_structure_factor_" + step + ".csv");
       }
@@ -1312,21 +1313,21 @@ class Reducer {
                  "distribution of the velocity components (vx, vy pooled) as a density in c = v_i / "
                  "sqrt(T), each run scaled by its own T, mean over runs; the v columns are the same "
                  "density in velocity units with T the mean over runs");
-        th.column("c", "1", "bin centre in units of sqrt(T)", p.c)
-            .column("f_c", "1", "density of c, mean over runs", p.f_c.mean)
-            .column("f_c_stderr", "1", se_def, p.f_c.standard_error)
-            .column("f_MB_c", "1", "Maxwell-Boltzmann exp(-c^2/2)/sqrt(2 pi)", p.f_mb_c)
-            .column("v", "sqrt(V0/m)", "c sqrt(T)", v)
-            .column("f_v", "1/velocity", "f_c / sqrt(T)", fv)
-            .column("f_v_stderr", "1/velocity", se_def, fvse)
-            .column("f_MB_v", "1/velocity", "Maxwell-Boltzmann density at T", fmbv)
-            .scalar("time", "sqrt(m R1^2/V0)", "analysis time", p.t)
-            .scalar("T", "V0/k_B", "mean over runs", p.T.mean)
-            .scalar("kurtosis", "1", "mean over runs", p.kurtosis.mean)
-            .scalar("kurtosis_stderr", "1", se_def, p.kurtosis.standard_error)
-            .scalar("tail_weight", "1", "P(|v_i| > 3 sqrt(T)), mean over runs", p.tail.mean)
-            .scalar("tail_weight_stderr", "1", se_def, p.tail.standard_error)
-            .scalar("distribution_time", "1", "1 if one of analysis.distribution_times", p.distribution ? 1.0 : 0.0);
+        th.column("c", units::kDimensionless, "bin centre in units of sqrt(T)", p.c)
+            .column("f_c", units::kDimensionless, "density of c, mean over runs", p.f_c.mean)
+            .column("f_c_stderr", units::kDimensionless, se_def, p.f_c.standard_error)
+            .column("f_MB_c", units::kDimensionless, "Maxwell-Boltzmann exp(-c^2/2)/sqrt(2 pi)", p.f_mb_c)
+            .column("v", units::kVelocity, "c sqrt(T)", v)
+            .column("f_v", units::kInverseVelocity, "f_c / sqrt(T)", fv)
+            .column("f_v_stderr", units::kInverseVelocity, se_def, fvse)
+            .column("f_MB_v", units::kInverseVelocity, "Maxwell-Boltzmann density at T", fmbv)
+            .scalar("time", units::kTime, "analysis time", p.t)
+            .scalar("T", units::kTemperature, "mean over runs", p.T.mean)
+            .scalar("kurtosis", units::kDimensionless, "mean over runs", p.kurtosis.mean)
+            .scalar("kurtosis_stderr", units::kDimensionless, se_def, p.kurtosis.standard_error)
+            .scalar("tail_weight", units::kDimensionless, "P(|v_i| > 3 sqrt(T)), mean over runs", p.tail.mean)
+            .scalar("tail_weight_stderr", units::kDimensionless, se_def, p.tail.standard_error)
+            .scalar("distribution_time", units::kDimensionless, "1 if one of analysis.distribution_times", p.distribution ? 1.0 : 0.0);
         tables.push_back(th);
         curve_csvs.emplace_back(th, "curves/velocity_" + step + ".csv");
       }
@@ -1343,7 +1344,7 @@ class Reducer {
                         {"kind", kind_},
                         {"runs", std::to_string(K_)},
                         {"config_toml", runs_[0].config_toml},
-                        {"units", "lengths R1, time sqrt(m R1^2/V0), temperature V0/k_B"},
+                        {"units", units::kStatement},
                         {"definition",
                          "granmd run/ensemble reduction (docs/analysis.md): curves averaged over "
                          "the runs, fitted numbers in fits/, per-time curves in frames/<step>/; "

@@ -1,9 +1,9 @@
 #pragma once
 // The run configuration: what is simulated and how. Read from TOML (config_io.hpp), every value
 // overridable from the command line with --set section.key=value, validated before anything runs.
-// Units are the paper's reduced units (docs/config.md): lengths in R1 (the hard-core diameter),
-// mass m = 1, k_B = 1, energies in the units in which V0 is given (V0 = 10 by default), time in
-// tau = R1 sqrt(m / energy unit); the paper's dt = 5e-4 is in these units.
+// Units (docs/analysis.md, "Units"): lengths in R1 (the hard-core diameter), m = 1, k_B = 1,
+// energies and temperatures in eps (V0 = 10 eps by default), times in tau = R1 sqrt(m/eps); the
+// paper's dt = 5e-4 is in these units.
 #include <cstdint>
 #include <optional>
 #include <string>

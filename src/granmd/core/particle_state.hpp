@@ -21,7 +21,7 @@ struct SparseForce {
 struct ParticleState {
   Box box;
   std::int64_t step = 0;  // steps since t = 0 (the end of the elastic stage); negative during it
-  double time = 0.0;      // t, in units of sqrt(m R1^2 / V0) scaled as the paper (see docs)
+  double time = 0.0;      // t, in tau = R1 sqrt(m/eps) (docs/analysis.md, "Units")
   double dissipated = 0.0;  // W: cumulative energy removed by friction, total (not per particle)
 
   std::vector<double> x, y;    // positions, wrapped into [0, L)

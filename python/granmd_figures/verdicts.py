@@ -1,0 +1,165 @@
+"""The rules that turn measured numbers into verdicts on the paper's claims (docs/reproduce.md).
+
+Three outcomes, each stated with its reason:
+  agrees        the measurement and its 2-sigma interval lie inside the claim's resolution band,
+  disagrees     the 2-sigma interval lies entirely outside that band,
+  inconclusive  the interval straddles the edge of the band (the errors cannot decide), there is
+                no error estimate, or a resolution rule fails (the data cannot test the claim).
+
+A claim "x = c" is given a resolution tol: half the distance to the nearest alternative the claim
+is meant to exclude (theta = 1/3 against 1/4 and 1/2; alpha = 3/2 against 2 and 1; Porod p = 3
+against 4). A claim about a regime is tested as a plateau (an interval of times over which the
+local exponent stays in the band), a claim of collapse as the spread of the scaled curves
+against their errors. These functions only compare numbers that the C++ analysis measured;
+nothing here fits or transforms data.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+AGREES, DISAGREES, INCONCLUSIVE = "agrees", "disagrees", "inconclusive"
+Z = 2.0  # the intervals are x +- Z s (about 95 %)
+
+
+def _f(v, digits=3):
+    if v is None or not math.isfinite(v):
+        return "n/a"
+    if v != 0 and (abs(v) >= 1e5 or abs(v) < 1e-3):
+        return f"{v:.{digits - 1}e}"
+    return f"{v:.{digits}g}"
+
+
+@dataclass
+class Verdict:
+    verdict: str
+    why: str
+
+
+def against(x: float, s: float, c: float, tol: float) -> Verdict:
+    """x +- s against the claim x = c with resolution tol."""
+    if x is None or not math.isfinite(x):
+        return Verdict(INCONCLUSIVE, "no measured value")
+    if s is None or not math.isfinite(s):
+        return Verdict(INCONCLUSIVE, f"|x - {_f(c)}| = {_f(abs(x - c))} but no error estimate "
+                                     "(one run: no run-to-run error)")
+    d = abs(x - c)
+    if d + Z * s <= tol:
+        return Verdict(AGREES, f"|x - {_f(c)}| + 2 s = {_f(d + Z * s)} <= tol = {_f(tol)}")
+    if d - Z * s > tol:
+        return Verdict(DISAGREES, f"|x - {_f(c)}| - 2 s = {_f(d - Z * s)} > tol = {_f(tol)}")
+    return Verdict(INCONCLUSIVE, f"|x - {_f(c)}| = {_f(d)}, 2 s = {_f(Z * s)}: the interval "
+                                 f"straddles the edge of the band +-{_f(tol)}")
+
+
+def differs(x: float, s: float, c: float, tol: float) -> Verdict:
+    """The claim "x != c" (a deviation beyond the resolution tol): the mirror of against()."""
+    v = against(x, s, c, tol)
+    if v.verdict == AGREES:
+        return Verdict(DISAGREES, "no deviation: " + v.why)
+    if v.verdict == DISAGREES:
+        return Verdict(AGREES, "deviation: " + v.why)
+    return v
+
+
+def collapse(values, errors, tol: float, what="curves") -> Verdict:
+    """Values of several curves at one abscissa (or of one quantity at several times) that a
+    scaling claim says are equal. The spread D = max - min, with error s_D from the two extreme
+    values' errors, against the resolution tol."""
+    pts = [(v, e) for v, e in zip(values, errors) if v is not None and math.isfinite(v)]
+    if len(pts) < 2:
+        return Verdict(INCONCLUSIVE, f"fewer than two {what} to compare")
+    hi = max(pts, key=lambda p: p[0])
+    lo = min(pts, key=lambda p: p[0])
+    D = hi[0] - lo[0]
+    if not (math.isfinite(hi[1]) and math.isfinite(lo[1])):
+        return Verdict(INCONCLUSIVE, f"spread {_f(D)} of {len(pts)} {what}, but no error estimate")
+    sD = math.hypot(hi[1], lo[1])
+    if D + Z * sD <= tol:
+        return Verdict(AGREES, f"spread {_f(D)} + 2 s = {_f(D + Z * sD)} <= tol = {_f(tol)} ({len(pts)} {what})")
+    if D - Z * sD > tol:
+        return Verdict(DISAGREES, f"spread {_f(D)} - 2 s = {_f(D - Z * sD)} > tol = {_f(tol)} ({len(pts)} {what})")
+    return Verdict(INCONCLUSIVE, f"spread {_f(D)}, 2 s = {_f(Z * sD)}: straddles tol = {_f(tol)} ({len(pts)} {what})")
+
+
+def worst(verdicts) -> Verdict:
+    """Several tests of one claim (a collapse at several abscissae): disagrees if any disagrees,
+    agrees if all agree, else inconclusive; the reason is the deciding test's."""
+    vs = list(verdicts)
+    if not vs:
+        return Verdict(INCONCLUSIVE, "nothing to test")
+    for v in vs:
+        if v.verdict == DISAGREES:
+            return v
+    for v in vs:
+        if v.verdict == INCONCLUSIVE:
+            return v
+    return Verdict(AGREES, vs[0].why if len(vs) == 1 else f"all {len(vs)} agree; e.g. {vs[-1].why}")
+
+
+def plateau(t, a, s, c: float, tol: float, min_ratio: float, t_from=0.0, t_to=math.inf) -> Verdict:
+    """The regime claim "a(t) = c" (a local exponent): an interval of times in [t_from, t_to]
+    spanning at least a factor min_ratio over which a(t) stays in the band c +- tol.
+    agrees: such an interval exists with every point's 2-sigma interval inside the band;
+    disagrees: no interval of that span has even its points' 2-sigma intervals touching the band;
+    inconclusive: otherwise (or no errors). The longest spans are reported."""
+    pts = [(ti, ai, si) for ti, ai, si in zip(t, a, s)
+           if math.isfinite(ti) and ti > 0 and t_from <= ti <= t_to and math.isfinite(ai)]
+    if len(pts) < 2:
+        return Verdict(INCONCLUSIVE, f"fewer than two values of the local exponent in [{_f(t_from)}, {_f(t_to)}]")
+    if not all(math.isfinite(p[2]) for p in pts):
+        return Verdict(INCONCLUSIVE, "no error estimate of the local exponent (one run)")
+
+    def longest(ok):
+        best, start = (1.0, None, None), None
+        for i, p in enumerate(pts):
+            if ok(p):
+                start = p[0] if start is None else start
+                ratio = p[0] / start
+                if ratio > best[0]:
+                    best = (ratio, start, p[0])
+            else:
+                start = None
+        return best
+
+    inside = longest(lambda p: abs(p[1] - c) + Z * p[2] <= tol)
+    touching = longest(lambda p: abs(p[1] - c) - Z * p[2] <= tol)
+    peak = max(pts, key=lambda p: -abs(p[1] - c))
+    span = (f"longest span inside the band {_f(c)} +- {_f(tol)}: a factor {_f(inside[0])}"
+            + (f" (t = {_f(inside[1])} to {_f(inside[2])})" if inside[1] is not None else "")
+            + f"; compatible with it: a factor {_f(touching[0])}"
+            + (f" (t = {_f(touching[1])} to {_f(touching[2])})" if touching[1] is not None else "")
+            + f"; closest value {_f(peak[1])} +- {_f(peak[2], 2)} at t = {_f(peak[0])}")
+    if inside[0] >= min_ratio:
+        return Verdict(AGREES, f"a plateau: {span} >= {_f(min_ratio)}")
+    if touching[0] < min_ratio:
+        return Verdict(DISAGREES, f"no plateau of a factor {_f(min_ratio)}: {span}")
+    return Verdict(INCONCLUSIVE, f"the errors cannot decide a plateau of a factor {_f(min_ratio)}: {span}")
+
+
+def order(pairs) -> Verdict:
+    """Ordering claims "a > b" given as (a, s_a, b, s_b, label) tuples: the difference a - b with
+    its combined error; agrees if every difference is > 2 s, disagrees if one is < -2 s,
+    otherwise (or without errors) inconclusive."""
+    if not pairs:
+        return Verdict(INCONCLUSIVE, "no pair to compare")
+    lines, worst_v = [], AGREES
+    for a, sa, b, sb, label in pairs:
+        if not (math.isfinite(a) and math.isfinite(b)):
+            lines.append(f"{label}: a value is missing")
+            worst_v = worst_v if worst_v == DISAGREES else INCONCLUSIVE
+            continue
+        d = a - b
+        s = math.hypot(sa, sb) if math.isfinite(sa) and math.isfinite(sb) else math.nan
+        if not math.isfinite(s):
+            lines.append(f"{label}: difference {_f(d)}, no error estimate")
+            worst_v = worst_v if worst_v == DISAGREES else INCONCLUSIVE
+        elif d > Z * s:
+            lines.append(f"{label}: ordered as claimed ({_f(d)} > 2 s = {_f(Z * s)})")
+        elif d < -Z * s:
+            lines.append(f"{label}: reversed ({_f(d)} < -2 s = {_f(-Z * s)})")
+            worst_v = DISAGREES
+        else:
+            lines.append(f"{label}: difference {_f(d)} within 2 s = {_f(Z * s)}")
+            worst_v = worst_v if worst_v == DISAGREES else INCONCLUSIVE
+    return Verdict(worst_v, "; ".join(lines))
