@@ -96,9 +96,11 @@ READINGS = """\
 - **L**: the paper's L is where C/C(0) falls to 0.25 ("decays from 1 to 0.25"); C/C(0) = 0.5 and
   the first zero are reported too (rows "reading: ...").
 - **The time origin**: t is counted from the end of the elastic stage (friction on at t = 0). The
-  paper does not say whether its t includes the elastic stage; counted from its start
-  (t' = t + initial.relax_time), alpha(t) and the fitted exponents change at early times. This
-  report does not yet compute the claims under that reading.
+  paper does not say whether its t includes the elastic stage. Counted from its start
+  (t' = t + initial.relax_time) the local exponent is alpha' = alpha t'/t (an exact transformation
+  of the measured alpha and its error): the regimes of alpha are also reported under that reading
+  (rows "reading: t from the start of the elastic stage"). The growth exponents under it would
+  need new fits and are not yet computed.
 - **The friction law**: the paper configs run the capped law (`friction.regularization = "cap"`,
   docs/friction.md); the paper's law exactly is `"none"`. Temperatures differ by ~2 % at
   mu = 0.2, dt = 5e-4 (an O(dt) effect). The claims under the paper's law need runs with
@@ -287,6 +289,42 @@ class SetReport:
                              extra=[self.n("crossover.t_alpha_max"), t0] if key == "alpha_early" else [t0]))
         out[0].window += f"; shown: the maximum of alpha, at t = {fmt(tam)}"
         out[1].window += "; shown: alpha at the end"
+        out += self._alpha_from_elastic_start(la)
+        return out
+
+    def _alpha_from_elastic_start(self, la):
+        """The regimes under the other reading of the time origin: t' = t + t_e, counted from the
+        start of the elastic stage (t_e = initial.relax_time). The measured local exponent
+        transforms exactly: alpha' = -dlnT/dln t' = alpha t'/t, and so does its error; t0' is
+        where alpha' falls through 1.25 after its maximum (the same rule as t0)."""
+        t_e = relax_time(self)
+        if la is None or not len(la) or not math.isfinite(t_e) or t_e <= 0:
+            return []
+        t = _column(la, "t")
+        a = [ai * (ti + t_e) / ti for ti, ai in zip(t, _column(la, "alpha"))]
+        s = [si * (ti + t_e) / ti for ti, si in zip(t, _column(la, "alpha_stderr"))]
+        tp = [ti + t_e for ti in t]
+        finite = [i for i, v in enumerate(a) if math.isfinite(v)]
+        t0p = math.nan
+        if finite:
+            imax = max(finite, key=lambda i: a[i])
+            for i in range(imax, len(a) - 1):
+                if a[i] >= 1.25 > a[i + 1]:
+                    t0p = tp[i] + (tp[i + 1] - tp[i]) * (a[i] - 1.25) / (a[i] - a[i + 1])
+                    break
+        out = []
+        for key, label, c, lo, hi in (
+                ("alpha_early@elastic", "early: alpha = 3/2 (reading: t from the start of the elastic stage)",
+                 1.5, 0.0, t0p if math.isfinite(t0p) else math.inf),
+                ("alpha_late@elastic", "late: alpha = 1 (reading: t from the start of the elastic stage)",
+                 1.0, t0p, math.inf)):
+            if key.startswith("alpha_late") and not math.isfinite(t0p):
+                v = not_resolved("t0' not reached (alpha' does not fall through 1.25 after its maximum)")
+            else:
+                v = V.plateau(tp, a, s, c, TOLERANCE["alpha"], PLATEAU_RATIO, lo, hi)
+            out.append(Claim(key, label, fmt(c), None,
+                             f"alpha' = alpha (t + {fmt(t_e)})/t against t' = t + {fmt(t_e)}; t0' = {fmt(t0p)}",
+                             v.verdict, v.why))
         return out
 
     def _growth_rules(self, field_, tag):
@@ -507,6 +545,15 @@ def t0_ordering(sets):
     v = V.order(pairs)
     return Claim("t0_order", "t0 larger for smaller sigma and mu", "ordering", None,
                  f"{len(pairs)} pairs", v.verdict, v.why)
+
+
+def relax_time(s):
+    """initial.relax_time of the set's first run (config.toml), NaN if unknown."""
+    run = s.red.first_run()
+    try:
+        return float(read_config(run / "config.toml")["initial"]["relax_time"]) if run else math.nan
+    except (DataError, KeyError, TypeError, ValueError):
+        return math.nan
 
 
 def friction_law(s):
