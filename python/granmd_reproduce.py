@@ -38,7 +38,7 @@ sys.path.insert(0, str(HERE))
 
 # Keys that may differ between the preset and an existing run directory without making it a
 # different run (the same keys granmd run --restart accepts, and those the ensemble ignores).
-IGNORED_KEYS = {"run.duration", "run.threads", "output.progress", "output.checkpoint_every"}
+IGNORED_KEYS = {"run.duration", "run.threads", "run.adapt_threads", "output.progress", "output.checkpoint_every"}
 
 
 class ReproduceError(RuntimeError):

@@ -99,8 +99,10 @@ TEST(RunCli, SameSeedSameBitsForOneAndTwoThreads) {
   const fs::path cfg = small_config(dir);
   // Large enough that the parallel loops really split (> 4096 particles).
   for (int t : {1, 2}) {
+    // adapt_threads = false: really 2 threads throughout, whatever the load of the test machine
     const auto r = granmd("run " + cfg.string() + " --set system.n_particles=9000 --threads " +
-                          std::to_string(t) + " --out " + (dir / std::to_string(t)).string());
+                          std::to_string(t) + " --set run.adapt_threads=false --out " +
+                          (dir / std::to_string(t)).string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   EXPECT_EQ(read_file(dir / "1" / "thermo.csv"), read_file(dir / "2" / "thermo.csv"));

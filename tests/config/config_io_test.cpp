@@ -52,6 +52,7 @@ file = "runs/a \"quoted\" path\\state\t1.h5"
 [run]
 duration = 300.0
 threads = 4
+adapt_threads = false
 
 [output]
 thermo_every = 0.25
@@ -155,7 +156,7 @@ TEST(ConfigIo, FullFileIsReadIntoEveryField) {
 TEST(ConfigIo, EveryKeyDiffersFromDefault) {
   const auto full = key_values(to_toml(parse_config(kFullFile, "full.toml")));
   const auto defaults = key_values(to_toml(default_config()));
-  EXPECT_EQ(defaults.size(), 35u);  // every key but the unset one of number_density/box_length
+  EXPECT_EQ(defaults.size(), 36u);  // every key but the unset one of number_density/box_length
   for (const auto& [key, value] : defaults) {
     EXPECT_NE(full.count(key) ? full.at(key) : "(unset)", value) << key;
   }

@@ -182,8 +182,9 @@ std::vector<std::pair<std::string, std::string>> toml_keys(const std::string& to
   return out;
 }
 
-const std::set<std::string> kIgnoredKeys = {"initial.seed", "run.threads", "output.progress",
-                                            "output.checkpoint_every", "output.trajectory_times"};
+const std::set<std::string> kIgnoredKeys = {"initial.seed", "run.threads", "run.adapt_threads",
+                                            "output.progress", "output.checkpoint_every",
+                                            "output.trajectory_times"};
 
 void check_same_configuration(const std::vector<RunInput>& runs) {
   const auto ref = toml_keys(runs[0].config_toml);
@@ -207,7 +208,7 @@ void check_same_configuration(const std::vector<RunInput>& runs) {
       if (va != vb)
         throw InputError(fmt::format(
             "mixed configurations: {} = {} in {} but {} in {}; an ensemble needs runs of one "
-            "configuration (only initial.seed, run.threads and output.progress, "
+            "configuration (only initial.seed, run.threads, run.adapt_threads and output.progress, "
             "output.checkpoint_every, output.trajectory_times may differ)",
             key, va, (runs[0].dir / "config.toml").string(), vb,
             (runs[k].dir / "config.toml").string()));

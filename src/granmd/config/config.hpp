@@ -91,6 +91,9 @@ struct InitialConfig {
 struct RunConfig {
   double duration = 500.0;  // time after t = 0 to simulate, > 0
   int threads = 0;          // OpenMP threads; 0 = OMP_NUM_THREADS or all cores
+  // Run on one thread while that is faster (other processes on the cores); same bits either way
+  // (run/thread_governor.hpp). false: always `threads`, e.g. for benchmarks.
+  bool adapt_threads = true;
 
   bool operator==(const RunConfig&) const = default;
 };

@@ -47,6 +47,7 @@ void for_each_key(C& c, Visit&& visit) {
 
   visit("run", "duration", c.run.duration);
   visit("run", "threads", c.run.threads);
+  visit("run", "adapt_threads", c.run.adapt_threads);
 
   visit("output", "thermo_every", c.output.thermo_every);
   visit("output", "trajectory_times", c.output.trajectory_times);

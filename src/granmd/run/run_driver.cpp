@@ -61,6 +61,7 @@ const std::vector<std::string> kPairTotalKeys = {"pair_potential_energy", "pair_
 Config comparable(Config c) {
   c.run.duration = 0.0;
   c.run.threads = 0;
+  c.run.adapt_threads = true;
   c.output.progress = "auto";
   c.output.checkpoint_every = 0.0;
   return c;
@@ -147,8 +148,8 @@ class RunDriver {
     if (!(comparable(saved) == comparable(config_))) {
       throw InputError(fmt::format(
           "--restart {}: the configuration differs from the checkpoint's in a key other than "
-          "run.duration, run.threads, output.progress, output.checkpoint_every; start a new run "
-          "instead", dir_.string()));
+          "run.duration, run.threads, run.adapt_threads, output.progress, output.checkpoint_every; "
+          "start a new run instead", dir_.string()));
     }
     if (steps_of(config_.run.duration, config_.integrator.dt) < ckpt.state.step) {
       throw InputError(fmt::format("run.duration = {} is before the checkpoint's time {}",
@@ -295,14 +296,16 @@ class RunDriver {
     max_threads_ = omp_get_max_threads();
     // Below kParallelMin particles the engine runs on one thread whatever the setting: nothing
     // to govern.
-    ThreadGovernor governor(sim_->state().size() > kParallelMin ? max_threads_ : 1);
+    const bool govern = config_.run.adapt_threads && max_threads_ > 1 &&
+                        sim_->state().size() > kParallelMin;
+    ThreadGovernor governor(govern ? max_threads_ : 1);
     const double particles = static_cast<double>(sim_->state().size());
     while (sim_->state().step < last_step_) {
       const std::int64_t step = sim_->state().step;
       sim_->set_friction(step >= 0);  // friction acts from t > 0 on
       std::int64_t until = next_event(step);
       if (governor.short_chunk()) until = std::min(until, step + ThreadGovernor::kProbeSteps);
-      omp_set_num_threads(governor.threads());  // any count gives the same bits
+      if (govern) omp_set_num_threads(governor.threads());  // any count gives the same bits
       const auto chunk_start = std::chrono::steady_clock::now();
       sim_->advance(until - step);
       governor.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - chunk_start).count(),
