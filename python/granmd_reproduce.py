@@ -320,6 +320,20 @@ class Reproduce:
             for r, kind, why in todo:
                 self.log(f"[{kind}] {r.label}: {why}: " + " ".join(r.command(self.granmd, kind, a.threads)))
             return 0
+        if a.finished_only:
+            # A partial report while the other runs go on (elsewhere): only the finished runs,
+            # sets without one left out. The runs in progress are not touched, nor locked.
+            pending = {r.label for r, _, _ in todo}
+            runs = [r for r in runs if r.label not in pending]
+            kept = [s for s in p.sets if any(r.set == s["name"] for r in runs)]
+            if not kept:
+                raise ReproduceError("--finished-only: no run of the preset has finished yet")
+            if p.primary not in [s["name"] for s in kept]:
+                raise ReproduceError(f"--finished-only: no run of the primary set {p.primary} has finished yet")
+            self.log(f"--finished-only: {len(runs)} finished run(s) of {len(runs) + len(todo)}; "
+                     f"{len(todo)} left out: " + ", ".join(sorted(pending)))
+            p.sets = kept
+            todo = []
         failed = self.run_all(todo)
         if failed:
             for r, rc in failed:
@@ -340,7 +354,7 @@ class Reproduce:
                         return 1
                 else:
                     self.log(f"[skip]    analysis of {r.label}: summary.json is up to date")
-            ens = self.base / s["name"] / "ensemble"
+            ens = self.base / s["name"] / ("ensemble-partial" if a.finished_only else "ensemble")
             self.log(f"[analyze] ensemble {s['name']} ({len(set_runs)} run(s)) -> {ens}")
             cmd = [self.granmd, "analyze"] + [str(r.dir) for r in set_runs] + ["--out", str(ens)]
             rc = self.run_cmd(cmd, self.base / "logs" / f"{s['name']}-ensemble.log", echo=True)
@@ -350,11 +364,12 @@ class Reproduce:
             ensembles[s["name"]] = ens
         # 3. figures and report
         order = [p.primary] + [s["name"] for s in p.sets if s["name"] != p.primary]
-        out = self.base / "report"
+        out = self.base / ("report-partial" if a.finished_only else "report")
         argv = [str(ensembles[n]) for n in order] + ["--out", str(out), "--preset", p.name,
                                                      "--corner", str(p.corner),
                                                      "--velocity-corner", str(p.velocity_corner),
-                                                     "--title", f"granmd reproduction report: preset {p.name}"]
+                                                     "--title", f"granmd reproduction report: preset {p.name}"
+                                                     + (f" (partial: the {len(runs)} finished runs)" if a.finished_only else "")]
         if p.times:
             argv += ["--times", ",".join(f"{t:g}" for t in p.times)]
         if a.no_figures:
@@ -443,6 +458,9 @@ def main(argv=None):
     ap.add_argument("--no-figures", action="store_true", help="report only, no figures")
     ap.add_argument("--reanalyze", action="store_true", help="run granmd analyze on every run again")
     ap.add_argument("--dry-run", action="store_true", help="say what would be run, run nothing")
+    ap.add_argument("--finished-only", action="store_true",
+                    help="run nothing: analyse, plot and report the finished runs only (a partial "
+                         "report into RUNS_DIR/<preset>/report-partial while the others run)")
     args = ap.parse_args(argv)
     try:
         for o in args.set:
