@@ -132,6 +132,30 @@ TEST_F(AnalyzeCli, PostHocFramesEqualTheInSituFramesExactly) {
   EXPECT_TRUE(fs::exists(posthoc / "curves" / "velocity_000000020000.csv"));  // t = 10
 }
 
+TEST_F(AnalyzeCli, PostHocWithAnotherCoarseGraining) {
+  // The frame-analysis keys may change only when the frames are analysed again, post hoc.
+  const Result refused = run("analyze " + quoted(run_dir()) + " --set analysis.cell_side=14.25");
+  EXPECT_EQ(refused.rc, 2) << refused.output;
+  EXPECT_NE(refused.output.find("analysis.cell_side"), std::string::npos) << refused.output;
+  const fs::path out = root() / "coarser";
+  fs::remove_all(out);
+  const Result r = run("analyze --from-trajectory " + quoted(run_dir()) + " --out " + quoted(out) +
+                       " --set analysis.cell_side=14.25");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  const auto coarse = analysis::list_frame_files(out / "analysis");
+  ASSERT_EQ(coarse.size(), 4u);
+  const fs::path fine = run_dir() / "analysis" / coarse.back().filename();
+  // twice the box side: about half the lattice sites per side, so about half the shells of C(r)
+  const auto n_fine = analysis::read_hdf5(fine).column("psi/correlation", "r").size();
+  const auto n_coarse = analysis::read_hdf5(coarse.back()).column("psi/correlation", "r").size();
+  EXPECT_LT(n_coarse, n_fine * 3 / 4) << n_coarse << " shells vs " << n_fine;
+  EXPECT_GT(n_coarse, n_fine / 4) << n_coarse << " shells vs " << n_fine;
+  // and the reduction says which lattice it used
+  std::ifstream in(out / "summary.json");
+  const std::string summary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(summary.find("\"cell_side\": 14."), std::string::npos) << summary.substr(0, 600);
+}
+
 TEST_F(AnalyzeCli, ReducesTheRunItself) {
   // the run already reduced itself at its end; analyze redoes it from the frame files
   ASSERT_TRUE(fs::exists(run_dir() / "summary.json"));

@@ -203,13 +203,14 @@ std::vector<fs::path> list_frame_files(const fs::path& dir) {
   return out;
 }
 
-std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path& frames_dir) {
+std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path& frames_dir,
+                                         const std::vector<std::string>& overrides) {
   const fs::path config_file = run_dir / "config.toml";
   if (!fs::exists(config_file))
     throw InputError(fmt::format("{}: not found; the post-hoc analysis needs the run's "
                                  "configuration (is {} a granmd run directory?)",
                                  config_file.string(), run_dir.string()));
-  const Config config = load_config(config_file);
+  const Config config = load_config(config_file, overrides);
   const fs::path traj = run_dir / "trajectory.h5";
   if (!fs::exists(traj)) {
     if (fs::exists(partial_path(traj)))

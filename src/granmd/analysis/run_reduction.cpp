@@ -43,22 +43,29 @@ struct RunInput {
 
 const char* const kReductionKeys[] = {"haff_start", "haff_end", "growth_start", "growth_end",
                                       "porod_kl_min", "porod_kmax_fraction"};
+// Keys of the frame analysis itself: they can change only when the frames are analysed again,
+// post hoc from the trajectory (the coarse-graining side, for one: is L set by the lattice?).
+const char* const kFrameKeys[] = {"cell_side", "lattice", "cluster_cut"};
 
-void check_overrides(const ReductionOptions& options) {
+void check_overrides(const ReductionOptions& options, bool posthoc = false) {
   for (const std::string& o : options.overrides) {
     const std::string key = o.substr(0, o.find('='));
-    bool ok = o.find('=') != std::string::npos && key.rfind("analysis.", 0) == 0;
-    if (ok) {
-      ok = false;
+    bool ok = false;
+    if (o.find('=') != std::string::npos && key.rfind("analysis.", 0) == 0) {
       for (const char* k : kReductionKeys)
         if (key == std::string("analysis.") + k) ok = true;
+      for (const char* k : kFrameKeys)
+        if (posthoc && key == std::string("analysis.") + k) ok = true;
     }
     if (!ok) {
       std::string list;
       for (const char* k : kReductionKeys) list += (list.empty() ? "analysis." : ", analysis.") + std::string(k);
+      std::string frame_list;
+      for (const char* k : kFrameKeys) frame_list += (frame_list.empty() ? "analysis." : ", analysis.") + std::string(k);
       throw InputError(fmt::format("granmd analyze --set {}: only the reduction keys can be "
-                                   "changed after a run ({}); expected section.key=value",
-                                   o, list));
+                                   "changed after a run ({}), and with --from-trajectory also {}; "
+                                   "expected section.key=value",
+                                   o, list, frame_list));
     }
   }
 }
@@ -1429,10 +1436,10 @@ RunReduction reduce_run_directory(const fs::path& run_dir, const ReductionOption
 RunReduction reduce_run_from_trajectory(const fs::path& run_dir, const fs::path& out_dir,
                                         const ReductionOptions& options) {
   const auto started = Clock::now();
-  check_overrides(options);
+  check_overrides(options, /*posthoc=*/true);
   require_run_dir(run_dir);
   const fs::path frames_dir = out_dir / "analysis";
-  analyse_trajectory(run_dir, frames_dir);
+  analyse_trajectory(run_dir, frames_dir, options.overrides);
   std::vector<RunInput> runs;
   runs.push_back(load_run(run_dir, frames_dir, false, options));
   runs.back().frames_from_trajectory = true;

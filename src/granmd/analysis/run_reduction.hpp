@@ -57,10 +57,12 @@ FrameFile read_frame_file(const std::filesystem::path& file);
 std::vector<std::filesystem::path> list_frame_files(const std::filesystem::path& dir);
 
 // Post hoc: analyses every frame of <run_dir>/trajectory.h5 (t >= 0) with the FrameAnalysis of
-// the run's config.toml and writes <frames_dir>/frame_<step>.h5 (stale frame files there are
-// removed first). Returns the files written.
+// the run's config.toml (with `overrides`, "analysis.key=value") and writes
+// <frames_dir>/frame_<step>.h5 (stale frame files there are removed first). Returns the files
+// written.
 std::vector<std::filesystem::path> analyse_trajectory(const std::filesystem::path& run_dir,
-                                                      const std::filesystem::path& frames_dir);
+                                                      const std::filesystem::path& frames_dir,
+                                                      const std::vector<std::string>& overrides = {});
 
 struct ReductionOptions {
   // "analysis.key=value" overrides of the reduction keys (haff_start, haff_end, growth_start,

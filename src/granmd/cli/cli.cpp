@@ -126,7 +126,8 @@ int cli_main(int argc, char** argv) {
                         "files) into RUN/analysis_posthoc (or --out)");
   analyze_cmd->add_option("--set", reduction.overrides,
                           "change a fit window, e.g. analysis.growth_start=100 (only analysis.haff_*, "
-                          "analysis.growth_*, analysis.porod_*)");
+                          "analysis.growth_*, analysis.porod_*; with --from-trajectory also "
+                          "analysis.cell_side, analysis.lattice, analysis.cluster_cut)");
 
   // plot and reproduce are Python (matplotlib) programs in python/: forwarded with their arguments.
   CLI::App* plot_cmd = app.add_subcommand(
