@@ -86,6 +86,39 @@ bool same_directory(const std::filesystem::path& a, const std::filesystem::path&
          std::filesystem::equivalent(a, b, ec);
 }
 
+// `granmd analyze`: one run reduced into itself, one run post hoc (--from-trajectory), or an
+// ensemble into --out. The output directory is locked (one writer: a run still running there,
+// or a second analyze, is refused instead of mixing files), and a run's own reduction belongs to
+// that run: --out may name a run directory only when it is the run being reduced into itself.
+analysis::RunReduction analyze(const std::vector<std::string>& runs, const std::string& out,
+                               bool from_trajectory, const analysis::ReductionOptions& options) {
+  namespace fs = std::filesystem;
+  const bool into_itself = runs.size() == 1 && out.empty() && !from_trajectory;
+  if (!out.empty() && is_run_directory(out) &&
+      !(runs.size() == 1 && !from_trajectory && same_directory(out, runs[0])))
+    throw InputError(fmt::format("granmd analyze --out {}: that is the directory of another run, "
+                                 "whose own reduction would be overwritten; choose a new directory",
+                                 out));
+  fs::path out_dir;
+  if (from_trajectory) {
+    if (runs.size() != 1) throw InputError("granmd analyze --from-trajectory: give one run directory");
+    out_dir = out.empty() ? fs::path(runs[0]) / "analysis_posthoc" : fs::path(out);
+  } else if (into_itself) {
+    out_dir = runs[0];
+  } else {
+    if (out.empty()) throw InputError("granmd analyze: several runs form an ensemble; give --out DIR");
+    out_dir = out;
+  }
+  DirectoryLock lock;
+  if (std::all_of(runs.begin(), runs.end(), [](const std::string& d) { return fs::is_directory(d); })) {
+    lock = DirectoryLock(out_dir, "granmd analyze: output");  // else the reduction names the missing run
+    for (const char* sub : {"", "curves"}) remove_stale_temporaries(out_dir / sub);
+  }
+  if (from_trajectory) return analysis::reduce_run_from_trajectory(runs[0], out_dir, options);
+  if (into_itself) return analysis::reduce_run_directory(runs[0], options);
+  return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir, options);
+}
+
 // Exit codes (README.md, "Exit codes"): one table, used by every subcommand.
 constexpr int kExitIoFailure = 1;   // a file could not be written or read by the system
 constexpr int kExitBadInput = 2;    // the command line, a config key, an input file
@@ -178,53 +211,7 @@ int cli_main(int argc, char** argv) {
       const char* script = *plot_cmd ? "granmd_plot.py" : "granmd_reproduce.py";
       return run_python(script, (*plot_cmd ? plot_cmd : reproduce_cmd)->remaining(), argv[0]);
     } else if (*analyze_cmd) {
-      analysis::RunReduction r;
-      // The outputs of a run's own reduction belong to that run: --out may name a run directory
-      // only when it is the run being analysed (one run, reduced into itself).
-      if (!analyze_out.empty() && is_run_directory(analyze_out)) {
-        const bool is_the_run = analyze_dirs.size() == 1 && !from_trajectory &&
-                                same_directory(analyze_out, analyze_dirs[0]);
-        if (!is_the_run)
-          throw InputError(fmt::format(
-              "granmd analyze --out {}: that is the directory of another run, whose own "
-              "reduction would be overwritten; choose a new directory",
-              analyze_out));
-      }
-      // One writer per output directory: a run still running there, or a second analyze, is
-      // refused instead of mixing files.
-      std::filesystem::path out_dir;
-      if (from_trajectory) {
-        if (analyze_dirs.size() != 1) {
-          throw InputError("granmd analyze --from-trajectory: give one run directory");
-        }
-        out_dir = analyze_out.empty() ? std::filesystem::path(analyze_dirs[0]) / "analysis_posthoc"
-                                      : std::filesystem::path(analyze_out);
-      } else if (analyze_dirs.size() == 1 && analyze_out.empty()) {
-        out_dir = analyze_dirs[0];
-      } else {
-        if (analyze_out.empty()) {
-          throw InputError("granmd analyze: several runs form an ensemble; give --out DIR");
-        }
-        out_dir = analyze_out;
-      }
-      DirectoryLock lock;
-      const bool inputs_exist = std::all_of(analyze_dirs.begin(), analyze_dirs.end(),
-                                            [](const std::string& d) {
-                                              return std::filesystem::is_directory(d);
-                                            });
-      if (inputs_exist) {  // else the reduction names the missing run
-        lock = DirectoryLock(out_dir, "granmd analyze: output");
-        for (const char* sub : {"", "curves"}) remove_stale_temporaries(out_dir / sub);
-      }
-      if (from_trajectory) {
-        r = analysis::reduce_run_from_trajectory(analyze_dirs[0], out_dir, reduction);
-      } else if (analyze_dirs.size() == 1 && analyze_out.empty()) {
-        r = analysis::reduce_run_directory(analyze_dirs[0], reduction);
-      } else {
-        std::vector<std::filesystem::path> dirs(analyze_dirs.begin(), analyze_dirs.end());
-        r = analysis::reduce_ensemble(dirs, analyze_out, reduction);
-      }
-      print_reduction(r);
+      print_reduction(analyze(analyze_dirs, analyze_out, from_trajectory, reduction));
     }
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "granmd: %s\n", e.what());
