@@ -320,6 +320,8 @@ class Reproduce:
             for r, kind, why in todo:
                 self.log(f"[{kind}] {r.label}: {why}: " + " ".join(r.command(self.granmd, kind, a.threads)))
             return 0
+        if a.finished_only and not todo:
+            a.finished_only = False  # every run is finished: the full report, nothing partial
         if a.finished_only:
             # A partial report while the other runs go on (elsewhere): only the finished runs,
             # sets without one left out. The runs in progress are not touched, nor locked.
