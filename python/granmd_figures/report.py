@@ -87,7 +87,8 @@ VERDICT_RULES = f"""\
   |x - 3| - 2 s > tol, disagrees if |x - 3| + 2 s <= tol.
 - t0 larger for smaller sigma and mu: every pair of sets that differ in sigma only or mu only;
   agrees if every difference exceeds 2 combined standard errors, disagrees if one is reversed by
-  more than 2, otherwise (or without errors) inconclusive.
+  more than 2, otherwise (or without errors) inconclusive. A t0 not reached by the end of a run
+  is a lower bound (t0 > t_end): it can decide one side only.
 - Haff's law in the HCS (not a claim of the paper): agrees if the fit converged and the rms
   residual of ln T in its window is below {HAFF_MAX_RMS}, else disagrees.
 """
@@ -236,6 +237,14 @@ class SetReport:
 
     def t0(self) -> Number:
         return self.n("crossover.t0", "crossover.t0_stderr")
+
+    def t0_or_bound(self):
+        """(t0, False), or (the run's end, True) when alpha has not fallen back through 1.25
+        by the end of the run: then t0 is only known to be later than that."""
+        t0 = self.t0()
+        if math.isfinite(t0.value) or self.g("crossover.found"):
+            return t0, False
+        return Number(num(self.g("system.duration")), 0.0, "summary.json: system.duration"), True
 
     # -- the claims
     def _claims(self):
@@ -536,9 +545,10 @@ def t0_ordering(sets):
                 continue
             # `lo` has the smaller sigma (or mu): it should have the larger t0
             lo, hi = (a, b) if (sa < sb if same_m else ma < mb) else (b, a)
-            x, y = lo.t0(), hi.t0()
-            pairs.append((x.value, x.stderr, y.value, y.stderr,
-                          f"t0({lo.red.short_label}) = {fmt_number(x)} vs t0({hi.red.short_label}) = {fmt_number(y)}"))
+            (x, xb), (y, yb) = lo.t0_or_bound(), hi.t0_or_bound()
+            show = lambda n, bound: f"> {fmt(n.value)} (not reached)" if bound else fmt_number(n)  # noqa: E731
+            pairs.append((x.value, x.stderr, xb, y.value, y.stderr, yb,
+                          f"t0({lo.red.short_label}) = {show(x, xb)} vs t0({hi.red.short_label}) = {show(y, yb)}"))
     if not pairs:
         return Claim("t0_order", "t0 larger for smaller sigma and mu", "ordering", None,
                      "needs two sets that differ in sigma or mu only", INCONCLUSIVE, "only one set")

@@ -138,28 +138,50 @@ def plateau(t, a, s, c: float, tol: float, min_ratio: float, t_from=0.0, t_to=ma
 
 
 def order(pairs) -> Verdict:
-    """Ordering claims "a > b" given as (a, s_a, b, s_b, label) tuples: the difference a - b with
-    its combined error; agrees if every difference is > 2 s, disagrees if one is < -2 s,
-    otherwise (or without errors) inconclusive."""
+    """Ordering claims "a > b" given as (a, s_a, b, s_b, label) tuples, or (a, s_a, a_is_bound,
+    b, s_b, b_is_bound, label) where a bound means "the value is above this" (a crossover not
+    reached by the end of the run): the difference a - b with its combined error; agrees if every
+    difference is > 2 s, disagrees if one is < -2 s, otherwise (or without errors) inconclusive.
+    With a bound only one side can be decided: a > A > b + 2 s_b agrees, a < B - 2 s_a < b
+    disagrees."""
     if not pairs:
         return Verdict(INCONCLUSIVE, "no pair to compare")
     lines, worst_v = [], AGREES
-    for a, sa, b, sb, label in pairs:
+
+    def undecided(text):
+        nonlocal worst_v
+        lines.append(text)
+        worst_v = worst_v if worst_v == DISAGREES else INCONCLUSIVE
+
+    for p in pairs:
+        a, sa, a_lb, b, sb, b_lb, label = p if len(p) == 7 else (p[0], p[1], False, p[2], p[3], False, p[4])
         if not (math.isfinite(a) and math.isfinite(b)):
-            lines.append(f"{label}: a value is missing")
-            worst_v = worst_v if worst_v == DISAGREES else INCONCLUSIVE
+            undecided(f"{label}: a value is missing")
+            continue
+        if a_lb and b_lb:
+            undecided(f"{label}: both only bounded from below")
+            continue
+        if a_lb or b_lb:
+            known_s = sb if a_lb else sa
+            if not math.isfinite(known_s):
+                undecided(f"{label}: one value bounded from below, the other without an error estimate")
+            elif a_lb and a - b > Z * known_s:
+                lines.append(f"{label}: ordered as claimed (bound {_f(a)} > {_f(b)} + 2 s)")
+            elif b_lb and b - a > Z * known_s:
+                lines.append(f"{label}: reversed ({_f(a)} + 2 s < bound {_f(b)})")
+                worst_v = DISAGREES
+            else:
+                undecided(f"{label}: the bound does not decide")
             continue
         d = a - b
         s = math.hypot(sa, sb) if math.isfinite(sa) and math.isfinite(sb) else math.nan
         if not math.isfinite(s):
-            lines.append(f"{label}: difference {_f(d)}, no error estimate")
-            worst_v = worst_v if worst_v == DISAGREES else INCONCLUSIVE
+            undecided(f"{label}: difference {_f(d)}, no error estimate")
         elif d > Z * s:
             lines.append(f"{label}: ordered as claimed ({_f(d)} > 2 s = {_f(Z * s)})")
         elif d < -Z * s:
             lines.append(f"{label}: reversed ({_f(d)} < -2 s = {_f(-Z * s)})")
             worst_v = DISAGREES
         else:
-            lines.append(f"{label}: difference {_f(d)} within 2 s = {_f(Z * s)}")
-            worst_v = worst_v if worst_v == DISAGREES else INCONCLUSIVE
+            undecided(f"{label}: difference {_f(d)} within 2 s = {_f(Z * s)}")
     return Verdict(worst_v, "; ".join(lines))

@@ -260,6 +260,23 @@ def check_cross_set():
         got = R.t0_ordering(sets(t0s, err)).verdict
         if got != want:
             failures.append(f"t0 ordering {t0s} +- {err}: should {want}, got {got}")
+    # a t0 not reached by the end of a run (t_end = 530) is a lower bound
+    for found_lo, t0s, want in ((False, (170, 60, 430), V.AGREES), ):
+        ss = sets(t0s, 3.0)
+        ss[2].s["crossover"].update(found=False, t0=math.nan)   # (0.20, 0.10): t0 > 530 > 170 + 2 s
+        ss[2].claims = ss[2]._claims()
+        got = R.t0_ordering(ss).verdict
+        if got != want:
+            failures.append(f"t0 ordering with a lower bound: should {want}, got {got}")
+    ss = sets((600, 60, 430), 3.0)
+    ss[2].s["crossover"].update(found=False, t0=math.nan)        # t0(0.20, 0.10) > 530 but t0(0.30, 0.10) = 600
+    if R.t0_ordering(ss).verdict != V.INCONCLUSIVE:
+        failures.append("a lower bound below the other value must not decide")
+    ss = sets((170, 60, 430), 3.0)
+    ss[0].s["crossover"].update(found=False, t0=math.nan)        # t0(0.30, 0.10) > 530 > t0(0.20, 0.10)?
+    ss[2].s["crossover"].update(t0=300.0)                        # (0.20, 0.10) at 300 < 530: reversed
+    if R.t0_ordering(ss).verdict != V.DISAGREES:
+        failures.append("t0(0.20, 0.10) = 300 below the bound 530 of t0(0.30, 0.10) must disagree")
     for shift, err_scale, want in ((0.0, 1.0, V.AGREES), (0.3, 1.0, V.DISAGREES), (0.05, 20.0, V.INCONCLUSIVE)):
         c = R.temperature_collapse(sets((170, 60, 430), collapse_shift=shift, err_scale=err_scale))
         if c.verdict != want:
