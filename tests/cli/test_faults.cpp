@@ -13,6 +13,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <functional>
 #include <map>
 #include <thread>
 
@@ -292,6 +294,69 @@ TEST_F(Faults, StaleTemporariesOfAKilledWriterAreRemoved) {
   s = granmd("run --restart " + q(run));
   ASSERT_EQ(s.code, 0) << s.output;
   EXPECT_TRUE(temporaries(run).empty());
+}
+
+// Edited or damaged checkpoints: refused with the file and the dataset named (exit 2), never a
+// crash or a silent garbage row; the directory stays restartable once the file is good again.
+TEST_F(Faults, EditedOrCorruptedCheckpointsAreRefusedNamingTheDataset) {
+  const fs::path ref = straight(1.0);
+  const fs::path run = dir_ / "edited";
+  Status s = granmd_env("GRANMD_FAULT_AT_STEP=1200",
+                        fmt::format("run {} --out {}", q(config()), q(run)));
+  ASSERT_EQ(s.signal, SIGKILL) << s.output;
+  const fs::path ckpt = run / "checkpoint.h5", good = dir_ / "good.h5";
+  fs::copy_file(ckpt, good);
+  auto edit = [&](const std::function<void(hid_t)>& change) {
+    fs::copy_file(good, ckpt, fs::copy_options::overwrite_existing);
+    const hid_t f = H5Fopen(ckpt.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    change(f);
+    H5Fclose(f);
+  };
+  const std::vector<std::pair<std::string, std::function<void(hid_t)>>> cases = {
+      {"scalars/pair_virial", [](hid_t f) { H5Ldelete(f, "scalars/pair_virial", H5P_DEFAULT); }},
+      {"state/x", [](hid_t f) {  // a NaN position (it used to index the cell list out of range)
+         const hid_t d = H5Dopen2(f, "state/x", H5P_DEFAULT);
+         const hid_t space = H5Dget_space(d);
+         const hsize_t one = 1, at = 7;
+         H5Sselect_elements(space, H5S_SELECT_SET, 1, &at);
+         const hid_t mem = H5Screate_simple(1, &one, nullptr);
+         const double nan = std::nan("");
+         H5Dwrite(d, H5T_NATIVE_DOUBLE, mem, space, H5P_DEFAULT, &nan);
+         H5Sclose(mem);
+         H5Sclose(space);
+         H5Dclose(d);
+       }},
+      {"arrays/thermo_time", [](hid_t f) {  // a short thermo column (it used to be read past its end)
+         H5Ldelete(f, "arrays/thermo_time", H5P_DEFAULT);
+         const hsize_t n = 3;
+         const double t[3] = {0, 1, 2};
+         const hid_t space = H5Screate_simple(1, &n, nullptr);
+         const hid_t d = H5Dcreate2(f, "arrays/thermo_time", H5T_IEEE_F64LE, space, H5P_DEFAULT,
+                                    H5P_DEFAULT, H5P_DEFAULT);
+         H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, t);
+         H5Dclose(d);
+         H5Sclose(space);
+       }},
+  };
+  for (const auto& [dataset, change] : cases) {
+    edit(change);
+    s = granmd("run --restart " + q(run));
+    EXPECT_EQ(s.code, 2) << dataset << "\n" << s.output;
+    EXPECT_NE(s.output.find(ckpt.string()), std::string::npos) << s.output;
+    EXPECT_NE(s.output.find(dataset), std::string::npos) << s.output;
+  }
+  // A truncated file (a disk that lost its tail).
+  fs::copy_file(good, ckpt, fs::copy_options::overwrite_existing);
+  fs::resize_file(ckpt, fs::file_size(ckpt) / 2);
+  s = granmd("run --restart " + q(run));
+  EXPECT_EQ(s.code, 2) << s.output;
+  EXPECT_NE(s.output.find(ckpt.string()), std::string::npos) << s.output;
+  // The good checkpoint back: the run continues to the same bits.
+  fs::copy_file(good, ckpt, fs::copy_options::overwrite_existing);
+  s = granmd("run --restart " + q(run));
+  ASSERT_EQ(s.code, 0) << s.output;
+  expect_same_run(ref, run);
 }
 
 // ---- one process per directory ------------------------------------------------------------------

@@ -156,18 +156,11 @@ class RunDriver {
                                    config_.run.duration, ckpt.state.time));
     }
     apply_threads();
-    restore_thermo(ckpt.extra, ckpt_path);
+    restore_thermo(ckpt.extra);
     write_text_atomically(dir_ / "config.toml", to_toml(config_));
     make_observers(/*restarting=*/true, ckpt.state.step);
-    auto scalar = [&](const std::string& key) {
-      const auto it = ckpt.extra.scalars.find(key);
-      if (it == ckpt.extra.scalars.end() || !std::isfinite(it->second))
-        throw InputError(fmt::format("{}: dataset 'scalars/{}' is {}; a finite value is expected "
-                                     "(a granmd checkpoint)", ckpt_path.string(), key,
-                                     it == ckpt.extra.scalars.end() ? "missing"
-                                                                    : fmt::format("{}", it->second)));
-      return it->second;
-    };
+    // check_checkpoint_for_run has made sure these are present and finite.
+    const auto scalar = [&](const char* key) { return ckpt.extra.scalars.at(key); };
     PairTotals totals;
     totals.potential_energy = scalar("pair_potential_energy");
     totals.dissipated_power = scalar("pair_dissipated_power");
@@ -429,21 +422,10 @@ class RunDriver {
     write_checkpoint(dir_ / "checkpoint.h5", sim_->state(), extra);
   }
 
-  void restore_thermo(const CheckpointExtra& extra, const fs::path& file) {
+  // The thermo rows so far (check_checkpoint_for_run has checked the columns: present, one length).
+  void restore_thermo(const CheckpointExtra& extra) {
     const auto& names = thermo_columns();
-    std::size_t rows = 0;
-    for (std::size_t k = 0; k < names.size(); ++k) {
-      const auto it = extra.arrays.find("thermo_" + names[k]);
-      if (it == extra.arrays.end())
-        throw InputError(fmt::format("{}: missing dataset 'arrays/thermo_{}' (a granmd checkpoint "
-                                     "is expected)", file.string(), names[k]));
-      if (k == 0) rows = it->second.size();
-      if (it->second.size() != rows)
-        throw InputError(fmt::format("{}: dataset 'arrays/thermo_{}' has {} rows but "
-                                     "'arrays/thermo_{}' has {}; the thermo columns must be of one "
-                                     "length", file.string(), names[k], it->second.size(),
-                                     names[0], rows));
-    }
+    const std::size_t rows = extra.arrays.at("thermo_" + names[0]).size();
     thermo_rows_.assign(rows, std::vector<double>(names.size()));
     for (std::size_t k = 0; k < names.size(); ++k) {
       const auto& column = extra.arrays.at("thermo_" + names[k]);
