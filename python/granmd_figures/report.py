@@ -35,6 +35,7 @@ TOLERANCE = {
     "ln_vortex": 0.40,   # vortex density x L_u^2 constant: within a factor 1.5
 }
 PLATEAU_RATIO = 2.5      # a regime of alpha spans at least this factor in t (the paper's late window: 2.8)
+SONINE_RATIO = 2.0       # the HCS kurtosis at kinetic theory's value over a factor 2 in t (the HCS is short)
 MIN_GROWTH_POINTS, MIN_GROWTH_RATIO = 6, 2.5     # growth window: >= 6 times, t_end / t_start >= 2.5
 MIN_L_BOXES = 2.0        # every fitted L at least 2 coarse-graining boxes
 MIN_L_RANGE = 1.3        # L_end / L_start over the fit window (1/3 over a factor 2.5 in t: 1.36)
@@ -82,7 +83,9 @@ VERDICT_RULES = f"""\
 - Velocity distributions: MB early = the kurtosis of the components at the first distribution time
   before t0 against 3, read by eye (tol {TOLERANCE['kurtosis']}) and exactly (tol {TOLERANCE['kurtosis_exact']}); the kinetic
   theory of inelastic disks predicts a negative Sonine coefficient a2 in the homogeneous state,
-  kurtosis 3 (1 + a2) (row "HCS: Sonine a2"). Non-MB late = the kurtosis at the last distribution
+  kurtosis 3 (1 + a2) (row "HCS: kurtosis 3(1 + a2)", e = sqrt((1-mu)/(1+mu))): a plateau of the
+  kurtosis at that value, within {TOLERANCE['kurtosis_exact']}, over a factor {SONINE_RATIO:g} in t inside the Haff
+  window. Non-MB late = the kurtosis at the last distribution
   time, which must be after t0, differs from 3 by more than tol {TOLERANCE['kurtosis']}: agrees if
   |x - 3| - 2 s > tol, disagrees if |x - 3| + 2 s <= tol.
 - t0 larger for smaller sigma and mu: every pair of sets that differ in sigma only or mu only;
@@ -510,10 +513,19 @@ class SetReport:
         if math.isfinite(mu) and 0 <= mu < 1:
             e = math.sqrt((1 - mu) / (1 + mu))
             ref = 3 * (1 + sonine_a2(e))
-            v = V.against(k0.value, k0.stderr, ref, TOLERANCE["kurtosis_exact"]) if early_ok else \
-                not_resolved("the first distribution time is after t0")
+            # In the homogeneous state: the kurtosis of velocity_stats.csv over the Haff window
+            # must sit at the reference (a plateau of a factor SONINE_RATIO in t).
+            vs = self.table("velocity_stats.csv")
+            hw = self.g("haff.window") or [math.nan, math.nan]
+            if vs is None or not len(vs) or not self.g("haff.ok"):
+                v = not_resolved("no velocity_stats.csv or no Haff window (the homogeneous stage)")
+            else:
+                v = V.plateau(_column(vs, "t"), _column(vs, "kurtosis"), _column(vs, "kurtosis_stderr"),
+                              ref, TOLERANCE["kurtosis_exact"], SONINE_RATIO, num(hw[0]), num(hw[1]))
             out.append(Claim("hcs_sonine", f"HCS: kurtosis 3(1 + a2) of inelastic disks, e = {e:.4f} "
-                             "(kinetic theory, not the paper)", f"{ref:.4f}", k0, f"t = {fmt(tk0)}", v.verdict, v.why))
+                             "(kinetic theory, not the paper)", f"{ref:.4f}", None,
+                             f"kurtosis(t) over the Haff window t in [{fmt(num(hw[0]))}, {fmt(num(hw[1]))}] "
+                             "(velocity_stats.csv)", v.verdict, v.why))
         last = len(at) - 1
         kl = self.n(f"velocity.at.{last}.kurtosis", f"velocity.at.{last}.kurtosis_stderr")
         tkl = num(self.g(f"velocity.at.{last}.time"))

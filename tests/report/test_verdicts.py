@@ -81,6 +81,11 @@ def base(sigma=0.30, mu=0.10, t0=170.0):
     cols["vortex_density"] = [0.3 / l ** 2 for l in L]
     cols["vortex_density_stderr"] = [0.003 / l ** 2 for l in L]
     tables["lengths.csv"] = Table(cols)
+    # the HCS kurtosis at kinetic theory's 3 (1 + a2) over the Haff window [0, 20]
+    ref = 3 * (1 + R.sonine_a2(math.sqrt((1 - mu) / (1 + mu))))
+    tv = [0.5 * 1.2 ** i for i in range(30)]
+    tables["velocity_stats.csv"] = Table({"t": tv, "kurtosis": [ref] * len(tv),
+                                          "kurtosis_stderr": [0.002] * len(tv)})
     x = [0.1 * i for i in range(1, 40)]
     for f in ("psi", "u"):
         for st in STEPS:
@@ -179,7 +184,16 @@ def _scaling_S(field, growth, err):
     return f
 
 
+def _sonine(offset, err):
+    def f(summary, tables):
+        t = tables["velocity_stats.csv"]
+        t.columns["kurtosis"] = [k + offset for k in t["kurtosis"]]
+        t.columns["kurtosis_stderr"] = [err] * len(t)
+    return f
+
+
 CASES = {
+    "hcs_sonine": (_sonine(0.08, 0.002), _sonine(0.008, 0.004)),
     "alpha_early": (_alpha_tables(1.30, 0.01), _alpha_tables(1.42, 0.02)),
     "alpha_late": (_late_alpha(1.3, 0.01), _late_alpha(1.08, 0.02)),
     "porod_psi": (_porod("psi", 4.0, 0.05), _porod("psi", 3.25, 0.1)),
