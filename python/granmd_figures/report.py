@@ -75,7 +75,9 @@ VERDICT_RULES = f"""\
 - Collapses (dynamical scaling): values a scaling claim says are equal are compared at fixed
   abscissae: T(t)/T(0) at t/t0 = {", ".join(f"{x:g}" for x in COLLAPSE_X)} across the sets (ln T, tol {TOLERANCE['lnT']});
   C(r/L) at r/L = {", ".join(f"{x:g}" for x in SCALING_R)} (tol {TOLERANCE['C']}) and ln(S/L^2) at kL = {", ".join(f"{x:g}" for x in SCALING_KL)}
-  (tol {TOLERANCE['lnS']}) across the times of the growth window that pass its resolution rules. The
+  (tol {TOLERANCE['lnS']}; only where k <= the Porod window's upper end, kmax_fraction k_max: beyond
+  it the lattice shapes S) across the times after t0 of the growth window at which that field's
+  L is >= {MIN_L_BOXES:g} boxes. The
   spread D (largest minus smallest value, error s_D from those two) agrees if D + 2 s_D <= tol,
   disagrees if D - 2 s_D > tol, else inconclusive; the worst abscissa decides.
 - The vortex origin of the k^-4 tail of S_u (point defects of the direction field): the number of
@@ -410,9 +412,9 @@ class SetReport:
                              v.verdict, v.why, extra=[self.n(f"{key}.late_window_mean", f"{key}.late_window_stderr")]))
         return out
 
-    def _window_rows(self):
-        """Rows of lengths.csv in the growth window that pass its resolution rules for L_u and
-        L_psi (index, step, t)."""
+    def _window_rows(self, field_):
+        """Rows of lengths.csv in the growth window, after t0, where L_<field>_0.25 passes the
+        resolution rule (>= MIN_L_BOXES boxes): (index, step, t)."""
         lengths = self.table("lengths.csv")
         if lengths is None or "growth_fit" not in lengths:
             return []
@@ -423,15 +425,15 @@ class SetReport:
                                              _column(lengths, "growth_fit"))):
             if f != 1 or not (math.isfinite(t0) and t >= 0.99 * t0):
                 continue
-            Ls = [float(lengths[f"L_{x}_0.25"][i]) for x in ("psi", "u")]
-            if all(math.isfinite(L) and L >= MIN_L_BOXES * box for L in Ls):
+            L = float(lengths[f"L_{field_}_0.25"][i])
+            if math.isfinite(L) and L >= MIN_L_BOXES * box:
                 rows.append((i, int(step), t))
         return rows
 
     def _vortices(self):
         label = "k^-4 from vortices: vortex density ~ L_u^-2"
         lengths = self.table("lengths.csv")
-        rows = self._window_rows()
+        rows = self._window_rows("u")
         if lengths is None or "vortex_density" not in lengths:
             return Claim("vortices", label, "n_v L_u^2 const", None, "", INCONCLUSIVE, "no vortex counts in lengths.csv")
         if len(rows) < 2:
@@ -451,8 +453,8 @@ class SetReport:
 
     def _scaling(self):
         out = []
-        rows = self._window_rows()
         for field_, fig in (("psi", "6"), ("u", "8")):
+            rows = self._window_rows(field_)
             tests_c, tests_s = [], []
             if len(rows) >= 2:
                 curves_c = [self.table(f"curves/{field_}_correlation_{step:012d}.csv") for _, step, _ in rows]
@@ -465,22 +467,31 @@ class SetReport:
                         vals.append(_interp(x, _column(c, "r_over_L"), _column(c, "C")))
                         errs.append(_interp(x, _column(c, "r_over_L"), _column(c, "C_stderr")))
                     tests_c.append(V.collapse(vals, errs, TOLERANCE["C"], f"times at r/L = {x:g}"))
+                # Only k below the Porod window's upper end (kmax_fraction * k_max): beyond it the
+                # lattice, not the domains, shapes S(k).
+                k_cap = num((self.g(f"porod.{field_}.k_window") or [math.nan, math.nan])[1])
                 for x in SCALING_KL:
                     vals, errs = [], []
                     for c in curves_s:
                         if c is None:
                             continue
-                        kl = _column(c, "kL")
+                        kl, k = _column(c, "kL"), _column(c, "k")
+                        L_here = next((a / b for a, b in zip(kl, k) if b > 0 and math.isfinite(a / b)), math.nan)
+                        if math.isfinite(k_cap) and not (x / L_here <= k_cap):
+                            continue
                         sl = _column(c, "S_over_L2")
                         rel = [se / s if s > 0 else math.nan for s, se in zip(_column(c, "S"), _column(c, "S_stderr"))]
                         y = _interp(x, kl, [math.log(v) if v > 0 else math.nan for v in sl])
                         vals.append(y)
                         errs.append(_interp(x, kl, rel))
-                    tests_s.append(V.collapse(vals, errs, TOLERANCE["lnS"], f"times at kL = {x:g}"))
+                    if len([v for v in vals if math.isfinite(v)]) >= 2:  # else kL is beyond the resolved k
+                        tests_s.append(V.collapse(vals, errs, TOLERANCE["lnS"], f"times at kL = {x:g}"))
             if len(rows) < 2:
                 vc = vs = not_resolved("fewer than two resolved times after t0 in the growth window")
             else:
-                vc, vs = V.worst(tests_c), V.worst(tests_s)
+                vc = V.worst(tests_c)
+                vs = V.worst(tests_s) if tests_s else not_resolved(
+                    "no kL of the test inside the resolved k range at two or more times")
             window = (f"{len(rows)} times in [{fmt(rows[0][2])}, {fmt(rows[-1][2])}]" if rows else "growth window after t0")
             out.append(Claim(f"scaling_C_{field_}", f"dynamical scaling: C_{field_}(r/L) collapses (Fig. {fig}a)",
                              "collapse", None, window, vc.verdict, vc.why))

@@ -88,12 +88,12 @@ def base(sigma=0.30, mu=0.10, t0=170.0):
                                           "kurtosis_stderr": [0.002] * len(tv)})
     x = [0.1 * i for i in range(1, 40)]
     for f in ("psi", "u"):
-        for st in STEPS:
+        for st, Lst in zip(STEPS, L):
             tables[f"curves/{f}_correlation_{st:012d}.csv"] = Table(
                 {"r_over_L": x, "C": [math.exp(-v) for v in x], "C_stderr": [0.004] * len(x)})
             kl = [3 * v for v in x]
             tables[f"curves/{f}_structure_factor_{st:012d}.csv"] = Table(
-                {"kL": kl, "S_over_L2": [1 / (1 + v ** 4) for v in kl], "S": [1.0] * len(kl),
+                {"kL": kl, "k": [v / Lst for v in kl], "S_over_L2": [1 / (1 + v ** 4) for v in kl], "S": [1.0] * len(kl),
                  "S_stderr": [0.02] * len(kl)})
     tables["temperature.csv"] = Table({"t_over_t0": [t / t0 for t in ts], "T_over_T0": [1 / (1 + t / t0) for t in ts],
                                        "T_over_T0_stderr": [0.002 / (1 + t / t0) for t in ts]})
