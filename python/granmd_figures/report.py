@@ -164,12 +164,7 @@ class Claim:
 
 
 # ------------------------------------------------------------------- formatting --
-def fmt(v, digits=4):
-    if v is None or not math.isfinite(v):
-        return "n/a"
-    if v != 0 and (abs(v) >= 1e5 or abs(v) < 1e-3):
-        return f"{v:.{digits - 1}e}"
-    return f"{v:.{digits}g}"
+fmt = V.fmt
 
 
 def fmt_number(n: Number | None):

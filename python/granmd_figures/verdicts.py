@@ -22,12 +22,17 @@ AGREES, DISAGREES, INCONCLUSIVE = "agrees", "disagrees", "inconclusive"
 Z = 2.0  # the intervals are x +- Z s (about 95 %)
 
 
-def _f(v, digits=3):
+def fmt(v, digits=4):
+    """A number for a table or a reason: `digits` significant digits, "n/a" if missing."""
     if v is None or not math.isfinite(v):
         return "n/a"
     if v != 0 and (abs(v) >= 1e5 or abs(v) < 1e-3):
         return f"{v:.{digits - 1}e}"
     return f"{v:.{digits}g}"
+
+
+def _f(v, digits=3):
+    return fmt(v, digits)
 
 
 @dataclass

@@ -85,6 +85,16 @@ Status granmd(const std::string& args) { return granmd_env("", args); }
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
+// Starts `command` through /bin/sh without waiting; returns its pid (the shell execs it).
+pid_t spawn(const std::string& command) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
 // A scratch directory per test and process (ctest runs tests side by side).
 class Faults : public ::testing::Test {
  protected:
@@ -103,6 +113,12 @@ class Faults : public ::testing::Test {
     }
   }
   fs::path config() const { return dir_ / "faults.toml"; }
+
+  // A run of the test config into `run`, stopped by GRANMD_FAULT_AT_STEP=`at` ("N" or "N:SIG").
+  Status faulted_run(const fs::path& run, const std::string& at) const {
+    return granmd_env("GRANMD_FAULT_AT_STEP=" + at,
+                      fmt::format("run {} --out {}", q(config()), q(run)));
+  }
 
   // The run done straight through to `duration`.
   fs::path straight(double duration) {
@@ -156,8 +172,7 @@ TEST_F(Faults, KillNineAtSeveralPointsThenRestartLosesNothing) {
   // one step before the end, the final outputs not yet written.
   for (const int step : {100, 700, 1500, 1999}) {
     const fs::path run = dir_ / fmt::format("killed-{}", step);
-    Status s = granmd_env(fmt::format("GRANMD_FAULT_AT_STEP={}", step),
-                          fmt::format("run {} --out {}", q(config()), q(run)));
+    Status s = faulted_run(run, std::to_string(step));
     ASSERT_EQ(s.signal, SIGKILL) << step << "\n" << s.output;
     EXPECT_FALSE(fs::exists(run / "thermo.csv")) << "a killed run must not look finished";
     s = granmd("run --restart " + q(run));
@@ -168,8 +183,7 @@ TEST_F(Faults, KillNineAtSeveralPointsThenRestartLosesNothing) {
 
 TEST_F(Faults, KillBeforeTheFirstCheckpointIsRefusedClearly) {
   const fs::path run = dir_ / "early";
-  Status s = granmd_env("GRANMD_FAULT_AT_STEP=-150",
-                        fmt::format("run {} --out {}", q(config()), q(run)));
+  Status s = faulted_run(run, "-150");
   ASSERT_EQ(s.signal, SIGKILL) << s.output;
   s = granmd("run --restart " + q(run));
   EXPECT_EQ(s.code, 2) << s.output;
@@ -183,8 +197,7 @@ TEST_F(Faults, SignalsWriteACheckpointAndExitWith128PlusTheSignal) {
   const fs::path ref = straight(1.0);
   for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
     const fs::path run = dir_ / fmt::format("signal-{}", sig);
-    Status s = granmd_env(fmt::format("GRANMD_FAULT_AT_STEP=800:{}", sig),
-                          fmt::format("run {} --out {}", q(config()), q(run)));
+    Status s = faulted_run(run, fmt::format("800:{}", sig));
     ASSERT_TRUE(s.exited) << sig << "\n" << s.output;
     EXPECT_EQ(s.code, 128 + sig) << s.output;
     EXPECT_NE(s.output.find("checkpoint"), std::string::npos) << s.output;
@@ -209,14 +222,9 @@ TEST_F(Faults, ARealSigtermAtAnArbitraryMomentResumesBitForBit) {
   ASSERT_EQ(s.code, 0) << s.output;
   const fs::path run = dir_ / "term";
   const std::string log = (dir_ / "term.log").string();
-  const pid_t pid = fork();
+  const pid_t pid = spawn(fmt::format("{} run {} --out {} {} > {} 2>&1", GRANMD_BINARY,
+                                      q(config()), q(run), longer, log));
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string cmd = fmt::format("exec {} run {} --out {} {} > {} 2>&1", GRANMD_BINARY,
-                                        q(config()), q(run), longer, log);
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
   // Wait until it is in the friction stage, then stop it.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!fs::exists(run / "checkpoint.h5") && std::chrono::steady_clock::now() < deadline)
@@ -258,8 +266,7 @@ TEST_F(Faults, ExtendedRunKilledAfterNewFramesKeepsThemAll) {
 TEST_F(Faults, KilledInsideATrajectoryAppendResumes) {
   const fs::path ref = straight(1.0);
   const fs::path run = dir_ / "append";
-  Status s = granmd_env("GRANMD_FAULT_AT_STEP=1200",
-                        fmt::format("run {} --out {}", q(config()), q(run)));
+  Status s = faulted_run(run, "1200");
   ASSERT_EQ(s.signal, SIGKILL) << s.output;
   const fs::path partial = run / "trajectory.h5.partial";
   {  // one more position and velocity frame than steps, as a kill between the writes leaves
@@ -285,8 +292,7 @@ TEST_F(Faults, KilledInsideATrajectoryAppendResumes) {
 
 TEST_F(Faults, StaleTemporariesOfAKilledWriterAreRemoved) {
   const fs::path run = dir_ / "stale";
-  Status s = granmd_env("GRANMD_FAULT_AT_STEP=700",
-                        fmt::format("run {} --out {}", q(config()), q(run)));
+  Status s = faulted_run(run, "700");
   ASSERT_EQ(s.signal, SIGKILL) << s.output;
   // What a writer killed before its rename leaves.
   write_file(run / "checkpoint.h5.tmp.99999", "half a checkpoint");
@@ -301,8 +307,7 @@ TEST_F(Faults, StaleTemporariesOfAKilledWriterAreRemoved) {
 TEST_F(Faults, EditedOrCorruptedCheckpointsAreRefusedNamingTheDataset) {
   const fs::path ref = straight(1.0);
   const fs::path run = dir_ / "edited";
-  Status s = granmd_env("GRANMD_FAULT_AT_STEP=1200",
-                        fmt::format("run {} --out {}", q(config()), q(run)));
+  Status s = faulted_run(run, "1200");
   ASSERT_EQ(s.signal, SIGKILL) << s.output;
   const fs::path ckpt = run / "checkpoint.h5", good = dir_ / "good.h5";
   fs::copy_file(ckpt, good);
@@ -365,14 +370,8 @@ TEST_F(Faults, EditedOrCorruptedCheckpointsAreRefusedNamingTheDataset) {
 struct StoppedRun {
   pid_t pid = -1;
   StoppedRun(const fs::path& config, const fs::path& out, const fs::path& log) {
-    pid = fork();
-    if (pid == 0) {
-      const std::string cmd =
-          fmt::format("exec env GRANMD_FAULT_AT_STEP=600:{} {} run {} --out {} > {} 2>&1",
-                      SIGSTOP, GRANMD_BINARY, q(config), q(out), q(log));
-      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
+    pid = spawn(fmt::format("env GRANMD_FAULT_AT_STEP=600:{} {} run {} --out {} > {} 2>&1",
+                            SIGSTOP, GRANMD_BINARY, q(config), q(out), q(log)));
     int status = 0;
     waitpid(pid, &status, WUNTRACED);
     stopped = WIFSTOPPED(status);
