@@ -18,6 +18,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
@@ -54,13 +55,13 @@ function(granmd_module name)
       ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
     target_compile_definitions(granmd_${name} PUBLIC ${HDF5_DEFINITIONS})
     target_link_libraries(granmd_${name} PUBLIC ${deps} OpenMP::OpenMP_CXX fmt::fmt
-      CLI11::CLI11 PkgConfig::TOMLPP PkgConfig::FFTW3 ${HDF5_C_LIBRARIES})
+      CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::TOMLPP PkgConfig::FFTW3 ${HDF5_C_LIBRARIES})
   else()
     add_library(granmd_${name} INTERFACE)
     target_include_directories(granmd_${name} INTERFACE ${CMAKE_SOURCE_DIR}/src
       ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
     target_link_libraries(granmd_${name} INTERFACE ${deps} OpenMP::OpenMP_CXX fmt::fmt
-      CLI11::CLI11 PkgConfig::TOMLPP PkgConfig::FFTW3 ${HDF5_C_LIBRARIES})
+      CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::TOMLPP PkgConfig::FFTW3 ${HDF5_C_LIBRARIES})
   endif()
 endfunction()
 
