@@ -143,7 +143,7 @@ TEST_F(AnalysisFile, CsvHasCommentedMetadataAndRows) {
   EXPECT_EQ(files_in_dir(), 1u);
 }
 
-TEST_F(AnalysisFile, JsonIsValidAndRoundTripsNumbers) {
+TEST_F(AnalysisFile, JsonFileIsValidKeepsKeyOrderAndWritesNaNAsNull) {
   Json j = Json::object();
   j["name"] = "psi \"field\"\n";
   j["L"] = 0.1;
@@ -152,19 +152,18 @@ TEST_F(AnalysisFile, JsonIsValidAndRoundTripsNumbers) {
   j["missing"] = std::nan("");
   j["curve"] = std::vector<double>{1.0, 0.5};
   j["nested"]["runs"] = std::size_t{10};
-  Json arr = Json::array();
-  arr.push_back(Json());
-  j["list"] = arr;
-  EXPECT_EQ(j.dump(0),
-            "{\"name\":\"psi \\\"field\\\"\\n\",\"L\":0.1,\"M\":128,\"ok\":true,\"missing\":null,"
-            "\"curve\":[1,0.5],\"nested\":{\"runs\":10},\"list\":[null]}");
   const fs::path file = dir_ / "summary.json";
   write_json(file, j);
-  const std::string s = read(file);
-  EXPECT_NE(s.find("\"curve\": [1, 0.5]"), std::string::npos);
-  EXPECT_NE(s.find("  \"nested\": {\n    \"runs\": 10\n  }"), std::string::npos);
-  EXPECT_EQ(j.find("M")->number(), 128.0);
-  EXPECT_EQ(j.find("nope"), nullptr);
+  EXPECT_EQ(files_in_dir(), 1u);  // no temporary left
+  const Json back = Json::parse(read(file));
+  std::vector<std::string> keys;
+  for (auto it = back.begin(); it != back.end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"name", "L", "M", "ok", "missing", "curve", "nested"}));
+  EXPECT_EQ(back.at("name").get<std::string>(), "psi \"field\"\n");
+  EXPECT_EQ(back.at("L").get<double>(), 0.1);  // shortest form reads back exactly
+  EXPECT_TRUE(back.at("M").is_number_integer());
+  EXPECT_TRUE(back.at("missing").is_null());
+  EXPECT_EQ(back.at("nested").at("runs").get<int>(), 10);
 }
 
 }  // namespace

@@ -155,15 +155,15 @@ const Json& member(const Json& j, const std::string& path) {
   while (true) {
     const auto dot = path.find('/', start);
     const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    p = p->find(key);
-    if (!p) throw std::runtime_error("summary has no " + path);
+    if (!p->is_object() || !p->contains(key)) throw std::runtime_error("summary has no " + path);
+    p = &p->at(key);
     if (dot == std::string::npos) return *p;
     start = dot + 1;
   }
 }
 double number(const Json& j, const std::string& path) {
   const Json& v = member(j, path);
-  return v.kind() == Json::Kind::Null ? std::nan("") : v.number();
+  return v.is_null() ? std::nan("") : v.get<double>();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -350,13 +350,13 @@ TEST(RunReduction, RecoversTauThetaAndPorodOfManufacturedRun) {
   EXPECT_NEAR(h5.scalar("frames/000000200000/psi/correlation", "L_0.25"), r.L_psi.back(), 0);
   // summary.json content = r.summary
   EXPECT_NEAR(number(r.summary, "haff/tau"), r.haff.fit.tau, 0);
-  EXPECT_EQ(member(r.summary, "crossover/found").boolean(), false);
+  EXPECT_EQ(member(r.summary, "crossover/found").get<bool>(), false);
   EXPECT_NEAR(number(r.summary, "growth/u_0.25/theta"), 0.25, 1e-9);
   EXPECT_EQ(member(r.summary, "runs").size(), 1u);
   std::ifstream json(tmp.path() / "summary.json");
   std::stringstream text;
   text << json.rdbuf();
-  EXPECT_EQ(text.str(), r.summary.dump(2));
+  EXPECT_EQ(text.str(), r.summary.dump(2) + "\n");  // NaN is written null
   // the CSV is the table
   std::ifstream csv(tmp.path() / "lengths.csv");
   std::string line, header;
@@ -509,7 +509,7 @@ TEST(EnsembleReduction, MeansAndStandardErrorsOfKnownInputs) {
   EXPECT_NEAR(number(r.summary, "end/vortex_density"), vs.mean, 1e-15);
   EXPECT_NEAR(number(r.summary, "end/vortex_density_stderr"), vs.standard_error, 1e-15);
   EXPECT_EQ(member(r.summary, "runs").size(), 3u);
-  EXPECT_EQ(member(r.summary, "runs").at(2).find("seed")->number(), 13.0);
+  EXPECT_EQ(member(r.summary, "runs").at(2).at("seed").get<double>(), 13.0);
   EXPECT_TRUE(fs::exists(out / "runs.csv"));
   EXPECT_TRUE(fs::exists(out / "curves/velocity_000000100000.csv"));
   const auto& fse = h5.column("frames/000000100000/velocity", "f_c_stderr");

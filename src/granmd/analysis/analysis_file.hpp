@@ -24,6 +24,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace granmd::analysis {
 
 struct Column {
@@ -62,55 +64,11 @@ void write_hdf5(const std::filesystem::path& file, std::span<const Table> tables
                 const Attributes& file_attributes = {});
 void write_csv(const std::filesystem::path& file, const Table& table);
 
-// A small JSON value (no dependency): null, bool, number, string, array, object (keys kept in
-// insertion order).
-class Json {
- public:
-  enum class Kind { Null, Bool, Number, Integer, String, Array, Object };
-  Json() = default;
-  Json(std::nullptr_t) {}
-  Json(bool b) : kind_(Kind::Bool), bool_(b) {}
-  Json(double d) : kind_(Kind::Number), number_(d) {}
-  Json(int i) : kind_(Kind::Integer), integer_(i) {}
-  Json(long i) : kind_(Kind::Integer), integer_(i) {}
-  Json(long long i) : kind_(Kind::Integer), integer_(i) {}
-  Json(unsigned i) : kind_(Kind::Integer), integer_(i) {}
-  Json(unsigned long i) : kind_(Kind::Integer), integer_(static_cast<std::int64_t>(i)) {}
-  Json(unsigned long long i) : kind_(Kind::Integer), integer_(static_cast<std::int64_t>(i)) {}
-  Json(const char* s) : kind_(Kind::String), string_(s) {}
-  Json(std::string s) : kind_(Kind::String), string_(std::move(s)) {}
-  Json(std::span<const double> v);
-  Json(const std::vector<double>& v) : Json(std::span<const double>(v)) {}
+// JSON values are nlohmann::ordered_json (Debian's nlohmann-json3-dev): objects keep their keys
+// in insertion order, so summary.json reads in the order it is written.
+using Json = nlohmann::ordered_json;
 
-  static Json array() { Json j; j.kind_ = Kind::Array; return j; }
-  static Json object() { Json j; j.kind_ = Kind::Object; return j; }
-
-  Kind kind() const { return kind_; }
-  // Object access: inserts a null member if absent (turns a null value into an object).
-  Json& operator[](const std::string& key);
-  const Json* find(std::string_view key) const;
-  // Array append (turns a null value into an array).
-  Json& push_back(Json value);
-  std::size_t size() const { return items_.size(); }
-
-  double number() const;  // Number or Integer
-  const std::string& string() const { return string_; }
-  bool boolean() const { return bool_; }
-  const Json& at(std::size_t i) const { return items_.at(i); }
-
-  std::string dump(int indent = 2) const;
-
- private:
-  void dump_to(std::string& out, int indent, int depth) const;
-  Kind kind_ = Kind::Null;
-  bool bool_ = false;
-  double number_ = 0.0;
-  std::int64_t integer_ = 0;
-  std::string string_;
-  std::vector<std::string> keys_;
-  std::vector<Json> items_;
-};
-
+// Pretty-printed (indent 2) through a temporary; NaN and infinities become null.
 void write_json(const std::filesystem::path& file, const Json& value);
 
 
