@@ -40,10 +40,19 @@ TEST(PowerLawFit, NoisyExponentWithinItsError) {
   EXPECT_LT(std::abs(f.exponent - 0.31), 3.0 * f.exponent_stderr);
 }
 
-TEST(PowerLawFit, RejectsBadWindows) {
+// What the data decide is a result with its reason; a caller's bug (mismatched lengths) throws.
+TEST(PowerLawFit, BadWindowsGiveAReason) {
   const std::vector<double> x = {1, 2, 3, 4}, y = {1, 2, 3, 4}, y3 = {1, 2, 3};
-  expect_input_error([&] { power_law_fit(x, y, 3.0, 2.0); }, {"window [3, 2]"});
-  expect_input_error([&] { power_law_fit(x, y, 2.5, 10.0); }, {"2 usable samples", "at least 3"});
+  PowerLawFit f = power_law_fit(x, y, 3.0, 2.0);
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.reason.find("window [3, 2]"), std::string::npos) << f.reason;
+  f = power_law_fit(x, y, 2.5, 10.0);
+  EXPECT_FALSE(f.ok);
+  EXPECT_TRUE(std::isnan(f.exponent));
+  EXPECT_NE(f.reason.find("2 usable samples"), std::string::npos) << f.reason;
+  EXPECT_NE(f.reason.find("at least 3"), std::string::npos) << f.reason;
+  EXPECT_TRUE(power_law_fit(x, y, 0.5, 10.0).ok);
+  EXPECT_TRUE(power_law_fit(x, y, 0.5, 10.0).reason.empty());
   expect_input_error([&] { power_law_fit(x, y3, 0.0, 10.0); }, {"y has 3"});
 }
 
@@ -105,10 +114,19 @@ TEST(HaffFit, StandardErrorsMatchTheScatterOverRealisations) {
   EXPECT_NEAR(sd(T0s) / se_T0, 1.0, 0.12);
 }
 
-TEST(HaffFit, RejectsBadInput) {
-  const std::vector<double> t = {0, 1, 2, 3}, T = {1, 0.5, 0.0, 0.2};
-  expect_input_error([&] { haff_fit(t, T, 0.0, 3.0); }, {"T[2]"});
-  expect_input_error([&] { haff_fit(t, T, 0.0, 1.5); }, {"2 samples"});
+TEST(HaffFit, BadInputGivesAReason) {
+  const std::vector<double> t = {0, 1, 2, 3}, T = {1, 0.5, 0.0, 0.2}, T3 = {1, 0.5, 0.2};
+  HaffFit f = haff_fit(t, T, 0.0, 3.0);
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.reason.find("T[2]"), std::string::npos) << f.reason;
+  f = haff_fit(t, T, 0.0, 1.5);
+  EXPECT_FALSE(f.ok);
+  EXPECT_TRUE(std::isnan(f.tau));
+  EXPECT_NE(f.reason.find("2 samples"), std::string::npos) << f.reason;
+  f = haff_fit(t, T, 2.0, 1.0);
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.reason.find("window"), std::string::npos) << f.reason;
+  expect_input_error([&] { haff_fit(t, T3, 0.0, 3.0); }, {"T has 3"});
 }
 
 TEST(PorodFit, RecoversTheTailExponent) {

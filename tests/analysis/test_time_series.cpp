@@ -83,13 +83,20 @@ TEST(Crossover, IgnoresFallsBeforeTheMaximum) {
   EXPECT_DOUBLE_EQ(c.t_max, std::exp(0.5));
 }
 
-TEST(LocalExponent, RejectsBadInput) {
+// Data that give no exponent give a reason; a caller's bug (lengths, parameters) throws.
+TEST(LocalExponent, BadDataGiveAReasonBadParametersThrow) {
   const std::vector<double> t = {1, 2, 3, 4}, y = {1, 0.5, 0.3, 0.2}, bad_t = {1, 2, 2, 4},
                             bad_y = {1, -0.5, 0.3, 0.2}, short_y = {1, 2};
+  auto reason = [](const LocalExponent& e) {
+    EXPECT_FALSE(e.ok);
+    EXPECT_TRUE(e.alpha.empty());
+    return e.reason;
+  };
+  EXPECT_NE(reason(local_exponent(bad_t, y)).find("t[2] = 2 does not increase"), std::string::npos);
+  EXPECT_NE(reason(local_exponent(t, bad_y)).find("y[1]"), std::string::npos);
+  EXPECT_NE(reason(local_exponent(t, y, {.window = 1.0, .step = 0.02})).find("the window needs"), std::string::npos);
+  EXPECT_TRUE(local_exponent(t, y, {.window = 0.1, .step = 0.02}).ok);
   expect_input_error([&] { local_exponent(t, short_y); }, {"y has 2", "t has 4"});
-  expect_input_error([&] { local_exponent(bad_t, y); }, {"t[2]", "increasing"});
-  expect_input_error([&] { local_exponent(t, bad_y); }, {"y[1]"});
-  expect_input_error([&] { local_exponent(t, y, {.window = 1.0, .step = 0.02}); }, {"window"});
   expect_input_error([&] { local_exponent(t, y, {.window = 0.1, .step = 0.0}); }, {"step"});
   expect_input_error([&] { local_exponent(t, y, {.window = -1.0}); }, {"window = -1"});
 }

@@ -8,7 +8,8 @@
 // FFTW picks its SIMD codelets at run time from the CPU, so another machine may differ in the
 // last bits of the FFT). A change that moves a number further, drops or renames a column, or
 // rewords a definition fails here, naming the file and the entry. Regenerate the record only for
-// a deliberate change of results, and say so in the commit.
+// a deliberate change of results, and say so in the commit. GRANMD_GOLDEN_EXACT=1 asks for equal
+// bits (a refactoring on the recording machine).
 #include <unistd.h>
 
 #include <cmath>
@@ -35,6 +36,12 @@ using testing::read_file;
 using testing::run_command;
 
 fs::path golden_dir() { return fs::path(GRANMD_SOURCE_DIR) / "tests" / "data" / "outputs_golden"; }
+
+// GRANMD_GOLDEN_EXACT=1: numbers must be equal bit for bit (on the machine that recorded them).
+double tolerance() {
+  const char* v = std::getenv("GRANMD_GOLDEN_EXACT");
+  return v && std::string(v) == "1" ? 0.0 : 1e-10;
+}
 
 bool updating() {
   const char* v = std::getenv("GRANMD_UPDATE_GOLDEN");
@@ -124,7 +131,7 @@ void compare(const ordered_json& want, const ordered_json& got, const std::strin
   if (diffs.size() > 40) return;
   if (want.is_number() && got.is_number()) {
     const double a = want.get<double>(), b = got.get<double>();
-    if (!(std::abs(a - b) <= 1e-10 * std::max(std::abs(a), std::abs(b))))
+    if (!(a == b || std::abs(a - b) <= tolerance() * std::max(std::abs(a), std::abs(b))))
       diffs.push_back(fmt::format("{}: {:.17g} recorded, {:.17g} now", where, a, b));
     return;
   }

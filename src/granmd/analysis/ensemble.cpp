@@ -1,6 +1,7 @@
 #include "granmd/analysis/ensemble.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -158,6 +159,34 @@ CorrelationEnsembleResult CorrelationEnsemble::reduce() const {
   out.half_stderr = length_at(0.5);
   out.zero_stderr = length_at(0.0);
   return out;
+}
+
+double jackknife_stderr(const std::vector<std::vector<double>>& runs,
+                        const std::function<double(std::span<const double>)>& estimator) {
+  if (runs.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  return jackknife(runs, estimator).standard_error;
+}
+
+std::vector<double> jackknife_curve_stderr(
+    const std::vector<std::vector<double>>& runs,
+    const std::function<std::vector<double>(std::span<const double>)>& f, std::size_t n) {
+  std::vector<double> se(n, std::numeric_limits<double>::quiet_NaN());
+  const std::size_t K = runs.size();
+  if (K < 2) return se;
+  std::vector<std::vector<double>> fi(K);
+  for (std::size_t i = 0; i < K; ++i) {
+    fi[i] = f(mean_curve_without(runs, i));
+    if (fi[i].size() != n) return se;
+  }
+  for (std::size_t j = 0; j < n; ++j) {
+    double m = 0;
+    for (std::size_t i = 0; i < K; ++i) m += fi[i][j];
+    m /= static_cast<double>(K);
+    double ss = 0;
+    for (std::size_t i = 0; i < K; ++i) ss += (fi[i][j] - m) * (fi[i][j] - m);
+    se[j] = std::sqrt(static_cast<double>(K - 1) / static_cast<double>(K) * ss);
+  }
+  return se;
 }
 
 }  // namespace granmd::analysis

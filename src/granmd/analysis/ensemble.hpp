@@ -74,6 +74,17 @@ struct JackknifeResult {
 JackknifeResult jackknife(const std::vector<std::vector<double>>& runs,
                           const std::function<double(std::span<const double>)>& estimator);
 
+// The jackknife standard error of estimator(mean curve); NaN for fewer than 2 runs.
+double jackknife_stderr(const std::vector<std::vector<double>>& runs,
+                        const std::function<double(std::span<const double>)>& estimator);
+
+// Point by point, the jackknife standard error of a curve f(mean curve) of n points: the
+// leave-one-out curves f(mean without run i) give se_j = sqrt((K-1)/K sum_i (f_ij - <f_j>)^2).
+// All NaN for fewer than 2 runs, or when f returns a curve of another length (no curve).
+std::vector<double> jackknife_curve_stderr(
+    const std::vector<std::vector<double>>& runs,
+    const std::function<std::vector<double>(std::span<const double>)>& f, std::size_t n);
+
 struct CorrelationEnsembleResult {
   std::size_t runs = 0;
   std::vector<double> r_lattice, r;     // shells, as in CorrelationResult

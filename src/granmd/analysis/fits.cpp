@@ -44,10 +44,11 @@ LineFit fit_line(const std::vector<double>& X, const std::vector<double>& Y) {
   return f;
 }
 
-void check_window(std::string_view where, double lo, double hi) {
+// The reason a window cannot be fitted, or empty.
+std::string window_problem(std::string_view where, double lo, double hi) {
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi))
-    throw InputError(fmt::format("{}: window [{}, {}]; expected finite bounds with min < max",
-                                 where, lo, hi));
+    return fmt::format("{}: window [{}, {}]; expected finite bounds with min < max", where, lo, hi);
+  return {};
 }
 
 }  // namespace
@@ -56,10 +57,11 @@ PowerLawFit power_law_fit(std::span<const double> x, std::span<const double> y, 
                           double x_max) {
   constexpr std::string_view where = "power_law_fit";
   detail::require_same_length(where, "x", x.size(), "y", y.size());
-  check_window(where, x_min, x_max);
   PowerLawFit out;
   out.x_min = x_min;
   out.x_max = x_max;
+  out.reason = window_problem(where, x_min, x_max);
+  if (!out.reason.empty()) return out;
   std::vector<double> X, Y;
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!(x[i] >= x_min && x[i] <= x_max)) continue;
@@ -70,10 +72,12 @@ PowerLawFit power_law_fit(std::span<const double> x, std::span<const double> y, 
     X.push_back(std::log(x[i]));
     Y.push_back(std::log(y[i]));
   }
-  if (X.size() < 3)
-    throw InputError(fmt::format(
+  if (X.size() < 3) {
+    out.reason = fmt::format(
         "power_law_fit: window [{}, {}] holds {} usable samples; expected at least 3", x_min,
-        x_max, X.size()));
+        x_max, X.size());
+    return out;
+  }
   const LineFit f = fit_line(X, Y);
   out.points = X.size();
   out.exponent = f.slope;
@@ -82,6 +86,7 @@ PowerLawFit power_law_fit(std::span<const double> x, std::span<const double> y, 
   out.log_amplitude_stderr = f.intercept_se;
   out.residual_rms = f.rms;
   out.ok = std::isfinite(f.slope);
+  if (!out.ok) out.reason = "power_law_fit: the slope is not finite (all ln x equal?)";
   return out;
 }
 
@@ -89,24 +94,31 @@ HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_
                  double t_max) {
   constexpr std::string_view where = "haff_fit";
   detail::require_same_length(where, "t", t.size(), "T", T.size());
-  check_window(where, t_min, t_max);
+  HaffFit out;
+  out.t_min = t_min;
+  out.t_max = t_max;
+  out.reason = window_problem(where, t_min, t_max);
+  if (!out.reason.empty()) return out;
   std::vector<double> ts, ys;
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (!(t[i] >= t_min && t[i] <= t_max)) continue;
-    if (t[i] < 0.0)
-      throw InputError(fmt::format("haff_fit: t[{}] = {}; expected t >= 0 in the window", i, t[i]));
-    if (!(T[i] > 0.0 && std::isfinite(T[i])))
-      throw InputError(fmt::format("haff_fit: T[{}] = {}; expected finite T > 0", i, T[i]));
+    if (t[i] < 0.0) {
+      out.reason = fmt::format("haff_fit: t[{}] = {}; expected t >= 0 in the window", i, t[i]);
+      return out;
+    }
+    if (!(T[i] > 0.0 && std::isfinite(T[i]))) {
+      out.reason = fmt::format("haff_fit: T[{}] = {}; expected finite T > 0", i, T[i]);
+      return out;
+    }
     ts.push_back(t[i]);
     ys.push_back(std::log(T[i]));
   }
   const std::size_t n = ts.size();
-  if (n < 3)
-    throw InputError(fmt::format(
-        "haff_fit: window [{}, {}] holds {} samples; expected at least 3", t_min, t_max, n));
-  HaffFit out;
-  out.t_min = t_min;
-  out.t_max = t_max;
+  if (n < 3) {
+    out.reason = fmt::format("haff_fit: window [{}, {}] holds {} samples; expected at least 3",
+                             t_min, t_max, n);
+    return out;
+  }
   out.points = n;
 
   // model ln T = a - 2 ln(1 + t e^-b); a solved exactly for fixed b (profile).
@@ -191,6 +203,8 @@ HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_
   out.tau_stderr = out.tau * std::sqrt(var_b);
   out.correlation = cov / std::sqrt(var_a * var_b);
   out.residual_rms = std::sqrt(ssr / static_cast<double>(n));
+  out.ok = std::isfinite(out.tau);
+  if (!out.ok) out.reason = "the fit gave no finite tau";
   return out;
 }
 

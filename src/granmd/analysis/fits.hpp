@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <limits>
 #include <span>
+#include <string>
 
 namespace granmd::analysis {
 
@@ -33,10 +34,12 @@ struct PowerLawFit {
   std::size_t skipped = 0;          // samples in the window with x <= 0, y <= 0 or not finite
   double residual_rms = nan;        // sqrt(SSR / n) in ln y
   bool ok = false;
+  std::string reason;               // why not, when !ok
 };
 
-// Throws InputError naming the argument: mismatched lengths, x_min >= x_max or not finite, or
-// fewer than 3 usable samples in the window.
+// What the data decide is a result: a window that is empty or not finite, or fewer than 3 usable
+// samples in it, gives ok = false and the reason. Mismatched lengths (a caller's bug) throw
+// InputError naming the arrays.
 PowerLawFit power_law_fit(std::span<const double> x, std::span<const double> y, double x_min,
                           double x_max);
 
@@ -50,10 +53,12 @@ struct HaffFit {
   double residual_rms = nan;  // sqrt(SSR / n) in ln T
   int iterations = 0;
   bool converged = false;
+  bool ok = false;            // a fit was made (see converged for the iteration)
+  std::string reason;         // why not, when !ok
 };
 
-// Throws InputError: mismatched lengths, bad window, t < 0 or T <= 0 in the window, fewer than 3
-// samples in it.
+// ok = false with the reason: a bad window, t < 0 or T <= 0 (or not finite) in the window, fewer
+// than 3 samples in it. Mismatched lengths throw InputError.
 HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_min,
                  double t_max);
 

@@ -14,6 +14,7 @@
 #include "granmd/core/error.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/h5md.hpp"
+#include "granmd/io/run_layout.hpp"
 #include "granmd/version.hpp"
 
 namespace granmd::analysis {
@@ -28,7 +29,7 @@ FrameAnalysisParams frame_analysis_params(const Config& config) {
 }
 
 fs::path frame_file_path(const fs::path& dir, std::int64_t step) {
-  return dir / fmt::format("frame_{:012d}.h5", step);
+  return dir / run_layout::frame_file_name(step);
 }
 
 void write_frame_file(const fs::path& file, const FrameResult& frame, std::int64_t step) {
@@ -185,17 +186,8 @@ std::vector<fs::path> list_frame_files(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return {};
   for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    // exactly "frame_" digits ".h5" (a leading '-' for negative steps)
-    if (name.size() < 10 || name.rfind("frame_", 0) != 0 || name.substr(name.size() - 3) != ".h5")
-      continue;
-    const std::string digits = name.substr(6, name.size() - 9);
-    if (digits.empty()) continue;
-    bool ok = true;
-    for (std::size_t i = 0; i < digits.size(); ++i)
-      if (!std::isdigit(static_cast<unsigned char>(digits[i])) && !(i == 0 && digits[i] == '-')) ok = false;
-    if (!ok || !entry.is_regular_file()) continue;
-    found.emplace_back(std::stoll(digits), entry.path());
+    const auto step = run_layout::frame_file_step(entry.path().filename().string());
+    if (step && entry.is_regular_file()) found.emplace_back(*step, entry.path());
   }
   std::sort(found.begin(), found.end());
   std::vector<fs::path> out;
@@ -205,13 +197,13 @@ std::vector<fs::path> list_frame_files(const fs::path& dir) {
 
 std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path& frames_dir,
                                          const std::vector<std::string>& overrides) {
-  const fs::path config_file = run_dir / "config.toml";
+  const fs::path config_file = run_dir / run_layout::kConfig;
   if (!fs::exists(config_file))
     throw InputError(fmt::format("{}: not found; the post-hoc analysis needs the run's "
                                  "configuration (is {} a granmd run directory?)",
                                  config_file.string(), run_dir.string()));
   const Config config = load_config(config_file, overrides);
-  const fs::path traj = run_dir / "trajectory.h5";
+  const fs::path traj = run_dir / run_layout::kTrajectory;
   if (!fs::exists(traj)) {
     if (fs::exists(partial_path(traj)))
       throw InputError(fmt::format(

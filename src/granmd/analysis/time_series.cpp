@@ -18,30 +18,40 @@ LocalExponent local_exponent(std::span<const double> t, std::span<const double> 
     throw InputError(fmt::format("local_exponent: window = {}; expected a finite w >= 0 (ln t)",
                                  params.window));
   detail::require_positive(where, "step", params.step);
+  LocalExponent out;
   std::vector<double> s, f;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    if (!std::isfinite(t[i]))
-      throw InputError(fmt::format("local_exponent: t[{}] = {} is not finite", i, t[i]));
+    if (!std::isfinite(t[i])) {
+      out.reason = fmt::format("local_exponent: t[{}] = {} is not finite", i, t[i]);
+      return out;
+    }
     if (t[i] <= 0.0) continue;
-    if (!(std::isfinite(y[i]) && y[i] > 0.0))
-      throw InputError(fmt::format("local_exponent: y[{}] = {}; expected finite y > 0", i, y[i]));
-    if (!s.empty() && !(std::log(t[i]) > s.back()))
-      throw InputError(fmt::format(
+    if (!(std::isfinite(y[i]) && y[i] > 0.0)) {
+      out.reason = fmt::format("local_exponent: y[{}] = {}; expected finite y > 0", i, y[i]);
+      return out;
+    }
+    if (!s.empty() && !(std::log(t[i]) > s.back())) {
+      out.reason = fmt::format(
           "local_exponent: t[{}] = {} does not increase; expected strictly increasing times", i,
-          t[i]));
+          t[i]);
+      return out;
+    }
     s.push_back(std::log(t[i]));
     f.push_back(std::log(y[i]));
   }
-  if (s.size() < 2)
-    throw InputError(fmt::format(
-        "local_exponent: {} samples with t > 0; expected at least 2", s.size()));
+  if (s.size() < 2) {
+    out.reason = fmt::format("local_exponent: {} samples with t > 0; expected at least 2", s.size());
+    return out;
+  }
   const double h = params.step;
   const int K = std::max(1, static_cast<int>(std::lround(params.window / h)));
   const auto n = static_cast<std::size_t>(std::floor((s.back() - s.front()) / h * (1.0 + 1e-12))) + 1;
-  if (n < static_cast<std::size_t>(2 * K + 1))
-    throw InputError(fmt::format(
+  if (n < static_cast<std::size_t>(2 * K + 1)) {
+    out.reason = fmt::format(
         "local_exponent: ln t spans {} but the window needs 2 K h = {} (window = {}, step = {})",
-        s.back() - s.front(), 2 * K * h, params.window, h));
+        s.back() - s.front(), 2 * K * h, params.window, h);
+    return out;
+  }
   // Resample ln y at s_j by linear interpolation.
   std::vector<double> g(n);
   std::size_t seg = 0;
@@ -51,9 +61,9 @@ LocalExponent local_exponent(std::span<const double> t, std::span<const double> 
     const double w = (sj - s[seg]) / (s[seg + 1] - s[seg]);
     g[j] = f[seg] + w * (f[seg + 1] - f[seg]);
   }
-  LocalExponent out;
   out.step = h;
   out.half_points = K;
+  out.ok = true;
   const double norm = h * K * (K + 1) * (2 * K + 1) / 3.0;
   for (std::size_t j = K; j + K < n; ++j) {
     double sum = 0.0;

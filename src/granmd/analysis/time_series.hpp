@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <limits>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace granmd::analysis {
@@ -36,11 +37,14 @@ struct LocalExponent {
   std::vector<double> alpha;  // -d ln y / d ln t
   double step = 0.0;          // h
   int half_points = 0;        // K
+  bool ok = false;
+  std::string reason;         // why there is no exponent, when !ok
 };
 
-// Throws InputError naming the array or parameter: mismatched lengths, fewer than 2 samples with
-// t > 0, t not strictly increasing, y not finite and > 0, bad window/step, or a range of ln t
-// too short for one full window (2 K h).
+// What the data decide is a result (ok = false, the reason naming the sample): fewer than 2
+// samples with t > 0, t not strictly increasing or not finite, y not finite and > 0, a range of
+// ln t too short for one full window (2 K h). A caller's bug throws InputError naming the array or
+// parameter: mismatched lengths, a bad window or step.
 LocalExponent local_exponent(std::span<const double> t, std::span<const double> y,
                              LocalExponentParams params = {});
 

@@ -18,6 +18,7 @@
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/io/directory_lock.hpp"
+#include "granmd/io/run_layout.hpp"
 #include "granmd/run/run_driver.hpp"
 #include "granmd/version.hpp"
 
@@ -74,8 +75,8 @@ int run_python(const std::string& script, const std::vector<std::string>& args,
 // A directory written by `granmd run` (its reduction belongs to that run).
 bool is_run_directory(const std::filesystem::path& dir) {
   std::error_code ec;
-  if (!std::filesystem::exists(dir / "config.toml", ec)) return false;
-  for (const char* f : {"run.json", "thermo.csv", "thermo.csv.partial", "checkpoint.h5"})
+  if (!std::filesystem::exists(dir / run_layout::kConfig, ec)) return false;
+  for (const char* f : run_layout::kRunMarkers)
     if (std::filesystem::exists(dir / f, ec)) return true;
   return false;
 }
@@ -102,7 +103,7 @@ analysis::RunReduction analyze(const std::vector<std::string>& runs, const std::
   fs::path out_dir;
   if (from_trajectory) {
     if (runs.size() != 1) throw InputError("granmd analyze --from-trajectory: give one run directory");
-    out_dir = out.empty() ? fs::path(runs[0]) / "analysis_posthoc" : fs::path(out);
+    out_dir = out.empty() ? fs::path(runs[0]) / run_layout::kPosthoc : fs::path(out);
   } else if (into_itself) {
     out_dir = runs[0];
   } else {

@@ -145,4 +145,25 @@ struct Config {
   bool operator==(const Config&) const = default;  // every field
 };
 
+// What may be done with a key besides setting it (the key table, config_keys.hpp, says it next
+// to each key; these are the only lists of such keys).
+enum KeyFact : unsigned {
+  kNoFacts = 0,
+  kMayChangeOnRestart = 1u << 0,   // granmd run --restart may change it (how long, how chatty)
+  kMayDifferInEnsemble = 1u << 1,  // the runs of one ensemble may differ in it (seed, threads)
+  kReductionOnly = 1u << 2,        // read only by the reduction: granmd analyze --set changes it
+  kFrameAnalysis = 1u << 3,        // the frame analysis: changed only by analyze --from-trajectory
+};
+
+// The dotted names ("run.duration") of the keys with every bit of `facts`, in table order.
+std::vector<std::string> keys_with(unsigned facts);
+
+// A key whose value differs between two configurations.
+struct KeyDifference {
+  std::string key, value_a, value_b;  // values as TOML writes them
+};
+// The keys that differ between a and b, skipping those with any bit of `ignored` (e.g.
+// kMayChangeOnRestart), in table order. An unset optional key reads "(unset)".
+std::vector<KeyDifference> differing_keys(const Config& a, const Config& b, unsigned ignored);
+
 }  // namespace granmd

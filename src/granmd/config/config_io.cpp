@@ -200,7 +200,7 @@ const KeyList& key_list() {
   static const KeyList list = [] {
     KeyList l;
     const Config c;
-    for_each_key(c, [&](std::string_view section, std::string_view key, const auto&) {
+    for_each_key(c, [&](std::string_view section, std::string_view key, const auto&, unsigned) {
       if (l.sections.empty() || l.sections.back() != section) l.sections.push_back(section);
       l.keys.emplace_back(section, key);
     });
@@ -242,7 +242,7 @@ void set_key(Config& c, std::string_view origin, std::string_view section, std::
              const toml::node& value) {
   check_section(origin, section);
   bool found = false;
-  for_each_key(c, [&](std::string_view s, std::string_view k, auto& field) {
+  for_each_key(c, [&](std::string_view s, std::string_view k, auto& field, unsigned) {
     if (s != section || k != key) return;
     read_value(value, Where{origin, dotted(s, k)}, field);
     found = true;
@@ -407,7 +407,7 @@ std::string to_toml(const Config& config) {
       "# granmd configuration: every key, resolved (docs/config.md). Box side L = {}.\n",
       toml_value(c.box_length()));
   std::string_view section;
-  for_each_key(std::as_const(c), [&](std::string_view s, std::string_view key, const auto& value) {
+  for_each_key(std::as_const(c), [&](std::string_view s, std::string_view key, const auto& value, unsigned) {
     if (s != section) {
       out += fmt::format("\n[{}]\n", s);
       section = s;
@@ -421,6 +421,44 @@ Config default_config() {
   Config c;
   resolve_box_spec(c);
   return c;
+}
+
+std::vector<std::string> keys_with(unsigned facts) {
+  std::vector<std::string> out;
+  const Config c;
+  for_each_key(c, [&](std::string_view s, std::string_view key, const auto&, unsigned f) {
+    if ((f & facts) == facts) out.push_back(dotted(s, key));
+  });
+  return out;
+}
+
+namespace {
+// (dotted key, value as TOML writes it, facts) for every key of a resolved configuration.
+struct KeyValue {
+  std::string key, value;
+  unsigned facts;
+};
+std::vector<KeyValue> key_values(const Config& config) {
+  Config c = config;
+  resolve_box_spec(c);
+  std::vector<KeyValue> out;
+  for_each_key(std::as_const(c), [&](std::string_view s, std::string_view key, const auto& value, unsigned f) {
+    std::string line;
+    append_key(line, key, value);
+    const auto eq = line.find(" = ");
+    out.push_back({dotted(s, key), eq == std::string::npos ? "(unset)" : line.substr(eq + 3, line.size() - eq - 4), f});
+  });
+  return out;
+}
+}  // namespace
+
+std::vector<KeyDifference> differing_keys(const Config& a, const Config& b, unsigned ignored) {
+  const std::vector<KeyValue> va = key_values(a), vb = key_values(b);
+  std::vector<KeyDifference> out;
+  for (std::size_t i = 0; i < va.size(); ++i)
+    if (!(va[i].facts & ignored) && va[i].value != vb[i].value)
+      out.push_back({va[i].key, va[i].value, vb[i].value});
+  return out;
 }
 
 }  // namespace granmd

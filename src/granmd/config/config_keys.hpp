@@ -17,56 +17,59 @@
 
 namespace granmd::config_detail {
 
-// Calls visit(section, key, field) for every key, in the order of config.hpp (which is also the
-// order to_toml writes). C is Config or const Config, so the same table serves readers and writers.
+// Calls visit(section, key, field, facts) for every key, in the order of config.hpp (which is
+// also the order to_toml writes). C is Config or const Config, so the same table serves readers
+// and writers. `facts` (KeyFact bits, config.hpp) say what else may be done with a key: change
+// it on a restart, let it differ between the runs of an ensemble, change it after a run (the
+// reduction's windows) or on a post-hoc analysis of the trajectory (the frame analysis).
 template <class C, class Visit>
   requires std::same_as<std::remove_const_t<C>, Config>
 void for_each_key(C& c, Visit&& visit) {
-  visit("system", "n_particles", c.system.n_particles);
-  visit("system", "number_density", c.system.number_density);
-  visit("system", "box_length", c.system.box_length);
+  visit("system", "n_particles", c.system.n_particles, kNoFacts);
+  visit("system", "number_density", c.system.number_density, kNoFacts);
+  visit("system", "box_length", c.system.box_length, kNoFacts);
 
-  visit("potential", "r1", c.potential.r1);
-  visit("potential", "r2", c.potential.r2);
-  visit("potential", "v0", c.potential.v0);
+  visit("potential", "r1", c.potential.r1, kNoFacts);
+  visit("potential", "r2", c.potential.r2, kNoFacts);
+  visit("potential", "v0", c.potential.v0, kNoFacts);
 
-  visit("friction", "mu", c.friction.mu);
-  visit("friction", "regularization", c.friction.regularization);
-  visit("friction", "epsilon", c.friction.epsilon);
+  visit("friction", "mu", c.friction.mu, kNoFacts);
+  visit("friction", "regularization", c.friction.regularization, kNoFacts);
+  visit("friction", "epsilon", c.friction.epsilon, kNoFacts);
 
-  visit("integrator", "dt", c.integrator.dt);
+  visit("integrator", "dt", c.integrator.dt, kNoFacts);
 
-  visit("neighbor", "skin", c.neighbor.skin);
-  visit("neighbor", "contact_skin", c.neighbor.contact_skin);
-  visit("neighbor", "sort_every", c.neighbor.sort_every);
+  visit("neighbor", "skin", c.neighbor.skin, kNoFacts);
+  visit("neighbor", "contact_skin", c.neighbor.contact_skin, kNoFacts);
+  visit("neighbor", "sort_every", c.neighbor.sort_every, kNoFacts);
 
-  visit("initial", "seed", c.initial.seed);
-  visit("initial", "speed", c.initial.speed);
-  visit("initial", "relax_time", c.initial.relax_time);
-  visit("initial", "file", c.initial.file);
+  visit("initial", "seed", c.initial.seed, kMayDifferInEnsemble);
+  visit("initial", "speed", c.initial.speed, kNoFacts);
+  visit("initial", "relax_time", c.initial.relax_time, kNoFacts);
+  visit("initial", "file", c.initial.file, kNoFacts);
 
-  visit("run", "duration", c.run.duration);
-  visit("run", "threads", c.run.threads);
-  visit("run", "adapt_threads", c.run.adapt_threads);
+  visit("run", "duration", c.run.duration, kMayChangeOnRestart);
+  visit("run", "threads", c.run.threads, kMayChangeOnRestart | kMayDifferInEnsemble);
+  visit("run", "adapt_threads", c.run.adapt_threads, kMayChangeOnRestart | kMayDifferInEnsemble);
 
-  visit("output", "thermo_every", c.output.thermo_every);
-  visit("output", "trajectory_times", c.output.trajectory_times);
-  visit("output", "checkpoint_every", c.output.checkpoint_every);
-  visit("output", "progress", c.output.progress);
+  visit("output", "thermo_every", c.output.thermo_every, kNoFacts);
+  visit("output", "trajectory_times", c.output.trajectory_times, kMayDifferInEnsemble);
+  visit("output", "checkpoint_every", c.output.checkpoint_every, kMayChangeOnRestart | kMayDifferInEnsemble);
+  visit("output", "progress", c.output.progress, kMayChangeOnRestart | kMayDifferInEnsemble);
 
-  visit("analysis", "enabled", c.analysis.enabled);
-  visit("analysis", "cell_side", c.analysis.cell_side);
-  visit("analysis", "lattice", c.analysis.lattice);
-  visit("analysis", "distribution_times", c.analysis.distribution_times);
-  visit("analysis", "times_per_decade", c.analysis.times_per_decade);
-  visit("analysis", "first_time", c.analysis.first_time);
-  visit("analysis", "cluster_cut", c.analysis.cluster_cut);
-  visit("analysis", "haff_start", c.analysis.haff_start);
-  visit("analysis", "haff_end", c.analysis.haff_end);
-  visit("analysis", "growth_start", c.analysis.growth_start);
-  visit("analysis", "growth_end", c.analysis.growth_end);
-  visit("analysis", "porod_kl_min", c.analysis.porod_kl_min);
-  visit("analysis", "porod_kmax_fraction", c.analysis.porod_kmax_fraction);
+  visit("analysis", "enabled", c.analysis.enabled, kNoFacts);
+  visit("analysis", "cell_side", c.analysis.cell_side, kFrameAnalysis);
+  visit("analysis", "lattice", c.analysis.lattice, kFrameAnalysis);
+  visit("analysis", "distribution_times", c.analysis.distribution_times, kNoFacts);
+  visit("analysis", "times_per_decade", c.analysis.times_per_decade, kNoFacts);
+  visit("analysis", "first_time", c.analysis.first_time, kNoFacts);
+  visit("analysis", "cluster_cut", c.analysis.cluster_cut, kFrameAnalysis);
+  visit("analysis", "haff_start", c.analysis.haff_start, kReductionOnly);
+  visit("analysis", "haff_end", c.analysis.haff_end, kReductionOnly);
+  visit("analysis", "growth_start", c.analysis.growth_start, kReductionOnly);
+  visit("analysis", "growth_end", c.analysis.growth_end, kReductionOnly);
+  visit("analysis", "porod_kl_min", c.analysis.porod_kl_min, kReductionOnly);
+  visit("analysis", "porod_kmax_fraction", c.analysis.porod_kmax_fraction, kReductionOnly);
 }
 
 // "section.key", the name used in every message.

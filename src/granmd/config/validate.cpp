@@ -54,7 +54,7 @@ void check_finite(std::string_view, const T&) {}  // integers, booleans, strings
 
 void check_all_finite(const Config& c) {
   config_detail::for_each_key(
-      c, [](std::string_view section, std::string_view key, const auto& value) {
+      c, [](std::string_view section, std::string_view key, const auto& value, unsigned) {
         check_finite(dotted(section, key), value);
       });
 }

@@ -5,36 +5,17 @@
 
 #include <fmt/format.h>
 
+#include "granmd/analysis/analysis_times.hpp"
 #include "granmd/analysis/frame_analysis.hpp"
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/core/error.hpp"
+#include "granmd/io/run_layout.hpp"
 
 namespace granmd {
 namespace fs = std::filesystem;
 
-std::vector<std::int64_t> analysis_steps(const Config& c) {
-  const double dt = c.integrator.dt;
-  const double end = c.run.duration;
-  std::vector<double> times = {0.0};
-  const int per_decade = c.analysis.times_per_decade;
-  for (int k = 0;; ++k) {
-    const double t = c.analysis.first_time * std::pow(10.0, static_cast<double>(k) / per_decade);
-    if (t > end * (1.0 + 1e-12)) break;
-    times.push_back(t);
-  }
-  for (double t : c.analysis.distribution_times) {
-    if (t <= end) times.push_back(t);
-  }
-  times.push_back(end);
-  std::vector<std::int64_t> steps;
-  for (double t : times) steps.push_back(std::llround(t / dt));
-  std::sort(steps.begin(), steps.end());
-  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
-  return steps;
-}
-
 InSituAnalysis::InSituAnalysis(const Config& config, fs::path dir)
-    : config_(config), dir_(std::move(dir)), trigger_(Trigger::at_steps(analysis_steps(config))) {
+    : config_(config), dir_(std::move(dir)), trigger_(Trigger::at_steps(analysis::analysis_steps(config))) {
   fs::create_directories(dir_);
 }
 
@@ -57,11 +38,8 @@ void InSituAnalysis::analyze(const ParticleState& s) {
 
 void InSituAnalysis::forget_after(std::int64_t step) {
   for (const auto& entry : fs::directory_iterator(dir_)) {
-    const std::string name = entry.path().filename().string();
-    long long file_step = 0;
-    if (std::sscanf(name.c_str(), "frame_%lld.h5", &file_step) == 1 && file_step > step) {
-      fs::remove(entry.path());
-    }
+    const auto file_step = run_layout::frame_file_step(entry.path().filename().string());
+    if (file_step && *file_step > step) fs::remove(entry.path());
   }
 }
 

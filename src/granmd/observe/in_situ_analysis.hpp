@@ -1,6 +1,7 @@
 #pragma once
-// In-situ analysis: at log-spaced times (analysis.times_per_decade from analysis.first_time to
-// run.duration, plus t = 0 and analysis.distribution_times) the frame is analysed in memory
+// In-situ analysis: at the analysis times (analysis/analysis_times.hpp: log-spaced from
+// analysis.first_time to run.duration, t = 0, analysis.distribution_times and the end) the frame
+// is analysed in memory
 // (analysis/frame_analysis.hpp) and its tables written to <run>/analysis/frame_<step>.h5, so a
 // 250 000-disk run need not store hundreds of trajectory frames. Particles are passed in id
 // order, as in H5MD frames, so `granmd analyze` on a stored frame gives the same numbers.
@@ -13,9 +14,6 @@
 #include "granmd/observe/trigger.hpp"
 
 namespace granmd {
-
-// The analysis times of a configuration (sorted, unique, within [0, duration]), as steps.
-std::vector<std::int64_t> analysis_steps(const Config& config);
 
 class InSituAnalysis {
  public:

@@ -23,6 +23,7 @@
 #include "granmd/io/csv_writer.hpp"
 #include "granmd/io/directory_lock.hpp"
 #include "granmd/io/h5md.hpp"
+#include "granmd/io/run_layout.hpp"
 #include "granmd/observe/in_situ_analysis.hpp"
 #include "granmd/observe/progress.hpp"
 #include "granmd/observe/trigger.hpp"
@@ -56,15 +57,10 @@ const std::vector<std::string> kPairTotalKeys = {"pair_potential_energy", "pair_
                                                  "pair_opening_work", "pair_virial",
                                                  "pair_contacts"};
 
-// Keys a restart may change: how long, how many threads, how chatty. Everything else would
-// make the continuation a different run.
-Config comparable(Config c) {
-  c.run.duration = 0.0;
-  c.run.threads = 0;
-  c.run.adapt_threads = true;
-  c.output.progress = "auto";
-  c.output.checkpoint_every = 0.0;
-  return c;
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
 }
 
 std::string now_iso8601() {
@@ -102,7 +98,7 @@ class RunDriver {
     start_simulation(std::move(state));
     lock_ = DirectoryLock(dir_, "--out");
     prepare_directory();
-    write_text_atomically(dir_ / "config.toml", to_toml(config_));
+    write_text_atomically(dir_ / run_layout::kConfig, to_toml(config_));
     write_run_json();
     make_observers(/*restarting=*/false, first_step);
     observe();  // the initial state
@@ -126,13 +122,13 @@ class RunDriver {
   }
 
   void prepare_restart() {
-    const fs::path ckpt_path = dir_ / "checkpoint.h5";
+    const fs::path ckpt_path = dir_ / run_layout::kCheckpoint;
     if (!fs::is_directory(dir_)) {
       throw InputError(fmt::format("--restart {}: no such directory", dir_.string()));
     }
     lock_ = DirectoryLock(dir_, "--restart");
-    for (const char* sub : {"", "analysis", "curves"}) remove_stale_temporaries(dir_ / sub);
-    if (!fs::exists(dir_ / "config.toml")) {
+    for (const char* sub : {"", run_layout::kFrames, run_layout::kCurves}) remove_stale_temporaries(dir_ / sub);
+    if (!fs::exists(dir_ / run_layout::kConfig)) {
       throw InputError(fmt::format("--restart {}: no config.toml in this directory (not a granmd "
                                    "run directory?)", dir_.string()));
     }
@@ -140,16 +136,20 @@ class RunDriver {
       throw InputError(fmt::format("--restart {}: no checkpoint.h5 to continue from",
                                    dir_.string()));
     }
-    config_ = load_config(dir_ / "config.toml", request_.overrides);
+    config_ = load_config(dir_ / run_layout::kConfig, request_.overrides);
     check_memory(config_, config_.system.n_particles);
     Checkpoint ckpt = read_checkpoint(ckpt_path);
     check_checkpoint_for_run(ckpt, config_, thermo_columns(), kPairTotalKeys, ckpt_path);
     const Config saved = parse_config(ckpt.extra.config_toml, ckpt_path.string());
-    if (!(comparable(saved) == comparable(config_))) {
+    // Keys a restart may change (key table: how long, how many threads, how chatty); any other
+    // would make the continuation a different run.
+    const auto changed = differing_keys(saved, config_, kMayChangeOnRestart);
+    if (!changed.empty()) {
       throw InputError(fmt::format(
-          "--restart {}: the configuration differs from the checkpoint's in a key other than "
-          "run.duration, run.threads, run.adapt_threads, output.progress, output.checkpoint_every; "
-          "start a new run instead", dir_.string()));
+          "--restart {}: the configuration differs from the checkpoint's in {} ({} there, {} now), "
+          "a key other than {}; start a new run instead",
+          dir_.string(), changed.front().key, changed.front().value_a, changed.front().value_b,
+          joined(keys_with(kMayChangeOnRestart))));
     }
     if (steps_of(config_.run.duration, config_.integrator.dt) < ckpt.state.step) {
       throw InputError(fmt::format("run.duration = {} is before the checkpoint's time {}",
@@ -157,7 +157,7 @@ class RunDriver {
     }
     apply_threads();
     restore_thermo(ckpt.extra);
-    write_text_atomically(dir_ / "config.toml", to_toml(config_));
+    write_text_atomically(dir_ / run_layout::kConfig, to_toml(config_));
     make_observers(/*restarting=*/true, ckpt.state.step);
     // check_checkpoint_for_run has made sure these are present and finite.
     const auto scalar = [&](const char* key) { return ckpt.extra.scalars.at(key); };
@@ -180,14 +180,11 @@ class RunDriver {
             "--out {}: the directory exists and is not empty; use --restart {} to continue that "
             "run, or --force to replace it", dir_.string(), dir_.string()));
       }
-      for (const char* name : {"thermo.csv", "thermo.csv.partial", "trajectory.h5",
-                               "trajectory.h5.partial", "checkpoint.h5", "timing.json", "run.json",
-                               "config.toml", "analysis"}) {
-        fs::remove_all(dir_ / name);
-      }
-      for (const std::string& name : analysis::reduction_outputs()) fs::remove_all(dir_ / name);
+      for (const char* name : run_layout::kRunFiles) fs::remove_all(dir_ / name);
+      for (const char* name : run_layout::kReductionOutputs) fs::remove_all(dir_ / name);
     }
-    for (const char* sub : {"", "analysis", "curves"}) remove_stale_temporaries(dir_ / sub);
+    for (const char* sub : {"", run_layout::kFrames, run_layout::kCurves})
+      remove_stale_temporaries(dir_ / sub);
   }
 
   static bool empty_but_lock(const fs::path& dir) {
@@ -230,7 +227,7 @@ class RunDriver {
     j["threads"] = omp_get_max_threads();
     j["command_line"] = request_.command_line;
     j["started"] = now_iso8601();
-    analysis::write_json(dir_ / "run.json", j);
+    analysis::write_json(dir_ / run_layout::kRunInfo, j);
   }
 
   void make_observers(bool restarting, std::int64_t current_step) {
@@ -245,14 +242,14 @@ class RunDriver {
 
     std::vector<ParticleState> kept_frames;
     if (restarting) kept_frames = frames_up_to(current_step);
-    thermo_csv_.open(dir_ / "thermo.csv", thermo_columns());
+    thermo_csv_.open(dir_ / run_layout::kThermo, thermo_columns());
     for (const auto& row : thermo_rows_) write_thermo_row(row);
     if (!frames_at_.steps().empty()) {
-      trajectory_.open(dir_ / "trajectory.h5", static_cast<std::size_t>(config_.system.n_particles),
+      trajectory_.open(dir_ / run_layout::kTrajectory, static_cast<std::size_t>(config_.system.n_particles),
                        config_.box_length(), metadata_, kept_frames);
     }
     if (config_.analysis.enabled) {
-      analysis_ = std::make_unique<InSituAnalysis>(config_, dir_ / "analysis");
+      analysis_ = std::make_unique<InSituAnalysis>(config_, dir_ / run_layout::kFrames);
       if (restarting) analysis_->forget_after(current_step);
     }
   }
@@ -261,7 +258,7 @@ class RunDriver {
   // and trajectory.h5.partial together (read_frames_of_legs). A file that cannot be read (killed
   // inside an HDF5 write) costs only the frames found nowhere else, and the user is told which.
   std::vector<ParticleState> frames_up_to(std::int64_t step) const {
-    const fs::path legs[] = {partial_path(dir_ / "trajectory.h5"), dir_ / "trajectory.h5"};
+    const fs::path legs[] = {partial_path(dir_ / run_layout::kTrajectory), dir_ / run_layout::kTrajectory};
     std::vector<std::string> unreadable;
     std::vector<ParticleState> frames = read_frames_of_legs(legs, step, &unreadable);
     for (const std::string& why : unreadable)
@@ -359,7 +356,7 @@ class RunDriver {
     throw Interrupted(fmt::format("{} received: stopped at step {} (t = {:.6g}) with a checkpoint in "
                                   "{}; continue with: granmd run --restart {}",
                                   signal_name(sig), s.step, s.time,
-                                  (dir_ / "checkpoint.h5").string(), dir_.string()),
+                                  (dir_ / run_layout::kCheckpoint).string(), dir_.string()),
                       sig);
   }
 
@@ -419,7 +416,7 @@ class RunDriver {
       for (const auto& row : thermo_rows_) column.push_back(row[k]);
       extra.arrays["thermo_" + names[k]] = std::move(column);
     }
-    write_checkpoint(dir_ / "checkpoint.h5", sim_->state(), extra);
+    write_checkpoint(dir_ / run_layout::kCheckpoint, sim_->state(), extra);
   }
 
   // The thermo rows so far (check_checkpoint_for_run has checked the columns: present, one length).
@@ -459,7 +456,7 @@ class RunDriver {
     j["steps_on_one_thread_fraction"] = steps_on_one_fraction_;
     j["particle_steps_per_second"] = summary.particle_steps_per_second;
     fmt::print("{}", table);
-    analysis::write_json(dir_ / "timing.json", j);
+    analysis::write_json(dir_ / run_layout::kTiming, j);
   }
 
   RunRequest request_;

@@ -1,0 +1,209 @@
+// Reading and checking the runs of a reduction (reduction_inputs.hpp).
+#include "granmd/analysis/reduction_inputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "granmd/analysis/thermo_log.hpp"
+#include "granmd/config/config_io.hpp"
+#include "granmd/core/error.hpp"
+#include "granmd/io/atomic_file.hpp"
+#include "granmd/io/run_layout.hpp"
+
+namespace granmd::analysis::reduction {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double nan = kNaN;
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+}  // namespace
+
+void check_overrides(const ReductionOptions& options, bool posthoc) {
+  const std::vector<std::string> reduction_keys = keys_with(kReductionOnly);
+  const std::vector<std::string> frame_keys = keys_with(kFrameAnalysis);
+  auto listed = [](const std::vector<std::string>& keys, const std::string& key) {
+    return std::find(keys.begin(), keys.end(), key) != keys.end();
+  };
+  for (const std::string& o : options.overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    const bool ok = o.find('=') != std::string::npos &&
+                    (listed(reduction_keys, key) || (posthoc && listed(frame_keys, key)));
+    if (!ok)
+      throw InputError(fmt::format("granmd analyze --set {}: only the reduction keys can be "
+                                   "changed after a run ({}), and with --from-trajectory also {}; "
+                                   "expected section.key=value",
+                                   o, joined(reduction_keys), joined(frame_keys)));
+  }
+}
+
+void require_run_dir(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec))
+    throw InputError(fmt::format("{}: run directory not found", dir.string()));
+  if (!fs::is_directory(dir, ec))
+    throw InputError(fmt::format("{}: not a directory (expected a granmd run directory)", dir.string()));
+}
+
+namespace {
+
+Config load_run_config(const fs::path& dir, const ReductionOptions& options) {
+  const fs::path file = dir / run_layout::kConfig;
+  if (!fs::exists(file))
+    throw InputError(fmt::format("{}: not found (is {} a granmd run directory?)", file.string(),
+                                 dir.string()));
+  return load_config(file, options.overrides);
+}
+
+void load_thermo(RunInput& run) {
+  const fs::path file = run.dir / run_layout::kThermo;
+  if (!fs::exists(file)) {
+    if (fs::exists(partial_path(file)))
+      throw InputError(fmt::format(
+          "{}: not found, but {} is: the run did not finish (continue it with granmd run "
+          "--restart {})",
+          file.string(), partial_path(file).filename().string(), run.dir.string()));
+    throw InputError(fmt::format("{}: not found (the run's thermo log is needed for T(t))",
+                                 file.string()));
+  }
+  const ThermoLog log = read_thermo_csv(file);
+  const auto& time = log.column("time");
+  const auto& temperature = log.column("temperature");
+  const std::vector<double>* step = log.has("step") ? &log.column("step") : nullptr;
+  const std::vector<double>* kurt = log.has("kurtosis_vx") ? &log.column("kurtosis_vx") : nullptr;
+  for (std::size_t i = 0; i < log.rows(); ++i) {
+    const bool keep = step ? (*step)[i] >= 0 : time[i] >= 0;
+    if (!keep) continue;
+    if (!run.t.empty() && !(time[i] > run.t.back()))
+      throw InputError(fmt::format("{}: time {} follows {}; expected strictly increasing times",
+                                   file.string(), time[i], run.t.back()));
+    run.t.push_back(time[i]);
+    run.T.push_back(temperature[i]);
+    run.kurtosis_vx.push_back(kurt ? (*kurt)[i] : nan);
+  }
+  if (run.t.size() < 2)
+    throw InputError(fmt::format("{}: {} rows with t >= 0; expected at least 2 (t = 0 and later)",
+                                 file.string(), run.t.size()));
+}
+
+void load_frames(RunInput& run, const fs::path& frames_dir, bool allow_posthoc) {
+  std::vector<fs::path> files = list_frame_files(frames_dir);
+  if (files.empty() && allow_posthoc) {
+    const fs::path traj = run.dir / run_layout::kTrajectory;
+    if (fs::exists(traj)) {
+      files = analyse_trajectory(run.dir, frames_dir);
+      run.frames_from_trajectory = true;
+    } else if (fs::exists(partial_path(traj))) {
+      throw InputError(fmt::format(
+          "{}: no frame_*.h5 files, and {} is incomplete ({} exists): the run did not finish "
+          "(continue it with granmd run --restart {})",
+          frames_dir.string(), traj.string(), partial_path(traj).filename().string(),
+          run.dir.string()));
+    } else {
+      throw InputError(fmt::format(
+          "{}: no frame_*.h5 files and no {} to analyse post hoc (a run writes them with "
+          "analysis.enabled = true, or frames with output.trajectory_times)",
+          frames_dir.string(), traj.string()));
+    }
+  }
+  if (files.empty())
+    throw InputError(fmt::format("{}: no frame_*.h5 files (no frames to reduce)", frames_dir.string()));
+  for (const fs::path& f : files) {
+    FrameFile ff = read_frame_file(f);
+    if (ff.step < 0) continue;
+    run.frames.push_back(std::move(ff));
+  }
+  if (run.frames.empty())
+    throw InputError(fmt::format("{}: no frame files with t >= 0", frames_dir.string()));
+  const FrameResult& first = run.frames.front().frame;
+  for (const FrameFile& f : run.frames) {
+    if (f.frame.box_length != first.box_length || f.frame.lattice != first.lattice ||
+        f.frame.particles != first.particles)
+      throw InputError(fmt::format(
+          "{}: L = {}, M = {}, N = {} but {} has L = {}, M = {}, N = {}; the frames of one run "
+          "must share the box and the coarse-graining lattice",
+          f.file.string(), f.frame.box_length, f.frame.lattice, f.frame.particles,
+          run.frames.front().file.string(), first.box_length, first.lattice, first.particles));
+  }
+}
+
+}  // namespace
+
+RunInput load_run(const fs::path& dir, const fs::path& frames_dir, bool allow_posthoc,
+                  const ReductionOptions& options) {
+  require_run_dir(dir);
+  RunInput run;
+  run.dir = dir;
+  run.config = load_run_config(dir, options);
+  run.frames_dir = frames_dir;
+  load_thermo(run);
+  load_frames(run, frames_dir, allow_posthoc);
+  return run;
+}
+
+void check_same_configuration(const std::vector<RunInput>& runs) {
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    const auto differences = differing_keys(runs[0].config, runs[k].config, kMayDifferInEnsemble);
+    if (!differences.empty()) {
+      const KeyDifference& d = differences.front();
+      throw InputError(fmt::format(
+          "mixed configurations: {} = {} in {} but {} in {}; an ensemble needs runs of one "
+          "configuration (only {} may differ)",
+          d.key, d.value_a, (runs[0].dir / run_layout::kConfig).string(), d.value_b,
+          (runs[k].dir / run_layout::kConfig).string(), joined(keys_with(kMayDifferInEnsemble))));
+    }
+    for (std::size_t j = 0; j < k; ++j)
+      if (runs[k].config.initial.seed == runs[j].config.initial.seed)
+        throw InputError(fmt::format(
+            "{} and {} have the same initial.seed = {}: the runs are not independent (the same "
+            "run twice?)",
+            runs[j].dir.string(), runs[k].dir.string(), runs[k].config.initial.seed));
+  }
+}
+
+void check_same_times(const std::vector<RunInput>& runs) {
+  const RunInput& a = runs[0];
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    const RunInput& b = runs[k];
+    const std::size_t n = std::min(a.frames.size(), b.frames.size());
+    for (std::size_t i = 0; i <= n; ++i) {
+      if (i == n) {
+        if (a.frames.size() != b.frames.size())
+          throw InputError(fmt::format(
+              "{} has {} analysis times but {} has {} (first unmatched: t = {}); an ensemble "
+              "needs the same analysis times in every run",
+              (a.dir / run_layout::kFrames).string(), a.frames.size(), (b.dir / run_layout::kFrames).string(),
+              b.frames.size(),
+              a.frames.size() > n ? a.frames[n].frame.time : b.frames[n].frame.time));
+        break;
+      }
+      if (a.frames[i].step != b.frames[i].step)
+        throw InputError(fmt::format(
+            "analysis time {} is t = {} (step {}) in {} but t = {} (step {}) in {}; an ensemble "
+            "needs the same analysis times in every run",
+            i, a.frames[i].frame.time, a.frames[i].step, (a.dir / run_layout::kFrames).string(),
+            b.frames[i].frame.time, b.frames[i].step, (b.dir / run_layout::kFrames).string()));
+    }
+    if (a.t.size() != b.t.size())
+      throw InputError(fmt::format("{} has {} rows with t >= 0 but {} has {}; an ensemble needs "
+                                   "the same thermo times",
+                                   (a.dir / run_layout::kThermo).string(), a.t.size(),
+                                   (b.dir / run_layout::kThermo).string(), b.t.size()));
+    for (std::size_t i = 0; i < a.t.size(); ++i)
+      if (std::abs(a.t[i] - b.t[i]) > 1e-9 * std::max(1.0, std::abs(a.t[i])))
+        throw InputError(fmt::format("thermo row {} (t >= 0) is t = {} in {} but t = {} in {}", i,
+                                     a.t[i], (a.dir / run_layout::kThermo).string(), b.t[i],
+                                     (b.dir / run_layout::kThermo).string()));
+  }
+}
+
+}  // namespace granmd::analysis::reduction
