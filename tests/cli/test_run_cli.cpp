@@ -134,6 +134,11 @@ TEST(RunCli, RestartRefusesAChangedPhysicsKey) {
   r = granmd("run --restart " + (dir / "a").string() + " --set friction.mu=0.5");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("differs from the checkpoint"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("friction.mu (0.2 there, 0.5 now)"), std::string::npos) << r.output;
+  // a key the table lets a restart change (how chatty, how often to checkpoint) is accepted
+  r = granmd("run --restart " + (dir / "a").string() +
+             " --set output.progress=never --set output.checkpoint_every=0.1 --set run.duration=0.3");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
 struct BadInput {

@@ -55,5 +55,19 @@ TEST(ConfigDocs, EveryKeyIsDocumented) {
   }
 }
 
+// The facts of the key table (config_keys.hpp) are listed in the page exactly: one line per fact
+// naming its keys in table order.
+TEST(ConfigDocs, KeyFactsAreDocumentedAsTheTableHasThem) {
+  const std::string docs = read_docs();
+  for (unsigned fact : {kMayChangeOnRestart, kMayDifferInEnsemble, kReductionOnly, kFrameAnalysis}) {
+    const std::vector<std::string> keys = keys_with(fact);
+    ASSERT_FALSE(keys.empty());
+    std::string line = "- `" + fact_names(fact).at(0) + "`: ";
+    for (std::size_t i = 0; i < keys.size(); ++i) line += (i ? ", `" : "`") + keys[i] + "`";
+    line += " (";
+    EXPECT_NE(docs.find(line), std::string::npos) << "docs/config.md lacks the line\n" << line;
+  }
+}
+
 }  // namespace
 }  // namespace granmd

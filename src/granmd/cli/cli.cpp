@@ -12,12 +12,15 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/io/directory_lock.hpp"
+#include "granmd/config/config.hpp"
 #include "granmd/io/run_layout.hpp"
 #include "granmd/run/run_driver.hpp"
 #include "granmd/version.hpp"
@@ -122,6 +125,25 @@ analysis::RunReduction analyze(const std::vector<std::string>& runs, const std::
 
 // Exit codes (README.md, "Exit codes"): one table, used by every subcommand.
 constexpr int kExitIoFailure = 1;   // a file could not be written or read by the system
+// `granmd keys`: the key table (config_keys.hpp) for people and for scripts.
+void print_keys(bool json) {
+  const std::vector<KeyInfo> keys = configuration_keys();
+  if (json) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    for (const KeyInfo& k : keys)
+      out.push_back({{"key", k.name}, {"default", k.default_value}, {"facts", fact_names(k.facts)}});
+    fmt::print("{}\n", out.dump(1));
+    return;
+  }
+  std::size_t width = 0;
+  for (const KeyInfo& k : keys) width = std::max(width, k.name.size());
+  for (const KeyInfo& k : keys) {
+    std::string facts;
+    for (const std::string& f : fact_names(k.facts)) facts += (facts.empty() ? "  [" : ", ") + f;
+    fmt::print("{:<{}}  = {}{}\n", k.name, width, k.default_value, facts.empty() ? "" : facts + "]");
+  }
+}
+
 constexpr int kExitBadInput = 2;    // the command line, a config key, an input file
 constexpr int kExitBreakdown = 3;   // a physically broken state during the run
 
@@ -162,6 +184,12 @@ int cli_main(int argc, char** argv) {
                           "change a fit window, e.g. analysis.growth_start=100 (only analysis.haff_*, "
                           "analysis.growth_*, analysis.porod_*; with --from-trajectory also "
                           "analysis.cell_side, analysis.lattice, analysis.cluster_cut)");
+
+  bool keys_json = false;
+  CLI::App* keys_cmd = app.add_subcommand(
+      "keys", "list every configuration key with its default and what else may be done with it "
+              "(change on --restart, differ within an ensemble, change in analyze; docs/config.md)");
+  keys_cmd->add_flag("--json", keys_json, "as JSON: [{key, default, facts}]");
 
   // plot and reproduce are Python (matplotlib) programs in python/: forwarded with their arguments.
   CLI::App* plot_cmd = app.add_subcommand(
@@ -211,6 +239,8 @@ int cli_main(int argc, char** argv) {
     } else if (*plot_cmd || *reproduce_cmd) {
       const char* script = *plot_cmd ? "granmd_plot.py" : "granmd_reproduce.py";
       return run_python(script, (*plot_cmd ? plot_cmd : reproduce_cmd)->remaining(), argv[0]);
+    } else if (*keys_cmd) {
+      print_keys(keys_json);
     } else if (*analyze_cmd) {
       print_reduction(analyze(analyze_dirs, analyze_out, from_trajectory, reduction));
     }

@@ -155,7 +155,18 @@ enum KeyFact : unsigned {
   kFrameAnalysis = 1u << 3,        // the frame analysis: changed only by analyze --from-trajectory
 };
 
-// The dotted names ("run.duration") of the keys with every bit of `facts`, in table order.
+// Every key of the table, in table order: its dotted name ("run.duration"), its default value as
+// TOML writes it ("(unset)" for an unset optional) and its facts.
+struct KeyInfo {
+  std::string name, default_value;
+  unsigned facts = kNoFacts;
+};
+std::vector<KeyInfo> configuration_keys();
+
+// The words granmd keys and the docs use for each fact ("may_change_on_restart", ...).
+std::vector<std::string> fact_names(unsigned facts);
+
+// The dotted names of the keys with every bit of `facts`, in table order.
 std::vector<std::string> keys_with(unsigned facts);
 
 // A key whose value differs between two configurations.

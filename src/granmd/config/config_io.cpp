@@ -423,15 +423,6 @@ Config default_config() {
   return c;
 }
 
-std::vector<std::string> keys_with(unsigned facts) {
-  std::vector<std::string> out;
-  const Config c;
-  for_each_key(c, [&](std::string_view s, std::string_view key, const auto&, unsigned f) {
-    if ((f & facts) == facts) out.push_back(dotted(s, key));
-  });
-  return out;
-}
-
 namespace {
 // (dotted key, value as TOML writes it, facts) for every key of a resolved configuration.
 struct KeyValue {
@@ -451,6 +442,29 @@ std::vector<KeyValue> key_values(const Config& config) {
   return out;
 }
 }  // namespace
+
+std::vector<KeyInfo> configuration_keys() {
+  std::vector<KeyInfo> out;
+  for (KeyValue& kv : key_values(default_config())) out.push_back({std::move(kv.key), std::move(kv.value), kv.facts});
+  return out;
+}
+
+std::vector<std::string> fact_names(unsigned facts) {
+  std::vector<std::string> out;
+  for (const auto& [bit, name] : {std::pair{kMayChangeOnRestart, "may_change_on_restart"},
+                                  std::pair{kMayDifferInEnsemble, "may_differ_in_ensemble"},
+                                  std::pair{kReductionOnly, "reduction_only"},
+                                  std::pair{kFrameAnalysis, "frame_analysis"}})
+    if (facts & bit) out.emplace_back(name);
+  return out;
+}
+
+std::vector<std::string> keys_with(unsigned facts) {
+  std::vector<std::string> out;
+  for (const KeyInfo& k : configuration_keys())
+    if ((k.facts & facts) == facts) out.push_back(k.name);
+  return out;
+}
 
 std::vector<KeyDifference> differing_keys(const Config& a, const Config& b, unsigned ignored) {
   const std::vector<KeyValue> va = key_values(a), vb = key_values(b);
