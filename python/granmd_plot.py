@@ -6,8 +6,10 @@
                    [--no-report] [--no-pdf] [--only fig3_temperature,...]
 
 Each DIR is a run directory or an ensemble directory reduced by `granmd analyze` (it holds
-summary.json, the CSV tables and curves/). The first DIR is the primary set: Figs. 1, 2, 4, 6, 8,
-the energy budget, vortices and clusters are drawn for it; Figs. 3, 5 and 7 overlay every DIR.
+summary.json and the tables, in analysis.h5 and as CSV files and curves/; summary.json and the
+CSV files alone, as under docs/figures/paper/ensembles/, will do). The first DIR is the primary
+set: Figs. 1, 2, 4, 6, 8, the energy budget, vortices and clusters are drawn for it; Figs. 3, 5
+and 7 overlay every DIR.
 Each further DIR also gets its own figures in FIG_DIR/<sigma..._mu...>/. FIG_DIR defaults to
 DIR/figures. The report (report.md, report.html, report.json) goes to FIG_DIR.
 
@@ -56,7 +58,7 @@ def save(fig, out, stem, pdf=True):
 
 def draw_all(reds, primary, out, args, only):
     made, failed = [], []
-    for stem, caption in F.FIGURES:
+    for stem, caption, _ in F.FIGURES:
         if only and stem not in only:
             continue
         t = time.time()
@@ -100,10 +102,10 @@ def main(argv=None):
     args = ap.parse_args(argv)
     only = set(args.only.split(",")) if args.only else None
     if only:
-        unknown = only - {s for s, _ in F.FIGURES}
+        unknown = only - set(F.BY_STEM)
         if unknown:
             raise SystemExit(f"granmd_plot: --only: unknown figure(s) {', '.join(sorted(unknown))}; known: "
-                             + ", ".join(s for s, _ in F.FIGURES))
+                             + ", ".join(F.BY_STEM))
     try:
         reds = [Reduced(d) for d in args.dirs]
     except DataError as e:
@@ -126,7 +128,7 @@ def main(argv=None):
     if not args.no_report:
         sets = [R.SetReport(r) for r in reds]
         title = args.title or ("granmd reproduction report" + (f": preset {args.preset}" if args.preset else ""))
-        present = [(stem, cap) for stem, cap in F.FIGURES if (out / f"{stem}.png").is_file()]
+        present = [(stem, cap) for stem, cap, _ in F.FIGURES if (out / f"{stem}.png").is_file()]
         path = R.build(sets, out, present, title, preset=args.preset, set_figure_dirs=set_dirs)
         print(f"granmd_plot: report: {path}")
     return 1 if failed else 0

@@ -25,6 +25,7 @@ import argparse
 import math
 import os
 import shutil
+import json
 import signal
 import subprocess
 import sys
@@ -36,9 +37,24 @@ HERE = Path(__file__).resolve().parent
 SOURCE = HERE.parent
 sys.path.insert(0, str(HERE))
 
-# Keys that may differ between the preset and an existing run directory without making it a
-# different run (the same keys granmd run --restart accepts, and those the ensemble ignores).
-IGNORED_KEYS = {"run.duration", "run.threads", "run.adapt_threads", "output.progress", "output.checkpoint_every"}
+from granmd_figures.tables import DataError, read_csv  # noqa: E402
+
+
+def keys_with_fact(granmd, fact):
+    """The configuration keys with `fact` in the key table, as `granmd keys --json` lists them.
+
+    Run.state() compares the configuration the preset asks of a run with the config.toml of the
+    run directory already on disk and refuses the directory as a different run if the two differ
+    in any key but those `granmd run --restart` may change ("may_change_on_restart": how long the
+    run goes, threads, progress output, checkpoint interval); a shorter run is then continued with
+    --restart to the preset's duration. The table in src/granmd/config/config_keys.hpp is the
+    only list of them.
+    """
+    try:
+        out = subprocess.run([granmd, "keys", "--json"], capture_output=True, text=True, check=True).stdout
+        return {k["key"] for k in json.loads(out) if fact in k["facts"]}
+    except (OSError, subprocess.CalledProcessError, ValueError, KeyError) as e:
+        raise ReproduceError(f"{granmd} keys --json failed ({e}); is the binary from this source tree?")
 
 
 class ReproduceError(RuntimeError):
@@ -141,6 +157,8 @@ def same_value(a, b):
 
 
 class Run:
+    restart_keys = set()  # keys a restart may change, from the binary (Reproduce sets it)
+
     def __init__(self, preset, pset, seed, runs_dir, extra):
         self.set = pset["name"]
         self.seed = seed
@@ -177,7 +195,7 @@ class Run:
         with open(cfg, "rb") as f:
             have = flatten(tomllib.load(f))
         for k, v in self.expected.items():
-            if k in IGNORED_KEYS:
+            if k in self.restart_keys:
                 continue
             if k not in have:
                 raise ReproduceError(f"{cfg}: no key {k}; not a run of this granmd (remove {d} to start it again)")
@@ -210,19 +228,12 @@ class Run:
 
 
 def last_thermo_time(path):
-    """The time column of the last row of thermo.csv (read, not computed)."""
+    """The time column of the last row of thermo.csv (read, not computed); NaN if it has none."""
     try:
-        with open(path, "rb") as f:
-            header = f.readline().decode().strip().split(",")
-            col = header.index("time")
-            f.seek(0, os.SEEK_END)
-            size = f.tell()
-            f.seek(max(0, size - 4096))
-            lines = f.read().decode(errors="replace").strip().split("\n")
-        last = lines[-1].split(",")
-        return float(last[col]) if len(last) == len(header) else math.nan
-    except (OSError, ValueError, IndexError):
+        times = read_csv(path)["time"]
+    except (OSError, DataError):
         return math.nan
+    return float(times[-1]) if len(times) else math.nan
 
 
 # ------------------------------------------------------------------------------ driver --
@@ -233,6 +244,7 @@ class Reproduce:
         self.runs_dir = Path(args.runs_dir).resolve()
         self.base = self.runs_dir / self.preset.name
         self.granmd = self.find_granmd(args.granmd)
+        Run.restart_keys = keys_with_fact(self.granmd, "may_change_on_restart")
         self.children = []
         self.log_path = self.base / "reproduce.log"
 

@@ -1,9 +1,10 @@
 """Readers for granmd's analysis outputs (docs/analysis.md, docs/file-formats.md).
 
-Everything here *reads*: summary.json, the reduction's CSV tables (temperature.csv, lengths.csv,
-curves/*.csv, ...), thermo.csv, config.toml and, for the snapshots only, the particle frames of
-trajectory.h5. No physics is computed in this package: the correlation functions, lengths,
-exponents, fits and verdict inputs all come from the C++ reduction (`granmd analyze`).
+Everything here *reads*: summary.json, the reduction's tables and thermo.csv (through tables.py:
+analysis.h5, or the CSV files where there is none), config.toml and, for the snapshots only, the
+particle frames of trajectory.h5. No physics is computed in this package: the correlation
+functions, lengths, exponents, fits and verdict inputs all come from the C++ reduction
+(`granmd analyze`).
 """
 from __future__ import annotations
 
@@ -11,107 +12,25 @@ import json
 import math
 import os
 import tomllib
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-
-class DataError(RuntimeError):
-    """An analysis output is missing or malformed; the message names the file."""
+from .tables import DataError, Table, Tables, frame_name, read_csv  # noqa: F401 (re-exported)
 
 
-# --------------------------------------------------------------------------- CSV tables --
-@dataclass
-class Table:
-    """One granmd CSV table: columns (numpy arrays), scalars, attributes, from its # header."""
-
-    path: Path
-    name: str = ""
-    definition: str = ""
-    columns: dict = field(default_factory=dict)
-    scalars: dict = field(default_factory=dict)
-    units: dict = field(default_factory=dict)
-    attributes: dict = field(default_factory=dict)
-
-    def __getitem__(self, key):
-        try:
-            return self.columns[key]
-        except KeyError:
-            raise DataError(f"{self.path}: no column '{key}' (columns: {', '.join(self.columns)})") from None
-
-    def __contains__(self, key):
-        return key in self.columns
-
-    def scalar(self, key, default=math.nan):
-        return self.scalars.get(key, default)
-
-    def unit(self, key, default=""):
-        """The "[unit]" of a column or scalar from the # header (units.py); default if it has none
-        (thermo.csv carries no units)."""
-        return self.units.get(key) or default
-
-    def __len__(self):
-        return len(next(iter(self.columns.values()))) if self.columns else 0
+# ------------------------------------------------------------------------------ tables --
+# Every table (the reduction's, thermo.csv) is read by tables.py: analysis.h5, else the CSV files.
 
 
-def _number(text: str) -> float:
-    text = text.strip()
-    if text in ("nan", "-nan", ""):
-        return math.nan
-    return float(text)
-
-
-def read_table(path) -> Table:
-    """Reads a CSV written by granmd (analysis tables: '#' header lines, then a header row)."""
-    path = Path(path)
-    if not path.is_file():
-        raise DataError(f"{path}: not found")
-    t = Table(path=path)
-    rows = []
-    header = None
-    with open(path, encoding="utf-8") as f:
-        for line in f:
-            line = line.rstrip("\n")
-            if line.startswith("#"):
-                body = line[1:].strip()
-                if body.startswith("granmd analysis table:"):
-                    t.name = body.split(":", 1)[1].strip()
-                elif body.startswith("definition:"):
-                    t.definition = body.split(":", 1)[1].strip()
-                elif body.startswith("scalar "):
-                    # scalar NAME = VALUE [UNITS]: DEFINITION
-                    rest = body[len("scalar "):]
-                    name, _, rest = rest.partition(" = ")
-                    value, _, rest = rest.partition(" [")
-                    units = rest.split("]", 1)[0]
-                    t.scalars[name.strip()] = _number(value)
-                    t.units[name.strip()] = units
-                elif body.startswith("column "):
-                    rest = body[len("column "):]
-                    name, _, rest = rest.partition(" [")
-                    t.units[name.strip()] = rest.split("]", 1)[0]
-                else:
-                    key, _, value = body.partition(":")
-                    t.attributes[key.strip()] = value.strip()
-                continue
-            if not line.strip():
-                continue
-            if header is None:
-                header = [h.strip() for h in line.split(",")]
-                continue
-            rows.append([_number(c) for c in line.split(",")])
-    if header is None:
-        raise DataError(f"{path}: no header row")
-    data = np.array(rows, dtype=float).reshape(len(rows), len(header))
-    for j, h in enumerate(header):
-        t.columns[h] = data[:, j]
-    return t
-
-
-def read_thermo(path) -> Table:
-    """thermo.csv (or thermo.csv.partial): a plain CSV with a header row."""
-    return read_table(path)
+def read_thermo(run_dir):
+    """thermo.csv of a run, or thermo.csv.partial of an unfinished one (a plain CSV: no units);
+    None if neither is there."""
+    for name in ("thermo.csv", "thermo.csv.partial"):
+        p = Path(run_dir) / name
+        if p.is_file():
+            return read_csv(p)
+    return None
 
 
 # ---------------------------------------------------------------------------- summary --
@@ -182,7 +101,7 @@ class Reduced:
             raise DataError(f"{sj}: not found: run `granmd analyze {self.dir}` first "
                             "(a run or ensemble directory reduced by granmd analyze is expected)")
         self.summary = read_json(sj)
-        self._tables = {}
+        self.tables = Tables(self.dir)
 
     # -- identity
     def get(self, dotted, default=None):
@@ -207,29 +126,21 @@ class Reduced:
     def short_label(self) -> str:
         return f"σ = {self.sigma:.2f}, μ = {self.mu:.2f}"
 
-    # -- tables
+    # -- tables (tables.py: from analysis.h5, or the CSV files where there is none)
     def table(self, name) -> Table:
-        if name not in self._tables:
-            self._tables[name] = read_table(self.dir / name)
-        return self._tables[name]
+        """The table `name` ("lengths", "temperature", frame_name(step, "psi/correlation"), ...)."""
+        return self.tables.table(name)
 
     def has(self, name) -> bool:
-        return (self.dir / name).is_file()
+        return self.tables.has(name)
 
-    def curve_files(self, prefix):
-        """curves/<prefix>_<step>.csv sorted by step -> [(step, path)]."""
-        out = []
-        cdir = self.dir / "curves"
-        if not cdir.is_dir():
-            return out
-        for p in cdir.glob(f"{prefix}_*.csv"):
-            tail = p.stem[len(prefix) + 1:]
-            if tail.isdigit():
-                out.append((int(tail), p))
-        return sorted(out)
+    def frame_steps(self, kind):
+        """The steps with the per-time table `kind` ("psi/correlation", "velocity", ...), sorted."""
+        return self.tables.frame_steps(kind)
 
-    def curve(self, prefix, step) -> Table:
-        return self.table(f"curves/{prefix}_{step:012d}.csv")
+    def frame(self, step, kind) -> Table:
+        """The per-time table `kind` at `step` (frame_name)."""
+        return self.table(frame_name(step, kind))
 
     # -- the runs behind it
     def run_dirs(self):

@@ -3,15 +3,16 @@
 Each function draws one figure from the analysis outputs of one or more reduced directories
 (`data.Reduced`) and returns the matplotlib Figure. Nothing here fits or correlates: the lengths,
 exponents, fitted laws (Haff's tau, the growth amplitude and exponent) and all curves are read
-from summary.json and the reduction's CSV tables. The only arithmetic on data is for display:
-scaling axes, anchoring guide lines (t^-3/2, t^1/3, k^-3, ...) next to the data, evaluating a
-*fitted* law from summary.json on a grid, and, for the velocity-field picture (Fig. 2), the mean
-velocity of each display box of one trajectory frame, because the analysis files do not keep
-the coarse-grained grid.
+from summary.json and the reduction's tables (tables.py). The only arithmetic on data is for
+display: scaling axes, anchoring guide lines (t^-3/2, t^1/3, k^-3, ...) next to the data,
+evaluating a *fitted* law from summary.json on a grid, and, for the velocity-field picture
+(Fig. 2), the mean velocity of each display box of one trajectory frame, because the analysis
+files do not keep the coarse-grained grid.
 """
 from __future__ import annotations
 
 import math
+from typing import Callable, NamedTuple
 
 import numpy as np
 import matplotlib
@@ -26,8 +27,9 @@ from . import units  # noqa: E402
 from .data import DataError, Trajectory, num, read_thermo, trajectory_path  # noqa: E402
 from .units import latex  # noqa: E402
 
-# Units come from the "[unit]" of the CSV headers where a figure reads a table (Table.unit), from
-# units.py where the file has none (thermo.csv, trajectory.h5).
+# Units come from the table where a figure reads one (Table.unit: the `units` attribute in
+# analysis.h5, the "[unit]" of the CSV header), from units.py where the file has none (thermo.csv,
+# trajectory.h5).
 TIME = units.label(r"$t$", units.TIME)
 X_LABEL = units.label(r"$x$", units.LENGTH)
 Y_LABEL = units.label(r"$y$", units.LENGTH)
@@ -135,18 +137,20 @@ def set_color(i):
     return SET_COLORS[i % len(SET_COLORS)]
 
 
-def curve_times(red, prefix, wanted, need_length=True, limit=5):
-    """[(step, table)] of curves/<prefix>_<step>.csv nearest to the wanted times."""
-    files = red.curve_files(prefix)
-    avail = []
-    for step, path in files:
-        t = red.table(str(path.relative_to(red.dir)))
-        time = t.scalar("time")
-        if not (time > 0):
-            continue
-        if need_length and not (t.scalar("L_0.25") > 0):
-            continue
-        avail.append((time, step, t))
+def per_time_tables(red, kind):
+    """[(time, step, table)] of the per-time table `kind` ("psi/correlation", "velocity", ...)
+    at every step that has it, in step order."""
+    out = []
+    for step in red.frame_steps(kind):
+        t = red.frame(step, kind)
+        out.append((t.scalar("time"), step, t))
+    return out
+
+
+def curve_times(red, kind, wanted, need_length=True, limit=5):
+    """[(step, table)] of the per-time table `kind` nearest to the wanted times (t > 0, and
+    L_0.25 > 0 if need_length)."""
+    avail = [a for a in per_time_tables(red, kind) if a[0] > 0 and (not need_length or a[2].scalar("L_0.25") > 0)]
     if not avail:
         return []
     if not wanted:
@@ -161,10 +165,28 @@ def curve_times(red, prefix, wanted, need_length=True, limit=5):
     return out
 
 
+def first_trajectory(red):
+    """(the reduction's first run directory, its trajectory.h5 or .partial); None for either
+    that is not there."""
+    run = red.first_run()
+    return run, (trajectory_path(run) if run else None)
+
+
+def frames_on(axes, tr, times):
+    """Yields (k, ax, t, positions, velocities): the trajectory frame nearest to each wanted time,
+    one per axis; the axes left without a frame get a placeholder."""
+    picks = tr.pick(times)[:len(axes)]
+    for k, ax in enumerate(axes):
+        if k >= len(picks):
+            placeholder(ax, "no frame")
+            continue
+        t, pos, vel = tr.frame(picks[k])
+        yield k, ax, t, pos, vel
+
+
 # ---------------------------------------------------------------- 1. density snapshots --
 def density_snapshots(red, times, corner):
-    run = red.first_run()
-    traj = trajectory_path(run) if run else None
+    _, traj = first_trajectory(red)
     fig, axes = plt.subplots(2, 2, figsize=(7.0, 7.3), constrained_layout=True)
     axes = axes.ravel()
     if traj is None:
@@ -176,12 +198,7 @@ def density_snapshots(red, times, corner):
         L = tr.box
         side = min(corner, L) if corner and corner > 0 else L
         whole = side >= L * (1 - 1e-9)
-        picks = tr.pick(times)[:4]
-        for k, ax in enumerate(axes):
-            if k >= len(picks):
-                placeholder(ax, "no frame")
-                continue
-            t, pos, _ = tr.frame(picks[k])
+        for k, ax, t, pos, _ in frames_on(axes, tr, times):
             m = (pos[:, 0] < side) & (pos[:, 1] < side)
             # marker: one disk diameter (R1) in points, at least 0.5 pt
             ax.set_xlim(0, side)
@@ -203,8 +220,7 @@ def density_snapshots(red, times, corner):
 
 # ------------------------------------------------------------ 2. velocity-field picture --
 def velocity_field(red, times, corner_boxes):
-    run = red.first_run()
-    traj = trajectory_path(run) if run else None
+    run, traj = first_trajectory(red)
     fig = plt.figure(figsize=(7.2, 7.6), constrained_layout=True)
     gs = GridSpec(2, 3, figure=fig, width_ratios=[1, 1, 0.05])
     axes = [fig.add_subplot(gs[i // 2, i % 2]) for i in range(4)]
@@ -217,23 +233,14 @@ def velocity_field(red, times, corner_boxes):
             placeholder(ax, "no trajectory.h5 in the run directory")
         return fig
     M = int(num(red.get("system.lattice_M")))
-    thermo = None
-    for name in ("thermo.csv", "thermo.csv.partial"):
-        if (run / name).is_file():
-            thermo = read_thermo(run / name)
-            break
+    thermo = read_thermo(run)
     with Trajectory(traj) as tr:
         L = tr.box
         if not M > 0:
             M = max(2, int(round(L / 7.125)))
         a = L / M
         m = min(int(corner_boxes), M) if corner_boxes and corner_boxes > 0 else M
-        picks = tr.pick(times)[:4]
-        for k, ax in enumerate(axes):
-            if k >= len(picks):
-                placeholder(ax, "no frame")
-                continue
-            t, pos, vel = tr.frame(picks[k])
+        for k, ax, t, pos, vel in frames_on(axes, tr, times):
             # display coarse graining of this frame: box means over the same lattice
             ix = np.minimum((pos[:, 0] / a).astype(int), M - 1)
             iy = np.minimum((pos[:, 1] / a).astype(int), M - 1)
@@ -287,7 +294,7 @@ def temperature(reds, primary=0):
     for i, red in enumerate(reds):
         c = set_color(i)
         lw = 1.6 if i == primary else 1.1
-        tt = red.table("temperature.csv")
+        tt = red.table("temperature")
         t, Tr = tt["t"], tt["T_over_T0"]
         m = positive(t, Tr)
         ax_t.loglog(t[m], Tr[m], color=c, lw=lw, label=red.short_label)
@@ -314,7 +321,7 @@ def temperature(reds, primary=0):
                 xg = np.geomspace(x[0], x[-1], 200)
                 ax_s.loglog(xg, (T0f / T0) / (1 + xg * t0 / tau) ** 2, ":", color=c, lw=1.0)
             ax_t.axvline(t0, color=c, lw=0.7, ls="-.", alpha=0.6)
-        la = red.table("local_exponent.csv")
+        la = red.table("local_exponent")
         if len(la):
             ta, al, se = la["t"], la["alpha"], la["alpha_stderr"]
             ma = finite(ta, al) & (ta > 0)
@@ -330,7 +337,7 @@ def temperature(reds, primary=0):
                 ax_a.plot([t0], [1.25], "o", color=c, ms=4, mfc="white")
     # guides in the scaled panel (display only), as in the paper: t^-3/2 early, t^-1 late
     ref = reds[primary]
-    tt = ref.table("temperature.csv")
+    tt = ref.table("temperature")
     t0 = num(ref.get("crossover.t0"))
     if t0 > 0:
         x, y = tt["t"] / t0, tt["T_over_T0"]
@@ -371,7 +378,7 @@ def temperature(reds, primary=0):
         ax_a.axhline(lvl, color="0.45", lw=0.8, ls=st)
         ax_a.text(ax_a.get_xlim()[0] if False else 1.02, lvl, txt, transform=ax_a.get_yaxis_transform(),
                   fontsize=7, va="center", color="0.3", clip_on=False)
-    ax_a.set_xlabel(time_label(ref.table("local_exponent.csv")))
+    ax_a.set_xlabel(time_label(ref.table("local_exponent")))
     ax_a.set_ylabel(r"local exponent $\alpha = -d\ln T/d\ln t$")
     ax_a.set_title(r"(c) $\alpha(t)$, band: ±2 s.e. (runs); circle: $t_0$")
     ax_a.set_ylim(0, 2.3)
@@ -383,11 +390,7 @@ def temperature(reds, primary=0):
 
 # -------------------------------------------------------- 4. velocity distributions --
 def velocity_distributions(red, times):
-    files = red.curve_files("velocity")
-    avail = []
-    for step, p in files:
-        t = red.table(str(p.relative_to(red.dir)))
-        avail.append((t.scalar("time"), step, t))
+    avail = per_time_tables(red, "velocity")
     dist = [a for a in avail if a[2].scalar("distribution_time") == 1 and a[0] > 0]
     pool = dist if dist else [a for a in avail if a[0] > 0]
     chosen = []
@@ -423,7 +426,7 @@ def velocity_distributions(red, times):
                  f" (MB 3)\nP(|v|>3√T) = {t.scalar('tail_weight'):.2g} (MB 0.0027)", loc="lower center", size=6.3)
         if k == 0:
             ax.legend(loc="upper left", fontsize=6.5)
-    vs = red.table("velocity_stats.csv")
+    vs = red.table("velocity_stats")
     tv = vs["t"]
     m = tv > 0
     ax = fig.add_subplot(gs[1, 0:2])
@@ -462,7 +465,7 @@ def growth(reds, field, primary=0):
     t_all = []
     for i, red in enumerate(reds):
         c = set_color(i)
-        tl = red.table("lengths.csv")
+        tl = red.table("lengths")
         t, L, se = tl["t"], tl[key], tl[key + "_stderr"]
         lg = tl["log_grid"] > 0
         gf = tl["growth_fit"] > 0
@@ -485,7 +488,7 @@ def growth(reds, field, primary=0):
             ax.loglog(tg, A * tg ** th, "-", color=c, lw=2.0, alpha=0.6)
         del lg
     ref = reds[primary]
-    tl = ref.table("lengths.csv")
+    tl = ref.table("lengths")
     t, L = tl["t"], tl[key]
     m = positive(t, L)
     if m.any():
@@ -527,14 +530,14 @@ def scaling(red, field, times):
     sym = r"\psi" if field == "psi" else "u"
     porod = 3 if field == "psi" else 4
     if times:
-        corr = curve_times(red, f"{field}_correlation", times)
+        corr = curve_times(red, f"{field}/correlation", times)
     else:  # late times: the growth window (log-spaced), else the last few
         win = red.get("growth.window") or [math.nan, math.nan]
         a = num(win[0])
         lo = a if a > 0 else 0.0
         t_last = num(red.get("end.time"))
         want = list(np.geomspace(max(lo, t_last / 30), t_last, 4)) if t_last > 0 else None
-        corr = curve_times(red, f"{field}_correlation", want)
+        corr = curve_times(red, f"{field}/correlation", want)
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10.5, 4.3), constrained_layout=True)
     if not corr:
         placeholder(a1, f"C/C(0) of {field} never falls to 1/4:\nno L, no scaling plot")
@@ -551,7 +554,7 @@ def scaling(red, field, times):
         m = finite(x, C)
         a1.plot(x[m], C[m], markers[j % 6] + "-", ms=3, lw=0.8, color=colors[j], mfc="none",
                 label=f"t = {t:.3g}, L = {L:.3g}")
-        ts = red.curve(f"{field}_structure_factor", step)
+        ts = red.frame(step, f"{field}/structure_factor")
         kl, s = ts["kL"], ts["S_over_L2"]
         ms = positive(kl, s)
         p, pse = ts.scalar("porod_p"), ts.scalar("porod_p_stderr")
@@ -592,12 +595,7 @@ def scaling(red, field, times):
 def energy_budget(red):
     run = red.first_run()
     fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(11.5, 3.7), constrained_layout=True)
-    th = None
-    if run is not None:
-        for name in ("thermo.csv", "thermo.csv.partial"):
-            if (run / name).is_file():
-                th = read_thermo(run / name)
-                break
+    th = read_thermo(run) if run is not None else None
     if th is None:
         for ax in (a1, a2, a3):
             placeholder(ax, "no thermo.csv")
@@ -634,7 +632,7 @@ def energy_budget(red):
 
 # -------------------------------------------------------------------- vortices --
 def vortices(red):
-    tl = red.table("lengths.csv")
+    tl = red.table("lengths")
     t, Lu, nv = tl["t"], tl["L_u_0.25"], tl["vortex_density"]
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10.0, 4.0), constrained_layout=True)
     m = positive(t, Lu, nv)
@@ -672,11 +670,11 @@ def vortices(red):
 # -------------------------------------------------------------------- clusters --
 def clusters(red):
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10.0, 4.0), constrained_layout=True)
-    if not red.has("cluster_sizes.csv"):
+    if not red.has("cluster_sizes"):
         placeholder(a1, "no cluster tables (analysis without clusters)")
         placeholder(a2, "")
         return fig
-    cs = red.table("cluster_sizes.csv")
+    cs = red.table("cluster_sizes")
     s, n, se = cs["size"], cs["count"], cs["count_stderr"]
     m = positive(s, n)
     a1.errorbar(s[m], n[m], yerr=np.where(np.isfinite(se), se, 0)[m], fmt="o", ms=3, color="#1f4e9c",
@@ -689,7 +687,7 @@ def clusters(red):
     a1.set_xlabel(units.label("cluster size s", cs.unit("size", units.PARTICLES)))
     a1.set_ylabel(r"clusters of size s, $n_s$")
     a1.set_title(f"(a) cluster-size distribution at t = {cs.scalar('time'):g}")
-    cl = red.table("clusters.csv")
+    cl = red.table("clusters")
     t = cl["t"]
     mt = t > 0
     a2.loglog(t[mt], cl["weight_mean_size"][mt], "o-", ms=2.5, color="#c2401a",
@@ -708,43 +706,44 @@ def clusters(red):
 
 
 # ------------------------------------------------------------------------ registry --
+class Figure(NamedTuple):
+    """A figure of the reproduction: its file stem, its caption in the report, and how it is
+    drawn from the reduced directories (reds, the index of the primary set, and the options)."""
+
+    stem: str
+    caption: str
+    draw: Callable  # (reds, primary, times, corner, velocity_corner) -> matplotlib Figure
+
+
+# Every figure, once, in the report's order (docs/reproduce.md, "Figures").
 FIGURES = [
-    ("fig1_density", "Density snapshots: a point per disk (Fig. 1 of the paper)"),
-    ("fig2_velocity_field", "Coarse-grained velocity field: an arrow per box, shaded by speed (Fig. 2)"),
-    ("fig3_temperature", "T(t)/T(0) against t and t/t0, and the local exponent alpha(t) (Fig. 3)"),
-    ("fig4_velocity_distribution", "Velocity distribution f(v_i) with Maxwell-Boltzmann at the same T (Fig. 4)"),
-    ("fig5_L_psi", "Density domain size L_psi(t) with the fitted exponent and t^1/3 (Fig. 5)"),
-    ("fig6_psi_scaling", "C_psipsi vs r/L_psi and S_psi/L^2 vs kL with k^-3 (Fig. 6)"),
-    ("fig7_L_u", "Velocity domain size L_u(t) with the fitted exponent and t^1/3 (Fig. 7)"),
-    ("fig8_u_scaling", "C_uu vs r/L_u and S_u/L^2 vs kL with k^-4 (Fig. 8)"),
-    ("energy_budget", "KE, PE, W and KE + PE + W against t"),
-    ("vortices", "Vortex density against L_u^-2 and against t"),
-    ("clusters", "Cluster-size distribution and cluster sizes in time"),
+    Figure("fig1_density", "Density snapshots: a point per disk (Fig. 1 of the paper)",
+           lambda reds, i, times, corner, vcorner: density_snapshots(reds[i], times, corner)),
+    Figure("fig2_velocity_field", "Coarse-grained velocity field: an arrow per box, shaded by speed (Fig. 2)",
+           lambda reds, i, times, corner, vcorner: velocity_field(reds[i], times, vcorner)),
+    Figure("fig3_temperature", "T(t)/T(0) against t and t/t0, and the local exponent alpha(t) (Fig. 3)",
+           lambda reds, i, times, corner, vcorner: temperature(reds, i)),
+    Figure("fig4_velocity_distribution", "Velocity distribution f(v_i) with Maxwell-Boltzmann at the same T (Fig. 4)",
+           lambda reds, i, times, corner, vcorner: velocity_distributions(reds[i], times)),
+    Figure("fig5_L_psi", "Density domain size L_psi(t) with the fitted exponent and t^1/3 (Fig. 5)",
+           lambda reds, i, times, corner, vcorner: growth(reds, "psi", i)),
+    Figure("fig6_psi_scaling", "C_psipsi vs r/L_psi and S_psi/L^2 vs kL with k^-3 (Fig. 6)",
+           lambda reds, i, times, corner, vcorner: scaling(reds[i], "psi", times)),
+    Figure("fig7_L_u", "Velocity domain size L_u(t) with the fitted exponent and t^1/3 (Fig. 7)",
+           lambda reds, i, times, corner, vcorner: growth(reds, "u", i)),
+    Figure("fig8_u_scaling", "C_uu vs r/L_u and S_u/L^2 vs kL with k^-4 (Fig. 8)",
+           lambda reds, i, times, corner, vcorner: scaling(reds[i], "u", times)),
+    Figure("energy_budget", "KE, PE, W and KE + PE + W against t",
+           lambda reds, i, times, corner, vcorner: energy_budget(reds[i])),
+    Figure("vortices", "Vortex density against L_u^-2 and against t",
+           lambda reds, i, times, corner, vcorner: vortices(reds[i])),
+    Figure("clusters", "Cluster-size distribution and cluster sizes in time",
+           lambda reds, i, times, corner, vcorner: clusters(reds[i])),
 ]
+BY_STEM = {f.stem: f for f in FIGURES}
 
 
 def draw(name, reds, primary, times, corner, velocity_corner):
-    red = reds[primary]
-    if name == "fig1_density":
-        return density_snapshots(red, times, corner)
-    if name == "fig2_velocity_field":
-        return velocity_field(red, times, velocity_corner)
-    if name == "fig3_temperature":
-        return temperature(reds, primary)
-    if name == "fig4_velocity_distribution":
-        return velocity_distributions(red, times)
-    if name == "fig5_L_psi":
-        return growth(reds, "psi", primary)
-    if name == "fig6_psi_scaling":
-        return scaling(red, "psi", times)
-    if name == "fig7_L_u":
-        return growth(reds, "u", primary)
-    if name == "fig8_u_scaling":
-        return scaling(red, "u", times)
-    if name == "energy_budget":
-        return energy_budget(red)
-    if name == "vortices":
-        return vortices(red)
-    if name == "clusters":
-        return clusters(red)
-    raise DataError(f"unknown figure {name}")
+    if name not in BY_STEM:
+        raise DataError(f"unknown figure {name}")
+    return BY_STEM[name].draw(reds, primary, times, corner, velocity_corner)

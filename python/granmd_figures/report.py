@@ -1,4 +1,5 @@
-"""report.md and report.html: the paper's claims, our numbers, verdicts (docs/reproduce.md).
+"""report.md, report.html and report.json: the paper's claims, our numbers, verdicts
+(docs/reproduce.md). report.html is report.md through python3-markdown (its tables extension).
 
 Every number in the report is read from a reduction's summary.json (the key is printed next to
 it, in the table "Numbers and where they come from"); the few that summary.json does not hold
@@ -11,16 +12,17 @@ import datetime as _dt
 import html
 import json
 import math
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import markdown
+import markdown.treeprocessors
+
 from . import atomic
 from . import verdicts as V
-from .data import DataError, lookup, num, read_config
+from .data import DataError, frame_name, lookup, num, read_config
 
 AGREES, DISAGREES, INCONCLUSIVE = V.AGREES, V.DISAGREES, V.INCONCLUSIVE
-UNRESOLVED = INCONCLUSIVE  # the word used before: kept for the HTML colours
 
 # Resolution of each claim: half the distance to the nearest alternative it is meant to exclude.
 TOLERANCE = {
@@ -273,7 +275,7 @@ class SetReport:
 
     def _alpha(self):
         t0 = self.t0()
-        la = self.table("local_exponent.csv")
+        la = self.table("local_exponent")
         am = self.n("crossover.alpha_max", "crossover.alpha_max_stderr")
         tam = num(self.g("crossover.t_alpha_max"))
         out = []
@@ -354,7 +356,7 @@ class SetReport:
             return not_resolved(f"{pts} analysis times in the window (< {MIN_GROWTH_POINTS})"), window
         if not (a > 0 and b / a >= MIN_GROWTH_RATIO):
             return not_resolved(f"the window spans a factor {fmt(b / a if a > 0 else math.nan)} < {MIN_GROWTH_RATIO:g}"), window
-        lengths = self.table("lengths.csv")
+        lengths = self.table("lengths")
         col = f"L_{field_}_{tag}"
         box = num(self.g("system.cell_side"))
         if lengths is not None and col in lengths and "growth_fit" in lengths:
@@ -410,7 +412,7 @@ class SetReport:
     def _window_rows(self, field_):
         """Rows of lengths.csv in the growth window, after t0, where L_<field>_0.25 passes the
         resolution rule (>= MIN_L_BOXES boxes): (index, step, t)."""
-        lengths = self.table("lengths.csv")
+        lengths = self.table("lengths")
         if lengths is None or "growth_fit" not in lengths:
             return []
         t0 = self.t0().value
@@ -427,7 +429,7 @@ class SetReport:
 
     def _vortices(self):
         label = "k^-4 from vortices: vortex density ~ L_u^-2"
-        lengths = self.table("lengths.csv")
+        lengths = self.table("lengths")
         rows = self._window_rows("u")
         if lengths is None or "vortex_density" not in lengths:
             return Claim("vortices", label, "n_v L_u^2 const", None, "", INCONCLUSIVE, "no vortex counts in lengths.csv")
@@ -452,8 +454,8 @@ class SetReport:
             rows = self._window_rows(field_)
             tests_c, tests_s = [], []
             if len(rows) >= 2:
-                curves_c = [self.table(f"curves/{field_}_correlation_{step:012d}.csv") for _, step, _ in rows]
-                curves_s = [self.table(f"curves/{field_}_structure_factor_{step:012d}.csv") for _, step, _ in rows]
+                curves_c = [self.table(frame_name(step, f"{field_}/correlation")) for _, step, _ in rows]
+                curves_s = [self.table(frame_name(step, f"{field_}/structure_factor")) for _, step, _ in rows]
                 for x in SCALING_R:
                     vals, errs = [], []
                     for c in curves_c:
@@ -521,7 +523,7 @@ class SetReport:
             ref = 3 * (1 + sonine_a2(e))
             # In the homogeneous state: the kurtosis of velocity_stats.csv over the Haff window
             # must sit at the reference (a plateau of a factor SONINE_RATIO in t).
-            vs = self.table("velocity_stats.csv")
+            vs = self.table("velocity_stats")
             hw = self.g("haff.window") or [math.nan, math.nan]
             if vs is None or not len(vs) or not self.g("haff.ok"):
                 v = not_resolved("no velocity_stats.csv or no Haff window (the homogeneous stage)")
@@ -598,7 +600,7 @@ def temperature_collapse(sets):
     label = "T(t)/T(0) against t/t0 collapses for all sets (Fig. 3)"
     curves = []
     for s in sets:
-        tab = s.table("temperature.csv")
+        tab = s.table("temperature")
         if tab is None or not s.g("crossover.found") or "t_over_t0" not in tab:
             continue
         curves.append((s, _column(tab, "t_over_t0"), _column(tab, "T_over_T0"), _column(tab, "T_over_T0_stderr")))
@@ -740,81 +742,35 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
 
 
 # ------------------------------------------------------------- markdown -> HTML --
-def _inline(s):
-    s = html.escape(s, quote=False)
-    s = re.sub(r"!\[([^\]]*)\]\(([^)]+)\)", r'<img alt="\1" src="\2">', s)
-    s = re.sub(r"\[([^\]]*)\]\(([^)]+)\)", r'<a href="\2">\1</a>', s)
-    s = re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", s)
-    s = re.sub(r"\*([^*]+)\*", r"<i>\1</i>", s)
-    s = re.sub(r"`([^`]+)`", r"<code>\1</code>", s)
-    for word, cls in ((AGREES, "agree"), (DISAGREES, "disagree"), (INCONCLUSIVE, "unres")):
-        s = s.replace(f"<b>{word}</b>", f'<b class="{cls}">{word}</b>')
-    return s
+STYLE = ("body{font-family:sans-serif;max-width:1150px;margin:2em auto;line-height:1.4;color:#222}"
+         "table{border-collapse:collapse;margin:0.5em 0;font-size:0.9em}td,th{border:1px solid #bbb;"
+         "padding:3px 6px;vertical-align:top}th{background:#eee}img{max-width:100%;border:1px solid #ddd}"
+         "code{background:#f3f3f3;padding:0 3px}.agree{color:#17702a}.disagree{color:#b01c1c}"
+         ".unres{color:#8a6d00}")
+VERDICT_CLASS = {AGREES: "agree", DISAGREES: "disagree", INCONCLUSIVE: "unres"}
 
 
-def _cells(line):
-    body = line.strip()
-    body = body[1:] if body.startswith("|") else body
-    body = body[:-1] if body.endswith("|") and not body.endswith("\\|") else body
-    return [c.strip().replace("\\|", "|") for c in re.split(r"(?<!\\)\|", body)]
+class _ReportHtml(markdown.Extension):
+    """report.md is text, not HTML: '<psi>' is shown, not passed through as a tag, and a wrapped
+    line that begins with '>=' stays text, not a block quote (the report has none); a bold
+    verdict word gets its colour (VERDICT_CLASS)."""
+
+    class _Verdicts(markdown.treeprocessors.Treeprocessor):
+        def run(self, root):
+            for el in root.iter("strong"):
+                if el.text in VERDICT_CLASS and not len(el):
+                    el.set("class", VERDICT_CLASS[el.text])
+
+    def extendMarkdown(self, md):
+        md.preprocessors.deregister("html_block")
+        md.inlinePatterns.deregister("html")
+        md.parser.blockprocessors.deregister("quote")
+        md.treeprocessors.register(self._Verdicts(md), "verdicts", 0)
 
 
 def _html(title, md):
-    out = ["<!DOCTYPE html>", "<html><head><meta charset=\"utf-8\">", f"<title>{html.escape(title)}</title>",
-           "<style>body{font-family:sans-serif;max-width:1150px;margin:2em auto;line-height:1.4;color:#222}"
-           "table{border-collapse:collapse;margin:0.5em 0;font-size:0.9em}td,th{border:1px solid #bbb;"
-           "padding:3px 6px;vertical-align:top}th{background:#eee}img{max-width:100%;border:1px solid #ddd}"
-           "code{background:#f3f3f3;padding:0 3px}.agree{color:#17702a}.disagree{color:#b01c1c}"
-           ".unres{color:#8a6d00}</style>", "</head><body>"]
-    lines = md.split("\n")
-    i = 0
-    in_list = False
-    while i < len(lines):
-        ln = lines[i]
-        if ln.startswith("|") and i + 1 < len(lines) and re.match(r"^\|(-+\|)+$", lines[i + 1].replace(" ", "")):
-            if in_list:
-                out.append("</ul>")
-                in_list = False
-            head = _cells(ln)
-            out.append("<table><tr>" + "".join(f"<th>{_inline(h)}</th>" for h in head) + "</tr>")
-            i += 2
-            while i < len(lines) and lines[i].startswith("|"):
-                cells = _cells(lines[i])
-                out.append("<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in cells) + "</tr>")
-                i += 1
-            out.append("</table>")
-            continue
-        m = re.match(r"^(#+) (.*)", ln)
-        if m:
-            if in_list:
-                out.append("</ul>")
-                in_list = False
-            lvl = len(m.group(1))
-            out.append(f"<h{lvl}>{_inline(m.group(2))}</h{lvl}>")
-        elif ln.startswith("- "):
-            if not in_list:
-                out.append("<ul>")
-                in_list = True
-            item = ln[2:]
-            while i + 1 < len(lines) and lines[i + 1].startswith("  ") and lines[i + 1].strip():
-                i += 1
-                item += " " + lines[i].strip()
-            out.append(f"<li>{_inline(item)}</li>")
-        elif ln.strip():
-            if in_list:
-                out.append("</ul>")
-                in_list = False
-            para = ln
-            while i + 1 < len(lines) and lines[i + 1].strip() and not re.match(r"^(#|- |\||!\[)", lines[i + 1]):
-                i += 1
-                para += " " + lines[i].strip()
-            out.append(f"<p>{_inline(para)}</p>")
-        else:
-            if in_list:
-                out.append("</ul>")
-                in_list = False
-        i += 1
-    if in_list:
-        out.append("</ul>")
-    out.append("</body></html>")
-    return "\n".join(out) + "\n"
+    """report.md as a complete HTML page (python3-markdown, with its tables extension)."""
+    body = markdown.markdown(md, extensions=["tables", _ReportHtml()])
+    return ("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">\n"
+            f"<title>{html.escape(title)}</title>\n<style>{STYLE}</style>\n</head><body>\n"
+            f"{body}\n</body></html>\n")

@@ -4,8 +4,8 @@
 m = 1, R1 = 1, k_B = 1 and the paper's V0 = 10 in the energy unit eps: lengths in R1, energies
 and temperatures in eps = V0/10, times in tau = R1 sqrt(m/eps), velocities in R1/tau.
 
-The figures take a column's unit from the "[unit]" of its CSV header (`Table.unit`) and use the
-constants here only where a file carries none (thermo.csv, trajectory.h5); `latex` renders a
+The figures take a column's unit from its table (`Table.unit`: analysis.h5 or the CSV header) and
+use the constants here only where a file carries none (thermo.csv, trajectory.h5); `latex` renders a
 unit string for an axis label.
 """
 from __future__ import annotations

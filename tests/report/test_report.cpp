@@ -3,7 +3,8 @@
 // summary.json (and follows a perturbed summary.json, so it reads rather than recomputes); the
 // plotting code contains no fitting or correlation; granmd_reproduce.py skips a finished run,
 // continues an unfinished one from its checkpoint (bit for bit) and restarts one without a
-// checkpoint. Scripts run with Debian's python3 (GRANMD_PYTHON). Each test makes its own tiny run
+// checkpoint; the table reader gives the same tables from analysis.h5 and from the CSV files.
+// Scripts run with Debian's python3 (GRANMD_PYTHON). Each test makes its own tiny run
 // (N = 3000 or fewer, --threads 1, about a second) in its own temporary directory. One test scans
 // the sources and docs for the paper's literal units, which granmd does not use (docs/analysis.md,
 // "Units").
@@ -207,6 +208,17 @@ TEST_F(Report, EveryVerdictFlips) {
   const Result r = python(kSource / "tests" / "report" / "test_verdicts.py", "");
   EXPECT_EQ(r.rc, 0) << r.output;
   EXPECT_NE(r.output.find("0 failure(s)"), std::string::npos) << r.output;
+}
+
+TEST_F(Report, TablesReadTheSameFromAnalysisH5AndCsv) {
+  // tests/report/test_tables.py: python/granmd_figures/tables.py, the one reader of the tables,
+  // reads every table of the tiny run from analysis.h5 and, on a copy without analysis.h5, from
+  // the CSV files (the committed report inputs have no analysis.h5): the same columns, scalars,
+  // units, definitions and numbers; a missing table is an error naming the directory and table.
+  make_run();
+  const Result r = python(kSource / "tests" / "report" / "test_tables.py", q(run_dir));
+  EXPECT_EQ(r.rc, 0) << r.output;
+  EXPECT_NE(r.output.find("; 0 failure(s)"), std::string::npos) << r.output;
 }
 
 TEST_F(Report, PlottingCodeFitsNothing) {

@@ -13,7 +13,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python"))
 from granmd_figures import report as R  # noqa: E402
 from granmd_figures import verdicts as V  # noqa: E402
-from granmd_figures.data import DataError  # noqa: E402
+from granmd_figures.data import DataError, frame_name  # noqa: E402
 
 
 class Table:
@@ -72,7 +72,7 @@ def base(sigma=0.30, mu=0.10, t0=170.0):
     # alpha(t): 3/2 on [10, 100], 1 from 170 on
     ts = [1.0 * 1.05 ** i for i in range(130)]
     alpha = [1.5 if 10 <= t <= 100 else (1.0 if t >= 170 else 1.25) for t in ts]
-    tables = {"local_exponent.csv": Table({"t": ts, "alpha": alpha, "alpha_stderr": [0.01] * len(ts)})}
+    tables = {"local_exponent": Table({"t": ts, "alpha": alpha, "alpha_stderr": [0.01] * len(ts)})}
     cols = {"step": STEPS, "t": TIMES, "growth_fit": [1] * len(STEPS)}
     for f in ("psi", "u"):
         for tag in ("0.25", "0.5", "zero"):
@@ -80,22 +80,22 @@ def base(sigma=0.30, mu=0.10, t0=170.0):
             cols[f"L_{f}_{tag}_stderr"] = [0.1] * len(L)
     cols["vortex_density"] = [0.3 / l ** 2 for l in L]
     cols["vortex_density_stderr"] = [0.003 / l ** 2 for l in L]
-    tables["lengths.csv"] = Table(cols)
+    tables["lengths"] = Table(cols)
     # the HCS kurtosis at kinetic theory's 3 (1 + a2) over the Haff window [0, 20]
     ref = 3 * (1 + R.sonine_a2(math.sqrt((1 - mu) / (1 + mu))))
     tv = [0.5 * 1.2 ** i for i in range(30)]
-    tables["velocity_stats.csv"] = Table({"t": tv, "kurtosis": [ref] * len(tv),
+    tables["velocity_stats"] = Table({"t": tv, "kurtosis": [ref] * len(tv),
                                           "kurtosis_stderr": [0.002] * len(tv)})
     x = [0.1 * i for i in range(1, 40)]
     for f in ("psi", "u"):
         for st, Lst in zip(STEPS, L):
-            tables[f"curves/{f}_correlation_{st:012d}.csv"] = Table(
+            tables[frame_name(st, f"{f}/correlation")] = Table(
                 {"r_over_L": x, "C": [math.exp(-v) for v in x], "C_stderr": [0.004] * len(x)})
             kl = [3 * v for v in x]
-            tables[f"curves/{f}_structure_factor_{st:012d}.csv"] = Table(
+            tables[frame_name(st, f"{f}/structure_factor")] = Table(
                 {"kL": kl, "k": [v / Lst for v in kl], "S_over_L2": [1 / (1 + v ** 4) for v in kl], "S": [1.0] * len(kl),
                  "S_stderr": [0.02] * len(kl)})
-    tables["temperature.csv"] = Table({"t_over_t0": [t / t0 for t in ts], "T_over_T0": [1 / (1 + t / t0) for t in ts],
+    tables["temperature"] = Table({"t_over_t0": [t / t0 for t in ts], "T_over_T0": [1 / (1 + t / t0) for t in ts],
                                        "T_over_T0_stderr": [0.002 / (1 + t / t0) for t in ts]})
     return summary, tables
 
@@ -117,16 +117,16 @@ def setp(d, path, value):
         d[keys[-1]] = value
 
 
-def scale_curves(tables, prefix, column, factor_of_index):
+def scale_curves(tables, kind, column, factor_of_index):
     for i, st in enumerate(STEPS):
-        t = tables[f"curves/{prefix}_{st:012d}.csv"]
+        t = tables[frame_name(st, kind)]
         t.columns[column] = [v * factor_of_index(i) for v in t.columns[column]]
 
 
 # claim -> (disagree perturbation, inconclusive perturbation); each takes (summary, tables)
 def _alpha_tables(value_early, err):
     def f(summary, tables):
-        t = tables["local_exponent.csv"]
+        t = tables["local_exponent"]
         t.columns["alpha"] = [value_early if 10 <= x <= 100 else a for x, a in zip(t["t"], t["alpha"])]
         t.columns["alpha_stderr"] = [err] * len(t)
     return f
@@ -134,7 +134,7 @@ def _alpha_tables(value_early, err):
 
 def _late_alpha(value, err):
     def f(summary, tables):
-        t = tables["local_exponent.csv"]
+        t = tables["local_exponent"]
         t.columns["alpha"] = [value if x >= 170 else a for x, a in zip(t["t"], t["alpha"])]
         t.columns["alpha_stderr"] = [err] * len(t)
     return f
@@ -160,7 +160,7 @@ def _kurt(index, k, err):
 
 def _vortex(growth, err):
     def f(summary, tables):
-        L = tables["lengths.csv"]
+        L = tables["lengths"]
         L.columns["vortex_density"] = [v * (1 + growth * i) for i, v in enumerate(L["vortex_density"])]
         L.columns["vortex_density_stderr"] = [v * err for v in L["vortex_density"]]
     return f
@@ -168,25 +168,25 @@ def _vortex(growth, err):
 
 def _scaling_C(field, shift, err):
     def f(summary, tables):
-        scale_curves(tables, f"{field}_correlation", "C", lambda i: 1 + shift * i / len(STEPS))
+        scale_curves(tables, f"{field}/correlation", "C", lambda i: 1 + shift * i / len(STEPS))
         for st in STEPS:
-            t = tables[f"curves/{field}_correlation_{st:012d}.csv"]
+            t = tables[frame_name(st, f"{field}/correlation")]
             t.columns["C_stderr"] = [err] * len(t)
     return f
 
 
 def _scaling_S(field, growth, err):
     def f(summary, tables):
-        scale_curves(tables, f"{field}_structure_factor", "S_over_L2", lambda i: (1 + growth) ** (i / len(STEPS)))
+        scale_curves(tables, f"{field}/structure_factor", "S_over_L2", lambda i: (1 + growth) ** (i / len(STEPS)))
         for st in STEPS:
-            t = tables[f"curves/{field}_structure_factor_{st:012d}.csv"]
+            t = tables[frame_name(st, f"{field}/structure_factor")]
             t.columns["S_stderr"] = [err] * len(t)
     return f
 
 
 def _sonine(offset, err):
     def f(summary, tables):
-        t = tables["velocity_stats.csv"]
+        t = tables["velocity_stats"]
         t.columns["kurtosis"] = [k + offset for k in t["kurtosis"]]
         t.columns["kurtosis_stderr"] = [err] * len(t)
     return f
@@ -233,9 +233,9 @@ def check_resolution_rules():
     summary, tables = base()
     cases = {
         "window before t0": lambda s, t: setp(s, "growth.window", [50.0, TIMES[-1]]),
-        "L below 2 boxes": lambda s, t: t["lengths.csv"].columns.update(
-            {"L_psi_0.25": [v / 3 for v in t["lengths.csv"]["L_psi_0.25"]]}),
-        "L range too small": lambda s, t: t["lengths.csv"].columns.update({"L_psi_0.25": [20.0] * len(STEPS)}),
+        "L below 2 boxes": lambda s, t: t["lengths"].columns.update(
+            {"L_psi_0.25": [v / 3 for v in t["lengths"]["L_psi_0.25"]]}),
+        "L range too small": lambda s, t: t["lengths"].columns.update({"L_psi_0.25": [20.0] * len(STEPS)}),
         "finite size": lambda s, t: setp(s, "end.L_psi", 400.0),
         "few points": lambda s, t: s["growth"]["psi_0.25"].update(points=3),
         "no t0": lambda s, t: setp(s, "crossover.found", False) or setp(s, "crossover.t0", math.nan),
@@ -248,7 +248,7 @@ def check_resolution_rules():
             failures.append(f"theta_psi, {name}: should be inconclusive (not resolved), got {c.verdict} ({c.why})")
     # with one run and no errors, regimes and distributions cannot be decided
     s2, t2 = copy.deepcopy(summary), copy.deepcopy(tables)
-    t2["local_exponent.csv"].columns["alpha_stderr"] = [math.nan] * len(t2["local_exponent.csv"])
+    t2["local_exponent"].columns["alpha_stderr"] = [math.nan] * len(t2["local_exponent"])
     if claim(s2, t2, "alpha_early").verdict != V.INCONCLUSIVE:
         failures.append("alpha_early without errors should be inconclusive")
     return failures
@@ -262,7 +262,7 @@ def check_cross_set():
         for i, ((sigma, mu), t0) in enumerate(zip(((0.30, 0.10), (0.30, 0.20), (0.20, 0.10)), t0s)):
             s, t = base(sigma, mu, t0)
             s["crossover"]["t0_stderr"] = t0_err
-            tab = t["temperature.csv"]
+            tab = t["temperature"]
             tab.columns["T_over_T0"] = [v * (1 + collapse_shift * i) for v in tab["T_over_T0"]]
             tab.columns["T_over_T0_stderr"] = [v * err_scale for v in tab["T_over_T0_stderr"]]
             out.append(R.SetReport(Red(s, t, sigma, mu)))
