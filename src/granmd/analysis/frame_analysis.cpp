@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "granmd/analysis/checks.hpp"
+#include "granmd/analysis/frame_schema.hpp"
 #include "granmd/analysis/units.hpp"
 
 namespace granmd::analysis {
@@ -128,13 +129,7 @@ void add_field(std::vector<Table>& out, const std::string& prefix, const std::st
 std::vector<Table> frame_tables(const FrameResult& f, const std::string& prefix) {
   std::vector<Table> out;
   Table fr(prefix + "frame", "frame analysed and its coarse-graining lattice");
-  fr.scalar("time", units::kTime, "time since friction was switched on", f.time)
-      .scalar("L", units::kLength, "box side", f.box_length)
-      .scalar("M", units::kDimensionless, "boxes per side of the coarse-graining lattice", f.lattice)
-      .scalar("cell_side", units::kLength, "box side a = L/M", f.box_length / f.lattice)
-      .scalar("N", units::kDimensionless, "particles", static_cast<double>(f.particles))
-      .scalar("mean_count", units::kDimensionless, "mean particles per box N/M^2 (psi = +1 above it)", f.mean_count)
-      .scalar("empty_boxes", units::kDimensionless, "boxes without particles (u = 0 there)", static_cast<double>(f.empty_boxes));
+  frame_schema::add_scalars(fr, f, "frame");
   out.push_back(std::move(fr));
   add_field(out, prefix, "psi", f.psi, f.psi_porod);
   add_field(out, prefix, "u", f.u, f.u_porod);
@@ -152,29 +147,13 @@ std::vector<Table> frame_tables(const FrameResult& f, const std::string& prefix)
       .column("f_MB_v", units::kInverseVelocity, "Maxwell-Boltzmann density at T", v.f_mb_raw);
   out.push_back(std::move(vh));
   Table vs(prefix + "velocity/stats", "moments of the pooled velocity components");
-  vs.scalar("T", units::kTemperature, "granular temperature <v^2>/2", v.temperature)
-      .scalar("kurtosis", units::kDimensionless, "<v_i^4>/<v_i^2>^2, x and y pooled (3 Gaussian, 1.5 equal speeds)", v.kurtosis)
-      .scalar("kurtosis_x", units::kDimensionless, "<vx^4>/<vx^2>^2", v.kurtosis_x)
-      .scalar("kurtosis_y", units::kDimensionless, "<vy^4>/<vy^2>^2", v.kurtosis_y)
-      .scalar("tail_weight", units::kDimensionless, "P(|v_i| > 3 sqrt(T)) (0.0027 Gaussian)", v.tail_weight)
-      .scalar("outside_fraction", units::kDimensionless, "fraction of components outside the histogram range", v.outside_fraction)
-      .scalar("chi2", units::kDimensionless, "Pearson chi^2 against MB over bins with expected count >= 10", v.chi2)
-      .scalar("chi2_bins", units::kDimensionless, "bins in chi2", static_cast<double>(v.chi2_bins))
-      .scalar("samples", units::kDimensionless, "pooled components 2N", static_cast<double>(v.samples));
+  frame_schema::add_scalars(vs, f, "velocity/stats");
   out.push_back(std::move(vs));
 
-  const VortexCount& q = f.vortices;
   Table vt(prefix + "vortices",
            "winding numbers of u around the lattice plaquettes; plaquettes touching a u = 0 box "
            "are skipped");
-  vt.scalar("plus", units::kDimensionless, "plaquettes with winding +1", static_cast<double>(q.plus))
-      .scalar("minus", units::kDimensionless, "plaquettes with winding -1", static_cast<double>(q.minus))
-      .scalar("other", units::kDimensionless, "plaquettes with |winding| >= 2", static_cast<double>(q.other))
-      .scalar("skipped", units::kDimensionless, "plaquettes touching an empty box", static_cast<double>(q.skipped))
-      .scalar("plaquettes", units::kDimensionless, "M^2", static_cast<double>(q.plaquettes))
-      .scalar("density_plus", units::kAreaDensity, "plus / L^2", q.density_plus)
-      .scalar("density_minus", units::kAreaDensity, "minus / L^2", q.density_minus)
-      .scalar("valid_area", units::kArea, "area of the plaquettes not skipped", q.valid_area);
+  frame_schema::add_scalars(vt, f, "vortices");
   out.push_back(std::move(vt));
 
   if (f.clusters.particles > 0) {
@@ -188,12 +167,8 @@ std::vector<Table> frame_tables(const FrameResult& f, const std::string& prefix)
     Table ct(prefix + "clusters",
              "friends-of-friends clusters: particles closer than cut are friends (periodic)");
     ct.column("size", units::kParticles, "cluster size s (sizes present only)", std::move(sizes))
-        .column("count", units::kDimensionless, "number of clusters of size s", std::move(counts))
-        .scalar("cut", units::kLength, "friendship distance", c.cut)
-        .scalar("clusters", units::kDimensionless, "number of clusters (singletons included)", static_cast<double>(c.clusters))
-        .scalar("largest", units::kParticles, "largest cluster", static_cast<double>(c.largest))
-        .scalar("mean_size", units::kParticles, "N / clusters", c.mean_size)
-        .scalar("weight_mean_size", units::kParticles, "sum s^2 n_s / N", c.weight_mean_size);
+        .column("count", units::kDimensionless, "number of clusters of size s", std::move(counts));
+    frame_schema::add_scalars(ct, f, "clusters");
     out.push_back(std::move(ct));
   }
   return out;

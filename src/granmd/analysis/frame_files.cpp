@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "granmd/analysis/analysis_reader.hpp"
+#include "granmd/analysis/frame_schema.hpp"
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/analysis/units.hpp"
 #include "granmd/config/config_io.hpp"
@@ -109,13 +110,10 @@ FrameFile read_frame_file(const fs::path& file) {
     throw InputError(fmt::format("{}: file attribute step = '{}' is not an integer", file.string(), *step));
   }
   FrameResult& r = out.frame;
-  r.time = f.scalar("frame", "time");
-  r.box_length = f.scalar("frame", "L");
-  const double m = f.scalar("frame", "M");
-  r.lattice = static_cast<int>(std::llround(m));
-  r.particles = static_cast<std::size_t>(std::llround(f.scalar("frame", "N")));
-  r.mean_count = f.scalar("frame", "mean_count");
-  r.empty_boxes = static_cast<std::size_t>(std::llround(f.scalar("frame", "empty_boxes")));
+  const bool clusters = f.find("clusters") != nullptr;
+  for (const frame_schema::Scalar& s : frame_schema::kScalars)
+    if (s.set && (s.table != "clusters" || clusters)) s.set(r, f.scalar(s.table, s.name));
+  const double m = r.lattice;
   Lattice lattice;
   try {
     lattice = Lattice(r.box_length, r.lattice);
@@ -128,15 +126,6 @@ FrameFile read_frame_file(const fs::path& file) {
 
   VelocityStats& v = r.velocity;
   v.frames = 1;
-  v.temperature = f.scalar("velocity/stats", "T");
-  v.kurtosis = f.scalar("velocity/stats", "kurtosis");
-  v.kurtosis_x = f.scalar("velocity/stats", "kurtosis_x");
-  v.kurtosis_y = f.scalar("velocity/stats", "kurtosis_y");
-  v.tail_weight = f.scalar("velocity/stats", "tail_weight");
-  v.outside_fraction = f.scalar("velocity/stats", "outside_fraction");
-  v.chi2 = f.scalar("velocity/stats", "chi2");
-  v.chi2_bins = static_cast<std::size_t>(std::llround(f.scalar("velocity/stats", "chi2_bins")));
-  v.samples = static_cast<std::size_t>(std::llround(f.scalar("velocity/stats", "samples")));
   v.c = f.column("velocity/histogram", "c");
   v.f = f.column("velocity/histogram", "f_c");
   v.f_mb = f.column("velocity/histogram", "f_MB_c");
@@ -146,27 +135,9 @@ FrameFile read_frame_file(const fs::path& file) {
   if (v.c.size() >= 2) v.bin_width = v.c[1] - v.c[0];
   if (v.v.size() >= 2) v.raw_bin_width = v.v[1] - v.v[0];
 
-  VortexCount& q = r.vortices;
-  auto count = [&](const char* name) {
-    return static_cast<std::size_t>(std::llround(f.scalar("vortices", name)));
-  };
-  q.plus = count("plus");
-  q.minus = count("minus");
-  q.other = count("other");
-  q.skipped = count("skipped");
-  q.plaquettes = count("plaquettes");
-  q.density_plus = f.scalar("vortices", "density_plus");
-  q.density_minus = f.scalar("vortices", "density_minus");
-  q.valid_area = f.scalar("vortices", "valid_area");
-
-  if (f.find("clusters")) {
+  if (clusters) {
     ClusterResult& c = r.clusters;
     c.particles = r.particles;
-    c.cut = f.scalar("clusters", "cut");
-    c.clusters = static_cast<std::size_t>(std::llround(f.scalar("clusters", "clusters")));
-    c.largest = static_cast<std::size_t>(std::llround(f.scalar("clusters", "largest")));
-    c.mean_size = f.scalar("clusters", "mean_size");
-    c.weight_mean_size = f.scalar("clusters", "weight_mean_size");
     const auto& sizes = f.column("clusters", "size");
     const auto& counts = f.column("clusters", "count");
     if (sizes.size() != counts.size())
