@@ -1,20 +1,13 @@
 #include "granmd/analysis/analysis_file.hpp"
-#include "granmd/io/hdf5_handle.hpp"
 
-#include "granmd/io/atomic_file.hpp"
-
-#include <unistd.h>
-
-#include <atomic>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <fmt/format.h>
-#include <hdf5.h>
 
 #include "granmd/core/error.hpp"
+#include "granmd/io/atomic_file.hpp"
+#include "granmd/io/hdf5_handle.hpp"
 
 namespace granmd::analysis {
 
@@ -81,86 +74,71 @@ void validate_table(const Table& t) {
 }
 
 
-// ----------------------------------------------------------------------------- HDF5 helpers --
+// ------------------------------------------------------------------------------------ HDF5 --
 
-using Handle = h5::Handle;  // io/hdf5_handle.hpp: one RAII wrapper for the whole program
-
-void h5_check(bool ok, const std::filesystem::path& file, std::string_view what) {
-  if (ok) return;
-  const std::string hdf5 = h5::last_error();  // e.g. the file system's "No space left on device"
-  throw std::runtime_error(fmt::format("write_hdf5 {}: HDF5 failed to {}{}", file.string(), what,
-                                       hdf5.empty() ? std::string() : " (HDF5: " + hdf5 + ")"));
-}
-
-void write_string_attribute(hid_t obj, const std::string& key, const std::string& value,
-                            const std::filesystem::path& file) {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  h5_check(static_cast<bool>(type), file, "create a string type");
-  H5Tset_size(type.get(), H5T_VARIABLE);
-  H5Tset_cset(type.get(), H5T_CSET_UTF8);
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle attr(H5Acreate2(obj, key.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-              H5Aclose);
-  h5_check(static_cast<bool>(attr), file, fmt::format("create attribute '{}'", key));
-  const char* p = value.c_str();
-  h5_check(H5Awrite(attr.get(), type.get(), &p) >= 0, file, fmt::format("write attribute '{}'", key));
-}
-
-void write_dataset(hid_t group, const std::string& name, const double* data, hsize_t n,
-                   bool scalar, const std::string& units, const std::string& definition,
-                   const std::filesystem::path& file) {
-  Handle space(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
-  h5_check(static_cast<bool>(space), file, fmt::format("create the dataspace of '{}'", name));
-  Handle ds(H5Dcreate2(group, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                       H5P_DEFAULT),
-            H5Dclose);
-  h5_check(static_cast<bool>(ds), file, fmt::format("create dataset '{}'", name));
-  if (scalar || n > 0)
-    h5_check(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0, file,
-             fmt::format("write dataset '{}'", name));
-  write_string_attribute(ds.get(), "units", units, file);
-  write_string_attribute(ds.get(), "definition", definition, file);
-}
-
-// Opens the group at `path`, creating the missing components.
-hid_t open_or_create_group(hid_t root, const std::string& path, const std::filesystem::path& file) {
-  hid_t current = H5Gopen2(root, "/", H5P_DEFAULT);
-  h5_check(current >= 0, file, "open the root group");
-  std::size_t pos = 0;
-  while (pos <= path.size()) {
-    const std::size_t next = path.find('/', pos);
-    const std::string part = path.substr(pos, next == std::string::npos ? std::string::npos : next - pos);
-    hid_t child;
-    if (H5Lexists(current, part.c_str(), H5P_DEFAULT) > 0)
-      child = H5Gopen2(current, part.c_str(), H5P_DEFAULT);
-    else
-      child = H5Gcreate2(current, part.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    H5Gclose(current);
-    h5_check(child >= 0, file, fmt::format("open or create group '{}' of '{}' (is it a dataset?)", part, path));
-    current = child;
-    if (next == std::string::npos) break;
-    pos = next + 1;
+// Every name one write_hdf5 call puts in its file, so that a name written twice (or a group that
+// is a dataset of another table) is refused as bad input naming the table before any table is
+// written, instead of surfacing as an HDF5 failure halfway through.
+void check_layout(const std::filesystem::path& file, std::span<const Table> tables,
+                  const Attributes& file_attributes) {
+  std::set<std::string> groups, datasets, root_attributes{"granmd_analysis_format"};
+  std::set<std::pair<std::string, std::string>> attributes;  // (table, key)
+  for (const auto& [key, value] : file_attributes) {
+    if (key.empty())
+      throw InputError(
+          fmt::format("write_hdf5 {}: a file attribute has an empty name", file.string()));
+    if (!root_attributes.insert(key).second)
+      throw InputError(
+          fmt::format("write_hdf5 {}: file attribute '{}' is written twice", file.string(), key));
   }
-  return current;
+  for (const Table& t : tables) {
+    for (std::size_t end = 0;;) {  // every group on the table's path, the table's own last
+      end = t.name.find('/', end + 1);
+      const std::string group = t.name.substr(0, end);
+      if (datasets.count(group))
+        throw InputError(fmt::format(
+            "write_hdf5 {}: table '{}' needs the group '{}', but that is a column or scalar of "
+            "another table",
+            file.string(), t.name, group));
+      groups.insert(group);
+      if (end == std::string::npos) break;
+    }
+    auto claim = [&](const std::string& name) {
+      const std::string path = t.name + "/" + name;
+      if (groups.count(path) || !datasets.insert(path).second)
+        throw InputError(fmt::format("write_hdf5 {}: '{}' is written twice", file.string(), path));
+    };
+    for (const auto& c : t.columns) claim(c.name);
+    for (const auto& s : t.scalars) claim(s.name);
+    auto claim_attribute = [&](const std::string& key) {
+      if (key.empty())
+        throw InputError(fmt::format("write_hdf5 {}: table '{}' has an attribute with an empty "
+                                     "name", file.string(), t.name));
+      if (!attributes.emplace(t.name, key).second)
+        throw InputError(fmt::format("write_hdf5 {}: attribute '{}' of table '{}' is written twice",
+                                     file.string(), key, t.name));
+    };
+    if (!t.definition.empty()) claim_attribute("definition");
+    for (const auto& [key, value] : t.attributes) claim_attribute(key);
+  }
 }
 
-void write_table_h5(hid_t fid, const Table& t, const std::filesystem::path& file) {
-  Handle group(open_or_create_group(fid, t.name, file), H5Gclose);
+void write_table_h5(hid_t file, const Table& t) {
+  h5::Handle group = h5::open_or_create_group(file, t.name);
+  const hid_t g = group.get();
   for (const auto& c : t.columns) {
-    if (H5Lexists(group.get(), c.name.c_str(), H5P_DEFAULT) > 0)
-      throw InputError(fmt::format("write_hdf5 {}: '{}/{}' is written twice", file.string(),
-                                   t.name, c.name));
-    write_dataset(group.get(), c.name, c.values.data(), c.values.size(), false, c.units,
-                  c.definition, file);
+    h5::write_dataset<double>(g, c.name, c.values);
+    h5::write_string_attribute(g, c.name, "units", c.units);
+    h5::write_string_attribute(g, c.name, "definition", c.definition);
   }
   for (const auto& s : t.scalars) {
-    if (H5Lexists(group.get(), s.name.c_str(), H5P_DEFAULT) > 0)
-      throw InputError(fmt::format("write_hdf5 {}: '{}/{}' is written twice", file.string(),
-                                   t.name, s.name));
-    write_dataset(group.get(), s.name, &s.value, 1, true, s.units, s.definition, file);
+    h5::write_scalar<double>(g, s.name, s.value);
+    h5::write_string_attribute(g, s.name, "units", s.units);
+    h5::write_string_attribute(g, s.name, "definition", s.definition);
   }
-  if (!t.definition.empty()) write_string_attribute(group.get(), "definition", t.definition, file);
-  for (const auto& [k, v] : t.attributes) write_string_attribute(group.get(), k, v, file);
+  if (!t.definition.empty()) h5::write_string_attribute(g, ".", "definition", t.definition);
+  for (const auto& [k, v] : t.attributes) h5::write_string_attribute(g, ".", k, v);
+  h5::close_object(group);
 }
 
 }  // namespace
@@ -169,23 +147,16 @@ void write_hdf5(const std::filesystem::path& file, std::span<const Table> tables
                 const Attributes& file_attributes) {
   for (const auto& t : tables) validate_table(t);
   write_file_atomically(file, [&](const std::filesystem::path& tmp) {
-    hid_t fid_raw;
-    H5E_BEGIN_TRY { fid_raw = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT); }
-    H5E_END_TRY;
-    if (fid_raw < 0)
-      throw std::runtime_error(fmt::format(
-          "write_hdf5: cannot create {} (does the directory exist, is it writable?)",
-          tmp.string()));
-    Handle fid(fid_raw, H5Fclose);
-    {
-      Handle root(H5Gopen2(fid.get(), "/", H5P_DEFAULT), H5Gclose);
-      write_string_attribute(root.get(), "granmd_analysis_format", "1", file);
-      for (const auto& [k, v] : file_attributes) write_string_attribute(root.get(), k, v, file);
-      for (const auto& t : tables) write_table_h5(fid.get(), t, file);
-    }
+    h5::Handle f = h5::create_file(tmp);
+    // Checked once the file exists, so that a directory that cannot be written is reported as
+    // such (an I/O failure) whatever the tables hold.
+    check_layout(file, tables, file_attributes);
+    h5::write_string_attribute(f.get(), ".", "granmd_analysis_format", "1");
+    for (const auto& [k, v] : file_attributes) h5::write_string_attribute(f.get(), ".", k, v);
+    for (const auto& t : tables) write_table_h5(f.get(), t);
     // Closing flushes: on a full disk this is where the write fails, and the file must then not
     // be committed over the old one.
-    h5::close_file(fid);
+    h5::close_file(f);
   });
 }
 

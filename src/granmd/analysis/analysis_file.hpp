@@ -14,8 +14,9 @@
 // that reads back to the same double; NaN is written "nan".
 // JSON (write_json): a Json value, pretty-printed; NaN and infinities become null.
 // Every writer writes through io/atomic_file.hpp (a temporary in the same directory, renamed
-// over the target), so a reader never sees a partial file. HDF5 failures throw InputError
-// naming the file; operating-system failures std::system_error naming the paths.
+// over the target), so a reader never sees a partial file. A table that cannot be laid out
+// throws InputError naming it; a failed write (HDF5 through io/hdf5_handle, or the operating
+// system) std::runtime_error / std::system_error naming the file and object.
 #include <cstdint>
 #include <filesystem>
 #include <functional>

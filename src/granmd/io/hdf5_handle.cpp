@@ -4,18 +4,16 @@
 
 #include <algorithm>
 #include <cstring>
+#include <exception>
 #include <stdexcept>
 
 #include "granmd/core/error.hpp"
+#include "granmd/io/hdf5_internal.hpp"
 
 namespace granmd::h5 {
 namespace {
 
-// " (HDF5: <innermost message>)", or "" when HDF5 recorded nothing useful.
-std::string detail() {
-  const std::string message = last_error();
-  return message.empty() ? std::string() : " (HDF5: " + message + ")";
-}
+using namespace internal;
 
 std::string object_name(hid_t object) {
   const ssize_t n = H5Iget_name(object, nullptr, 0);
@@ -26,45 +24,50 @@ std::string object_name(hid_t object) {
   return name;
 }
 
+// `object` (relative to `loc`) as a path from the root, so that a message about a dataset written
+// through its group names the whole path ("psi/correlation/r", not "r").
+std::string qualified(hid_t loc, const std::string& object) {
+  if (H5Iget_type(loc) != H5I_GROUP) return object;
+  std::string base = object_name(loc);
+  if (base == "?" || base == "/") return object;
+  if (base.front() == '/') base.erase(0, 1);
+  return object == "." ? base : base + "/" + object;
+}
+
+// `why` is detail() taken right after the failing call: any later HDF5 call (even a successful
+// close) clears the error stack.
+[[noreturn]] void write_failure(hid_t loc, const std::string& what, const std::string& object,
+                                const std::string& why) {
+  throw std::runtime_error(
+      fmt::format("{}: cannot {} '{}'{}", file_name(loc), what, qualified(loc, object), why));
+}
+
 [[noreturn]] void write_failure(hid_t loc, const std::string& what, const std::string& object) {
   const std::string why = detail();  // read the stack before any other HDF5 call resets it
-  throw std::runtime_error(fmt::format("{}: cannot {} '{}'{}", file_name(loc), what, object, why));
+  write_failure(loc, what, object, why);
 }
 
-// Locks the file where the file system supports it and carries on where it does not (NFS,
-// some cluster file systems), instead of refusing to open it. HDF5_USE_FILE_LOCKING still rules.
-Handle file_access() {
-  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-#if H5_VERSION_GE(1, 10, 7)
-  if (fapl) H5Pset_file_locking(fapl.get(), true, true);
-#endif
-  return fapl;
+// Closes the handles of a write; a failure is a write failure of `object`.
+template <class... Handles>
+void close_written(hid_t loc, const std::string& object, Handles&... handles) {
+  if (std::string why; !close_all(why, handles...)) write_failure(loc, "close", object, why);
 }
 
-// Link creation that makes missing parent groups, so callers write "state/x" directly.
-Handle link_creation() {
+// Link creation that makes missing parent groups, so callers write "state/x" directly. Only a
+// name that is not ASCII is flagged UTF-8: HDF5 keeps such links only in its newer group format
+// and converts a group when the first one arrives, which makes the many small groups of the
+// analysis files slower to write and to walk (a frame file takes about 4% longer to read).
+Handle link_creation(std::string_view name) {
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.get(), 1);
-  H5Pset_char_encoding(lcpl.get(), H5T_CSET_UTF8);
+  if (std::any_of(name.begin(), name.end(), [](char c) { return (c & 0x80) != 0; }))
+    H5Pset_char_encoding(lcpl.get(), H5T_CSET_UTF8);
   return lcpl;
 }
 
 Handle make_space(std::span<const hsize_t> dims) {
   if (dims.empty()) return Handle(H5Screate(H5S_SCALAR), H5Sclose);
   return Handle(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
-}
-
-hsize_t product(std::span<const hsize_t> dims) {
-  hsize_t n = 1;
-  for (hsize_t d : dims) n *= d;
-  return n;
-}
-
-Dims extent(hid_t space) {
-  const int rank = H5Sget_simple_extent_ndims(space);
-  Dims dims(static_cast<std::size_t>(std::max(rank, 0)));
-  if (rank > 0) H5Sget_simple_extent_dims(space, dims.data(), nullptr);
-  return dims;
 }
 
 // Fixed-length, NUL-padded UTF-8 string type of `width` bytes (HDF5 needs width >= 1).
@@ -91,64 +94,6 @@ std::size_t max_length(const std::vector<std::string>& values) {
   return width;
 }
 
-const char* class_name(H5T_class_t c) {
-  switch (c) {
-    case H5T_INTEGER: return "integer";
-    case H5T_FLOAT: return "floating-point";
-    case H5T_STRING: return "string";
-    case H5T_COMPOUND: return "compound";
-    default: return "non-numeric";
-  }
-}
-
-// Reads every string of an attribute or a dataset, fixed- or variable-length (h5py writes
-// variable-length strings by default, granmd fixed-length ones).
-std::vector<std::string> read_strings(const Reader& reader, hid_t object, bool is_attribute,
-                                      const std::string& what) {
-  Handle type(is_attribute ? H5Aget_type(object) : H5Dget_type(object), H5Tclose);
-  Handle space(is_attribute ? H5Aget_space(object) : H5Dget_space(object), H5Sclose);
-  if (!type || !space) reader.fail("cannot read " + what + detail());
-  if (H5Tget_class(type.get()) != H5T_STRING) reader.fail(what + " is not a string");
-  const hssize_t count = H5Sget_simple_extent_npoints(space.get());
-  if (count < 0) reader.fail("cannot read " + what + detail());
-  const auto n = static_cast<std::size_t>(count);
-  auto read_into = [&](hid_t memory_type, void* buffer) {
-    const herr_t status = is_attribute
-        ? H5Aread(object, memory_type, buffer)
-        : H5Dread(object, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
-    if (status < 0) reader.fail("cannot read " + what + detail());
-  };
-
-  std::vector<std::string> out;
-  out.reserve(n);
-  if (H5Tis_variable_str(type.get()) > 0) {
-    Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(memory.get(), H5T_VARIABLE);
-    H5Tset_cset(memory.get(), H5Tget_cset(type.get()));  // HDF5 does not convert between csets
-    std::vector<char*> pointers(n, nullptr);
-    read_into(memory.get(), pointers.data());
-    for (const char* p : pointers) out.emplace_back(p ? p : "");
-#if H5_VERSION_GE(1, 12, 0)
-    H5Treclaim(memory.get(), space.get(), H5P_DEFAULT, pointers.data());
-#else
-    H5Dvlen_reclaim(memory.get(), space.get(), H5P_DEFAULT, pointers.data());
-#endif
-  } else {
-    const std::size_t width = H5Tget_size(type.get());
-    const bool space_padded = H5Tget_strpad(type.get()) == H5T_STR_SPACEPAD;
-    Handle memory(H5Tcopy(type.get()), H5Tclose);
-    std::vector<char> buffer(std::max<std::size_t>(n * width, 1), '\0');
-    read_into(memory.get(), buffer.data());
-    for (std::size_t i = 0; i < n; ++i) {
-      const char* cell = buffer.data() + i * width;
-      std::string s(cell, strnlen(cell, width));
-      if (space_padded) s.erase(s.find_last_not_of(' ') + 1);
-      out.push_back(std::move(s));
-    }
-  }
-  return out;
-}
-
 // HDF5 closes every file still open when the process exits (an atexit handler). After a close
 // that failed (a full disk) that handler crashes in H5F__close_cb, so a failed write would end
 // in a segfault, losing the exit code and the message. granmd closes every file it writes
@@ -160,6 +105,26 @@ const bool kNoHdf5AtExit = [] {
 }();
 
 }  // namespace
+
+namespace internal {
+
+// Locks the file where the file system supports it and carries on where it does not (NFS,
+// some cluster file systems), instead of refusing to open it. HDF5_USE_FILE_LOCKING still rules.
+// One list for the whole process, never closed: making one per file is measurable when a
+// reduction reads hundreds of small frame files.
+hid_t file_access() {
+  static const hid_t fapl = [] {
+    const hid_t p = H5Pcreate(H5P_FILE_ACCESS);
+    if (p < 0) return hid_t{H5P_DEFAULT};
+#if H5_VERSION_GE(1, 10, 7)
+    H5Pset_file_locking(p, true, true);
+#endif
+    return p;
+  }();
+  return fapl;
+}
+
+}  // namespace internal
 
 void silence_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
@@ -211,8 +176,7 @@ std::string format_dims(std::span<const hsize_t> dims) {
 
 Handle create_file(const std::filesystem::path& path) {
   silence_errors();
-  Handle fapl = file_access();
-  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
+  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, file_access()), H5Fclose);
   if (!file) {
     const std::string why = detail();
     throw std::runtime_error(fmt::format("{}: cannot create the HDF5 file{}", path.string(), why));
@@ -238,14 +202,46 @@ void close_file(Handle& file) {
 }
 
 void create_group(hid_t loc, const std::string& path) {
-  Handle lcpl = link_creation();
+  Handle lcpl = link_creation(path);
   Handle group(H5Gcreate2(loc, path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
   if (!group) write_failure(loc, "create group", path);
+  close_written(loc, path, group, lcpl);
+}
+
+Handle open_or_create_group(hid_t loc, const std::string& path) {
+  // H5Lexists fails, rather than answering false, below a missing link: test each prefix.
+  bool exists = true;
+  std::size_t end = 0;
+  do {
+    end = path.find('/', end + 1);
+    exists = H5Lexists(loc, path.substr(0, end).c_str(), H5P_DEFAULT) > 0;
+  } while (exists && end != std::string::npos);
+  if (exists) {
+    Handle group(H5Gopen2(loc, path.c_str(), H5P_DEFAULT), H5Gclose);
+    if (!group) write_failure(loc, "open group", path);
+    return group;
+  }
+  Handle lcpl = link_creation(path);
+  Handle group(H5Gcreate2(loc, path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!group) write_failure(loc, "create group", path);
+  close_written(loc, path, lcpl);
+  return group;
+}
+
+void close_object(Handle& object) {
+  if (!object) return;
+  const std::string file = file_name(object.get());
+  std::string name = object_name(object.get());
+  if (!name.empty() && name.front() == '/' && name.size() > 1) name.erase(0, 1);
+  if (object.close() < 0) {
+    const std::string why = detail();
+    throw std::runtime_error(fmt::format("{}: cannot close '{}'{}", file, name, why));
+  }
 }
 
 void write_raw(hid_t loc, const std::string& path, hid_t file_type, hid_t memory_type,
                const void* data, std::span<const hsize_t> dims) {
-  Handle lcpl = link_creation();
+  Handle lcpl = link_creation(path);
   Handle space = make_space(dims);
   Handle dataset(H5Dcreate2(loc, path.c_str(), file_type, space.get(), lcpl.get(), H5P_DEFAULT,
                             H5P_DEFAULT),
@@ -255,6 +251,8 @@ void write_raw(hid_t loc, const std::string& path, hid_t file_type, hid_t memory
   if (product(dims) > 0 &&
       H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     write_failure(loc, "write dataset", path);
+  // Closing the dataset writes HDF5's sieve buffer: the first place a full disk may show.
+  close_written(loc, path, dataset, space, lcpl);
 }
 
 void write_attribute_raw(hid_t loc, const std::string& object, const std::string& name,
@@ -267,14 +265,19 @@ void write_attribute_raw(hid_t loc, const std::string& object, const std::string
   if (!attribute) write_failure(loc, "create attribute", object + "@" + name);
   if (H5Awrite(attribute.get(), memory_type, data) < 0)
     write_failure(loc, "write attribute", object + "@" + name);
+  if (std::string why; !close_all(why, attribute, space))
+    write_failure(loc, "close attribute", object + "@" + name, why);
 }
 
 void write_string_attribute(hid_t loc, const std::string& object, const std::string& name,
                             std::string_view value) {
-  const std::vector<std::string> one{std::string(value)};
-  Handle type = string_type(max_length(one));
-  const std::vector<char> packed = pack_strings(one, max_length(one));
+  const std::size_t width = std::max<std::size_t>(value.size(), 1);
+  Handle type = string_type(width);
+  std::vector<char> packed(width, '\0');
+  std::memcpy(packed.data(), value.data(), value.size());
   write_attribute_raw(loc, object, name, type.get(), type.get(), packed.data(), Dims{});
+  if (std::string why; !close_all(why, type))
+    write_failure(loc, "close the string type of attribute", object + "@" + name, why);
 }
 
 void write_string_attribute(hid_t loc, const std::string& object, const std::string& name,
@@ -284,6 +287,8 @@ void write_string_attribute(hid_t loc, const std::string& object, const std::str
   const std::vector<char> packed = pack_strings(values, width);
   write_attribute_raw(loc, object, name, type.get(), type.get(), packed.data(),
                       Dims{values.size()});
+  if (std::string why; !close_all(why, type))
+    write_failure(loc, "close the string type of attribute", object + "@" + name, why);
 }
 
 void write_string_dataset(hid_t loc, const std::string& path, std::string_view value) {
@@ -291,6 +296,7 @@ void write_string_dataset(hid_t loc, const std::string& path, std::string_view v
   Handle type = string_type(max_length(one));
   const std::vector<char> packed = pack_strings(one, max_length(one));
   write_raw(loc, path, type.get(), type.get(), packed.data(), Dims{});
+  close_written(loc, path, type);
 }
 
 Handle create_series(hid_t loc, const std::string& path, hid_t file_type,
@@ -310,11 +316,12 @@ Handle create_series(hid_t loc, const std::string& path, hid_t file_type,
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   if (!space || !dcpl || H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) < 0)
     write_failure(loc, "set up dataset", path);
-  Handle lcpl = link_creation();
+  Handle lcpl = link_creation(path);
   Handle dataset(H5Dcreate2(loc, path.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(),
                             H5P_DEFAULT),
                  H5Dclose);
   if (!dataset) write_failure(loc, "create dataset", path);
+  close_written(loc, path, space, dcpl, lcpl);
   return dataset;
 }
 
@@ -324,6 +331,8 @@ void append_raw(hid_t dataset, hid_t memory_type, const void* data) {
     Handle space(H5Dget_space(dataset), H5Sclose);
     if (!space) write_failure(dataset, "extend dataset", object_name(dataset));
     dims = extent(space.get());
+    if (std::string why; !close_all(why, space))
+      write_failure(dataset, "extend dataset", object_name(dataset), why);
   }
   if (dims.empty()) throw std::logic_error("h5::append_raw: not a series: " + object_name(dataset));
   Dims start(dims.size(), 0), count = dims;
@@ -340,176 +349,15 @@ void append_raw(hid_t dataset, hid_t memory_type, const void* data) {
                           nullptr) < 0 ||
       H5Dwrite(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, data) < 0)
     write_failure(dataset, "append to dataset", object_name(dataset));
+  if (std::string why; !close_all(why, file_space, memory_space))
+    write_failure(dataset, "append to dataset", object_name(dataset), why);
 }
 
 void hard_link(hid_t loc, const std::string& target, const std::string& link) {
-  Handle lcpl = link_creation();
+  Handle lcpl = link_creation(link);
   if (H5Lcreate_hard(loc, target.c_str(), loc, link.c_str(), lcpl.get(), H5P_DEFAULT) < 0)
     write_failure(loc, "link " + target + " as", link);
-}
-
-// ---- Reading ----
-
-hsize_t Dataset::elements() const { return product(dims); }
-
-Reader::Reader(const std::filesystem::path& path) : file_(path.string()) {
-  silence_errors();
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) fail("file not found");
-  if (std::filesystem::is_directory(status)) fail("is a directory, not an HDF5 file");
-  const htri_t is_hdf5 = H5Fis_hdf5(file_.c_str());
-  if (is_hdf5 < 0) fail("cannot read the file" + detail());
-  if (is_hdf5 == 0) fail("not an HDF5 file");
-  Handle fapl = file_access();
-  handle_ = Handle(H5Fopen(file_.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose);
-  if (!handle_) fail("cannot open the HDF5 file: truncated, corrupt, or locked by a writer" + detail());
-}
-
-void Reader::fail(const std::string& message) const {
-  throw InputError(fmt::format("{}: {}", file_, message));
-}
-
-bool Reader::has_object(const std::string& path, H5I_type_t type) const {
-  // H5Lexists fails rather than answering false when a parent is missing, so walk the path.
-  std::string prefix;
-  std::size_t begin = 0;
-  while (begin <= path.size()) {
-    std::size_t end = path.find('/', begin);
-    if (end == std::string::npos) end = path.size();
-    if (end > begin && path.compare(begin, end - begin, ".") != 0) {
-      if (!prefix.empty()) prefix += '/';
-      prefix.append(path, begin, end - begin);
-      if (H5Lexists(id(), prefix.c_str(), H5P_DEFAULT) <= 0) return false;
-    }
-    begin = end + 1;
-  }
-  if (prefix.empty()) return type == H5I_GROUP;  // the root
-  Handle object(H5Oopen(id(), prefix.c_str(), H5P_DEFAULT), H5Oclose);
-  return object && H5Iget_type(object.get()) == type;
-}
-
-bool Reader::has_dataset(const std::string& path) const { return has_object(path, H5I_DATASET); }
-bool Reader::has_group(const std::string& path) const { return has_object(path, H5I_GROUP); }
-
-bool Reader::has_attribute(const std::string& object, const std::string& name) const {
-  if (!has_dataset(object) && !has_group(object)) return false;
-  return H5Aexists_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
-}
-
-Dataset Reader::dataset(const std::string& path, std::string_view hint) const {
-  if (!has_dataset(path)) {
-    if (has_group(path)) fail(fmt::format("'{}' is a group, a dataset is expected{}", path, hint));
-    fail(fmt::format("missing dataset '{}'{}", path, hint));
-  }
-  Dataset ds;
-  ds.path = path;
-  ds.handle = Handle(H5Dopen2(id(), path.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!ds.handle) fail("cannot open dataset '" + path + "'" + detail());
-  Handle space(H5Dget_space(ds.handle.get()), H5Sclose);
-  Handle type(H5Dget_type(ds.handle.get()), H5Tclose);
-  if (!space || !type) fail("cannot read dataset '" + path + "'" + detail());
-  if (H5Sget_simple_extent_type(space.get()) == H5S_NULL)
-    fail("dataset '" + path + "' is empty (null dataspace)");
-  ds.dims = extent(space.get());
-  ds.type_class = H5Tget_class(type.get());
-  return ds;
-}
-
-std::vector<std::string> Reader::children(const std::string& group) const {
-  Handle g(H5Gopen2(id(), group.c_str(), H5P_DEFAULT), H5Gclose);
-  if (!g) fail("missing group '" + group + "'");
-  H5G_info_t info;
-  if (H5Gget_info(g.get(), &info) < 0) fail("cannot list group '" + group + "'" + detail());
-  std::vector<std::string> names;
-  for (hsize_t i = 0; i < info.nlinks; ++i) {
-    const ssize_t n =
-        H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-    if (n < 0) fail("cannot list group '" + group + "'" + detail());
-    std::string name(static_cast<std::size_t>(n) + 1, '\0');
-    H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(),
-                       H5P_DEFAULT);
-    name.resize(static_cast<std::size_t>(n));
-    names.push_back(std::move(name));
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-void Reader::check_class(const Dataset& ds, H5T_class_t wanted) const {
-  if (ds.type_class != wanted)
-    fail(fmt::format("dataset '{}' holds {} values; {} values are expected", ds.path,
-                     class_name(ds.type_class), class_name(wanted)));
-}
-
-std::size_t Reader::selection_size(const Dataset& ds, std::span<const hsize_t> count) const {
-  return static_cast<std::size_t>(count.empty() ? ds.elements() : product(count));
-}
-
-void Reader::read_raw(const Dataset& ds, hid_t memory_type, void* out,
-                      std::span<const hsize_t> start, std::span<const hsize_t> count) const {
-  herr_t status = 0;
-  if (count.empty()) {
-    if (ds.elements() == 0) return;
-    status = H5Dread(ds.handle.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out);
-  } else {
-    if (start.size() != ds.rank() || count.size() != ds.rank())
-      throw std::logic_error("h5::Reader::read: hyperslab rank differs from " + ds.path);
-    Handle file_space(H5Dget_space(ds.handle.get()), H5Sclose);
-    Handle memory_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr),
-                        H5Sclose);
-    status = (!file_space || !memory_space ||
-              H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr,
-                                  count.data(), nullptr) < 0)
-                 ? -1
-                 : H5Dread(ds.handle.get(), memory_type, memory_space.get(), file_space.get(),
-                           H5P_DEFAULT, out);
-  }
-  if (status < 0) fail("cannot read dataset '" + ds.path + "', the file is truncated or corrupt" +
-                       detail());
-}
-
-Handle Reader::open_attribute(const std::string& object, const std::string& name,
-                              H5T_class_t wanted, std::size_t& count) const {
-  const std::string what = "attribute '" + name + "' of '" + object + "'";
-  Handle attribute(H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
-                   H5Aclose);
-  if (!attribute) fail("missing " + what);
-  Handle type(H5Aget_type(attribute.get()), H5Tclose);
-  Handle space(H5Aget_space(attribute.get()), H5Sclose);
-  if (!type || !space) fail("cannot read " + what + detail());
-  if (H5Tget_class(type.get()) != wanted)
-    fail(fmt::format("{} holds {} values; {} values are expected", what,
-                     class_name(H5Tget_class(type.get())), class_name(wanted)));
-  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
-  if (n < 0) fail("cannot read " + what + detail());
-  count = static_cast<std::size_t>(n);
-  return attribute;
-}
-
-void Reader::read_attribute_raw(const Handle& attribute, const std::string& object,
-                                const std::string& name, hid_t memory_type, void* out,
-                                std::size_t count) const {
-  if (count > 0 && H5Aread(attribute.get(), memory_type, out) < 0)
-    fail("cannot read attribute '" + name + "' of '" + object + "'" + detail());
-}
-
-std::vector<std::string> Reader::read_string_attribute(const std::string& object,
-                                                       const std::string& name) const {
-  const std::string what = "attribute '" + name + "' of '" + object + "'";
-  Handle attribute(H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
-                   H5Aclose);
-  if (!attribute) fail("missing " + what);
-  return read_strings(*this, attribute.get(), true, what);
-}
-
-std::string Reader::read_string_dataset(const std::string& path) const {
-  Dataset ds = dataset(path);
-  std::vector<std::string> values =
-      read_strings(*this, ds.handle.get(), false, "dataset '" + path + "'");
-  if (values.size() != 1) fail("dataset '" + path + "' holds " + std::to_string(values.size()) +
-                               " strings; one is expected");
-  return std::move(values.front());
+  close_written(loc, link, lcpl);
 }
 
 }  // namespace granmd::h5

@@ -1,19 +1,30 @@
 #pragma once
 // Thin RAII over the HDF5 C API, and the one place where granmd writes and reads HDF5 datasets and
-// attributes (h5md.cpp and checkpoint.cpp only describe layouts on top of these helpers).
+// attributes (h5md.cpp, checkpoint.cpp and the analysis files, analysis/analysis_file.cpp and
+// analysis_reader.cpp, only describe layouts on top of these helpers).
 //
 // Error policy: writing failures (disk full, permissions) throw std::runtime_error naming the file
 // and the object; reading failures throw granmd::InputError naming the file and the object, because
-// every file we read is user input (an initial state, a checkpoint). HDF5's own error-stack
-// printing is switched off (silence_errors) so the user sees one message; the innermost HDF5
-// message is appended in parentheses where it helps (a truncated file says so).
+// every file we read is user input (an initial state, a checkpoint, an analysis file). HDF5's own
+// error-stack printing is switched off (silence_errors, called by create_file and Reader) and never
+// switched back on, so the user sees one message; the innermost HDF5 message is appended in
+// parentheses where it helps (a truncated file says so). Closing can fail too (closing a dataset or
+// a file writes what HDF5 still caches, so a full disk often shows up there first): every close
+// inside these helpers is checked and reported like the call before it, and close_file,
+// close_object and Reader::close do the same for the handles handed out. A Handle's destructor
+// closes silently: it runs on error paths, where an error is already on its way.
 //
-// Not part of the public API: only the io module includes this header, so hdf5.h stays out of
-// the rest of the code base.
+// Strings: granmd writes fixed-length, NUL-padded UTF-8 (one encoding for every file); readers
+// accept fixed- and variable-length strings (h5py's default, and analysis files of granmd before
+// issue 12).
+//
+// Not part of the public API: only the io module and the analysis file layer include this header,
+// so hdf5.h stays out of the rest of the code base.
 #include <hdf5.h>
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -116,6 +127,13 @@ void close_file(Handle& file);
 
 // Creates the group `path` and any missing parents.
 void create_group(hid_t loc, const std::string& path);
+// Opens the group `path`, creating it and any missing parents first (several tables share a
+// parent, and a table's group may already exist as the parent of another); a dataset in the way
+// is a failure.
+Handle open_or_create_group(hid_t loc, const std::string& path);
+// Closes an object opened for writing (a group from open_or_create_group) and throws if HDF5
+// reports a failure.
+void close_object(Handle& object);
 
 // One dataset of a fixed shape (dims empty = scalar); missing parent groups are created.
 void write_raw(hid_t loc, const std::string& path, hid_t file_type, hid_t memory_type,
@@ -183,7 +201,16 @@ struct Dataset {
 
   std::size_t rank() const { return dims.size(); }
   hsize_t elements() const;
+  bool floating() const { return type_class == H5T_FLOAT; }
 };
+
+// A group met by Reader::walk, open while its visitors run.
+struct Group {
+  Handle handle;
+  std::string path;  // from the root, without the leading '/'; "" is the root
+};
+
+using StringAttributes = std::vector<std::pair<std::string, std::string>>;
 
 // A file opened read-only, with every read failure reported as InputError naming the file.
 class Reader {
@@ -206,6 +233,19 @@ class Reader {
 
   // Names of the links in a group, sorted.
   std::vector<std::string> children(const std::string& group) const;
+
+  // Walks every group of the file depth first, the links of a group in name order (byte order,
+  // as h5dump lists them): `group` is called for a group, then `dataset` for each dataset
+  // directly in it, then the groups in it are walked. A dataset is described (dims, type class),
+  // not read, and open only while `dataset` runs. Links to other objects (named datatypes) are
+  // skipped.
+  void walk(const std::function<void(const Group&)>& group,
+            const std::function<void(const Group&, const Dataset&)>& dataset) const;
+
+  // Every scalar string attribute of the object (fixed- or variable-length) in name order;
+  // attributes of other types or shapes are skipped.
+  StringAttributes string_attributes(const Group& group) const;
+  StringAttributes string_attributes(const Dataset& dataset) const;
 
   // Reads a whole dataset, or the hyperslab start/count, converting to T (HDF5 converts e.g.
   // float32 -> double exactly). T floating requires a float dataset, T integral an integer one.
@@ -243,7 +283,17 @@ class Reader {
   // A scalar string dataset (fixed- or variable-length).
   std::string read_string_dataset(const std::string& path) const;
 
+  // Closes the file now and reports a failure (the destructor closes too, silently). Every
+  // handle taken from this reader must already be closed.
+  void close();
+
  private:
+  Dataset describe(Handle handle, const std::string& path) const;
+  void walk_group(Group& group, const std::function<void(const Group&)>& on_group,
+                  const std::function<void(const Group&, const Dataset&)>& on_dataset) const;
+  // H5Literate's callback of walk_group (a C callback: exceptions are carried out, not thrown).
+  static herr_t visit_link(hid_t group, const char* name, const H5L_info_t* info, void* data);
+  StringAttributes string_attributes(const Handle& object, const std::string& path) const;
   void check_class(const Dataset& ds, H5T_class_t wanted) const;
   std::size_t selection_size(const Dataset& ds, std::span<const hsize_t> count) const;
   void read_raw(const Dataset& ds, hid_t memory_type, void* out, std::span<const hsize_t> start,
@@ -251,7 +301,8 @@ class Reader {
   bool has_object(const std::string& path, H5I_type_t type) const;
   Handle open_attribute(const std::string& object, const std::string& name, H5T_class_t wanted,
                         std::size_t& count) const;
-  void read_attribute_raw(const Handle& attribute, const std::string& object,
+  // Reads the attribute and closes it.
+  void read_attribute_raw(Handle& attribute, const std::string& object,
                           const std::string& name, hid_t memory_type, void* out,
                           std::size_t count) const;
 
