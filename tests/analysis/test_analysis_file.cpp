@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "../common/file_size_limit.hpp"
 #include <hdf5.h>
 
 #include "granmd/analysis/analysis_file.hpp"
@@ -269,28 +271,7 @@ TEST_F(AnalysisFile, Hdf5OtherThanFloatScalarsAndColumnsIsRefusedNamingTheDatase
   expect_input_error([&] { (void)read_hdf5(matrix); }, {"matrix.h5", "'t/m'", "rank 2"});
 }
 
-// While it lives, no file of this process grows past `bytes` (RLIMIT_FSIZE; SIGXFSZ ignored, so
-// a write fails with EFBIG as it would on a full disk).
-class FileSizeLimit {
- public:
-  explicit FileSizeLimit(rlim_t bytes) {
-    getrlimit(RLIMIT_FSIZE, &saved_);
-    handler_ = std::signal(SIGXFSZ, SIG_IGN);
-    rlimit limit = saved_;
-    limit.rlim_cur = bytes;
-    setrlimit(RLIMIT_FSIZE, &limit);
-  }
-  ~FileSizeLimit() {
-    setrlimit(RLIMIT_FSIZE, &saved_);
-    std::signal(SIGXFSZ, handler_);
-  }
-  FileSizeLimit(const FileSizeLimit&) = delete;
-  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
-
- private:
-  rlimit saved_{};
-  void (*handler_)(int) = SIG_DFL;
-};
+using granmd::testing::FileSizeLimit;
 
 TEST_F(AnalysisFile, Hdf5OnAFullDiskFailsNamingTheFileAndKeepsTheOldOne) {
   const fs::path file = dir_ / "analysis.h5";

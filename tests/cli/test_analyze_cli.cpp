@@ -18,6 +18,7 @@
 
 #include "granmd/analysis/analysis_reader.hpp"
 #include "granmd/analysis/run_reduction.hpp"
+#include "tiny_run.hpp"
 
 namespace granmd {
 namespace {
@@ -55,26 +56,7 @@ class AnalyzeCli : public ::testing::Test {
   static void SetUpTestSuite() {
     fs::remove_all(root());
     fs::create_directories(root());
-    // trajectory frames at t = 0, 1, 10 and the end 12: all of them in-situ analysis times too
-    // (t = 0, the log-spaced 10^(k/5) and the end)
-    std::ofstream(root() / "tiny.toml") << R"([system]
-n_particles = 3000
-[friction]
-mu = 0.3
-[initial]
-relax_time = 2.0
-seed = 7
-[run]
-duration = 12.0
-[output]
-thermo_every = 0.25
-trajectory_times = [0.0, 1.0, 10.0, 12.0]
-checkpoint_every = 0.0
-progress = "never"
-[analysis]
-times_per_decade = 5
-distribution_times = [10.0]
-)";
+    std::ofstream(root() / "tiny.toml") << testing::kTinyRunConfig;
     const Result r = run(fmt::format("run {} --out {} --threads 1", quoted(root() / "tiny.toml"),
                                      quoted(run_dir())));
     ASSERT_EQ(r.rc, 0) << r.output;

@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "tiny_run.hpp"
 #include "granmd/analysis/analysis_reader.hpp"
 
 namespace granmd {
@@ -224,23 +225,7 @@ class OutputsUnchanged : public ::testing::Test {
   static void SetUpTestSuite() {
     fs::remove_all(root());
     fs::create_directories(root());
-    std::ofstream(root() / "tiny.toml") << R"([system]
-n_particles = 3000
-[friction]
-mu = 0.3
-[initial]
-relax_time = 2.0
-[run]
-duration = 12.0
-[output]
-thermo_every = 0.25
-trajectory_times = [0.0, 1.0, 10.0, 12.0]
-checkpoint_every = 0.0
-progress = "never"
-[analysis]
-times_per_decade = 5
-distribution_times = [10.0]
-)";
+    std::ofstream(root() / "tiny.toml") << testing::kTinyRunConfig;
     for (int seed : {7, 8})
       granmd(fmt::format("run '{}' --out '{}' --threads 1 --set initial.seed={}",
                          (root() / "tiny.toml").string(), (root() / fmt::format("seed{}", seed)).string(), seed));

@@ -4,6 +4,8 @@
 // walk in name order, and failures (a missing directory, a disk that fills up while a dataset or
 // the file is closed) that name the file.
 #include <gtest/gtest.h>
+
+#include "../common/file_size_limit.hpp"
 #include <hdf5.h>
 #include <sys/resource.h>
 
@@ -19,28 +21,7 @@ namespace {
 
 using Hdf5HandleTest = IoTest;
 
-// While it lives, no file of this process grows past `bytes` (RLIMIT_FSIZE; SIGXFSZ ignored, so
-// a write fails with EFBIG as it would on a full disk).
-class FileSizeLimit {
- public:
-  explicit FileSizeLimit(rlim_t bytes) {
-    getrlimit(RLIMIT_FSIZE, &saved_);
-    handler_ = std::signal(SIGXFSZ, SIG_IGN);
-    rlimit limit = saved_;
-    limit.rlim_cur = bytes;
-    setrlimit(RLIMIT_FSIZE, &limit);
-  }
-  ~FileSizeLimit() {
-    setrlimit(RLIMIT_FSIZE, &saved_);
-    std::signal(SIGXFSZ, handler_);
-  }
-  FileSizeLimit(const FileSizeLimit&) = delete;
-  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
-
- private:
-  rlimit saved_{};
-  void (*handler_)(int) = SIG_DFL;
-};
+using granmd::testing::FileSizeLimit;
 
 // Expects a write failure (std::runtime_error, not InputError: exit code 1, not 2) whose message
 // holds every one of `parts`.
