@@ -1,20 +1,28 @@
 # granmd: the two commands of README.md.
-#   make run   installs missing Debian packages, builds, runs the demo preset (run, analysis,
-#              figures, report; a second call re-plots only) and prints the report's path
+#   make run   installs missing Debian packages, builds the program (not the tests), runs the
+#              demo preset (run, analysis, figures, report; a second call re-plots only) and
+#              prints the report's path
 #   make test  installs missing Debian packages, builds and runs every test
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: deps build run test clean bench
+.PHONY: deps configure build binary run test clean bench
 
 deps:
 	@bash scripts/install_deps.sh
 
-build: deps
+configure: deps
 	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+
+# everything: the program, the tests, the benchmarks' targets when enabled
+build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-run: build
+# only the program (what make run needs: no test executables)
+binary: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target granmd
+
+run: binary
 	@$(BUILD)/granmd reproduce demo --runs-dir runs --threads $(JOBS)
 
 test: build
