@@ -99,9 +99,13 @@ def velocity(tables, run_dir, out):
         se_k = math.sqrt(24.0 / n)
         se_w = math.sqrt(max(tail, 1e-12) * (1 - tail) / n)
         print(f"| {t:g} | {kurt:.4f} +- {se_k:.4f} | {tail:.5f} +- {se_w:.5f} | {ratio_at(2)} | {ratio_at(3)} | {ratio_at(4)} |")
-        line, = ax.semilogy(c, np.where(f > 0, f, np.nan), label=f"t = {t:g}")
-        ax.fill_between(c, np.maximum(f - ferr, 1e-12), f + ferr, color=line.get_color(), alpha=0.25)
-        axr.errorbar(c, f / fmb, yerr=ferr / fmb, fmt=".", ms=3, color=line.get_color(), label=f"t = {t:g}")
+        seen = counts >= 1  # bins with a disk in them
+        line, = ax.semilogy(c, np.where(seen, f, np.nan), label=f"t = {t:g}")
+        ax.fill_between(c, np.where(seen, np.maximum(f - ferr, 1e-12), np.nan), np.where(seen, f + ferr, np.nan),
+                        color=line.get_color(), alpha=0.25)
+        expected = fmb * n * dc >= 5  # the ratio where MB expects at least 5 components in the bin
+        axr.errorbar(c[expected], (f / fmb)[expected], yerr=(ferr / fmb)[expected], fmt=".", ms=3,
+                     color=line.get_color(), label=f"t = {t:g}")
     if rows:
         c, fmb = rows[0][1], rows[0][3]
         ax.semilogy(c, fmb, "k--", label="Maxwell-Boltzmann")
@@ -113,8 +117,9 @@ def velocity(tables, run_dir, out):
     axr.set_xlabel("c = v_i / sqrt(T)")
     axr.set_ylabel("f(c) / f_MB(c)")
     axr.set_xlim(-5, 5)
-    axr.set_ylim(0, 3)
-    fig.suptitle("velocity components (vx, vy pooled) against Maxwell-Boltzmann; bands: counting errors")
+    axr.set_ylim(0, 2)
+    axr.legend(fontsize=8)
+    fig.suptitle("velocity components (vx, vy pooled) against Maxwell-Boltzmann at the same T; bands and bars: counting errors")
     fig.tight_layout()
     out.mkdir(parents=True, exist_ok=True)
     fig.savefig(out / "velocity_tails.png", dpi=110)
