@@ -113,13 +113,12 @@ FrameFile read_frame_file(const fs::path& file) {
   const bool clusters = f.find("clusters") != nullptr;
   for (const frame_schema::Scalar& s : frame_schema::kScalars)
     if (s.set && (s.table != "clusters" || clusters)) s.set(r, f.scalar(s.table, s.name));
-  const double m = r.lattice;
   Lattice lattice;
   try {
     lattice = Lattice(r.box_length, r.lattice);
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: the frame's lattice (L = {}, M = {}) is invalid: {}",
-                                 file.string(), r.box_length, m, e.what()));
+                                 file.string(), r.box_length, r.lattice, e.what()));
   }
   r.psi = read_field(f, "psi", lattice, r.psi_porod);
   r.u = read_field(f, "u", lattice, r.u_porod);

@@ -20,12 +20,6 @@ namespace {
 
 constexpr double nan = kNaN;
 
-std::string joined(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
 }  // namespace
 
 void check_overrides(const ReductionOptions& options, bool posthoc) {
@@ -42,7 +36,7 @@ void check_overrides(const ReductionOptions& options, bool posthoc) {
       throw InputError(fmt::format("granmd analyze --set {}: only the reduction keys can be "
                                    "changed after a run ({}), and with --from-trajectory also {}; "
                                    "expected section.key=value",
-                                   o, joined(reduction_keys), joined(frame_keys)));
+                                   o, listed_keys(kReductionOnly), listed_keys(kFrameAnalysis)));
   }
 }
 
@@ -159,7 +153,7 @@ void check_same_configuration(const std::vector<RunInput>& runs) {
           "mixed configurations: {} = {} in {} but {} in {}; an ensemble needs runs of one "
           "configuration (only {} may differ)",
           d.key, d.value_a, (runs[0].dir / run_layout::kConfig).string(), d.value_b,
-          (runs[k].dir / run_layout::kConfig).string(), joined(keys_with(kMayDifferInEnsemble))));
+          (runs[k].dir / run_layout::kConfig).string(), listed_keys(kMayDifferInEnsemble)));
     }
     for (std::size_t j = 0; j < k; ++j)
       if (runs[k].config.initial.seed == runs[j].config.initial.seed)

@@ -123,8 +123,6 @@ analysis::RunReduction analyze(const std::vector<std::string>& runs, const std::
   return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir, options);
 }
 
-// Exit codes (README.md, "Exit codes"): one table, used by every subcommand.
-constexpr int kExitIoFailure = 1;   // a file could not be written or read by the system
 // `granmd keys`: the key table (config_keys.hpp) for people and for scripts.
 void print_keys(bool json) {
   const std::vector<KeyInfo> keys = configuration_keys();
@@ -144,6 +142,8 @@ void print_keys(bool json) {
   }
 }
 
+// Exit codes (README.md, "Exit codes"): one table, used by every subcommand.
+constexpr int kExitIoFailure = 1;   // a file could not be written or read by the system
 constexpr int kExitBadInput = 2;    // the command line, a config key, an input file
 constexpr int kExitBreakdown = 3;   // a physically broken state during the run
 

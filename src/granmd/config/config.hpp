@@ -166,8 +166,10 @@ std::vector<KeyInfo> configuration_keys();
 // The words granmd keys and the docs use for each fact ("may_change_on_restart", ...).
 std::vector<std::string> fact_names(unsigned facts);
 
-// The dotted names of the keys with every bit of `facts`, in table order.
+// The dotted names of the keys with every bit of `facts`, in table order; listed_keys joins
+// them with ", " for messages.
 std::vector<std::string> keys_with(unsigned facts);
+std::string listed_keys(unsigned facts);
 
 // A key whose value differs between two configurations.
 struct KeyDifference {

@@ -429,15 +429,16 @@ struct KeyValue {
   std::string key, value;
   unsigned facts;
 };
+template <class T>
+std::string value_text(const T& value) { return toml_value(value); }
+std::string value_text(const std::optional<double>& value) { return value ? toml_value(*value) : "(unset)"; }
+
 std::vector<KeyValue> key_values(const Config& config) {
   Config c = config;
   resolve_box_spec(c);
   std::vector<KeyValue> out;
   for_each_key(std::as_const(c), [&](std::string_view s, std::string_view key, const auto& value, unsigned f) {
-    std::string line;
-    append_key(line, key, value);
-    const auto eq = line.find(" = ");
-    out.push_back({dotted(s, key), eq == std::string::npos ? "(unset)" : line.substr(eq + 3, line.size() - eq - 4), f});
+    out.push_back({dotted(s, key), value_text(value), f});
   });
   return out;
 }
@@ -464,6 +465,12 @@ std::vector<std::string> keys_with(unsigned facts) {
   for (const KeyInfo& k : configuration_keys())
     if ((k.facts & facts) == facts) out.push_back(k.name);
   return out;
+}
+
+std::string listed_keys(unsigned facts) {
+  std::string s;
+  for (const std::string& k : keys_with(facts)) s += (s.empty() ? "" : ", ") + k;
+  return s;
 }
 
 std::vector<KeyDifference> differing_keys(const Config& a, const Config& b, unsigned ignored) {

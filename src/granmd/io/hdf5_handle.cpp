@@ -201,11 +201,20 @@ void close_file(Handle& file) {
   }
 }
 
-void create_group(hid_t loc, const std::string& path) {
+namespace {
+// A new group `path` (missing parents made), open.
+Handle new_group(hid_t loc, const std::string& path) {
   Handle lcpl = link_creation(path);
   Handle group(H5Gcreate2(loc, path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
   if (!group) write_failure(loc, "create group", path);
-  close_written(loc, path, group, lcpl);
+  close_written(loc, path, lcpl);
+  return group;
+}
+}  // namespace
+
+void create_group(hid_t loc, const std::string& path) {
+  Handle group = new_group(loc, path);
+  close_written(loc, path, group);
 }
 
 Handle open_or_create_group(hid_t loc, const std::string& path) {
@@ -221,11 +230,7 @@ Handle open_or_create_group(hid_t loc, const std::string& path) {
     if (!group) write_failure(loc, "open group", path);
     return group;
   }
-  Handle lcpl = link_creation(path);
-  Handle group(H5Gcreate2(loc, path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-  if (!group) write_failure(loc, "create group", path);
-  close_written(loc, path, lcpl);
-  return group;
+  return new_group(loc, path);
 }
 
 void close_object(Handle& object) {

@@ -57,12 +57,6 @@ const std::vector<std::string> kPairTotalKeys = {"pair_potential_energy", "pair_
                                                  "pair_opening_work", "pair_virial",
                                                  "pair_contacts"};
 
-std::string joined(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
 std::string now_iso8601() {
   const std::time_t t = std::time(nullptr);
   char buf[32];
@@ -149,7 +143,7 @@ class RunDriver {
           "--restart {}: the configuration differs from the checkpoint's in {} ({} there, {} now), "
           "a key other than {}; start a new run instead",
           dir_.string(), changed.front().key, changed.front().value_a, changed.front().value_b,
-          joined(keys_with(kMayChangeOnRestart))));
+          listed_keys(kMayChangeOnRestart)));
     }
     if (steps_of(config_.run.duration, config_.integrator.dt) < ckpt.state.step) {
       throw InputError(fmt::format("run.duration = {} is before the checkpoint's time {}",
