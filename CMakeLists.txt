@@ -14,6 +14,16 @@ endif()
 # the compiler compute both arms of a select, which the vectorised drift loop needs.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=x86-64-v2 -ffp-contract=off -fno-trapping-math")
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The static libraries also go into the Python extension (a shared object), so they are compiled
+# position-independent; -fno-semantic-interposition keeps the optimiser free to inline and
+# specialise as it does for the executable (-fPIE, Debian's default), docs/benchmarks.md.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
+
+# The Python that runs the figures and the report, and that the extension is built for:
+# Debian's, which has numpy, matplotlib and h5py (scripts/install_deps.sh). GRANMD_PYTHON in the
+# environment overrides it at run time.
+set(GRANMD_PYTHON "/usr/bin/python3" CACHE FILEPATH "python3 for granmd plot/reproduce and the extension")
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
@@ -24,6 +34,9 @@ pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(GTest REQUIRED)
+set(PYBIND11_FINDPYTHON ON)
+set(Python_EXECUTABLE ${GRANMD_PYTHON})
+find_package(pybind11 CONFIG REQUIRED)
 
 # Git revision and version, recorded in every run directory: written at configure time and
 # refreshed at every build (cmake/write_version.cmake), so it names the sources that were built.
@@ -72,13 +85,25 @@ granmd_module(analysis FOLDERS analysis DEPS core io config)
 granmd_module(engine FOLDERS model neighbor force integrate init observe run
   DEPS core config io analysis)
 granmd_module(cli FOLDERS cli DEPS engine)
-# Where `granmd plot` / `granmd reproduce` find their Python scripts (GRANMD_PYTHON_DIR overrides).
-target_compile_definitions(granmd_cli PRIVATE GRANMD_PYTHON_DIR_DEFAULT="${CMAKE_SOURCE_DIR}/python")
+# Where `granmd plot` / `granmd reproduce` find the granmd Python package: an installed package
+# next to the binary first, else this source tree (GRANMD_PYTHON_DIR overrides both).
+target_compile_definitions(granmd_cli PRIVATE GRANMD_PYTHON_DIR_DEFAULT="${CMAKE_SOURCE_DIR}/python"
+  GRANMD_PYTHON_DEFAULT="${GRANMD_PYTHON}")
 add_library(granmd_lib INTERFACE)
 target_link_libraries(granmd_lib INTERFACE granmd_cli granmd_engine)
 
 add_executable(granmd apps/granmd.cpp)
 target_link_libraries(granmd PRIVATE granmd_lib)
+
+# The Python extension granmd._granmd (pybind11), built into the package's own folder so that
+# `import granmd` works from the source tree (python/, or the repository root through the
+# `granmd` link) right after the build.
+pybind11_add_module(granmd_python MODULE NO_EXTRAS src/granmd/bindings/python_module.cpp)
+set_target_properties(granmd_python PROPERTIES OUTPUT_NAME _granmd
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/python/granmd)
+target_link_libraries(granmd_python PRIVATE granmd_engine)
+
+include(cmake/install.cmake)
 
 # Tests: one executable per folder under tests/. A folder named like a module (config, io,
 # analysis) links only that module, physics/ and unit/ the engine, cli/ the whole program.
@@ -102,13 +127,22 @@ foreach(dir ${GRANMD_TEST_DIRS})
       target_compile_definitions(test_${name} PRIVATE
         GRANMD_BINARY="${CMAKE_BINARY_DIR}/granmd"
         GRANMD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-        GRANMD_PYTHON="/usr/bin/python3")
+        GRANMD_PYTHON="${GRANMD_PYTHON}")
       # ctest runs tests side by side (-j): one thread each, passive waiting, so OpenMP threads
       # never spin against each other. Tests of thread-count independence set threads themselves.
       gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name}
         ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
     endif()
   endif()
+endforeach()
+
+# The Python package's tests (python3-pytest), one ctest entry per test file.
+file(GLOB GRANMD_PYTESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/python/test_*.py)
+foreach(t ${GRANMD_PYTESTS})
+  get_filename_component(name ${t} NAME_WE)
+  add_test(NAME python.${name} COMMAND ${GRANMD_PYTHON} -m pytest -q -p no:cacheprovider ${t})
+  set_tests_properties(python.${name} PROPERTIES LABELS python
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;GRANMD_BINARY=${CMAKE_BINARY_DIR}/granmd")
 endforeach()
 
 # Benchmarks (Google Benchmark) are built on request: cmake -DGRANMD_BENCH=ON

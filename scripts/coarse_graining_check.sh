@@ -9,7 +9,7 @@
 # prints L(t) of psi and u for each lattice (the three readings of L: C/C(0) = 0.25, 0.5, first
 # zero) and, over the frames with t >= FIT_START (default 150), the exponent of a least-squares
 # power law with its fit error. A length that moves with the lattice side is the lattice's, not
-# the domains'. Tables are read through python/granmd_figures/tables.py.
+# the domains'. Tables are read through python/granmd/figures/tables.py.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 GRANMD="${GRANMD:-$here/../build/granmd}"
@@ -26,7 +26,7 @@ FIT_START="${FIT_START:-150}" "$PYTHON" - "$here/../python" "$out" $sides << 'PY
 import math, os, sys
 sys.path.insert(0, sys.argv[1])
 import numpy as np
-from granmd_figures.tables import Tables
+from granmd.figures.tables import Tables
 out, sides = sys.argv[2], sys.argv[3:]
 fit_start = float(os.environ["FIT_START"])
 cols = ["L_psi_0.25", "L_psi_0.5", "L_psi_zero", "L_u_0.25", "L_u_0.5", "L_u_zero"]

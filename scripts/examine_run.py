@@ -5,7 +5,7 @@ scale.
 
     /usr/bin/python3 scripts/examine_run.py RUN_DIR OUT_DIR [--windows 185:500,500:2000,185:2000]
 
-Reads the run's reduction (analysis.h5 or its CSVs, through python/granmd_figures/tables.py):
+Reads the run's reduction (analysis.h5 or its CSVs, through python/granmd/figures/tables.py):
 - lengths: theta of L = A t^theta, least squares of ln L on ln t over the log-spaced analysis
   times in each window, with the fit's standard error (the times of one run are correlated: the
   error understates the uncertainty), for psi and u and each reading of L (0.25, 0.5, zero);
@@ -27,7 +27,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "python"))
-from granmd_figures.tables import Tables, frame_name  # noqa: E402
+from granmd.figures.tables import Tables, frame_name  # noqa: E402
 
 import matplotlib  # noqa: E402
 matplotlib.use("Agg")

@@ -2,7 +2,7 @@
 // reduction writes (the `units` attributes of analysis.h5 and of the frame files, the "[unit]"
 // of every CSV comment header) is one of the granmd::units constants, the quantities that carry
 // a dimension carry the right one (t in tau, T in eps/k_B, v in R1/tau), and the figures'
-// python/granmd_figures/units.py holds the same strings. The reduction runs on a small synthetic
+// python/granmd/figures/units.py holds the same strings. The reduction runs on a small synthetic
 // run directory (config.toml, a Haff thermo.csv, frame files of random gases).
 #include <unistd.h>
 
@@ -212,9 +212,9 @@ std::map<std::string, std::string> python_strings(const std::string& text) {
 }
 
 TEST(Units, TheFiguresUseTheSameStrings) {
-  // The figures label axes with python/granmd_figures/units.py where a file carries no unit; a
+  // The figures label axes with python/granmd/figures/units.py where a file carries no unit; a
   // string changed on one side only would make the figures and the files disagree.
-  const auto py = python_strings(read_text(fs::path(GRANMD_SOURCE_DIR) / "python" / "granmd_figures" / "units.py"));
+  const auto py = python_strings(read_text(fs::path(GRANMD_SOURCE_DIR) / "python" / "granmd" / "figures" / "units.py"));
   const std::map<std::string, const char*> names = {
       {"STATEMENT", units::kStatement},       {"LENGTH", units::kLength},
       {"AREA", units::kArea},                 {"AREA_DENSITY", units::kAreaDensity},

@@ -415,7 +415,7 @@ TEST(ConfigBounds, ShippedRunConfigsValidate) {
 }
 
 // A preset is not a run config but names run configs and --set overrides for them
-// (python/granmd_reproduce.py): each config with the preset's overrides and each seed must pass.
+// (python/granmd/reproduce.py): each config with the preset's overrides and each seed must pass.
 TEST(ConfigBounds, ShippedPresetsGiveValidRuns) {
   const std::filesystem::path root = GRANMD_SOURCE_DIR;
   const std::regex config_line(R"re(^config\s*=\s*"([^"]+)")re");

@@ -1,7 +1,7 @@
-// The reproduction's Python layer (python/granmd_plot.py, python/granmd_reproduce.py) on tiny
+// The reproduction's Python layer (python/granmd/plot.py, python/granmd/reproduce.py) on tiny
 // real runs: every figure is written as a real PNG and PDF; the report prints the numbers of
 // summary.json (and follows a perturbed summary.json, so it reads rather than recomputes); the
-// plotting code contains no fitting or correlation; granmd_reproduce.py skips a finished run,
+// plotting code contains no fitting or correlation; granmd.reproduce skips a finished run,
 // continues an unfinished one from its checkpoint (bit for bit) and restarts one without a
 // checkpoint; the table reader gives the same tables from analysis.h5 and from the CSV files.
 // Scripts run with Debian's python3 (GRANMD_PYTHON). Each test makes its own tiny run
@@ -51,12 +51,18 @@ Result shell(const std::string& cmd) {
 std::string q(const fs::path& p) { return fmt::format("'{}'", p.string()); }
 
 const fs::path kSource = GRANMD_SOURCE_DIR;
-const fs::path kPlot = kSource / "python" / "granmd_plot.py";
-const fs::path kReproduce = kSource / "python" / "granmd_reproduce.py";
+const fs::path kPackage = kSource / "python" / "granmd";
+const char* const kPlot = "granmd.plot";
+const char* const kReproduce = "granmd.reproduce";
 const fs::path kCheck = kSource / "tests" / "report" / "check_report_numbers.py";
 
 Result python(const fs::path& script, const std::string& args) {
   return shell(fmt::format("{} {} {}", GRANMD_PYTHON, q(script), args));
+}
+
+// python3 -m granmd.<module> ARGS with the source tree's package
+Result python(const char* module, const std::string& args) {
+  return shell(fmt::format("PYTHONPATH={} {} -m {} {}", q(kSource / "python"), GRANMD_PYTHON, module, args));
 }
 
 std::string read(const fs::path& p) {
@@ -211,7 +217,7 @@ TEST_F(Report, EveryVerdictFlips) {
 }
 
 TEST_F(Report, TablesReadTheSameFromAnalysisH5AndCsv) {
-  // tests/report/test_tables.py: python/granmd_figures/tables.py, the one reader of the tables,
+  // tests/report/test_tables.py: python/granmd/figures/tables.py, the one reader of the tables,
   // reads every table of the tiny run from analysis.h5 and, on a copy without analysis.h5, from
   // the CSV files (the committed report inputs have no analysis.h5): the same columns, scalars,
   // units, definitions and numbers; a missing table is an error naming the directory and table.
@@ -223,8 +229,8 @@ TEST_F(Report, TablesReadTheSameFromAnalysisH5AndCsv) {
 
 TEST_F(Report, PlottingCodeFitsNothing) {
   // The Python layer reads the reduction; fits, FFTs and correlations belong to the C++ analysis.
-  std::vector<fs::path> files = {kPlot, kReproduce, kSource / "python" / "granmd_report.py"};
-  for (const auto& e : fs::directory_iterator(kSource / "python" / "granmd_figures"))
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(kPackage))
     if (e.path().extension() == ".py") files.push_back(e.path());
   const char* forbidden[] = {"polyfit", "curve_fit", "lstsq", "linregress", "scipy", "np.fft",
                              "numpy.fft", "least_squares", "optimize", "correlate(", "convolve(",
@@ -291,12 +297,12 @@ TEST(Units, NoFileStatesThePapersLiteralUnits) {
 
 TEST_F(Report, GranmdPlotAndReproduceForwardToTheScripts) {
   make_run();
-  // granmd plot ARGS = python3 python/granmd_plot.py ARGS
+  // granmd plot ARGS = python3 -m granmd.plot ARGS
   const fs::path out = root / "via_cli";
   const Result p = shell(fmt::format("{} plot {} --out {} --report-only", GRANMD_BINARY, q(run_dir), q(out)));
   EXPECT_EQ(p.rc, 0) << p.output;
   EXPECT_TRUE(fs::exists(out / "report.md")) << p.output;
-  // granmd reproduce ARGS = python3 python/granmd_reproduce.py --granmd <granmd> ARGS
+  // granmd reproduce ARGS = granmd reproduce --granmd <granmd> ARGS
   // (from a directory holding a folder named like the preset: the name still means the preset)
   fs::create_directories(root / "demo");
   const Result r = shell(fmt::format("cd {} && {} reproduce demo --runs-dir {} --dry-run", q(root),

@@ -1,4 +1,4 @@
-"""The table reader (python/granmd_figures/tables.py) gives the same tables from analysis.h5 and
+"""The table reader (python/granmd/figures/tables.py) gives the same tables from analysis.h5 and
 from the CSV files of the same reduction, and names the directory and the table it cannot find.
 
     test_tables.py RUN_DIR     a directory reduced by granmd (with analysis.h5, the CSVs, curves/)
@@ -21,8 +21,8 @@ import numpy as np
 
 SOURCE = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(SOURCE / "python"))
-from granmd_figures import data  # noqa: E402
-from granmd_figures.tables import DataError, Tables, frame_name, read_csv  # noqa: E402
+from granmd.figures import data  # noqa: E402
+from granmd.figures.tables import DataError, Tables, frame_name, read_csv  # noqa: E402
 
 TOP = ["temperature", "local_exponent", "lengths", "porod", "velocity_stats", "clusters", "cluster_sizes", "runs"]
 KINDS = ["psi/correlation", "psi/structure_factor", "u/correlation", "u/structure_factor", "velocity"]

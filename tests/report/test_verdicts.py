@@ -11,9 +11,9 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python"))
-from granmd_figures import report as R  # noqa: E402
-from granmd_figures import verdicts as V  # noqa: E402
-from granmd_figures.data import DataError, frame_name  # noqa: E402
+from granmd.figures import report as R  # noqa: E402
+from granmd.figures import verdicts as V  # noqa: E402
+from granmd.figures.data import DataError, frame_name  # noqa: E402
 
 
 class Table:

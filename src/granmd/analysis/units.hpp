@@ -1,7 +1,7 @@
 #pragma once
 // granmd's units: the one statement of them (docs/analysis.md, "Units"). Every unit string the
 // analysis writes (the `units` attributes of analysis.h5 and the frame files, the "[unit]" of the
-// CSV comment headers) is one of these constants; python/granmd_figures/units.py holds the same
+// CSV comment headers) is one of these constants; python/granmd/figures/units.py holds the same
 // strings for the figures (tests/analysis/test_units.cpp checks both).
 //
 // m = 1, R1 = 1, k_B = 1, and the paper's V0 = 10 in the energy unit eps (potential.v0 = 10):

@@ -56,23 +56,52 @@ void print_reduction(const analysis::RunReduction& r) {
   fmt::print("  summary: {}\n", (r.out_dir / "summary.json").string());
 }
 
-// Replaces this process by /usr/bin/python3 python/<script> args... (Debian's python3, which
-// has numpy, matplotlib and h5py). GRANMD_PYTHON_DIR overrides where the scripts are.
-int run_python(const std::string& script, const std::vector<std::string>& args,
-               const char* self) {
-  const char* dir_env = std::getenv("GRANMD_PYTHON_DIR");
-  const std::string dir = dir_env ? dir_env : GRANMD_PYTHON_DIR_DEFAULT;
-  const std::string path = dir + "/" + script;
-  const std::string python = "/usr/bin/python3";
-  std::vector<std::string> words = {python, path, "--granmd", self};
-  if (script == "granmd_plot.py") words.pop_back(), words.pop_back();  // plot needs no binary
+// This program's own path (for `granmd reproduce`, which runs it), argv[0] if /proc is missing.
+std::filesystem::path self_path(const char* argv0) {
+  std::error_code ec;
+  const std::filesystem::path p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::path(argv0) : p;
+}
+
+// The folder holding the granmd Python package: GRANMD_PYTHON_DIR; else a package installed next
+// to this binary (<prefix>/bin/granmd and <prefix>/lib/pythonX.Y/{dist,site}-packages/granmd,
+// cmake/install.cmake); else the source tree this binary was built from.
+std::string python_package_root(const std::filesystem::path& self) {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("GRANMD_PYTHON_DIR")) return env;
+  std::error_code ec;
+  const fs::path lib = self.parent_path().parent_path() / "lib";
+  std::vector<fs::path> found;
+  for (const auto& e : fs::directory_iterator(lib, ec)) {
+    if (e.path().filename().string().rfind("python3", 0) != 0) continue;
+    for (const char* sub : {"dist-packages", "site-packages"})
+      if (fs::is_regular_file(e.path() / sub / "granmd" / "__init__.py", ec)) found.push_back(e.path() / sub);
+  }
+  std::sort(found.begin(), found.end());
+  return found.empty() ? GRANMD_PYTHON_DIR_DEFAULT : found.back().string();
+}
+
+// Replaces this process by `python3 -m granmd.<module> args...` with the package's folder first
+// on PYTHONPATH. The interpreter is GRANMD_PYTHON if set (a python3 of one's own, with numpy,
+// matplotlib and h5py), else the one configured at build time (Debian's /usr/bin/python3).
+int run_python(const std::string& module, const std::vector<std::string>& args, const char* argv0) {
+  const std::filesystem::path self = self_path(argv0);
+  const std::string root = python_package_root(self);
+  const char* old_path = std::getenv("PYTHONPATH");
+  const std::string path = old_path && *old_path ? root + ":" + old_path : root;
+  setenv("PYTHONPATH", path.c_str(), 1);
+  const char* python_env = std::getenv("GRANMD_PYTHON");
+  const std::string python = python_env && *python_env ? python_env : GRANMD_PYTHON_DEFAULT;
+  std::vector<std::string> words = {python, "-m", "granmd." + module};
+  if (module == "reproduce") words.insert(words.end(), {"--granmd", self.string()});
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> c_args;
   for (std::string& w : words) c_args.push_back(w.data());
   c_args.push_back(nullptr);
-  execv(python.c_str(), c_args.data());
-  throw InputError(fmt::format("could not start {} {}: {} (install python3 with scripts/install_deps.sh)",
-                               python, path, std::strerror(errno)));
+  execvp(python.c_str(), c_args.data());
+  throw InputError(fmt::format("could not start {} -m granmd.{} (package folder {}): {} (install python3 "
+                               "with scripts/install_deps.sh, or set GRANMD_PYTHON to a python3 that has "
+                               "numpy, matplotlib and h5py)", python, module, root, std::strerror(errno)));
 }
 
 // A directory written by `granmd run` (its reduction belongs to that run).
@@ -193,7 +222,7 @@ int cli_main(int argc, char** argv) {
 
   // plot and reproduce are Python (matplotlib) programs in python/: forwarded with their arguments.
   CLI::App* plot_cmd = app.add_subcommand(
-      "plot", "figures and report of a run or ensemble directory (python/granmd_plot.py; --help there)");
+      "plot", "figures and report of a run or ensemble directory (python3 -m granmd.plot; --help there)");
   CLI::App* reproduce_cmd = app.add_subcommand(
       "reproduce", "run, analyse and plot a preset: paper, paper-small, demo (docs/reproduce.md)");
   for (CLI::App* cmd : {plot_cmd, reproduce_cmd}) {
@@ -237,8 +266,8 @@ int cli_main(int argc, char** argv) {
       const RunSummary s = run_simulation(run);
       fmt::print("granmd: run finished: {}\n", s.out_dir.string());
     } else if (*plot_cmd || *reproduce_cmd) {
-      const char* script = *plot_cmd ? "granmd_plot.py" : "granmd_reproduce.py";
-      return run_python(script, (*plot_cmd ? plot_cmd : reproduce_cmd)->remaining(), argv[0]);
+      return run_python(*plot_cmd ? "plot" : "reproduce", (*plot_cmd ? plot_cmd : reproduce_cmd)->remaining(),
+                        argv[0]);
     } else if (*keys_cmd) {
       print_keys(keys_json);
     } else if (*analyze_cmd) {

@@ -1,10 +1,10 @@
-#!/usr/bin/python3
-"""granmd_reproduce.py: one command from a preset to every figure and a verdict.
+"""granmd.reproduce: one command from a preset to every figure and a verdict.
 
-    granmd_reproduce.py PRESET [--runs-dir DIR] [--threads N] [--jobs J] [--granmd PATH]
-                        [--set section.key=value ...] [--no-figures] [--reanalyze] [--dry-run]
+    granmd reproduce PRESET [--runs-dir DIR] [--threads N] [--jobs J] [--granmd PATH]
+                     [--set section.key=value ...] [--no-figures] [--reanalyze] [--dry-run]
 
-PRESET is a name (configs/presets/<name>.toml: paper, paper-small, demo) or the path of a preset
+PRESET is a name (configs/presets/<name>.toml: paper, paper-small, demo; an installed granmd has
+them under share/granmd/configs/presets) or the path of a preset
 file (docs/reproduce.md, "Preset files"). For every (set, seed) of the preset the run lives in
 DIR/<preset>/<set>/seed<seed> (DIR defaults to ./runs):
 
@@ -14,10 +14,10 @@ DIR/<preset>/<set>/seed<seed> (DIR defaults to ./runs):
 - a missing run is started.
 
 Then `granmd analyze` reduces each run (when its summary.json is missing or older than the run)
-and each set into DIR/<preset>/<set>/ensemble, granmd_plot.py draws the figures and writes the
+and each set into DIR/<preset>/<set>/ensemble, granmd.plot draws the figures and writes the
 report into DIR/<preset>/report/, and the path of report.md is printed as the last line.
 A killed reproduce loses at most the runs in progress since their last checkpoint: run it again.
-`granmd reproduce ARGS` forwards its arguments here (with --granmd set to itself).
+`granmd reproduce ARGS` runs `python3 -m granmd.reproduce --granmd <itself> ARGS`.
 """
 from __future__ import annotations
 
@@ -33,11 +33,8 @@ import time
 import tomllib
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-SOURCE = HERE.parent
-sys.path.insert(0, str(HERE))
-
-from granmd_figures.tables import DataError, read_csv  # noqa: E402
+from granmd import paths
+from granmd.figures.tables import DataError, read_csv
 
 
 def keys_with_fact(granmd, fact):
@@ -68,10 +65,10 @@ def find_preset(name):
         if not p.is_file():
             raise ReproduceError(f"{p}: preset file not found")
         return p.resolve()
-    cand = SOURCE / "configs" / "presets" / f"{name}.toml"
+    cand = paths.presets_dir() / f"{name}.toml"
     if cand.is_file():
         return cand
-    known = sorted(q.stem for q in (SOURCE / "configs" / "presets").glob("*.toml"))
+    known = sorted(q.stem for q in paths.presets_dir().glob("*.toml"))
     raise ReproduceError(f"unknown preset '{name}' (known: {', '.join(known)}; or give the path of a preset file)")
 
 
@@ -121,7 +118,8 @@ class Preset:
             names.add(name)
             cfg = Path(s["config"])
             if not cfg.is_absolute():
-                cfg = (SOURCE / cfg) if (SOURCE / cfg).is_file() else (self.path.parent / cfg)
+                data = paths.data_dir()
+                cfg = (data / cfg) if (data / cfg).is_file() else (self.path.parent / cfg)
             if not cfg.is_file():
                 raise ReproduceError(f"{self.path}: sets[{i}] ('{name}'): config {s['config']} not found")
             seeds = [int(x) for x in s["seeds"]]
@@ -250,8 +248,7 @@ class Reproduce:
 
     @staticmethod
     def find_granmd(given):
-        cands = [given, os.environ.get("GRANMD_BINARY"), str(SOURCE / "build" / "granmd")]
-        for c in cands:
+        for c in [given] + paths.binary_candidates():
             if not c:
                 continue
             p = Path(c)
@@ -260,11 +257,8 @@ class Reproduce:
             w = shutil.which(c)
             if w:
                 return w
-        w = shutil.which("granmd")
-        if w:
-            return w
         raise ReproduceError("granmd binary not found: give --granmd PATH (or set GRANMD_BINARY; "
-                             f"or build it: cmake -S {SOURCE} -B build && cmake --build build)")
+                             "or build it: cmake -S . -B build && cmake --build build)")
 
     def log(self, msg):
         line = f"granmd reproduce: {msg}"
@@ -388,10 +382,10 @@ class Reproduce:
             argv += ["--times", ",".join(f"{t:g}" for t in p.times)]
         if a.no_figures:
             argv.append("--report-only")
-        self.log("[plot]    " + " ".join(["granmd_plot.py"] + argv))
-        import granmd_plot
+        self.log("[plot]    " + " ".join(["granmd plot"] + argv))
+        from granmd import plot
 
-        rc = granmd_plot.main(argv)
+        rc = plot.main(argv)
         report = out / "report.md"
         if not report.is_file():
             self.log("[failed]  no report was written")
@@ -459,7 +453,7 @@ class Reproduce:
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="granmd_reproduce.py", description=__doc__.split("\n\n")[0],
+    ap = argparse.ArgumentParser(prog="granmd reproduce", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
     ap.add_argument("preset", help="paper, paper-small, demo, or the path of a preset .toml")
     ap.add_argument("--runs-dir", default="runs", help="where the runs go: RUNS_DIR/<preset>/... (default ./runs)")

@@ -1,9 +1,8 @@
-#!/usr/bin/python3
-"""granmd_plot.py: every figure of the reproduction, and the report, from reduced directories.
+"""granmd.plot: every figure of the reproduction, and the report, from reduced directories.
 
-    granmd_plot.py RUN_OR_ENSEMBLE_DIR [MORE_DIRS ...] [--out FIG_DIR] [--times 50,150,300,500]
-                   [--corner 600] [--velocity-corner 48] [--title TEXT] [--preset NAME]
-                   [--no-report] [--no-pdf] [--only fig3_temperature,...]
+    python3 -m granmd.plot RUN_OR_ENSEMBLE_DIR [MORE_DIRS ...] [--out FIG_DIR] [--times 50,150,300,500]
+                           [--corner 600] [--velocity-corner 48] [--title TEXT] [--preset NAME]
+                           [--no-report] [--no-pdf] [--only fig3_temperature,...]
 
 Each DIR is a run directory or an ensemble directory reduced by `granmd analyze` (it holds
 summary.json and the tables, in analysis.h5 and as CSV files and curves/; summary.json and the
@@ -25,12 +24,10 @@ import time
 import traceback
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from granmd_figures import atomic  # noqa: E402
-from granmd_figures import figures as F  # noqa: E402
-from granmd_figures import report as R  # noqa: E402
-from granmd_figures.data import DataError, Reduced  # noqa: E402
+from granmd.figures import atomic  # noqa: E402
+from granmd.figures import figures as F  # noqa: E402
+from granmd.figures import report as R  # noqa: E402
+from granmd.figures.data import DataError, Reduced  # noqa: E402
 
 
 def parse_times(text):
@@ -39,7 +36,7 @@ def parse_times(text):
     try:
         return [float(x) for x in text.replace(" ", "").split(",") if x]
     except ValueError:
-        raise SystemExit(f"granmd_plot: --times {text!r}: expected comma-separated numbers, e.g. 50,150,300,500")
+        raise SystemExit(f"granmd plot: --times {text!r}: expected comma-separated numbers, e.g. 50,150,300,500")
 
 
 def slug(red):
@@ -70,16 +67,16 @@ def draw_all(reds, primary, out, args, only):
                 print(f"  {stem}: {time.time() - t:.1f} s", flush=True)
         except DataError as e:
             failed.append((stem, str(e)))
-            print(f"granmd_plot: {stem}: skipped: {e}", file=sys.stderr)
+            print(f"granmd plot: {stem}: skipped: {e}", file=sys.stderr)
         except Exception as e:  # a figure that cannot be drawn must not stop the others
             failed.append((stem, repr(e)))
-            print(f"granmd_plot: {stem}: failed:", file=sys.stderr)
+            print(f"granmd plot: {stem}: failed:", file=sys.stderr)
             traceback.print_exc()
     return made, failed
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="granmd_plot.py", description=__doc__.split("\n\n")[0],
+    ap = argparse.ArgumentParser(prog="granmd plot", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("dirs", nargs="+", metavar="RUN_OR_ENSEMBLE_DIR",
                     help="directories reduced by granmd analyze; the first is the primary set")
@@ -104,12 +101,12 @@ def main(argv=None):
     if only:
         unknown = only - set(F.BY_STEM)
         if unknown:
-            raise SystemExit(f"granmd_plot: --only: unknown figure(s) {', '.join(sorted(unknown))}; known: "
+            raise SystemExit(f"granmd plot: --only: unknown figure(s) {', '.join(sorted(unknown))}; known: "
                              + ", ".join(F.BY_STEM))
     try:
         reds = [Reduced(d) for d in args.dirs]
     except DataError as e:
-        print(f"granmd_plot: error: {e}", file=sys.stderr)
+        print(f"granmd plot: error: {e}", file=sys.stderr)
         return 2
     out = Path(args.out) if args.out else reds[0].dir / "figures"
     t_start = time.time()
@@ -124,13 +121,13 @@ def main(argv=None):
             failed += draw_all([reds[i]], 0, out / sub, args, only)[1]
         set_dirs[reds[i].short_label] = sub
     if not args.report_only:
-        print(f"granmd_plot: {len(made)} figures in {out} ({time.time() - t_start:.1f} s)")
+        print(f"granmd plot: {len(made)} figures in {out} ({time.time() - t_start:.1f} s)")
     if not args.no_report:
         sets = [R.SetReport(r) for r in reds]
         title = args.title or ("granmd reproduction report" + (f": preset {args.preset}" if args.preset else ""))
         present = [(stem, cap) for stem, cap, _ in F.FIGURES if (out / f"{stem}.png").is_file()]
         path = R.build(sets, out, present, title, preset=args.preset, set_figure_dirs=set_dirs)
-        print(f"granmd_plot: report: {path}")
+        print(f"granmd plot: report: {path}")
     return 1 if failed else 0
 
 

@@ -1,0 +1,85 @@
+#include "granmd/run/simulation_start.hpp"
+
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "granmd/config/config_io.hpp"
+#include "granmd/core/error.hpp"
+#include "granmd/force/force_field.hpp"
+#include "granmd/init/initial_state.hpp"
+#include "granmd/io/h5md.hpp"
+#include "granmd/io/trajectory_source.hpp"
+#include "granmd/run/memory_estimate.hpp"
+
+namespace granmd {
+
+SimulationSetup simulation_setup(const Config& c) {
+  SimulationSetup s;
+  s.forces.potential = {c.potential.r1, c.potential.r2, c.potential.v0};
+  s.forces.mu = c.friction.mu;
+  s.forces.law = parse_friction_law(c.friction.regularization);
+  s.forces.epsilon = c.friction.epsilon;
+  s.forces.dt = c.integrator.dt;
+  s.skin = c.neighbor.skin;
+  s.contact_skin = c.neighbor.contact_skin;
+  s.sort_every = c.neighbor.sort_every;
+  return s;
+}
+
+ParticleState initial_state(Config& c) {
+  const double dt = c.integrator.dt;
+  ParticleState s;
+  if (!c.initial.file.empty()) {
+    s = read_initial_file(c.initial);  // H5MD, LAMMPS data or dump (trajectory_source.hpp)
+    // The file defines N and the box; the resolved config says so.
+    c.system.n_particles = static_cast<std::int64_t>(s.size());
+    c.system.box_length = s.box.length;
+    c.system.number_density.reset();
+    validate(c);
+    check_memory(c, c.system.n_particles);
+    s.dissipated = 0.0;
+  } else {
+    check_memory(c, c.system.n_particles);
+    s = random_initial_state(c.system.n_particles, c.box_length(), c.potential.r2, c.initial.speed,
+                             c.initial.seed);
+  }
+  s.step = -std::llround(c.initial.relax_time / dt);
+  s.time = static_cast<double>(s.step) * dt;
+  return s;
+}
+
+StartedSimulation start_simulation(Config c) {
+  ParticleState state = initial_state(c);
+  StartedSimulation started{std::move(c), nullptr};
+  const Config& config = started.config;
+  try {
+    started.simulation = std::make_unique<Simulation>(std::move(state), simulation_setup(config));
+    started.simulation->set_friction(started.simulation->state().step >= 0);
+    if (started.simulation->state().step < 0) started.simulation->recompute_forces();  // elastic stage
+  } catch (const PhysicsError& e) {
+    if (config.initial.file.empty()) throw;
+    // A state that is broken before the first step is bad input, not a breakdown of the run.
+    std::string what = e.what();
+    what = what.substr(0, what.find(" Hint:"));
+    throw InputError(fmt::format(
+        "initial.file {}: the state read from it cannot start a run: {} (every pair of disks "
+        "must be farther apart than potential.r1 = {}; check the file's units and box)",
+        config.initial.file, what, config.potential.r1));
+  }
+  return started;
+}
+
+void advance_through_stages(Simulation& sim, std::int64_t steps) {
+  const std::int64_t end = sim.state().step + steps;
+  while (sim.state().step < end) {
+    const std::int64_t step = sim.state().step;
+    sim.set_friction(step >= 0);
+    const std::int64_t until = step < 0 ? std::min<std::int64_t>(0, end) : end;
+    sim.advance(until - step);
+  }
+}
+
+}  // namespace granmd

@@ -1,0 +1,190 @@
+"""The granmd Python package (python/granmd): per-frame analysis on numpy arrays and the engine.
+
+References: the CLI's own outputs for the same state (the in-situ frame files of a tiny run and
+its trajectory, bit for bit), and brute-force numpy computations of what the analysis states it
+computes (box counts, hardened fields, C(r) by direct sums over lattice pairs, velocity moments).
+Run by ctest (python.test_package) with PYTHONPATH=python and GRANMD_BINARY set.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+import granmd
+
+SOURCE = Path(__file__).resolve().parents[2]
+BINARY = os.environ.get("GRANMD_BINARY", str(SOURCE / "build" / "granmd"))
+TINY = ["system.n_particles=2000", "initial.relax_time=2", "run.duration=20",
+        "output.trajectory_times=[10,20]", "analysis.distribution_times=[10,20]",
+        "output.progress=never", "run.threads=1"]
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    out = tmp_path_factory.mktemp("granmd_py") / "run"
+    cmd = [BINARY, "run", str(SOURCE / "configs" / "demo.toml"), "--out", str(out)]
+    for s in TINY:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=True, capture_output=True, text=True)
+    return out
+
+
+def trajectory_frame(run, k):
+    with h5py.File(run / "trajectory.h5") as f:
+        p = f["particles/all"]
+        return (p["position/value"][k], p["velocity/value"][k], float(p["box/edges"][0]),
+                float(p["position/time"][k]), int(p["position/step"][k]))
+
+
+def frame_file(run, step):
+    """{table: {name: value}} of analysis/frame_<step>.h5 (datasets of every group)."""
+    out = {}
+    with h5py.File(run / "analysis" / f"frame_{step:012d}.h5") as f:
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset):
+                table, _, key = name.rpartition("/")
+                out.setdefault(table, {})[key] = obj[()]
+        f.visititems(visit)
+    return out
+
+
+def test_import_needs_neither_numpy_nor_the_extension(tmp_path):
+    # a copy of the package without the compiled part: import works, the analysis explains
+    pkg = tmp_path / "granmd"
+    shutil.copytree(SOURCE / "python" / "granmd", pkg,
+                    ignore=shutil.ignore_patterns("_granmd*", "__pycache__"))
+    code = ("import sys, granmd; assert 'numpy' not in sys.modules\n"
+            "try:\n    granmd.analyze_frame([[0, 0]], [[0, 0]], 10)\n"
+            "except ImportError as e:\n    print(e)\n")
+    r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True,
+                       env={**os.environ, "PYTHONPATH": str(tmp_path)})
+    assert r.returncode == 0, r.stderr
+    assert "granmd._granmd" in r.stdout and "cmake --build build --target granmd_python" in r.stdout
+
+
+def test_analysis_equals_the_cli_frame_files(run_dir):
+    for k in (0, 1):
+        x, v, L, t, step = trajectory_frame(run_dir, k)
+        assert x.dtype == np.float64  # the trajectory keeps the state's bits
+        mine = granmd.analyze_frame(x, v, L, time=t)
+        cli = frame_file(run_dir, step)
+        assert set(cli) == set(mine.tables)
+        compared = 0
+        for table, values in cli.items():
+            got = mine.table(table)
+            assert set(values) == set(got), table
+            for name, value in values.items():
+                np.testing.assert_array_equal(np.asarray(got[name], dtype=float),
+                                              np.asarray(value, dtype=float), err_msg=f"{table}/{name}")
+                compared += 1
+        assert compared > 60
+
+
+def test_fields_and_correlation_against_brute_force(run_dir):
+    x, v, L, t, _ = trajectory_frame(run_dir, 1)
+    M = 9
+    r = granmd.analyze_frame(x, v, L, lattice=M, fields=True)
+    assert r.lattice == M and r.fields["psi"].shape == (M, M)
+    # counts: box (ix, iy) = floor(x / a); fields are indexed [y, x]
+    a = L / M
+    ix = np.minimum((x[:, 0] / a).astype(int), M - 1)
+    iy = np.minimum((x[:, 1] / a).astype(int), M - 1)
+    count = np.zeros((M, M), int)
+    np.add.at(count, (iy, ix), 1)
+    np.testing.assert_array_equal(r.fields["count"], count)
+    psi = np.where(count > len(x) / M**2, 1.0, -1.0)
+    np.testing.assert_array_equal(r.fields["psi"], psi)
+    vx = np.zeros((M, M))
+    np.add.at(vx, (iy, ix), v[:, 0])
+    np.testing.assert_allclose(r.fields["vx"], np.where(count > 0, vx / np.maximum(count, 1), 0), atol=1e-13)
+    # C(r) of psi by direct sums over all pairs of lattice sites, shells n - 1/2 <= |d| < n + 1/2
+    d = psi - psi.mean()
+    n_max = (M - 1) // 2
+    sums, counts = np.zeros(n_max + 1), np.zeros(n_max + 1)
+    for dy in range(M):
+        for dx in range(M):
+            ddx, ddy = (dx + M // 2) % M - M // 2, (dy + M // 2) % M - M // 2
+            n = int(np.floor(np.hypot(ddx, ddy) + 0.5))
+            if n <= n_max:
+                sums[n] += np.mean(d * np.roll(np.roll(d, -dy, axis=0), -dx, axis=1))
+                counts[n] += 1
+    c_brute = (sums / counts) / (sums[0] / counts[0])
+    r_lat, c = r.correlation("psi")
+    np.testing.assert_allclose(r_lat, a * np.arange(n_max + 1), rtol=1e-12)
+    np.testing.assert_allclose(c, c_brute, atol=1e-12)
+    # velocity moments: T = <|v|^2>/2, kurtosis = <c^4>/<c^2>^2 pooled over x and y, about zero
+    stats = r.table("velocity/stats")
+    comps = v.ravel()
+    np.testing.assert_allclose(stats["T"], np.mean(np.sum(v**2, axis=1)) / 2, rtol=1e-12)
+    np.testing.assert_allclose(stats["kurtosis"], np.mean(comps**4) / np.mean(comps**2) ** 2, rtol=1e-12)
+
+
+def test_other_box_conventions_give_the_same_analysis(run_dir):
+    x, v, L, t, _ = trajectory_frame(run_dir, 1)
+    ref = granmd.analyze_frame(x, v, L, lattice=11, fields=True)
+    # HOOMD / freud: positions in [-L/2, L/2), box as [Lx, Ly, Lz, xy, xz, yz], z column = 0
+    centred = np.column_stack([x - L / 2, np.zeros(len(x))])
+    hoomd = granmd.analyze_frame(centred, np.column_stack([v, np.zeros(len(v))]), [L, L, 0, 0, 0, 0],
+                                 lattice=11, fields=True)
+    np.testing.assert_array_equal(hoomd.fields["count"], ref.fields["count"])
+    for field in ("psi", "u"):
+        for which in ("0.25", "0.5", "zero"):
+            assert hoomd.length(field, which) == pytest.approx(ref.length(field, which), rel=1e-12)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda x, v, L: granmd.analyze_frame(x, v, (L, L / 2)), "square box"),
+    (lambda x, v, L: granmd.analyze_frame(x, v, [L, L, 1, 0.1, 0, 0]), "tilted"),
+    (lambda x, v, L: granmd.analyze_frame(x[:, :1], v, L), "positions: expected an array of shape"),
+    (lambda x, v, L: granmd.analyze_frame(x, v[:-1], L), "velocities: 1999 rows"),
+    (lambda x, v, L: granmd.analyze_frame(np.column_stack([x, np.arange(len(x))]), v, L), "3D system"),
+    (lambda x, v, L: granmd.analyze_frame(np.where(np.arange(len(x))[:, None] == 3, np.nan, x), v, L),
+     "not all finite"),
+    (lambda x, v, L: granmd.analyze_frame(x, v, -1.0), "side must be finite and > 0"),
+    (lambda x, v, L: granmd.analyze_frame(x, v, L, lattice=1), "M"),
+])
+def test_bad_input_is_a_value_error_naming_it(run_dir, call, message):
+    x, v, L, _, _ = trajectory_frame(run_dir, 0)
+    with pytest.raises(ValueError, match=message):
+        call(x, v, L)
+
+
+def test_simulation_steps_as_granmd_run_does(run_dir):
+    sim = granmd.Simulation(SOURCE / "configs" / "demo.toml", set=TINY)
+    assert sim.step == -round(2 / sim.dt) and sim.time == pytest.approx(-2)
+    for k in (0, 1):
+        x, v, L, t, step = trajectory_frame(run_dir, k)
+        sim.advance(step - sim.step)
+        assert sim.step == step and sim.box_length == L
+        np.testing.assert_array_equal(sim.positions, x)  # bit for bit, id order
+        np.testing.assert_array_equal(sim.velocities, v)
+    thermo = np.genfromtxt(run_dir / "thermo.csv", delimiter=",", names=True)
+    last = thermo[-1]
+    mine = sim.thermo()
+    assert int(last["step"]) == sim.step
+    for name in thermo.dtype.names:
+        assert mine[name] == pytest.approx(float(last[name]), rel=1e-12, abs=1e-15), name
+
+
+def test_simulation_from_toml_text_and_its_errors(tmp_path):
+    text = (SOURCE / "configs" / "demo.toml").read_text()
+    sim = granmd.Simulation(None, toml=text, set=["system.n_particles=500", "initial.relax_time=0"])
+    assert sim.positions.shape == (500, 2) and sim.step == 0
+    e0 = sim.thermo()["total_energy"]
+    sim.advance(200)
+    # friction on from t = 0: the budget KE + PE + W stays constant up to the integrator error
+    assert sim.thermo()["total_energy"] == pytest.approx(e0, rel=1e-4)
+    assert sim.dissipated_energy > 0
+    with pytest.raises(ValueError, match="friction.mu"):
+        granmd.Simulation(SOURCE / "configs" / "demo.toml", set=["friction.mu=-1"])
+    with pytest.raises(ValueError, match="nope.toml"):
+        granmd.Simulation(tmp_path / "nope.toml")
+    with pytest.raises(ValueError, match="steps must be >= 0"):
+        sim.advance(-1)
