@@ -142,7 +142,7 @@ foreach(t ${GRANMD_PYTESTS})
   get_filename_component(name ${t} NAME_WE)
   add_test(NAME python.${name} COMMAND ${GRANMD_PYTHON} -m pytest -q -p no:cacheprovider ${t})
   set_tests_properties(python.${name} PROPERTIES LABELS python
-    ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;GRANMD_BINARY=${CMAKE_BINARY_DIR}/granmd")
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;GRANMD_BINARY=${CMAKE_BINARY_DIR}/granmd;GRANMD_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endforeach()
 
 # Benchmarks (Google Benchmark) are built on request: cmake -DGRANMD_BENCH=ON
