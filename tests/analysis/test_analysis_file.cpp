@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "../common/file_size_limit.hpp"
 #include <hdf5.h>
@@ -297,19 +298,30 @@ TEST_F(AnalysisFile, Hdf5OnAFullDiskFailsNamingTheFileAndKeepsTheOldOne) {
   EXPECT_EQ(files_in_dir(), 1u);  // no temporary left
 }
 
-TEST_F(AnalysisFile, CsvHasCommentedMetadataAndRows) {
+TEST_F(AnalysisFile, CsvIsPlainAndItsSidecarDescribesIt) {
   const fs::path file = dir_ / "c.csv";
   write_csv(file, sample_table());
-  const std::string s = read(file);
-  EXPECT_NE(s.find("# granmd analysis table: psi/correlation\n"), std::string::npos);
-  EXPECT_NE(s.find("# field: psi\n"), std::string::npos);
-  EXPECT_NE(s.find("# scalar L_0.25 = 2.25 [R1]: length\n"), std::string::npos);
-  EXPECT_NE(s.find("# column r [R1]: shell centre\n"), std::string::npos);
-  EXPECT_NE(s.find("\nr,C\n0,1\n1.5,0.4\n3,nan\n"), std::string::npos);
+  // nothing but the header row and the rows: numpy.genfromtxt(names=True) and pandas read it
+  EXPECT_EQ(read(file), "r,C\n0,1\n1.5,0.4\n3,nan\n");
+  const auto meta = nlohmann::json::parse(read(csv_metadata_path(file)));
+  EXPECT_EQ(meta.at("table"), "psi/correlation");
+  EXPECT_EQ(meta.at("csv"), "c.csv");
+  EXPECT_EQ(meta.at("definition"), "a test table");
+  EXPECT_EQ(meta.at("attributes").at("field"), "psi");
+  ASSERT_FALSE(meta.at("scalars").empty());
+  const auto& l = meta.at("scalars").at(0);
+  EXPECT_EQ(l.at("name"), "L_0.25");
+  EXPECT_EQ(l.at("value"), 2.25);
+  EXPECT_EQ(l.at("units"), "R1");
+  EXPECT_EQ(l.at("definition"), "length");
+  ASSERT_EQ(meta.at("columns").size(), 2u);
+  EXPECT_EQ(meta.at("columns").at(0).at("name"), "r");
+  EXPECT_EQ(meta.at("columns").at(0).at("units"), "R1");
+  EXPECT_EQ(meta.at("columns").at(0).at("definition"), "shell centre");
   Table bad("t");
   bad.column("a", "1", "", {1.0, 2.0}).column("b", "1", "", {1.0});
   expect_input_error([&] { write_csv(dir_ / "bad.csv", bad); }, {"column 'b'", "1 rows"});
-  EXPECT_EQ(files_in_dir(), 1u);
+  EXPECT_EQ(files_in_dir(), 2u);  // c.csv and its sidecar; nothing of the refused table
 }
 
 TEST_F(AnalysisFile, JsonFileIsValidKeepsKeyOrderAndWritesNaNAsNull) {

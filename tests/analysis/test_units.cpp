@@ -19,7 +19,9 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "granmd/analysis/analysis_file.hpp"
 #include "granmd/analysis/analysis_reader.hpp"
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/analysis/units.hpp"
@@ -94,16 +96,14 @@ std::map<std::string, std::string> units_of(const AnalysisFileContent& f) {
 }
 
 // name -> unit of the "# column NAME [UNIT]: ..." and "# scalar NAME = VALUE [UNIT]: ..." lines.
+// The units of a CSV's columns and scalars, from its <name>.csv-metadata.json.
 std::map<std::string, std::string> csv_units(const fs::path& file) {
   std::map<std::string, std::string> out;
-  std::ifstream in(file);
-  const std::regex column(R"(^# column (\S+) \[([^\]]*)\]: )");
-  const std::regex scalar(R"(^# scalar (\S+) = \S+ \[([^\]]*)\]: )");
-  std::string line;
-  std::smatch m;
-  while (std::getline(in, line)) {
-    if (std::regex_search(line, m, column) || std::regex_search(line, m, scalar)) out[m[1]] = m[2];
-  }
+  std::ifstream in(csv_metadata_path(file));
+  if (!in) return out;
+  const auto meta = nlohmann::json::parse(in);
+  for (const char* part : {"columns", "scalars"})
+    for (const auto& e : meta.at(part)) out[e.at("name").get<std::string>()] = e.at("units").get<std::string>();
   return out;
 }
 

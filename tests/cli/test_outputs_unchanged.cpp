@@ -208,8 +208,11 @@ ordered_json outputs_of(const fs::path& dir, const Normaliser& n) {
         e.path().parent_path().filename() != "analysis")
       csvs.push_back(e.path());
   std::sort(csvs.begin(), csvs.end());
-  for (const fs::path& f : csvs)
+  for (const fs::path& f : csvs) {
     out["csv"][fs::relative(f, dir).string()] = csv_lines(n.text(read_file(f)));
+    const fs::path meta = analysis::csv_metadata_path(f);
+    if (fs::exists(meta)) out["csv_metadata"][fs::relative(meta, dir).string()] = n.json(meta);
+  }
   return out;
 }
 

@@ -28,6 +28,7 @@ Only reading: nothing here computes.
 """
 from __future__ import annotations
 
+import json
 import math
 import os
 from dataclasses import dataclass, field
@@ -123,12 +124,36 @@ def _header_line(t, body):
         t.attributes[key.strip()] = value.strip()
 
 
+def _metadata(t, path):
+    """<path>-metadata.json beside a CSV (what granmd writes since the CSVs became plain)."""
+    try:
+        meta = json.loads(path.read_text(encoding="utf-8"))
+        t.name = meta["table"]
+        t.definition = meta.get("definition", "")
+        t.attributes.update(meta.get("attributes", {}))
+        for sc in meta.get("scalars", []):
+            value = sc["value"]
+            t.scalars[sc["name"]] = math.nan if value is None else float(value)
+            t.units[sc["name"]] = sc["units"]
+            t.definitions[sc["name"]] = sc["definition"]
+        for c in meta.get("columns", []):
+            t.units[c["name"]] = c["units"]
+            t.definitions[c["name"]] = c["definition"]
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        raise DataError(f"{path}: not a granmd CSV metadata file ({e})") from None
+
+
 def read_csv(path) -> Table:
-    """A CSV written by granmd: the '#' header of an analysis table (if any), a header row, rows."""
+    """A CSV written by granmd: a header row and rows, described by <path>-metadata.json when
+    that exists (granmd >= 0.2), or by a '#' header inside the file (older reductions, such as
+    the committed ones under docs/figures/)."""
     path = Path(path)
     if not path.is_file():
         raise DataError(f"{path}: not found")
     t = Table(source=path)
+    meta = path.with_name(path.name + "-metadata.json")
+    if meta.is_file():
+        _metadata(t, meta)
     header, rows = None, []
     with open(path, encoding="utf-8") as f:
         for number, line in enumerate(f, 1):

@@ -169,20 +169,11 @@ void write_csv(const std::filesystem::path& file, const Table& t) {
           "lengths",
           file.string(), c.name, t.name, c.values.size(), t.columns.front().name,
           t.columns.front().values.size()));
+  // The CSV is a header row and the rows, nothing else, so numpy.genfromtxt(names=True),
+  // pandas.read_csv and spreadsheets read it with their plain calls; what describes it (table,
+  // definition, units, scalars) goes beside it, to <file>-metadata.json (the sidecar name W3C's
+  // CSV-on-the-Web uses), written in the same commit group so the two never disagree.
   std::string s;
-  auto one_line = [](std::string text) {
-    for (char& ch : text)
-      if (ch == '\n' || ch == '\r') ch = ' ';
-    return text;
-  };
-  s += fmt::format("# granmd analysis table: {}\n", one_line(t.name));
-  if (!t.definition.empty()) s += fmt::format("# definition: {}\n", one_line(t.definition));
-  for (const auto& [k, v] : t.attributes) s += fmt::format("# {}: {}\n", one_line(k), one_line(v));
-  for (const auto& sc : t.scalars)
-    s += fmt::format("# scalar {} = {} [{}]: {}\n", sc.name, number_text(sc.value),
-                     one_line(sc.units), one_line(sc.definition));
-  for (const auto& c : t.columns)
-    s += fmt::format("# column {} [{}]: {}\n", c.name, one_line(c.units), one_line(c.definition));
   for (std::size_t j = 0; j < t.columns.size(); ++j) {
     if (j) s += ',';
     s += t.columns[j].name;
@@ -196,7 +187,29 @@ void write_csv(const std::filesystem::path& file, const Table& t) {
     }
     s += "\n";
   }
+  Json meta = Json::object();
+  meta["table"] = t.name;
+  meta["csv"] = file.filename().string();
+  meta["definition"] = t.definition;
+  meta["attributes"] = Json::object();
+  for (const auto& [k, v] : t.attributes) meta["attributes"][k] = v;
+  meta["scalars"] = Json::array();
+  for (const auto& sc : t.scalars)
+    meta["scalars"].push_back({{"name", sc.name}, {"value", sc.value}, {"units", sc.units},
+                               {"definition", sc.definition}});
+  meta["columns"] = Json::array();
+  for (const auto& c : t.columns)
+    meta["columns"].push_back({{"name", c.name}, {"units", c.units}, {"definition", c.definition}});
+  CommitGroup pair;  // nests into the caller's group, if any
   write_text_atomically(file, s);
+  write_json(csv_metadata_path(file), meta);
+  pair.commit();
+}
+
+std::filesystem::path csv_metadata_path(const std::filesystem::path& csv) {
+  std::filesystem::path p = csv;
+  p += "-metadata.json";
+  return p;
 }
 
 void write_json(const std::filesystem::path& file, const Json& value) {

@@ -63,7 +63,11 @@ using Attributes = std::vector<std::pair<std::string, std::string>>;
 // scalar name, a table path that is empty or has empty components.
 void write_hdf5(const std::filesystem::path& file, std::span<const Table> tables,
                 const Attributes& file_attributes = {});
+// A header row and the rows (numbers in shortest round-trip form, NaN as nan), and beside it
+// <file>-metadata.json: {"table", "csv", "definition", "attributes", "scalars": [{name, value,
+// units, definition}], "columns": [{name, units, definition}]} (docs/file-formats.md).
 void write_csv(const std::filesystem::path& file, const Table& table);
+std::filesystem::path csv_metadata_path(const std::filesystem::path& csv);  // "<csv>-metadata.json"
 
 // JSON values are nlohmann::ordered_json (Debian's nlohmann-json3-dev): objects keep their keys
 // in insertion order, so summary.json reads in the order it is written.

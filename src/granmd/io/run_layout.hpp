@@ -48,10 +48,13 @@ inline constexpr std::array<const char*, 2> kClusterTableFiles = {"clusters.csv"
 inline constexpr std::array<const char*, 9> kRunFiles = {
     "config.toml", "run.json", "timing.json", "thermo.csv", "thermo.csv.partial", "trajectory.h5",
     "trajectory.h5.partial", "checkpoint.h5", "analysis"};
-inline constexpr std::array<const char*, 12> kReductionOutputs = {
+// (each CSV with its <name>.csv-metadata.json, analysis_file.hpp)
+inline constexpr std::array<const char*, 20> kReductionOutputs = {
     "analysis.h5", "summary.json", "temperature.csv", "local_exponent.csv", "lengths.csv",
-    "porod.csv", "velocity_stats.csv", "clusters.csv", "cluster_sizes.csv", "runs.csv", "curves",
-    "analysis_posthoc"};
+    "porod.csv", "velocity_stats.csv", "clusters.csv", "cluster_sizes.csv", "runs.csv",
+    "temperature.csv-metadata.json", "local_exponent.csv-metadata.json", "lengths.csv-metadata.json",
+    "porod.csv-metadata.json", "velocity_stats.csv-metadata.json", "clusters.csv-metadata.json",
+    "cluster_sizes.csv-metadata.json", "runs.csv-metadata.json", "curves", "analysis_posthoc"};
 // Files only `granmd run` writes: one of them beside config.toml marks a run directory.
 inline constexpr std::array<const char*, 4> kRunMarkers = {"run.json", "thermo.csv", "thermo.csv.partial",
                                                            "checkpoint.h5"};
