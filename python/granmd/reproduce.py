@@ -58,6 +58,25 @@ class ReproduceError(RuntimeError):
     pass
 
 
+def run_progress(run_dir):
+    """(fraction done, t now, t at the end) of a run in progress, from the last row of its
+    thermo.csv.partial and its config.toml; None before the first row. Reads ~4 kB."""
+    try:
+        cfg = tomllib.loads((Path(run_dir) / "config.toml").read_text())
+        dt = float(cfg["integrator"]["dt"])
+        relax, duration = float(cfg["initial"]["relax_time"]), float(cfg["run"]["duration"])
+        with open(Path(run_dir) / "thermo.csv.partial", "rb") as f:
+            f.seek(0, os.SEEK_END)
+            f.seek(max(0, f.tell() - 4096))
+            last = f.read().decode("utf-8", "replace").rstrip("\n").rsplit("\n", 1)[-1]
+        step = int(last.split(",", 1)[0])
+    except (OSError, KeyError, ValueError, tomllib.TOMLDecodeError):
+        return None
+    first, end = -round(relax / dt), round(duration / dt)
+    return (step - first) / max(1, end - first), step * dt, duration
+
+
+
 # ------------------------------------------------------------------------------ preset --
 def find_preset(name):
     p = Path(name)
@@ -418,6 +437,8 @@ class Reproduce:
         active = []  # (run, popen, start, logfile handle)
         n_total = len(todo)
         done = 0
+        last_report = time.time()
+        started_at = {}  # run label -> (wall time, fraction) when first seen running
         while pending or active:
             while pending and len(active) < max(1, a.jobs):
                 r, kind, why = pending.pop(0)
@@ -435,6 +456,9 @@ class Reproduce:
                 self.children.append(proc)
                 active.append((r, proc, time.time(), lf))
             time.sleep(0.2)
+            if a.progress_every > 0 and time.time() - last_report >= a.progress_every:
+                self.report_progress(active, started_at)
+                last_report = time.time()
             still = []
             for r, proc, t0, lf in active:
                 rc = proc.poll()
@@ -452,6 +476,32 @@ class Reproduce:
         return failed
 
 
+    def report_progress(self, active, started_at):
+        """One line per report: each run in progress with its fraction, t and an ETA from its
+        own rate since this reproduce first saw it running (a restarted run starts part way)."""
+        parts = []
+        for r, _proc, _t0, _lf in active:
+            p = run_progress(r.dir)
+            if p is None:
+                parts.append(f"{r.label} starting")
+                continue
+            fraction, t, t_end = p
+            now = time.time()
+            t_first, f_first = started_at.setdefault(r.label, (now, fraction))
+            eta = ""
+            if fraction > f_first and now > t_first:
+                left = (1 - fraction) * (now - t_first) / (fraction - f_first)
+                eta = f", ETA {format_seconds(left)}"
+            parts.append(f"{r.label} {100 * fraction:.0f}% (t = {t:.4g} of {t_end:.4g}{eta})")
+        if parts:
+            self.log("[running] " + " | ".join(parts))
+
+
+def format_seconds(s):
+    s = max(0, int(round(s)))
+    return f"{s // 3600} h {s % 3600 // 60:02d} min" if s >= 3600 else (f"{s // 60} min {s % 60:02d} s" if s >= 60 else f"{s} s")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="granmd reproduce", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
@@ -466,6 +516,8 @@ def main(argv=None):
     ap.add_argument("--no-figures", action="store_true", help="report only, no figures")
     ap.add_argument("--reanalyze", action="store_true", help="run granmd analyze on every run again")
     ap.add_argument("--dry-run", action="store_true", help="say what would be run, run nothing")
+    ap.add_argument("--progress-every", type=float, default=30.0, metavar="SECONDS",
+                    help="print the progress of the runs in progress this often (0: never; default 30)")
     ap.add_argument("--finished-only", action="store_true",
                     help="run nothing: analyse, plot and report the finished runs only (a partial "
                          "report into RUNS_DIR/<preset>/report-partial while the others run)")

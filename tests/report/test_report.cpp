@@ -332,8 +332,12 @@ seeds = [1, 2, 3]
   const fs::path runs = root / "runs";
   const std::string args = fmt::format("{} --runs-dir {} --threads 1 --granmd {} --no-figures", q(preset),
                                        q(runs), GRANMD_BINARY);
-  const Result first = python(kReproduce, args);
+  const Result first = python(kReproduce, args + " --progress-every 0.1");
   ASSERT_EQ(first.rc, 0) << first.output;
+  // the progress of each run in progress, with its fraction and time (and an ETA once it moved)
+  EXPECT_NE(first.output.find("granmd reproduce: [running] s/seed"), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("% (t = "), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find(" of 10"), std::string::npos) << first.output;
   const fs::path base = runs / "tiny" / "s";
   for (int s = 1; s <= 3; ++s) ASSERT_TRUE(fs::exists(base / fmt::format("seed{}", s) / "timing.json"));
   const std::string report_path = (runs / "tiny" / "report" / "report.md").string();
