@@ -226,7 +226,9 @@ def velocity_field(red, times, corner_boxes):
     axes = [fig.add_subplot(gs[i // 2, i % 2]) for i in range(4)]
     cax = fig.add_subplot(gs[:, 2])
     vmax = 1.5
-    cmap = mcolors.LinearSegmentedColormap.from_list("gray_trunc", [(0, 0, 0), (0.78, 0.78, 0.78)])
+    # fast boxes dark, slow ones light but still visible on white: viridis reversed, without its
+    # palest yellow end (a colour map with its bar, so speeds can be read off)
+    cmap = mcolors.LinearSegmentedColormap.from_list("viridis_fast_dark", plt.cm.viridis(np.linspace(0.88, 0.0, 256)))
     norm = mcolors.Normalize(0, vmax)
     if traj is None:
         for ax in axes:
@@ -278,7 +280,7 @@ def velocity_field(red, times, corner_boxes):
             ax.set_ylabel(Y_LABEL)
     sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     cb = fig.colorbar(sm, cax=cax, extend="max")
-    cb.set_label(r"box speed $|\mathbf{V}_{box}| / \sqrt{T(t)}$  (darker = slower)")
+    cb.set_label(r"box speed $|\mathbf{V}_{box}| / \sqrt{T(t)}$  (darker = faster)")
     what = f"the whole {M}$^2$ lattice" if m >= M else f"a {m}$^2$ corner of the {M}$^2$ lattice"
     fig.suptitle(f"Fig. 2: coarse-grained velocity field, {red.short_label}, one run; {what}, boxes of side {a:.3g} {latex(units.LENGTH)}\n"
                  "arrow: direction of the box's mean velocity (box means of the frame, for display); empty boxes blank",
@@ -668,6 +670,19 @@ def vortices(red):
 
 
 # -------------------------------------------------------------------- clusters --
+def readable_log_ticks(axis):
+    """Labelled ticks as plain numbers, as many as the range allows: every 1..9 x 10^k on an axis
+    spanning about a decade or less, 1, 2, 5 x 10^k up to 4 decades, the decades beyond (the
+    default labels only the decades, so a short range gets a single label). Call after plotting."""
+    axis.axes.autoscale_view()
+    lo, hi = sorted(axis.get_view_interval())
+    decades = math.log10(hi / lo) if lo > 0 and hi > lo else 1.0
+    subs = tuple(range(1, 10)) if decades < 1.2 else ((1.0, 2.0, 5.0) if decades < 4 else (1.0,))
+    axis.set_major_locator(matplotlib.ticker.LogLocator(base=10, subs=subs))
+    axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _pos: f"{v:g}"))
+    axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
 def clusters(red):
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10.0, 4.0), constrained_layout=True)
     if not red.has("cluster_sizes"):
@@ -684,6 +699,9 @@ def clusters(red):
     else:
         a1.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
     a1.set_yscale("log")
+    readable_log_ticks(a1.yaxis)
+    if a1.get_xscale() == "log":
+        readable_log_ticks(a1.xaxis)
     a1.set_xlabel(units.label("cluster size s", cs.unit("size", units.PARTICLES)))
     a1.set_ylabel(r"clusters of size s, $n_s$")
     a1.set_title(f"(a) cluster-size distribution at t = {cs.scalar('time'):g}")
@@ -694,8 +712,7 @@ def clusters(red):
               label=r"weight-mean size $\sum s^2 n_s/N$")
     a2.loglog(t[mt], cl["largest"][mt], "s-", ms=2.5, color="#2a8a3e", label="largest cluster")
     a2.loglog(t[mt], cl["mean_size"][mt], "^-", ms=2.5, color="#1f4e9c", label="mean size N/clusters")
-    a2.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
-    a2.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    readable_log_ticks(a2.yaxis)
     a2.set_xlabel(time_label(cl))
     a2.set_ylabel(units.label("size", cl.unit("largest", units.PARTICLES)))
     a2.set_title("(b) cluster sizes in time")
