@@ -1,4 +1,4 @@
-// One statement of the units (analysis/units.hpp, docs/analysis.md "Units"): every unit string a
+// One statement of the units (core/units.hpp, docs/analysis.md "Units"): every unit string a
 // reduction writes (the `units` attributes of analysis.h5 and of the frame files, the "[unit]"
 // of every CSV comment header) is one of the granmd::units constants, the quantities that carry
 // a dimension carry the right one (t in tau, T in eps/k_B, v in R1/tau), and the figures'
@@ -24,7 +24,7 @@
 #include "granmd/analysis/analysis_file.hpp"
 #include "granmd/analysis/analysis_reader.hpp"
 #include "granmd/analysis/run_reduction.hpp"
-#include "granmd/analysis/units.hpp"
+#include "granmd/core/units.hpp"
 #include "granmd/config/config_io.hpp"
 #include "helpers.hpp"
 

@@ -48,6 +48,8 @@ seed = 987654321012
 speed = 1.5
 relax_time = 20
 file = "runs/a \"quoted\" path\\state\t1.h5"
+format = "lammps-dump"
+frame = -3
 
 [run]
 duration = 300.0
@@ -59,6 +61,8 @@ thermo_every = 0.25
 trajectory_times = [0, 10.5, 300]
 checkpoint_every = 0.0
 progress = "never"
+formats = ["h5md", "gsd", "xyz"]
+author = "A. N. Author"
 
 [analysis]
 enabled = false
@@ -138,6 +142,8 @@ TEST(ConfigIo, FullFileIsReadIntoEveryField) {
   EXPECT_EQ(c.output.trajectory_times, (std::vector<double>{0, 10.5, 300}));
   EXPECT_EQ(c.output.checkpoint_every, 0.0);
   EXPECT_EQ(c.output.progress, "never");
+  EXPECT_EQ(c.output.formats, (std::vector<std::string>{"h5md", "gsd", "xyz"}));
+  EXPECT_EQ(c.output.author, "A. N. Author");
   EXPECT_FALSE(c.analysis.enabled);
   EXPECT_EQ(c.analysis.cell_side, 6.5);
   EXPECT_EQ(c.analysis.lattice, 16);
@@ -156,7 +162,7 @@ TEST(ConfigIo, FullFileIsReadIntoEveryField) {
 TEST(ConfigIo, EveryKeyDiffersFromDefault) {
   const auto full = key_values(to_toml(parse_config(kFullFile, "full.toml")));
   const auto defaults = key_values(to_toml(default_config()));
-  EXPECT_EQ(defaults.size(), 36u);  // every key but the unset one of number_density/box_length
+  EXPECT_EQ(defaults.size(), 40u);  // every key but the unset one of number_density/box_length
   for (const auto& [key, value] : defaults) {
     EXPECT_NE(full.count(key) ? full.at(key) : "(unset)", value) << key;
   }

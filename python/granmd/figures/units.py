@@ -1,4 +1,4 @@
-"""granmd's units for the figures: the strings of src/granmd/analysis/units.hpp (docs/analysis.md,
+"""granmd's units for the figures: the strings of src/granmd/core/units.hpp (docs/analysis.md,
 "Units"; tests/analysis/test_units.cpp checks that the two agree).
 
 m = 1, R1 = 1, k_B = 1 and the paper's V0 = 10 in the energy unit eps: lengths in R1, energies

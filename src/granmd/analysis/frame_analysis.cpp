@@ -5,7 +5,7 @@
 
 #include "granmd/analysis/checks.hpp"
 #include "granmd/analysis/frame_schema.hpp"
-#include "granmd/analysis/units.hpp"
+#include "granmd/core/units.hpp"
 
 namespace granmd::analysis {
 

@@ -10,12 +10,13 @@
 #include "granmd/analysis/analysis_reader.hpp"
 #include "granmd/analysis/frame_schema.hpp"
 #include "granmd/analysis/run_reduction.hpp"
-#include "granmd/analysis/units.hpp"
+#include "granmd/core/units.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/h5md.hpp"
 #include "granmd/io/run_layout.hpp"
+#include "granmd/io/trajectory_source.hpp"
 #include "granmd/version.hpp"
 
 namespace granmd::analysis {
@@ -213,6 +214,58 @@ std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path
     write_frame_file(file, r, s.step);
     written.push_back(file);
   }
+  return written;
+}
+
+std::vector<fs::path> analyse_trajectory_file(const TrajectorySource& source, const fs::path& frames_dir,
+                                              const Config& config, double length_unit) {
+  const std::string file = source.path().string();
+  const FrameAnalysis analyse(frame_analysis_params(config));
+  fs::create_directories(frames_dir);
+  for (const fs::path& stale : list_frame_files(frames_dir)) fs::remove(stale);
+  std::vector<fs::path> written;
+  std::int64_t last_step = -1;
+  double last_time = 0.0;
+  std::size_t first_n = 0;
+  for (std::size_t k = 0; k < source.frames(); ++k) {
+    ParticleState s = source.frame(k);
+    if (s.step < 0) continue;  // a granmd trajectory's elastic stage, as for a run directory
+    // Lengths in R1 = length_unit file units; 1 leaves every value as it is (bit for bit).
+    if (length_unit != 1.0) {
+      for (auto* v : {&s.x, &s.y, &s.vx, &s.vy})
+        for (double& value : *v) value /= length_unit;
+      s.box = Box(s.box.length / length_unit);
+    }
+    if (!written.empty() && !(s.step > last_step && s.time > last_time))
+      throw InputError(fmt::format(
+          "{}: frame {} is step {} at t = {}, after step {} at t = {}; a trajectory's frames must "
+          "follow each other in step and time",
+          file, k, s.step, s.time, last_step, last_time));
+    if (written.empty()) first_n = s.size();
+    if (s.size() != first_n)
+      throw InputError(fmt::format("{}: frame {} has {} particles but the first frame has {}; one "
+                                   "system is expected",
+                                   file, k, s.size(), first_n));
+    FrameResult r;
+    try {
+      r = analyse(s.x, s.y, s.vx, s.vy, s.box.length, config.analysis.lattice, s.time);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format(
+          "{}: frame {} (t = {}): {} (coarse-graining lattice: analysis.lattice = {}, "
+          "analysis.cell_side = {}, box L = {} R1)",
+          file, k, s.time, e.what(), config.analysis.lattice, config.analysis.cell_side,
+          s.box.length));
+    }
+    const fs::path out = frame_file_path(frames_dir, s.step);
+    write_frame_file(out, r, s.step);
+    written.push_back(out);
+    last_step = s.step;
+    last_time = s.time;
+  }
+  if (written.empty())
+    throw InputError(fmt::format("{}: no frame with step >= 0 among its {} frame(s); nothing to "
+                                 "analyse",
+                                 file, source.frames()));
   return written;
 }
 

@@ -10,7 +10,7 @@
 #include <type_traits>
 
 #include "granmd/analysis/frame_analysis.hpp"
-#include "granmd/analysis/units.hpp"
+#include "granmd/core/units.hpp"
 
 namespace granmd::analysis::frame_schema {
 

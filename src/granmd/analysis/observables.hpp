@@ -22,7 +22,7 @@
 #include "granmd/analysis/correlation.hpp"
 #include "granmd/analysis/ensemble.hpp"
 #include "granmd/analysis/frame_analysis.hpp"
-#include "granmd/analysis/units.hpp"
+#include "granmd/core/units.hpp"
 
 namespace granmd::analysis {
 

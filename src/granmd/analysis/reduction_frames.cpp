@@ -134,8 +134,9 @@ void growth_window(Reduction& r) {
     end_rule = fmt::format("auto: the last analysis time t_last = {:.4g}", t_last);
   }
   r.result.growth_rule = "start " + start_rule + "; end " + end_rule +
-                         "; only the log-spaced analysis times (analysis.first_time, "
-                         "analysis.times_per_decade) inside the window";
+                         (r.runs[0].bare ? "; every frame of the trajectory inside the window"
+                                         : "; only the log-spaced analysis times (analysis.first_time, "
+                                           "analysis.times_per_decade) inside the window");
 }
 
 // theta of one field and length on the analysis times `used` (K > 1: jackknife over the runs,
@@ -205,7 +206,15 @@ std::string porod_reason(const CorrelationEnsembleResult& c, const Settings& set
 
 void reduce_frames(Reduction& r) {
   const Config& c = r.runs[0].config;
-  const std::set<std::int64_t> log_steps = log_grid_steps(c), dist_steps = distribution_steps(c);
+  std::set<std::int64_t> log_steps, dist_steps;
+  if (r.runs[0].bare) {
+    // A bare trajectory's frames are whatever the file holds: each is a growth-fit time, and the
+    // velocity histograms are those of its first and last frames.
+    for (const FrameFile& f : r.runs[0].frames) log_steps.insert(f.step);
+  } else {
+    log_steps = log_grid_steps(c);
+    dist_steps = distribution_steps(c);
+  }
   const FrameResult& f0 = r.runs[0].frames[0].frame;
   r.box = f0.box_length;
   r.M = f0.lattice;

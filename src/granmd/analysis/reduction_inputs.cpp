@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include <fmt/format.h>
 
@@ -11,6 +12,7 @@
 #include "granmd/core/error.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/run_layout.hpp"
+#include "granmd/io/trajectory_source.hpp"
 
 namespace granmd::analysis::reduction {
 
@@ -141,6 +143,85 @@ RunInput load_run(const fs::path& dir, const fs::path& frames_dir, bool allow_po
   run.frames_dir = frames_dir;
   load_thermo(run);
   load_frames(run, frames_dir, allow_posthoc);
+  return run;
+}
+
+namespace {
+
+// potential.r1=D of a bare trajectory's --set: the file's length of R1 (its disk diameter).
+double length_unit_of(const std::string& assignment) {
+  const std::string value = assignment.substr(assignment.find('=') + 1);
+  char* end = nullptr;
+  const double d = std::strtod(value.c_str(), &end);
+  if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(d) || !(d > 0))
+    throw InputError(fmt::format("granmd analyze --set {}: expected potential.r1=D, D > 0 the disk "
+                                 "diameter in the file's length unit (lengths are divided by it)",
+                                 assignment));
+  return d;
+}
+
+}  // namespace
+
+RunInput load_bare_trajectory(const fs::path& file, const fs::path& frames_dir,
+                              const ReductionOptions& options) {
+  // The frame analysis and reduction keys may be set, and potential.r1 (the length unit); the
+  // other keys describe a simulation, which a bare trajectory is not.
+  double unit = 1.0;
+  std::vector<std::string> overrides;
+  for (const std::string& o : options.overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    if (key == "potential.r1" && o.find('=') != std::string::npos) {
+      unit = length_unit_of(o);
+      continue;
+    }
+    const auto frame_keys = keys_with(kFrameAnalysis), reduction_keys = keys_with(kReductionOnly);
+    const bool ok = o.find('=') != std::string::npos &&
+                    (std::find(frame_keys.begin(), frame_keys.end(), key) != frame_keys.end() ||
+                     std::find(reduction_keys.begin(), reduction_keys.end(), key) != reduction_keys.end());
+    if (!ok)
+      throw InputError(fmt::format("granmd analyze {} --set {}: a trajectory file takes only the "
+                                   "frame analysis keys ({}), the reduction keys ({}) and "
+                                   "potential.r1 (the file's length of R1); expected "
+                                   "section.key=value",
+                                   file.string(), o, listed_keys(kFrameAnalysis),
+                                   listed_keys(kReductionOnly)));
+    overrides.push_back(o);
+  }
+  RunInput run;
+  run.dir = file;
+  run.config = parse_config("", "granmd analyze --set", overrides);
+  run.frames_dir = frames_dir;
+  run.frames_from_trajectory = true;
+  run.bare = true;
+  const TrajectorySource source(file);
+  analyse_trajectory_file(source, frames_dir, run.config, unit);
+  load_frames(run, frames_dir, /*allow_posthoc=*/false);
+  // The system as the file has it (the configuration's defaults describe no run).
+  const FrameResult& first = run.frames.front().frame;
+  run.config.system.n_particles = static_cast<std::int64_t>(first.particles);
+  run.config.system.box_length = first.box_length;
+  run.config.system.number_density.reset();
+  for (const FrameFile& f : run.frames) {
+    run.t.push_back(f.frame.time);
+    run.T.push_back(f.frame.velocity.temperature);
+    run.kurtosis_vx.push_back(f.frame.velocity.kurtosis_x);
+  }
+  const std::string format(format_name(source.format()));
+  run.source = Json::object();
+  run.source["file"] = file.string();
+  run.source["format"] = format;
+  run.source["frames"] = source.frames();
+  run.source["length_unit"] =
+      unit == 1.0 ? std::string("R1 = 1 length unit of the file (assumed; granmd analyze --set "
+                                "potential.r1=D for disks of diameter D in the file's units)")
+                  : fmt::format("R1 = {} length units of the file (--set potential.r1 = {}): "
+                                "positions, box and velocities were divided by it",
+                                unit, unit);
+  run.source["time_unit"] =
+      source.has_times() ? std::string("tau = the file's time unit, times as the file gives them")
+                         : std::string("the file records no times (a LAMMPS dump without ITEM: "
+                                       "TIME; dump_modify ID time yes writes them): t is the step");
+  run.source["mass"] = "m = 1 (granmd's disks have unit mass): T = <v^2>/2 from the velocities";
   return run;
 }
 

@@ -18,6 +18,12 @@ struct RunInput {
   std::vector<FrameFile> frames;          // sorted by step, t >= 0
   std::filesystem::path frames_dir;
   bool frames_from_trajectory = false;    // analysed post hoc by this reduction
+  // A bare trajectory (granmd analyze FILE): no config.toml and no thermo.csv. t, T and
+  // kurtosis_vx are those of the frames (their velocities); every frame is a growth-fit time;
+  // what needs the thermo series (alpha, t0, Haff) is skipped. `source` describes the file and
+  // how its units were taken (summary.json "source").
+  bool bare = false;
+  Json source;
 };
 
 // Only the reduction's keys (kReductionOnly in the key table) may be overridden after a run, and
@@ -30,6 +36,15 @@ void require_run_dir(const std::filesystem::path& dir);
 // files but with trajectory.h5, and allow_posthoc, the frames are first analysed post hoc there.
 RunInput load_run(const std::filesystem::path& dir, const std::filesystem::path& frames_dir,
                   bool allow_posthoc, const ReductionOptions& options);
+
+// A trajectory file of any writer (io/trajectory_source.hpp) as a run: its frames analysed into
+// frames_dir with the FrameAnalysis of the default configuration and `options` (the frame
+// analysis and reduction keys, and potential.r1 = the file's length of R1, by which lengths and
+// velocities are divided; R1 = 1 file unit by default), then read back as a RunInput with
+// bare = true.
+RunInput load_bare_trajectory(const std::filesystem::path& file,
+                              const std::filesystem::path& frames_dir,
+                              const ReductionOptions& options);
 
 // The runs of an ensemble: one configuration up to the keys that may differ
 // (kMayDifferInEnsemble), distinct seeds, the same analysis and thermo times.

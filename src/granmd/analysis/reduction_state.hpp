@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -28,6 +29,9 @@ namespace granmd::analysis::reduction {
 inline constexpr double nan = kNaN;
 inline constexpr double kCrossoverLevel = 1.25;  // t0: alpha = 1.25 on the way down
 inline constexpr LocalExponentParams kAlphaParams{};  // w = 0.1, h = 0.02
+// Why a bare trajectory (RunInput::bare) has no alpha(t), t0 or Haff fit.
+inline constexpr std::string_view kSkippedNoThermo =
+    "skipped: no thermo.csv (a bare trajectory: T(t) only at its frames)";
 
 struct Settings {  // the reduction keys of the first run's configuration
   double haff_start = 0, haff_end = 0, growth_start = 0, growth_end = 0;

@@ -47,9 +47,11 @@ Json runs_and_system(const Reduction& r, Json j) {
   sys["N"] = r.N;
   sys["box_length"] = r.box;
   sys["number_density"] = static_cast<double>(r.N) / (r.box * r.box);
-  sys["mu"] = c.friction.mu;
-  sys["dt"] = c.integrator.dt;
-  sys["duration"] = c.run.duration;
+  // A bare trajectory's file says nothing of friction, time step or run length.
+  const bool bare = r.runs[0].bare;
+  sys["mu"] = bare ? Json(nullptr) : Json(c.friction.mu);
+  sys["dt"] = bare ? Json(nullptr) : Json(c.integrator.dt);
+  sys["duration"] = bare ? Json(nullptr) : Json(c.run.duration);
   sys["lattice_M"] = r.M;
   sys["cell_side"] = r.cell;
   j["system"] = sys;
@@ -218,8 +220,20 @@ Json reduction_summary(const Reduction& r) {
   Json temp = Json::object();
   temp["T0"] = r.result.T0;
   temp["T0_stderr"] = r.temperature.T0_stderr;
-  temp["T0_definition"] = "T = <v^2>/2 from thermo.csv at t = 0 (first row with t >= 0), averaged over runs";
+  temp["T0_definition"] =
+      r.runs[0].bare ? fmt::format("T = <v^2>/2 from the velocities of the first frame (t = {})",
+                                   r.temperature.t.front())
+                     : "T = <v^2>/2 from thermo.csv at t = 0 (first row with t >= 0), averaged over runs";
   j["temperature"] = temp;
+  if (r.runs[0].bare) {
+    // What a bare trajectory (granmd analyze FILE) cannot give, and the file it came from.
+    j["source"] = r.runs[0].source;
+    Json skipped = Json::object();
+    skipped["local_exponent"] = "no thermo.csv: bare trajectory (alpha(t) = -dlnT/dlnt needs the thermo series)";
+    skipped["crossover"] = "no thermo.csv: bare trajectory (t0 is read off alpha(t))";
+    skipped["haff"] = "no thermo.csv: bare trajectory (Haff's fit is made on the thermo series)";
+    j["skipped"] = skipped;
+  }
   j["haff"] = haff_json(r);
   j["crossover"] = crossover_json(r);
   j["growth"] = growth_json(r);

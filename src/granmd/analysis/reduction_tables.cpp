@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "granmd/analysis/reduction_state.hpp"
-#include "granmd/analysis/units.hpp"
+#include "granmd/core/units.hpp"
 
 namespace granmd::analysis::reduction {
 
@@ -55,7 +55,11 @@ void scalar_columns(Table& t, const Reduction& r, const std::array<FrameScalar, 
 
 Table temperature_table(const Reduction& r) {
   const Temperature& T = r.temperature;
-  Table tt("temperature", "granular temperature T(t) = <v^2>/2 from thermo.csv (rows with t >= 0), averaged over the runs");
+  const bool bare = r.runs[0].bare;
+  Table tt("temperature",
+           bare ? "granular temperature T(t) = <v^2>/2 from the velocities of the trajectory's "
+                  "frames (a bare trajectory: no thermo.csv, so alpha, t0 and tau are skipped)"
+                : "granular temperature T(t) = <v^2>/2 from thermo.csv (rows with t >= 0), averaged over the runs");
   std::vector<double> alpha_i, alpha_se_i, tt0;
   LocalExponent se_curve = T.alpha;
   if (T.alpha.ok) se_curve.alpha = T.alpha_stderr;
@@ -72,7 +76,9 @@ Table temperature_table(const Reduction& r) {
       .column("T_over_T0_stderr", units::kDimensionless, r.jackknifed(), T.T_ratio_stderr)
       .column("alpha", units::kDimensionless, "local exponent -dlnT/dlnt (local_exponent.csv) interpolated linearly in ln t; NaN outside its grid", alpha_i)
       .column("alpha_stderr", units::kDimensionless, r.jackknifed() + ", interpolated", alpha_se_i)
-      .column("kurtosis_vx", units::kDimensionless, "<vx^4>/<vx^2>^2 from thermo.csv, mean over runs", T.kurtosis_mean)
+      .column("kurtosis_vx", units::kDimensionless,
+              bare ? "<vx^4>/<vx^2>^2 of the frame's velocities" : "<vx^4>/<vx^2>^2 from thermo.csv, mean over runs",
+              T.kurtosis_mean)
       .column("kurtosis_vx_stderr", units::kDimensionless, r.run_to_run(), T.kurtosis_stderr)
       .scalar("T0", units::kTemperature, "T at t = 0", r.result.T0)
       .scalar("t0", units::kTime, "crossover time (alpha = 1.25 on the way down); NaN if not found", r.t0())
@@ -107,7 +113,9 @@ Table lengths_table(const Reduction& r) {
            "(C_raw averaged, divided by the mean C(0)); linear interpolation between unit shells");
   tl.column("step", units::kDimensionless, "step of the analysis time", steps(r))
       .column("t", units::kTime, "analysis time", times(r))
-      .column("log_grid", units::kDimensionless, "1 if t is one of the log-spaced analysis times",
+      .column("log_grid", units::kDimensionless,
+              r.runs[0].bare ? "1 for every frame of a bare trajectory (each may be fitted)"
+                             : "1 if t is one of the log-spaced analysis times",
               per_time(r, [](const TimePoint& p) { return p.log_grid ? 1.0 : 0.0; }))
       .column("growth_fit", units::kDimensionless, "1 if t is used by the growth-exponent fits",
               per_time(r, [](const TimePoint& p) { return p.growth_fit ? 1.0 : 0.0; }));

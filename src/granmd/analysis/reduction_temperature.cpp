@@ -114,6 +114,16 @@ void reduce_temperature(Reduction& r) {
   T.T0_stderr = T.T_stderr[0];
   T.T_ratio = ratio_to_first(T.T_mean);
   T.T_ratio_stderr = jackknife_curve_stderr(T.T_runs, ratio_to_first, T.t.size());
+  if (r.runs[0].bare) {
+    // A bare trajectory has T(t) only at its frames, far too sparse for alpha = -dlnT/dlnt on
+    // a window of +-0.1 in ln t, and Haff's fit is a statement about the thermo series.
+    const std::string why = std::string(kSkippedNoThermo);
+    T.alpha.reason = why;
+    r.result.crossover.reason = why;
+    r.result.haff.reason = why;
+    r.result.haff.window_rule = why;
+    return;
+  }
   T.alpha = local_exponent(T.t, T.T_mean, kAlphaParams);
   crossover(r);
   haff(r);

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "granmd/analysis/reduction_state.hpp"
-#include "granmd/analysis/units.hpp"
+#include "granmd/core/units.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/io/atomic_file.hpp"
@@ -86,6 +86,7 @@ void write_outputs(const reduction::Reduction& r, const reduction::Outputs& outp
     seeds.push_back(std::to_string(run.config.initial.seed));
   }
   attrs.emplace_back("run_dirs", joined(dirs, "\n"));
+  if (r.runs[0].bare) attrs.emplace_back("source", r.runs[0].source.dump());
   attrs.emplace_back("seeds", joined(seeds, ","));
   write_hdf5(r.out / run_layout::kAnalysisFile, outputs.tables, attrs);
   write_json(r.out / run_layout::kSummary, r.result.summary);
@@ -141,6 +142,23 @@ RunReduction reduce_run_from_trajectory(const fs::path& run_dir, const fs::path&
   runs.push_back(reduction::load_run(run_dir, frames_dir, false, options));
   runs.back().frames_from_trajectory = true;
   return reduce_runs(runs, out_dir, "run", started);
+}
+
+RunReduction reduce_bare_trajectory(const fs::path& file, const fs::path& out_dir,
+                                    const ReductionOptions& options) {
+  const auto started = Clock::now();
+  std::vector<reduction::RunInput> runs;
+  runs.push_back(reduction::load_bare_trajectory(file, out_dir / run_layout::kFrames, options));
+  RunReduction r = reduce_runs(runs, out_dir, "trajectory", started);
+  const Json& source = runs[0].source;
+  r.notes = {
+      fmt::format("{} read as {} ({} frames)", file.string(), source["format"].get<std::string>(),
+                  source["frames"].get<std::size_t>()),
+      "lengths: " + source["length_unit"].get<std::string>(),
+      "times: " + source["time_unit"].get<std::string>(),
+      "skipped (no thermo.csv: bare trajectory): alpha(t), t0 and the Haff fit; T(t) is that of "
+      "the frames (summary.json \"skipped\")"};
+  return r;
 }
 
 RunReduction reduce_ensemble(const std::vector<fs::path>& run_dirs, const fs::path& out_dir,

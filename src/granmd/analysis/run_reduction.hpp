@@ -30,6 +30,10 @@
 #include "granmd/analysis/time_series.hpp"
 #include "granmd/config/config.hpp"
 
+namespace granmd {
+class TrajectorySource;
+}  // namespace granmd
+
 namespace granmd::analysis {
 
 // The FrameAnalysis parameters of a configuration: the same as the in-situ observer uses
@@ -63,6 +67,15 @@ std::vector<std::filesystem::path> list_frame_files(const std::filesystem::path&
 std::vector<std::filesystem::path> analyse_trajectory(const std::filesystem::path& run_dir,
                                                       const std::filesystem::path& frames_dir,
                                                       const std::vector<std::string>& overrides = {});
+
+// Post hoc, on a trajectory file of any writer (an H5MD file, a LAMMPS dump or data file, read
+// through io/trajectory_source.hpp): every frame with step >= 0 analysed with the FrameAnalysis
+// of `config`, positions, box and velocities divided by `length_unit` (the file's length of R1),
+// into <frames_dir>/frame_<step>.h5 (stale frame files there removed first). The frames' steps
+// and times must increase and N and L stay the same. Returns the files written.
+std::vector<std::filesystem::path> analyse_trajectory_file(const TrajectorySource& source,
+                                                           const std::filesystem::path& frames_dir,
+                                                           const Config& config, double length_unit);
 
 struct ReductionOptions {
   // "analysis.key=value" overrides of the reduction keys (haff_start, haff_end, growth_start,
@@ -127,6 +140,7 @@ struct RunReduction {
   GrowthSummary theta_psi, theta_u;  // from L_0.25
   PorodSummary porod_psi, porod_u;
   Json summary;                      // what summary.json holds
+  std::vector<std::string> notes;    // what the log should say (a bare trajectory: what was skipped)
   // wall time: reading the inputs (and any post-hoc frame analysis), reducing, writing
   double read_seconds = 0, reduce_seconds = 0, write_seconds = 0;
 };
@@ -147,6 +161,14 @@ RunReduction reduce_run_directory(const std::filesystem::path& run_dir,
 RunReduction reduce_run_from_trajectory(const std::filesystem::path& run_dir,
                                         const std::filesystem::path& out_dir,
                                         const ReductionOptions& options = {});
+
+// A bare trajectory file (granmd analyze FILE --out DIR: an H5MD file of any writer, a LAMMPS
+// dump or data file): its frames analysed into <out_dir>/analysis/, then reduced into out_dir as
+// one run (load_bare_trajectory). What needs thermo.csv (alpha(t), t0, the Haff fit) is skipped
+// and said so in summary.json ("skipped") and in `notes`.
+RunReduction reduce_bare_trajectory(const std::filesystem::path& file,
+                                    const std::filesystem::path& out_dir,
+                                    const ReductionOptions& options = {});
 
 // Reduces K run directories of the same configuration (config.toml equal up to initial.seed,
 // run.threads and output.{progress, checkpoint_every, trajectory_times}; same analysis and

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "granmd/analysis/frame_analysis.hpp"
-#include "granmd/analysis/units.hpp"
+#include "granmd/core/units.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/run/simulation_start.hpp"

@@ -19,9 +19,15 @@
 
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/core/error.hpp"
+#include "granmd/io/atomic_file.hpp"
 #include "granmd/io/directory_lock.hpp"
+#include "granmd/io/gsd_trajectory.hpp"
+#include "granmd/io/h5md.hpp"
+#include "granmd/io/xyz_trajectory.hpp"
+#include "granmd/config/config_io.hpp"
 #include "granmd/config/config.hpp"
 #include "granmd/io/run_layout.hpp"
+#include "granmd/io/trajectory_source.hpp"
 #include "granmd/run/run_driver.hpp"
 #include "granmd/version.hpp"
 
@@ -53,6 +59,7 @@ void print_reduction(const analysis::RunReduction& r) {
                                                    : "n/a: " + r.theta_psi.reason);
   fmt::print("  theta_u      {}\n", r.theta_u.ok ? estimate(r.theta_u.fit.exponent, r.theta_u.theta_error)
                                                  : "n/a: " + r.theta_u.reason);
+  for (const std::string& note : r.notes) fmt::print("  note: {}\n", note);  // a bare trajectory
   fmt::print("  summary: {}\n", (r.out_dir / "summary.json").string());
 }
 
@@ -132,6 +139,24 @@ analysis::RunReduction analyze(const std::vector<std::string>& runs, const std::
     throw InputError(fmt::format("granmd analyze --out {}: that is the directory of another run, "
                                  "whose own reduction would be overwritten; choose a new directory",
                                  out));
+  // A trajectory file (H5MD of any writer, a LAMMPS dump or data file) rather than a run
+  // directory: its frames are analysed and reduced into --out (analysis::reduce_bare_trajectory).
+  std::error_code ec;
+  for (const std::string& r : runs)
+    if (fs::is_regular_file(r, ec) && runs.size() > 1)
+      throw InputError(fmt::format("granmd analyze: {} is a file; an ensemble is made of run "
+                                   "directories (a trajectory file is analysed alone, with --out)",
+                                   r));
+  if (runs.size() == 1 && fs::is_regular_file(runs[0], ec)) {
+    if (out.empty())
+      throw InputError(fmt::format("granmd analyze {}: a trajectory file is analysed into a "
+                                   "directory of its own; give --out DIR",
+                                   runs[0]));
+    (void)detect_trajectory_format(runs[0]);  // unreadable input is refused before --out is made
+    DirectoryLock lock(out, "granmd analyze: output");
+    for (const char* sub : {"", "curves"}) remove_stale_temporaries(fs::path(out) / sub);
+    return analysis::reduce_bare_trajectory(runs[0], out, options);
+  }
   fs::path out_dir;
   if (from_trajectory) {
     if (runs.size() != 1) throw InputError("granmd analyze --from-trajectory: give one run directory");
@@ -171,6 +196,108 @@ void print_keys(bool json) {
   }
 }
 
+// `granmd export`'s --frames: "all", or frame indices "0,3,-1" (negative from the end, as in
+// Python), each at most once; returned as indices into the file's `count` frames.
+std::vector<int> export_frames(const std::string& spec, int count, const std::string& file) {
+  std::vector<int> frames;
+  if (spec == "all") {
+    for (int f = 0; f < count; ++f) frames.push_back(f);
+    return frames;
+  }
+  std::size_t at = 0;
+  while (at <= spec.size()) {
+    const std::size_t comma = std::min(spec.find(',', at), spec.size());
+    const std::string item = spec.substr(at, comma - at);
+    std::size_t used = 0;
+    int f = 0;
+    try {
+      f = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size())
+      throw InputError(fmt::format("granmd export --frames {}: '{}' is not a frame index; give all, or "
+                                   "indices like 0,5,-1", spec, item));
+    const int index = f < 0 ? count + f : f;
+    if (index < 0 || index >= count)
+      throw InputError(fmt::format("granmd export --frames {}: frame {} requested, but {} has {} "
+                                   "frame(s) (0..{}, or -1 for the last)", spec, f, file, count, count - 1));
+    if (std::find(frames.begin(), frames.end(), index) != frames.end())
+      throw InputError(fmt::format("granmd export --frames {}: frame {} is listed twice", spec, index));
+    frames.push_back(index);
+    at = comma + 1;
+  }
+  return frames;
+}
+
+// `granmd export`: frames of an H5MD trajectory (a run directory's trajectory.h5, or any file
+// read_h5md_frame accepts) as GSD or extended XYZ. The output is written as "<out>.partial" and
+// renamed when complete, so an existing output is replaced whole or not at all; a run directory
+// is locked meanwhile (a restart extending it must not race the export).
+void export_trajectory(const std::string& input, const std::string& format, std::string out,
+                       const std::string& frames_spec) {
+  namespace fs = std::filesystem;
+  if (format != "gsd" && format != "xyz")
+    throw InputError(fmt::format("granmd export --format {}: unknown format; the formats are gsd "
+                                 "(HOOMD-blue, freud, OVITO, MDAnalysis) and xyz (extended XYZ: OVITO, ASE)",
+                                 format));
+  std::error_code ec;
+  if (!fs::exists(input, ec))
+    throw InputError(fmt::format("granmd export {}: no such run directory or file", input));
+  fs::path file = input;
+  double diameter = 1.0;  // particles/diameter in R1: potential.r1, which is 1 unless a config says
+  DirectoryLock lock;
+  if (fs::is_directory(input, ec)) {
+    file = fs::path(input) / run_layout::kTrajectory;
+    if (!fs::exists(file, ec)) {
+      const fs::path partial = partial_path(file);
+      throw InputError(fs::exists(partial, ec)
+                           ? fmt::format("granmd export {}: the run has not finished (there is only {}); "
+                                         "export that file by naming it, or finish the run with "
+                                         "granmd run --restart {}", input, partial.string(), input)
+                           : fmt::format("granmd export {}: no {} there (not a run directory, or a run "
+                                         "without output.trajectory_times)", input, run_layout::kTrajectory));
+    }
+    if (fs::exists(fs::path(input) / run_layout::kConfig, ec))
+      diameter = load_config(fs::path(input) / run_layout::kConfig).potential.r1;
+    lock = DirectoryLock(input, "granmd export");
+    if (out.empty()) out = (fs::path(input) / (format == "gsd" ? run_layout::kTrajectoryGsd
+                                                               : run_layout::kTrajectoryXyz)).string();
+  } else if (out.empty()) {
+    out = fs::path(input).replace_extension(format).string();
+  }
+  if (fs::exists(out, ec) && fs::equivalent(out, file, ec))
+    throw InputError(fmt::format("granmd export --out {}: that is the input file", out));
+  const int count = h5md_frame_count(file);
+  const std::vector<int> frames = export_frames(frames_spec, count, file.string());
+  if (frames.empty()) throw InputError(fmt::format("granmd export {}: {} holds no frames", input, file.string()));
+  // Frames are read and written one at a time (a trajectory may not fit in memory); a failure
+  // on the way removes "<out>.partial" and leaves `out` as it was.
+  const bool gsd = format == "gsd";
+  GsdTrajectoryWriter gsd_writer;
+  XyzTrajectoryWriter xyz_writer;
+  try {
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const ParticleState state = read_h5md_frame(file, frames[k]);
+      if (gsd && state.step < 0)
+        throw InputError(fmt::format("{}: frame {} has step {}, but GSD's configuration/step is "
+                                     "unsigned (a frame of the elastic stage?); leave it out with "
+                                     "--frames, or export as xyz", file.string(), frames[k], state.step));
+      if (k == 0 && gsd)
+        gsd_writer.open(out, state.size(), state.box.length, {fmt::format("granmd {}", kVersion), diameter});
+      if (k == 0 && !gsd) xyz_writer.open(out, state.size(), state.box.length);
+      if (gsd) gsd_writer.append(state);
+      else xyz_writer.append(state);
+    }
+    if (gsd) gsd_writer.close();
+    else xyz_writer.close();
+  } catch (...) {
+    fs::remove(partial_path(out), ec);
+    throw;
+  }
+  fmt::print("granmd: exported {} frame(s) of {} to {}\n", frames.size(), file.string(), out);
+}
+
 // Exit codes (README.md, "Exit codes"): one table, used by every subcommand.
 constexpr int kExitIoFailure = 1;   // a file could not be written or read by the system
 constexpr int kExitBadInput = 2;    // the command line, a config key, an input file
@@ -202,7 +329,9 @@ int cli_main(int argc, char** argv) {
   CLI::App* analyze_cmd =
       app.add_subcommand("analyze", "analyse run directories: one run, or several as an ensemble "
                                     "(docs/analysis.md, \"Run and ensemble reduction\")");
-  analyze_cmd->add_option("runs", analyze_dirs, "run directories")->required();
+  analyze_cmd->add_option("runs", analyze_dirs,
+                          "run directories, or one trajectory file (H5MD of any writer, a LAMMPS "
+                          "dump or data file; with --out)")->required();
   analyze_cmd->add_option("--out", analyze_out,
                           "output directory: required for an ensemble; with --from-trajectory "
                           "default RUN/analysis_posthoc; one run without it is reduced into itself");
@@ -211,14 +340,26 @@ int cli_main(int argc, char** argv) {
                         "files) into RUN/analysis_posthoc (or --out)");
   analyze_cmd->add_option("--set", reduction.overrides,
                           "change a fit window, e.g. analysis.growth_start=100 (only analysis.haff_*, "
-                          "analysis.growth_*, analysis.porod_*; with --from-trajectory also "
-                          "analysis.cell_side, analysis.lattice, analysis.cluster_cut)");
+                          "analysis.growth_*, analysis.porod_*; with --from-trajectory or a "
+                          "trajectory file also analysis.cell_side, analysis.lattice, "
+                          "analysis.cluster_cut; with a file potential.r1, its length of R1)");
 
   bool keys_json = false;
   CLI::App* keys_cmd = app.add_subcommand(
       "keys", "list every configuration key with its default and what else may be done with it "
               "(change on --restart, differ within an ensemble, change in analyze; docs/config.md)");
   keys_cmd->add_flag("--json", keys_json, "as JSON: [{key, default, facts}]");
+
+  std::string export_input, export_format, export_out, export_frames_spec = "all";
+  CLI::App* export_cmd = app.add_subcommand(
+      "export", "convert a run's trajectory.h5 (or an H5MD file) to GSD or extended XYZ "
+                "(docs/file-formats.md)");
+  export_cmd->add_option("input", export_input, "run directory or H5MD file")->required();
+  export_cmd->add_option("--format", export_format, "gsd or xyz")->required();
+  export_cmd->add_option("--out", export_out,
+                         "output file (default: RUN/trajectory.gsd or .xyz; FILE with the "
+                         "format's extension)");
+  export_cmd->add_option("--frames", export_frames_spec, "all (default), or indices like 0,5,-1");
 
   // plot and reproduce are Python (matplotlib) programs in python/: forwarded with their arguments.
   CLI::App* plot_cmd = app.add_subcommand(
@@ -270,6 +411,8 @@ int cli_main(int argc, char** argv) {
                         argv[0]);
     } else if (*keys_cmd) {
       print_keys(keys_json);
+    } else if (*export_cmd) {
+      export_trajectory(export_input, export_format, export_out, export_frames_spec);
     } else if (*analyze_cmd) {
       print_reduction(analyze(analyze_dirs, analyze_out, from_trajectory, reduction));
     }

@@ -83,7 +83,12 @@ struct InitialConfig {
   std::uint64_t seed = 1;
   double speed = 1.0;        // every disk starts with this speed (T ~ speed^2 / 2)
   double relax_time = 50.0;  // elastic (mu = 0) stage before friction; t = 0 at its end; >= 0
-  std::string file;          // optional H5MD state to start from (skips placement and relaxation)
+  std::string file;          // optional state to start from (skips placement and relaxation)
+  // How `file` is read: "auto" (by its content), "h5md", "gsd", "lammps-data", "lammps-dump"
+  // (docs/file-formats.md, "Files from other programs").
+  std::string format = "auto";
+  std::int64_t frame = -1;     // the file's frame: index, -1 = last, negative from the end
+  std::optional<double> time;  // or the frame at this time (tau, within 1e-9 relative); not both
 
   bool operator==(const InitialConfig&) const = default;
 };
@@ -103,6 +108,11 @@ struct OutputConfig {
   std::vector<double> trajectory_times;    // H5MD frames at these times (within [0, duration])
   double checkpoint_every = 50.0;          // time between checkpoints (0 = only at the end)
   std::string progress = "auto";           // "auto" (only on a terminal), "always", "never"
+  // Trajectory files written at trajectory_times: "h5md" (trajectory.h5, always: restarts and
+  // analyze --from-trajectory read it), "gsd" (trajectory.gsd, HOOMD schema), "xyz"
+  // (trajectory.xyz, extended XYZ); the same frames in each.
+  std::vector<std::string> formats = {"h5md"};
+  std::string author;                      // h5md/author@name of trajectory.h5 ("" -> "unknown")
 
   bool operator==(const OutputConfig&) const = default;
 };

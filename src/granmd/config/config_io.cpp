@@ -59,6 +59,15 @@ std::string toml_value(const std::vector<double>& v) {
   return out + ']';
 }
 
+std::string toml_value(const std::vector<std::string>& v) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) out += ", ";
+    out += toml_value(v[i]);
+  }
+  return out + ']';
+}
+
 void check_box_spec(const SystemConfig& system) {
   if (system.number_density && system.box_length) {
     throw InputError(fmt::format(
@@ -183,6 +192,16 @@ void read_value(const toml::node& n, const Where& w, std::vector<double>& out) {
   const auto* a = n.as_array();
   if (!a) wrong_value(w, "an array of numbers", n);
   std::vector<double> v(a->size());
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    read_value(*a->get(i), Where{w.origin, fmt::format("{}[{}]", w.key, i)}, v[i]);
+  }
+  out = std::move(v);
+}
+
+void read_value(const toml::node& n, const Where& w, std::vector<std::string>& out) {
+  const auto* a = n.as_array();
+  if (!a) wrong_value(w, "an array of strings", n);
+  std::vector<std::string> v(a->size());
   for (std::size_t i = 0; i < a->size(); ++i) {
     read_value(*a->get(i), Where{w.origin, fmt::format("{}[{}]", w.key, i)}, v[i]);
   }

@@ -47,6 +47,9 @@ void for_each_key(C& c, Visit&& visit) {
   visit("initial", "speed", c.initial.speed, kNoFacts);
   visit("initial", "relax_time", c.initial.relax_time, kNoFacts);
   visit("initial", "file", c.initial.file, kNoFacts);
+  visit("initial", "format", c.initial.format, kNoFacts);
+  visit("initial", "frame", c.initial.frame, kNoFacts);
+  visit("initial", "time", c.initial.time, kNoFacts);
 
   visit("run", "duration", c.run.duration, kMayChangeOnRestart);
   visit("run", "threads", c.run.threads, kMayChangeOnRestart | kMayDifferInEnsemble);
@@ -56,6 +59,8 @@ void for_each_key(C& c, Visit&& visit) {
   visit("output", "trajectory_times", c.output.trajectory_times, kMayDifferInEnsemble);
   visit("output", "checkpoint_every", c.output.checkpoint_every, kMayChangeOnRestart | kMayDifferInEnsemble);
   visit("output", "progress", c.output.progress, kMayChangeOnRestart | kMayDifferInEnsemble);
+  visit("output", "formats", c.output.formats, kMayDifferInEnsemble);
+  visit("output", "author", c.output.author, kMayChangeOnRestart | kMayDifferInEnsemble);
 
   visit("analysis", "enabled", c.analysis.enabled, kNoFacts);
   visit("analysis", "cell_side", c.analysis.cell_side, kFrameAnalysis);
@@ -85,6 +90,7 @@ inline std::string dotted(std::string_view section, std::string_view key) {
 std::string toml_value(double v);
 std::string toml_value(const std::string& s);
 std::string toml_value(const std::vector<double>& v);
+std::string toml_value(const std::vector<std::string>& v);
 inline std::string toml_value(bool b) { return b ? "true" : "false"; }
 template <std::integral T>
   requires(!std::same_as<T, bool>)

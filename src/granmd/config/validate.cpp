@@ -2,6 +2,7 @@
 // "<key> must be <expectation>, got <value>" so that the user sees what to change and to what.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
@@ -135,6 +136,21 @@ void check_initial(const InitialConfig& i, double dt) {
   require(i.speed > 0, "initial.speed", i.speed, "> 0");
   require(i.relax_time >= 0, "initial.relax_time", i.relax_time, ">= 0");
   check_steps("initial.relax_time", i.relax_time, dt);
+  require_one_of("initial.format", i.format, {"auto", "h5md", "gsd", "lammps-data", "lammps-dump"});
+  // The frame is chosen by index or by time, not both; without a file the keys would be ignored.
+  if (i.time && i.frame != -1)
+    throw InputError(fmt::format("initial.frame = {} and initial.time = {} are both set; choose the "
+                                 "frame by one of them (initial.frame = -1, the default, with "
+                                 "initial.time)",
+                                 i.frame, toml_value(*i.time)));
+  if (i.file.empty()) {
+    const char* orphan = i.time ? "initial.time" : i.frame != -1 ? "initial.frame"
+                         : i.format != "auto" ? "initial.format" : nullptr;
+    if (orphan)
+      throw InputError(fmt::format("{} is set but initial.file is empty; it says how to read "
+                                   "initial.file (set the file, or drop {})",
+                                   orphan, orphan));
+  }
 }
 
 void check_run(const RunConfig& r, double relax_time, double dt) {
@@ -174,6 +190,18 @@ void check_output(const OutputConfig& o, double dt) {
   check_times("output.trajectory_times", o.trajectory_times, dt);
   check_interval("output.checkpoint_every", o.checkpoint_every, dt, "0 (only at the end)");
   require_one_of("output.progress", o.progress, {"auto", "always", "never"});
+  for (std::size_t i = 0; i < o.formats.size(); ++i) {
+    const std::string item = fmt::format("output.formats[{}]", i);
+    require_one_of(item, o.formats[i], {"h5md", "gsd", "xyz"});
+    for (std::size_t j = 0; j < i; ++j)
+      require(o.formats[j] != o.formats[i], "output.formats", o.formats,
+              fmt::format("a list without repeats ({} repeats {})", item, toml_value(o.formats[i])));
+  }
+  // trajectory.h5 is what a restart rebuilds the other trajectory files from, and what
+  // analyze --from-trajectory reads.
+  require(std::find(o.formats.begin(), o.formats.end(), "h5md") != o.formats.end(), "output.formats",
+          o.formats, "a list that includes \"h5md\" (restarts and analyze --from-trajectory read "
+          "trajectory.h5; \"gsd\" and \"xyz\" are written beside it)");
 }
 
 void check_analysis(const AnalysisConfig& a, double dt) {

@@ -2,166 +2,21 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <array>
-#include <climits>
 #include <cmath>
-#include <map>
+#include <numeric>
 #include <span>
 #include <stdexcept>
 
-#include "granmd/core/error.hpp"
+#include "granmd/core/units.hpp"
 #include "granmd/io/atomic_file.hpp"
+#include "granmd/io/h5md_layout.hpp"
 #include "granmd/io/hdf5_handle.hpp"
 
+// The writer; the reader is in h5md_reader.cpp.
 namespace granmd {
 namespace {
-
-// Group names of the layout (docs/file-formats.md).
-constexpr const char* kPosition = "particles/all/position";
-constexpr const char* kVelocity = "particles/all/velocity";
-constexpr const char* kBox = "particles/all/box";
-constexpr const char* kDissipated = "observables/dissipated_energy";
-
-constexpr std::string_view kExpected =
-    " (an H5MD 1.1 file with particles/all/{box,position,velocity} is expected)";
-
-std::string join(std::string_view group, std::string_view name) {
-  return std::string(group) + "/" + std::string(name);
-}
-
-// ---- Reading ----
-
-// A particles/all/<name> element: value is [N, 2] (fixed in time) or [frames, N, 2].
-struct Element {
-  std::string group;
-  h5::Dataset value;
-  bool time_dependent = false;
-  hsize_t frames = 1;
-  hsize_t n = 0;
-};
-
-Element open_element(const h5::Reader& reader, const std::string& group) {
-  Element e;
-  e.group = group;
-  e.value = reader.dataset(join(group, "value"), kExpected);
-  const h5::Dims& d = e.value.dims;
-  if (d.size() == 2 && d[1] == 2) {
-    e.n = d[0];
-  } else if (d.size() == 3 && d[2] == 2) {
-    e.time_dependent = true;
-    e.frames = d[0];
-    e.n = d[1];
-  } else {
-    reader.fail(fmt::format("dataset '{}' has shape {}; [N, 2] or [frames, N, 2] is expected "
-                            "(granmd is two-dimensional)",
-                            e.value.path, h5::format_dims(d)));
-  }
-  if (e.value.type_class != H5T_FLOAT)
-    reader.fail(fmt::format("dataset '{}' does not hold floating-point values; float32 or "
-                            "float64 is expected",
-                            e.value.path));
-  if (e.n == 0) reader.fail(fmt::format("dataset '{}' holds no particles", e.value.path));
-  return e;
-}
-
-// The values of one frame, [N, 2] row-major.
-std::vector<double> read_frame(const h5::Reader& reader, const Element& e, hsize_t frame) {
-  if (!e.time_dependent) return reader.read<double>(e.value);
-  const std::array<hsize_t, 3> start{frame, 0, 0}, count{1, e.n, 2};
-  return reader.read<double>(e.value, start, count);
-}
-
-// The element's step or time of every frame. H5MD stores them as a dataset [frames], or as a
-// scalar interval with an optional `offset` attribute (value of frame i = offset + i * interval).
-// Absent (allowed for time, and for a fixed-in-time element) -> zeros.
-template <class T>
-std::vector<T> frame_series(const h5::Reader& reader, const Element& e, const std::string& name) {
-  const std::string path = join(e.group, name);
-  std::vector<T> values(e.frames, T{0});
-  if (!e.time_dependent || !reader.has_dataset(path)) return values;
-  const h5::Dataset ds = reader.dataset(path);
-  if (ds.rank() == 0) {
-    const T interval = reader.read<T>(ds).front();
-    T offset{0};
-    if (reader.has_attribute(path, "offset")) {
-      const std::vector<T> o = reader.template read_attribute<T>(path, "offset");
-      if (o.size() != 1) reader.fail("attribute 'offset' of '" + path + "' is not one value");
-      offset = o.front();
-    }
-    for (hsize_t i = 0; i < e.frames; ++i) values[i] = offset + static_cast<T>(i) * interval;
-    return values;
-  }
-  if (ds.rank() != 1 || ds.dims[0] != e.frames)
-    reader.fail(fmt::format("dataset '{}' has shape {}; [{}] is expected (one entry per frame of "
-                            "'{}')",
-                            path, h5::format_dims(ds.dims), e.frames, e.value.path));
-  return reader.read<T>(ds);
-}
-
-hsize_t resolve_frame(const h5::Reader& reader, const Element& e, int frame) {
-  const long long frames = static_cast<long long>(e.frames);
-  if (frames == 0) reader.fail(fmt::format("dataset '{}' holds no frames", e.value.path));
-  const long long index = frame < 0 ? frames + frame : frame;
-  if (index < 0 || index >= frames)
-    reader.fail(fmt::format("frame {} requested, but dataset '{}' has {} frame(s) (0..{}, or -1 "
-                            "for the last)",
-                            frame, e.value.path, frames, frames - 1));
-  return static_cast<hsize_t>(index);
-}
-
-double read_box_length(const h5::Reader& reader) {
-  const std::string edges_path = join(kBox, "edges");
-  if (reader.has_group(edges_path))
-    reader.fail("'" + edges_path + "' is a time-dependent box; granmd needs a fixed square box "
-                "(a dataset [L, L])");
-  const h5::Dataset edges = reader.dataset(edges_path, kExpected);
-  if (reader.has_attribute(kBox, "dimension")) {
-    const auto d = reader.read_attribute<std::int64_t>(kBox, "dimension");
-    if (d.size() != 1 || d[0] != 2)
-      reader.fail(fmt::format("attribute 'dimension' of '{}' is {}; granmd is two-dimensional "
-                              "(dimension = 2)",
-                              kBox, d.empty() ? std::string("empty") : fmt::format("{}", d[0])));
-  }
-  if (reader.has_attribute(kBox, "boundary")) {
-    const auto b = reader.read_string_attribute(kBox, "boundary");
-    const bool periodic =
-        b.size() == 2 && std::all_of(b.begin(), b.end(), [](auto& s) { return s == "periodic"; });
-    if (!periodic) {
-      std::string listed;
-      for (const std::string& s : b) listed += (listed.empty() ? "\"" : ", \"") + s + "\"";
-      reader.fail(fmt::format("attribute 'boundary' of '{}' is [{}]; granmd needs periodic "
-                              "boundaries [\"periodic\", \"periodic\"]",
-                              kBox, listed));
-    }
-  }
-  if (edges.rank() != 1 || edges.dims[0] != 2)
-    reader.fail(fmt::format("dataset '{}' has shape {}; a two-dimensional box [L, L] is expected",
-                            edges_path, h5::format_dims(edges.dims)));
-  const std::vector<double> e = reader.read<double>(edges);
-  if (!std::isfinite(e[0]) || !std::isfinite(e[1]) || e[0] <= 0 || e[1] <= 0)
-    reader.fail(fmt::format("dataset '{}' is [{}, {}]; positive finite box lengths are expected",
-                            edges_path, e[0], e[1]));
-  if (e[0] != e[1])
-    reader.fail(fmt::format("dataset '{}' is [{}, {}], not square; granmd simulates a square box "
-                            "[L, L]",
-                            edges_path, e[0], e[1]));
-  return e[0];
-}
-
-// W at the frame: observables/dissipated_energy/value ([frames] or a scalar), 0 if absent.
-double read_dissipated(const h5::Reader& reader, const Element& position, hsize_t frame) {
-  const std::string path = join(kDissipated, "value");
-  if (!reader.has_dataset(path)) return 0.0;
-  const h5::Dataset ds = reader.dataset(path);
-  if (ds.rank() == 0) return reader.read<double>(ds).front();
-  if (ds.rank() != 1 || ds.dims[0] != position.frames)
-    reader.fail(fmt::format("dataset '{}' has shape {}; [{}] is expected (one entry per frame)",
-                            path, h5::format_dims(ds.dims), position.frames));
-  const std::array<hsize_t, 1> start{frame}, count{1};
-  return reader.read<double>(ds, start, count).front();
-}
-
+using namespace h5md_layout;
 }  // namespace
 
 // ---- Writer ----
@@ -231,6 +86,12 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
     h5::write_string_attribute(f, kBox, "boundary",
                                std::vector<std::string>{"periodic", "periodic"});
     h5::write_dataset(f, join(kBox, "edges"), std::vector<double>{box_length, box_length});
+    // Identity and kind of each row, fixed in time (H5MD's id and species elements): row k is
+    // particle id k, and every disk is of the one species 0.
+    std::vector<std::int64_t> ids(n_particles);
+    std::iota(ids.begin(), ids.end(), std::int64_t{0});
+    h5::write_dataset<std::int64_t>(f, "particles/all/id", ids);
+    h5::write_dataset<int>(f, "particles/all/species", std::vector<int>(n_particles, 0));
 
     // Position, velocity and W are sampled together, so they share one step and one time
     // dataset through hard links (allowed by H5MD; h5py sees ordinary datasets).
@@ -243,6 +104,16 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
         h5::hard_link(f, join(kPosition, shared), join(element, shared));
     impl->velocity = h5::create_series(f, join(kVelocity, "value"), F64::file(), frame);
     impl->dissipated = h5::create_series(f, join(kDissipated, "value"), F64::file(), {});
+    // H5MD units module: declared under h5md/modules, then a `unit` attribute on each value, in
+    // granmd's units (core/units.hpp, the one statement of them); steps are counts, no unit.
+    h5::create_group(f, "h5md/modules/units");
+    h5::write_attribute<int>(f, "h5md/modules/units", "version", std::array<int, 2>{1, 0});
+    h5::write_string_attribute(f, "h5md/modules/units", "system", units::kStatement);
+    for (const auto& [object, unit] :
+         {std::pair{join(kPosition, "value"), units::kLength}, std::pair{join(kBox, "edges"), units::kLength},
+          std::pair{join(kVelocity, "value"), units::kVelocity}, std::pair{join(kPosition, "time"), units::kTime},
+          std::pair{join(kDissipated, "value"), units::kEnergy}})
+      h5::write_string_attribute(f, object, "unit", unit);
 
     h5::write_string_dataset(f, "parameters/config_toml", metadata.config_toml);
     h5::write_attribute<std::uint64_t>(f, "parameters", "seed", metadata.seed);
@@ -307,142 +178,6 @@ void H5mdTrajectoryWriter::close() {
   impl_->close_datasets();
   h5::close_file(impl_->file);
   commit_file(impl_->partial, impl_->path);
-}
-
-// ---- Reader ----
-
-namespace {
-
-Element open_velocity_like(const h5::Reader& reader, const Element& position) {
-  Element velocity = open_element(reader, kVelocity);
-  if (velocity.n != position.n)
-    reader.fail(fmt::format("dataset '{}' has {} particles but '{}' has {}", position.value.path,
-                            position.n, velocity.value.path, velocity.n));
-  return velocity;
-}
-
-// Positions and velocities of frame f as a state in id order; step/time/W are the caller's.
-ParticleState frame_state(const h5::Reader& reader, const Element& position,
-                          const Element& velocity, double length, hsize_t f) {
-  const std::vector<double> r = read_frame(reader, position, f);
-  const std::vector<double> v = read_frame(reader, velocity, f);
-  ParticleState state;
-  state.box = Box(length);
-  state.resize(static_cast<std::size_t>(position.n));
-  for (std::size_t k = 0; k < state.size(); ++k) {
-    if (!std::isfinite(r[2 * k]) || !std::isfinite(r[2 * k + 1]))
-      reader.fail(fmt::format("dataset '{}', frame {}: the position of particle {} is not finite "
-                              "({}, {})",
-                              position.value.path, f, k, r[2 * k], r[2 * k + 1]));
-    if (!std::isfinite(v[2 * k]) || !std::isfinite(v[2 * k + 1]))
-      reader.fail(fmt::format("dataset '{}', frame {}: the velocity of particle {} is not finite "
-                              "({}, {})",
-                              velocity.value.path, f, k, v[2 * k], v[2 * k + 1]));
-    // Unwrapped coordinates (a few box lengths away) are wrapped; a coordinate 1e6 box lengths
-    // away is not a position in this box (and wrapping it would keep none of its digits).
-    if (std::abs(r[2 * k]) > 1e6 * length || std::abs(r[2 * k + 1]) > 1e6 * length)
-      reader.fail(fmt::format("dataset '{}', frame {}: particle {} is at ({}, {}), more than 1e6 "
-                              "box lengths (L = {}) from the box; positions in or near [0, L) are "
-                              "expected",
-                              position.value.path, f, k, r[2 * k], r[2 * k + 1], length));
-    state.x[k] = state.box.wrap(r[2 * k]);
-    state.y[k] = state.box.wrap(r[2 * k + 1]);
-    state.vx[k] = v[2 * k];
-    state.vy[k] = v[2 * k + 1];
-    state.id[k] = static_cast<std::int64_t>(k);
-  }
-  return state;
-}
-
-// The first `count` entries of a 1D series dataset (shorter -> InputError).
-template <class T>
-std::vector<T> series_head(const h5::Reader& reader, const std::string& path, hsize_t count) {
-  const h5::Dataset ds = reader.dataset(path, kExpected);
-  if (ds.rank() != 1 || ds.dims[0] < count)
-    reader.fail(fmt::format("dataset '{}' has shape {}; at least [{}] is expected", path,
-                            h5::format_dims(ds.dims), count));
-  const std::array<hsize_t, 1> start{0}, n{count};
-  return reader.read<T>(ds, start, n);
-}
-
-}  // namespace
-
-ParticleState read_h5md_frame(const std::filesystem::path& path, int frame) {
-  const h5::Reader reader(path);
-  const Element position = open_element(reader, kPosition);
-  const Element velocity = open_velocity_like(reader, position);
-  if (velocity.frames != position.frames)
-    reader.fail(fmt::format("dataset '{}' has {} frame(s) but '{}' has {}", position.value.path,
-                            position.frames, velocity.value.path, velocity.frames));
-  const double length = read_box_length(reader);
-  const hsize_t f = resolve_frame(reader, position, frame);
-  ParticleState state = frame_state(reader, position, velocity, length, f);
-  state.step = frame_series<std::int64_t>(reader, position, "step")[f];
-  state.time = frame_series<double>(reader, position, "time")[f];
-  state.dissipated = read_dissipated(reader, position, f);
-  return state;
-}
-
-std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path& path,
-                                                    std::int64_t max_step) {
-  const h5::Reader reader(path);
-  const Element position = open_element(reader, kPosition);
-  const Element velocity = open_velocity_like(reader, position);
-  if (!position.time_dependent)
-    reader.fail(fmt::format("dataset '{}' is not a time series; a granmd trajectory is expected",
-                            position.value.path));
-  const double length = read_box_length(reader);
-  // The writer appends values first and the step last, so the step dataset's length counts the
-  // complete frames; a kill inside an append leaves at most one extra value frame.
-  const h5::Dataset step_ds = reader.dataset(join(kPosition, "step"), kExpected);
-  if (step_ds.rank() != 1)
-    reader.fail(fmt::format("dataset '{}' has shape {}; [frames] is expected", step_ds.path,
-                            h5::format_dims(step_ds.dims)));
-  const hsize_t count = std::min({step_ds.dims[0], position.frames, velocity.frames});
-  const std::vector<std::int64_t> steps = series_head<std::int64_t>(reader, step_ds.path, count);
-  const std::vector<double> times = series_head<double>(reader, join(kPosition, "time"), count);
-  const std::vector<double> w = series_head<double>(reader, join(kDissipated, "value"), count);
-  std::vector<ParticleState> frames;
-  for (hsize_t f = 0; f < count; ++f) {
-    if (steps[f] > max_step) continue;
-    ParticleState state = frame_state(reader, position, velocity, length, f);
-    state.step = steps[f];
-    state.time = times[f];
-    state.dissipated = w[f];
-    frames.push_back(std::move(state));
-  }
-  return frames;
-}
-
-std::vector<ParticleState> read_frames_of_legs(std::span<const std::filesystem::path> files,
-                                               std::int64_t max_step,
-                                               std::vector<std::string>* unreadable) {
-  std::map<std::int64_t, ParticleState> by_step;
-  for (const std::filesystem::path& p : files) {
-    if (!std::filesystem::exists(p)) continue;
-    try {
-      for (ParticleState& f : read_h5md_written_frames(p, max_step))
-        by_step.try_emplace(f.step, std::move(f));
-    } catch (const InputError& e) {
-      if (unreadable) unreadable->push_back(e.what());
-    }
-  }
-  std::vector<ParticleState> frames;
-  for (auto& [step, f] : by_step) frames.push_back(std::move(f));
-  return frames;
-}
-
-int h5md_frame_count(const std::filesystem::path& path) {
-  const h5::Reader reader(path);
-  const Element position = open_element(reader, kPosition);
-  if (position.frames > static_cast<hsize_t>(INT_MAX))
-    reader.fail("too many frames in '" + position.value.path + "'");
-  return static_cast<int>(position.frames);
-}
-
-std::vector<double> h5md_frame_times(const std::filesystem::path& path) {
-  const h5::Reader reader(path);
-  return frame_series<double>(reader, open_element(reader, kPosition), "time");
 }
 
 }  // namespace granmd

@@ -1,7 +1,7 @@
 #pragma once
 // H5MD 1.1 trajectories (https://www.nongnu.org/h5md/h5md.html): the writer used by a run for
-// its frames, and the reader used for an initial state (initial.file) and by analysis.
-// The layout is documented in docs/file-formats.md.
+// its frames. The reader (initial.file, analysis) is in h5md_reader.hpp, included here because
+// most callers that write a trajectory also read it back. The layout is in docs/file-formats.md.
 //
 // Frames are always stored in id order: row k of particles/all/position/value is particle id k,
 // whatever order the particles have in memory (spatial sorting reorders them).
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "granmd/core/particle_state.hpp"
+#include "granmd/io/h5md_reader.hpp"
 
 namespace granmd {
 
@@ -65,40 +66,5 @@ class H5mdTrajectoryWriter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// Reads one frame of an H5MD file as a state in id order (memory order = id, forces zero).
-//
-//  - particles/all/position/value and particles/all/velocity/value: [N, 2] (fixed in time) or
-//    [frames, N, 2] (time-dependent), float32 or float64; both required, same N and frame count.
-//  - particles/all/box/edges: [L, L] (a square 2D box); box@dimension must be 2 and
-//    box@boundary "periodic" where present.
-//  - step/time of the position element if present (datasets [frames], or H5MD's scalar interval
-//    with an optional `offset` attribute), else 0; observables/dissipated_energy/value if present,
-//    else 0.
-//  - positions must be finite and are wrapped into [0, L); velocities must be finite.
-// frame = -1 is the last frame; other negative values count from the end as in Python.
-// Any problem -> InputError naming the file and the dataset.
-ParticleState read_h5md_frame(const std::filesystem::path& path, int frame = -1);
-
-// Every complete frame of a trajectory written by H5mdTrajectoryWriter with step <= max_step, in
-// file order. Tolerates what a kill in the middle of an append leaves (one more value frame than
-// step entries): such a frame is not complete and is not returned. Problems -> InputError.
-std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path& path,
-                                                    std::int64_t max_step);
-
-// The frames with step <= max_step that the legs of one run wrote, from several of its trajectory
-// files (the trajectory.h5 of a leg that finished, the .partial of one that was killed, which for
-// an extended run holds more frames than trajectory.h5): the union by step, sorted by step (a
-// frame of a given step is the same bits in every file). A file that cannot be read (killed
-// inside an HDF5 write) is skipped and described in `unreadable` ("<file>: <why>").
-std::vector<ParticleState> read_frames_of_legs(std::span<const std::filesystem::path> files,
-                                               std::int64_t max_step,
-                                               std::vector<std::string>* unreadable);
-
-// Number of frames of particles/all/position (1 for a fixed-in-time element).
-int h5md_frame_count(const std::filesystem::path& path);
-
-// Time of each frame (0 where the file records no time).
-std::vector<double> h5md_frame_times(const std::filesystem::path& path);
 
 }  // namespace granmd

@@ -6,6 +6,8 @@
 //   DIR/timing.json          where the wall time went
 //   DIR/thermo.csv           the thermo log (thermo.csv.partial while the run is not finished)
 //   DIR/trajectory.h5        H5MD frames at output.trajectory_times (.partial while running)
+//   DIR/trajectory.gsd       the same frames as GSD (HOOMD schema), if output.formats has "gsd"
+//   DIR/trajectory.xyz       the same frames as extended XYZ, if output.formats has "xyz"
 //   DIR/checkpoint.h5        the last checkpoint (restart)
 //   DIR/analysis/frame_<step, 12 digits>.h5   one frame's analysis (in situ or post hoc)
 //   DIR/.granmd.lock         the one-writer lock (io/directory_lock.hpp)
@@ -29,6 +31,8 @@ inline constexpr const char* kRunInfo = "run.json";
 inline constexpr const char* kTiming = "timing.json";
 inline constexpr const char* kThermo = "thermo.csv";
 inline constexpr const char* kTrajectory = "trajectory.h5";
+inline constexpr const char* kTrajectoryGsd = "trajectory.gsd";
+inline constexpr const char* kTrajectoryXyz = "trajectory.xyz";
 inline constexpr const char* kCheckpoint = "checkpoint.h5";
 inline constexpr const char* kFrames = "analysis";  // folder of frame_<step>.h5
 
@@ -45,9 +49,10 @@ inline constexpr std::array<const char*, 2> kClusterTableFiles = {"clusters.csv"
 
 // What a fresh run in an old directory removes: the run's own files (a ".partial" of a file
 // lives beside it) and everything a reduction writes.
-inline constexpr std::array<const char*, 9> kRunFiles = {
+inline constexpr std::array<const char*, 13> kRunFiles = {
     "config.toml", "run.json", "timing.json", "thermo.csv", "thermo.csv.partial", "trajectory.h5",
-    "trajectory.h5.partial", "checkpoint.h5", "analysis"};
+    "trajectory.h5.partial", "trajectory.gsd", "trajectory.gsd.partial", "trajectory.xyz",
+    "trajectory.xyz.partial", "checkpoint.h5", "analysis"};
 // (each CSV with its <name>.csv-metadata.json, analysis_file.hpp)
 inline constexpr std::array<const char*, 20> kReductionOutputs = {
     "analysis.h5", "summary.json", "temperature.csv", "local_exponent.csv", "lengths.csv",

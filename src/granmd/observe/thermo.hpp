@@ -3,7 +3,7 @@
 // (divide totals by N); d = 2 and m = 1, so T = <|v|^2>/2 = kinetic energy per particle.
 //   pressure P = (N T + (1/2) sum_pairs r |F_n|) / L^2   (virial theorem in 2D, normal forces)
 //   kurtosis_vx = <vx^4> / <vx^2>^2   (3 for Maxwell-Boltzmann, 1.5 for equal speeds)
-// Units (analysis/units.hpp, docs/analysis.md "Units"): time in tau = R1 sqrt(m/eps);
+// Units (core/units.hpp, docs/analysis.md "Units"): time in tau = R1 sqrt(m/eps);
 // temperature and energies in eps = V0/10; pressure in eps/R1^2; momenta in m R1/tau.
 #include <cstdint>
 #include <string>

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -14,16 +15,18 @@
 
 #include "granmd/analysis/analysis_file.hpp"
 #include "granmd/analysis/run_reduction.hpp"
+#include "granmd/core/units.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/core/reduce.hpp"
-#include "granmd/init/initial_state.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/checkpoint.hpp"
 #include "granmd/io/csv_writer.hpp"
 #include "granmd/io/directory_lock.hpp"
+#include "granmd/io/gsd_trajectory.hpp"
 #include "granmd/io/h5md.hpp"
 #include "granmd/io/run_layout.hpp"
+#include "granmd/io/xyz_trajectory.hpp"
 #include "granmd/observe/in_situ_analysis.hpp"
 #include "granmd/observe/progress.hpp"
 #include "granmd/observe/trigger.hpp"
@@ -31,24 +34,12 @@
 #include "granmd/run/memory_estimate.hpp"
 #include "granmd/run/thread_governor.hpp"
 #include "granmd/run/simulation.hpp"
+#include "granmd/run/simulation_start.hpp"
 #include "granmd/version.hpp"
 
 namespace granmd {
 namespace fs = std::filesystem;
 namespace {
-
-SimulationSetup setup_from(const Config& c) {
-  SimulationSetup s;
-  s.forces.potential = {c.potential.r1, c.potential.r2, c.potential.v0};
-  s.forces.mu = c.friction.mu;
-  s.forces.law = parse_friction_law(c.friction.regularization);
-  s.forces.epsilon = c.friction.epsilon;
-  s.forces.dt = c.integrator.dt;
-  s.skin = c.neighbor.skin;
-  s.contact_skin = c.neighbor.contact_skin;
-  s.sort_every = c.neighbor.sort_every;
-  return s;
-}
 
 std::int64_t steps_of(double time, double dt) { return std::llround(time / dt); }
 
@@ -86,33 +77,18 @@ class RunDriver {
   void prepare_fresh() {
     config_ = load_config(request_.config_file, request_.overrides);
     apply_threads();
-    if (config_.initial.file.empty()) check_memory(config_, config_.system.n_particles);
-    ParticleState state = initial_state();  // a start file is checked once its N is known
-    const std::int64_t first_step = state.step;
-    start_simulation(std::move(state));
+    // the initial state (a start file is checked once its N is known) and the simulation:
+    // run/simulation_start.hpp, the same start as the Python Simulation's
+    StartedSimulation started = start_simulation(std::move(config_));
+    config_ = std::move(started.config);
+    sim_ = std::move(started.simulation);
+    const std::int64_t first_step = sim_->state().step;
     lock_ = DirectoryLock(dir_, "--out");
     prepare_directory();
     write_text_atomically(dir_ / run_layout::kConfig, to_toml(config_));
     write_run_json();
     make_observers(/*restarting=*/false, first_step);
     observe();  // the initial state
-  }
-
-  void start_simulation(ParticleState state) {
-    try {
-      sim_ = std::make_unique<Simulation>(std::move(state), setup_from(config_));
-      sim_->set_friction(sim_->state().step >= 0);
-      if (sim_->state().step < 0) sim_->recompute_forces();  // elastic stage: no friction
-    } catch (const PhysicsError& e) {
-      if (config_.initial.file.empty()) throw;
-      // A state that is broken before the first step is bad input, not a breakdown of the run.
-      std::string what = e.what();
-      what = what.substr(0, what.find(" Hint:"));
-      throw InputError(fmt::format(
-          "initial.file {}: the state read from it cannot start a run: {} (every pair of disks "
-          "must be farther apart than potential.r1 = {}; check the file's units and box)",
-          config_.initial.file, what, config_.potential.r1));
-    }
   }
 
   void prepare_restart() {
@@ -161,7 +137,7 @@ class RunDriver {
     totals.opening_work = scalar("pair_opening_work");
     totals.virial = scalar("pair_virial");
     totals.contacts = static_cast<std::int64_t>(scalar("pair_contacts"));
-    sim_ = std::make_unique<Simulation>(std::move(ckpt.state), setup_from(config_),
+    sim_ = std::make_unique<Simulation>(std::move(ckpt.state), simulation_setup(config_),
                                         /*forces_valid=*/true, totals);
     sim_->set_friction(sim_->state().step >= 0);
   }
@@ -191,27 +167,6 @@ class RunDriver {
     if (config_.run.threads > 0) omp_set_num_threads(config_.run.threads);
   }
 
-  ParticleState initial_state() {
-    const double dt = config_.integrator.dt;
-    ParticleState s;
-    if (!config_.initial.file.empty()) {
-      s = read_h5md_frame(config_.initial.file);
-      // The file defines N and the box; the resolved config says so.
-      config_.system.n_particles = static_cast<std::int64_t>(s.size());
-      config_.system.box_length = s.box.length;
-      config_.system.number_density.reset();
-      validate(config_);
-      check_memory(config_, config_.system.n_particles);
-      s.dissipated = 0.0;
-    } else {
-      s = random_initial_state(config_.system.n_particles, config_.box_length(),
-                               config_.potential.r2, config_.initial.speed, config_.initial.seed);
-    }
-    s.step = -steps_of(config_.initial.relax_time, dt);
-    s.time = static_cast<double>(s.step) * dt;
-    return s;
-  }
-
   void write_run_json() const {
     analysis::Json j = analysis::Json::object();
     j["program"] = "granmd";
@@ -232,7 +187,7 @@ class RunDriver {
     checkpoint_every_ = Trigger::every(config_.output.checkpoint_every > 0
                                            ? std::max<std::int64_t>(1, steps_of(config_.output.checkpoint_every, dt))
                                            : last_step_ + 1);
-    metadata_ = {to_toml(config_), kVersion, kGitRevision, "", config_.initial.seed};
+    metadata_ = {to_toml(config_), kVersion, kGitRevision, config_.output.author, config_.initial.seed};
 
     std::vector<ParticleState> kept_frames;
     if (restarting) kept_frames = frames_up_to(current_step);
@@ -241,6 +196,15 @@ class RunDriver {
     if (!frames_at_.steps().empty()) {
       trajectory_.open(dir_ / run_layout::kTrajectory, static_cast<std::size_t>(config_.system.n_particles),
                        config_.box_length(), metadata_, kept_frames);
+      // The other formats hold the same frames: on a restart they are rebuilt from the frames
+      // kept in trajectory.h5, so no format gains or loses one against the others.
+      const auto& formats = config_.output.formats;
+      const auto n = static_cast<std::size_t>(config_.system.n_particles);
+      if (std::find(formats.begin(), formats.end(), "gsd") != formats.end())
+        gsd_.open(dir_ / run_layout::kTrajectoryGsd, n, config_.box_length(),
+                  {fmt::format("granmd {}", kVersion), config_.potential.r1}, kept_frames);
+      if (std::find(formats.begin(), formats.end(), "xyz") != formats.end())
+        xyz_.open(dir_ / run_layout::kTrajectoryXyz, n, config_.box_length(), kept_frames);
     }
     if (config_.analysis.enabled) {
       analysis_ = std::make_unique<InSituAnalysis>(config_, dir_ / run_layout::kFrames);
@@ -312,6 +276,8 @@ class RunDriver {
       if (!checkpoint_every_(sim_->state().step)) write_checkpoint_now();
       thermo_csv_.close();
       if (trajectory_.is_open()) trajectory_.close();
+      gsd_.close();
+      xyz_.close();
     }
     if (analysis_) {
       ScopedTimer timer(sim_->timers(), Activity::analysis);
@@ -380,7 +346,11 @@ class RunDriver {
       thermo_rows_.push_back(thermo_row(t));
       write_thermo_row(thermo_rows_.back());
     }
-    if (trajectory_.is_open() && frames_at_(step)) trajectory_.append(s);
+    if (trajectory_.is_open() && frames_at_(step)) {
+      trajectory_.append(s);
+      if (gsd_.is_open()) gsd_.append(s);
+      if (xyz_.is_open()) xyz_.append(s);
+    }
     if (analysis_ && analysis_->due(step)) {
       ScopedTimer analysis_timer(sim_->timers(), Activity::analysis);
       analysis_->analyze(s);
@@ -469,6 +439,8 @@ class RunDriver {
   std::vector<std::vector<double>> thermo_rows_;
   CsvWriter thermo_csv_;
   H5mdTrajectoryWriter trajectory_;
+  GsdTrajectoryWriter gsd_;  // output.formats "gsd", "xyz": the frames of trajectory_ again
+  XyzTrajectoryWriter xyz_;
   std::unique_ptr<InSituAnalysis> analysis_;
 };
 

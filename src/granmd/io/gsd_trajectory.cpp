@@ -1,0 +1,314 @@
+#include "granmd/io/gsd_trajectory.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <climits>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <system_error>
+#include <vector>
+
+#include "granmd/io/atomic_file.hpp"
+#include "granmd/io/gsd_file.hpp"
+
+namespace granmd {
+namespace {
+
+// Chunk names of the HOOMD schema (gsd's doc/schema-hoomd.rst) and granmd's log entries.
+constexpr const char* kStep = "configuration/step";
+constexpr const char* kDimensions = "configuration/dimensions";
+constexpr const char* kBox = "configuration/box";
+constexpr const char* kN = "particles/N";
+constexpr const char* kTypes = "particles/types";
+constexpr const char* kTypeid = "particles/typeid";
+constexpr const char* kDiameter = "particles/diameter";
+constexpr const char* kPosition = "particles/position";
+constexpr const char* kVelocity = "particles/velocity";
+constexpr const char* kTime = "log/granmd/time";
+constexpr const char* kDissipated = "log/granmd/dissipated_energy";
+
+constexpr const char* kTypeName = "disk";
+const gsd::Schema kSchema{"hoomd", 1, 4};
+
+}  // namespace
+
+// ---- Writer -------------------------------------------------------------------------------------
+
+struct GsdTrajectoryWriter::Impl {
+  std::filesystem::path path, partial;
+  std::size_t n = 0;
+  double box_length = 0.0;
+  GsdMetadata metadata;
+  gsd::GsdFileWriter file;
+  std::vector<float> position, velocity;  // one frame in id order, N x 3
+  std::vector<unsigned char> seen;        // id-permutation check
+};
+
+GsdTrajectoryWriter::GsdTrajectoryWriter() = default;
+GsdTrajectoryWriter::~GsdTrajectoryWriter() = default;
+GsdTrajectoryWriter::GsdTrajectoryWriter(GsdTrajectoryWriter&&) noexcept = default;
+GsdTrajectoryWriter& GsdTrajectoryWriter::operator=(GsdTrajectoryWriter&&) noexcept = default;
+
+bool GsdTrajectoryWriter::is_open() const { return impl_ && impl_->file.is_open(); }
+std::size_t GsdTrajectoryWriter::frames() const {
+  return impl_ ? static_cast<std::size_t>(impl_->file.frames()) : 0;
+}
+
+void GsdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n_particles,
+                               double box_length, const GsdMetadata& metadata,
+                               std::span<const ParticleState> initial_frames) {
+  if (is_open()) throw std::logic_error("GsdTrajectoryWriter::open: already open");
+  if (n_particles == 0 || n_particles > std::numeric_limits<std::uint32_t>::max())
+    throw std::invalid_argument("GsdTrajectoryWriter::open: particles/N is a uint32 > 0");
+  if (!(std::isfinite(box_length) && box_length > 0))
+    throw std::invalid_argument("GsdTrajectoryWriter::open: box length must be positive");
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->partial = partial_path(path);
+  impl->n = n_particles;
+  impl->box_length = box_length;
+  impl->metadata = metadata;
+  impl->position.assign(3 * n_particles, 0.0f);
+  impl->velocity.assign(3 * n_particles, 0.0f);
+  impl->seen.resize(n_particles);
+  const std::filesystem::path building = temporary_path(impl->partial);
+  try {
+    impl->file = gsd::GsdFileWriter(building, metadata.application, kSchema);
+    impl_ = std::move(impl);
+    for (const ParticleState& frame : initial_frames) append(frame);
+    commit_file(building, impl_->partial);  // the descriptor keeps writing to the renamed file
+  } catch (...) {
+    impl_.reset();  // closes the descriptor
+    std::error_code ignored;
+    std::filesystem::remove(building, ignored);
+    throw;
+  }
+}
+
+void GsdTrajectoryWriter::append(const ParticleState& state) {
+  if (!is_open()) throw std::logic_error("GsdTrajectoryWriter::append: not open");
+  Impl& w = *impl_;
+  const std::size_t n = state.size();
+  if (n != w.n || state.y.size() != n || state.vx.size() != n || state.vy.size() != n ||
+      state.id.size() != n)
+    throw std::invalid_argument(fmt::format(
+        "GsdTrajectoryWriter::append: the state has {} particles, the trajectory {}", n, w.n));
+  if (state.box.length != w.box_length)
+    throw std::invalid_argument(fmt::format(
+        "GsdTrajectoryWriter::append: box length {} differs from the trajectory's {}",
+        state.box.length, w.box_length));
+  if (state.step < 0)
+    throw std::invalid_argument(fmt::format(
+        "GsdTrajectoryWriter::append: step {} is negative; GSD's configuration/step is unsigned",
+        state.step));
+
+  // HOOMD's box is [-L/2, L/2) in float32 (Lf = float(L)). Centring in double and then rounding
+  // can land on +Lf/2 exactly; that point is -Lf/2 of the periodic box, which is written instead.
+  const double half = 0.5 * w.box_length;
+  const float half_f = 0.5f * static_cast<float>(w.box_length);
+  const auto centred = [&](double x) {
+    double c = x - half;
+    c -= w.box_length * std::floor(c / w.box_length + 0.5);  // into [-L/2, L/2) for x near [0, L]
+    const float f = static_cast<float>(c);
+    if (f >= half_f) return -half_f;
+    return f < -half_f ? -half_f : f;  // c = -L/2 - (an ulp of L): rounding, not a position
+  };
+  std::fill(w.seen.begin(), w.seen.end(), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t id = state.id[i];
+    if (id < 0 || static_cast<std::size_t>(id) >= n || w.seen[id])
+      throw std::invalid_argument(fmt::format(
+          "GsdTrajectoryWriter::append: ids are not a permutation of 0..{} (id {} at {})", n - 1, id, i));
+    w.seen[id] = 1;
+    const std::size_t k = 3 * static_cast<std::size_t>(id);
+    w.position[k] = centred(state.x[i]);
+    w.position[k + 1] = centred(state.y[i]);
+    w.velocity[k] = static_cast<float>(state.vx[i]);
+    w.velocity[k + 1] = static_cast<float>(state.vy[i]);
+  }
+
+  gsd::GsdFileWriter& f = w.file;
+  const bool first = f.frames() == 0;
+  const auto step = static_cast<std::uint64_t>(state.step);
+  const std::uint8_t dimensions = 2;
+  const float lf = static_cast<float>(w.box_length);
+  const std::array<float, 6> box{lf, lf, 0.0f, 0.0f, 0.0f, 0.0f};
+  const auto n32 = static_cast<std::uint32_t>(n);
+  f.write_chunk<std::uint64_t>(kStep, std::span(&step, 1), 1, 1);
+  f.write_chunk<std::uint8_t>(kDimensions, std::span(&dimensions, 1), 1, 1);
+  f.write_chunk<float>(kBox, box, 6, 1);
+  f.write_chunk<std::uint32_t>(kN, std::span(&n32, 1), 1, 1);
+  if (first) {
+    const std::string type(kTypeName);
+    std::vector<std::int8_t> types(type.begin(), type.end());
+    types.push_back(0);
+    f.write_chunk<std::int8_t>(kTypes, types, 1, static_cast<std::uint32_t>(types.size()));
+    f.write_chunk<std::uint32_t>(kTypeid, std::vector<std::uint32_t>(n, 0), n, 1);
+    f.write_chunk<float>(kDiameter, std::vector<float>(n, static_cast<float>(w.metadata.diameter)), n, 1);
+  }
+  f.write_chunk<float>(kPosition, w.position, n, 3);
+  f.write_chunk<float>(kVelocity, w.velocity, n, 3);
+  f.write_chunk<double>(kTime, std::span(&state.time, 1), 1, 1);
+  f.write_chunk<double>(kDissipated, std::span(&state.dissipated, 1), 1, 1);
+  f.end_frame();
+}
+
+void GsdTrajectoryWriter::close() {
+  if (!is_open()) return;
+  impl_->file.close();
+  commit_file(impl_->partial, impl_->path);
+}
+
+// ---- Reader -------------------------------------------------------------------------------------
+
+namespace {
+
+// The frame's chunk, else frame 0's (the HOOMD schema's rule for chunks left out of a frame).
+std::optional<gsd::ChunkInfo> chunk_at(const gsd::GsdFileReader& r, std::uint64_t frame,
+                                       const char* name) {
+  if (auto c = r.find(frame, name)) return c;
+  return r.find(0, name);
+}
+
+void expect_shape(const gsd::GsdFileReader& r, const gsd::ChunkInfo& c, std::uint64_t n,
+                  std::uint32_t m, const std::string& why) {
+  if (c.n != n || c.m != m)
+    r.fail(c, fmt::format("is {} x {}; {} x {} is expected ({})", c.n, c.m, n, m, why));
+}
+
+double scalar_real(const gsd::GsdFileReader& r, const gsd::ChunkInfo& c) {
+  expect_shape(r, c, 1, 1, "one value");
+  const double v = r.read_real(c).front();
+  if (!std::isfinite(v)) r.fail(c, fmt::format("is {}; a finite value is expected", v));
+  return v;
+}
+
+}  // namespace
+
+int gsd_frame_count(const std::filesystem::path& path) {
+  const gsd::GsdFileReader r(path);
+  if (r.frames() > static_cast<std::uint64_t>(INT_MAX)) r.fail("too many frames");
+  return static_cast<int>(r.frames());
+}
+
+GsdFrameTimes gsd_frame_times(const std::filesystem::path& path) {
+  const gsd::GsdFileReader r(path);
+  GsdFrameTimes out;
+  out.recorded = r.frames() > 0;
+  for (std::uint64_t f = 0; f < r.frames(); ++f) {
+    if (const auto t = r.find(f, kTime)) {
+      out.times.push_back(scalar_real(r, *t));
+      continue;
+    }
+    out.recorded = false;
+    const auto s = chunk_at(r, f, kStep);
+    out.times.push_back(s ? static_cast<double>(r.read<std::uint64_t>(*s).front()) : 0.0);
+  }
+  return out;
+}
+
+ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
+  const gsd::GsdFileReader r(path);
+  if (r.schema().name != "hoomd" || r.schema().major != 1)
+    r.fail(fmt::format("schema '{}' {}.{}; a HOOMD-schema file (schema 'hoomd' 1.x) is expected",
+                       r.schema().name, r.schema().major, r.schema().minor));
+  const auto frames = static_cast<long long>(r.frames());
+  if (frames == 0) r.fail("holds no frames");
+  const long long index = frame < 0 ? frames + frame : frame;
+  if (index < 0 || index >= frames)
+    r.fail(fmt::format("frame {} requested, but the file has {} frame(s) (0..{}, or -1 for the last)",
+                       frame, frames, frames - 1));
+  const auto f = static_cast<std::uint64_t>(index);
+
+  // The box: square, untilted; 2D by configuration/dimensions = 2 or, without it, Lz = 0.
+  const auto box = chunk_at(r, f, kBox);
+  if (!box) r.fail(fmt::format("no chunk '{}' in frame {} or frame 0; a box is required", kBox, f));
+  expect_shape(r, *box, 6, 1, "Lx, Ly, Lz, xy, xz, yz");
+  const std::vector<double> b = r.read_real(*box);
+  std::uint8_t dimensions = 3;  // the schema's default
+  if (const auto d = chunk_at(r, f, kDimensions)) {
+    expect_shape(r, *d, 1, 1, "one value");
+    dimensions = r.read<std::uint8_t>(*d).front();
+  } else if (b[2] == 0) {
+    dimensions = 2;
+  }
+  if (dimensions != 2)
+    r.fail(fmt::format("chunk '{}' of frame {} says {} dimensions; granmd is two-dimensional "
+                       "(configuration/dimensions = 2)",
+                       kDimensions, f, dimensions));
+  for (double v : b)
+    if (!std::isfinite(v)) r.fail(*box, "holds a value that is not finite");
+  if (!(b[0] > 0 && b[1] > 0)) r.fail(*box, fmt::format("has Lx = {}, Ly = {}; positive lengths are expected", b[0], b[1]));
+  if (b[0] != b[1])
+    r.fail(*box, fmt::format("has Lx = {}, Ly = {}, not square; granmd simulates a square box", b[0], b[1]));
+  if (b[3] != 0 || b[4] != 0 || b[5] != 0)
+    r.fail(*box, fmt::format("has tilts xy = {}, xz = {}, yz = {}; granmd needs a rectangular box "
+                             "(tilts 0)",
+                             b[3], b[4], b[5]));
+  const double length = b[0];
+
+  const auto n_chunk = chunk_at(r, f, kN);
+  if (!n_chunk) r.fail(fmt::format("no chunk '{}' in frame {} or frame 0: the frame holds no particles", kN, f));
+  expect_shape(r, *n_chunk, 1, 1, "one value");
+  const std::uint32_t n = r.read<std::uint32_t>(*n_chunk).front();
+  if (n == 0) r.fail(*n_chunk, "is 0: the frame holds no particles");
+
+  // Per-particle chunks from frame 0 count only if frame 0 has the same N (the schema's rule).
+  const auto per_particle = [&](const char* name) -> std::optional<gsd::ChunkInfo> {
+    if (auto c = r.find(f, name)) return c;
+    if (f == 0) return std::nullopt;
+    const auto n0 = r.find(0, kN);
+    if (!n0 || n0->n != 1 || n0->m != 1 || r.read<std::uint32_t>(*n0).front() != n) return std::nullopt;
+    return r.find(0, name);
+  };
+  const auto pos = per_particle(kPosition);
+  if (!pos) r.fail(fmt::format("no chunk '{}' for frame {}; positions are required", kPosition, f));
+  expect_shape(r, *pos, n, 3, fmt::format("particles/N = {} rows of x, y, z", n));
+  const std::vector<double> p = r.read_real(*pos);
+  std::vector<double> v(3 * static_cast<std::size_t>(n), 0.0);
+  std::optional<gsd::ChunkInfo> vel = per_particle(kVelocity);
+  if (vel) {
+    expect_shape(r, *vel, n, 3, fmt::format("particles/N = {} rows of vx, vy, vz", n));
+    v = r.read_real(*vel);
+  }
+
+  ParticleState state;
+  state.box = Box(length);
+  state.resize(n);
+  const double half = 0.5 * length;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = p[3 * k], y = p[3 * k + 1], z = p[3 * k + 2];
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+      r.fail(*pos, fmt::format("the position of particle {} is not finite ({}, {}, {})", k, x, y, z));
+    if (z != 0) r.fail(*pos, fmt::format("particle {} has z = {}; a 2D frame has z = 0", k, z));
+    if (std::abs(x) > 1e6 * length || std::abs(y) > 1e6 * length)
+      r.fail(*pos, fmt::format("particle {} is at ({}, {}), more than 1e6 box lengths (L = {}) "
+                               "from the box",
+                               k, x, y, length));
+    if (vel && (!std::isfinite(v[3 * k]) || !std::isfinite(v[3 * k + 1]) || v[3 * k + 2] != 0))
+      r.fail(*vel, fmt::format("the velocity of particle {} is ({}, {}, {}); finite values with "
+                               "vz = 0 are expected",
+                               k, v[3 * k], v[3 * k + 1], v[3 * k + 2]));
+    // HOOMD's [-L/2, L/2) back to granmd's [0, L).
+    state.x[k] = state.box.wrap(x + half);
+    state.y[k] = state.box.wrap(y + half);
+    state.vx[k] = v[3 * k];
+    state.vy[k] = v[3 * k + 1];
+    state.id[k] = static_cast<std::int64_t>(k);
+  }
+  if (const auto s = chunk_at(r, f, kStep)) {
+    expect_shape(r, *s, 1, 1, "one value");
+    const std::uint64_t step = r.read<std::uint64_t>(*s).front();
+    if (step > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+      r.fail(*s, fmt::format("is {}, beyond granmd's int64 step counter", step));
+    state.step = static_cast<std::int64_t>(step);
+  }
+  if (const auto t = r.find(f, kTime)) state.time = scalar_real(r, *t);
+  if (const auto w = r.find(f, kDissipated)) state.dissipated = scalar_real(r, *w);
+  return state;
+}
+
+}  // namespace granmd

@@ -1,0 +1,94 @@
+#pragma once
+// GSD trajectories in the HOOMD schema ("hoomd" 1.4), for HOOMD-blue, freud, OVITO and
+// MDAnalysis: the writer a run uses beside its H5MD trajectory, and the reader of one frame
+// (our own tests; later GSD initial states). The layout is documented in docs/file-formats.md.
+//
+// Each frame, in id order (row k is particle id k), as HOOMD expects a 2D system:
+//   configuration/step        uint64  1x1  the step (>= 0: trajectory frames are at t >= 0)
+//   configuration/dimensions  uint8   1x1  2
+//   configuration/box         float32 6x1  [L, L, 0, 0, 0, 0]: Lz = 0 marks a 2D box (HOOMD >= 3,
+//                                          freud); no tilts
+//   particles/N               uint32  1x1  N
+//   particles/position        float32 Nx3  (x - L/2, y - L/2, 0): centred in [-L/2, L/2)
+//   particles/velocity        float32 Nx3  (vx, vy, 0)
+//   log/granmd/time           float64 1x1  t in tau (HOOMD has no time, only steps)
+//   log/granmd/dissipated_energy float64 1x1  W, total
+// and in frame 0 only (HOOMD's readers take them from frame 0 for the later frames):
+//   particles/types           int8    1xM  ["disk"]
+//   particles/typeid          uint32  Nx1  0
+//   particles/diameter        float32 Nx1  the hard-core diameter potential.r1 (the contact
+//                                          distance of two disks; 1 in R1)
+// Units: lengths R1, velocities R1/tau, time tau, energy eps (docs/analysis.md, "Units").
+// No particles/image: the engine wraps positions without counting the crossings.
+//
+// Crash safety as for H5MD (h5md.hpp): frames go to "<path>.partial", each handed to the
+// operating system as it is appended; close() fsyncs and renames it to `path`.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "granmd/core/particle_state.hpp"
+
+namespace granmd {
+
+struct GsdMetadata {
+  std::string application = "granmd";  // the header's application name (< 64 bytes)
+  double diameter = 1.0;               // particles/diameter, in R1: potential.r1
+};
+
+// Misuse (append before open, a state of another size or box, ids that are not a permutation,
+// a negative step, which configuration/step cannot hold) throws std::logic_error /
+// std::invalid_argument; write failures throw std::system_error naming the file.
+class GsdTrajectoryWriter {
+ public:
+  GsdTrajectoryWriter();
+  // Closes the file without publishing it: "<path>.partial" stays.
+  ~GsdTrajectoryWriter();
+  GsdTrajectoryWriter(GsdTrajectoryWriter&&) noexcept;
+  GsdTrajectoryWriter& operator=(GsdTrajectoryWriter&&) noexcept;
+  GsdTrajectoryWriter(const GsdTrajectoryWriter&) = delete;
+  GsdTrajectoryWriter& operator=(const GsdTrajectoryWriter&) = delete;
+
+  // Creates "<path>.partial" holding `initial_frames` (an earlier leg's frames, on a restart),
+  // built as "<path>.partial.tmp.<pid>" and renamed, so a stale .partial is only ever replaced
+  // by a file that holds its frames.
+  void open(const std::filesystem::path& path, std::size_t n_particles, double box_length,
+            const GsdMetadata& metadata, std::span<const ParticleState> initial_frames = {});
+  void append(const ParticleState& state);
+  // fsyncs and renames "<path>.partial" to `path`. Does nothing when not open.
+  void close();
+
+  bool is_open() const;
+  std::size_t frames() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One frame of a HOOMD-schema GSD file as a state in id order (memory order = id, forces zero).
+// A chunk missing from the frame is taken from frame 0, as the schema says. Requirements:
+// schema "hoomd" 1.x; configuration/dimensions 2 (or absent with Lz = 0); a square box without
+// tilts; particles/position N x 3 with z = 0, finite (wrapped into [0, L) after adding L/2);
+// particles/velocity N x 3 finite with vz = 0 (zero if absent); configuration/step, and
+// log/granmd/time and log/granmd/dissipated_energy where present (else 0).
+// frame = -1 is the last frame; other negative values count from the end.
+// Any problem -> InputError naming the file, the chunk and the frame.
+ParticleState read_gsd_frame(const std::filesystem::path& path, int frame = -1);
+
+// Number of frames of a GSD file (InputError if it is not one).
+int gsd_frame_count(const std::filesystem::path& path);
+
+// The frames' times: log/granmd/time where every frame has it (recorded = true), else each
+// frame's step (HOOMD's own files record steps only).
+struct GsdFrameTimes {
+  std::vector<double> times;
+  bool recorded = false;
+};
+GsdFrameTimes gsd_frame_times(const std::filesystem::path& path);
+
+}  // namespace granmd

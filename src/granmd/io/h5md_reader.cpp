@@ -1,0 +1,416 @@
+// Reading H5MD files: granmd's own trajectories and other programs' (docs/file-formats.md).
+#include "granmd/io/h5md_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <climits>
+#include <cmath>
+#include <map>
+#include <span>
+
+#include "granmd/core/error.hpp"
+#include "granmd/io/foreign_frame.hpp"
+#include "granmd/io/h5md_layout.hpp"
+#include "granmd/io/hdf5_handle.hpp"
+
+namespace granmd {
+namespace {
+using namespace h5md_layout;
+
+constexpr std::string_view kExpected =
+    " (an H5MD 1.1 file with particles/all/{box,position,velocity} is expected)";
+
+// The particles group: particles/all (granmd, and LAMMPS's `dump ID all h5md`), else the one
+// group under particles/ (LAMMPS names it after the dump's atom group).
+struct Layout {
+  std::string group;
+  std::string position() const { return group + "/position"; }
+  std::string velocity() const { return group + "/velocity"; }
+  std::string box() const { return group + "/box"; }
+};
+
+Layout find_layout(const h5::Reader& reader) {
+  constexpr std::string_view kAll = "particles/all";
+  if (reader.has_group(std::string(kAll)) || !reader.has_group("particles"))
+    return {std::string(kAll)};
+  std::vector<std::string> groups;
+  for (const std::string& child : reader.children("particles"))
+    if (reader.has_group("particles/" + child)) groups.push_back("particles/" + child);
+  if (groups.size() == 1) return {groups.front()};
+  std::string listed;
+  for (const std::string& g : groups) listed += (listed.empty() ? "'" : ", '") + g + "'";
+  reader.fail(fmt::format("no 'particles/all' group, and {} other particles groups ({}); one "
+                          "particles group (particles/all) is expected",
+                          groups.size(), groups.empty() ? std::string("none") : listed));
+}
+
+// A particles/<group>/<name> element: value is [N, d] (fixed in time) or [frames, N, d], d = 2,
+// or 3 for a 2D system stored in three dimensions (every z equal, vz = 0: foreign_frame.hpp).
+struct Element {
+  std::string group;
+  h5::Dataset value;
+  bool time_dependent = false;
+  hsize_t frames = 1;
+  hsize_t n = 0;
+  hsize_t dim = 2;
+};
+
+Element open_element(const h5::Reader& reader, const std::string& group) {
+  Element e;
+  e.group = group;
+  e.value = reader.dataset(join(group, "value"), kExpected);
+  const h5::Dims& d = e.value.dims;
+  const bool planar = !d.empty() && (d.back() == 2 || d.back() == 3);
+  if (d.size() == 2 && planar) {
+    e.n = d[0];
+  } else if (d.size() == 3 && planar) {
+    e.time_dependent = true;
+    e.frames = d[0];
+    e.n = d[1];
+  } else {
+    reader.fail(fmt::format("dataset '{}' has shape {}; [N, 2] or [frames, N, 2] is expected "
+                            "(granmd is two-dimensional; [N, 3] is read when every z is equal and "
+                            "vz = 0)",
+                            e.value.path, h5::format_dims(d)));
+  }
+  e.dim = d.back();
+  if (e.value.type_class != H5T_FLOAT)
+    reader.fail(fmt::format("dataset '{}' does not hold floating-point values; float32 or "
+                            "float64 is expected",
+                            e.value.path));
+  if (e.n == 0) reader.fail(fmt::format("dataset '{}' holds no particles", e.value.path));
+  return e;
+}
+
+// The values of one frame, [N, dim] row-major.
+std::vector<double> read_frame(const h5::Reader& reader, const Element& e, hsize_t frame) {
+  if (!e.time_dependent) return reader.read<double>(e.value);
+  const std::array<hsize_t, 3> start{frame, 0, 0}, count{1, e.n, e.dim};
+  return reader.read<double>(e.value, start, count);
+}
+
+// The step or time of every frame of an element whose value has `frames` frames. H5MD stores
+// them as a dataset [frames], or as a scalar interval with an optional `offset` attribute (value
+// of frame i = offset + i * interval). Absent (allowed for time, and for a fixed-in-time element)
+// -> zeros.
+template <class T>
+std::vector<T> frame_series(const h5::Reader& reader, const std::string& group, bool time_dependent,
+                            hsize_t frames, const std::string& value_path, const std::string& name) {
+  const std::string path = join(group, name);
+  std::vector<T> values(frames, T{0});
+  if (!time_dependent || !reader.has_dataset(path)) return values;
+  const h5::Dataset ds = reader.dataset(path);
+  if (ds.rank() == 0) {
+    const T interval = reader.read<T>(ds).front();
+    T offset{0};
+    if (reader.has_attribute(path, "offset")) {
+      const std::vector<T> o = reader.template read_attribute<T>(path, "offset");
+      if (o.size() != 1) reader.fail("attribute 'offset' of '" + path + "' is not one value");
+      offset = o.front();
+    }
+    for (hsize_t i = 0; i < frames; ++i) values[i] = offset + static_cast<T>(i) * interval;
+    return values;
+  }
+  if (ds.rank() != 1 || ds.dims[0] != frames)
+    reader.fail(fmt::format("dataset '{}' has shape {}; [{}] is expected (one entry per frame of "
+                            "'{}')",
+                            path, h5::format_dims(ds.dims), frames, value_path));
+  return reader.read<T>(ds);
+}
+
+template <class T>
+std::vector<T> frame_series(const h5::Reader& reader, const Element& e, const std::string& name) {
+  return frame_series<T>(reader, e.group, e.time_dependent, e.frames, e.value.path, name);
+}
+
+hsize_t resolve_frame(const h5::Reader& reader, const Element& e, int frame) {
+  const long long frames = static_cast<long long>(e.frames);
+  if (frames == 0) reader.fail(fmt::format("dataset '{}' holds no frames", e.value.path));
+  const long long index = frame < 0 ? frames + frame : frame;
+  if (index < 0 || index >= frames)
+    reader.fail(fmt::format("frame {} requested, but dataset '{}' has {} frame(s) (0..{}, or -1 "
+                            "for the last)",
+                            frame, e.value.path, frames, frames - 1));
+  return static_cast<hsize_t>(index);
+}
+
+// The frame of a second element (the velocity, the box) that goes with frame f of the position:
+// the one of the same step where both record steps (LAMMPS samples each element on its own
+// interval), else the same index, which then must exist.
+hsize_t matching_frame(const h5::Reader& reader, const Element& position, hsize_t f,
+                       const std::string& group, bool time_dependent, hsize_t frames,
+                       const std::string& value_path) {
+  if (!time_dependent) return 0;
+  const std::string step = join(group, "step");
+  if (position.time_dependent && reader.has_dataset(join(position.group, "step")) &&
+      reader.has_dataset(step)) {
+    const auto wanted = frame_series<std::int64_t>(reader, position, "step")[f];
+    const auto steps = frame_series<std::int64_t>(reader, group, true, frames, value_path, "step");
+    const auto it = std::find(steps.begin(), steps.end(), wanted);
+    if (it == steps.end())
+      reader.fail(fmt::format("frame {} of '{}' is step {}, and '{}' has no frame of that step "
+                              "({} frame(s), steps {} to {}); every element must be sampled at "
+                              "the frame that is read",
+                              f, position.value.path, wanted, value_path, steps.size(),
+                              steps.empty() ? 0 : steps.front(), steps.empty() ? 0 : steps.back()));
+    return static_cast<hsize_t>(it - steps.begin());
+  }
+  if (frames != position.frames)
+    reader.fail(fmt::format("dataset '{}' has {} frame(s) but '{}' has {}", position.value.path,
+                            position.frames, value_path, frames));
+  return f;
+}
+
+Element open_velocity_like(const h5::Reader& reader, const Layout& layout, const Element& position) {
+  Element velocity = open_element(reader, layout.velocity());
+  if (velocity.n != position.n)
+    reader.fail(fmt::format("dataset '{}' has {} particles but '{}' has {}", position.value.path,
+                            position.n, velocity.value.path, velocity.n));
+  if (velocity.dim != position.dim)
+    reader.fail(fmt::format("dataset '{}' has shape {} but '{}' has {}; one dimension is expected",
+                            position.value.path, h5::format_dims(position.value.dims),
+                            velocity.value.path, h5::format_dims(velocity.value.dims)));
+  if (velocity.time_dependent != position.time_dependent)
+    reader.fail(fmt::format("dataset '{}' has {} frame(s) but '{}' has {}", position.value.path,
+                            position.frames, velocity.value.path, velocity.frames));
+  return velocity;
+}
+
+// The box side L at frame f of the position. The edges are a dataset [d] (fixed in time), or a
+// time-dependent element edges/{value [frames, d], step, time} as LAMMPS's dump h5md writes it;
+// d is the positions' dimension; the box must be square in x and y and periodic there.
+double read_box_length(const h5::Reader& reader, const Layout& layout, const Element& position,
+                       hsize_t f) {
+  const std::string box = layout.box();
+  const std::string edges_path = join(box, "edges");
+  std::vector<double> e;
+  std::string shown = edges_path;  // the dataset named in messages
+  hsize_t length = 0;
+  if (reader.has_group(edges_path)) {
+    const h5::Dataset value = reader.dataset(join(edges_path, "value"), kExpected);
+    shown = value.path;
+    if (value.rank() != 2 || value.dims[0] == 0)
+      reader.fail(fmt::format("dataset '{}' has shape {}; a time-dependent box [frames, {}] is "
+                              "expected",
+                              value.path, h5::format_dims(value.dims), position.dim));
+    length = value.dims[1];
+    if (length == position.dim) {
+      const hsize_t b = matching_frame(reader, position, f, edges_path, true, value.dims[0], value.path);
+      const std::array<hsize_t, 2> start{b, 0}, count{1, length};
+      e = reader.read<double>(value, start, count);
+    }
+  } else {
+    const h5::Dataset edges = reader.dataset(edges_path, kExpected);
+    if (edges.rank() != 1)
+      reader.fail(fmt::format("dataset '{}' has shape {}; a two-dimensional box [L, L] is expected",
+                              edges_path, h5::format_dims(edges.dims)));
+    length = edges.dims[0];
+    if (length == position.dim) e = reader.read<double>(edges);
+  }
+  if (length != position.dim) {
+    if (position.dim == 2)
+      reader.fail(fmt::format("dataset '{}' has shape [{}]; a two-dimensional box [L, L] is "
+                              "expected, as the positions '{}' are two-dimensional",
+                              shown, length, position.value.path));
+    reader.fail(fmt::format("dataset '{}' has shape {} (three-dimensional) but the box '{}' has "
+                            "{} edge(s); a box of the positions' dimension is expected",
+                            position.value.path, h5::format_dims(position.value.dims), shown,
+                            length));
+  }
+  if (reader.has_attribute(box, "dimension")) {
+    const auto d = reader.read_attribute<std::int64_t>(box, "dimension");
+    if (d.size() != 1 || d[0] != static_cast<std::int64_t>(position.dim))
+      reader.fail(fmt::format("attribute 'dimension' of '{}' is {}; granmd is two-dimensional "
+                              "(dimension = 2, or 3 with every z equal and the box edges [L, L, "
+                              "Lz]) and the positions '{}' have {} components",
+                              box, d.empty() ? std::string("empty") : fmt::format("{}", d[0]),
+                              position.value.path, position.dim));
+  }
+  if (reader.has_attribute(box, "boundary")) {
+    const auto b = reader.read_string_attribute(box, "boundary");
+    // x and y must be periodic; a third boundary (z of a 2D system) is not used.
+    const bool periodic =
+        b.size() == position.dim && b[0] == "periodic" && b[1] == "periodic";
+    if (!periodic) {
+      std::string listed;
+      for (const std::string& s : b) listed += (listed.empty() ? "\"" : ", \"") + s + "\"";
+      reader.fail(fmt::format("attribute 'boundary' of '{}' is [{}]; granmd needs periodic "
+                              "boundaries in x and y [\"periodic\", \"periodic\"{}]",
+                              box, listed, position.dim == 3 ? ", ..." : ""));
+    }
+  }
+  if (!std::isfinite(e[0]) || !std::isfinite(e[1]) || e[0] <= 0 || e[1] <= 0)
+    reader.fail(fmt::format("dataset '{}' is [{}, {}]; positive finite box lengths are expected",
+                            shown, e[0], e[1]));
+  if (std::abs(e[0] - e[1]) > foreign::kSquareTolerance * std::max(e[0], e[1]))
+    reader.fail(fmt::format("dataset '{}' is [{}, {}], not square; granmd simulates a square box "
+                            "[L, L]",
+                            shown, e[0], e[1]));
+  return e[0];
+}
+
+// W at the frame: observables/dissipated_energy/value ([frames] or a scalar), 0 if absent.
+double read_dissipated(const h5::Reader& reader, const Element& position, hsize_t frame) {
+  const std::string path = join(kDissipated, "value");
+  if (!reader.has_dataset(path)) return 0.0;
+  const h5::Dataset ds = reader.dataset(path);
+  if (ds.rank() == 0) return reader.read<double>(ds).front();
+  if (ds.rank() != 1 || ds.dims[0] != position.frames)
+    reader.fail(fmt::format("dataset '{}' has shape {}; [{}] is expected (one entry per frame)",
+                            path, h5::format_dims(ds.dims), position.frames));
+  const std::array<hsize_t, 1> start{frame}, count{1};
+  return reader.read<double>(ds, start, count).front();
+}
+
+// Positions of frame f and velocities of frame fv as a state in id order; step/time/W are the
+// caller's. Three-dimensional values must describe a 2D system (foreign_frame.hpp).
+ParticleState frame_state(const h5::Reader& reader, const Element& position,
+                          const Element& velocity, double length, hsize_t f, hsize_t fv) {
+  const std::vector<double> r = read_frame(reader, position, f);
+  const std::vector<double> v = read_frame(reader, velocity, fv);
+  const std::size_t d = position.dim;
+  ParticleState state;
+  state.box = Box(length);
+  state.resize(static_cast<std::size_t>(position.n));
+  for (std::size_t k = 0; k < state.size(); ++k) {
+    const double x = r[d * k], y = r[d * k + 1];
+    if (!std::isfinite(x) || !std::isfinite(y) || (d == 3 && !std::isfinite(r[d * k + 2])))
+      reader.fail(fmt::format("dataset '{}', frame {}: the position of particle {} is not finite "
+                              "({}, {})",
+                              position.value.path, f, k, x, y));
+    if (!std::isfinite(v[d * k]) || !std::isfinite(v[d * k + 1]) ||
+        (d == 3 && !std::isfinite(v[d * k + 2])))
+      reader.fail(fmt::format("dataset '{}', frame {}: the velocity of particle {} is not finite "
+                              "({}, {})",
+                              velocity.value.path, fv, k, v[d * k], v[d * k + 1]));
+    // Unwrapped coordinates (a few box lengths away) are wrapped; a box with its origin elsewhere
+    // (LAMMPS's [-L/2, L/2): H5MD records no origin) is wrapped into [0, L) the same way.
+    if (!foreign::into_box(x, 0.0, state.box, state.x[k]) ||
+        !foreign::into_box(y, 0.0, state.box, state.y[k]))
+      reader.fail(fmt::format("dataset '{}', frame {}: particle {} is at ({}, {}), more than 1e6 "
+                              "box lengths (L = {}) from the box; positions in or near [0, L) are "
+                              "expected",
+                              position.value.path, f, k, x, y, length));
+    state.vx[k] = v[d * k];
+    state.vy[k] = v[d * k + 1];
+    state.id[k] = static_cast<std::int64_t>(k);
+  }
+  if (d == 3) {
+    std::vector<double> z(state.size()), vz(state.size());
+    for (std::size_t k = 0; k < state.size(); ++k) {
+      z[k] = r[3 * k + 2];
+      vz[k] = v[3 * k + 2];
+    }
+    foreign::check_planar(z, state.vx, state.vy, {}, length, [&](std::size_t k) {
+      return fmt::format("{}: dataset '{}', frame {}, particle {}", reader.file(),
+                         position.value.path, f, k);
+    });
+    foreign::check_planar({}, state.vx, state.vy, vz, length, [&](std::size_t k) {
+      return fmt::format("{}: dataset '{}', frame {}, particle {}", reader.file(),
+                         velocity.value.path, fv, k);
+    });
+  }
+  return state;
+}
+
+// The first `count` entries of a 1D series dataset (shorter -> InputError).
+template <class T>
+std::vector<T> series_head(const h5::Reader& reader, const std::string& path, hsize_t count) {
+  const h5::Dataset ds = reader.dataset(path, kExpected);
+  if (ds.rank() != 1 || ds.dims[0] < count)
+    reader.fail(fmt::format("dataset '{}' has shape {}; at least [{}] is expected", path,
+                            h5::format_dims(ds.dims), count));
+  const std::array<hsize_t, 1> start{0}, n{count};
+  return reader.read<T>(ds, start, n);
+}
+
+}  // namespace
+
+ParticleState read_h5md_frame(const std::filesystem::path& path, int frame) {
+  const h5::Reader reader(path);
+  const Layout layout = find_layout(reader);
+  const Element position = open_element(reader, layout.position());
+  const Element velocity = open_velocity_like(reader, layout, position);
+  const hsize_t f = resolve_frame(reader, position, frame);
+  const hsize_t fv = matching_frame(reader, position, f, velocity.group, velocity.time_dependent,
+                                    velocity.frames, velocity.value.path);
+  const double length = read_box_length(reader, layout, position, f);
+  ParticleState state = frame_state(reader, position, velocity, length, f, fv);
+  state.step = frame_series<std::int64_t>(reader, position, "step")[f];
+  state.time = frame_series<double>(reader, position, "time")[f];
+  state.dissipated = read_dissipated(reader, position, f);
+  return state;
+}
+
+std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path& path,
+                                                    std::int64_t max_step) {
+  const h5::Reader reader(path);
+  const Layout layout{"particles/all"};
+  const Element position = open_element(reader, kPosition);
+  const Element velocity = open_velocity_like(reader, layout, position);
+  if (!position.time_dependent)
+    reader.fail(fmt::format("dataset '{}' is not a time series; a granmd trajectory is expected",
+                            position.value.path));
+  const double length = read_box_length(reader, layout, position, 0);
+  // The writer appends values first and the step last, so the step dataset's length counts the
+  // complete frames; a kill inside an append leaves at most one extra value frame.
+  const h5::Dataset step_ds = reader.dataset(join(kPosition, "step"), kExpected);
+  if (step_ds.rank() != 1)
+    reader.fail(fmt::format("dataset '{}' has shape {}; [frames] is expected", step_ds.path,
+                            h5::format_dims(step_ds.dims)));
+  const hsize_t count = std::min({step_ds.dims[0], position.frames, velocity.frames});
+  const std::vector<std::int64_t> steps = series_head<std::int64_t>(reader, step_ds.path, count);
+  const std::vector<double> times = series_head<double>(reader, join(kPosition, "time"), count);
+  const std::vector<double> w = series_head<double>(reader, join(kDissipated, "value"), count);
+  std::vector<ParticleState> frames;
+  for (hsize_t f = 0; f < count; ++f) {
+    if (steps[f] > max_step) continue;
+    ParticleState state = frame_state(reader, position, velocity, length, f, f);
+    state.step = steps[f];
+    state.time = times[f];
+    state.dissipated = w[f];
+    frames.push_back(std::move(state));
+  }
+  return frames;
+}
+
+std::vector<ParticleState> read_frames_of_legs(std::span<const std::filesystem::path> files,
+                                               std::int64_t max_step,
+                                               std::vector<std::string>* unreadable) {
+  std::map<std::int64_t, ParticleState> by_step;
+  for (const std::filesystem::path& p : files) {
+    if (!std::filesystem::exists(p)) continue;
+    try {
+      for (ParticleState& f : read_h5md_written_frames(p, max_step))
+        by_step.try_emplace(f.step, std::move(f));
+    } catch (const InputError& e) {
+      if (unreadable) unreadable->push_back(e.what());
+    }
+  }
+  std::vector<ParticleState> frames;
+  for (auto& [step, f] : by_step) frames.push_back(std::move(f));
+  return frames;
+}
+
+int h5md_frame_count(const std::filesystem::path& path) {
+  const h5::Reader reader(path);
+  const Element position = open_element(reader, find_layout(reader).position());
+  if (position.frames > static_cast<hsize_t>(INT_MAX))
+    reader.fail("too many frames in '" + position.value.path + "'");
+  return static_cast<int>(position.frames);
+}
+
+std::vector<double> h5md_frame_times(const std::filesystem::path& path) {
+  const h5::Reader reader(path);
+  return frame_series<double>(reader, open_element(reader, find_layout(reader).position()), "time");
+}
+
+bool h5md_records_times(const std::filesystem::path& path) {
+  const h5::Reader reader(path);
+  const Element position = open_element(reader, find_layout(reader).position());
+  return !position.time_dependent || reader.has_dataset(join(position.group, "time"));
+}
+
+}  // namespace granmd

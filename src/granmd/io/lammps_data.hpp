@@ -1,0 +1,29 @@
+#pragma once
+// LAMMPS data files (what `write_data` writes, or a file made for `read_data`) as an initial
+// state: initial.file = "x.data" (docs/file-formats.md, "LAMMPS data files").
+//
+//  - header: "<N> atoms" (required), "<lo> <hi> xlo xhi" and "ylo yhi" (required; equal sides: the
+//    box is square), "zlo zhi" (optional), "xy xz yz" tilt factors (refused unless all zero),
+//    other counts ("atom types", "bonds", ...) read and ignored;
+//  - "Atoms" section, atom_style atomic (id type x y z), sphere (id type diameter density x y z) or
+//    full (id molecule type q x y z), each optionally followed by the image flags ix iy iz; the
+//    style from the section's comment ("Atoms # atomic", as write_data writes it), else from the
+//    column count (5 or 8 columns: atomic; 7 or 10 is sphere or full and needs the comment);
+//  - "Velocities" section (required: id vx vy vz, sphere adds wx wy wz, ignored);
+//  - "Masses" (optional): the model has unit mass, so the atoms' one type must have mass 1
+//    (sphere: density * pi d^3 / 6 = 1, LAMMPS's rule, or density * pi d^2 / 4 = 1, the area
+//    rule of 2D codes), and every disk the same diameter;
+//  - other sections (Pair Coeffs, Bonds, ...) are skipped.
+// Ids 1..N in any order become 0..N-1 (id k -> k - 1); positions are moved by the box origin
+// (x - xlo) and wrapped into [0, L) (image flags are not needed: the box is periodic); z must be
+// the same for every atom and vz zero (foreign_frame.hpp). Step and time are 0.
+// Every problem -> InputError "<file>:<line>: <what was found>; <what was expected>".
+#include <filesystem>
+
+#include "granmd/core/particle_state.hpp"
+
+namespace granmd {
+
+ParticleState read_lammps_data(const std::filesystem::path& path);
+
+}  // namespace granmd
