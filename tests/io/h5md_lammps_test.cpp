@@ -87,31 +87,12 @@ class H5mdLammpsTest : public IoTest {
   }
 };
 
-// The dump's frame k parsed by hand: id -> (x, y, vx, vy), from "id type x y z vx vy vz".
-std::map<long, std::vector<double>> dump_frame(std::size_t k) {
-  std::istringstream in(read_text(kDump));
-  std::map<long, std::vector<double>> rows;
-  std::size_t frame = 0;
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("ITEM: ATOMS", 0) != 0) continue;
-    for (int a = 0; a < 144 && std::getline(in, line); ++a) {
-      if (frame != k) continue;
-      std::istringstream w(line);
-      long id, type;
-      double x, y, z, vx, vy, vz;
-      w >> id >> type >> x >> y >> z >> vx >> vy >> vz;
-      rows[id] = {x, y, vx, vy};
-    }
-    ++frame;
-  }
-  return rows;
-}
 
 // H5MD records no box origin, so the positions of the box [-20, 20) are wrapped into [0, 40)
 // (the dump reader, which knows xlo, moves them by -xlo instead: the same periodic configuration
 // translated by L/2).
-void expect_dump_frame(const ParticleState& s, std::size_t k) {
-  const auto rows = dump_frame(k);
+void expect_lammps_fixture_frame(const ParticleState& s, std::size_t k) {
+  const auto rows = lammps_fixture_frame(k);
   ASSERT_EQ(s.size(), rows.size());
   EXPECT_EQ(s.step, static_cast<std::int64_t>(200 * k));
   EXPECT_EQ(s.time, static_cast<double>(k));
@@ -132,8 +113,8 @@ TEST_F(H5mdLammpsTest, DumpH5mdLayoutIsReadFrameByFrame) {
     const fs::path p = file(std::string(variant) + ".h5");
     ASSERT_EQ(h5md_frame_count(p), 5);
     EXPECT_EQ(h5md_frame_times(p), (std::vector<double>{0, 1, 2, 3, 4}));
-    for (int k : {0, 2, 4}) expect_dump_frame(read_h5md_frame(p, k), static_cast<std::size_t>(k));
-    expect_dump_frame(read_h5md_frame(p), 4);
+    for (int k : {0, 2, 4}) expect_lammps_fixture_frame(read_h5md_frame(p, k), static_cast<std::size_t>(k));
+    expect_lammps_fixture_frame(read_h5md_frame(p), 4);
     // initial.time picks the frame of that time.
     const TrajectorySource source(p);
     EXPECT_EQ(source.format(), TrajectoryFormat::h5md);
@@ -144,7 +125,7 @@ TEST_F(H5mdLammpsTest, DumpH5mdLayoutIsReadFrameByFrame) {
 TEST_F(H5mdLammpsTest, VelocitySampledLessOftenIsMatchedByStep) {
   const fs::path p = file("vel_every2.h5");
   fixtures({"vel_every2"});
-  expect_dump_frame(read_h5md_frame(p, 2), 2);  // position frame 2 = velocity frame 1, step 400
+  expect_lammps_fixture_frame(read_h5md_frame(p, 2), 2);  // position frame 2 = velocity frame 1, step 400
   expect_input_error([&] { read_h5md_frame(p, 1); },
                      {p.string(), "frame 1 of 'particles/all/position/value' is step 200",
                       "'particles/all/velocity/value' has no frame of that step"});

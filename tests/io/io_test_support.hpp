@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -57,6 +58,27 @@ inline std::string read_text(const fs::path& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// Frame k of the LAMMPS fixture tests/data/lammps/gas2d.dump (144 atoms, "id type x y z vx vy
+// vz") parsed by hand, independently of the dump reader: id -> (x, y, vx, vy).
+inline std::map<long, std::vector<double>> lammps_fixture_frame(std::size_t k) {
+  std::istringstream in(read_text(fs::path(GRANMD_SOURCE_DIR) / "tests/data/lammps/gas2d.dump"));
+  std::map<long, std::vector<double>> rows;
+  std::size_t frame = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("ITEM: ATOMS", 0) != 0) continue;
+    for (int a = 0; a < 144 && std::getline(in, line); ++a) {
+      if (frame != k) continue;
+      std::istringstream w(line);
+      long id, type;
+      double x, y, z, vx, vy, vz;
+      w >> id >> type >> x >> y >> z >> vx >> vy >> vz;
+      rows[id] = {x, y, vx, vy};
+    }
+    ++frame;
+  }
+  return rows;
 }
 
 inline void write_bytes(const fs::path& path, const std::string& bytes) {

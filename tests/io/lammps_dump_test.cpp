@@ -18,25 +18,6 @@ namespace {
 const fs::path kData = fs::path(GRANMD_SOURCE_DIR) / "tests/data/lammps";
 const fs::path kDump = kData / "gas2d.dump";
 
-// Frame `k` of the fixture parsed by hand: id -> (x, y, vx, vy), from "id type x y z vx vy vz".
-std::map<long, std::vector<double>> dump_frame(std::size_t k) {
-  std::istringstream in(read_text(kDump));
-  std::map<long, std::vector<double>> rows;
-  std::size_t frame = 0;
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("ITEM: ATOMS", 0) != 0) continue;
-    for (int a = 0; a < 144 && std::getline(in, line); ++a) {
-      if (frame != k) continue;
-      std::istringstream w(line);
-      long id, type;
-      double x, y, z, vx, vy, vz;
-      w >> id >> type >> x >> y >> z >> vx >> vy >> vz;
-      rows[id] = {x, y, vx, vy};
-    }
-    ++frame;
-  }
-  return rows;
-}
 
 // A one-frame dump of two atoms in a 10 x 10 box with its origin at -5.
 std::string small_dump(const std::string& box = "ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n",
@@ -63,7 +44,7 @@ TEST_F(LammpsDumpTest, TheLammpsWrittenDumpIsIndexedAndReadExactly) {
     EXPECT_EQ(s.time, static_cast<double>(k));
     ASSERT_EQ(s.size(), 144u);
     EXPECT_EQ(s.box.length, 40.0);
-    const auto rows = dump_frame(k);
+    const auto rows = lammps_fixture_frame(k);
     ASSERT_EQ(rows.size(), 144u);
     for (std::size_t i = 0; i < s.size(); ++i) {
       const std::vector<double>& r = rows.at(static_cast<long>(i) + 1);  // LAMMPS id i + 1
