@@ -422,7 +422,9 @@ TEST_F(Faults, TwoRunsStartedTogetherNeverMixTheirFiles) {
   // refused because the directory is not empty); the loser says why.
   EXPECT_NE(a_done, b_done) << la << "\n----\n" << lb;
   const std::string& loser = a_done ? lb : la;
-  EXPECT_TRUE(loser.find("in use by pid") != std::string::npos ||
+  // "in use by pid N", or "in use by another process" when the winner holds the lock but has not
+  // yet written its pid into it
+  EXPECT_TRUE(loser.find("is in use by") != std::string::npos ||
               loser.find("not empty") != std::string::npos)
       << loser;
   // Every file of the directory is the winner's.

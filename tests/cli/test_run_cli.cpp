@@ -126,6 +126,34 @@ TEST(RunCli, RestartContinuesBitForBit) {
   expect_same_frames(dir / "straight" / "trajectory.h5", dir / "split" / "trajectory.h5");
 }
 
+TEST(RunCli, RestartFromAnOlderCheckpointRenamesItsThermoColumns) {
+  // granmd 0.1 stored the budget KE + PE + W as thermo column "total_energy" and had no
+  // "etotal": a checkpoint of that layout (made here from a current one with h5py) continues to
+  // the same thermo.csv as a straight run.
+  const fs::path dir = fresh_dir("run-restart-old-thermo");
+  const fs::path cfg = small_config(dir);
+  auto r = granmd("run " + cfg.string() + " --out " + (dir / "straight").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = granmd("run " + cfg.string() + " --set run.duration=0.5 --out " + (dir / "split").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path script = dir / "downgrade.py";
+  write_file(script, R"(import sys, h5py
+with h5py.File(sys.argv[1], "r+") as f:
+    a = f["arrays"]
+    a.move("thermo_energy_budget", "thermo_total_energy")
+    del a["thermo_etotal"]
+)");
+  r = testing::run_command(std::string(GRANMD_PYTHON) + " " + script.string() + " " + (dir / "split" / "checkpoint.h5").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = granmd("run --restart " + (dir / "split").string() + " --set run.duration=1.0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string thermo = read_file(dir / "split" / "thermo.csv");
+  EXPECT_EQ(thermo, read_file(dir / "straight" / "thermo.csv"));
+  EXPECT_EQ(thermo.substr(0, thermo.find('\n')),
+            "step,time,temperature,kinetic_energy,potential_energy,etotal,dissipated_energy,"
+            "energy_budget,dissipated_power,pressure,momentum_x,momentum_y,contacts,kurtosis_vx");
+}
+
 TEST(RunCli, RestartRefusesAChangedPhysicsKey) {
   const fs::path dir = fresh_dir("run-restart-changed");
   auto r = granmd("run " + small_config(dir).string() + " --set run.duration=0.2 --out " +

@@ -177,10 +177,11 @@ def test_simulation_from_toml_text_and_its_errors(tmp_path):
     text = (SOURCE / "configs" / "demo.toml").read_text()
     sim = granmd.Simulation(None, toml=text, set=["system.n_particles=500", "initial.relax_time=0"])
     assert sim.positions.shape == (500, 2) and sim.step == 0
-    e0 = sim.thermo()["total_energy"]
+    e0 = sim.thermo()["energy_budget"]
     sim.advance(200)
     # friction on from t = 0: the budget KE + PE + W stays constant up to the integrator error
-    assert sim.thermo()["total_energy"] == pytest.approx(e0, rel=1e-4)
+    assert sim.thermo()["energy_budget"] == pytest.approx(e0, rel=1e-4)
+    assert sim.thermo()["etotal"] < sim.thermo()["energy_budget"]  # KE + PE has lost W
     assert sim.dissipated_energy > 0
     with pytest.raises(ValueError, match="friction.mu"):
         granmd.Simulation(SOURCE / "configs" / "demo.toml", set=["friction.mu=-1"])

@@ -603,7 +603,9 @@ def energy_budget(red):
             placeholder(ax, "no thermo.csv")
         return fig
     t = th["time"]
-    KE, PE, W, E = th["kinetic_energy"], th["potential_energy"], th["dissipated_energy"], th["total_energy"]
+    # the budget KE + PE + W: "energy_budget" (granmd >= 0.2), "total_energy" in older runs
+    KE, PE, W = th["kinetic_energy"], th["potential_energy"], th["dissipated_energy"]
+    E = th["energy_budget"] if "energy_budget" in th else th["total_energy"]
     a1.plot(t, KE, label="kinetic KE", color="#1f4e9c")
     a1.plot(t, PE, label="potential PE", color="#2a8a3e")
     a1.plot(t, W, label="dissipated W", color="#c2401a")

@@ -22,6 +22,7 @@ Thermo measure_thermo(const ParticleState& s, const PairTotals& pairs) {
   t.temperature = t.kinetic_energy;  // <v^2>/d with d = 2, m = 1
   t.potential_energy = pairs.potential_energy * inv_n;
   t.dissipated_energy = s.dissipated * inv_n;
+  t.etotal = t.kinetic_energy + t.potential_energy;
   t.total_energy = t.kinetic_energy + t.potential_energy + t.dissipated_energy;
   t.dissipated_power = pairs.dissipated_power * inv_n;
   t.pressure = (static_cast<double>(n) * t.temperature + 0.5 * pairs.virial) / s.box.area();
@@ -35,17 +36,30 @@ Thermo measure_thermo(const ParticleState& s, const PairTotals& pairs) {
 
 const std::vector<std::string>& thermo_columns() {
   static const std::vector<std::string> columns = {
-      "step", "time", "temperature", "kinetic_energy", "potential_energy", "total_energy",
-      "dissipated_energy", "dissipated_power", "pressure", "momentum_x", "momentum_y",
-      "contacts", "kurtosis_vx"};
+      "step", "time", "temperature", "kinetic_energy", "potential_energy", "etotal",
+      "dissipated_energy", "energy_budget", "dissipated_power", "pressure", "momentum_x",
+      "momentum_y", "contacts", "kurtosis_vx"};
   return columns;
 }
 
 std::vector<double> thermo_row(const Thermo& t) {
   return {static_cast<double>(t.step), t.time, t.temperature, t.kinetic_energy,
-          t.potential_energy, t.total_energy, t.dissipated_energy, t.dissipated_power,
+          t.potential_energy, t.etotal, t.dissipated_energy, t.total_energy, t.dissipated_power,
           t.pressure, t.momentum_x, t.momentum_y, static_cast<double>(t.contacts),
           t.kurtosis_vx};
+}
+
+void upgrade_thermo_arrays(std::map<std::string, std::vector<double>>& arrays, const std::string& prefix) {
+  // granmd <= 0.1 wrote the budget as "total_energy" and had no KE + PE column
+  const auto old = arrays.find(prefix + "total_energy");
+  if (old == arrays.end() || arrays.count(prefix + "energy_budget")) return;
+  arrays[prefix + "energy_budget"] = old->second;
+  arrays.erase(prefix + "total_energy");
+  const auto ke = arrays.find(prefix + "kinetic_energy"), pe = arrays.find(prefix + "potential_energy");
+  if (ke == arrays.end() || pe == arrays.end() || ke->second.size() != pe->second.size()) return;
+  std::vector<double> etotal(ke->second.size());
+  for (std::size_t r = 0; r < etotal.size(); ++r) etotal[r] = ke->second[r] + pe->second[r];
+  arrays[prefix + "etotal"] = std::move(etotal);
 }
 
 }  // namespace granmd

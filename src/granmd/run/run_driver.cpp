@@ -109,6 +109,7 @@ class RunDriver {
     config_ = load_config(dir_ / run_layout::kConfig, request_.overrides);
     check_memory(config_, config_.system.n_particles);
     Checkpoint ckpt = read_checkpoint(ckpt_path);
+    upgrade_thermo_arrays(ckpt.extra.arrays, "thermo_");  // a checkpoint of granmd <= 0.1
     check_checkpoint_for_run(ckpt, config_, thermo_columns(), kPairTotalKeys, ckpt_path);
     const Config saved = parse_config(ckpt.extra.config_toml, ckpt_path.string());
     // Keys a restart may change (key table: how long, how many threads, how chatty); any other
