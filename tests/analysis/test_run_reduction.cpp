@@ -591,7 +591,7 @@ TEST(RunReduction, PostHocFromTrajectory) {
   std::vector<ParticleState> states;
   {
     H5mdTrajectoryWriter w;
-    w.open(run / "trajectory.h5", s.particles, s.box, {to_toml(c), "test", "none", "", s.seed});
+    w.open(run / "trajectory.h5", s.particles, s.box, {to_toml(c), "test", "none", "", s.seed, 1.0});
     for (std::int64_t step : steps) {
       const auto g = testing::random_gas(s.particles, s.box, 77 + step, 0.3);
       ParticleState st;

@@ -17,6 +17,7 @@ TEST_F(H5mdUnits, UnitsIdsSpeciesAndAuthorAreWritten) {
   const auto path = file("t.h5");
   H5mdMetadata meta;
   meta.author = "A. N. Author";
+  meta.diameter = 1.25;
   H5mdTrajectoryWriter w;
   w.open(path, 50, 12.0, meta);
   ParticleState s = shuffled_state(50, 12.0, 4);
@@ -37,6 +38,7 @@ with h5py.File(sys.argv[1], "r") as f:
     assert f["h5md/modules/units"].attrs["system"].decode() == sys.argv[2]
     assert (a["id"][:] == np.arange(50)).all() and a["id"].dtype == np.int64
     assert (a["species"][:] == 0).all() and a["species"].shape == (50,)
+    assert (a["diameter"][:] == 1.25).all() and a["diameter"].attrs["unit"].decode() == "R1"
     assert f["h5md/author"].attrs["name"].decode() == "A. N. Author"
 print("ok")
 )PY";

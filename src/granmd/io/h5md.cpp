@@ -92,6 +92,10 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
     std::iota(ids.begin(), ids.end(), std::int64_t{0});
     h5::write_dataset<std::int64_t>(f, "particles/all/id", ids);
     h5::write_dataset<int>(f, "particles/all/species", std::vector<int>(n_particles, 0));
+    // The hard-core diameter (potential.r1: the contact distance of two cores), for viewers that
+    // draw disks; a fixed element in R1.
+    h5::write_dataset(f, "particles/all/diameter", std::vector<double>(n_particles, metadata.diameter));
+    h5::write_string_attribute(f, "particles/all/diameter", "unit", units::kLength);
 
     // Position, velocity and W are sampled together, so they share one step and one time
     // dataset through hard links (allowed by H5MD; h5py sees ordinary datasets).

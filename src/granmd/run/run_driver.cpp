@@ -188,7 +188,8 @@ class RunDriver {
     checkpoint_every_ = Trigger::every(config_.output.checkpoint_every > 0
                                            ? std::max<std::int64_t>(1, steps_of(config_.output.checkpoint_every, dt))
                                            : last_step_ + 1);
-    metadata_ = {to_toml(config_), kVersion, kGitRevision, config_.output.author, config_.initial.seed};
+    metadata_ = {to_toml(config_), kVersion, kGitRevision, config_.output.author, config_.initial.seed,
+                 config_.potential.r1};
 
     std::vector<ParticleState> kept_frames;
     if (restarting) kept_frames = frames_up_to(current_step);
