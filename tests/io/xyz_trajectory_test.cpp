@@ -1,7 +1,7 @@
 // Extended XYZ trajectories (io/xyz_trajectory.hpp): the exact text of a frame, every value
-// read back bit for bit in id order, the .partial / rename crash safety, and MDAnalysis and a
-// Python parser of the extended comment line (what ASE and OVITO read) getting box, N,
-// positions, velocities, step and time.
+// read back bit for bit in id order, the .partial / rename crash safety, and MDAnalysis, ASE and
+// a Python parser of the extended comment line (what OVITO reads) getting box, N, positions,
+// velocities, step and time.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -173,6 +173,19 @@ for i, (step, t, a) in enumerate(frames):
     assert (cols[:, [0, 1, 3, 4]] == a).all()          # exact: shortest round-trip text
     assert (cols[:, 6] == np.arange(n)).all()
     assert (cols[:, 0:2] >= 0).all() and (cols[:, 0:2] < L).all()
+
+# ASE (python3-ase), the reader OVITO's and ASE's users have: cell, pbc, positions, velocities,
+# ids and the frame's Step and Time, all as written
+import ase.io
+atoms = ase.io.read(sys.argv[1], index=":")
+assert len(atoms) == 3
+for (step, t, a), at_ in zip(frames, atoms):
+    assert len(at_) == n
+    assert (at_.cell.array == np.diag([L, L, 1.0])).all() and list(at_.pbc) == [True, True, False]
+    assert (at_.positions[:, :2] == a[:, :2]).all() and (at_.positions[:, 2] == 0).all()
+    assert (at_.arrays["velo"][:, :2] == a[:, 2:]).all()
+    assert (at_.arrays["id"] == np.arange(n)).all()
+    assert at_.info["Step"] == step and at_.info["Time"] == t, at_.info
 print("ok")
 )PY";
   const PythonResult r = run_python(dir_, script, {path.string(), file("expected.txt").string()});
