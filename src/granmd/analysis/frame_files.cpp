@@ -166,6 +166,37 @@ std::vector<fs::path> list_frame_files(const fs::path& dir) {
   return out;
 }
 
+namespace {
+
+// An empty frames directory (stale frame files of an earlier analysis removed).
+void prepare_frames_dir(const fs::path& frames_dir) {
+  fs::create_directories(frames_dir);
+  for (const fs::path& stale : list_frame_files(frames_dir)) fs::remove(stale);
+}
+
+// Frame k of `file` (particles in id order, as the in-situ observer passes them) analysed and
+// written as frame_<step>.h5; a refused frame names the file, the frame and the lattice keys
+// (`lattice_from` says where they were read).
+fs::path analyse_and_write(const FrameAnalysis& analyse, const ParticleState& s, const Config& config,
+                           const std::string& file, std::size_t k, const std::string& lattice_from,
+                           const fs::path& frames_dir) {
+  FrameResult r;
+  try {
+    r = analyse(s.x, s.y, s.vx, s.vy, s.box.length, config.analysis.lattice, s.time);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format(
+        "{}: frame {} (t = {}): {} (coarse-graining lattice{}: analysis.lattice = {}, "
+        "analysis.cell_side = {}, box L = {} R1)",
+        file, k, s.time, e.what(), lattice_from, config.analysis.lattice, config.analysis.cell_side,
+        s.box.length));
+  }
+  const fs::path out = frame_file_path(frames_dir, s.step);
+  write_frame_file(out, r, s.step);
+  return out;
+}
+
+}  // namespace
+
 std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path& frames_dir,
                                          const std::vector<std::string>& overrides) {
   const fs::path config_file = run_dir / run_layout::kConfig;
@@ -186,10 +217,8 @@ std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path
                                  traj.string()));
   }
   const int frames = h5md_frame_count(traj);
-  const FrameAnalysisParams params = frame_analysis_params(config);
-  const FrameAnalysis analyse(params);
-  fs::create_directories(frames_dir);
-  for (const fs::path& stale : list_frame_files(frames_dir)) fs::remove(stale);
+  const FrameAnalysis analyse(frame_analysis_params(config));
+  prepare_frames_dir(frames_dir);
   std::vector<fs::path> written;
   for (int k = 0; k < frames; ++k) {
     const ParticleState s = read_h5md_frame(traj, k);
@@ -199,20 +228,8 @@ std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path
                                    "= {}",
                                    traj.string(), k, s.size(), config_file.string(),
                                    config.system.n_particles));
-    FrameResult r;
-    try {
-      // read_h5md_frame returns the particles in id order, as the in-situ observer passes them.
-      r = analyse(s.x, s.y, s.vx, s.vy, s.box.length, config.analysis.lattice, s.time);
-    } catch (const InputError& e) {
-      throw InputError(fmt::format(
-          "{}: frame {} (t = {}): {} (coarse-graining lattice from {}: analysis.lattice = {}, "
-          "analysis.cell_side = {}, box L = {})",
-          traj.string(), k, s.time, e.what(), config_file.string(), config.analysis.lattice,
-          config.analysis.cell_side, s.box.length));
-    }
-    const fs::path file = frame_file_path(frames_dir, s.step);
-    write_frame_file(file, r, s.step);
-    written.push_back(file);
+    written.push_back(analyse_and_write(analyse, s, config, traj.string(), static_cast<std::size_t>(k),
+                                        " from " + config_file.string(), frames_dir));
   }
   return written;
 }
@@ -221,8 +238,7 @@ std::vector<fs::path> analyse_trajectory_file(const TrajectorySource& source, co
                                               const Config& config, double length_unit) {
   const std::string file = source.path().string();
   const FrameAnalysis analyse(frame_analysis_params(config));
-  fs::create_directories(frames_dir);
-  for (const fs::path& stale : list_frame_files(frames_dir)) fs::remove(stale);
+  prepare_frames_dir(frames_dir);
   std::vector<fs::path> written;
   std::int64_t last_step = -1;
   double last_time = 0.0;
@@ -246,19 +262,7 @@ std::vector<fs::path> analyse_trajectory_file(const TrajectorySource& source, co
       throw InputError(fmt::format("{}: frame {} has {} particles but the first frame has {}; one "
                                    "system is expected",
                                    file, k, s.size(), first_n));
-    FrameResult r;
-    try {
-      r = analyse(s.x, s.y, s.vx, s.vy, s.box.length, config.analysis.lattice, s.time);
-    } catch (const InputError& e) {
-      throw InputError(fmt::format(
-          "{}: frame {} (t = {}): {} (coarse-graining lattice: analysis.lattice = {}, "
-          "analysis.cell_side = {}, box L = {} R1)",
-          file, k, s.time, e.what(), config.analysis.lattice, config.analysis.cell_side,
-          s.box.length));
-    }
-    const fs::path out = frame_file_path(frames_dir, s.step);
-    write_frame_file(out, r, s.step);
-    written.push_back(out);
+    written.push_back(analyse_and_write(analyse, s, config, file, k, "", frames_dir));
     last_step = s.step;
     last_time = s.time;
   }

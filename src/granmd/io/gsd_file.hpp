@@ -62,6 +62,15 @@ constexpr Type type_of() {
   else static_assert(sizeof(T) == 0, "not a GSD element type");
 }
 
+// One index entry as the writer and the reader hold it (the 32 bytes on disk less the flags).
+struct IndexEntry {
+  std::uint64_t frame, n;
+  std::int64_t location;
+  std::uint32_t m;
+  std::uint16_t id;
+  std::uint8_t type;
+};
+
 // Schema name and version of a file, e.g. "hoomd" 1.4.
 struct Schema {
   std::string name;
@@ -102,13 +111,7 @@ class GsdFileWriter {
   const std::filesystem::path& path() const { return path_; }
 
  private:
-  struct Entry {
-    std::uint64_t frame, n;
-    std::int64_t location;
-    std::uint32_t m;
-    std::uint16_t id;
-    std::uint8_t type;
-  };
+  using Entry = IndexEntry;
   std::uint16_t name_id(std::string_view name);
   void pwrite_all(const void* data, std::size_t size, std::uint64_t offset);
   void write_header();
@@ -184,13 +187,7 @@ class GsdFileReader {
   void read_raw(const ChunkInfo& chunk, void* out, std::size_t bytes) const;
   void read_at(void* out, std::size_t bytes, std::uint64_t offset, const std::string& what) const;
 
-  struct Entry {
-    std::uint64_t frame, n;
-    std::int64_t location;
-    std::uint32_t m;
-    std::uint16_t id;
-    std::uint8_t type;
-  };
+  using Entry = IndexEntry;
   std::filesystem::path path_;
   int fd_ = -1;
   std::uint64_t size_ = 0;
