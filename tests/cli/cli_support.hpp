@@ -1,6 +1,9 @@
 #pragma once
 // Running the real `granmd` binary from tests: exit code and combined output.
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -37,6 +40,33 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
   std::filesystem::create_directories(dir);
   return dir;
 }
+
+// A scratch directory per test and process (ctest runs tests side by side), with the test's
+// config file in it; removed after a test that passed (kept for a look after a failure).
+class ScratchDirTest : public ::testing::Test {
+ protected:
+  ScratchDirTest(std::string prefix, std::string config_name, std::string config_text)
+      : prefix_(std::move(prefix)), config_name_(std::move(config_name)), config_text_(std::move(config_text)) {}
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() / "granmd-tests" /
+           (prefix_ + "-" + info->name() + "-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    std::ofstream(config()) << config_text_;
+  }
+  void TearDown() override {
+    if (!HasFailure()) {
+      std::error_code ignored;
+      std::filesystem::remove_all(dir_, ignored);
+    }
+  }
+  std::filesystem::path config() const { return dir_ / config_name_; }
+  std::filesystem::path dir_;
+
+ private:
+  std::string prefix_, config_name_, config_text_;
+};
 
 inline void write_file(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p) << text;

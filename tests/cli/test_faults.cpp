@@ -96,23 +96,9 @@ pid_t spawn(const std::string& command) {
 }
 
 // A scratch directory per test and process (ctest runs tests side by side).
-class Faults : public ::testing::Test {
+class Faults : public testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / "granmd-tests" /
-           fmt::format("faults-{}-{}", info->name(), ::getpid());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    write_file(config(), kConfig);
-  }
-  void TearDown() override {
-    if (!HasFailure()) {
-      std::error_code ignored;
-      fs::remove_all(dir_, ignored);
-    }
-  }
-  fs::path config() const { return dir_ / "faults.toml"; }
+  Faults() : ScratchDirTest("faults", "faults.toml", kConfig) {}
 
   // A run of the test config into `run`, stopped by GRANMD_FAULT_AT_STEP=`at` ("N" or "N:SIG").
   Status faulted_run(const fs::path& run, const std::string& at) const {
@@ -130,8 +116,6 @@ class Faults : public ::testing::Test {
     }
     return out;
   }
-
-  fs::path dir_;
 };
 
 void expect_same_run(const fs::path& reference, const fs::path& resumed) {

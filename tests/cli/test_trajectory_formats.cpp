@@ -52,27 +52,13 @@ enabled = false
 
 std::string q(const fs::path& p) { return fmt::format("'{}'", p.string()); }
 
-class TrajectoryFormats : public ::testing::Test {
+class TrajectoryFormats : public testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / "granmd-tests" / fmt::format("formats-{}-{}", info->name(), ::getpid());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    write_file(config(), kConfig);
-  }
-  void TearDown() override {
-    if (!HasFailure()) {
-      std::error_code ignored;
-      fs::remove_all(dir_, ignored);
-    }
-  }
-  fs::path config() const { return dir_ / "formats.toml"; }
+  TrajectoryFormats() : ScratchDirTest("formats", "formats.toml", kConfig) {}
   CommandResult run(const fs::path& out, const std::string& extra = "", const std::string& env = "") {
     return run_command(fmt::format("{}{} run {} --out {} {}", env.empty() ? "" : fmt::format("env {} ", env),
                                    GRANMD_BINARY, q(config()), q(out), extra));
   }
-  fs::path dir_;
 };
 
 // The frames of an extended XYZ file: per frame (step, time, x, y, vx, vy by id).
