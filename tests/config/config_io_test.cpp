@@ -26,14 +26,21 @@ n_particles = 2500
 box_length = 120.5
 
 [potential]
+law = "hertz"
 r1 = 1.05
 r2 = 1.2
 v0 = 12.5
+k_n = 3000.0
 
 [friction]
 mu = 0.25
 regularization = "smooth"
 epsilon = 2.5e-3
+
+[dissipation]
+law = "kuwabara-kono"
+restitution = 0.5
+damping = 7.5
 
 [integrator]
 dt = 2.5e-4
@@ -125,9 +132,14 @@ TEST(ConfigIo, FullFileIsReadIntoEveryField) {
   EXPECT_EQ(c.potential.r1, 1.05);
   EXPECT_EQ(c.potential.r2, 1.2);
   EXPECT_EQ(c.potential.v0, 12.5);
+  EXPECT_EQ(c.potential.law, "hertz");
+  EXPECT_EQ(c.potential.k_n, 3000.0);
   EXPECT_EQ(c.friction.mu, 0.25);
   EXPECT_EQ(c.friction.regularization, "smooth");
   EXPECT_EQ(c.friction.epsilon, 2.5e-3);
+  EXPECT_EQ(c.dissipation.law, "kuwabara-kono");
+  EXPECT_EQ(c.dissipation.restitution, 0.5);
+  EXPECT_EQ(c.dissipation.damping, 7.5);
   EXPECT_EQ(c.integrator.dt, 2.5e-4);
   EXPECT_EQ(c.neighbor.skin, 0.4);
   EXPECT_EQ(c.neighbor.sort_every, 1000);
@@ -162,7 +174,7 @@ TEST(ConfigIo, FullFileIsReadIntoEveryField) {
 TEST(ConfigIo, EveryKeyDiffersFromDefault) {
   const auto full = key_values(to_toml(parse_config(kFullFile, "full.toml")));
   const auto defaults = key_values(to_toml(default_config()));
-  EXPECT_EQ(defaults.size(), 40u);  // every key but the unset one of number_density/box_length
+  EXPECT_EQ(defaults.size(), 45u);  // every key but the unset one of number_density/box_length
   for (const auto& [key, value] : defaults) {
     EXPECT_NE(full.count(key) ? full.at(key) : "(unset)", value) << key;
   }

@@ -45,9 +45,13 @@ struct SystemConfig {
 };
 
 struct PotentialConfig {
-  double r1 = 1.0;   // hard-core diameter (contact distance)
-  double r2 = 1.1;   // outer edge of the shell; 0 < r2 - r1 < r1
+  // The normal force law (docs/laws.md): "shell" (the paper's, default), "spring" (linear,
+  // F = k_n delta for overlap delta = r1 - r > 0), "hertz" (F = k_n delta^(3/2)).
+  std::string law = "shell";
+  double r1 = 1.0;   // hard-core diameter (contact distance); the disk diameter of every law
+  double r2 = 1.1;   // outer edge of the shell; 0 < r2 - r1 < r1 (the other laws: placement only)
   double v0 = 10.0;  // amplitude: V(r) = v0 (r - r2)^2 / (r - r1)^2 on [r1, r2)
+  double k_n = 2000.0;  // stiffness of "spring" (eps/R1^2) and "hertz" (eps/R1^(5/2)), > 0
 
   bool operator==(const PotentialConfig&) const = default;
 };
@@ -63,6 +67,18 @@ struct FrictionConfig {
   double epsilon = 1e-3;  // velocity scale of "smooth", > 0
 
   bool operator==(const FrictionConfig&) const = default;
+};
+
+// The dissipation law (docs/laws.md): "friction" (the paper's solid friction, set by the
+// [friction] keys; default), "dashpot" (linear normal damping with potential.law = "spring",
+// from a coefficient of restitution), "kuwabara-kono" (viscoelastic damping with
+// potential.law = "hertz"). Dissipation starts at t = 0, after the elastic stage.
+struct DissipationConfig {
+  std::string law = "friction";
+  double restitution = 0.9;  // "dashpot": e, in (0, 1]; sets gamma_n from potential.k_n
+  double damping = 5.0;      // "kuwabara-kono": gamma_n (eps tau / R1^(5/2)), >= 0
+
+  bool operator==(const DissipationConfig&) const = default;
 };
 
 struct IntegratorConfig {
@@ -141,6 +157,7 @@ struct Config {
   SystemConfig system;
   PotentialConfig potential;
   FrictionConfig friction;
+  DissipationConfig dissipation;
   IntegratorConfig integrator;
   NeighborConfig neighbor;
   InitialConfig initial;

@@ -29,13 +29,19 @@ void for_each_key(C& c, Visit&& visit) {
   visit("system", "number_density", c.system.number_density, kNoFacts);
   visit("system", "box_length", c.system.box_length, kNoFacts);
 
+  visit("potential", "law", c.potential.law, kNoFacts);
   visit("potential", "r1", c.potential.r1, kNoFacts);
   visit("potential", "r2", c.potential.r2, kNoFacts);
   visit("potential", "v0", c.potential.v0, kNoFacts);
+  visit("potential", "k_n", c.potential.k_n, kNoFacts);
 
   visit("friction", "mu", c.friction.mu, kNoFacts);
   visit("friction", "regularization", c.friction.regularization, kNoFacts);
   visit("friction", "epsilon", c.friction.epsilon, kNoFacts);
+
+  visit("dissipation", "law", c.dissipation.law, kNoFacts);
+  visit("dissipation", "restitution", c.dissipation.restitution, kNoFacts);
+  visit("dissipation", "damping", c.dissipation.damping, kNoFacts);
 
   visit("integrator", "dt", c.integrator.dt, kNoFacts);
 

@@ -99,7 +99,10 @@ void check_system(const SystemConfig& s) {
   if (s.box_length) require(*s.box_length > 0, "system.box_length", *s.box_length, "> 0");
 }
 
+// The laws' config names; the engine's list (force/law_registry.hpp) must name the same, which
+// tests/physics/test_laws.cpp checks.
 void check_potential(const PotentialConfig& p) {
+  require_one_of("potential.law", p.law, {"shell", "spring", "hertz"});
   require(p.r1 > 0, "potential.r1", p.r1, "> 0");
   if (!(p.r2 > p.r1)) {
     throw InputError(fmt::format("potential.r2 must exceed potential.r1 = {}, got {}",
@@ -111,6 +114,37 @@ void check_potential(const PotentialConfig& p) {
           fmt::format("< 2 * potential.r1 = {} (shell width r2 - r1 below the core diameter r1)",
                       toml_value(2 * p.r1)));
   require(p.v0 > 0, "potential.v0", p.v0, "> 0");
+  require(p.k_n > 0, "potential.k_n", p.k_n, "> 0");
+}
+
+// The pairs of laws that are defined (docs/laws.md, "Combinations"): solid friction uses only
+// the normal force, so it goes with every normal law; the dashpot's gamma_n is computed from e
+// for the linear spring (its restitution formula holds for that oscillator only), and
+// Kuwabara-Kono damping is the viscoelastic completion of Hertz contact.
+void check_dissipation(const DissipationConfig& d, const PotentialConfig& p) {
+  require_one_of("dissipation.law", d.law, {"friction", "dashpot", "kuwabara-kono"});
+  require(d.restitution > 0 && d.restitution <= 1, "dissipation.restitution", d.restitution,
+          "in (0, 1] (1 = elastic)");
+  require(d.damping >= 0, "dissipation.damping", d.damping, ">= 0 (0 = elastic)");
+  auto needs = [&](const char* normal, const char* why) {
+    if (p.law == normal) return;
+    throw InputError(fmt::format(
+        "dissipation.law = {} needs potential.law = {} ({}), got potential.law = {}",
+        toml_value(d.law), toml_value(std::string(normal)), why, toml_value(p.law)));
+  };
+  if (d.law == "dashpot") {
+    needs("spring", "its gamma_n is set from dissipation.restitution for the linear spring");
+  }
+  if (d.law == "kuwabara-kono") {
+    needs("hertz", "the viscoelastic damping of Hertz contact");
+  }
+}
+
+// The distance below which pairs interact: the shell's outer edge, the contact distance r1 of
+// the soft laws. The neighbour cells are this plus the skin.
+double pair_cutoff(const PotentialConfig& p) { return p.law == "shell" ? p.r2 : p.r1; }
+const char* pair_cutoff_key(const PotentialConfig& p) {
+  return p.law == "shell" ? "potential.r2" : "potential.r1";
 }
 
 void check_friction(const FrictionConfig& f) {
@@ -275,21 +309,22 @@ void check_placement(const Config& c, double L) {
 // The cell list needs 3 cells per side for its 3 x 3 stencil to see distinct neighbours, and
 // numbers its cells with int32 (at most kMaxNeighborCellsPerSide per side).
 void check_neighbor_grid(const Config& c, double L) {
-  const double cell = c.potential.r2 + c.neighbor.skin;
+  const double cell = pair_cutoff(c.potential) + c.neighbor.skin;
+  const char* cutoff = pair_cutoff_key(c.potential);
   if (std::floor(L / cell) > static_cast<double>(kMaxNeighborCellsPerSide)) {
     throw InputError(fmt::format(
         "the box is too large for the neighbour cells: L = {:.6g} (system.n_particles = {}, {}) "
-        "holds more than {} cells of side potential.r2 + neighbor.skin = {:.6g} per side; L must "
+        "holds more than {} cells of side {} + neighbor.skin = {:.6g} per side; L must "
         "be < {:.6g} (a denser or smaller system)",
-        L, c.system.n_particles, box_spec(c.system), kMaxNeighborCellsPerSide, cell,
+        L, c.system.n_particles, box_spec(c.system), kMaxNeighborCellsPerSide, cutoff, cell,
         static_cast<double>(kMaxNeighborCellsPerSide + 1) * cell));
   }
   if (L >= 3 * cell) return;
   throw InputError(fmt::format(
       "the box is too small for the neighbour cells: L = {:.6g} (system.n_particles = {}, {}) "
-      "but 3 cells of side potential.r2 + neighbor.skin = {:.6g} need L >= {:.6g}; increase "
+      "but 3 cells of side {} + neighbor.skin = {:.6g} need L >= {:.6g}; increase "
       "system.n_particles (or the box size)",
-      L, c.system.n_particles, box_spec(c.system), cell, 3 * cell));
+      L, c.system.n_particles, box_spec(c.system), cutoff, cell, 3 * cell));
 }
 
 // Coarse-graining cells narrower than a disk would make the local density field meaningless, and
@@ -327,6 +362,7 @@ void validate(const Config& c) {
   check_system(c.system);
   check_potential(c.potential);
   check_friction(c.friction);
+  check_dissipation(c.dissipation, c.potential);
   check_stepping(c.integrator, c.neighbor);
   // Every time key is checked as a step count, so dt is checked first (check_stepping).
   const double dt = c.integrator.dt;

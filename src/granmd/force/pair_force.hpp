@@ -1,30 +1,36 @@
 #pragma once
-// The one pair loop: normal shell force + a friction law, accumulated per particle over the
-// contact list (the inner, i-grouped, j-sorted level of the two-level Verlet list,
-// neighbor/contact_list.hpp), block by block: deterministic for any thread count.
+// The one pair loop: a normal law + a dissipation law (model/pair_law.hpp), accumulated per
+// particle over the contact list (the inner, i-grouped, j-sorted level of the two-level Verlet
+// list, neighbor/contact_list.hpp), block by block: deterministic for any thread count.
 //
-// For each contact (R1 < r < R2) of particle i with j, with n = (r_i - r_j)/r and
-// g = v_i - v_j (the velocities held in the state: the half-step velocities inside a
-// velocity-Verlet step):
-//   F_i += |F_n| n  -  s g,     s = Friction::scale(|F_n|, |g|^2)   (model/solid_friction.hpp)
+// For each contact (core < r < cutoff of the normal law) of particle i with j, with the pair's
+// geometry d = r_i - r_j, r = |d|, n = d/r and g = v_i - v_j (the velocities held in the state:
+// the half-step velocities inside a velocity-Verlet step):
+//   F_i += F_normal(d, r) + F_dissipative(d, r, g)
 // and per pair (counted half from each side):
-//   potential energy V(r), dissipated power s |g|^2, virial r |F_n| (normal force only), contacts.
+//   potential energy V(r), dissipated power -F_dissipative . g, virial r F_n (the normal law's
+//   force along n: the conservative part only, as the thermo pressure defines it), contacts.
 // Totals are reduced over fixed blocks of particles in a fixed order, so they are bit-for-bit
-// independent of the thread count too.
+// independent of the thread count too. The laws are template parameters, chosen once outside
+// the loop (force/force_field.hpp), so each pair of laws has its own loop with the evaluators
+// inlined; the paper's (ShellPotential + a friction law) compiles to the loop it always had.
 //
-// A pair at r <= R1 (core overlap) or a non-finite distance is a broken state: the loop
-// records the first such pair (lowest i) and the caller stops the run with it.
+// A pair at r <= core (the shell's hard core R1; half the contact distance for the soft laws)
+// or a non-finite distance is a broken state: the loop records the first such pair (lowest i)
+// and the caller stops the run with it.
 //
-// Friction work. The force F(t+dt) computed here acts in two half kicks: the closing one of
+// Dissipated work. The force F(t+dt) computed here acts in two half kicks: the closing one of
 // this step (v_half -> v_full = v_half + F dt/2) and the opening one of the next
 // (v_full -> v_half' = v_full + F dt/2). The kinetic energy a half kick gives a particle is
-// exactly F . (v_before + v_after)/2 dt/2; the friction part of it, summed over particles and
-// negated, is the energy the scheme really dissipates in that half kick:
-//   closing_work = -dt/2 sum_i F_f,i . (v_half + v_full)/2,
-//   opening_work = -dt/2 sum_i F_f,i . (v_full + v_half')/2.
+// exactly F . (v_before + v_after)/2 dt/2; the dissipative part of it (friction or damping),
+// summed over particles and negated, is the energy the scheme really dissipates in that half kick:
+//   closing_work = -dt/2 sum_i F_d,i . (v_half + v_full)/2,
+//   opening_work = -dt/2 sum_i F_d,i . (v_full + v_half')/2.
 // Accumulating these (run/simulation.cpp) makes KE + PE + W conserved up to the conservative
-// integrator's own O(dt^2) error, whatever the friction law. Only particles with friction
-// enter the sum; they are collected per block in the workspace.
+// integrator's own O(dt^2) error, whatever the dissipation law. Only particles with a
+// dissipative force enter the sum; they are collected per block in the workspace. The
+// velocities v_full, v_half' are computed with the kicks' own expression (detail::kicked,
+// integrate/velocity_verlet.hpp), so they are the bits the kicks will produce.
 //
 // The loop is written once, for one block of particles (pair_forces_block); the whole-state
 // pass (compute_pair_forces) and the pass interleaved with the drift
@@ -36,6 +42,8 @@
 
 #include "granmd/core/particle_state.hpp"
 #include "granmd/core/reduce.hpp"
+#include "granmd/integrate/velocity_verlet.hpp"
+#include "granmd/model/pair_law.hpp"
 #include "granmd/model/shell_potential.hpp"
 #include "granmd/model/solid_friction.hpp"
 #include "granmd/neighbor/contact_list.hpp"
@@ -66,19 +74,19 @@ struct PrefetchStream {
 
 struct PairTotals {
   double potential_energy = 0.0;  // sum over pairs of V(r)
-  double dissipated_power = 0.0;  // sum over pairs of the law's power s |g|^2 >= 0
-  double closing_work = 0.0;      // friction work of the closing half kick (see above)
-  double opening_work = 0.0;      // friction work of the next opening half kick
-  double virial = 0.0;            // sum over pairs of r |F_n| (for the pressure)
-  std::int64_t contacts = 0;      // pairs with r < R2
+  double dissipated_power = 0.0;  // sum over pairs of the dissipation law's power -F_d . g
+  double closing_work = 0.0;      // dissipated work of the closing half kick (see above)
+  double opening_work = 0.0;      // dissipated work of the next opening half kick
+  double virial = 0.0;            // sum over pairs of r F_n (for the pressure)
+  std::int64_t contacts = 0;      // pairs within the normal law's cutoff (R2 for the shell)
   double max_force2 = 0.0;         // largest |F_i|^2: bounds the next drift's speed (simulation.cpp)
   // First broken pair, if any (bad_i < 0: none).
   std::int64_t bad_i = -1, bad_j = -1;
   double bad_r = 0.0;
 };
 
-// Scratch reused from step to step: per-block totals, the particles that felt friction, and
-// the particles that felt any force.
+// Scratch reused from step to step: per-block totals, the particles that felt a dissipative
+// force (friction or damping: `frictional`), and the particles that felt any force.
 //
 // Why `forced`: in this dilute gas ~5% of the disks are in contact; all others have F = 0
 // exactly. Keeping the forces of those few per block lets the interleaved step kick only
@@ -89,11 +97,11 @@ struct PairTotals {
 struct PairWorkspace {
   struct Frictional {
     std::int32_t i;
-    double fx, fy;  // friction force on i
+    double fx, fy;  // dissipative force on i
     double total_x, total_y;  // the whole force on i
   };
   std::vector<PairTotals> blocks;
-  std::vector<std::vector<Frictional>> frictional;  // per block
+  std::vector<std::vector<Frictional>> frictional;  // per block: dissipative forces
   // Per block, ascending i: the non-zero forces of the last pass (every other force of the
   // block is exactly 0).
   std::vector<std::vector<SparseForce>> forced;
@@ -121,13 +129,13 @@ struct PairWorkspace {
 // `forced` (refilled; the state's fx, fy are not written, see store_dense_block). Reads
 // positions and velocities of the block and of its partners (ContactList::j_min .. j_max).
 // `ahead` (optional) advances one line per listed pair.
-template <class Friction>
+template <class Normal, class Dissipation>
 PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const ContactList& contacts,
-                             const ShellPotential& pot, const Friction& friction, double dt,
+                             const Normal& normal, const Dissipation& dissipation, double dt,
                              std::vector<PairWorkspace::Frictional>& frictional,
                              std::vector<SparseForce>& forced, PrefetchStream* ahead = nullptr) {
-  const double r1 = pot.r1;
-  const double cut2 = pot.r2 * pot.r2;
+  const double core = normal.core();
+  const double cut2 = normal.cutoff2();
   const double* __restrict x = s.x.data();
   const double* __restrict y = s.y.data();
   const double* __restrict vx = s.vx.data();
@@ -166,34 +174,32 @@ PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const Contac
     const std::int32_t i = pi[within[q]];
     double fxi = 0.0, fyi = 0.0;
     bool touched = false;                          // a pair outside the core
-    [[maybe_unused]] double ffx = 0.0, ffy = 0.0;  // the friction part
+    [[maybe_unused]] double ffx = 0.0, ffy = 0.0;  // the dissipative part
     for (; q < n_within && pi[within[q]] == i; ++q) {
       const std::int32_t j = pj[within[q]];
-      double dx, dy;
-      const double r = std::sqrt(separation(i, j, dx, dy));
-      if (!(r > r1)) {
-        if (t.bad_i < 0) { t.bad_i = i; t.bad_j = j; t.bad_r = r; }
+      PairGeometry pair;
+      pair.r = std::sqrt(separation(i, j, pair.dx, pair.dy));
+      if (!(pair.r > core)) {
+        if (t.bad_i < 0) { t.bad_i = i; t.bad_j = j; t.bad_r = pair.r; }
         continue;
       }
       touched = true;
-      const ShellPotential::Result e = pot.evaluate(r);
-      const double fn_over_r = e.force / r;
-      fxi += fn_over_r * dx;
-      fyi += fn_over_r * dy;
-      t.potential_energy += 0.5 * e.energy;
-      t.virial += 0.5 * e.force * r;
+      const NormalForce fn = normal.force(pair);
+      fxi += fn.fx;
+      fyi += fn.fy;
+      t.potential_energy += fn.energy;  // each pair is seen from both sides: halved below
+      t.virial += fn.magnitude * pair.r;
       ++t.contacts;
-      if constexpr (Friction::active) {
-        const double gx = vx[i] - vx[j];
-        const double gy = vy[i] - vy[j];
-        const double g2 = gx * gx + gy * gy;
-        const double sc = friction.scale(e.force, g2);
-        ffx -= sc * gx;
-        ffy -= sc * gy;
-        t.dissipated_power += 0.5 * sc * g2;
+      if constexpr (Dissipation::active) {
+        pair.gx = vx[i] - vx[j];
+        pair.gy = vy[i] - vy[j];
+        const DissipativeForce fd = dissipation.force(pair, fn);
+        ffx += fd.fx;
+        ffy += fd.fy;
+        t.dissipated_power += fd.power;
       }
     }
-    if constexpr (Friction::active) {
+    if constexpr (Dissipation::active) {
       fxi += ffx;
       fyi += ffy;
       if (ffx != 0.0 || ffy != 0.0) frictional.push_back({i, ffx, ffy, fxi, fyi});
@@ -203,12 +209,20 @@ PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const Contac
     t.max_force2 = std::max(t.max_force2, fxi * fxi + fyi * fyi);
   }
 
-  // The friction work of the two half kicks this force will drive (expressions identical to
-  // the kicks', so v_full and v_half' here are the velocities the kicks will produce).
+  // Every pair was summed from both sides; halving the sums is exact (scaling by a power of two
+  // commutes with rounding), so they are the sums of the halves, one multiplication each.
+  t.potential_energy *= 0.5;
+  t.virial *= 0.5;
+  t.dissipated_power *= 0.5;
+
+  // The dissipated work of the two half kicks this force will drive (v_full and v_half' by the
+  // kicks' own expression, so they are the velocities the kicks will produce).
   const double h = 0.5 * dt;
   for (const auto& f : frictional) {
-    const double ux = vx[f.i] + h * f.total_x, uy = vy[f.i] + h * f.total_y;  // v_full
-    const double wx = ux + h * f.total_x, wy = uy + h * f.total_y;           // v_half'
+    const double ux = detail::kicked<false>(vx[f.i], f.total_x, h);  // v_full
+    const double uy = detail::kicked<false>(vy[f.i], f.total_y, h);
+    const double wx = detail::kicked<false>(ux, f.total_x, h);       // v_half'
+    const double wy = detail::kicked<false>(uy, f.total_y, h);
     t.closing_work -= h * 0.5 * (f.fx * (vx[f.i] + ux) + f.fy * (vy[f.i] + uy));
     t.opening_work -= h * 0.5 * (f.fx * (ux + wx) + f.fy * (uy + wy));
   }
@@ -261,15 +275,15 @@ inline void store_dense_block(std::size_t b, ParticleState& s,
 }
 
 // Forces on every particle, into the lists and the dense arrays: all blocks, in parallel.
-template <class Friction>
+template <class Normal, class Dissipation>
 PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
-                               const ShellPotential& pot, const Friction& friction,
+                               const Normal& normal, const Dissipation& dissipation,
                                double dt, PairWorkspace& ws) {
   const std::size_t n_blocks = contacts.blocks();
   ws.prepare(n_blocks);
 #pragma omp parallel for schedule(static) if (s.size() > kParallelMin)
   for (std::size_t b = 0; b < n_blocks; ++b) {
-    ws.blocks[b] = pair_forces_block(b, s, contacts, pot, friction, dt, ws.frictional[b],
+    ws.blocks[b] = pair_forces_block(b, s, contacts, normal, dissipation, dt, ws.frictional[b],
                                      ws.forced[b]);
     store_dense_block(b, s, ws.forced[b], ws.dense_set[b], !ws.forced_valid);
   }
@@ -289,5 +303,21 @@ inline void materialize_forces(ParticleState& s, PairWorkspace& ws) {
   }
   ws.dense_current = true;
 }
+
+// The paper's loops (the shell with each friction evaluator) are compiled once, in
+// force/pair_force.cpp, a translation unit of their own: a unit that instantiates the loop for
+// many pairs of laws (run/simulation.cpp, through the interleaved step) exhausts GCC's inlining
+// budget and calls the vectors' push_back out of line, spilling the loop's registers around the
+// call (+13 % instructions in the paper's pair loop, measured with callgrind,
+// docs/benchmarks.md, "Law evaluators (issue 13)"). The other laws' loops are instantiated
+// where they are used.
+#define GRANMD_PAIR_LOOP(Normal, Dissipation)                                                \
+  PairTotals pair_forces_block<Normal, Dissipation>(                                         \
+      std::size_t, const ParticleState&, const ContactList&, const Normal&, const Dissipation&, \
+      double, std::vector<PairWorkspace::Frictional>&, std::vector<SparseForce>&, PrefetchStream*)
+extern template GRANMD_PAIR_LOOP(ShellPotential, NoDissipation);
+extern template GRANMD_PAIR_LOOP(ShellPotential, CappedFriction);
+extern template GRANMD_PAIR_LOOP(ShellPotential, PaperFriction);
+extern template GRANMD_PAIR_LOOP(ShellPotential, SmoothFriction);
 
 }  // namespace granmd

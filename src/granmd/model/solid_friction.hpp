@@ -1,5 +1,6 @@
 #pragma once
-// Solid (Coulomb-like) friction between disks in contact (Eq. 3 of arXiv:1609.01114).
+// Solid (Coulomb-like) friction between disks in contact (Eq. 3 of arXiv:1609.01114),
+// dissipation.law = "friction" (the default).
 //
 // For a pair with relative velocity g = v_i - v_j and normal force magnitude |F_n|, the friction
 // on j is  +mu |F_n| g/|g|  and on i  -mu |F_n| g/|g|  (third law; it opposes the relative
@@ -15,23 +16,40 @@
 //                   whenever |g| > 2 mu |F_n| dt.
 //   PaperFriction   ("none"): mu |F_n| g/|g| exactly, 0 at g = 0.
 //   SmoothFriction  ("smooth"): mu |F_n| g / sqrt(|g|^2 + eps^2).
-//   NoFriction      mu = 0 (the elastic stage): compiled out of the pair loop.
-// Each returns the scale s such that the friction force on i is  -s * g, and P = s |g|^2.
+//   NoFriction      mu = 0 (and the elastic stage): compiled out of the pair loop.
+// Each has the scale s such that the friction force on i is  -s * g, and P = s |g|^2.
+// |F_n| is the normal law's force along n (NormalForce::magnitude), so the law works with
+// every normal law (potential.law).
 #include <algorithm>
 #include <cmath>
+#include <string_view>
+
+#include "granmd/model/pair_law.hpp"
 
 namespace granmd {
 
-struct NoFriction {
-  static constexpr bool active = false;
-  double scale(double /*fn*/, double /*g2*/) const { return 0.0; }
-};
+using NoFriction = NoDissipation;
+
+// friction.regularization: "cap" | "none" | "smooth".
+enum class FrictionLaw { capped, paper, smooth };
+
+namespace detail {
+// Force on i  -s g  and power  s |g|^2  (g2 = |g|^2 as the scale was computed from).
+[[gnu::always_inline]] inline DissipativeForce against_g(double s, const PairGeometry& p,
+                                                         double g2) {
+  return {-(s * p.gx), -(s * p.gy), s * g2};
+}
+}  // namespace detail
 
 struct PaperFriction {
   static constexpr bool active = true;
   double mu;
-  double scale(double fn, double g2) const {
+  [[gnu::always_inline]] double scale(double fn, double g2) const {
     return g2 > 0.0 ? mu * fn / std::sqrt(g2) : 0.0;
+  }
+  [[gnu::always_inline]] DissipativeForce force(const PairGeometry& p, const NormalForce& n) const {
+    const double g2 = p.gx * p.gx + p.gy * p.gy;
+    return detail::against_g(scale(n.magnitude, g2), p, g2);
   }
 };
 
@@ -39,10 +57,14 @@ struct CappedFriction {
   static constexpr bool active = true;
   double mu;
   double inv_two_dt;  // 1 / (2 dt)
-  double scale(double fn, double g2) const {
+  [[gnu::always_inline]] double scale(double fn, double g2) const {
     if (!(g2 > 0.0)) return 0.0;
     const double g = std::sqrt(g2);
     return std::min(mu * fn, g * inv_two_dt) / g;
+  }
+  [[gnu::always_inline]] DissipativeForce force(const PairGeometry& p, const NormalForce& n) const {
+    const double g2 = p.gx * p.gx + p.gy * p.gy;
+    return detail::against_g(scale(n.magnitude, g2), p, g2);
   }
 };
 
@@ -50,7 +72,32 @@ struct SmoothFriction {
   static constexpr bool active = true;
   double mu;
   double eps2;  // epsilon^2
-  double scale(double fn, double g2) const { return mu * fn / std::sqrt(g2 + eps2); }
+  [[gnu::always_inline]] double scale(double fn, double g2) const {
+    return mu * fn / std::sqrt(g2 + eps2);
+  }
+  [[gnu::always_inline]] DissipativeForce force(const PairGeometry& p, const NormalForce& n) const {
+    const double g2 = p.gx * p.gx + p.gy * p.gy;
+    return detail::against_g(scale(n.magnitude, g2), p, g2);
+  }
+};
+
+// The law as the config names it: one of the evaluators above, from friction.mu,
+// friction.regularization, friction.epsilon and the time step (the cap).
+struct SolidFriction {
+  static constexpr std::string_view name = "friction";
+  template <class Normal>
+  static constexpr bool pairs_with = true;  // uses only |F_n|: any normal law
+
+  template <class Params, class F>
+  static decltype(auto) with(const Params& p, F&& f) {
+    if (p.mu == 0.0) return f(NoFriction{});
+    switch (p.law) {
+      case FrictionLaw::paper: return f(PaperFriction{p.mu});
+      case FrictionLaw::smooth: return f(SmoothFriction{p.mu, p.epsilon * p.epsilon});
+      case FrictionLaw::capped:
+      default: return f(CappedFriction{p.mu, 0.5 / p.dt});
+    }
+  }
 };
 
 }  // namespace granmd

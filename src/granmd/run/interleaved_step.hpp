@@ -33,10 +33,10 @@ struct InterleavedResult {
   double drift_seconds = 0.0, force_seconds = 0.0, before_seconds = 0.0;
 };
 
-template <class Friction, class BeforeForces>
+template <class Normal, class Dissipation, class BeforeForces>
 InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts,
-                                   const InterleaveSchedule& schedule, const ShellPotential& pot,
-                                   const Friction& friction, double dt, int half_kicks,
+                                   const InterleaveSchedule& schedule, const Normal& normal,
+                                   const Dissipation& dissipation, double dt, int half_kicks,
                                    PairWorkspace& ws, BeforeForces&& before_forces) {
   const std::size_t n = s.size();
   const std::size_t block = ContactList::kBlock;
@@ -53,8 +53,8 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
     const double t0 = omp_get_wtime();
     before_forces(b);
     const double t1 = omp_get_wtime();
-    ws.blocks[b] = pair_forces_block(static_cast<std::size_t>(b), s, contacts, pot, friction,
-                                     dt, ws.frictional[b], ws.forced[b], ahead);
+    ws.blocks[b] = pair_forces_block(static_cast<std::size_t>(b), s, contacts, normal,
+                                     dissipation, dt, ws.frictional[b], ws.forced[b], ahead);
     sec.before += t1 - t0;
     sec.force += omp_get_wtime() - t1;
   };

@@ -19,7 +19,7 @@ namespace granmd {
 Simulation::Simulation(ParticleState state, SimulationSetup setup, bool forces_valid,
                        const PairTotals& totals)
     : state_(std::move(state)), setup_(setup), totals_(totals) {
-  list_.cutoff = setup_.forces.potential.cutoff();
+  list_.cutoff = setup_.forces.cutoff();
   list_.skin = setup_.skin;
   contacts_.contact_skin = std::min(setup_.contact_skin, 0.5 * setup_.skin);
   contacts_.range = list_.cutoff + contacts_.contact_skin;
@@ -87,13 +87,13 @@ double Simulation::interleaved_step(bool closing_kick_pending, bool rebuild_cont
     build_interleave_schedule(contacts_, n, threads, schedule);
   }
   const double opening_work = totals_.opening_work;  // before the step replaces the totals
-  const InterleavedResult r = setup_.forces.with_friction([&](const auto& friction) {
+  const InterleavedResult r = setup_.forces.with_laws([&](const auto& normal,
+                                                           const auto& dissipation) {
     auto build_block = [&](std::int32_t b) {
       if (rebuild_contacts) build_contact_block(static_cast<std::size_t>(b), state_, list_, contacts_);
     };
-    return granmd::interleaved_step(state_, contacts_, schedule, setup_.forces.potential,
-                                    friction, dt, closing_kick_pending ? 2 : 1, workspace_,
-                                    build_block);
+    return granmd::interleaved_step(state_, contacts_, schedule, normal, dissipation, dt,
+                                    closing_kick_pending ? 2 : 1, workspace_, build_block);
   });
   totals_ = r.totals;
   ++interleaved_steps_;
@@ -195,6 +195,16 @@ void Simulation::check_pair_totals() const {
   const auto i = static_cast<std::size_t>(totals_.bad_i);
   const auto j = static_cast<std::size_t>(totals_.bad_j);
   if (std::isnan(totals_.bad_r)) fail_non_finite();
+  if (setup_.forces.normal_law != NormalLaws::find("shell")) {  // a soft contact law
+    throw PhysicsError(fmt::format(
+        "core overlap at step {} (t = {}): particles {} and {} are at r = {:.6f} <= "
+        "potential.r1 / 2 = {}: the overlap reached a disk radius, far beyond the small "
+        "overlaps the contact law models; the impact was too fast for the stiffness or the "
+        "time step. Hint: reduce integrator.dt (now {}) or the initial speed, or raise "
+        "potential.k_n.",
+        state_.step, state_.time, state_.id[i], state_.id[j], totals_.bad_r,
+        setup_.forces.core(), setup_.forces.dt));
+  }
   throw PhysicsError(fmt::format(
       "core overlap at step {} (t = {}): particles {} and {} are at r = {:.6f} <= R1 = {}. "
       "The hard core was crossed, which the potential forbids: the impact was too fast for "

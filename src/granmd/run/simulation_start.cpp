@@ -19,9 +19,13 @@ namespace granmd {
 SimulationSetup simulation_setup(const Config& c) {
   SimulationSetup s;
   s.forces.potential = {c.potential.r1, c.potential.r2, c.potential.v0};
+  s.forces.k_n = c.potential.k_n;
   s.forces.mu = c.friction.mu;
   s.forces.law = parse_friction_law(c.friction.regularization);
   s.forces.epsilon = c.friction.epsilon;
+  s.forces.restitution = c.dissipation.restitution;
+  s.forces.damping = c.dissipation.damping;
+  s.forces.select_laws(c.potential.law, c.dissipation.law);
   s.forces.dt = c.integrator.dt;
   s.skin = c.neighbor.skin;
   s.contact_skin = c.neighbor.contact_skin;
@@ -64,10 +68,16 @@ StartedSimulation start_simulation(Config c) {
     // A state that is broken before the first step is bad input, not a breakdown of the run.
     std::string what = e.what();
     what = what.substr(0, what.find(" Hint:"));
+    const std::string closest =
+        config.potential.law == "shell"
+            ? fmt::format("potential.r1 = {}", config.potential.r1)
+            : fmt::format("potential.r1 / 2 = {} (half the contact distance of potential.law = "
+                          "\"{}\")",
+                          0.5 * config.potential.r1, config.potential.law);
     throw InputError(fmt::format(
         "initial.file {}: the state read from it cannot start a run: {} (every pair of disks "
-        "must be farther apart than potential.r1 = {}; check the file's units and box)",
-        config.initial.file, what, config.potential.r1));
+        "must be farther apart than {}; check the file's units and box)",
+        config.initial.file, what, closest));
   }
   return started;
 }

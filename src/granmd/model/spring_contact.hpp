@@ -1,0 +1,42 @@
+#pragma once
+// Linear spring contact, potential.law = "spring": disks of diameter D = potential.r1 repel
+// while they overlap, with a force proportional to the overlap delta = D - r:
+//
+//   F_n = k_n delta,   V(r) = k_n delta^2 / 2   for r < D,   0 for r >= D.
+//
+// Units: k_n (potential.k_n) in eps / R1^2 (force per length), delta in R1, V in eps.
+// For two unit masses (reduced mass m_eff = 1/2) a contact is a half period of the oscillator
+// m_eff delta'' = -k_n delta: it lasts t_c = pi sqrt(m_eff / k_n), whatever the impact speed
+// (t_c = 0.0497 tau for k_n = 2000), and reaches delta_max = v sqrt(m_eff / k_n) at impact speed v.
+// The law models small overlaps: a pair at r <= D/2 (overlap beyond a radius) is a broken
+// state, reported like the shell's core overlap.
+#include <string_view>
+
+#include "granmd/model/pair_law.hpp"
+
+namespace granmd {
+
+struct SpringContact {
+  static constexpr std::string_view name = "spring";
+  // Parameters: D = potential.r1, k_n = potential.k_n.
+  template <class Params, class F>
+  static decltype(auto) with(const Params& p, F&& f) {
+    return f(SpringContact{p.potential.r1, p.k_n});
+  }
+
+  double diameter = 1.0;  // D: the contact distance
+  double k_n = 2000.0;    // stiffness
+
+  double cutoff() const { return diameter; }
+  double cutoff2() const { return diameter * diameter; }
+  double core() const { return 0.5 * diameter; }
+
+  [[gnu::always_inline]] NormalForce force(const PairGeometry& p) const {
+    const double delta = diameter - p.r;
+    const double fn = k_n * delta;
+    const double fn_over_r = fn / p.r;
+    return {fn_over_r * p.dx, fn_over_r * p.dy, fn, 0.5 * k_n * delta * delta};
+  }
+};
+
+}  // namespace granmd
