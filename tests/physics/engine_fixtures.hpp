@@ -1,6 +1,9 @@
 #pragma once
 // Small systems shared by the physics tests.
+#include <algorithm>
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "granmd/init/initial_state.hpp"
 #include "granmd/run/simulation.hpp"
@@ -21,6 +24,24 @@ inline SimulationSetup setup_with(double mu, double dt, const char* law = "cap",
 // N disks at number density sigma, placed at r >= R2, equal speeds.
 inline ParticleState gas(std::int64_t n, double sigma, std::uint64_t seed, double speed = 1.0) {
   return random_initial_state(n, std::sqrt(n / sigma), 1.1, speed, seed);
+}
+
+// Steps `sim` for `duration`, checking at every step that the dissipated power is >= 0 and
+// that W never decreases (the first failure ends the run); returns the largest relative drift
+// of the budget KE + PE + W, max_t |E(t) - E(0)| / E(0).
+inline double worst_budget_drift(Simulation& sim, double duration) {
+  const double e0 = sim.thermo().total_energy;
+  double worst = 0.0, w_prev = sim.state().dissipated;
+  const std::int64_t steps = std::lround(duration / sim.dt());
+  for (std::int64_t s = 0; s < steps; ++s) {
+    sim.step();
+    EXPECT_GE(sim.pair_totals().dissipated_power, 0.0) << "step " << s;
+    EXPECT_GE(sim.state().dissipated, w_prev) << "step " << s;
+    if (::testing::Test::HasFailure()) break;
+    w_prev = sim.state().dissipated;
+    worst = std::max(worst, std::abs(sim.thermo().total_energy - e0));
+  }
+  return worst / e0;
 }
 
 // Two disks in a box of side 20 approaching each other along a line offset by `impact`.

@@ -14,6 +14,7 @@ namespace {
 
 using testing::gas;
 using testing::setup_with;
+using testing::worst_budget_drift;
 
 // Largest |E(t) - E(0)| per particle over `steps` steps (sampled every `every`), E = KE + PE + W.
 double max_energy_error(Simulation& sim, std::int64_t steps, std::int64_t every = 1) {
@@ -69,17 +70,9 @@ TEST(Energy, DissipatedPowerNeverNegativeAndBudgetClosesBetterAtSmallerDt) {
     int k = 0;
     for (double dt : {1e-3, 5e-4, 2.5e-4}) {
       Simulation sim(gas(2000, 0.3, 23, 1.0), setup_with(0.3, dt, law));
-      const double e0 = sim.thermo().total_energy;
-      double worst = 0.0, w_prev = 0.0;
-      for (std::int64_t s = 0; s < std::lround(2.0 / dt); ++s) {
-        sim.step();
-        ASSERT_GE(sim.pair_totals().dissipated_power, 0.0);
-        ASSERT_GE(sim.state().dissipated, w_prev);
-        w_prev = sim.state().dissipated;
-        worst = std::max(worst, std::abs(sim.thermo().total_energy - e0));
-      }
-      EXPECT_GT(w_prev / sim.state().size(), 1e-3) << "friction must actually dissipate";
-      errors[k++] = worst / e0;
+      errors[k++] = worst_budget_drift(sim, 2.0);
+      ASSERT_FALSE(::testing::Test::HasFailure()) << law;
+      EXPECT_GT(sim.state().dissipated / sim.state().size(), 1e-3) << "friction must actually dissipate";
     }
     EXPECT_LT(errors[1], 0.75 * errors[0]) << law;
     EXPECT_LT(errors[2], 0.75 * errors[1]) << law;

@@ -363,16 +363,9 @@ TEST(SoftLaws, DampedGasesCloseTheEnergyBudget) {
       setup.forces.damping = 15.0;
       Simulation sim(testing::gas(2000, 0.3, 52), setup);
       const double e0 = sim.thermo().total_energy;
-      double w_prev = 0.0, worst = 0.0;
-      for (std::int64_t s = 0; s < std::lround(2.0 / dt); ++s) {
-        sim.step();
-        ASSERT_GE(sim.pair_totals().dissipated_power, 0.0);
-        ASSERT_GE(sim.state().dissipated, w_prev);
-        w_prev = sim.state().dissipated;
-        worst = std::max(worst, std::abs(sim.thermo().total_energy - e0));
-      }
+      errors[k++] = testing::worst_budget_drift(sim, 2.0);
+      ASSERT_FALSE(::testing::Test::HasFailure()) << normal;
       EXPECT_GT(sim.thermo().dissipated_energy, 0.1 * e0) << normal << ": the gas must cool";
-      errors[k++] = worst / e0;
     }
     // measured: 5.9e-5 -> 1.5e-5 (spring + dashpot), 1.1e-5 -> 2.8e-6 (Hertz + Kuwabara-Kono)
     EXPECT_LT(errors[0], 2e-4) << normal;
