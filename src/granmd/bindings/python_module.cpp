@@ -30,12 +30,12 @@ namespace {
 
 using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-// A 1D float64 column of n values (a copy: the caller's array may be of another layout or type).
-std::vector<double> column(const Doubles& a, const char* name, py::ssize_t n) {
+// A 1D float64 array of n values, viewed in place (forcecast has made it contiguous doubles; the
+// caller's reference keeps it alive for the call).
+std::span<const double> column(const Doubles& a, const char* name, py::ssize_t n) {
   if (a.ndim() != 1 || a.shape(0) != n)
     throw InputError(std::string(name) + ": expected a 1D array of " + std::to_string(n) + " values");
-  const double* p = a.data();
-  return {p, p + n};
+  return {a.data(), static_cast<std::size_t>(n)};
 }
 
 py::array_t<double> numpy_of(const std::vector<double>& v) {
@@ -82,8 +82,8 @@ py::dict analyze_frame(const Doubles& x, const Doubles& y, const Doubles& vx, co
                        double cluster_cut, bool clusters, bool fields) {
   const py::ssize_t n = x.ndim() == 1 ? x.shape(0) : -1;
   if (n < 0) throw InputError("x: expected a 1D array");
-  const std::vector<double> xs = column(x, "x", n), ys = column(y, "y", n);
-  const std::vector<double> vxs = column(vx, "vx", n), vys = column(vy, "vy", n);
+  const std::span<const double> xs = column(x, "x", n), ys = column(y, "y", n);
+  const std::span<const double> vxs = column(vx, "vx", n), vys = column(vy, "vy", n);
   analysis::FrameAnalysisParams params;
   params.cell_side = cell_side;
   params.cluster_cut = cluster_cut;
