@@ -135,6 +135,8 @@ void expect_same_run(const fs::path& reference, const fs::path& resumed) {
     EXPECT_EQ(fa.step, fb.step);
     EXPECT_EQ(fa.x, fb.x);
     EXPECT_EQ(fa.vx, fb.vx);
+    EXPECT_EQ(fa.image_x, fb.image_x);  // the counts continue across the restart
+    EXPECT_EQ(fa.image_y, fb.image_y);
   }
   EXPECT_TRUE(fs::exists(resumed / "summary.json"));
 }
@@ -256,7 +258,8 @@ TEST_F(Faults, KilledInsideATrajectoryAppendResumes) {
   {  // one more position and velocity frame than steps, as a kill between the writes leaves
     const hid_t f = H5Fopen(partial.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(f, 0);
-    for (const char* name : {"particles/all/position/value", "particles/all/velocity/value"}) {
+    for (const char* name : {"particles/all/position/value", "particles/all/velocity/value",
+                             "particles/all/image/value"}) {
       const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
       ASSERT_GE(d, 0);
       const hid_t space = H5Dget_space(d);

@@ -64,6 +64,8 @@ void expect_same_frames(const fs::path& a, const fs::path& b) {
     EXPECT_EQ(sa.step, sb.step);
     EXPECT_EQ(sa.x, sb.x);
     EXPECT_EQ(sa.vx, sb.vx);
+    EXPECT_EQ(sa.image_x, sb.image_x);
+    EXPECT_EQ(sa.image_y, sb.image_y);
   }
 }
 

@@ -3,6 +3,8 @@
 // the same bytes in every format as one run straight through, no frame lost or doubled; export
 // writes the run's own files again, atomically, and refuses bad input with exit code 2.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -111,8 +113,18 @@ void expect_same_frames(const fs::path& run) {
     for (std::size_t k = 0; k < a.size(); ++k) {
       EXPECT_NEAR(g.box.minimum_image(g.x[k] - a.x[k]), 0.0, 1e-5) << f << " " << k;
       EXPECT_EQ(g.vx[k], static_cast<double>(static_cast<float>(a.vx[k]))) << f << " " << k;
+      // The image counts of both files give the same unwrapped position (a float32 fold at the
+      // box edge moves one box length from the position to the count).
+      EXPECT_NEAR(g.x[k] + g.image_x[k] * g.box.length, a.x[k] + a.image_x[k] * a.box.length, 1e-4)
+          << f << " " << k;
+      EXPECT_NEAR(g.y[k] + g.image_y[k] * g.box.length, a.y[k] + a.image_y[k] * a.box.length, 1e-4)
+          << f << " " << k;
     }
   }
+  // Disks near the edges cross it by t = 1: the counts are exercised, not all zero.
+  const ParticleState last = read_h5md_frame(h5, frames - 1);
+  EXPECT_TRUE(std::ranges::any_of(last.image_x, [](std::int32_t i) { return i != 0; }));
+  EXPECT_TRUE(std::ranges::any_of(last.image_y, [](std::int32_t i) { return i != 0; }));
 }
 
 std::vector<std::int64_t> steps_of(const fs::path& h5) {

@@ -3,6 +3,7 @@
 // scalar are refused naming the file and the dataset).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 #include "granmd/config/config_io.hpp"
@@ -97,6 +98,8 @@ void expect_same(const Checkpoint& c, const ParticleState& s, const CheckpointEx
   expect_same_bits(c.state.fx, s.fx, "fx");
   expect_same_bits(c.state.fy, s.fy, "fy");
   EXPECT_EQ(c.state.id, s.id);  // memory order kept, not sorted by id
+  EXPECT_EQ(c.state.image_x, s.image_x);
+  EXPECT_EQ(c.state.image_y, s.image_y);
   EXPECT_EQ(c.state.step, s.step);
   EXPECT_EQ(bits(c.state.time), bits(s.time));
   EXPECT_EQ(bits(c.state.dissipated), bits(s.dissipated));
@@ -125,6 +128,30 @@ TEST_F(CheckpointTest, RoundTripIsBitExactInMemoryOrder) {
   write_checkpoint(path, s, e);
   EXPECT_EQ(listing(), std::vector<std::string>{"checkpoint.h5"});  // no temporary left
   expect_same(read_checkpoint(path), s, e);
+}
+
+// A checkpoint written before granmd counted box crossings has no image datasets: it restarts
+// them at zero. A malformed one is refused naming it.
+TEST_F(CheckpointTest, ImageCountsAbsentFromAnOlderCheckpointAreZeroAndBadOnesAreRefused) {
+  const ParticleState s = shuffled_state(6, 10.0, 4);
+  ASSERT_TRUE(std::ranges::any_of(s.image_x, [](std::int32_t i) { return i != 0; }));
+  const fs::path older = file("older.h5"), bad = file("bad.h5");
+  write_checkpoint(older, s, {});
+  write_checkpoint(bad, s, {});
+  EXPECT_PYTHON_OK(run_python(dir_, R"PY(
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], 'a') as f:
+    del f['state/image_x'], f['state/image_y']
+with h5py.File(sys.argv[2], 'a') as f:
+    del f['state/image_y']
+    f['state/image_y'] = np.zeros(5, dtype=np.int32)
+print('ok')
+)PY", {older.string(), bad.string()}));
+  const Checkpoint c = read_checkpoint(older);
+  EXPECT_EQ(c.state.image_x, std::vector<std::int32_t>(6, 0));
+  EXPECT_EQ(c.state.image_y, std::vector<std::int32_t>(6, 0));
+  EXPECT_EQ(c.state.x, s.x);
+  expect_input_error([&] { read_checkpoint(bad); }, {"bad.h5", "'state/image_y'", "shape [5]", "[6]"});
 }
 
 TEST_F(CheckpointTest, EmptyExtrasRoundTrip) {

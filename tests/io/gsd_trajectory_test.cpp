@@ -63,6 +63,13 @@ TEST_F(GsdTrajectory, FramesReadBackInIdOrderToFloat32Precision) {
       const double tolerance = 4 * std::ldexp(kL, -24);
       EXPECT_NEAR(out.box.minimum_image(out.x[k] - ref.x[k]), 0.0, tolerance) << k;
       EXPECT_NEAR(out.box.minimum_image(out.y[k] - ref.y[k]), 0.0, tolerance) << k;
+      // particles/image: the unwrapped position x + image L read back (to float32 precision;
+      // a fold at the box edge moves one box length between the position and the image).
+      const auto unwrapped = [](double x, std::int32_t image, double l) { return x + image * l; };
+      EXPECT_NEAR(unwrapped(out.x[k], out.image_x[k], lf), unwrapped(ref.x[k], ref.image_x[k], kL),
+                  tolerance * (1 + std::abs(ref.image_x[k]))) << k;
+      EXPECT_NEAR(unwrapped(out.y[k], out.image_y[k], lf), unwrapped(ref.y[k], ref.image_y[k], kL),
+                  tolerance * (1 + std::abs(ref.image_y[k]))) << k;
       EXPECT_EQ(out.vx[k], f32(ref.vx[k])) << k;
       EXPECT_EQ(out.vy[k], f32(ref.vy[k])) << k;
     }
@@ -79,6 +86,8 @@ TEST_F(GsdTrajectory, ChunksFollowTheHoomdSchemaAndCentringStaysInTheBox) {
   s.x = {0.0, std::nextafter(kL, 0.0), kL, 0.5 * kL};
   s.y = {kL * 0.25, 0.0, std::nextafter(kL, 0.0), 1e-300};
   s.id = {0, 1, 2, 3};
+  s.image_x = {0, 0, 0, 5};
+  s.image_y = {-1, 2, 3, 4};
   {
     GsdTrajectoryWriter w;
     w.open(path, 4, kL, {"granmd test", 1.25});
@@ -109,7 +118,13 @@ TEST_F(GsdTrajectory, ChunksFollowTheHoomdSchemaAndCentringStaysInTheBox) {
   EXPECT_EQ(p[3], -half);          // x just below L: rounds to +L/2, written as -L/2
   EXPECT_EQ(p[6], -half);          // x = L
   EXPECT_EQ(p[9], 0.0f);           // x = L/2
-  EXPECT_FALSE(r.find(0, "particles/image").has_value()) << "no image counts: the engine keeps none";
+  // particles/image, int32 N x 3: the state's counts, plus one where the centring folded a
+  // position at the upper edge to -L/2 (so that position + image L is unchanged).
+  const auto image_chunk = r.find(0, "particles/image");
+  ASSERT_TRUE(image_chunk.has_value());
+  EXPECT_EQ(image_chunk->type, static_cast<std::uint8_t>(gsd::Type::int32));
+  EXPECT_EQ(r.read<std::int32_t>(*image_chunk),
+            (std::vector<std::int32_t>{0, -1, 0, 1, 2, 0, 1, 4, 0, 5, 4, 0}));
 }
 
 TEST_F(GsdTrajectory, FramesLiveInPartialUntilClose) {
@@ -163,7 +178,7 @@ TEST_F(GsdTrajectory, MisuseIsRefused) {
   EXPECT_THROW(w.append(shuffled_state(kN - 1, kL, 1)), std::invalid_argument);
 }
 
-// The expected values as text for the Python checks: step time W, then x y vx vy per id.
+// The expected values as text for the Python checks: step time W, then x y vx vy ix iy per id.
 void write_expected(const fs::path& path, int frames) {
   std::ofstream out(path);
   out << fmt::format("{} {} {}\n", kN, frames, kL);
@@ -171,7 +186,8 @@ void write_expected(const fs::path& path, int frames) {
     const ParticleState s = test_frame(f);
     const IdOrdered o = id_ordered(s);
     out << fmt::format("{} {} {}\n", s.step, s.time, s.dissipated);
-    for (std::size_t k = 0; k < kN; ++k) out << fmt::format("{} {} {} {}\n", o.x[k], o.y[k], o.vx[k], o.vy[k]);
+    for (std::size_t k = 0; k < kN; ++k)
+      out << fmt::format("{} {} {} {} {} {}\n", o.x[k], o.y[k], o.vx[k], o.vy[k], o.image_x[k], o.image_y[k]);
   }
 }
 
@@ -213,7 +229,10 @@ with gsd.hoomd.open(sys.argv[1], 'rb') as t:
         assert (p[:, :2] >= -f32(L) / 2).all() and (p[:, :2] < f32(L) / 2).all()
         # Positions are x - L/2 rounded to float32 (granmd's [0, L) centred on the origin).
         assert (p[:, :2] == (a[:, :2] - L / 2).astype(f32)).all()
-        assert (v[:, :2] == a[:, 2:].astype(f32)).all()
+        assert (v[:, :2] == a[:, 2:4].astype(f32)).all()
+        im = s.particles.image
+        assert im.dtype == np.int32 and im.shape == (n, 3), (im.dtype, im.shape)
+        assert (im[:, :2] == a[:, 4:6]).all() and (im[:, 2] == 0).all()
         assert s.log['granmd/time'][0] == time and s.log['granmd/dissipated_energy'][0] == w
 print("ok")
 )PY";
@@ -256,8 +275,9 @@ with gsd.hoomd.open(sys.argv[1], 'wb') as t:
         s.configuration.dimensions = 2
         s.configuration.box = [10, 10, 0, 0, 0, 0]
         s.particles.N = 3
-        s.particles.position = [[-5, -5, 0], [0, 0, 0], [4.5, -0.5 - i, 0]]
+        s.particles.position = [[-5, -5, 0], [0, 0, 0], [4.5, -0.5 - 6 * i, 0]]
         s.particles.velocity = [[1, 2, 0], [3, 4, 0], [5, 6, 0]]  # equal in both frames: stored once
+        s.particles.image = [[1, -1, 0], [0, 0, 0], [-3, 2 + i, 0]]
         t.append(s)
 )PY";
   const PythonResult py = run_python(dir_, script, {path.string()});
@@ -266,8 +286,11 @@ with gsd.hoomd.open(sys.argv[1], 'wb') as t:
   EXPECT_EQ(s.step, 11);
   EXPECT_EQ(s.box.length, 10.0);
   EXPECT_EQ(s.x, (std::vector<double>{0, 5, 9.5}));
-  EXPECT_EQ(s.y, (std::vector<double>{0, 5, 3.5}));
+  EXPECT_EQ(s.y, (std::vector<double>{0, 5, 8.5}));
   EXPECT_EQ(s.vy, (std::vector<double>{2, 4, 6}));
+  // HOOMD's image counts, plus the fold of y = -6.5 (below -L/2) into the box: 8.5, image 3 - 1.
+  EXPECT_EQ(s.image_x, (std::vector<std::int32_t>{1, 0, -3}));
+  EXPECT_EQ(s.image_y, (std::vector<std::int32_t>{-1, 0, 2}));
 }
 
 // A HOOMD-schema file with one chunk replaced, for the reader's errors.

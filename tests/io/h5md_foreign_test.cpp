@@ -18,7 +18,7 @@ const char* const kFixture = R"(
 import os, sys, h5py, numpy as np
 VARIANTS = {'plain', 'time_dependent', 'missing_velocity', 'missing_box', 'non_square', 'box_3d',
             'not_periodic', 'nan_position', 'far_position', 'inf_velocity', 'n_mismatch', 'positions_3d',
-            'integer_positions'}
+            'integer_positions', 'with_image', 'float_image', 'image_shape'}
 def make(path, variant):
   assert variant in VARIANTS, 'unknown fixture variant ' + variant
   pos = np.array([[0.5, 1.5], [9.75, 0.25], [-0.5, 10.5], [3.1, 4.2], [20.25, -10.0]], dtype=np.float32)
@@ -56,6 +56,10 @@ def make(path, variant):
           f['particles/all/position/value'] = pos
           if variant != 'missing_velocity':
               f['particles/all/velocity/value'] = vel
+          image = np.array([[0, 0], [1, -1], [3, -4], [0, 0], [-2, 5]], dtype=np.int32)
+          if variant == 'with_image': f['particles/all/image/value'] = image
+          if variant == 'float_image': f['particles/all/image/value'] = image.astype(np.float64)
+          if variant == 'image_shape': f['particles/all/image/value'] = image[:4]
 for variant in sys.argv[2:]:
     make(os.path.join(sys.argv[1], variant + '.h5'), variant)
 print('ok')
@@ -109,6 +113,21 @@ TEST_F(H5mdForeignTest, FixedInTimeFloat32FileIsAnInitialState) {
   EXPECT_EQ(s.y[4], 0.0);   // -10
 }
 
+// H5MD's image element: position + image * L is kept, so a fold of a position outside the box
+// moves one box length from the position to the image count.
+TEST_F(H5mdForeignTest, ImageCountsAreReadAndKeepTheUnwrappedPosition) {
+  const ParticleState s = read_h5md_frame(fixture("with_image"));
+  EXPECT_EQ(s.image_x, (std::vector<std::int32_t>{0, 1, 2, 0, 0}));   // -0.5 -> 9.5: 3 - 1
+  EXPECT_EQ(s.image_y, (std::vector<std::int32_t>{0, -1, -3, 0, 4}));  // 10.5 -> 0.5: -4 + 1
+  for (std::size_t k = 0; k < 5; ++k) {
+    const std::int32_t file_x[5] = {0, 1, 3, 0, -2}, file_y[5] = {0, -1, -4, 0, 5};
+    EXPECT_EQ(s.x[k] + s.image_x[k] * 10.0, static_cast<double>(kPos[k][0]) + file_x[k] * 10.0) << k;
+    EXPECT_EQ(s.y[k] + s.image_y[k] * 10.0, static_cast<double>(kPos[k][1]) + file_y[k] * 10.0) << k;
+  }
+  const ParticleState plain = read_h5md_frame(fixture("plain"));  // no image element
+  EXPECT_EQ(plain.image_x, (std::vector<std::int32_t>{0, 0, -1, 0, 2}));  // the folds alone
+}
+
 TEST_F(H5mdForeignTest, TimeDependentFileWithScalarStepInterval) {
   const fs::path path = fixture("time_dependent");
   ASSERT_EQ(h5md_frame_count(path), 3);
@@ -152,6 +171,8 @@ TEST_F(H5mdForeignTest, BadFilesNameFileAndDataset) {
       {"inf_velocity", {"'particles/all/velocity/value'", "particle 2", "not finite"}},
       {"positions_3d", {"'particles/all/position/value'", "shape [5, 3]"}},
       {"integer_positions", {"'particles/all/position/value'", "float32 or float64"}},
+      {"float_image", {"'particles/all/image/value'", "does not hold integers"}},
+      {"image_shape", {"'particles/all/image/value'", "shape [4, 2]", "'particles/all/position/value' ([5, 2])"}},
   };
   std::vector<std::string> variants;
   for (const Case& c : cases) variants.push_back(c.variant);

@@ -64,6 +64,8 @@ void expect_frame(const ParticleState& read, const ParticleState& written) {
   expect_same_bits(read.y, expected.y, "y");
   expect_same_bits(read.vx, expected.vx, "vx");
   expect_same_bits(read.vy, expected.vy, "vy");
+  EXPECT_EQ(read.image_x, expected.image_x);  // particles/all/image, id order
+  EXPECT_EQ(read.image_y, expected.image_y);
   for (std::size_t k = 0; k < read.size(); ++k) EXPECT_EQ(read.id[k], static_cast<std::int64_t>(k));
   EXPECT_EQ(read.step, written.step);
   EXPECT_EQ(bits(read.time), bits(written.time));

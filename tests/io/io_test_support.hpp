@@ -166,6 +166,9 @@ inline ParticleState shuffled_state(std::size_t n, double length, unsigned seed)
     s.vy[i] = normal(rng);
     s.fx[i] = normal(rng);
     s.fy[i] = normal(rng);
+    // Image counts of both signs, a few large ones (a long run's fast particles).
+    s.image_x[i] = static_cast<std::int32_t>(i % 7) - 3;
+    s.image_y[i] = i % 11 == 0 ? -2000000000 + static_cast<std::int32_t>(i) : static_cast<std::int32_t>(i % 5);
   }
   std::shuffle(s.id.begin(), s.id.end(), rng);
   return s;
@@ -174,9 +177,12 @@ inline ParticleState shuffled_state(std::size_t n, double length, unsigned seed)
 // The state's arrays in id order.
 struct IdOrdered {
   std::vector<double> x, y, vx, vy;
+  std::vector<std::int32_t> image_x, image_y;
 };
 inline IdOrdered id_ordered(const ParticleState& s) {
   IdOrdered o;
+  o.image_x.assign(s.size(), 0);
+  o.image_y.assign(s.size(), 0);
   o.x.resize(s.size());
   o.y.resize(s.size());
   o.vx.resize(s.size());
@@ -187,6 +193,10 @@ inline IdOrdered id_ordered(const ParticleState& s) {
     o.y[k] = s.y[i];
     o.vx[k] = s.vx[i];
     o.vy[k] = s.vy[i];
+    if (s.has_images()) {
+      o.image_x[k] = s.image_x[i];
+      o.image_y[k] = s.image_y[i];
+    }
   }
   return o;
 }

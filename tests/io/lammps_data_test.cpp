@@ -95,7 +95,13 @@ TEST_F(LammpsDataTest, TheLammpsWrittenFileIsReadExactly) {
     EXPECT_EQ(s.vx[k], v[0]) << k;
     EXPECT_EQ(s.vy[k], v[1]) << k;
     EXPECT_EQ(s.fx[k], 0.0);
+    // LAMMPS's image flags ix iy are kept (the box is entered at its lower corner, so no shift).
+    EXPECT_EQ(s.image_x[k], static_cast<std::int32_t>(a[4])) << k;
+    EXPECT_EQ(s.image_y[k], static_cast<std::int32_t>(a[5])) << k;
   }
+  // The fixture has crossings of both kinds (a flag -1 in x and in y).
+  EXPECT_TRUE(std::ranges::any_of(s.image_x, [](std::int32_t i) { return i != 0; }));
+  EXPECT_TRUE(std::ranges::any_of(s.image_y, [](std::int32_t i) { return i != 0; }));
 }
 
 TEST_F(LammpsDataTest, AtomStylesSphereAndFullAndNoComment) {

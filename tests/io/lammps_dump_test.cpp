@@ -76,6 +76,28 @@ TEST_F(LammpsDumpTest, ScaledAndUnwrappedColumnsWithoutTime) {
   const ParticleState u = read_lammps_dump_frame(file("unwrapped.dump"), index_lammps_dump(file("unwrapped.dump"))[0]);
   EXPECT_EQ(u.x[1], 9.5);  // 14.5 + 5 - 10
   EXPECT_EQ(u.y[0], 4.0);  // -11 + 5 + 10
+  // Unwrapped columns keep their box crossings as image counts.
+  EXPECT_EQ(u.image_x[1], 1);
+  EXPECT_EQ(u.image_y[1], 0);
+  EXPECT_EQ(u.image_x[0], 0);
+  EXPECT_EQ(u.image_y[0], -1);
+  // Wrapped columns with image flags: the flags (plus any fold of a coordinate outside the box).
+  write_bytes(file("flags.dump"), small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n",
+                                             "id x y vx vy ix iy",
+                                             "2 4.5 -4.5 0.5 0.25 3 -2\n1 6 1 -0.5 -0.25 0 7\n"));
+  const ParticleState g = read_lammps_dump_frame(file("flags.dump"), index_lammps_dump(file("flags.dump"))[0]);
+  EXPECT_EQ(g.image_x[1], 3);
+  EXPECT_EQ(g.image_y[1], -2);
+  EXPECT_EQ(g.x[0], 1.0);      // 6 + 5 - 10
+  EXPECT_EQ(g.image_x[0], 1);  // flag 0, plus the fold
+  EXPECT_EQ(g.image_y[0], 7);
+  // Both: the unwrapped column holds the crossings already, the flags are not added twice.
+  write_bytes(file("both.dump"), small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n",
+                                            "id xu yu vx vy ix iy",
+                                            "2 14.5 -4.5 0.5 0.25 1 0\n1 -1 -11 -0.5 -0.25 0 -1\n"));
+  const ParticleState b = read_lammps_dump_frame(file("both.dump"), index_lammps_dump(file("both.dump"))[0]);
+  EXPECT_EQ(b.image_x, u.image_x);
+  EXPECT_EQ(b.image_y, u.image_y);
 }
 
 TEST_F(LammpsDumpTest, EveryBadDumpNamesFileLineAndExpectation) {

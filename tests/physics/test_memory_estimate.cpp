@@ -77,7 +77,8 @@ TEST(MemoryEstimate, MatchesTheCapacitiesOfStateAndLists) {
   const ParticleState& s = sim.state();
   double state = 0;
   for (const auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy}) state += capacity_bytes(*v);
-  state += capacity_bytes(s.id);
+  state += capacity_bytes(s.id) + capacity_bytes(s.image_x) + capacity_bytes(s.image_y);
+  state += 16.0 * n;  // the Simulation's crossing reference positions (private: x and y, double)
   const NeighborList& outer = sim.neighbor_list();
   double lists = capacity_bytes(outer.offset) + capacity_bytes(outer.neighbors);
   for (const auto& b : outer.scratch) lists += capacity_bytes(b);
@@ -86,9 +87,9 @@ TEST(MemoryEstimate, MatchesTheCapacitiesOfStateAndLists) {
     lists += capacity_bytes(inner.i[b]) + capacity_bytes(inner.j[b]);
 
   const MemoryEstimate e = estimate_run_memory(c, n);
-  // The state term includes the sort's temporary array (one of the 7): 8/7 of the resident.
+  // The state term includes the sort's temporary array (one double per particle).
   const double est_state = static_cast<double>(term(e, "particle state"));
-  EXPECT_NEAR(est_state, state * 8.0 / 7.0, 1.0);
+  EXPECT_NEAR(est_state, state + 8.0 * n, 1.0);
   const double est_lists =
       static_cast<double>(term(e, "outer neighbour list") + term(e, "contact list"));
   EXPECT_GE(est_lists, 0.7 * lists) << "real " << lists << " bytes";

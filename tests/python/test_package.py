@@ -43,6 +43,11 @@ def trajectory_frame(run, k):
                 float(p["position/time"][k]), int(p["position/step"][k]))
 
 
+def trajectory_images(run, k):
+    with h5py.File(run / "trajectory.h5") as f:
+        return f["particles/all/image/value"][k]
+
+
 def frame_file(run, step):
     """{table: {name: value}} of analysis/frame_<step>.h5 (datasets of every group)."""
     out = {}
@@ -165,6 +170,12 @@ def test_simulation_steps_as_granmd_run_does(run_dir):
         assert sim.step == step and sim.box_length == L
         np.testing.assert_array_equal(sim.positions, x)  # bit for bit, id order
         np.testing.assert_array_equal(sim.velocities, v)
+        # The box crossings: as the run's particles/all/image, and the unwrapped positions.
+        images = trajectory_images(run_dir, k)
+        assert sim.images.dtype == np.int32
+        np.testing.assert_array_equal(sim.images, images)
+        np.testing.assert_array_equal(sim.unwrapped_positions, x + images * L)
+    assert (sim.images != 0).any()  # disks near the edges crossed them by t = 20
     thermo = np.genfromtxt(run_dir / "thermo.csv", delimiter=",", names=True)
     last = thermo[-1]
     mine = sim.thermo()

@@ -136,6 +136,20 @@ class PySimulation {
 
   py::array_t<double> positions() const { return pairs(&ParticleState::x, &ParticleState::y); }
   py::array_t<double> velocities() const { return pairs(&ParticleState::vx, &ParticleState::vy); }
+  // The box crossings since the initial state: positions + images * L are the unwrapped
+  // positions (for displacements and the MSD).
+  py::array_t<std::int32_t> images() const {
+    return pairs(&ParticleState::image_x, &ParticleState::image_y);
+  }
+  py::array_t<double> unwrapped_positions() const {
+    const ParticleState& s = state();
+    py::array_t<double> out = positions();
+    const py::array_t<std::int32_t> im = images();
+    double* p = out.mutable_data();
+    const std::int32_t* k = im.data();
+    for (std::size_t i = 0; i < 2 * s.size(); ++i) p[i] += k[i] * s.box.length;
+    return out;
+  }
   double time() const { return state().time; }
   std::int64_t step() const { return state().step; }
   double box_length() const { return state().box.length; }
@@ -156,10 +170,11 @@ class PySimulation {
   const ParticleState& state() const { return start_.simulation->state(); }
 
   // [N, 2] in id order (the engine may keep particles in another order: spatial sorting).
-  py::array_t<double> pairs(std::vector<double> ParticleState::*a, std::vector<double> ParticleState::*b) const {
+  template <class T>
+  py::array_t<T> pairs(std::vector<T> ParticleState::*a, std::vector<T> ParticleState::*b) const {
     const ParticleState& s = state();
-    py::array_t<double> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{2}});
-    double* p = out.mutable_data();
+    py::array_t<T> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{2}});
+    T* p = out.mutable_data();
     for (std::size_t i = 0; i < s.size(); ++i) {
       const auto k = static_cast<std::size_t>(s.id[i]);
       p[2 * k] = (s.*a)[i];
@@ -208,6 +223,8 @@ PYBIND11_MODULE(_granmd, m) {
       .def("advance", &PySimulation::advance, py::arg("steps"))
       .def_property_readonly("positions", &PySimulation::positions)
       .def_property_readonly("velocities", &PySimulation::velocities)
+      .def_property_readonly("images", &PySimulation::images)
+      .def_property_readonly("unwrapped_positions", &PySimulation::unwrapped_positions)
       .def_property_readonly("time", &PySimulation::time)
       .def_property_readonly("step", &PySimulation::step)
       .def_property_readonly("box_length", &PySimulation::box_length)

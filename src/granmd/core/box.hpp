@@ -1,6 +1,7 @@
 #pragma once
 // Periodic square box [0, L) x [0, L) in reduced units (lengths in R1).
 #include <cmath>
+#include <cstdint>
 
 namespace granmd {
 
@@ -23,6 +24,20 @@ struct Box {
     // no conditional arithmetic, so the drift loop vectorises.
     const double folded = x - length;
     return x >= length ? folded : x;
+  }
+
+  // The same fold, also returning in `image` how many box lengths it took off: x equals
+  // wrap(x) + image L up to rounding (the readers keep the images of unwrapped input this way).
+  // |x| must be below 2^31 L.
+  double wrap(double x, std::int32_t& image) const {
+    double shift = std::floor(x * inv_length);
+    double folded = x - length * shift;
+    if (folded >= length) {
+      folded -= length;
+      shift += 1.0;
+    }
+    image = static_cast<std::int32_t>(shift);
+    return folded;
   }
 };
 

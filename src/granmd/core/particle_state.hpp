@@ -28,12 +28,18 @@ struct ParticleState {
   std::vector<double> vx, vy;  // velocities
   std::vector<double> fx, fy;  // forces at the current positions (acceleration, m = 1)
   std::vector<std::int64_t> id;  // identity 0..N-1
+  // Periodic images: how many times each particle has crossed the box, counted from the initial
+  // state (or as the input file gave them). The unwrapped position, for displacements and the
+  // MSD, is (x + image_x L, y + image_y L). Empty means all zero (states built by hand); the
+  // Simulation keeps them current (run/simulation.cpp, count_crossings).
+  std::vector<std::int32_t> image_x, image_y;
 
   std::size_t size() const { return x.size(); }
+  bool has_images() const { return image_x.size() == x.size() && image_y.size() == x.size(); }
 
   void resize(std::size_t n) {
     x.resize(n); y.resize(n); vx.resize(n); vy.resize(n); fx.resize(n); fy.resize(n);
-    id.resize(n);
+    id.resize(n); image_x.resize(n); image_y.resize(n);
   }
 };
 

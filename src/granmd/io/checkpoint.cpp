@@ -84,6 +84,9 @@ void write_checkpoint(const std::filesystem::path& path, const ParticleState& st
                                               a.name, (state.*a.member).size(), n));
   if (state.id.size() != n)
     throw std::invalid_argument("write_checkpoint: state.id and state.x differ in length");
+  if (!state.image_x.empty() || !state.image_y.empty())
+    if (!state.has_images())
+      throw std::invalid_argument("write_checkpoint: the image counts and state.x differ in length");
   for (const auto& [key, value] : extra.scalars) check_key(key, "scalars");
   for (const auto& [key, value] : extra.arrays) check_key(key, "arrays");
 
@@ -102,6 +105,10 @@ void write_checkpoint(const std::filesystem::path& path, const ParticleState& st
     for (const DoubleArray& a : kStateArrays)
       h5::write_dataset(f, std::string("state/") + a.name, state.*a.member);
     h5::write_dataset(f, "state/id", state.id);
+    // Image counts (memory order, as every state array): all zero for a state without them.
+    for (const auto& [name, image] : {std::pair{"state/image_x", &state.image_x},
+                                      std::pair{"state/image_y", &state.image_y}})
+      h5::write_dataset<int>(f, name, image->empty() ? std::vector<int>(n, 0) : *image);
 
     h5::write_string_dataset(f, "config_toml", extra.config_toml);
     h5::create_group(f, "scalars");
@@ -150,6 +157,19 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
     s.*a.member = read_vector(reader, name, n);
     const bool position = a.member == &ParticleState::x || a.member == &ParticleState::y;
     check_state_array(reader, name, s.*a.member, position, length);
+  }
+  // Image counts; a checkpoint written before granmd counted them has none: zero from there on.
+  for (const auto& [name, image] : {std::pair{"state/image_x", &s.image_x},
+                                    std::pair{"state/image_y", &s.image_y}}) {
+    if (!reader.has_dataset(name)) {
+      image->assign(s.id.size(), 0);
+      continue;
+    }
+    const h5::Dataset ds = reader.dataset(name, kExpected);
+    if (ds.rank() != 1 || ds.dims[0] != static_cast<hsize_t>(n))
+      reader.fail(fmt::format("dataset '{}' has shape {}; [{}] is expected", name,
+                              h5::format_dims(ds.dims), n));
+    *image = reader.read<int>(ds);
   }
 
   CheckpointExtra& e = c.extra;

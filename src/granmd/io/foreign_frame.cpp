@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -49,10 +50,20 @@ void check_planar(std::span<const double> z, std::span<const double> vx, std::sp
         where(fast), vz[fast], kPlanarTolerance, std::sqrt(v2), kRule));
 }
 
-bool into_box(double x, double lo, const Box& box, double& u) {
+bool into_box(double x, double lo, const Box& box, double& u, std::int64_t& image) {
   const double shifted = x - lo;
   if (!(std::abs(shifted) <= kFarFactor * box.length)) return false;
-  u = box.wrap(shifted);
+  std::int32_t taken = 0;
+  u = box.wrap(shifted, taken);
+  image += taken;
+  return true;
+}
+
+bool set_image(std::int64_t image, std::int32_t& kept) {
+  if (image < std::numeric_limits<std::int32_t>::min() ||
+      image > std::numeric_limits<std::int32_t>::max())
+    return false;
+  kept = static_cast<std::int32_t>(image);
   return true;
 }
 

@@ -45,8 +45,13 @@ void check_planar(std::span<const double> z, std::span<const double> vx, std::sp
                   const std::function<std::string(std::size_t)>& where);
 
 // u = x - lo (the box origin moved to 0) wrapped into [0, L), or false for a coordinate
-// kFarFactor box lengths away (the caller names it).
-bool into_box(double x, double lo, const Box& box, double& u);
+// kFarFactor box lengths away (the caller names it). The box lengths taken off are added to
+// `image` (the file's image count of that coordinate, 0 where it has none), so that an unwrapped
+// input keeps its unwrapped position u + image L.
+bool into_box(double x, double lo, const Box& box, double& u, std::int64_t& image);
+
+// `image` as granmd keeps it (32 bits, as GSD), or false when it does not fit.
+bool set_image(std::int64_t image, std::int32_t& kept);
 
 // The slots 0..N-1 of the LAMMPS atom ids 1..N of one section or frame, in any order: an id
 // outside 1..N (a gap, or ids that do not start at 1) or seen twice -> InputError at the reader's

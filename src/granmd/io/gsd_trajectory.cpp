@@ -27,6 +27,7 @@ constexpr const char* kTypeid = "particles/typeid";
 constexpr const char* kDiameter = "particles/diameter";
 constexpr const char* kPosition = "particles/position";
 constexpr const char* kVelocity = "particles/velocity";
+constexpr const char* kImage = "particles/image";
 constexpr const char* kTime = "log/granmd/time";
 constexpr const char* kDissipated = "log/granmd/dissipated_energy";
 
@@ -44,6 +45,7 @@ struct GsdTrajectoryWriter::Impl {
   GsdMetadata metadata;
   gsd::GsdFileWriter file;
   std::vector<float> position, velocity;  // one frame in id order, N x 3
+  std::vector<std::int32_t> image;        // N x 3, z = 0
   std::vector<unsigned char> seen;        // id-permutation check
 };
 
@@ -73,6 +75,7 @@ void GsdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n_
   impl->metadata = metadata;
   impl->position.assign(3 * n_particles, 0.0f);
   impl->velocity.assign(3 * n_particles, 0.0f);
+  impl->image.assign(3 * n_particles, 0);
   impl->seen.resize(n_particles);
   const std::filesystem::path building = temporary_path(impl->partial);
   try {
@@ -107,15 +110,23 @@ void GsdTrajectoryWriter::append(const ParticleState& state) {
 
   // HOOMD's box is [-L/2, L/2) in float32 (Lf = float(L)). Centring in double and then rounding
   // can land on +Lf/2 exactly; that point is -Lf/2 of the periodic box, which is written instead.
+  // Each such fold by one box length is added to the image count (`image`), so that
+  // position + image L stays the unwrapped position.
   const double half = 0.5 * w.box_length;
   const float half_f = 0.5f * static_cast<float>(w.box_length);
-  const auto centred = [&](double x) {
+  const auto centred = [&](double x, std::int32_t& image) {
     double c = x - half;
-    c -= w.box_length * std::floor(c / w.box_length + 0.5);  // into [-L/2, L/2) for x near [0, L]
+    const double fold = std::floor(c / w.box_length + 0.5);  // 0, or 1 for c = L/2
+    c -= w.box_length * fold;  // into [-L/2, L/2) for x near [0, L]
+    image += static_cast<std::int32_t>(fold);
     const float f = static_cast<float>(c);
-    if (f >= half_f) return -half_f;
+    if (f >= half_f) {
+      image += 1;
+      return -half_f;
+    }
     return f < -half_f ? -half_f : f;  // c = -L/2 - (an ulp of L): rounding, not a position
   };
+  const bool images = state.has_images();
   std::fill(w.seen.begin(), w.seen.end(), 0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::int64_t id = state.id[i];
@@ -124,8 +135,10 @@ void GsdTrajectoryWriter::append(const ParticleState& state) {
           "GsdTrajectoryWriter::append: ids are not a permutation of 0..{} (id {} at {})", n - 1, id, i));
     w.seen[id] = 1;
     const std::size_t k = 3 * static_cast<std::size_t>(id);
-    w.position[k] = centred(state.x[i]);
-    w.position[k + 1] = centred(state.y[i]);
+    w.image[k] = images ? state.image_x[i] : 0;
+    w.image[k + 1] = images ? state.image_y[i] : 0;
+    w.position[k] = centred(state.x[i], w.image[k]);
+    w.position[k + 1] = centred(state.y[i], w.image[k + 1]);
     w.velocity[k] = static_cast<float>(state.vx[i]);
     w.velocity[k + 1] = static_cast<float>(state.vy[i]);
   }
@@ -151,6 +164,7 @@ void GsdTrajectoryWriter::append(const ParticleState& state) {
   }
   f.write_chunk<float>(kPosition, w.position, n, 3);
   f.write_chunk<float>(kVelocity, w.velocity, n, 3);
+  f.write_chunk<std::int32_t>(kImage, w.image, n, 3);
   f.write_chunk<double>(kTime, std::span(&state.time, 1), 1, 1);
   f.write_chunk<double>(kDissipated, std::span(&state.dissipated, 1), 1, 1);
   f.end_frame();
@@ -275,6 +289,15 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
     v = r.read_real(*vel);
   }
 
+  std::vector<std::int64_t> image(3 * static_cast<std::size_t>(n), 0);
+  if (const auto im = per_particle(kImage)) {
+    expect_shape(r, *im, n, 3, fmt::format("particles/N = {} rows of image counts", n));
+    if (im->type != static_cast<std::uint8_t>(gsd::Type::int32))
+      r.fail(*im, "is not int32; the HOOMD schema stores image counts as int32");
+    const std::vector<std::int32_t> read = r.read<std::int32_t>(*im);
+    image.assign(read.begin(), read.end());
+  }
+
   ParticleState state;
   state.box = Box(length);
   state.resize(n);
@@ -292,9 +315,15 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
       r.fail(*vel, fmt::format("the velocity of particle {} is ({}, {}, {}); finite values with "
                                "vz = 0 are expected",
                                k, v[3 * k], v[3 * k + 1], v[3 * k + 2]));
-    // HOOMD's [-L/2, L/2) back to granmd's [0, L).
-    state.x[k] = state.box.wrap(x + half);
-    state.y[k] = state.box.wrap(y + half);
+    // HOOMD's [-L/2, L/2) back to granmd's [0, L); a fold adds to the file's image count.
+    std::int32_t fold_x = 0, fold_y = 0;
+    state.x[k] = state.box.wrap(x + half, fold_x);
+    state.y[k] = state.box.wrap(y + half, fold_y);
+    const std::int64_t ix = image[3 * k] + fold_x, iy = image[3 * k + 1] + fold_y;
+    if (ix < INT32_MIN || ix > INT32_MAX || iy < INT32_MIN || iy > INT32_MAX)
+      r.fail(fmt::format("particle {} has image counts ({}, {}) beyond int32", k, ix, iy));
+    state.image_x[k] = static_cast<std::int32_t>(ix);
+    state.image_y[k] = static_cast<std::int32_t>(iy);
     state.vx[k] = v[3 * k];
     state.vy[k] = v[3 * k + 1];
     state.id[k] = static_cast<std::int64_t>(k);

@@ -19,7 +19,8 @@
 //   particles/diameter        float32 Nx1  the hard-core diameter potential.r1 (the contact
 //                                          distance of two disks; 1 in R1)
 // Units: lengths R1, velocities R1/tau, time tau, energy eps (docs/analysis.md, "Units").
-// No particles/image: the engine wraps positions without counting the crossings.
+//   particles/image           int32   Nx3  (ix, iy, 0): the box crossings; position + image L is
+//                                          the unwrapped position (relative to the centred box)
 //
 // Crash safety as for H5MD (h5md.hpp): frames go to "<path>.partial", each handed to the
 // operating system as it is appended; close() fsyncs and renames it to `path`.

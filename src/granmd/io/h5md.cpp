@@ -27,13 +27,14 @@ struct H5mdTrajectoryWriter::Impl {
   double box_length = 0.0;
   std::size_t frames = 0;
   std::vector<double> positions, velocities;  // one frame in id order, [N, 2] row-major
+  std::vector<int> images;                    // the frame's image counts, [N, 2]
   std::vector<unsigned char> seen;            // id-permutation check
   // The file is declared before the datasets so that it is destroyed (closed) after them.
   h5::Handle file;
-  h5::Handle step, time, position, velocity, dissipated;
+  h5::Handle step, time, position, velocity, image, dissipated;
 
   void close_datasets() {
-    for (h5::Handle* h : {&step, &time, &position, &velocity, &dissipated}) h->reset();
+    for (h5::Handle* h : {&step, &time, &position, &velocity, &image, &dissipated}) h->reset();
   }
 };
 
@@ -60,6 +61,7 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
   impl->box_length = box_length;
   impl->positions.resize(2 * n_particles);
   impl->velocities.resize(2 * n_particles);
+  impl->images.resize(2 * n_particles);
   impl->seen.resize(n_particles);
   // Built under a temporary name and renamed to "<path>.partial" only once the frames carried
   // over from an earlier leg are in it: a stale .partial from that leg is replaced whole, never
@@ -97,16 +99,19 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
     h5::write_dataset(f, "particles/all/diameter", std::vector<double>(n_particles, metadata.diameter));
     h5::write_string_attribute(f, "particles/all/diameter", "unit", units::kLength);
 
-    // Position, velocity and W are sampled together, so they share one step and one time
+    // Position, image, velocity and W are sampled together, so they share one step and one time
     // dataset through hard links (allowed by H5MD; h5py sees ordinary datasets).
     const std::array<hsize_t, 2> frame{n_particles, 2};
     impl->step = h5::create_series(f, join(kPosition, "step"), I64::file(), {});
     impl->time = h5::create_series(f, join(kPosition, "time"), F64::file(), {});
     impl->position = h5::create_series(f, join(kPosition, "value"), F64::file(), frame);
-    for (const char* element : {kVelocity, kDissipated})
+    for (const char* element : {kVelocity, kImage, kDissipated})
       for (const char* shared : {"step", "time"})
         h5::hard_link(f, join(kPosition, shared), join(element, shared));
     impl->velocity = h5::create_series(f, join(kVelocity, "value"), F64::file(), frame);
+    // H5MD's image element: the periodic images crossed, so that position + image * edges is
+    // the unwrapped position (for displacements and the MSD).
+    impl->image = h5::create_series(f, join(kImage, "value"), h5::TypeOf<int>::file(), frame);
     impl->dissipated = h5::create_series(f, join(kDissipated, "value"), F64::file(), {});
     // H5MD units module: declared under h5md/modules, then a `unit` attribute on each value, in
     // granmd's units (core/units.hpp, the one statement of them); steps are counts, no unit.
@@ -151,6 +156,8 @@ void H5mdTrajectoryWriter::append(const ParticleState& state) {
         "H5mdTrajectoryWriter::append: box length {} differs from the trajectory's {}",
         state.box.length, w.box_length));
 
+  // A state without image counts (built by hand) has crossed nothing.
+  const bool images = state.has_images();
   // Scatter memory order -> id order, checking that ids are a permutation of 0..N-1.
   std::fill(w.seen.begin(), w.seen.end(), 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -165,10 +172,13 @@ void H5mdTrajectoryWriter::append(const ParticleState& state) {
     w.positions[k + 1] = state.y[i];
     w.velocities[k] = state.vx[i];
     w.velocities[k + 1] = state.vy[i];
+    w.images[k] = images ? state.image_x[i] : 0;
+    w.images[k + 1] = images ? state.image_y[i] : 0;
   }
   // Values first, step/time last: a frame counts once its step is there.
   h5::append<double>(w.position, w.positions);
   h5::append<double>(w.velocity, w.velocities);
+  h5::append<int>(w.image, w.images);
   h5::append<double>(w.dissipated, std::span<const double>(&state.dissipated, 1));
   h5::append<double>(w.time, std::span<const double>(&state.time, 1));
   h5::append<std::int64_t>(w.step, std::span<const std::int64_t>(&state.step, 1));

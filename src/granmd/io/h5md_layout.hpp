@@ -8,6 +8,7 @@ namespace granmd::h5md_layout {
 
 constexpr const char* kPosition = "particles/all/position";
 constexpr const char* kVelocity = "particles/all/velocity";
+constexpr const char* kImage = "particles/all/image";
 constexpr const char* kBox = "particles/all/box";
 constexpr const char* kDissipated = "observables/dissipated_energy";
 

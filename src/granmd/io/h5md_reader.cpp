@@ -29,6 +29,7 @@ struct Layout {
   std::string position() const { return group + "/position"; }
   std::string velocity() const { return group + "/velocity"; }
   std::string box() const { return group + "/box"; }
+  std::string image() const { return group + "/image"; }
 };
 
 Layout find_layout(const h5::Reader& reader) {
@@ -264,12 +265,43 @@ double read_dissipated(const h5::Reader& reader, const Element& position, hsize_
   return reader.read<double>(ds, start, count).front();
 }
 
+// The image counts of frame f of the position, [N, dim] row-major, from the optional image
+// element (granmd's, LAMMPS's `dump h5md ... image`); empty when the file has none. Its shape
+// must be the position's, its values integers. `same_index`: frame f of the image too (granmd's
+// own trajectory, whose elements are appended together: a kill inside an append may leave one
+// value frame more in some of them), else the frame of the same step.
+std::vector<std::int64_t> read_images(const h5::Reader& reader, const Layout& layout,
+                                      const Element& position, hsize_t f, bool same_index) {
+  const std::string path = join(layout.image(), "value");
+  if (!reader.has_dataset(path)) return {};
+  const h5::Dataset ds = reader.dataset(path);
+  if (ds.type_class != H5T_INTEGER)
+    reader.fail(fmt::format("dataset '{}' does not hold integers; image counts are integers",
+                            path));
+  const h5::Dims& d = ds.dims;
+  const bool fixed = d.size() == 2 && d[0] == position.n && d[1] == position.dim;
+  const bool series = d.size() == 3 && d[1] == position.n && d[2] == position.dim;
+  if (!fixed && !series)
+    reader.fail(fmt::format("dataset '{}' has shape {}; the shape of '{}' ({}) is expected",
+                            path, h5::format_dims(d), position.value.path,
+                            h5::format_dims(position.value.dims)));
+  if (fixed) return reader.read<std::int64_t>(ds);
+  if (same_index && f >= d[0])
+    reader.fail(fmt::format("dataset '{}' has {} frame(s); frame {} is expected", path, d[0], f));
+  const hsize_t fi =
+      same_index ? f : matching_frame(reader, position, f, layout.image(), true, d[0], path);
+  const std::array<hsize_t, 3> start{fi, 0, 0}, count{1, position.n, position.dim};
+  return reader.read<std::int64_t>(ds, start, count);
+}
+
 // Positions of frame f and velocities of frame fv as a state in id order; step/time/W are the
 // caller's. Three-dimensional values must describe a 2D system (foreign_frame.hpp).
-ParticleState frame_state(const h5::Reader& reader, const Element& position,
-                          const Element& velocity, double length, hsize_t f, hsize_t fv) {
+ParticleState frame_state(const h5::Reader& reader, const Layout& layout, const Element& position,
+                          const Element& velocity, double length, hsize_t f, hsize_t fv,
+                          bool same_index) {
   const std::vector<double> r = read_frame(reader, position, f);
   const std::vector<double> v = read_frame(reader, velocity, fv);
+  const std::vector<std::int64_t> images = read_images(reader, layout, position, f, same_index);
   const std::size_t d = position.dim;
   ParticleState state;
   state.box = Box(length);
@@ -285,10 +317,13 @@ ParticleState frame_state(const h5::Reader& reader, const Element& position,
       reader.fail(fmt::format("dataset '{}', frame {}: the velocity of particle {} is not finite "
                               "({}, {})",
                               velocity.value.path, fv, k, v[d * k], v[d * k + 1]));
-    // Unwrapped coordinates (a few box lengths away) are wrapped; a box with its origin elsewhere
-    // (LAMMPS's [-L/2, L/2): H5MD records no origin) is wrapped into [0, L) the same way.
-    if (!foreign::into_box(x, 0.0, state.box, state.x[k]) ||
-        !foreign::into_box(y, 0.0, state.box, state.y[k]))
+    // Unwrapped coordinates (a few box lengths away) are wrapped, the boxes taken off added to
+    // the file's image counts; a box with its origin elsewhere (LAMMPS's [-L/2, L/2): H5MD
+    // records no origin) is wrapped into [0, L) the same way.
+    std::int64_t image_x = images.empty() ? 0 : images[d * k];
+    std::int64_t image_y = images.empty() ? 0 : images[d * k + 1];
+    if (!foreign::into_box(x, 0.0, state.box, state.x[k], image_x) ||
+        !foreign::into_box(y, 0.0, state.box, state.y[k], image_y))
       reader.fail(fmt::format("dataset '{}', frame {}: particle {} is at ({}, {}), more than 1e6 "
                               "box lengths (L = {}) from the box; positions in or near [0, L) are "
                               "expected",
@@ -296,6 +331,11 @@ ParticleState frame_state(const h5::Reader& reader, const Element& position,
     state.vx[k] = v[d * k];
     state.vy[k] = v[d * k + 1];
     state.id[k] = static_cast<std::int64_t>(k);
+    if (!foreign::set_image(image_x, state.image_x[k]) ||
+        !foreign::set_image(image_y, state.image_y[k]))
+      reader.fail(fmt::format("dataset '{}', frame {}: particle {} has image counts ({}, {}) "
+                              "beyond the 32-bit range granmd keeps",
+                              join(layout.image(), "value"), f, k, image_x, image_y));
   }
   if (d == 3) {
     std::vector<double> z(state.size()), vz(state.size());
@@ -337,7 +377,7 @@ ParticleState read_h5md_frame(const std::filesystem::path& path, int frame) {
   const hsize_t fv = matching_frame(reader, position, f, velocity.group, velocity.time_dependent,
                                     velocity.frames, velocity.value.path);
   const double length = read_box_length(reader, layout, position, f);
-  ParticleState state = frame_state(reader, position, velocity, length, f, fv);
+  ParticleState state = frame_state(reader, layout, position, velocity, length, f, fv, false);
   state.step = frame_series<std::int64_t>(reader, position, "step")[f];
   state.time = frame_series<double>(reader, position, "time")[f];
   state.dissipated = read_dissipated(reader, position, f);
@@ -367,7 +407,7 @@ std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path&
   std::vector<ParticleState> frames;
   for (hsize_t f = 0; f < count; ++f) {
     if (steps[f] > max_step) continue;
-    ParticleState state = frame_state(reader, position, velocity, length, f, f);
+    ParticleState state = frame_state(reader, layout, position, velocity, length, f, f, true);
     state.step = steps[f];
     state.time = times[f];
     state.dissipated = w[f];

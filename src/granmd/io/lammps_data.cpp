@@ -141,6 +141,7 @@ bool for_each_entry(LineReader& in, Entry&& entry) {
 
 struct Atoms {
   std::vector<double> x, y, z, vx, vy, vz;
+  std::vector<std::int64_t> image_x, image_y;  // the optional image flags (0 where absent)
   std::vector<std::size_t> atom_line, velocity_line;  // where each slot's atom / velocity is
   const Style* style = nullptr;
   std::size_t section_line = 0, velocities_line = 0;
@@ -213,7 +214,11 @@ void atom_line(const LineReader& in, const Words& w, Atoms& a, foreign::IdSlots&
   a.x[k] = in.real(w[s.x], "the x coordinate");
   a.y[k] = in.real(w[s.x + 1], "the y coordinate");
   a.z[k] = in.real(w[s.x + 2], "the z coordinate");
-  for (std::size_t i = s.columns; i < w.size(); ++i) in.integer(w[i], "an image flag");
+  std::int64_t flags[3] = {0, 0, 0};
+  for (std::size_t i = s.columns; i < w.size(); ++i)
+    flags[i - s.columns] = in.integer(w[i], "an image flag");
+  a.image_x[k] = flags[0];
+  a.image_y[k] = flags[1];
   a.atom_line[k] = in.number();
 }
 
@@ -288,6 +293,7 @@ ParticleState read_lammps_data(const std::filesystem::path& path) {
   const auto n = static_cast<std::size_t>(h.atoms);
   Atoms a;
   for (auto* v : {&a.x, &a.y, &a.z, &a.vx, &a.vy, &a.vz}) v->assign(n, 0.0);
+  for (auto* v : {&a.image_x, &a.image_y}) v->assign(n, 0);
   a.atom_line.assign(n, 0);
   a.velocity_line.assign(n, 0);
   std::map<std::int64_t, Mass> masses;
@@ -364,8 +370,11 @@ ParticleState read_lammps_data(const std::filesystem::path& path) {
   s.box = Box(L);
   s.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    if (!foreign::into_box(a.x[k], h.lo[0], s.box, s.x[k]) ||
-        !foreign::into_box(a.y[k], h.lo[1], s.box, s.y[k]))
+    // The image flags are kept (x + ix L is the unwrapped position LAMMPS tracked).
+    std::int64_t ix = a.image_x[k], iy = a.image_y[k];
+    if (!foreign::into_box(a.x[k], h.lo[0], s.box, s.x[k], ix) ||
+        !foreign::into_box(a.y[k], h.lo[1], s.box, s.y[k], iy) ||
+        !foreign::set_image(ix, s.image_x[k]) || !foreign::set_image(iy, s.image_y[k]))
       throw InputError(fmt::format("{}:{}: atom id {} is at ({}, {}), more than {:g} box lengths "
                                    "(L = {}) from the box; positions in or near the box are "
                                    "expected",

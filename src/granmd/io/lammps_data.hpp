@@ -15,7 +15,7 @@
 //    rule of 2D codes), and every disk the same diameter;
 //  - other sections (Pair Coeffs, Bonds, ...) are skipped.
 // Ids 1..N in any order become 0..N-1 (id k -> k - 1); positions are moved by the box origin
-// (x - xlo) and wrapped into [0, L) (image flags are not needed: the box is periodic); z must be
+// (x - xlo) and wrapped into [0, L) (the image flags ix iy are kept as image counts, plus any fold); z must be
 // the same for every atom and vz zero (foreign_frame.hpp). Step and time are 0.
 // Every problem -> InputError "<file>:<line>: <what was found>; <what was expected>".
 #include <filesystem>

@@ -192,7 +192,7 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
 
   // The columns: positions as written (x), unwrapped (xu) or scaled by the box (xs, xsu).
   const std::size_t id = column(h, {"id"});
-  std::size_t pos[3], vel[3];
+  std::size_t pos[3], vel[3], image[3];
   bool scaled[3];
   constexpr std::string_view kAxis[3] = {"x", "y", "z"};
   for (int d = 0; d < 3; ++d) {
@@ -201,6 +201,10 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
     pos[d] = column(h, {plain, unwrapped, s, su});
     scaled[d] = pos[d] != npos && (h.columns[pos[d]] == s || h.columns[pos[d]] == su);
     vel[d] = column(h, {v});
+    // Image flags (ix iy) go with wrapped columns; unwrapped ones (xu, xsu) already hold them.
+    const bool unwrapped_column =
+        pos[d] != npos && (h.columns[pos[d]] == unwrapped || h.columns[pos[d]] == su);
+    image[d] = unwrapped_column ? npos : column(h, {"i" + a});
   }
   const std::size_t type = column(h, {"type"}), mass = column(h, {"mass"});
   const std::string have = columns_text(h);
@@ -218,6 +222,7 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
                         have));
 
   std::vector<double> x(n), y(n), z(pos[2] != npos ? n : 0), vx(n), vy(n), vz(vel[2] != npos ? n : 0);
+  std::vector<std::int64_t> image_x(n, 0), image_y(n, 0);
   std::vector<std::size_t> line(n);
   foreign::IdSlots ids(n);
   std::int64_t first_type = 0;
@@ -243,6 +248,8 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
     vx[k] = in.real(w[vel[0]], "vx");
     vy[k] = in.real(w[vel[1]], "vy");
     if (!vz.empty()) vz[k] = in.real(w[vel[2]], "vz");
+    if (image[0] != npos) image_x[k] = in.integer(w[image[0]], "an image flag ix");
+    if (image[1] != npos) image_y[k] = in.integer(w[image[1]], "an image flag iy");
     if (type != npos) {
       const std::int64_t t = in.integer(w[type], "an atom type");
       if (first_type_line == 0) {
@@ -268,8 +275,9 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
   s.step = *h.step;
   s.time = h.time ? *h.time : static_cast<double>(*h.step);
   for (std::size_t k = 0; k < n; ++k) {
-    if (!foreign::into_box(x[k], h.lo[0], s.box, s.x[k]) ||
-        !foreign::into_box(y[k], h.lo[1], s.box, s.y[k]))
+    if (!foreign::into_box(x[k], h.lo[0], s.box, s.x[k], image_x[k]) ||
+        !foreign::into_box(y[k], h.lo[1], s.box, s.y[k], image_y[k]) ||
+        !foreign::set_image(image_x[k], s.image_x[k]) || !foreign::set_image(image_y[k], s.image_y[k]))
       throw InputError(fmt::format("{}:{}: atom id {} is at ({}, {}), more than {:g} box lengths "
                                    "(L = {}) from the box; positions in or near the box are "
                                    "expected",

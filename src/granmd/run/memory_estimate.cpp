@@ -21,9 +21,10 @@ namespace {
 
 // ---- Bytes per item, from the arrays the code allocates -----------------------------------------
 
-// ParticleState: x, y, vx, vy, fx, fy (double) and id (int64); a spatial sort
+// ParticleState: x, y, vx, vy, fx, fy (double), id (int64) and the image counts (2 x int32); the
+// Simulation's positions at the last crossing count (2 x double); a spatial sort
 // (Simulation::sort_particles) holds one more array while it permutes.
-constexpr double kStatePerParticle = 7 * 8 + 8;
+constexpr double kStatePerParticle = 7 * 8 + 2 * 4 + 2 * 8 + 8;
 // CellList: order_ and cell_ (int32 per particle); start_ and the build's fill copy (int32 per
 // cell).
 constexpr double kCellsPerParticle = 4 + 4;

@@ -23,6 +23,16 @@ Simulation::Simulation(ParticleState state, SimulationSetup setup, bool forces_v
   list_.skin = setup_.skin;
   contacts_.contact_skin = std::min(setup_.contact_skin, 0.5 * setup_.skin);
   contacts_.range = list_.cutoff + contacts_.contact_skin;
+  if (!state_.has_images()) {
+    if (!state_.image_x.empty() || !state_.image_y.empty())
+      throw std::invalid_argument(fmt::format(
+          "Simulation: the state has {} particles but {} / {} image counts", state_.size(),
+          state_.image_x.size(), state_.image_y.size()));
+    state_.image_x.assign(state_.size(), 0);
+    state_.image_y.assign(state_.size(), 0);
+  }
+  crossing_ref_x_ = state_.x;
+  crossing_ref_y_ = state_.y;
   // A fresh state starts spatially sorted (a restart keeps the memory order it was saved in).
   if (!forces_valid && setup_.sort_every > 0) sort_particles();
   rebuild_list();
@@ -66,6 +76,23 @@ void Simulation::advance(std::int64_t steps) {
   ScopedTimer timer(timers_, Activity::integration);
   materialize_forces(state_, workspace_);  // observers read F between calls
   half_kick(state_, setup_.forces.dt);  // the last closing kick: full-step velocities
+  count_crossings();
+}
+
+void Simulation::count_crossings() {
+  // x_new - x_ref = d - k L with d the true displacement (|d| < L/2) and k the crossings in +x:
+  // k = -nearbyint((x_new - x_ref) / L) exactly, since |x_new - x_ref| < L and |d| < L/2.
+  const std::size_t n = state_.size();
+  const double inv_length = state_.box.inv_length;
+  auto count = [&](std::vector<double>& ref, const std::vector<double>& x,
+                   std::vector<std::int32_t>& image) {
+    for (std::size_t i = 0; i < n; ++i) {
+      image[i] -= static_cast<std::int32_t>(std::nearbyint((x[i] - ref[i]) * inv_length));
+      ref[i] = x[i];
+    }
+  };
+  count(crossing_ref_x_, state_.x, state_.image_x);
+  count(crossing_ref_y_, state_.y, state_.image_y);
 }
 
 // The same step as one_step() in one interleaved pass (run/interleaved_step.hpp); with
@@ -169,6 +196,7 @@ void Simulation::recompute_forces() {
 }
 
 void Simulation::rebuild_list() {
+  count_crossings();  // the displacements since the last count are within the old list's skin
   build_verlet_list(state_, cells_, list_);
   build_contact_list(state_, list_, contacts_);
 }
@@ -240,6 +268,8 @@ void Simulation::sort_particles() {
   permute(state_.vx); permute(state_.vy);
   permute(state_.fx); permute(state_.fy);
   permute(state_.id);
+  permute(state_.image_x); permute(state_.image_y);
+  permute(crossing_ref_x_); permute(crossing_ref_y_);
   workspace_.forced_valid = false;  // the forced lists name particles by their old index
 }
 

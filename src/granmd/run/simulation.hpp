@@ -65,6 +65,13 @@ class Simulation {
   void rebuild_list();      // outer, then inner
   void rebuild_contacts();  // inner only (or both when the outer list has moved too far)
   void sort_particles();
+  // Brings the image counts up to date: each particle's minimum-image displacement since the
+  // positions last seen (crossing_ref_) tells whether it crossed the box. Exact while every
+  // displacement stays below L/2, which the outer list guarantees: it is called at every outer
+  // rebuild (the list is valid only while displacements stay within the skin) and at the end of
+  // advance() (observers see current counts). Outside the step loop: no change to the bits or to
+  // the hot passes.
+  void count_crossings();
   void compute_forces();
   void check_pair_totals() const;
   [[noreturn]] void fail_non_finite() const;
@@ -79,6 +86,7 @@ class Simulation {
   InterleaveSchedule schedule_;          // the force pass over the contact list
   InterleaveSchedule rebuild_schedule_;  // building the contact list from the outer list
   std::vector<std::int32_t> outer_j_min_, outer_j_max_;  // per contact block (outer list)
+  std::vector<double> crossing_ref_x_, crossing_ref_y_;  // positions at the last count_crossings
   std::int64_t interleaved_steps_ = 0, interleaved_rebuilds_ = 0;
   double next_drift_speed_bound_ = 0.0;  // >= the next drift's max |v| (inside advance())
   Timers timers_;
