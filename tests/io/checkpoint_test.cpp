@@ -154,6 +154,34 @@ print('ok')
   expect_input_error([&] { read_checkpoint(bad); }, {"bad.h5", "'state/image_y'", "shape [5]", "[6]"});
 }
 
+// A 3D state keeps its third components, its z image counts and its dimension; a 2D checkpoint
+// has no state/dimension (the file it always was) and reads back as 2D.
+TEST_F(CheckpointTest, AThreeDimensionalStateRoundTrips) {
+  ParticleState s = awkward_state();
+  s.dimension = 3;
+  s.z = s.y;
+  std::reverse(s.z.begin(), s.z.end());
+  s.vz = s.vx;
+  s.fz = s.fy;
+  s.image_z.assign(s.size(), 0);
+  for (std::size_t i = 0; i < s.size(); ++i) s.image_z[i] = static_cast<std::int32_t>(i) - 4;
+  const fs::path path = file("three.h5");
+  write_checkpoint(path, s, awkward_extra());
+  const Checkpoint c = read_checkpoint(path);
+  expect_same(c, s, awkward_extra());
+  EXPECT_EQ(c.state.dimension, 3);
+  expect_same_bits(c.state.z, s.z, "z");
+  expect_same_bits(c.state.vz, s.vz, "vz");
+  expect_same_bits(c.state.fz, s.fz, "fz");
+  EXPECT_EQ(c.state.image_z, s.image_z);
+  const fs::path flat = file("flat.h5");
+  write_checkpoint(flat, awkward_state(), awkward_extra());
+  EXPECT_EQ(read_checkpoint(flat).state.dimension, 2);
+  EXPECT_TRUE(read_checkpoint(flat).state.z.empty());
+  s.fz.pop_back();  // a 3D state missing a component is the caller's bug
+  EXPECT_THROW(write_checkpoint(file("bad3.h5"), s, {}), std::invalid_argument);
+}
+
 TEST_F(CheckpointTest, EmptyExtrasRoundTrip) {
   const ParticleState s = shuffled_state(5, 10.0, 11);
   const CheckpointExtra e;  // empty config, no reference positions, no observers

@@ -47,6 +47,47 @@ print("ok")
   EXPECT_EQ(read_h5md_frame(path).size(), 50u);
 }
 
+// A 3D state (the engine's BasicSimulation<3>) is written in H5MD's 3D layout: a cube box of
+// dimension 3, [frames, N, 3] positions, velocities and image counts, in id order (read back
+// with h5py, independently of granmd's reader).
+TEST_F(H5mdUnits, AThreeDimensionalStateIsWrittenInTheThreeDimensionalLayout) {
+  const fs::path path = file("three.h5");
+  ParticleState s;
+  s.dimension = 3;
+  s.box = Box(9.0);
+  s.resize(4);
+  s.id = {2, 0, 3, 1};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double k = static_cast<double>(s.id[i]);
+    s.x[i] = 1 + k; s.y[i] = 2 + k; s.z[i] = 3 + k;
+    s.vx[i] = -k; s.vy[i] = 0.5 * k; s.vz[i] = 0.25 + k;
+    s.image_x[i] = static_cast<std::int32_t>(k); s.image_y[i] = 0; s.image_z[i] = -static_cast<std::int32_t>(k);
+  }
+  H5mdMetadata meta;
+  meta.dimension = 3;
+  H5mdTrajectoryWriter w;
+  w.open(path, 4, 9.0, meta);
+  w.append(s);
+  ParticleState flat = shuffled_state(4, 9.0, 1);  // a 2D state does not fit a 3D trajectory
+  EXPECT_THROW(w.append(flat), std::invalid_argument);
+  w.close();
+  const char* script = R"PY(
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "r") as f:
+    a = f["particles/all"]
+    assert a["box"].attrs["dimension"] == 3
+    assert [b.decode() for b in a["box"].attrs["boundary"]] == ["periodic"] * 3
+    assert (a["box/edges"][:] == [9, 9, 9]).all()
+    k = np.arange(4.0)
+    assert a["position/value"].shape == (1, 4, 3)
+    assert (a["position/value"][0] == np.stack([1 + k, 2 + k, 3 + k], 1)).all()
+    assert (a["velocity/value"][0] == np.stack([-k, 0.5 * k, 0.25 + k], 1)).all()
+    assert (a["image/value"][0] == np.stack([k, 0 * k, -k], 1)).all()
+print("ok")
+)PY";
+  EXPECT_PYTHON_OK(run_python(dir_, script, {path.string()}));
+}
+
 TEST_F(H5mdUnits, AuthorDefaultsToUnknown) {
   const auto path = file("plain.h5");
   H5mdTrajectoryWriter w;

@@ -29,7 +29,8 @@ inline ParticleState gas(std::int64_t n, double sigma, std::uint64_t seed, doubl
 // Steps `sim` for `duration`, checking at every step that the dissipated power is >= 0 and
 // that W never decreases (the first failure ends the run); returns the largest relative drift
 // of the budget KE + PE + W, max_t |E(t) - E(0)| / E(0).
-inline double worst_budget_drift(Simulation& sim, double duration) {
+template <class Sim>
+double worst_budget_drift(Sim& sim, double duration) {
   const double e0 = sim.thermo().total_energy;
   double worst = 0.0, w_prev = sim.state().dissipated;
   const std::int64_t steps = std::lround(duration / sim.dt());
@@ -42,6 +43,34 @@ inline double worst_budget_drift(Simulation& sim, double duration) {
     worst = std::max(worst, std::abs(sim.thermo().total_energy - e0));
   }
   return worst / e0;
+}
+
+// Haff's law, measured: the least-squares slope of T^(-1/2) against t over [0, 0.3 tau_H],
+// sampled every 0.03 tau_H, with tau_H = 1 / (slope_theory sqrt(T0)) from the expected slope.
+// T(end) / T0 goes to `final_ratio`.
+template <class Sim>
+double haff_slope(Sim& sim, double slope_theory, double& final_ratio) {
+  const double dt = sim.dt();
+  const double T0 = sim.thermo().temperature;
+  const double tau = 1.0 / (slope_theory * std::sqrt(T0));
+  double st = 0, sy = 0, stt = 0, sty = 0;
+  int m = 0;
+  const std::int64_t every = std::lround(0.03 * tau / dt);
+  for (int k = 0; k <= 10; ++k) {
+    if (k > 0) sim.advance(every);
+    const double t = static_cast<double>(k * every) * dt;
+    const double y = 1.0 / std::sqrt(sim.thermo().temperature);
+    st += t; sy += y; stt += t * t; sty += t * y; ++m;
+  }
+  final_ratio = sim.thermo().temperature / T0;
+  return (m * sty - st * sy) / (m * stt - st * st);
+}
+
+// The first Sonine coefficient a2 of the homogeneous cooling state of inelastic hard d-spheres
+// (van Noije and Ernst, Granular Matter 1, 57 (1998); tests/physics/test_laws.cpp).
+inline double sonine_a2(double e, double d) {
+  return 16.0 * (1.0 - e) * (1.0 - 2.0 * e * e) /
+         (9.0 + 24.0 * d - e * (41.0 - 8.0 * d) + 30.0 * e * e * (1.0 - e));
 }
 
 // Two disks in a box of side 20 approaching each other along a line offset by `impact`.

@@ -39,7 +39,7 @@ PairTotals compute(ParticleState& s, const NeighborList& l, const ForceField& ff
   contacts.contact_skin = 0.02;
   contacts.range = l.cutoff + contacts.contact_skin;
   build_contact_list(s, l, contacts);
-  PairWorkspace ws;
+  PairWorkspace<2> ws;
   return ff.compute(s, contacts, ws);
 }
 

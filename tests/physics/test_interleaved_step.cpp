@@ -225,7 +225,7 @@ TEST(ForcedLists, SparseZeroingGivesTheForcesOfAFullZeroing) {
   contacts.range = outer.cutoff + contacts.contact_skin;
   ForceField ff;
   ff.mu = 0.2;
-  PairWorkspace reused;
+  PairWorkspace<2> reused;
   std::int64_t changed = 0;
   for (int round = 0; round < 4; ++round) {
     build_verlet_list(s, cells, outer);
@@ -245,7 +245,7 @@ TEST(ForcedLists, SparseZeroingGivesTheForcesOfAFullZeroing) {
     } else {
       ff.compute(sparse, contacts, reused);
     }
-    PairWorkspace fresh;  // forced_valid = false: zeroes every force
+    PairWorkspace<2> fresh;  // forced_valid = false: zeroes every force
     ff.compute(dense, contacts, fresh);
     EXPECT_EQ(sparse.fx, dense.fx);
     EXPECT_EQ(sparse.fy, dense.fy);
@@ -253,10 +253,10 @@ TEST(ForcedLists, SparseZeroingGivesTheForcesOfAFullZeroing) {
     // every non-zero force is listed
     std::vector<char> listed(s.size(), 0);
     for (const auto& block : reused.forced) {
-      for (const SparseForce& f : block) {
+      for (const SparseForce<2>& f : block) {
         listed[f.i] = 1;
-        EXPECT_EQ(f.fx, sparse.fx[f.i]);
-        EXPECT_EQ(f.fy, sparse.fy[f.i]);
+        EXPECT_EQ(f.f.x, sparse.fx[f.i]);
+        EXPECT_EQ(f.f.y, sparse.fy[f.i]);
       }
     }
     for (std::size_t i = 0; i < s.size(); ++i) {

@@ -119,7 +119,7 @@ PairTotals forces_of(ParticleState& s, const ForceField& ff) {
   contacts.contact_skin = 0.05;
   contacts.range = outer.cutoff + contacts.contact_skin;
   build_contact_list(s, outer, contacts);
-  PairWorkspace ws;
+  PairWorkspace<2> ws;
   return ff.compute(s, contacts, ws);
 }
 
@@ -419,27 +419,13 @@ TEST(SpringDashpot, HomogeneousCoolingFollowsHaffsLawWithTheEnskogRate) {
 
   const double phi = n * std::numbers::pi * sigma * sigma / 4.0;
   const double chi = (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi));
-  const double a2 = 16.0 * (1.0 - e) * (1.0 - 2.0 * e * e) /
-                    (9.0 + 24.0 * d - e * (41.0 - 8.0 * d) + 30.0 * e * e * (1.0 - e));
   const double slope_theory = std::sqrt(std::numbers::pi) * n * sigma * chi * (1.0 - e * e) *
-                              (1.0 + 3.0 * a2 / 16.0) / 2.0;
-  const double T0 = sim.thermo().temperature;
-  const double tau = 1.0 / (slope_theory * std::sqrt(T0));
-
-  // Least squares of T^(-1/2) against t over [0, 0.3 tau], sampled every 0.03 tau.
-  double st = 0, sy = 0, stt = 0, sty = 0;
-  int m = 0;
-  const std::int64_t every = std::lround(0.03 * tau / dt);
-  for (int k = 0; k <= 10; ++k) {
-    if (k > 0) sim.advance(every);
-    const double t = static_cast<double>(k * every) * dt;
-    const double y = 1.0 / std::sqrt(sim.thermo().temperature);
-    st += t; sy += y; stt += t * t; sty += t * y; ++m;
-  }
-  const double slope = (m * sty - st * sy) / (m * stt - st * st);
-  EXPECT_LT(sim.thermo().temperature, 0.65 * T0) << "T must have fallen (Haff: 0.59 T0)";
+                              (1.0 + 3.0 * testing::sonine_a2(e, d) / 16.0) / 2.0;
+  double cooled = 0.0;
+  const double slope = testing::haff_slope(sim, slope_theory, cooled);
+  EXPECT_LT(cooled, 0.65) << "T must have fallen (Haff: 0.59 T0)";
   EXPECT_NEAR(slope / slope_theory, 1.0, 0.03)
-      << "measured " << slope << " Enskog " << slope_theory << " (tau = " << tau << ")";
+      << "measured " << slope << " Enskog " << slope_theory;
 }
 
 }  // namespace

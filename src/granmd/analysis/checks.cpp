@@ -45,4 +45,13 @@ void require_positive(std::string_view where, std::string_view name, double valu
     throw InputError(fmt::format("{}: {} = {}; expected a finite value > 0", where, name, value));
 }
 
+void require_field(std::string_view where, std::string_view name, std::span<const double> v,
+                   const Lattice3& lattice) {
+  const int M = lattice.size();
+  if (M < 2) throw InputError(fmt::format("{}: the 3D lattice is not set (M = {})", where, M));
+  if (v.size() == lattice.sites()) return require_finite(where, name, v);
+  throw InputError(fmt::format("{}: field {} has {} values; expected M^3 = {} (M = {})", where,
+                               name, v.size(), lattice.sites(), M));
+}
+
 }  // namespace granmd::analysis::detail

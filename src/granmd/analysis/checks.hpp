@@ -23,6 +23,9 @@ void require_positions(std::string_view where, std::string_view name, std::span<
 // A lattice field: exactly M^2 finite values.
 void require_field(std::string_view where, std::string_view name, std::span<const double> v,
                    const Lattice& lattice);
+// A 3D lattice field: exactly M^3 finite values.
+void require_field(std::string_view where, std::string_view name, std::span<const double> v,
+                   const Lattice3& lattice);
 
 // A finite, strictly positive parameter.
 void require_positive(std::string_view where, std::string_view name, double value);

@@ -1,5 +1,6 @@
 #include "granmd/analysis/correlation.hpp"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -35,7 +36,8 @@ CorrelationLengths correlation_lengths(std::span<const double> g, double cell_si
 
 namespace detail {
 
-void finish_correlation(CorrelationResult& res, double variance, double mean_square) {
+template <int D>
+void finish_correlation(CorrelationResultD<D>& res, double variance, double mean_square) {
   const int nmax = res.lattice.max_shell();
   const double a = res.lattice.cell_side();
   res.r_lattice.resize(nmax + 1);
@@ -53,26 +55,45 @@ void finish_correlation(CorrelationResult& res, double variance, double mean_squ
   res.lengths = correlation_lengths(res.c, a);
 }
 
+template void finish_correlation<2>(CorrelationResultD<2>&, double, double);
+template void finish_correlation<3>(CorrelationResultD<3>&, double, double);
+
 }  // namespace detail
 
-FieldCorrelation::FieldCorrelation(Lattice lattice, CorrelationOptions options)
+template <int D>
+FieldCorrelationD<D>::FieldCorrelationD(LatticeD<D> lattice, CorrelationOptions options)
     : lattice_(lattice), options_(options) {
   if (lattice_.size() < 2)
     throw InputError("FieldCorrelation: the lattice is not set (M = 0); expected M >= 2");
 }
 
-CorrelationResult FieldCorrelation::scalar(std::span<const double> a) const {
+template <int D>
+CorrelationResultD<D> FieldCorrelationD<D>::scalar(std::span<const double> a) const {
   const std::span<const double> comps[1] = {a};
   return compute(comps);
 }
 
-CorrelationResult FieldCorrelation::vector(std::span<const double> ax,
-                                           std::span<const double> ay) const {
+template <int D>
+CorrelationResultD<D> FieldCorrelationD<D>::vector(std::span<const double> ax,
+                                                   std::span<const double> ay) const
+  requires(D == 2)
+{
   const std::span<const double> comps[2] = {ax, ay};
   return compute(comps);
 }
 
-CorrelationResult FieldCorrelation::compute(
+template <int D>
+CorrelationResultD<D> FieldCorrelationD<D>::vector(std::span<const double> ax,
+                                                   std::span<const double> ay,
+                                                   std::span<const double> az) const
+  requires(D == 3)
+{
+  const std::span<const double> comps[3] = {ax, ay, az};
+  return compute(comps);
+}
+
+template <int D>
+CorrelationResultD<D> FieldCorrelationD<D>::compute(
     std::span<const std::span<const double>> components) const {
   constexpr std::string_view where = "FieldCorrelation";
   if (components.empty())
@@ -81,18 +102,18 @@ CorrelationResult FieldCorrelation::compute(
     detail::require_field(where, fmt::format("component {}", c), components[c], lattice_);
 
   const int M = lattice_.size();
-  const detail::SpectralPlan& plan = detail::spectral_plan(M);
+  const detail::SpectralPlanD<D>& plan = detail::spectral_plan<D>(M);
   const std::size_t sites = lattice_.sites();
-  const std::size_t half = static_cast<std::size_t>(M) * plan.nkx;
+  const std::size_t half = plan.half;
   const double inv_sites = 1.0 / static_cast<double>(sites);
 
-  CorrelationResult res;
+  CorrelationResultD<D> res;
   res.lattice = lattice_;
   res.components = static_cast<int>(components.size());
 
   detail::RealBuffer real = detail::make_real_buffer(sites);
   detail::ComplexBuffer cplx = detail::make_complex_buffer(half);
-  std::vector<double> spectrum(half, 0.0);  // sum_c |B_c(q)|^2 on the half plane
+  std::vector<double> spectrum(half, 0.0);  // sum_c |B_c(q)|^2 on the half spectrum
   double variance = 0.0, mean_square = 0.0;
   for (const auto& a : components) {
     double sum = 0.0;
@@ -118,7 +139,7 @@ CorrelationResult FieldCorrelation::compute(
     cplx[j][1] = 0.0;
   }
   fftw_execute_dft_c2r(plan.c2r, cplx.get(), real.get());
-  // C(r) = (1/M^2) sum_q S(q) e^{iqr}; FFTW's backward transform is the unnormalised sum.
+  // C(r) = (1/M^D) sum_q S(q) e^{iqr}; FFTW's backward transform is the unnormalised sum.
   for (std::size_t i = 0; i < sites; ++i) real[i] *= inv_sites;
   res.c0 = real[0];
 
@@ -146,18 +167,24 @@ CorrelationResult FieldCorrelation::compute(
   if (options_.keep_maps) {
     res.c_map.assign(real.get(), real.get() + sites);
     res.s_map.resize(sites);
-    for (int qy = 0; qy < M; ++qy)
-      for (int qx = 0; qx < M; ++qx) {
-        // S(-q) = S(q) for a real field: the columns qx > M/2 are mirrors of stored ones.
-        const bool stored = qx < plan.nkx;
-        const int sx = stored ? qx : M - qx;
-        const int sy = stored ? qy : (M - qy) % M;
-        res.s_map[static_cast<std::size_t>(qy) * M + qx] =
-            spectrum[static_cast<std::size_t>(sy) * plan.nkx + sx];
+    for (std::size_t i = 0; i < sites; ++i) {
+      // S(-q) = S(q) for a real field: the wavevectors with qx >= nkx are mirrors of stored ones,
+      // -q = (M - qx, (M - qy) mod M[, (M - qz) mod M]).
+      std::array<int, D> q = lattice_.coords(i);
+      if (q[0] >= plan.nkx) {
+        q[0] = M - q[0];
+        for (int d = 1; d < D; ++d) q[d] = (M - q[d]) % M;
       }
+      std::size_t j = 0;  // half-spectrum index ((qz*M + qy)*nkx + qx)
+      for (int d = D - 1; d >= 1; --d) j = j * M + static_cast<std::size_t>(q[d]);
+      res.s_map[i] = spectrum[j * plan.nkx + static_cast<std::size_t>(q[0])];
+    }
   }
   detail::finish_correlation(res, variance, mean_square);
   return res;
 }
+
+template class FieldCorrelationD<2>;
+template class FieldCorrelationD<3>;
 
 }  // namespace granmd::analysis

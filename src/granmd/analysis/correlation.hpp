@@ -1,26 +1,28 @@
 #pragma once
 // Equal-time correlation function C(r) and structure factor S(k) of a lattice field, by FFT
-// (paper Eqs. for C_psipsi and C_uu; physics-notes "Analysis conventions").
+// (paper Eqs. for C_psipsi and C_uu; physics-notes "Analysis conventions"), on the periodic
+// M^D lattice, D = 2 (the paper's) or 3.
 //
-// Field a with n components a_c(R) on the M x M periodic lattice (n = 1 for psi, n = 2 for u),
-// R and r in lattice units, <.> the average over the M^2 sites:
+// Field a with n components a_c(R) on the lattice (n = 1 for psi, n = D for u), R and r integer
+// vectors in lattice units, <.> the average over the M^D sites:
 //   b_c(R) = a_c(R) - <a_c>
-//   C(r)   = sum_c [ <a_c(R) a_c(R+r)> - <a_c>^2 ] = (1/M^2) sum_R sum_c b_c(R) b_c(R+r)
-//   B_c(q) = sum_R b_c(R) exp(-i q.R),  q = 2 pi (qx, qy)/M   (FFTW forward, unnormalised)
-//   S(q)   = sum_c |B_c(q)|^2 / M^2      so that C(r) = (1/M^2) sum_q S(q) exp(i q.r)
+//   C(r)   = sum_c [ <a_c(R) a_c(R+r)> - <a_c>^2 ] = (1/M^D) sum_R sum_c b_c(R) b_c(R+r)
+//   B_c(q) = sum_R b_c(R) exp(-i q.R),  q = 2 pi (qx, qy[, qz])/M   (FFTW forward, unnormalised)
+//   S(q)   = sum_c |B_c(q)|^2 / M^D      so that C(r) = (1/M^D) sum_q S(q) exp(i q.r)
 //                                        and S(q) = sum_r C(r) exp(-i q.r)  (lattice sums).
-//   Parseval: sum_q S(q) = M^2 C(0) = M^2 sum_c var(a_c).
-// Spherical averages, unit-width shells in lattice units: shell n collects the displacements
-// (minimum image) with n - 1/2 <= |r| < n + 1/2, n = 0..n_max, n_max = floor((M-1)/2) (the
-// shells that fit entirely inside the periodic cell). C(n) is the plain mean over the r_count[n]
-// vectors of the shell; r is reported as n (lattice units) and n a (length units, a = L/M).
-// In k the same integer shells: shell n collects the wavevectors with n - 1/2 <= |(qx,qy)| <
-// n + 1/2, i.e. k-shells of width 2 pi / L centred on k_n = 2 pi n / L (inverse length units);
-// n = 0 (k = 0, where S = 0 identically after subtracting the mean) is excluded from the output.
+//   Parseval: sum_q S(q) = M^D C(0) = M^D sum_c var(a_c).
+// Radial averages, unit-width shells in lattice units (circles in 2D, spheres in 3D): shell n
+// collects the displacements (minimum image) with n - 1/2 <= |r| < n + 1/2, n = 0..n_max,
+// n_max = floor((M-1)/2) (the shells that fit entirely inside the periodic cell). C(n) is the
+// plain mean over the r_count[n] vectors of the shell; r is reported as n (lattice units) and
+// n a (length units R1, a = L/M).
+// In k the same integer shells: shell n collects the wavevectors with n - 1/2 <= |(qx,qy[,qz])|
+// < n + 1/2, i.e. k-shells of width 2 pi / L centred on k_n = 2 pi n / L (1/R1); n = 0 (k = 0,
+// where S = 0 identically after subtracting the mean) is excluded from the output.
 // Normalisation: c = C / C(0); the un-normalised shell averages c_raw and C(0) = c0 are kept
 // (c0 = 1 - <psi>^2 for psi; for u, empty boxes lower it below 1 - |<u>|^2). A constant field
 // (variance <= 1e-24 <a^2>) has no normalisation: c is NaN and no length is crossed.
-// S here is per lattice site (dimensionless); multiply by a^2 for S in length^2 units.
+// S here is per lattice site (dimensionless); multiply by a^D for S in R1^D units.
 #include <cstddef>
 #include <limits>
 #include <span>
@@ -53,8 +55,9 @@ struct CorrelationLengths {
 LengthScale crossing_length(std::span<const double> g, double threshold, double cell_side);
 CorrelationLengths correlation_lengths(std::span<const double> g, double cell_side);
 
-struct CorrelationResult {
-  Lattice lattice;
+template <int D>
+struct CorrelationResultD {
+  LatticeD<D> lattice;
   int components = 0;
   std::vector<double> mean;          // <a_c>, one per component
   double c0 = std::numeric_limits<double>::quiet_NaN();  // un-normalised C(0)
@@ -68,40 +71,53 @@ struct CorrelationResult {
   std::vector<double> s;             // shell-averaged S(k)
   CorrelationLengths lengths;        // from c
   // Full maps (only with CorrelationOptions::keep_maps): un-normalised C at displacement
-  // (dx, dy) and S at wavevector (qx, qy), both indexed [dy*M + dx] / [qy*M + qx], 0..M-1
-  // (periodic: index M-1 is -1).
+  // (dx, dy[, dz]) and S at wavevector (qx, qy[, qz]), both at the site index of that integer
+  // vector (2D [dy*M + dx], 3D [(dz*M + dy)*M + dx]), components 0..M-1 (periodic: M-1 is -1).
   std::vector<double> c_map;
   std::vector<double> s_map;
 };
+using CorrelationResult = CorrelationResultD<2>;
+using CorrelationResult3 = CorrelationResultD<3>;
 
 struct CorrelationOptions {
   bool keep_maps = false;
 };
 
-// Computes C and S of lattice fields. Cheap to construct (FFTW plans are cached per M, see
-// fft_plans.hpp); compute() is const and thread-safe.
-class FieldCorrelation {
+// Computes C and S of lattice fields. Cheap to construct (FFTW plans are cached per M and D,
+// see fft_plans.hpp); compute() is const and thread-safe.
+template <int D>
+class FieldCorrelationD {
  public:
-  explicit FieldCorrelation(Lattice lattice, CorrelationOptions options = {});
+  explicit FieldCorrelationD(LatticeD<D> lattice, CorrelationOptions options = {});
 
-  const Lattice& lattice() const { return lattice_; }
+  const LatticeD<D>& lattice() const { return lattice_; }
 
   // One component (psi).
-  CorrelationResult scalar(std::span<const double> a) const;
-  // Two components (u): C = <u.u'> - <u>.<u>, S summed over components.
-  CorrelationResult vector(std::span<const double> ax, std::span<const double> ay) const;
-  // Any number of components (>= 1), each M^2 finite values; throws InputError otherwise.
-  CorrelationResult compute(std::span<const std::span<const double>> components) const;
+  CorrelationResultD<D> scalar(std::span<const double> a) const;
+  // D components (u): C = <u.u'> - <u>.<u>, S summed over components.
+  CorrelationResultD<D> vector(std::span<const double> ax, std::span<const double> ay) const
+    requires(D == 2);
+  CorrelationResultD<D> vector(std::span<const double> ax, std::span<const double> ay,
+                               std::span<const double> az) const
+    requires(D == 3);
+  // Any number of components (>= 1), each M^D finite values; throws InputError otherwise.
+  CorrelationResultD<D> compute(std::span<const std::span<const double>> components) const;
 
  private:
-  Lattice lattice_;
+  LatticeD<D> lattice_;
   CorrelationOptions options_;
 };
+using FieldCorrelation = FieldCorrelationD<2>;
+using FieldCorrelation3 = FieldCorrelationD<3>;
+
+extern template class FieldCorrelationD<2>;
+extern template class FieldCorrelationD<3>;
 
 namespace detail {
 // Fills the normalised curve and the lengths of a result whose c_raw and c0 are set; shared by
 // the FFT path and the direct-sum reference.
-void finish_correlation(CorrelationResult& res, double variance, double mean_square);
+template <int D>
+void finish_correlation(CorrelationResultD<D>& res, double variance, double mean_square);
 }  // namespace detail
 
 }  // namespace granmd::analysis

@@ -29,13 +29,14 @@ int default_lattice(double box_length, double cell_side) {
   return static_cast<int>(m);
 }
 
-Lattice::Lattice(double box_length, int boxes_per_side) : m_(boxes_per_side), l_(box_length) {
+template <int D>
+LatticeD<D>::LatticeD(double box_length, int boxes_per_side) : m_(boxes_per_side), l_(box_length) {
   if (boxes_per_side < 2)
     throw InputError(fmt::format(
         "lattice size M = {}: expected M >= 2 boxes per side", boxes_per_side));
-  if (boxes_per_side > kMaxLatticeSize)
-    throw InputError(fmt::format(
-        "lattice size M = {}: expected M <= {} boxes per side", boxes_per_side, kMaxLatticeSize));
+  if (boxes_per_side > kMaxLatticeSizeIn<D>)
+    throw InputError(fmt::format("lattice size M = {}: expected M <= {} boxes per side",
+                                 boxes_per_side, kMaxLatticeSizeIn<D>));
   if (!std::isfinite(box_length) || box_length <= 0.0)
     throw InputError(fmt::format(
         "box_length L = {}: expected a finite box side > 0", box_length));
@@ -47,6 +48,10 @@ Lattice::Lattice(double box_length, int boxes_per_side) : m_(boxes_per_side), l_
         static_cast<long long>(std::floor(box_length / kMinCellSide))));
 }
 
-double Lattice::dk() const { return 2.0 * std::numbers::pi / l_; }
+template <int D>
+double LatticeD<D>::dk() const { return 2.0 * std::numbers::pi / l_; }
+
+template class LatticeD<2>;
+template class LatticeD<3>;
 
 }  // namespace granmd::analysis

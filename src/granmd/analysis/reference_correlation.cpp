@@ -1,5 +1,6 @@
 #include "granmd/analysis/reference_correlation.hpp"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -11,8 +12,9 @@
 
 namespace granmd::analysis {
 
-CorrelationResult reference_correlation(const Lattice& lattice,
-                                        std::span<const std::span<const double>> components) {
+template <int D>
+CorrelationResultD<D> reference_correlation(const LatticeD<D>& lattice,
+                                            std::span<const std::span<const double>> components) {
   if (components.empty())
     throw InputError("reference_correlation: components is empty; expected at least one field");
   for (std::size_t c = 0; c < components.size(); ++c)
@@ -20,7 +22,7 @@ CorrelationResult reference_correlation(const Lattice& lattice,
                           lattice);
   const int M = lattice.size();
   const std::size_t sites = lattice.sites();
-  CorrelationResult res;
+  CorrelationResultD<D> res;
   res.lattice = lattice;
   res.components = static_cast<int>(components.size());
   res.c_map.assign(sites, 0.0);
@@ -32,6 +34,17 @@ CorrelationResult reference_correlation(const Lattice& lattice,
     cs[j] = std::cos(2.0 * std::numbers::pi * j / M);
     sn[j] = std::sin(2.0 * std::numbers::pi * j / M);
   }
+  // Site index of R + r (mod M in each component), and the phase index (q.R) mod M.
+  auto shifted = [&](const std::array<int, D>& R, const std::array<int, D>& r) {
+    std::array<int, D> s{};
+    for (int d = 0; d < D; ++d) s[d] = (R[d] + r[d]) % M;
+    return lattice.index(s);
+  };
+  auto phase = [&](const std::array<int, D>& q, const std::array<int, D>& R) {
+    long qr = 0;
+    for (int d = 0; d < D; ++d) qr += static_cast<long>(q[d]) * R[d];
+    return static_cast<int>(qr % M);
+  };
   double variance = 0.0, mean_square = 0.0;
   for (const auto& a : components) {
     double mean = 0.0;
@@ -44,45 +57,44 @@ CorrelationResult reference_correlation(const Lattice& lattice,
       variance += b[i] * b[i] / static_cast<double>(sites);
       mean_square += a[i] * a[i] / static_cast<double>(sites);
     }
-    auto at = [&](int x, int y) { return b[static_cast<std::size_t>(y % M) * M + x % M]; };
-    for (int dy = 0; dy < M; ++dy)
-      for (int dx = 0; dx < M; ++dx) {
-        double sum = 0.0;
-        for (int y = 0; y < M; ++y)
-          for (int x = 0; x < M; ++x) sum += at(x, y) * at(x + dx, y + dy);
-        res.c_map[static_cast<std::size_t>(dy) * M + dx] += sum / static_cast<double>(sites);
+    for (std::size_t ir = 0; ir < sites; ++ir) {
+      const std::array<int, D> r = lattice.coords(ir);
+      double sum = 0.0;
+      for (std::size_t iR = 0; iR < sites; ++iR) sum += b[iR] * b[shifted(lattice.coords(iR), r)];
+      res.c_map[ir] += sum / static_cast<double>(sites);
+    }
+    for (std::size_t iq = 0; iq < sites; ++iq) {
+      const std::array<int, D> q = lattice.coords(iq);
+      double re = 0.0, im = 0.0;
+      for (std::size_t iR = 0; iR < sites; ++iR) {
+        const int j = phase(q, lattice.coords(iR));
+        re += b[iR] * cs[j];
+        im -= b[iR] * sn[j];
       }
-    for (int qy = 0; qy < M; ++qy)
-      for (int qx = 0; qx < M; ++qx) {
-        double re = 0.0, im = 0.0;
-        for (int y = 0; y < M; ++y)
-          for (int x = 0; x < M; ++x) {
-            const int j = static_cast<int>((static_cast<long>(qx) * x + static_cast<long>(qy) * y) % M);
-            re += at(x, y) * cs[j];
-            im -= at(x, y) * sn[j];
-          }
-        res.s_map[static_cast<std::size_t>(qy) * M + qx] +=
-            (re * re + im * im) / static_cast<double>(sites);
-      }
+      res.s_map[iq] += (re * re + im * im) / static_cast<double>(sites);
+    }
   }
   res.c0 = res.c_map[0];
 
-  // Shell averages over the full plane, minimum image (-M/2, M/2].
+  // Shell averages over the full cell, minimum image (-M/2, M/2] in each component.
   const int nmax = lattice.max_shell();
   std::vector<double> csum(nmax + 1, 0.0), ssum(nmax + 1, 0.0);
   std::vector<std::size_t> count(nmax + 1, 0);
-  for (int j = 0; j < M; ++j)
-    for (int i = 0; i < M; ++i) {
-      const double mx = i <= M / 2 ? i : i - M;  // i == M/2 (even M) lies beyond n_max anyway
-      const double my = j <= M / 2 ? j : j - M;
-      const double rho = std::sqrt(mx * mx + my * my);
-      for (int n = 0; n <= nmax; ++n)
-        if (rho >= n - 0.5 && rho < n + 0.5) {
-          csum[n] += res.c_map[static_cast<std::size_t>(j) * M + i];
-          ssum[n] += res.s_map[static_cast<std::size_t>(j) * M + i];
-          ++count[n];
-        }
+  for (std::size_t i = 0; i < sites; ++i) {
+    const std::array<int, D> m = lattice.coords(i);
+    double rho2 = 0.0;
+    for (int d = 0; d < D; ++d) {
+      const double md = m[d] <= M / 2 ? m[d] : m[d] - M;  // m = M/2 (even M) lies beyond n_max
+      rho2 += md * md;
     }
+    const double rho = std::sqrt(rho2);
+    for (int n = 0; n <= nmax; ++n)
+      if (rho >= n - 0.5 && rho < n + 0.5) {
+        csum[n] += res.c_map[i];
+        ssum[n] += res.s_map[i];
+        ++count[n];
+      }
+  }
   res.r_count = count;
   res.c_raw.resize(nmax + 1);
   for (int n = 0; n <= nmax; ++n) res.c_raw[n] = csum[n] / static_cast<double>(count[n]);
@@ -94,15 +106,31 @@ CorrelationResult reference_correlation(const Lattice& lattice,
   return res;
 }
 
+template CorrelationResultD<2> reference_correlation<2>(const LatticeD<2>&,
+                                                        std::span<const std::span<const double>>);
+template CorrelationResultD<3> reference_correlation<3>(const LatticeD<3>&,
+                                                        std::span<const std::span<const double>>);
+
 CorrelationResult reference_correlation(const Lattice& lattice, std::span<const double> a) {
   const std::span<const double> comps[1] = {a};
-  return reference_correlation(lattice, comps);
+  return reference_correlation<2>(lattice, comps);
 }
 
 CorrelationResult reference_correlation(const Lattice& lattice, std::span<const double> ax,
                                         std::span<const double> ay) {
   const std::span<const double> comps[2] = {ax, ay};
-  return reference_correlation(lattice, comps);
+  return reference_correlation<2>(lattice, comps);
+}
+
+CorrelationResult3 reference_correlation(const Lattice3& lattice, std::span<const double> a) {
+  const std::span<const double> comps[1] = {a};
+  return reference_correlation<3>(lattice, comps);
+}
+
+CorrelationResult3 reference_correlation(const Lattice3& lattice, std::span<const double> ax,
+                                         std::span<const double> ay, std::span<const double> az) {
+  const std::span<const double> comps[3] = {ax, ay, az};
+  return reference_correlation<3>(lattice, comps);
 }
 
 }  // namespace granmd::analysis

@@ -1,9 +1,10 @@
 #pragma once
-// Brute-force reference for C(r) and S(k): the direct sums of correlation.hpp, O(M^4), written
-// independently of the FFT path (own loops, own shell binning over the full plane). For tests
-// on small lattices (M <~ 32); the FFT path must match it to rounding.
-//   C(dx, dy) = (1/M^2) sum_c sum_{x,y} b_c(x, y) b_c(x+dx mod M, y+dy mod M)
-//   S(qx, qy) = sum_c |sum_{x,y} b_c(x, y) exp(-2 pi i (qx x + qy y)/M)|^2 / M^2
+// Brute-force reference for C(r) and S(k): the direct sums of correlation.hpp, O(M^(2D)) (M^4 in
+// 2D, M^6 in 3D), written independently of the FFT path (own loops, own shell binning over the
+// full periodic cell / zone). For tests on small lattices (2D M <~ 32, 3D M <~ 12); the FFT path
+// must match it to rounding. With R, r, q integer vectors of D components in 0..M-1:
+//   C(r) = (1/M^D) sum_c sum_R b_c(R) b_c(R + r mod M)
+//   S(q) = sum_c |sum_R b_c(R) exp(-2 pi i (q.R)/M)|^2 / M^D
 // Returns a CorrelationResult with the same fields (maps always kept).
 #include <span>
 
@@ -11,10 +12,15 @@
 
 namespace granmd::analysis {
 
-CorrelationResult reference_correlation(const Lattice& lattice,
-                                        std::span<const std::span<const double>> components);
+template <int D>
+CorrelationResultD<D> reference_correlation(const LatticeD<D>& lattice,
+                                            std::span<const std::span<const double>> components);
+
 CorrelationResult reference_correlation(const Lattice& lattice, std::span<const double> a);
 CorrelationResult reference_correlation(const Lattice& lattice, std::span<const double> ax,
                                         std::span<const double> ay);
+CorrelationResult3 reference_correlation(const Lattice3& lattice, std::span<const double> a);
+CorrelationResult3 reference_correlation(const Lattice3& lattice, std::span<const double> ax,
+                                         std::span<const double> ay, std::span<const double> az);
 
 }  // namespace granmd::analysis

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "granmd/analysis/axis_names.hpp"
 #include "granmd/analysis/checks.hpp"
 #include "granmd/core/error.hpp"
 
@@ -21,7 +22,8 @@ double gauss_prob(double a, double b) {
 }
 }  // namespace
 
-VelocityDistribution::VelocityDistribution(VelocityHistogramParams params) : params_(params) {
+template <int D>
+VelocityDistributionD<D>::VelocityDistributionD(VelocityHistogramParams params) : params_(params) {
   if (params.bins < 2)
     throw InputError(fmt::format(
         "VelocityDistribution: bins = {}; expected at least 2 histogram bins", params.bins));
@@ -33,17 +35,25 @@ VelocityDistribution::VelocityDistribution(VelocityHistogramParams params) : par
   raw_counts_.assign(params.bins, 0);
 }
 
-void VelocityDistribution::accumulate(std::span<const double> vx, std::span<const double> vy) {
+template <int D>
+void VelocityDistributionD<D>::accumulate(const std::array<std::span<const double>, D>& v) {
   constexpr std::string_view where = "VelocityDistribution::accumulate";
-  detail::require_same_length(where, "vx", vx.size(), "vy", vy.size());
-  if (vx.empty()) throw InputError("VelocityDistribution::accumulate: vx is empty; expected N >= 1");
-  detail::require_finite(where, "vx", vx);
-  detail::require_finite(where, "vy", vy);
+  using detail::kVelocityNames;
+  for (int d = 1; d < D; ++d)
+    detail::require_same_length(where, "vx", v[0].size(), kVelocityNames[d], v[d].size());
+  if (v[0].empty())
+    throw InputError("VelocityDistribution::accumulate: vx is empty; expected N >= 1");
+  for (int d = 0; d < D; ++d) detail::require_finite(where, kVelocityNames[d], v[d]);
   ++frames_;
-  const std::size_t n = vx.size();
+  const std::size_t n = v[0].size();
+  // T = sum_i |v_i|^2 / (D N), |v_i|^2 summed over the components first (the 2D association).
   double sum2 = 0.0;
-  for (std::size_t i = 0; i < n; ++i) sum2 += vx[i] * vx[i] + vy[i] * vy[i];
-  const double T = sum2 / (2.0 * static_cast<double>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    double speed2 = 0.0;
+    for (int d = 0; d < D; ++d) speed2 += v[d][i] * v[d][i];
+    sum2 += speed2;
+  }
+  const double T = sum2 / (static_cast<double>(D) * static_cast<double>(n));
   if (!(T > 0.0)) return;
   t_sum_ += T;
   ++t_frames_;
@@ -60,28 +70,36 @@ void VelocityDistribution::accumulate(std::span<const double> vx, std::span<cons
     int b = static_cast<int>((z + half) * width_scale);
     return b >= nb ? nb - 1 : b;
   };
-  auto add = [&](double v, double& s2, double& s4) {
-    const double c = v * inv_sd;
+  auto add = [&](double vi, double& s2, double& s4) {
+    const double c = vi * inv_sd;
     const double c2 = c * c;
     s2 += c2;
     s4 += c2 * c2;
     if (std::abs(c) > 3.0) ++tail_;
     const int b = bin_of(c, scale, range);
     if (b < 0) ++outside_; else ++counts_[b];
-    const int rb = bin_of(v, raw_scale, raw_half_width_);
+    const int rb = bin_of(vi, raw_scale, raw_half_width_);
     if (rb < 0) ++raw_outside_; else ++raw_counts_[rb];
   };
-  double x2 = 0.0, x4 = 0.0, y2 = 0.0, y4 = 0.0;
-  for (std::size_t i = 0; i < n; ++i) add(vx[i], x2, x4);
-  for (std::size_t i = 0; i < n; ++i) add(vy[i], y2, y4);
-  cx2_ += x2; cx4_ += x4; cy2_ += y2; cy4_ += y4;
-  c2_ += x2 + y2;
-  c4_ += x4 + y4;
-  samples_ += 2 * n;
-  samples_x_ += n;
+  // Frame sums per component, then pooled: sum_d (frame sum of component d).
+  std::array<double, D> f2{}, f4{};
+  for (int d = 0; d < D; ++d)
+    for (std::size_t i = 0; i < n; ++i) add(v[d][i], f2[d], f4[d]);
+  double pooled2 = 0.0, pooled4 = 0.0;
+  for (int d = 0; d < D; ++d) {
+    axis2_[d] += f2[d];
+    axis4_[d] += f4[d];
+    pooled2 += f2[d];
+    pooled4 += f4[d];
+  }
+  c2_ += pooled2;
+  c4_ += pooled4;
+  samples_ += static_cast<std::size_t>(D) * n;
+  samples_per_axis_ += n;
 }
 
-VelocityStats VelocityDistribution::reduce() const {
+template <int D>
+VelocityStats VelocityDistributionD<D>::reduce() const {
   VelocityStats s;
   s.frames = frames_;
   s.samples = samples_;
@@ -99,11 +117,13 @@ VelocityStats VelocityDistribution::reduce() const {
   if (samples_ == 0) return s;
 
   const double ns = static_cast<double>(samples_);
-  const double nx = static_cast<double>(samples_x_);
+  // kurtosis = (S4/n) / (S2/n)^2 of sums S2 = sum c^2, S4 = sum c^4 over n samples.
+  auto kurtosis = [](double s2, double s4, double n) { return (s4 / n) / ((s2 / n) * (s2 / n)); };
+  const double n_axis = static_cast<double>(samples_per_axis_);
   s.temperature = t_sum_ / static_cast<double>(t_frames_);
-  s.kurtosis = (c4_ / ns) / ((c2_ / ns) * (c2_ / ns));
-  s.kurtosis_x = (cx4_ / nx) / ((cx2_ / nx) * (cx2_ / nx));
-  s.kurtosis_y = (cy4_ / nx) / ((cy2_ / nx) * (cy2_ / nx));
+  s.kurtosis = kurtosis(c2_, c4_, ns);
+  double* per_axis[3] = {&s.kurtosis_x, &s.kurtosis_y, &s.kurtosis_z};
+  for (int d = 0; d < D; ++d) *per_axis[d] = kurtosis(axis2_[d], axis4_[d], n_axis);
   s.tail_weight = static_cast<double>(tail_) / ns;
   s.outside_fraction = static_cast<double>(outside_) / ns;
   s.chi2 = 0.0;
@@ -130,10 +150,20 @@ VelocityStats VelocityDistribution::reduce() const {
   return s;
 }
 
+template class VelocityDistributionD<2>;
+template class VelocityDistributionD<3>;
+
 VelocityStats velocity_distribution(std::span<const double> vx, std::span<const double> vy,
                                     VelocityHistogramParams params) {
   VelocityDistribution d(params);
   d.accumulate(vx, vy);
+  return d.reduce();
+}
+
+VelocityStats velocity_distribution(std::span<const double> vx, std::span<const double> vy,
+                                    std::span<const double> vz, VelocityHistogramParams params) {
+  VelocityDistribution3 d(params);
+  d.accumulate(vx, vy, vz);
   return d.reduce();
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Periodic square box [0, L) x [0, L) in reduced units (lengths in R1).
+// Periodic square box [0, L)^2, or cube [0, L)^3 in 3D, in reduced units (lengths in R1).
 #include <cmath>
 #include <cstdint>
 
@@ -13,6 +13,9 @@ struct Box {
   explicit Box(double side) : length(side), inv_length(1.0 / side) {}
 
   double area() const { return length * length; }
+  double volume() const { return length * length * length; }
+  // The box's measure in d dimensions: L^2 (area) or L^3 (volume).
+  double measure(int d) const { return d == 3 ? volume() : area(); }
 
   // Minimum-image separation component: d in (-L/2, L/2].
   double minimum_image(double d) const { return d - length * std::nearbyint(d * inv_length); }

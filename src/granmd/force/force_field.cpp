@@ -63,11 +63,4 @@ double ForceField::core() const {
   });
 }
 
-PairTotals ForceField::compute(ParticleState& s, const ContactList& list,
-                              PairWorkspace& ws) const {
-  return with_laws([&](const auto& normal, const auto& dissipation) {
-    return compute_pair_forces(s, list, normal, dissipation, dt, ws);
-  });
-}
-
 }  // namespace granmd

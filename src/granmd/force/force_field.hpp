@@ -40,7 +40,13 @@ struct ForceField {
   double cutoff() const;  // the normal law's range: pairs closer than this interact
   double core() const;    // a pair at or below this distance is a broken state
 
-  PairTotals compute(ParticleState& s, const ContactList& contacts, PairWorkspace& ws) const;
+  // The forces of the state (of dimension D) over the contact list, with this run's laws.
+  template <int D>
+  PairTotals compute(ParticleState& s, const ContactList& contacts, PairWorkspace<D>& ws) const {
+    return with_laws([&](const auto& normal, const auto& dissipation) {
+      return compute_pair_forces<D>(s, contacts, normal, dissipation, dt, ws);
+    });
+  }
 
   // Calls f(normal, dissipation) with the evaluators of this run's laws (NoDissipation when
   // dissipation is off), so a caller's loop is compiled once per pair of laws.

@@ -32,6 +32,9 @@
 // velocities v_full, v_half' are computed with the kicks' own expression (detail::kicked,
 // integrate/velocity_verlet.hpp), so they are the bits the kicks will produce.
 //
+// The loop is a template on the dimension D (2 or 3) as well: the z terms are compiled in for
+// D = 3 only, so the 2D loop is the one it always was.
+//
 // The loop is written once, for one block of particles (pair_forces_block); the whole-state
 // pass (compute_pair_forces) and the pass interleaved with the drift
 // (run/interleaved_step.hpp) both call it and reduce the block totals in block order.
@@ -94,17 +97,18 @@ struct PairTotals {
 // dense F arrays alone: those would cost a scattered line of F per kicked disk. The dense
 // arrays are brought up to date (materialize_forces) when something reads them; a pass that
 // writes them zeroes only the entries the last dense write set (`dense_set`), not the array.
+template <int D>
 struct PairWorkspace {
   struct Frictional {
     std::int32_t i;
-    double fx, fy;  // dissipative force on i
-    double total_x, total_y;  // the whole force on i
+    Vec<D> f;      // dissipative force on i
+    Vec<D> total;  // the whole force on i
   };
   std::vector<PairTotals> blocks;
   std::vector<std::vector<Frictional>> frictional;  // per block: dissipative forces
   // Per block, ascending i: the non-zero forces of the last pass (every other force of the
   // block is exactly 0).
-  std::vector<std::vector<SparseForce>> forced;
+  std::vector<std::vector<SparseForce<D>>> forced;
   // Per block, ascending: the particles whose entry in the state's fx, fy may be non-zero
   // (those the last dense write set).
   std::vector<std::vector<std::int32_t>> dense_set;
@@ -129,17 +133,19 @@ struct PairWorkspace {
 // `forced` (refilled; the state's fx, fy are not written, see store_dense_block). Reads
 // positions and velocities of the block and of its partners (ContactList::j_min .. j_max).
 // `ahead` (optional) advances one line per listed pair.
-template <class Normal, class Dissipation>
+template <int D, class Normal, class Dissipation>
 PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const ContactList& contacts,
                              const Normal& normal, const Dissipation& dissipation, double dt,
-                             std::vector<PairWorkspace::Frictional>& frictional,
-                             std::vector<SparseForce>& forced, PrefetchStream* ahead = nullptr) {
+                             std::vector<typename PairWorkspace<D>::Frictional>& frictional,
+                             std::vector<SparseForce<D>>& forced, PrefetchStream* ahead = nullptr) {
   const double core = normal.core();
   const double cut2 = normal.cutoff2();
   const double* __restrict x = s.x.data();
   const double* __restrict y = s.y.data();
   const double* __restrict vx = s.vx.data();
   const double* __restrict vy = s.vy.data();
+  [[maybe_unused]] const double* __restrict z = s.z.data();
+  [[maybe_unused]] const double* __restrict vz = s.vz.data();
   const Box box = s.box;
 
   PairTotals t;
@@ -148,10 +154,11 @@ PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const Contac
   const std::int32_t* __restrict pi = contacts.i[b].data();
   const std::int32_t* __restrict pj = contacts.j[b].data();
   const std::size_t pairs = contacts.i[b].size();
-  auto separation = [&](std::int32_t i, std::int32_t j, double& dx, double& dy) {
-    dx = box.minimum_image(x[i] - x[j]);
-    dy = box.minimum_image(y[i] - y[j]);
-    return dx * dx + dy * dy;
+  auto separation = [&](std::int32_t i, std::int32_t j, Vec<D>& d) {
+    d.x = box.minimum_image(x[i] - x[j]);
+    d.y = box.minimum_image(y[i] - y[j]);
+    if constexpr (D == 3) d.z = box.minimum_image(z[i] - z[j]);
+    return dot(d, d);
   };
   // Pass 1, without branches: which listed pairs are within the cutoff (~1 in 9 is). A branch
   // on it is mispredicted often enough to throw away the loads of the pairs behind it; with a
@@ -162,8 +169,8 @@ PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const Contac
   std::size_t n_within = 0;
   for (std::size_t p = 0; p < pairs; ++p) {
     if (ahead != nullptr) ahead->step();
-    double dx, dy;
-    const double r2 = separation(pi[p], pj[p], dx, dy);
+    Vec<D> d;
+    const double r2 = separation(pi[p], pj[p], d);
     within[n_within] = static_cast<std::int32_t>(p);
     n_within += r2 < cut2 ? 1 : 0;
   }
@@ -172,41 +179,39 @@ PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const Contac
   std::size_t q = 0;
   while (q < n_within) {  // one group of pairs per particle i
     const std::int32_t i = pi[within[q]];
-    double fxi = 0.0, fyi = 0.0;
-    bool touched = false;                          // a pair outside the core
-    [[maybe_unused]] double ffx = 0.0, ffy = 0.0;  // the dissipative part
+    Vec<D> fi;                      // the force on i
+    bool touched = false;           // a pair outside the core
+    [[maybe_unused]] Vec<D> ff;     // its dissipative part
     for (; q < n_within && pi[within[q]] == i; ++q) {
       const std::int32_t j = pj[within[q]];
-      PairGeometry pair;
-      pair.r = std::sqrt(separation(i, j, pair.dx, pair.dy));
+      PairGeometry<D> pair;
+      pair.r = std::sqrt(separation(i, j, pair.d));
       if (!(pair.r > core)) {
         if (t.bad_i < 0) { t.bad_i = i; t.bad_j = j; t.bad_r = pair.r; }
         continue;
       }
       touched = true;
-      const NormalForce fn = normal.force(pair);
-      fxi += fn.fx;
-      fyi += fn.fy;
+      const NormalForce<D> fn = normal.force(pair);
+      fi += fn.f;
       t.potential_energy += fn.energy;  // each pair is seen from both sides: halved below
       t.virial += fn.magnitude * pair.r;
       ++t.contacts;
       if constexpr (Dissipation::active) {
-        pair.gx = vx[i] - vx[j];
-        pair.gy = vy[i] - vy[j];
-        const DissipativeForce fd = dissipation.force(pair, fn);
-        ffx += fd.fx;
-        ffy += fd.fy;
+        pair.g.x = vx[i] - vx[j];
+        pair.g.y = vy[i] - vy[j];
+        if constexpr (D == 3) pair.g.z = vz[i] - vz[j];
+        const DissipativeForce<D> fd = dissipation.force(pair, fn);
+        ff += fd.f;
         t.dissipated_power += fd.power;
       }
     }
     if constexpr (Dissipation::active) {
-      fxi += ffx;
-      fyi += ffy;
-      if (ffx != 0.0 || ffy != 0.0) frictional.push_back({i, ffx, ffy, fxi, fyi});
+      fi += ff;
+      if (nonzero(ff)) frictional.push_back({i, ff, fi});
     }
     if (!touched) continue;  // F_i = 0
-    forced.push_back({i, fxi, fyi});
-    t.max_force2 = std::max(t.max_force2, fxi * fxi + fyi * fyi);
+    forced.push_back({i, fi});
+    t.max_force2 = std::max(t.max_force2, dot(fi, fi));
   }
 
   // Every pair was summed from both sides; halving the sums is exact (scaling by a power of two
@@ -219,12 +224,20 @@ PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const Contac
   // kicks' own expression, so they are the velocities the kicks will produce).
   const double h = 0.5 * dt;
   for (const auto& f : frictional) {
-    const double ux = detail::kicked<false>(vx[f.i], f.total_x, h);  // v_full
-    const double uy = detail::kicked<false>(vy[f.i], f.total_y, h);
-    const double wx = detail::kicked<false>(ux, f.total_x, h);       // v_half'
-    const double wy = detail::kicked<false>(uy, f.total_y, h);
-    t.closing_work -= h * 0.5 * (f.fx * (vx[f.i] + ux) + f.fy * (vy[f.i] + uy));
-    t.opening_work -= h * 0.5 * (f.fx * (ux + wx) + f.fy * (uy + wy));
+    const double ux = detail::kicked<false>(vx[f.i], f.total.x, h);  // v_full
+    const double uy = detail::kicked<false>(vy[f.i], f.total.y, h);
+    const double wx = detail::kicked<false>(ux, f.total.x, h);       // v_half'
+    const double wy = detail::kicked<false>(uy, f.total.y, h);
+    double closing = f.f.x * (vx[f.i] + ux) + f.f.y * (vy[f.i] + uy);
+    double opening = f.f.x * (ux + wx) + f.f.y * (uy + wy);
+    if constexpr (D == 3) {
+      const double uz = detail::kicked<false>(vz[f.i], f.total.z, h);
+      const double wz = detail::kicked<false>(uz, f.total.z, h);
+      closing += f.f.z * (vz[f.i] + uz);
+      opening += f.f.z * (uz + wz);
+    }
+    t.closing_work -= h * 0.5 * closing;
+    t.opening_work -= h * 0.5 * opening;
   }
   return t;
 }
@@ -253,38 +266,45 @@ inline PairTotals sum_block_totals(const std::vector<PairTotals>& blocks) {
 // write of the block set (`dense_set`; the whole block if `whole_block`, when that is not
 // known), writes the listed ones, and makes them the dense set. Every other force of the block
 // is then exactly 0, as the list says.
+template <int D>
 inline void store_dense_block(std::size_t b, ParticleState& s,
-                              const std::vector<SparseForce>& forced,
+                              const std::vector<SparseForce<D>>& forced,
                               std::vector<std::int32_t>& dense_set, bool whole_block) {
   double* __restrict fx = s.fx.data();
   double* __restrict fy = s.fy.data();
+  [[maybe_unused]] double* __restrict fz = s.fz.data();
   if (whole_block) {
     const std::size_t begin = b * ContactList::kBlock;
     const std::size_t end = std::min(s.size(), begin + ContactList::kBlock);
     std::fill(fx + begin, fx + end, 0.0);
     std::fill(fy + begin, fy + end, 0.0);
+    if constexpr (D == 3) std::fill(fz + begin, fz + end, 0.0);
   } else {
-    for (const std::int32_t i : dense_set) fx[i] = fy[i] = 0.0;
+    for (const std::int32_t i : dense_set) {
+      fx[i] = fy[i] = 0.0;
+      if constexpr (D == 3) fz[i] = 0.0;
+    }
   }
   dense_set.clear();
-  for (const SparseForce& f : forced) {
-    fx[f.i] = f.fx;
-    fy[f.i] = f.fy;
+  for (const SparseForce<D>& f : forced) {
+    fx[f.i] = f.f.x;
+    fy[f.i] = f.f.y;
+    if constexpr (D == 3) fz[f.i] = f.f.z;
     dense_set.push_back(f.i);
   }
 }
 
 // Forces on every particle, into the lists and the dense arrays: all blocks, in parallel.
-template <class Normal, class Dissipation>
+template <int D, class Normal, class Dissipation>
 PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
                                const Normal& normal, const Dissipation& dissipation,
-                               double dt, PairWorkspace& ws) {
+                               double dt, PairWorkspace<D>& ws) {
   const std::size_t n_blocks = contacts.blocks();
   ws.prepare(n_blocks);
 #pragma omp parallel for schedule(static) if (s.size() > kParallelMin)
   for (std::size_t b = 0; b < n_blocks; ++b) {
-    ws.blocks[b] = pair_forces_block(b, s, contacts, normal, dissipation, dt, ws.frictional[b],
-                                     ws.forced[b]);
+    ws.blocks[b] = pair_forces_block<D>(b, s, contacts, normal, dissipation, dt,
+                                        ws.frictional[b], ws.forced[b]);
     store_dense_block(b, s, ws.forced[b], ws.dense_set[b], !ws.forced_valid);
   }
   ws.forced_valid = true;
@@ -294,7 +314,8 @@ PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
 
 // Brings the state's dense fx, fy up to the forces of the last pass, after passes that wrote
 // only the lists (the interleaved step's).
-inline void materialize_forces(ParticleState& s, PairWorkspace& ws) {
+template <int D>
+inline void materialize_forces(ParticleState& s, PairWorkspace<D>& ws) {
   if (ws.dense_current) return;
   const std::size_t n_blocks = ws.forced.size();
 #pragma omp parallel for schedule(static) if (s.size() > kParallelMin)
@@ -312,9 +333,10 @@ inline void materialize_forces(ParticleState& s, PairWorkspace& ws) {
 // docs/benchmarks.md, "Law evaluators (issue 13)"). The other laws' loops are instantiated
 // where they are used.
 #define GRANMD_PAIR_LOOP(Normal, Dissipation)                                                \
-  PairTotals pair_forces_block<Normal, Dissipation>(                                         \
+  PairTotals pair_forces_block<2, Normal, Dissipation>(                                      \
       std::size_t, const ParticleState&, const ContactList&, const Normal&, const Dissipation&, \
-      double, std::vector<PairWorkspace::Frictional>&, std::vector<SparseForce>&, PrefetchStream*)
+      double, std::vector<PairWorkspace<2>::Frictional>&, std::vector<SparseForce<2>>&,       \
+      PrefetchStream*)
 extern template GRANMD_PAIR_LOOP(ShellPotential, NoDissipation);
 extern template GRANMD_PAIR_LOOP(ShellPotential, CappedFriction);
 extern template GRANMD_PAIR_LOOP(ShellPotential, PaperFriction);

@@ -11,6 +11,9 @@
 // so when nobody looks at the full-step velocities in between, kick_drift applies both and
 // the drift in one pass over memory. It applies them as two additions, (v + h F) + h F, so
 // the bits are those of the separate sub-steps.
+//
+// Every function is a template on the dimension D (2 or 3): the z lines are compiled in for
+// D = 3 only (if constexpr), so the 2D passes are the loops they always were.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -21,6 +24,7 @@
 
 namespace granmd {
 
+template <int D>
 inline void half_kick(ParticleState& s, double dt) {
   const double h = 0.5 * dt;
   const std::size_t n = s.size();
@@ -28,10 +32,13 @@ inline void half_kick(ParticleState& s, double dt) {
   double* __restrict vy = s.vy.data();
   const double* __restrict fx = s.fx.data();
   const double* __restrict fy = s.fy.data();
+  [[maybe_unused]] double* __restrict vz = s.vz.data();
+  [[maybe_unused]] const double* __restrict fz = s.fz.data();
 #pragma omp parallel for simd schedule(static) if (n > kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += h * fx[i];
     vy[i] += h * fy[i];
+    if constexpr (D == 3) vz[i] += h * fz[i];
   }
 }
 
@@ -60,8 +67,8 @@ inline double kicked(double v, double f, double h) {
 // particle of the range has F = 0 exactly: their kick v + F dt/2 would return v (but for the
 // sign of an exactly -0.0 velocity component, which stays -0.0 here), so the drift reads x
 // and v, writes x, and never touches the state's F.
-template <bool kTwice, bool kDense>
-DriftStats kick_drift_range(ParticleState& s, double dt, const SparseForce* kick_list,
+template <int D, bool kTwice, bool kDense>
+DriftStats kick_drift_range(ParticleState& s, double dt, const SparseForce<D>* kick_list,
                             std::size_t n_kick, std::size_t begin, std::size_t end) {
   const double h = 0.5 * dt;
   double* __restrict x = s.x.data();
@@ -70,11 +77,15 @@ DriftStats kick_drift_range(ParticleState& s, double dt, const SparseForce* kick
   double* __restrict vy = s.vy.data();
   const double* __restrict fx = s.fx.data();
   const double* __restrict fy = s.fy.data();
+  [[maybe_unused]] double* __restrict z = s.z.data();
+  [[maybe_unused]] double* __restrict vz = s.vz.data();
+  [[maybe_unused]] const double* __restrict fz = s.fz.data();
   if constexpr (!kDense) {
     for (std::size_t k = 0; k < n_kick; ++k) {
       const std::int32_t i = kick_list[k].i;
-      vx[i] = kicked<kTwice>(vx[i], kick_list[k].fx, h);
-      vy[i] = kicked<kTwice>(vy[i], kick_list[k].fy, h);
+      vx[i] = kicked<kTwice>(vx[i], kick_list[k].f.x, h);
+      vy[i] = kicked<kTwice>(vy[i], kick_list[k].f.y, h);
+      if constexpr (D == 3) vz[i] = kicked<kTwice>(vz[i], kick_list[k].f.z, h);
     }
   }
   const Box box = s.box;
@@ -86,18 +97,30 @@ DriftStats kick_drift_range(ParticleState& s, double dt, const SparseForce* kick
 #pragma omp simd reduction(max : max_speed2) reduction(+ : poison)
   for (std::size_t i = begin; i < end; ++i) {
     double ux = vx[i], uy = vy[i];
+    [[maybe_unused]] double uz = 0.0;
+    if constexpr (D == 3) uz = vz[i];
     if constexpr (kDense) {
       ux = kicked<kTwice>(ux, fx[i], h);
       uy = kicked<kTwice>(uy, fy[i], h);
       vx[i] = ux;
       vy[i] = uy;
+      if constexpr (D == 3) {
+        uz = kicked<kTwice>(uz, fz[i], h);
+        vz[i] = uz;
+      }
     }
     const double nx = x[i] + ux * dt;
     const double ny = y[i] + uy * dt;
     poison += (nx - nx) + (ny - ny);
     x[i] = box.wrap(nx);
     y[i] = box.wrap(ny);
-    const double u2 = ux * ux + uy * uy;
+    double u2 = ux * ux + uy * uy;
+    if constexpr (D == 3) {
+      const double nz = z[i] + uz * dt;
+      poison += nz - nz;
+      z[i] = box.wrap(nz);
+      u2 += uz * uz;
+    }
     max_speed2 = max_speed2 < u2 ? u2 : max_speed2;
   }
   return {max_speed2, poison == 0.0};
@@ -106,23 +129,27 @@ DriftStats kick_drift_range(ParticleState& s, double dt, const SparseForce* kick
 
 // `half_kicks` (1 or 2) half kicks, then the drift, for particles [begin, end); returns what
 // the neighbour list and the broken-state check need.
+template <int D>
 inline DriftStats kick_drift_range(ParticleState& s, double dt, int half_kicks,
                                    std::size_t begin, std::size_t end) {
-  return half_kicks == 2 ? detail::kick_drift_range<true, true>(s, dt, nullptr, 0, begin, end)
-                         : detail::kick_drift_range<false, true>(s, dt, nullptr, 0, begin, end);
+  return half_kicks == 2
+             ? detail::kick_drift_range<D, true, true>(s, dt, nullptr, 0, begin, end)
+             : detail::kick_drift_range<D, false, true>(s, dt, nullptr, 0, begin, end);
 }
 
 // The same, kicking only `kicked` (see detail::kick_drift_range).
+template <int D>
 inline DriftStats sparse_kick_drift_range(ParticleState& s, double dt, int half_kicks,
-                                          const std::vector<SparseForce>& kicked,
+                                          const std::vector<SparseForce<D>>& kicked,
                                           std::size_t begin, std::size_t end) {
-  return half_kicks == 2 ? detail::kick_drift_range<true, false>(s, dt, kicked.data(),
-                                                                 kicked.size(), begin, end)
-                         : detail::kick_drift_range<false, false>(s, dt, kicked.data(),
-                                                                  kicked.size(), begin, end);
+  return half_kicks == 2 ? detail::kick_drift_range<D, true, false>(s, dt, kicked.data(),
+                                                                    kicked.size(), begin, end)
+                         : detail::kick_drift_range<D, false, false>(s, dt, kicked.data(),
+                                                                     kicked.size(), begin, end);
 }
 
 // The same over all particles, in parallel (max and && do not depend on the order).
+template <int D>
 inline DriftStats kick_drift(ParticleState& s, double dt, int half_kicks) {
   const std::size_t n = s.size();
   const std::size_t n_chunks = (n + kSumBlock - 1) / kSumBlock;
@@ -131,7 +158,7 @@ inline DriftStats kick_drift(ParticleState& s, double dt, int half_kicks) {
 #pragma omp parallel for schedule(static) reduction(max : max_speed2) reduction(&& : finite) if (n > kParallelMin)
   for (std::size_t c = 0; c < n_chunks; ++c) {
     const DriftStats d =
-        kick_drift_range(s, dt, half_kicks, c * kSumBlock, std::min(n, (c + 1) * kSumBlock));
+        kick_drift_range<D>(s, dt, half_kicks, c * kSumBlock, std::min(n, (c + 1) * kSumBlock));
     max_speed2 = std::max(max_speed2, d.max_speed2);
     finite = finite && d.finite;
   }
@@ -140,6 +167,7 @@ inline DriftStats kick_drift(ParticleState& s, double dt, int half_kicks) {
 
 // Largest |v + F dt/2|^2: the speed of the drift that follows one half kick from a
 // synchronized state (full-step velocities), by the kick's own expression.
+template <int D>
 inline double next_drift_speed2_from_full_step(const ParticleState& s, double dt) {
   const double h = 0.5 * dt;
   const std::size_t n = s.size();
@@ -147,12 +175,19 @@ inline double next_drift_speed2_from_full_step(const ParticleState& s, double dt
   const double* __restrict vy = s.vy.data();
   const double* __restrict fx = s.fx.data();
   const double* __restrict fy = s.fy.data();
+  [[maybe_unused]] const double* __restrict vz = s.vz.data();
+  [[maybe_unused]] const double* __restrict fz = s.fz.data();
   double m = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : m) if (n > kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     const double ux = detail::kicked<false>(vx[i], fx[i], h);
     const double uy = detail::kicked<false>(vy[i], fy[i], h);
-    m = std::max(m, ux * ux + uy * uy);
+    double u2 = ux * ux + uy * uy;
+    if constexpr (D == 3) {
+      const double uz = detail::kicked<false>(vz[i], fz[i], h);
+      u2 += uz * uz;
+    }
+    m = std::max(m, u2);
   }
   return m;
 }

@@ -27,6 +27,17 @@ constexpr DoubleArray kStateArrays[] = {
     {"x", &ParticleState::x},   {"y", &ParticleState::y},   {"vx", &ParticleState::vx},
     {"vy", &ParticleState::vy}, {"fx", &ParticleState::fx}, {"fy", &ParticleState::fy},
 };
+// The third components, written and read for a 3D state only (state/dimension = 3).
+constexpr DoubleArray kStateArrays3[] = {
+    {"z", &ParticleState::z}, {"vz", &ParticleState::vz}, {"fz", &ParticleState::fz}};
+
+// The image-count arrays of a state of dimension d, in the order written.
+std::vector<std::pair<const char*, std::vector<std::int32_t> ParticleState::*>> image_arrays(int d) {
+  std::vector<std::pair<const char*, std::vector<std::int32_t> ParticleState::*>> a = {
+      {"state/image_x", &ParticleState::image_x}, {"state/image_y", &ParticleState::image_y}};
+  if (d == 3) a.push_back({"state/image_z", &ParticleState::image_z});
+  return a;
+}
 
 // Map keys become HDF5 link names: '/' would make a path, "." and ".." are not names.
 void check_key(const std::string& key, const char* map) {
@@ -78,7 +89,11 @@ void check_state_array(const h5::Reader& reader, const std::string& path,
 void write_checkpoint(const std::filesystem::path& path, const ParticleState& state,
                       const CheckpointExtra& extra) {
   const std::size_t n = state.size();
-  for (const DoubleArray& a : kStateArrays)
+  if (state.dimension != 2 && state.dimension != 3)
+    throw std::invalid_argument(fmt::format("write_checkpoint: dimension {}", state.dimension));
+  std::vector<DoubleArray> arrays(std::begin(kStateArrays), std::end(kStateArrays));
+  if (state.dimension == 3) arrays.insert(arrays.end(), std::begin(kStateArrays3), std::end(kStateArrays3));
+  for (const DoubleArray& a : arrays)
     if ((state.*a.member).size() != n)
       throw std::invalid_argument(fmt::format("write_checkpoint: state.{} has {} entries, x has {}",
                                               a.name, (state.*a.member).size(), n));
@@ -102,13 +117,16 @@ void write_checkpoint(const std::filesystem::path& path, const ParticleState& st
     h5::write_scalar<double>(f, "state/time", state.time);
     h5::write_scalar<double>(f, "state/dissipated", state.dissipated);
     h5::write_scalar<double>(f, "state/box_length", state.box.length);
-    for (const DoubleArray& a : kStateArrays)
+    for (const DoubleArray& a : arrays)
       h5::write_dataset(f, std::string("state/") + a.name, state.*a.member);
     h5::write_dataset(f, "state/id", state.id);
     // Image counts (memory order, as every state array): all zero for a state without them.
-    for (const auto& [name, image] : {std::pair{"state/image_x", &state.image_x},
-                                      std::pair{"state/image_y", &state.image_y}})
-      h5::write_dataset<int>(f, name, image->empty() ? std::vector<int>(n, 0) : *image);
+    for (const auto& [name, member] : image_arrays(state.dimension)) {
+      const std::vector<std::int32_t>& image = state.*member;
+      h5::write_dataset<int>(f, name, image.empty() ? std::vector<int>(n, 0) : image);
+    }
+    // The dimension only for 3D: a 2D checkpoint is the file it always was.
+    if (state.dimension == 3) h5::write_scalar<std::int64_t>(f, "state/dimension", 3);
 
     h5::write_string_dataset(f, "config_toml", extra.config_toml);
     h5::create_group(f, "scalars");
@@ -140,6 +158,12 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
     reader.fail(fmt::format("dataset 'state/box_length' is {}; a positive box length is expected",
                             length));
   s.box = Box(length);
+  if (reader.has_dataset("state/dimension")) {
+    const auto d = reader.read_scalar<std::int64_t>("state/dimension", kExpected);
+    if (d != 2 && d != 3)
+      reader.fail(fmt::format("dataset 'state/dimension' is {}; 2 or 3 is expected", d));
+    s.dimension = static_cast<int>(d);
+  }
 
   const h5::Dataset id = reader.dataset("state/id", kExpected);
   if (id.rank() != 1)
@@ -152,15 +176,18 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
       reader.fail(fmt::format("dataset 'state/id' is not a permutation of 0..{}", n - 1));
     seen[i] = 1;
   }
-  for (const DoubleArray& a : kStateArrays) {
+  std::vector<DoubleArray> arrays(std::begin(kStateArrays), std::end(kStateArrays));
+  if (s.dimension == 3) arrays.insert(arrays.end(), std::begin(kStateArrays3), std::end(kStateArrays3));
+  for (const DoubleArray& a : arrays) {
     const std::string name = std::string("state/") + a.name;
     s.*a.member = read_vector(reader, name, n);
-    const bool position = a.member == &ParticleState::x || a.member == &ParticleState::y;
+    const bool position = a.member == &ParticleState::x || a.member == &ParticleState::y ||
+                          a.member == &ParticleState::z;
     check_state_array(reader, name, s.*a.member, position, length);
   }
   // Image counts; a checkpoint written before granmd counted them has none: zero from there on.
-  for (const auto& [name, image] : {std::pair{"state/image_x", &s.image_x},
-                                    std::pair{"state/image_y", &s.image_y}}) {
+  for (const auto& [name, member] : image_arrays(s.dimension)) {
+    std::vector<std::int32_t>* image = &(s.*member);
     if (!reader.has_dataset(name)) {
       image->assign(s.id.size(), 0);
       continue;

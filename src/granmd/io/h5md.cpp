@@ -24,10 +24,11 @@ using namespace h5md_layout;
 struct H5mdTrajectoryWriter::Impl {
   std::filesystem::path path, partial;
   std::size_t n = 0;
+  std::size_t d = 2;  // components per particle
   double box_length = 0.0;
   std::size_t frames = 0;
-  std::vector<double> positions, velocities;  // one frame in id order, [N, 2] row-major
-  std::vector<int> images;                    // the frame's image counts, [N, 2]
+  std::vector<double> positions, velocities;  // one frame in id order, [N, d] row-major
+  std::vector<int> images;                    // the frame's image counts, [N, d]
   std::vector<unsigned char> seen;            // id-permutation check
   // The file is declared before the datasets so that it is destroyed (closed) after them.
   h5::Handle file;
@@ -54,14 +55,17 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
   if (!(std::isfinite(box_length) && box_length > 0))
     throw std::invalid_argument("H5mdTrajectoryWriter::open: box length must be positive");
 
+  if (metadata.dimension != 2 && metadata.dimension != 3)
+    throw std::invalid_argument("H5mdTrajectoryWriter::open: dimension must be 2 or 3");
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->partial = partial_path(path);
   impl->n = n_particles;
+  impl->d = static_cast<std::size_t>(metadata.dimension);
   impl->box_length = box_length;
-  impl->positions.resize(2 * n_particles);
-  impl->velocities.resize(2 * n_particles);
-  impl->images.resize(2 * n_particles);
+  impl->positions.resize(impl->d * n_particles);
+  impl->velocities.resize(impl->d * n_particles);
+  impl->images.resize(impl->d * n_particles);
   impl->seen.resize(n_particles);
   // Built under a temporary name and renamed to "<path>.partial" only once the frames carried
   // over from an earlier leg are in it: a stale .partial from that leg is replaced whole, never
@@ -84,10 +88,10 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
     h5::write_string_attribute(f, "h5md/creator", "version", metadata.version);
 
     h5::create_group(f, kBox);
-    h5::write_attribute<int>(f, kBox, "dimension", 2);
+    h5::write_attribute<int>(f, kBox, "dimension", metadata.dimension);
     h5::write_string_attribute(f, kBox, "boundary",
-                               std::vector<std::string>{"periodic", "periodic"});
-    h5::write_dataset(f, join(kBox, "edges"), std::vector<double>{box_length, box_length});
+                               std::vector<std::string>(impl->d, "periodic"));
+    h5::write_dataset(f, join(kBox, "edges"), std::vector<double>(impl->d, box_length));
     // Identity and kind of each row, fixed in time (H5MD's id and species elements): row k is
     // particle id k, and every disk is of the one species 0.
     std::vector<std::int64_t> ids(n_particles);
@@ -101,7 +105,7 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
 
     // Position, image, velocity and W are sampled together, so they share one step and one time
     // dataset through hard links (allowed by H5MD; h5py sees ordinary datasets).
-    const std::array<hsize_t, 2> frame{n_particles, 2};
+    const std::array<hsize_t, 2> frame{n_particles, impl->d};
     impl->step = h5::create_series(f, join(kPosition, "step"), I64::file(), {});
     impl->time = h5::create_series(f, join(kPosition, "time"), F64::file(), {});
     impl->position = h5::create_series(f, join(kPosition, "value"), F64::file(), frame);
@@ -151,6 +155,9 @@ void H5mdTrajectoryWriter::append(const ParticleState& state) {
       state.id.size() != n)
     throw std::invalid_argument(fmt::format(
         "H5mdTrajectoryWriter::append: the state has {} particles, the trajectory {}", n, w.n));
+  if (static_cast<std::size_t>(state.dimension) != w.d)
+    throw std::invalid_argument(fmt::format(
+        "H5mdTrajectoryWriter::append: a {}D state for a {}D trajectory", state.dimension, w.d));
   if (state.box.length != w.box_length)
     throw std::invalid_argument(fmt::format(
         "H5mdTrajectoryWriter::append: box length {} differs from the trajectory's {}",
@@ -167,13 +174,18 @@ void H5mdTrajectoryWriter::append(const ParticleState& state) {
           "H5mdTrajectoryWriter::append: ids are not a permutation of 0..{} (id {} at {})", n - 1,
           id, i));
     w.seen[id] = 1;
-    const std::size_t k = 2 * static_cast<std::size_t>(id);
+    const std::size_t k = w.d * static_cast<std::size_t>(id);
     w.positions[k] = state.x[i];
     w.positions[k + 1] = state.y[i];
     w.velocities[k] = state.vx[i];
     w.velocities[k + 1] = state.vy[i];
     w.images[k] = images ? state.image_x[i] : 0;
     w.images[k + 1] = images ? state.image_y[i] : 0;
+    if (w.d == 3) {
+      w.positions[k + 2] = state.z[i];
+      w.velocities[k + 2] = state.vz[i];
+      w.images[k + 2] = images ? state.image_z[i] : 0;
+    }
   }
   // Values first, step/time last: a frame counts once its step is there.
   h5::append<double>(w.position, w.positions);

@@ -26,6 +26,7 @@ struct H5mdMetadata {
   std::string author;        // -> h5md/author@name ("unknown" when empty; H5MD requires one)
   std::uint64_t seed = 0;    // -> parameters@seed
   double diameter = 1.0;     // -> particles/all/diameter (every disk): potential.r1, in R1
+  int dimension = 2;         // 2 (square box, [N, 2] values) or 3 (cube, [N, 3])
 };
 
 // Appends frames to an H5MD file during a run.

@@ -34,12 +34,13 @@ struct HertzContact {
   double cutoff2() const { return diameter * diameter; }
   double core() const { return 0.5 * diameter; }
 
-  [[gnu::always_inline]] NormalForce force(const PairGeometry& p) const {
+  template <int D>
+  [[gnu::always_inline]] NormalForce<D> force(const PairGeometry<D>& p) const {
     // r < D up to the rounding of D^2 in the loop's cutoff test: no negative overlap under sqrt.
     const double delta = std::max(diameter - p.r, 0.0);
     const double fn = k_n * delta * std::sqrt(delta);
     const double fn_over_r = fn / p.r;
-    return {fn_over_r * p.dx, fn_over_r * p.dy, fn, 0.4 * fn * delta};
+    return {scaled(fn_over_r, p.d), fn, 0.4 * fn * delta};
   }
 };
 

@@ -37,11 +37,13 @@ struct KuwabaraKono {
   double gamma_n;
   double diameter;  // D: the contact distance (the Hertz law's)
 
-  [[gnu::always_inline]] DissipativeForce force(const PairGeometry& p, const NormalForce&) const {
+  template <int D>
+  [[gnu::always_inline]] DissipativeForce<D> force(const PairGeometry<D>& p,
+                                                   const NormalForce<D>&) const {
     const double gn = p.normal_speed();                           // g.n
     const double c = gamma_n * std::sqrt(std::max(diameter - p.r, 0.0));  // gamma_n sqrt(delta)
     const double s = -c * gn / p.r;                               // F_i = s d
-    return {s * p.dx, s * p.dy, c * gn * gn};
+    return {scaled(s, p.d), c * gn * gn};
   }
 };
 

@@ -60,10 +60,12 @@ struct LinearDashpot {
   static constexpr bool active = true;
   double gamma_n;
 
-  [[gnu::always_inline]] DissipativeForce force(const PairGeometry& p, const NormalForce&) const {
+  template <int D>
+  [[gnu::always_inline]] DissipativeForce<D> force(const PairGeometry<D>& p,
+                                                   const NormalForce<D>&) const {
     const double gn = p.normal_speed();      // g.n
     const double s = -gamma_n * gn / p.r;    // F_i = s d = -gamma_n (g.n) n
-    return {s * p.dx, s * p.dy, gamma_n * gn * gn};
+    return {scaled(s, p.d), gamma_n * gn * gn};
   }
 };
 

@@ -46,10 +46,11 @@ struct ShellPotential {
   }
 
   // F_i = |F_n| n, computed as (|F_n| / r) d.
-  [[gnu::always_inline]] NormalForce force(const PairGeometry& p) const {
+  template <int D>
+  [[gnu::always_inline]] NormalForce<D> force(const PairGeometry<D>& p) const {
     const Result e = evaluate(p.r);
     const double fn_over_r = e.force / p.r;
-    return {fn_over_r * p.dx, fn_over_r * p.dy, e.force, e.energy};
+    return {scaled(fn_over_r, p.d), e.force, e.energy};
   }
 };
 

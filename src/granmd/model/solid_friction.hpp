@@ -35,9 +35,10 @@ enum class FrictionLaw { capped, paper, smooth };
 
 namespace detail {
 // Force on i  -s g  and power  s |g|^2  (g2 = |g|^2 as the scale was computed from).
-[[gnu::always_inline]] inline DissipativeForce against_g(double s, const PairGeometry& p,
-                                                         double g2) {
-  return {-(s * p.gx), -(s * p.gy), s * g2};
+template <int D>
+[[gnu::always_inline]] inline DissipativeForce<D> against_g(double s, const PairGeometry<D>& p,
+                                                            double g2) {
+  return {negated(scaled(s, p.g)), s * g2};
 }
 }  // namespace detail
 
@@ -47,8 +48,10 @@ struct PaperFriction {
   [[gnu::always_inline]] double scale(double fn, double g2) const {
     return g2 > 0.0 ? mu * fn / std::sqrt(g2) : 0.0;
   }
-  [[gnu::always_inline]] DissipativeForce force(const PairGeometry& p, const NormalForce& n) const {
-    const double g2 = p.gx * p.gx + p.gy * p.gy;
+  template <int D>
+  [[gnu::always_inline]] DissipativeForce<D> force(const PairGeometry<D>& p,
+                                                   const NormalForce<D>& n) const {
+    const double g2 = dot(p.g, p.g);
     return detail::against_g(scale(n.magnitude, g2), p, g2);
   }
 };
@@ -62,8 +65,10 @@ struct CappedFriction {
     const double g = std::sqrt(g2);
     return std::min(mu * fn, g * inv_two_dt) / g;
   }
-  [[gnu::always_inline]] DissipativeForce force(const PairGeometry& p, const NormalForce& n) const {
-    const double g2 = p.gx * p.gx + p.gy * p.gy;
+  template <int D>
+  [[gnu::always_inline]] DissipativeForce<D> force(const PairGeometry<D>& p,
+                                                   const NormalForce<D>& n) const {
+    const double g2 = dot(p.g, p.g);
     return detail::against_g(scale(n.magnitude, g2), p, g2);
   }
 };
@@ -75,8 +80,10 @@ struct SmoothFriction {
   [[gnu::always_inline]] double scale(double fn, double g2) const {
     return mu * fn / std::sqrt(g2 + eps2);
   }
-  [[gnu::always_inline]] DissipativeForce force(const PairGeometry& p, const NormalForce& n) const {
-    const double g2 = p.gx * p.gx + p.gy * p.gy;
+  template <int D>
+  [[gnu::always_inline]] DissipativeForce<D> force(const PairGeometry<D>& p,
+                                                   const NormalForce<D>& n) const {
+    const double g2 = dot(p.g, p.g);
     return detail::against_g(scale(n.magnitude, g2), p, g2);
   }
 };

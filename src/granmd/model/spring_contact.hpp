@@ -31,11 +31,12 @@ struct SpringContact {
   double cutoff2() const { return diameter * diameter; }
   double core() const { return 0.5 * diameter; }
 
-  [[gnu::always_inline]] NormalForce force(const PairGeometry& p) const {
+  template <int D>
+  [[gnu::always_inline]] NormalForce<D> force(const PairGeometry<D>& p) const {
     const double delta = diameter - p.r;
     const double fn = k_n * delta;
     const double fn_over_r = fn / p.r;
-    return {fn_over_r * p.dx, fn_over_r * p.dy, fn, 0.5 * k_n * delta * delta};
+    return {scaled(fn_over_r, p.d), fn, 0.5 * k_n * delta * delta};
   }
 };
 

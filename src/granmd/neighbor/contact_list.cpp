@@ -28,13 +28,16 @@ void prepare_contact_blocks(std::size_t n, ContactList& inner) {
   inner.j_max.resize(n_blocks);
 }
 
-void build_contact_block(std::size_t b, const ParticleState& s, const NeighborList& outer,
-                         ContactList& inner) {
+namespace {
+template <int D>
+void build_block(std::size_t b, const ParticleState& s, const NeighborList& outer,
+                 ContactList& inner) {
   const std::size_t n = s.size();
   const double range2 = inner.range * inner.range;
   const Box box = s.box;
   const double* __restrict x = s.x.data();
   const double* __restrict y = s.y.data();
+  [[maybe_unused]] const double* __restrict z = s.z.data();
   auto& bi = inner.i[b];
   auto& bj = inner.j[b];
   const std::size_t begin = b * ContactList::kBlock;
@@ -56,6 +59,7 @@ void build_contact_block(std::size_t b, const ParticleState& s, const NeighborLi
       for (int k = 0; k < outer.count(i + kPrefetchAhead); ++k) {
         __builtin_prefetch(x + ahead[k]);
         __builtin_prefetch(y + ahead[k]);
+        if constexpr (D == 3) __builtin_prefetch(z + ahead[k]);
       }
     }
     const std::int32_t* nb = outer.of(i);
@@ -64,14 +68,26 @@ void build_contact_block(std::size_t b, const ParticleState& s, const NeighborLi
       const std::int32_t j = nb[k];
       const double dx = box.minimum_image(x[i] - x[j]);
       const double dy = box.minimum_image(y[i] - y[j]);
+      double d2 = dx * dx + dy * dy;
+      if constexpr (D == 3) {
+        const double dz = box.minimum_image(z[i] - z[j]);
+        d2 += dz * dz;
+      }
       out_i[kept] = static_cast<std::int32_t>(i);
       out_j[kept] = j;
-      kept += dx * dx + dy * dy < range2 ? 1 : 0;
+      kept += d2 < range2 ? 1 : 0;
     }
   }
   bi.resize(kept);
   bj.resize(kept);
   block_range(begin, end, bj.data(), bj.size(), inner.j_min[b], inner.j_max[b]);
+}
+}  // namespace
+
+void build_contact_block(std::size_t b, const ParticleState& s, const NeighborList& outer,
+                         ContactList& inner) {
+  if (s.dimension == 3) build_block<3>(b, s, outer, inner);
+  else build_block<2>(b, s, outer, inner);
 }
 
 void mark_contacts_built(ContactList& inner) {

@@ -18,14 +18,26 @@ Thermo measure_thermo(const ParticleState& s, const PairTotals& pairs) {
   Thermo t;
   t.step = s.step;
   t.time = s.time;
-  t.kinetic_energy = 0.5 * sums[0] * inv_n;
-  t.temperature = t.kinetic_energy;  // <v^2>/d with d = 2, m = 1
+  if (s.dimension == 3) {
+    // The z part of |v|^2 summed on its own (the 2D sums above are unchanged).
+    const auto z = deterministic_sum<1>(n, [&](std::size_t i, std::array<double, 1>& a) {
+      a[0] += s.vz[i] * s.vz[i];
+    });
+    t.kinetic_energy = 0.5 * (sums[0] + z[0]) * inv_n;
+    t.temperature = t.kinetic_energy * (2.0 / 3.0);  // <v^2>/d with d = 3, m = 1
+  } else {
+    t.kinetic_energy = 0.5 * sums[0] * inv_n;
+    t.temperature = t.kinetic_energy;  // <v^2>/d with d = 2, m = 1
+  }
   t.potential_energy = pairs.potential_energy * inv_n;
   t.dissipated_energy = s.dissipated * inv_n;
   t.etotal = t.kinetic_energy + t.potential_energy;
   t.total_energy = t.kinetic_energy + t.potential_energy + t.dissipated_energy;
   t.dissipated_power = pairs.dissipated_power * inv_n;
-  t.pressure = (static_cast<double>(n) * t.temperature + 0.5 * pairs.virial) / s.box.area();
+  // Virial pressure P = (N T + (1/d) sum_pairs r F_n) / L^d.
+  const double inv_d = s.dimension == 3 ? 1.0 / 3.0 : 0.5;
+  t.pressure = (static_cast<double>(n) * t.temperature + inv_d * pairs.virial) /
+               s.box.measure(s.dimension);
   t.momentum_x = sums[1];
   t.momentum_y = sums[2];
   t.contacts = pairs.contacts;

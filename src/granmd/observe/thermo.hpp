@@ -1,7 +1,8 @@
 #pragma once
 // Thermodynamic observables of the gas at the end of a step. Energies are PER PARTICLE
-// (divide totals by N); d = 2 and m = 1, so T = <|v|^2>/2 = kinetic energy per particle.
-//   pressure P = (N T + (1/2) sum_pairs r |F_n|) / L^2   (virial theorem in 2D, normal forces)
+// (divide totals by N); m = 1, so in 2D T = <|v|^2>/2 = kinetic energy per particle, in 3D T = (2/3) KE.
+//   pressure P = (N T + (1/d) sum_pairs r |F_n|) / L^d   (virial theorem in d dimensions,
+//   normal forces); T = <v^2>/d (d = 3: vz included; the thermo columns are those of 2D)
 //   kurtosis_vx = <vx^4> / <vx^2>^2   (3 for Maxwell-Boltzmann, 1.5 for equal speeds)
 // Units (core/units.hpp, docs/analysis.md "Units"): time in tau = R1 sqrt(m/eps);
 // temperature and energies in eps = V0/10; pressure in eps/R1^2; momenta in m R1/tau.

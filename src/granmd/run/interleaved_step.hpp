@@ -33,11 +33,11 @@ struct InterleavedResult {
   double drift_seconds = 0.0, force_seconds = 0.0, before_seconds = 0.0;
 };
 
-template <class Normal, class Dissipation, class BeforeForces>
+template <int D, class Normal, class Dissipation, class BeforeForces>
 InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts,
                                    const InterleaveSchedule& schedule, const Normal& normal,
                                    const Dissipation& dissipation, double dt, int half_kicks,
-                                   PairWorkspace& ws, BeforeForces&& before_forces) {
+                                   PairWorkspace<D>& ws, BeforeForces&& before_forces) {
   const std::size_t n = s.size();
   const std::size_t block = ContactList::kBlock;
   ws.prepare(contacts.blocks());
@@ -53,8 +53,8 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
     const double t0 = omp_get_wtime();
     before_forces(b);
     const double t1 = omp_get_wtime();
-    ws.blocks[b] = pair_forces_block(static_cast<std::size_t>(b), s, contacts, normal,
-                                     dissipation, dt, ws.frictional[b], ws.forced[b], ahead);
+    ws.blocks[b] = pair_forces_block<D>(static_cast<std::size_t>(b), s, contacts, normal,
+                                        dissipation, dt, ws.frictional[b], ws.forced[b], ahead);
     sec.before += t1 - t0;
     sec.force += omp_get_wtime() - t1;
   };
@@ -70,8 +70,8 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
     for (std::int32_t b = schedule.first_block[t]; b < last; ++b) {
       const double t0 = omp_get_wtime();
       // Block b's forced list is still the last pass's: its forces are computed after this.
-      drift.merge(sparse_kick_drift_range(s, dt, half_kicks, ws.forced[b], b * block,
-                                          std::min(n, (b + 1) * block)));
+      drift.merge(sparse_kick_drift_range<D>(s, dt, half_kicks, ws.forced[b], b * block,
+                                             std::min(n, (b + 1) * block)));
       sec.drift += omp_get_wtime() - t0;
       // The next block streams in while this one's ready forces are computed.
       ahead.next = ahead.end = 0;

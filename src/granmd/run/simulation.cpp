@@ -16,35 +16,45 @@
 
 namespace granmd {
 
-Simulation::Simulation(ParticleState state, SimulationSetup setup, bool forces_valid,
-                       const PairTotals& totals)
+template <int D>
+BasicSimulation<D>::BasicSimulation(ParticleState state, SimulationSetup setup,
+                                    bool forces_valid, const PairTotals& totals)
     : state_(std::move(state)), setup_(setup), totals_(totals) {
   list_.cutoff = setup_.forces.cutoff();
   list_.skin = setup_.skin;
   contacts_.contact_skin = std::min(setup_.contact_skin, 0.5 * setup_.skin);
   contacts_.range = list_.cutoff + contacts_.contact_skin;
+  if (state_.dimension != D)
+    throw std::invalid_argument(fmt::format("Simulation in {}D given a state of dimension {}", D,
+                                            state_.dimension));
+  if (D == 3 && (state_.z.size() != state_.size() || state_.vz.size() != state_.size() ||
+                 state_.fz.size() != state_.size()))
+    throw std::invalid_argument("Simulation in 3D: z, vz, fz must have one entry per particle");
   if (!state_.has_images()) {
-    if (!state_.image_x.empty() || !state_.image_y.empty())
+    if (!state_.image_x.empty() || !state_.image_y.empty() || !state_.image_z.empty())
       throw std::invalid_argument(fmt::format(
-          "Simulation: the state has {} particles but {} / {} image counts", state_.size(),
-          state_.image_x.size(), state_.image_y.size()));
+          "Simulation: the state has {} particles but {} / {} / {} image counts", state_.size(),
+          state_.image_x.size(), state_.image_y.size(), state_.image_z.size()));
     state_.image_x.assign(state_.size(), 0);
     state_.image_y.assign(state_.size(), 0);
+    if (D == 3) state_.image_z.assign(state_.size(), 0);
   }
   crossing_ref_x_ = state_.x;
   crossing_ref_y_ = state_.y;
+  if constexpr (D == 3) crossing_ref_z_ = state_.z;
   // A fresh state starts spatially sorted (a restart keeps the memory order it was saved in).
   if (!forces_valid && setup_.sort_every > 0) sort_particles();
   rebuild_list();
   if (!forces_valid) recompute_forces();
 }
 
-void Simulation::advance(std::int64_t steps) {
+template <int D>
+void BasicSimulation<D>::advance(std::int64_t steps) {
   if (steps <= 0) return;
   const double dt = setup_.forces.dt;
   {
     ScopedTimer timer(timers_, Activity::integration);
-    next_drift_speed_bound_ = std::sqrt(next_drift_speed2_from_full_step(state_, dt));
+    next_drift_speed_bound_ = std::sqrt(next_drift_speed2_from_full_step<D>(state_, dt));
   }
   for (std::int64_t k = 0; k < steps; ++k) {
     const bool closing_kick_pending = k > 0;
@@ -75,13 +85,15 @@ void Simulation::advance(std::int64_t steps) {
   }
   ScopedTimer timer(timers_, Activity::integration);
   materialize_forces(state_, workspace_);  // observers read F between calls
-  half_kick(state_, setup_.forces.dt);  // the last closing kick: full-step velocities
+  half_kick<D>(state_, setup_.forces.dt);  // the last closing kick: full-step velocities
   count_crossings();
 }
 
-void Simulation::count_crossings() {
+template <int D>
+void BasicSimulation<D>::count_crossings() {
   // x_new - x_ref = d - k L with d the true displacement (|d| < L/2) and k the crossings in +x:
   // k = -nearbyint((x_new - x_ref) / L) exactly, since |x_new - x_ref| < L and |d| < L/2.
+  // (Of the forms measured with callgrind this one costs least: ~9 instructions per component.)
   const std::size_t n = state_.size();
   const double inv_length = state_.box.inv_length;
   auto count = [&](std::vector<double>& ref, const std::vector<double>& x,
@@ -93,12 +105,14 @@ void Simulation::count_crossings() {
   };
   count(crossing_ref_x_, state_.x, state_.image_x);
   count(crossing_ref_y_, state_.y, state_.image_y);
+  if constexpr (D == 3) count(crossing_ref_z_, state_.z, state_.image_z);
 }
 
 // The same step as one_step() in one interleaved pass (run/interleaved_step.hpp); with
 // `rebuild_contacts`, each block's contact pairs are rebuilt from the outer list in the pass,
 // just before its forces, following a schedule made from the outer list's ranges.
-double Simulation::interleaved_step(bool closing_kick_pending, bool rebuild_contacts) {
+template <int D>
+double BasicSimulation<D>::interleaved_step(bool closing_kick_pending, bool rebuild_contacts) {
   const double dt = setup_.forces.dt;
   const double start = omp_get_wtime();
   const std::size_t n = state_.size();
@@ -119,8 +133,8 @@ double Simulation::interleaved_step(bool closing_kick_pending, bool rebuild_cont
     auto build_block = [&](std::int32_t b) {
       if (rebuild_contacts) build_contact_block(static_cast<std::size_t>(b), state_, list_, contacts_);
     };
-    return granmd::interleaved_step(state_, contacts_, schedule, normal, dissipation, dt,
-                                    closing_kick_pending ? 2 : 1, workspace_, build_block);
+    return granmd::interleaved_step<D>(state_, contacts_, schedule, normal, dissipation, dt,
+                                       closing_kick_pending ? 2 : 1, workspace_, build_block);
   });
   totals_ = r.totals;
   ++interleaved_steps_;
@@ -153,7 +167,8 @@ double Simulation::interleaved_step(bool closing_kick_pending, bool rebuild_cont
 
 // What every drift leaves to account for: the opening half kick's friction work, the step
 // and time, the broken-state check, the displacement bounds of both lists.
-void Simulation::account_drift(const DriftStats& drift, double opening_work) {
+template <int D>
+void BasicSimulation<D>::account_drift(const DriftStats& drift, double opening_work) {
   state_.dissipated += opening_work;
   ++state_.step;
   state_.time = static_cast<double>(state_.step) * setup_.forces.dt;  // exact, not accumulated
@@ -165,13 +180,14 @@ void Simulation::account_drift(const DriftStats& drift, double opening_work) {
 
 // One step without its closing half kick (applied by the next step's pass or by advance()).
 // Returns the largest |v|^2 of its drift.
-double Simulation::one_step(bool closing_kick_pending) {
+template <int D>
+double BasicSimulation<D>::one_step(bool closing_kick_pending) {
   const double dt = setup_.forces.dt;
   DriftStats drift;
   {
     ScopedTimer timer(timers_, Activity::integration);
     materialize_forces(state_, workspace_);  // the dense kicks read the state's F
-    drift = kick_drift(state_, dt, closing_kick_pending ? 2 : 1);
+    drift = kick_drift<D>(state_, dt, closing_kick_pending ? 2 : 1);
     account_drift(drift, totals_.opening_work);
   }
   {
@@ -190,18 +206,21 @@ double Simulation::one_step(bool closing_kick_pending) {
 
 // On a synchronized state (full-step velocities) the next half kick starts from v itself,
 // which is the closing-kick expression of the pair loop's work accounting.
-void Simulation::recompute_forces() {
+template <int D>
+void BasicSimulation<D>::recompute_forces() {
   compute_forces();
   totals_.opening_work = totals_.closing_work;
 }
 
-void Simulation::rebuild_list() {
+template <int D>
+void BasicSimulation<D>::rebuild_list() {
   count_crossings();  // the displacements since the last count are within the old list's skin
   build_verlet_list(state_, cells_, list_);
   build_contact_list(state_, list_, contacts_);
 }
 
-void Simulation::rebuild_contacts() {
+template <int D>
+void BasicSimulation<D>::rebuild_contacts() {
   // The outer list must still hold every pair within the inner range (contact_list.hpp).
   if (list_.moved_bound > 0.5 * (list_.skin - contacts_.contact_skin)) {
     rebuild_list();
@@ -210,7 +229,8 @@ void Simulation::rebuild_contacts() {
   }
 }
 
-void Simulation::compute_forces() {
+template <int D>
+void BasicSimulation<D>::compute_forces() {
   {
     ScopedTimer timer(timers_, Activity::forces);
     totals_ = setup_.forces.compute(state_, contacts_, workspace_);
@@ -218,7 +238,8 @@ void Simulation::compute_forces() {
   check_pair_totals();
 }
 
-void Simulation::check_pair_totals() const {
+template <int D>
+void BasicSimulation<D>::check_pair_totals() const {
   if (totals_.bad_i < 0) return;
   const auto i = static_cast<std::size_t>(totals_.bad_i);
   const auto j = static_cast<std::size_t>(totals_.bad_j);
@@ -241,23 +262,29 @@ void Simulation::check_pair_totals() const {
       setup_.forces.potential.r1, setup_.forces.dt));
 }
 
-void Simulation::fail_non_finite() const {
+template <int D>
+void BasicSimulation<D>::fail_non_finite() const {
   for (std::size_t i = 0; i < state_.size(); ++i) {
+    const bool z_finite =
+        D == 2 || (std::isfinite(state_.z[i]) && std::isfinite(state_.vz[i]));
     if (!std::isfinite(state_.x[i]) || !std::isfinite(state_.y[i]) ||
-        !std::isfinite(state_.vx[i]) || !std::isfinite(state_.vy[i])) {
+        !std::isfinite(state_.vx[i]) || !std::isfinite(state_.vy[i]) || !z_finite) {
+      const std::string z = D == 3 ? fmt::format(", {}", state_.z[i]) : "";
+      const std::string vz = D == 3 ? fmt::format(", {}", state_.vz[i]) : "";
       throw PhysicsError(fmt::format(
-          "particle {} was lost at step {} (t = {}): position ({}, {}), velocity ({}, {}) is "
+          "particle {} was lost at step {} (t = {}): position ({}, {}{}), velocity ({}, {}{}) is "
           "not finite. Hint: the integration is unstable; reduce integrator.dt (now {}).",
-          state_.id[i], state_.step, state_.time, state_.x[i], state_.y[i], state_.vx[i],
-          state_.vy[i], setup_.forces.dt));
+          state_.id[i], state_.step, state_.time, state_.x[i], state_.y[i], z, state_.vx[i],
+          state_.vy[i], vz, setup_.forces.dt));
     }
   }
   throw PhysicsError(fmt::format("non-finite distance at step {}", state_.step));
 }
 
-void Simulation::sort_particles() {
+template <int D>
+void BasicSimulation<D>::sort_particles() {
   // Memory order follows the cell grid, so neighbours in space are neighbours in memory.
-  cells_.build(state_.x, state_.y, state_.box, list_.list_range());
+  cells_.build(state_.x, state_.y, state_.z, state_.box, list_.list_range());
   const std::vector<std::int32_t>& order = cells_.order();
   auto permute = [&](auto& v) {
     std::remove_reference_t<decltype(v)> out(v.size());
@@ -270,7 +297,14 @@ void Simulation::sort_particles() {
   permute(state_.id);
   permute(state_.image_x); permute(state_.image_y);
   permute(crossing_ref_x_); permute(crossing_ref_y_);
+  if constexpr (D == 3) {
+    permute(state_.z); permute(state_.vz); permute(state_.fz);
+    permute(state_.image_z); permute(crossing_ref_z_);
+  }
   workspace_.forced_valid = false;  // the forced lists name particles by their old index
 }
+
+template class BasicSimulation<2>;
+template class BasicSimulation<3>;
 
 }  // namespace granmd

@@ -29,12 +29,16 @@ struct SimulationSetup {
   bool interleave = true;
 };
 
-class Simulation {
+// D = 2 or 3: the dimension the kernels are compiled for (the state's `dimension` must match).
+// Simulation is the 2D one; BasicSimulation<3> runs the same model in 3D.
+template <int D>
+class BasicSimulation {
  public:
+  static constexpr int dimension = D;
   // Builds the neighbour list; computes the forces unless `forces_valid` (a restart, where the
   // checkpoint carries the forces and `totals` of the last step, for a bit-for-bit continuation).
-  Simulation(ParticleState state, SimulationSetup setup, bool forces_valid = false,
-             const PairTotals& totals = {});
+  BasicSimulation(ParticleState state, SimulationSetup setup, bool forces_valid = false,
+                  const PairTotals& totals = {});
 
   // `steps` velocity-Verlet steps; between them the closing and the next opening half kick are
   // applied in one pass. Returns with full-step velocities. Throws PhysicsError on a broken
@@ -82,14 +86,18 @@ class Simulation {
   ContactList contacts_;
   CellList cells_;
   PairTotals totals_;
-  PairWorkspace workspace_;
+  PairWorkspace<D> workspace_;
   InterleaveSchedule schedule_;          // the force pass over the contact list
   InterleaveSchedule rebuild_schedule_;  // building the contact list from the outer list
   std::vector<std::int32_t> outer_j_min_, outer_j_max_;  // per contact block (outer list)
-  std::vector<double> crossing_ref_x_, crossing_ref_y_;  // positions at the last count_crossings
+  std::vector<double> crossing_ref_x_, crossing_ref_y_, crossing_ref_z_;  // at the last count
   std::int64_t interleaved_steps_ = 0, interleaved_rebuilds_ = 0;
   double next_drift_speed_bound_ = 0.0;  // >= the next drift's max |v| (inside advance())
   Timers timers_;
 };
+
+using Simulation = BasicSimulation<2>;
+extern template class BasicSimulation<2>;
+extern template class BasicSimulation<3>;
 
 }  // namespace granmd
