@@ -2,11 +2,14 @@
 // Shared fixtures for the analysis tests: seeded random fields and configurations.
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "granmd/core/error.hpp"
 #include "granmd/core/rng.hpp"
@@ -50,6 +53,27 @@ inline Gas random_gas(std::size_t n, double L, std::uint64_t seed, double T = 0.
   }
   return g;
 }
+
+// A fresh directory granmd_<name>_<pid> under the system temp dir, removed at the end of the test.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() /
+              fmt::format("granmd_{}_{}", name, static_cast<long>(::getpid()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 // Runs `f`, expects an InputError whose message contains every string in `parts`.
 template <class F>

@@ -33,6 +33,13 @@ inline CommandResult granmd(const std::string& args) {
   return run_command(std::string(GRANMD_BINARY) + " " + args);
 }
 
+// `granmd run CONFIG --out OUT EXTRA`, with `env` ("NAME=value ...") in its environment.
+inline CommandResult granmd_run(const std::filesystem::path& config, const std::filesystem::path& out,
+                                const std::string& extra = "", const std::string& env = "") {
+  return run_command((env.empty() ? std::string() : "env " + env + " ") + GRANMD_BINARY + " run '" +
+                     config.string() + "' --out '" + out.string() + "' " + extra);
+}
+
 // A fresh directory under the build tree's temp area, removed first if it exists.
 inline std::filesystem::path fresh_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / "granmd-tests" / name;

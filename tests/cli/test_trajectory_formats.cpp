@@ -58,8 +58,7 @@ class TrajectoryFormats : public testing::ScratchDirTest {
  protected:
   TrajectoryFormats() : ScratchDirTest("formats", "formats.toml", kConfig) {}
   CommandResult run(const fs::path& out, const std::string& extra = "", const std::string& env = "") {
-    return run_command(fmt::format("{}{} run {} --out {} {}", env.empty() ? "" : fmt::format("env {} ", env),
-                                   GRANMD_BINARY, q(config()), q(out), extra));
+    return testing::granmd_run(config(), out, extra, env);
   }
 };
 

@@ -171,11 +171,22 @@ TEST(ConfigIo, FullFileIsReadIntoEveryField) {
   EXPECT_EQ(c.analysis.porod_kmax_fraction, 0.4);
 }
 
+TEST(ConfigIo, DimensionRoundTrips) {
+  const Config c = parse_config("[system]\ndimension = 3\n[analysis]\nenabled = false\n", "three.toml");
+  EXPECT_EQ(c.system.dimension, 3);
+  EXPECT_EQ(parse_config(to_toml(c), "again.toml").system.dimension, 3);
+  EXPECT_NEAR(c.box_length(), std::cbrt(10000 / 0.3), 1e-12);  // L = (N / sigma)^(1/3)
+  EXPECT_EQ(default_config().system.dimension, 2);
+}
+
 TEST(ConfigIo, EveryKeyDiffersFromDefault) {
   const auto full = key_values(to_toml(parse_config(kFullFile, "full.toml")));
   const auto defaults = key_values(to_toml(default_config()));
-  EXPECT_EQ(defaults.size(), 45u);  // every key but the unset one of number_density/box_length
+  EXPECT_EQ(defaults.size(), 46u);  // every key but the unset one of number_density/box_length
   for (const auto& [key, value] : defaults) {
+    // system.dimension = 3 excludes keys the full file sets (initial.file, the in-situ
+    // analysis): its round trip is DimensionRoundTrips.
+    if (key == "system.dimension") continue;
     EXPECT_NE(full.count(key) ? full.at(key) : "(unset)", value) << key;
   }
 }

@@ -7,9 +7,17 @@
 //
 // Per frame: coarse grid (psi, u) -> C, S and the lengths L_0.25, L_0.5, first zero for psi and
 // u; velocity distribution statistics; vortex counts of u; friends-of-friends clusters.
+//
+// In D = 2 (disks in a square, the paper's) or D = 3 (spheres in a cube of side L): the same
+// stages on the M^D lattice (M = analysis.lattice or round(L / cell_side) in both), C and S over
+// circular or spherical shells, the D velocity components pooled, clusters by minimum image in D
+// components. Vortices are measured in 2D only (see VorticesNotMeasured).
+#include <array>
 #include <cstddef>
 #include <span>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "granmd/analysis/analysis_file.hpp"
@@ -38,21 +46,38 @@ struct FrameTimings {  // seconds of wall time per stage
   double coarse_grain = 0, correlation = 0, velocity = 0, vortices = 0, clusters = 0, total = 0;
 };
 
-struct FrameResult {
+// What a 3D frame holds where a 2D frame holds its VortexCount. The vortices of vortices.hpp are
+// point defects of a planar direction field: the winding of the angle of u = (ux, uy) around a
+// plaquette. A three-component u has no such angle (its defects are hedgehogs and lines, of other
+// codimension), so nothing is counted in 3D; this type, rather than a count of zeros, says so.
+struct VorticesNotMeasured {
+  static constexpr std::string_view reason =
+      "not measured: vortices are winding-number defects of a planar (2D) direction field; a "
+      "three-dimensional frame has none";
+};
+
+template <int D>
+struct FrameResultD {
+  static_assert(D == 2 || D == 3, "frames are two- or three-dimensional");
+  static constexpr int dimension = D;
+  static constexpr bool has_vortices = D == 2;
   double time = 0.0;
   double box_length = 0.0;
-  int lattice = 0;  // M
+  int lattice = 0;  // M (M^D boxes)
   std::size_t particles = 0;
-  double mean_count = 0.0;
+  double mean_count = 0.0;  // N / M^D
   std::size_t empty_boxes = 0;
-  CorrelationResult psi, u;
+  CorrelationResultD<D> psi, u;
   PorodFit psi_porod, u_porod;  // window from each field's own L_0.25
-  VelocityStats velocity;
-  VortexCount vortices;
+  VelocityStats velocity;       // D components pooled; kurtosis_z NaN in 2D
+  std::conditional_t<D == 2, VortexCount, VorticesNotMeasured> vortices;
   ClusterResult clusters;       // empty (particles = 0) when params.clusters is false
-  CoarseGrid grid;              // only with keep_grid
+  // only with keep_grid: the named 2D grid (ux, uy, ...) or the 3D one (u[0..2], ...)
+  std::conditional_t<D == 2, CoarseGrid, CoarseGridD<3>> grid;
   FrameTimings timings;
 };
+using FrameResult = FrameResultD<2>;
+using FrameResult3 = FrameResultD<3>;
 
 class FrameAnalysis {
  public:
@@ -63,6 +88,16 @@ class FrameAnalysis {
   FrameResult operator()(std::span<const double> x, std::span<const double> y,
                          std::span<const double> vx, std::span<const double> vy, double L, int M,
                          double time) const;
+  // A 3D frame in the cube [0, L)^3: the same, on the M^3 lattice (M <= 1024), without vortices.
+  FrameResult3 operator()(std::span<const double> x, std::span<const double> y,
+                          std::span<const double> z, std::span<const double> vx,
+                          std::span<const double> vy, std::span<const double> vz, double L, int M,
+                          double time) const;
+  // Either dimension, the components of positions and velocities as arrays (x, y[, z]).
+  template <int D>
+  FrameResultD<D> compute(const std::array<std::span<const double>, D>& positions,
+                          const std::array<std::span<const double>, D>& velocities, double L,
+                          int M, double time) const;
 
   const FrameAnalysisParams& params() const { return params_; }
 
@@ -72,16 +107,30 @@ class FrameAnalysis {
 
 // The frame as tables for write_hdf5 / write_csv, under `prefix` (e.g. "t=50/", may be empty):
 //   <prefix>frame                     scalars: time, L, M, N, cell side, mean count, empty boxes
+//                                     (3D also: dimension = 3; a frame without it is 2D, as every
+//                                     frame file written before 3D)
 //   <prefix>psi/correlation, u/...    columns r_lattice, r, C, C_raw, shell_count; scalars C0,
 //                                      L_0.25, L_0.5, L_zero (+ *_lattice), means
 //   <prefix>psi/structure_factor, u/. columns k, S, shell_count; Porod fit scalars
 //   <prefix>velocity/histogram        columns c, f_c, f_MB_c, v, f_v, f_MB_v
 //   <prefix>velocity/stats            scalars T, kurtosis..., tail weight, chi2
-//   <prefix>vortices                  scalars
+//   <prefix>vortices                  scalars (3D: no scalars, attribute measured = "no" and the
+//                                     reason as its definition)
 //   <prefix>clusters                  columns size, count (sizes present only); scalars
+// A 2D frame's tables are what they were before 3D, to the byte.
 std::vector<Table> frame_tables(const FrameResult& frame, const std::string& prefix = "");
+std::vector<Table> frame_tables(const FrameResult3& frame, const std::string& prefix = "");
 
-// The frame's scalars as a JSON object (for summary.json).
+// The frame's scalars as a JSON object (for summary.json); a 3D one also has "dimension": 3 and
+// "vortices": {"measured": false, "reason": ...}.
 Json frame_summary(const FrameResult& frame);
+Json frame_summary(const FrameResult3& frame);
+
+extern template FrameResultD<2> FrameAnalysis::compute<2>(const std::array<std::span<const double>, 2>&,
+                                                          const std::array<std::span<const double>, 2>&,
+                                                          double, int, double) const;
+extern template FrameResultD<3> FrameAnalysis::compute<3>(const std::array<std::span<const double>, 3>&,
+                                                          const std::array<std::span<const double>, 3>&,
+                                                          double, int, double) const;
 
 }  // namespace granmd::analysis

@@ -1,5 +1,5 @@
 // Frame files (analysis/frame_<step>.h5): naming, writing, reading back, and the post-hoc
-// analysis of trajectory frames. Declared in run_reduction.hpp.
+// analysis of trajectory frames. Declared in run_reduction.hpp (2D) and frame_files.hpp (3D).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 
 #include "granmd/analysis/analysis_reader.hpp"
+#include "granmd/analysis/axis_names.hpp"
+#include "granmd/analysis/frame_files.hpp"
 #include "granmd/analysis/frame_schema.hpp"
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/core/units.hpp"
@@ -34,8 +36,18 @@ fs::path frame_file_path(const fs::path& dir, std::int64_t step) {
   return dir / run_layout::frame_file_name(step);
 }
 
-void write_frame_file(const fs::path& file, const FrameResult& frame, std::int64_t step) {
+namespace {
+template <int D>
+void write_frame(const fs::path& file, const FrameResultD<D>& frame, std::int64_t step) {
   write_hdf5(file, frame_tables(frame), {{"step", std::to_string(step)}, {"units", units::kStatement}});
+}
+}  // namespace
+
+void write_frame_file(const fs::path& file, const FrameResult& frame, std::int64_t step) {
+  write_frame(file, frame, step);
+}
+void write_frame_file(const fs::path& file, const FrameResult3& frame, std::int64_t step) {
+  write_frame(file, frame, step);
 }
 
 namespace {
@@ -56,12 +68,13 @@ LengthScale length_of(const AnalysisFileContent& f, const std::string& table, co
   return l;
 }
 
-CorrelationResult read_field(const AnalysisFileContent& f, const std::string& field,
-                             const Lattice& lattice, PorodFit& porod) {
+template <int D>
+CorrelationResultD<D> read_field(const AnalysisFileContent& f, const std::string& field,
+                                 const LatticeD<D>& lattice, PorodFit& porod) {
   const std::string tc = field + "/correlation", ts = field + "/structure_factor";
-  CorrelationResult c;
+  CorrelationResultD<D> c;
   c.lattice = lattice;
-  c.components = field == "psi" ? 1 : 2;
+  c.components = field == "psi" ? 1 : D;
   c.r_lattice = f.column(tc, "r_lattice");
   c.r = f.column(tc, "r");
   c.c = f.column(tc, "C");
@@ -71,7 +84,7 @@ CorrelationResult read_field(const AnalysisFileContent& f, const std::string& fi
   if (c.components == 1) {
     c.mean = {f.scalar(tc, "mean")};
   } else {
-    c.mean = {f.scalar(tc, "mean_x"), f.scalar(tc, "mean_y")};
+    for (int d = 0; d < D; ++d) c.mean.push_back(f.scalar(tc, "mean_" + std::string(detail::kPositionNames[d])));
   }
   c.lengths.quarter = length_of(f, tc, "0.25", 0.25);
   c.lengths.half = length_of(f, tc, "0.5", 0.5);
@@ -97,26 +110,38 @@ CorrelationResult read_field(const AnalysisFileContent& f, const std::string& fi
   return c;
 }
 
-}  // namespace
+// frame/dimension, 2 when absent (every 2D frame file).
+int dimension_of(const AnalysisFileContent& f) {
+  const Table* frame = f.find("frame");
+  const analysis::Scalar* d = frame ? frame->find_scalar("dimension") : nullptr;
+  if (!d) return 2;
+  if (d->value != 3.0)
+    throw InputError(fmt::format("{}: frame/dimension = {}; a frame file is 2D (no dimension) or 3D",
+                                 f.file.string(), d->value));
+  return 3;
+}
 
-FrameFile read_frame_file(const fs::path& file) {
-  const AnalysisFileContent f = read_hdf5(file, /*descriptions=*/false);
-  FrameFile out;
-  out.file = file;
+template <int D>
+void read_frame(const AnalysisFileContent& f, const fs::path& file, std::int64_t& step_out,
+                FrameResultD<D>& r) {
   const std::string* step = f.attribute("step");
   if (!step) throw InputError(fmt::format("{}: missing file attribute 'step' (not a granmd frame file?)", file.string()));
   try {
-    out.step = std::stoll(*step);
+    step_out = std::stoll(*step);
   } catch (const std::exception&) {
     throw InputError(fmt::format("{}: file attribute step = '{}' is not an integer", file.string(), *step));
   }
-  FrameResult& r = out.frame;
+  if (const int d = dimension_of(f); d != D)
+    throw InputError(fmt::format("{}: a {}D frame file, read as {}D ({})", file.string(), d, D,
+                                 D == 2 ? "the run reductions are two-dimensional; read_frame_file3 "
+                                          "reads a 3D frame"
+                                        : "read_frame_file reads a 2D frame"));
   const bool clusters = f.find("clusters") != nullptr;
-  for (const frame_schema::Scalar& s : frame_schema::kScalars)
+  for (const frame_schema::ScalarD<D>& s : frame_schema::kScalarsD<D>)
     if (s.set && (s.table != "clusters" || clusters)) s.set(r, f.scalar(s.table, s.name));
-  Lattice lattice;
+  LatticeD<D> lattice;
   try {
-    lattice = Lattice(r.box_length, r.lattice);
+    lattice = LatticeD<D>(r.box_length, r.lattice);
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: the frame's lattice (L = {}, M = {}) is invalid: {}",
                                  file.string(), r.box_length, r.lattice, e.what()));
@@ -149,8 +174,26 @@ FrameFile read_frame_file(const fs::path& file) {
       c.size_count[s] = static_cast<std::size_t>(std::llround(counts[i]));
     }
   }
+}
+
+}  // namespace
+
+namespace {
+// FrameFile (2D, run_reduction.hpp) or FrameFile3: the file's step and frame.
+template <class Out>
+Out read_frame_file_as(const fs::path& file) {
+  const AnalysisFileContent f = read_hdf5(file, /*descriptions=*/false);
+  Out out;
+  out.file = file;
+  read_frame(f, file, out.step, out.frame);
   return out;
 }
+}  // namespace
+
+FrameFile read_frame_file(const fs::path& file) { return read_frame_file_as<FrameFile>(file); }
+FrameFile3 read_frame_file3(const fs::path& file) { return read_frame_file_as<FrameFile3>(file); }
+
+int frame_file_dimension(const fs::path& file) { return dimension_of(read_hdf5(file, /*descriptions=*/false)); }
 
 std::vector<fs::path> list_frame_files(const fs::path& dir) {
   std::vector<std::pair<long long, fs::path>> found;

@@ -27,16 +27,29 @@
 namespace granmd::analysis {
 
 // ---- fields ------------------------------------------------------------------------------------
-struct FieldDescription {
+// The Porod tail of S(k) at k L >> 1 (Bray's generalised Porod law): a field with n components
+// whose defects are the sharp walls (n = 1) or the cores (n >= 2) of a d-dimensional ordering
+// has S(k) ~ k^-(d + n) (dimensionless exponent; n <= d). psi (n = 1): k^-(d+1), 3 in 2D and 4
+// in 3D; u (n = d components): k^-2d, 4 in 2D and 6 in 3D.
+constexpr double porod_exponent(int d, int n) { return static_cast<double>(d + n); }
+
+template <int D>
+struct FieldDescriptionD {
   std::string_view name;      // "psi", "u": table paths, CSV names, column suffixes
-  double expected_porod;      // d + 1 = 3 for a scalar field, d + n = 4 for a 2-vector (d = 2)
-  CorrelationResult FrameResult::*correlation;
-  PorodFit FrameResult::*porod;
+  int components;             // n: 1 for psi, D for u
+  double expected_porod;      // porod_exponent(D, components)
+  CorrelationResultD<D> FrameResultD<D>::*correlation;
+  PorodFit FrameResultD<D>::*porod;
 };
-inline constexpr std::array<FieldDescription, 2> kFields = {{
-    {"psi", 3.0, &FrameResult::psi, &FrameResult::psi_porod},
-    {"u", 4.0, &FrameResult::u, &FrameResult::u_porod},
+template <int D>
+inline constexpr std::array<FieldDescriptionD<D>, 2> kFieldsD = {{
+    {"psi", 1, porod_exponent(D, 1), &FrameResultD<D>::psi, &FrameResultD<D>::psi_porod},
+    {"u", D, porod_exponent(D, D), &FrameResultD<D>::u, &FrameResultD<D>::u_porod},
 }};
+// The 2D fields, which the run reductions walk (3 and 4, as they were before 3D).
+using FieldDescription = FieldDescriptionD<2>;
+inline constexpr const auto& kFields = kFieldsD<2>;
+static_assert(kFields[0].expected_porod == 3.0 && kFields[1].expected_porod == 4.0);
 inline constexpr std::size_t kPsi = 0, kU = 1;  // indices into kFields
 
 // ---- lengths -----------------------------------------------------------------------------------

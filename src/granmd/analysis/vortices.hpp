@@ -11,6 +11,9 @@
 // Plaquettes with a corner where u = 0 (empty box or zero mean velocity) are skipped and
 // counted in `skipped`. On the torus the total charge sum q vanishes when nothing is skipped.
 // Densities are per unit area of the whole box: count / L^2 (R1^-2).
+// Two-dimensional only (the Lattice argument is the square one): the winding of an angle exists
+// for a planar field. A 3D frame reports no vortices (FrameResult3::vortices is
+// VorticesNotMeasured, frame_analysis.hpp), not a count of zero.
 #include <cstddef>
 #include <cstdint>
 #include <span>

@@ -6,9 +6,10 @@ namespace granmd {
 
 double Config::box_length() const {
   if (system.box_length) return *system.box_length;
-  // sigma = N / L^2; a hand-built Config may leave both unset, which means the default density.
+  // sigma = N / L^d; a hand-built Config may leave both unset, which means the default density.
   const double density = system.number_density.value_or(kDefaultNumberDensity);
-  return std::sqrt(static_cast<double>(system.n_particles) / density);
+  const double per_volume = static_cast<double>(system.n_particles) / density;
+  return system.dimension == 3 ? std::cbrt(per_volume) : std::sqrt(per_volume);
 }
 
 }  // namespace granmd

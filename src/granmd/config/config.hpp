@@ -33,9 +33,17 @@ inline constexpr int kMaxThreads = 4096;
 // Log-spaced analysis times per decade; each is an analysis frame written to disk.
 inline constexpr int kMaxTimesPerDecade = 10000;
 
+// Random sequential addition of spheres jams near volume fraction 0.38; 3D placement is refused
+// above this volume fraction at diameter r2.
+inline constexpr double kMaxPlacementFraction3 = 0.30;
+// 3D cells are numbered with int32 too: at most this many per side (1290^3 < 2^31).
+inline constexpr std::int64_t kMaxNeighborCellsPerSide3 = 1290;
+
 struct SystemConfig {
+  // 2 (disks in a square, the paper's) or 3 (spheres in a cube: the engine's 3D kernels).
+  int dimension = 2;
   std::int64_t n_particles = 10000;
-  // Exactly one of number_density (sigma = N / L^2) and box_length may be set; if neither is,
+  // Exactly one of number_density (sigma = N / L^d) and box_length may be set; if neither is,
   // number_density = kDefaultNumberDensity. parse_config and default_config fill that default in,
   // so a Config they return has exactly one of the two set.
   std::optional<double> number_density;

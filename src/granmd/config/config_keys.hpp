@@ -25,6 +25,7 @@ namespace granmd::config_detail {
 template <class C, class Visit>
   requires std::same_as<std::remove_const_t<C>, Config>
 void for_each_key(C& c, Visit&& visit) {
+  visit("system", "dimension", c.system.dimension, kNoFacts);
   visit("system", "n_particles", c.system.n_particles, kNoFacts);
   visit("system", "number_density", c.system.number_density, kNoFacts);
   visit("system", "box_length", c.system.box_length, kNoFacts);

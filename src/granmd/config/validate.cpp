@@ -89,6 +89,8 @@ void check_interval(std::string_view key, double every, double dt,
 
 void check_system(const SystemConfig& s) {
   config_detail::check_box_spec(s);
+  require(s.dimension == 2 || s.dimension == 3, "system.dimension", s.dimension,
+          "2 (disks in a square box) or 3 (spheres in a cube)");
   require(s.n_particles >= 2, "system.n_particles", s.n_particles, ">= 2");
   // Particle indices are int32 in the neighbour, contact and cell lists.
   require(s.n_particles <= kMaxParticles, "system.n_particles", s.n_particles,
@@ -287,6 +289,17 @@ std::string box_spec(const SystemConfig& s) {
 void check_placement(const Config& c, double L) {
   const double n = static_cast<double>(c.system.n_particles);
   const double r2 = c.potential.r2;
+  if (c.system.dimension == 3) {
+    const double sphere = std::numbers::pi * r2 * r2 * r2 / 6;
+    const double fraction = n / (L * L * L) * sphere;
+    if (fraction <= kMaxPlacementFraction3) return;
+    throw InputError(fmt::format(
+        "{} is too high to place the spheres (system.dimension = 3): the volume fraction at "
+        "diameter potential.r2 = {}, N pi r2^3 / (6 L^3) = {:.4g}, exceeds {} (random placement "
+        "of spheres jams near 0.38); the maximum number density is {}",
+        box_spec(c.system), toml_value(r2), fraction, kMaxPlacementFraction3,
+        round_limit(kMaxPlacementFraction3 / sphere, true)));
+  }
   const double disk_area = std::numbers::pi * r2 * r2 / 4;
   const double fraction = n / (L * L) * disk_area;
   if (fraction <= kMaxPlacementFraction) return;
@@ -311,13 +324,15 @@ void check_placement(const Config& c, double L) {
 void check_neighbor_grid(const Config& c, double L) {
   const double cell = pair_cutoff(c.potential) + c.neighbor.skin;
   const char* cutoff = pair_cutoff_key(c.potential);
-  if (std::floor(L / cell) > static_cast<double>(kMaxNeighborCellsPerSide)) {
+  const std::int64_t most =
+      c.system.dimension == 3 ? kMaxNeighborCellsPerSide3 : kMaxNeighborCellsPerSide;
+  if (std::floor(L / cell) > static_cast<double>(most)) {
     throw InputError(fmt::format(
         "the box is too large for the neighbour cells: L = {:.6g} (system.n_particles = {}, {}) "
         "holds more than {} cells of side {} + neighbor.skin = {:.6g} per side; L must "
         "be < {:.6g} (a denser or smaller system)",
-        L, c.system.n_particles, box_spec(c.system), kMaxNeighborCellsPerSide, cutoff, cell,
-        static_cast<double>(kMaxNeighborCellsPerSide + 1) * cell));
+        L, c.system.n_particles, box_spec(c.system), most, cutoff, cell,
+        static_cast<double>(most + 1) * cell));
   }
   if (L >= 3 * cell) return;
   throw InputError(fmt::format(
@@ -355,6 +370,25 @@ void check_lattice(const Config& c, double L) {
                       toml_value(r1), L / m));
 }
 
+// What a 3D run can do today: the engine, its thermo log, checkpoints and restarts, and the H5MD
+// trajectory. The rest of the pipeline is still two-dimensional; each is refused naming its key.
+void check_dimension(const Config& c) {
+  if (c.system.dimension != 3) return;
+  const char* why = "is not available in 3D yet (system.dimension = 3 runs the engine, thermo.csv, "
+                    "checkpoints and the H5MD trajectory; docs/config.md, \"[system]\")";
+  if (c.analysis.enabled)
+    throw InputError(fmt::format("analysis.enabled = true: the in-situ analysis {}; set "
+                                 "analysis.enabled = false",
+                                 why));
+  if (!c.initial.file.empty())
+    throw InputError(fmt::format("initial.file = \"{}\": a state from a file {}", c.initial.file, why));
+  for (std::size_t k = 0; k < c.output.formats.size(); ++k)
+    if (c.output.formats[k] != "h5md")
+      throw InputError(fmt::format("output.formats[{}] = \"{}\": that trajectory format {}; use "
+                                   "[\"h5md\"]",
+                                   k, c.output.formats[k], why));
+}
+
 }  // namespace
 
 void validate(const Config& c) {
@@ -372,6 +406,7 @@ void validate(const Config& c) {
   check_analysis(c.analysis, dt);
   // Cross checks last: they rely on the single values being sane.
   const double L = c.box_length();
+  check_dimension(c);
   check_placement(c, L);
   check_neighbor_grid(c, L);
   check_lattice(c, L);

@@ -224,6 +224,9 @@ void check_checkpoint_for_run(const Checkpoint& c, const Config& config,
   if (n != config.system.n_particles)
     fail(fmt::format("dataset 'state/x' holds {} particles; system.n_particles = {} is expected",
                      n, config.system.n_particles));
+  if (s.dimension != config.system.dimension)
+    fail(fmt::format("the checkpoint holds a {}D state; system.dimension = {} is expected",
+                     s.dimension, config.system.dimension));
   const double L = config.box_length();
   if (!(std::abs(s.box.length - L) <= 1e-12 * L))
     fail(fmt::format("dataset 'state/box_length' is {}; the configuration's box length {} is "

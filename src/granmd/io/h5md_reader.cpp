@@ -298,16 +298,26 @@ std::vector<std::int64_t> read_images(const h5::Reader& reader, const Layout& la
 // caller's. Three-dimensional values must describe a 2D system (foreign_frame.hpp).
 ParticleState frame_state(const h5::Reader& reader, const Layout& layout, const Element& position,
                           const Element& velocity, double length, hsize_t f, hsize_t fv,
-                          bool same_index) {
+                          bool same_index, bool three = false) {
   const std::vector<double> r = read_frame(reader, position, f);
   const std::vector<double> v = read_frame(reader, velocity, fv);
   const std::vector<std::int64_t> images = read_images(reader, layout, position, f, same_index);
   const std::size_t d = position.dim;
   ParticleState state;
+  state.dimension = three ? 3 : 2;
   state.box = Box(length);
   state.resize(static_cast<std::size_t>(position.n));
   for (std::size_t k = 0; k < state.size(); ++k) {
     const double x = r[d * k], y = r[d * k + 1];
+    if (three) {  // granmd's own 3D trajectory: the third components as the first two
+      std::int64_t image_z = images.empty() ? 0 : images[d * k + 2];
+      if (!foreign::into_box(r[d * k + 2], 0.0, state.box, state.z[k], image_z) ||
+          !foreign::set_image(image_z, state.image_z[k]) || !std::isfinite(v[d * k + 2]))
+        reader.fail(fmt::format("dataset '{}', frame {}: particle {} has z = {}, vz = {}; finite "
+                                "values in or near the box are expected",
+                                position.value.path, f, k, r[d * k + 2], v[d * k + 2]));
+      state.vz[k] = v[d * k + 2];
+    }
     if (!std::isfinite(x) || !std::isfinite(y) || (d == 3 && !std::isfinite(r[d * k + 2])))
       reader.fail(fmt::format("dataset '{}', frame {}: the position of particle {} is not finite "
                               "({}, {})",
@@ -337,7 +347,7 @@ ParticleState frame_state(const h5::Reader& reader, const Layout& layout, const 
                               "beyond the 32-bit range granmd keeps",
                               join(layout.image(), "value"), f, k, image_x, image_y));
   }
-  if (d == 3) {
+  if (d == 3 && !three) {
     std::vector<double> z(state.size()), vz(state.size());
     for (std::size_t k = 0; k < state.size(); ++k) {
       z[k] = r[3 * k + 2];
@@ -394,6 +404,18 @@ std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path&
     reader.fail(fmt::format("dataset '{}' is not a time series; a granmd trajectory is expected",
                             position.value.path));
   const double length = read_box_length(reader, layout, position, 0);
+  // A 3D granmd trajectory (box@dimension = 3, a cube) gives 3D states.
+  bool three = false;
+  if (position.dim == 3 && reader.has_attribute(layout.box(), "dimension")) {
+    const auto d = reader.read_attribute<std::int64_t>(layout.box(), "dimension");
+    three = d.size() == 1 && d[0] == 3;
+  }
+  if (three) {
+    const std::vector<double> e = reader.read<double>(reader.dataset(join(layout.box(), "edges")));
+    if (e.size() != 3 || e[2] != e[0])
+      reader.fail(fmt::format("dataset '{}' is not a cube [L, L, L]; granmd's 3D box is a cube",
+                              join(layout.box(), "edges")));
+  }
   // The writer appends values first and the step last, so the step dataset's length counts the
   // complete frames; a kill inside an append leaves at most one extra value frame.
   const h5::Dataset step_ds = reader.dataset(join(kPosition, "step"), kExpected);
@@ -407,7 +429,7 @@ std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path&
   std::vector<ParticleState> frames;
   for (hsize_t f = 0; f < count; ++f) {
     if (steps[f] > max_step) continue;
-    ParticleState state = frame_state(reader, layout, position, velocity, length, f, f, true);
+    ParticleState state = frame_state(reader, layout, position, velocity, length, f, f, true, three);
     state.step = steps[f];
     state.time = times[f];
     state.dissipated = w[f];

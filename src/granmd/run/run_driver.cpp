@@ -138,8 +138,8 @@ class RunDriver {
     totals.opening_work = scalar("pair_opening_work");
     totals.virial = scalar("pair_virial");
     totals.contacts = static_cast<std::int64_t>(scalar("pair_contacts"));
-    sim_ = std::make_unique<Simulation>(std::move(ckpt.state), simulation_setup(config_),
-                                        /*forces_valid=*/true, totals);
+    sim_ = make_engine(std::move(ckpt.state), simulation_setup(config_), /*forces_valid=*/true,
+                       totals);
     sim_->set_friction(sim_->state().step >= 0);
   }
 
@@ -189,7 +189,7 @@ class RunDriver {
                                            ? std::max<std::int64_t>(1, steps_of(config_.output.checkpoint_every, dt))
                                            : last_step_ + 1);
     metadata_ = {to_toml(config_), kVersion, kGitRevision, config_.output.author, config_.initial.seed,
-                 config_.potential.r1};
+                 config_.potential.r1, config_.system.dimension};
 
     std::vector<ParticleState> kept_frames;
     if (restarting) kept_frames = frames_up_to(current_step);
@@ -434,7 +434,7 @@ class RunDriver {
   bool thread_switch_reported_ = false;
   std::string thread_note_;
   Config config_;
-  std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<Engine> sim_;
   std::int64_t last_step_ = 0;
   Trigger thermo_every_, frames_at_, checkpoint_every_;
   H5mdMetadata metadata_;

@@ -307,4 +307,11 @@ void BasicSimulation<D>::sort_particles() {
 template class BasicSimulation<2>;
 template class BasicSimulation<3>;
 
+std::unique_ptr<Engine> make_engine(ParticleState state, SimulationSetup setup, bool forces_valid,
+                                    const PairTotals& totals) {
+  if (state.dimension == 3)
+    return std::make_unique<BasicSimulation<3>>(std::move(state), setup, forces_valid, totals);
+  return std::make_unique<BasicSimulation<2>>(std::move(state), setup, forces_valid, totals);
+}
+
 }  // namespace granmd

@@ -4,6 +4,7 @@
 // are kept apart; this class only sequences them. Observers (thermo log, frames, analysis,
 // checkpoints) live outside and look at the state between calls of advance().
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "granmd/core/particle_state.hpp"
@@ -29,10 +30,25 @@ struct SimulationSetup {
   bool interleave = true;
 };
 
+// What the run driver and the Python Simulation use of a simulation of either dimension (the
+// calls are per advance() or per observer, never per pair: a virtual call costs nothing here).
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  virtual void advance(std::int64_t steps) = 0;
+  virtual const ParticleState& state() const = 0;
+  virtual const PairTotals& pair_totals() const = 0;
+  virtual Thermo thermo() const = 0;
+  virtual Timers& timers() = 0;
+  virtual double dt() const = 0;
+  virtual void set_friction(bool on) = 0;
+  virtual void recompute_forces() = 0;
+};
+
 // D = 2 or 3: the dimension the kernels are compiled for (the state's `dimension` must match).
 // Simulation is the 2D one; BasicSimulation<3> runs the same model in 3D.
 template <int D>
-class BasicSimulation {
+class BasicSimulation final : public Engine {
  public:
   static constexpr int dimension = D;
   // Builds the neighbour list; computes the forces unless `forces_valid` (a restart, where the
@@ -43,23 +59,23 @@ class BasicSimulation {
   // `steps` velocity-Verlet steps; between them the closing and the next opening half kick are
   // applied in one pass. Returns with full-step velocities. Throws PhysicsError on a broken
   // state.
-  void advance(std::int64_t steps);
+  void advance(std::int64_t steps) override;
   void step() { advance(1); }
 
-  const ParticleState& state() const { return state_; }
-  const PairTotals& pair_totals() const { return totals_; }
+  const ParticleState& state() const override { return state_; }
+  const PairTotals& pair_totals() const override { return totals_; }
   const NeighborList& neighbor_list() const { return list_; }
   const ContactList& contact_list() const { return contacts_; }
-  Thermo thermo() const { return measure_thermo(state_, totals_); }
-  Timers& timers() { return timers_; }
+  Thermo thermo() const override { return measure_thermo(state_, totals_); }
+  Timers& timers() override { return timers_; }
   std::int64_t interleaved_steps() const { return interleaved_steps_; }  // steps in one pass
   // Of those, the steps that rebuilt the contact list inside the pass.
   std::int64_t interleaved_rebuilds() const { return interleaved_rebuilds_; }
-  double dt() const { return setup_.forces.dt; }
-  void set_friction(bool on) { setup_.forces.friction_on = on; }
+  double dt() const override { return setup_.forces.dt; }
+  void set_friction(bool on) override { setup_.forces.friction_on = on; }
 
   // Recomputes the forces at the current positions and velocities (after a change of law).
-  void recompute_forces();
+  void recompute_forces() override;
 
  private:
   double one_step(bool closing_kick_pending);          // returns the drift's max |v|^2
@@ -97,6 +113,10 @@ class BasicSimulation {
 };
 
 using Simulation = BasicSimulation<2>;
+
+// The simulation of the state's dimension (2 or 3), as BasicSimulation's constructor.
+std::unique_ptr<Engine> make_engine(ParticleState state, SimulationSetup setup,
+                                    bool forces_valid = false, const PairTotals& totals = {});
 extern template class BasicSimulation<2>;
 extern template class BasicSimulation<3>;
 

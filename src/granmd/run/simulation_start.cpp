@@ -48,7 +48,7 @@ ParticleState initial_state(Config& c) {
   } else {
     check_memory(c, c.system.n_particles);
     s = random_initial_state(c.system.n_particles, c.box_length(), c.potential.r2, c.initial.speed,
-                             c.initial.seed);
+                             c.initial.seed, c.system.dimension);
   }
   s.step = -std::llround(c.initial.relax_time / dt);
   s.time = static_cast<double>(s.step) * dt;
@@ -60,7 +60,7 @@ StartedSimulation start_simulation(Config c) {
   StartedSimulation started{std::move(c), nullptr};
   const Config& config = started.config;
   try {
-    started.simulation = std::make_unique<Simulation>(std::move(state), simulation_setup(config));
+    started.simulation = make_engine(std::move(state), simulation_setup(config));
     started.simulation->set_friction(started.simulation->state().step >= 0);
     if (started.simulation->state().step < 0) started.simulation->recompute_forces();  // elastic stage
   } catch (const PhysicsError& e) {
@@ -82,7 +82,7 @@ StartedSimulation start_simulation(Config c) {
   return started;
 }
 
-void advance_through_stages(Simulation& sim, std::int64_t steps) {
+void advance_through_stages(Engine& sim, std::int64_t steps) {
   const std::int64_t end = sim.state().step + steps;
   while (sim.state().step < end) {
     const std::int64_t step = sim.state().step;

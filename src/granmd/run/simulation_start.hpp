@@ -22,7 +22,7 @@ ParticleState initial_state(Config& c);
 
 struct StartedSimulation {
   Config config;  // resolved: N and the box as the state has them
-  std::unique_ptr<Simulation> simulation;
+  std::unique_ptr<Engine> simulation;  // of the configuration's dimension
 };
 
 // initial_state + a Simulation with friction set for the state's step. A state read from
@@ -31,6 +31,6 @@ StartedSimulation start_simulation(Config c);
 
 // Advances `steps` steps with friction off while step < 0 and on from step 0 exactly (the
 // elastic stage ends at t = 0), as the run loop does.
-void advance_through_stages(Simulation& sim, std::int64_t steps);
+void advance_through_stages(Engine& sim, std::int64_t steps);
 
 }  // namespace granmd

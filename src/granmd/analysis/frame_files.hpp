@@ -1,0 +1,40 @@
+#pragma once
+// Frame files of three-dimensional frames (analysis/frame_<step>.h5 of a gas of spheres), beside
+// the 2D ones of run_reduction.hpp (write_frame_file, read_frame_file, FrameFile). Both are
+// written by frame_tables and read by walking frame_schema.hpp; defined in frame_files.cpp.
+//
+// A 3D frame file holds the 2D file's tables with the 3D words (M^3, <v^2>/3, ...), the scalar
+// frame/dimension = 3 and velocity/stats/kurtosis_z; u/correlation has mean_x, mean_y, mean_z;
+// its `vortices` group holds no number, only the attribute measured = "no" and the reason
+// (VorticesNotMeasured). A frame file without frame/dimension is 2D: every file written before
+// 3D, and every 2D file written since (their bytes did not change).
+#include <cstdint>
+#include <filesystem>
+
+#include "granmd/analysis/frame_analysis.hpp"
+
+namespace granmd::analysis {
+
+// Writes one 3D frame's tables (frame_tables) to `file`, with the step as a file attribute.
+void write_frame_file(const std::filesystem::path& file, const FrameResult3& frame,
+                      std::int64_t step);
+
+// A frame file read back: the frame as far as the file stores it (no grid, maps, vortex charges,
+// cluster labels or timings). FrameFile of run_reduction.hpp is the 2D one, a struct of its own
+// only because it was there first (it can become FrameFileD<2>).
+template <int D>
+struct FrameFileD {
+  std::filesystem::path file;
+  std::int64_t step = 0;
+  FrameResultD<D> frame;
+};
+using FrameFile3 = FrameFileD<3>;
+// Throws InputError naming the file if it is not a 3D frame file (read_frame_file of
+// run_reduction.hpp, likewise, refuses a 3D one).
+FrameFile3 read_frame_file3(const std::filesystem::path& file);
+
+// 2 or 3: the dimension of the frame in `file` (frame/dimension, 2 when absent). Throws
+// InputError naming the file if it cannot be read or states another dimension.
+int frame_file_dimension(const std::filesystem::path& file);
+
+}  // namespace granmd::analysis
