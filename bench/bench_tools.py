@@ -28,22 +28,26 @@ def cmd_h5md2data(a):
         x = np.asarray(pos[-1] if pos.ndim == 3 else pos[...], dtype=np.float64)
         v = np.asarray(vel[-1] if vel.ndim == 3 else vel[...], dtype=np.float64)
         edges = np.asarray(f["particles/all/box/edges"][...], dtype=np.float64)
-    if edges.shape != (2,) or edges[0] != edges[1]:
-        sys.exit(f"bench_tools: {a.state}: box edges {edges} are not a square 2D box")
+    d = edges.shape[0] if edges.ndim == 1 else 0
+    if d not in (2, 3) or (edges != edges[0]).any():
+        sys.exit(f"bench_tools: {a.state}: box edges {edges} are not a square (2D) or cube (3D)")
     n, box = x.shape[0], float(edges[0])
-    if x.shape != (n, 2) or v.shape != (n, 2):
+    if x.shape != (n, d) or v.shape != (n, d):
         sys.exit(f"bench_tools: {a.state}: unexpected shapes {x.shape} {v.shape}")
     x = np.mod(x, box)  # granmd writes [0, L); be safe against x == L after rounding
+    if d == 2:  # LAMMPS's 2D systems have z = 0 in a thin slab
+        x = np.column_stack([x, np.zeros(n)])
+        v = np.column_stack([v, np.zeros(n)])
+    zlo, zhi = ("-0.5", "0.5") if d == 2 else ("0.0", repr(box))
     ids = np.arange(1, n + 1)
     with open(a.out, "w") as out:
         out.write(f"LAMMPS data file from {a.state} (granmd H5MD, last frame; id k+1 = granmd id k)\n\n")
         out.write(f"{n} atoms\n1 atom types\n\n")
-        out.write(f"0.0 {box!r} xlo xhi\n0.0 {box!r} ylo yhi\n-0.5 0.5 zlo zhi\n\n")
+        out.write(f"0.0 {box!r} xlo xhi\n0.0 {box!r} ylo yhi\n{zlo} {zhi} zlo zhi\n\n")
         out.write("Masses\n\n1 1.0\n\nAtoms # atomic\n\n")
-        np.savetxt(out, np.column_stack([ids, np.ones(n), x, np.zeros(n)]),
-                   fmt=["%d", "%d", "%.17g", "%.17g", "%.1f"])
+        np.savetxt(out, np.column_stack([ids, np.ones(n), x]), fmt=["%d", "%d", "%.17g", "%.17g", "%.17g"])
         out.write("\nVelocities\n\n")
-        np.savetxt(out, np.column_stack([ids, v, np.zeros(n)]), fmt=["%d", "%.17g", "%.17g", "%.1f"])
+        np.savetxt(out, np.column_stack([ids, v]), fmt=["%d", "%.17g", "%.17g", "%.17g"])
     print(f"{n} {box!r}")
 
 

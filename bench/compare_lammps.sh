@@ -16,7 +16,8 @@
 #   MPIRUN      MPI launcher for the multi-rank LAMMPS runs     [mpirun]
 #   PYTHON      python with numpy and h5py                      [/usr/bin/python3]
 #   WORK        work dir: cached states, run dirs, results.csv  [build/bench-work]
-#   N, SIGMA    particles, number density                       [250000, 0.30]
+#   N, SIGMA    particles, number density (per R1^DIM)          [250000, 0.30]
+#   DIM         2 (disks, the paper's) or 3 (spheres in a cube)  [2]
 #   RELAX_TIME  elastic relaxation of the cached state, in tau  [10]
 #   RELAX_THREADS threads of that relaxation run               [all cores]
 #   SEED        placement seed                                  [1]
@@ -44,6 +45,7 @@ PYTHON="${PYTHON:-/usr/bin/python3}"
 WORK="${WORK:-$root/build/bench-work}"
 N="${N:-250000}"
 SIGMA="${SIGMA:-0.30}"
+DIM="${DIM:-2}"
 RELAX_TIME="${RELAX_TIME:-10}"
 RELAX_THREADS="${RELAX_THREADS:-$(nproc)}"
 SEED="${SEED:-1}"
@@ -81,6 +83,7 @@ for c in $CORES; do
     command -v "$MPIRUN" > /dev/null || die "CORES has $c but '$MPIRUN' is not found (Debian: apt-get install openmpi-bin, or CORES=1)"
   fi
 done
+[[ "$DIM" == 2 || "$DIM" == 3 ]] || die "DIM must be 2 or 3, got '$DIM'"
 for v in N WARMUP STEPS REPEATS; do
   [[ "${!v}" =~ ^[0-9]+$ && "${!v}" -gt 0 ]] || die "$v must be a positive integer, got '${!v}'"
 done
@@ -100,10 +103,11 @@ lmp_version="$("$LMP" -h 2> /dev/null | sed -n 's/^Large-scale Atomic\/Molecular
 # The LAMMPS accelerator packages that could be used with -sf: none of them has pair table here.
 lmp_packages="$("$LMP" -h | sed -n '/^Installed packages:/,/^List of individual/p' | sed '1d;$d' | tr -s ' \n' ' ')"
 
-common_sets=(--set analysis.enabled=false --set output.checkpoint_every=0 --set output.progress=never)
+common_sets=(--set analysis.enabled=false --set output.checkpoint_every=0 --set output.progress=never
+             --set system.dimension="$DIM")
 
 # ---- 1. the relaxed state (cached) ----------------------------------------------------------
-state_dir="$WORK/state-N${N}-sigma${SIGMA}-relax${RELAX_TIME}-seed${SEED}"
+state_dir="$WORK/state-d${DIM}-N${N}-sigma${SIGMA}-relax${RELAX_TIME}-seed${SEED}"
 state="$state_dir/state.h5"
 data="$state_dir/state.data"
 table="$state_dir/shell_table.txt"
@@ -136,7 +140,7 @@ total_steps=$((WARMUP + STEPS))
 cat > "$lmp_in" << EOF
 # granmd shell-potential gas, elastic; written by bench/compare_lammps.sh
 units           lj
-dimension       2
+dimension       $DIM
 boundary        p p p
 atom_style      atomic
 read_data       $data
@@ -147,7 +151,7 @@ neighbor        0.3 bin
 neigh_modify    every 1 delay 0 check yes
 timestep        $DT
 fix             integrate all nve
-fix             flat all enforce2d
+$( [[ "$DIM" == 2 ]] && echo "fix             flat all enforce2d" || true )
 thermo_style    custom step temp ke pe etotal press
 thermo_modify   norm yes format float %.12g
 thermo          $total_steps
@@ -261,7 +265,7 @@ echo
 echo "- machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "- granmd: $GRANMD ($granmd_rev); OMP_WAIT_POLICY='${OMP_WAIT_POLICY:-}' OMP_PROC_BIND='${OMP_PROC_BIND:-}' OMP_PLACES='${OMP_PLACES:-}'"
 echo "- LAMMPS: $LMP, version $lmp_version, pair_style table linear 20000, MPI ranks = cores ($MPIRUN ${mpi_flags[*]}); packages:$lmp_packages"
-echo "- workload: N=$N, sigma=$SIGMA (L=$box), dt=$DT, state relaxed elastically for $RELAX_TIME tau ($state_info)"
+echo "- workload: ${DIM}D, N=$N, sigma=$SIGMA (L=$box), dt=$DT, state relaxed elastically for $RELAX_TIME tau ($state_info)"
 echo "- $WARMUP warm-up steps + $STEPS timed steps, $REPEATS interleaved repeats; raw rows: $csv (run_id $run_id)"
 "$PYTHON" "$tools" summarize "$csv" "$run_id"
 
@@ -276,11 +280,11 @@ print("| step | quantity | LAMMPS | granmd | rel. difference |")
 print("|---|---|---|---|---|")
 for label, lrow, grow in [("first", lmp["thermo_first"], gr["thermo_first"]),
                           ("last", lmp["thermo_last"], gr["thermo_last"])]:
-    for lk, gk in [("KinEng", "kinetic_energy"), ("PotEng", "potential_energy"), ("TotEng", "total_energy")]:
+    for lk, gk in [("KinEng", "kinetic_energy"), ("PotEng", "potential_energy"), ("TotEng", "etotal")]:
         lv, gv = lrow[lk], grow[gk]
         d = abs(lv - gv) / max(abs(gv), 1e-300)
         print(f"| {int(lrow['Step'])} / {int(grow['step'])} | {lk} | {lv:.10g} | {gv:.10g} | {d:.2e} |")
-print(f"\nLAMMPS temperature (2 KE/(2N-2)) {lmp['thermo_first']['Temp']:.10g}, granmd <v^2>/2 "
+print(f"\nLAMMPS temperature (2 KE/(d N - d)) {lmp['thermo_first']['Temp']:.10g}, granmd <v^2>/d "
       f"{gr['thermo_first']['temperature']:.10g}; LAMMPS neighbour builds {lmp.get('neighbor_builds')}, "
       f"dangerous {lmp.get('dangerous_builds')}, ave neighs/atom {lmp.get('ave_neighs_per_atom')}")
 if lmp["warnings"]:

@@ -132,6 +132,27 @@ TEST_F(ThreeDimensionalRun, AKilledRunRestartsBitForBit) {
   }
 }
 
+// A granmd 3D trajectory starts a 3D run (its last frame is the new run's first); a 2D run is
+// refused that file, naming both keys.
+TEST_F(ThreeDimensionalRun, StartsFromAThreeDimensionalTrajectory) {
+  const fs::path first = dir_ / "first", second = dir_ / "second", flat = dir_ / "flat";
+  ASSERT_EQ(run(first).exit_code, 0);
+  const fs::path file = first / "trajectory.h5";
+  auto r = run(second, fmt::format("--set initial.file={} --set initial.relax_time=0", q(file)));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto before = read_h5md_written_frames(file, 1 << 30).back();
+  const auto after = read_h5md_written_frames(second / "trajectory.h5", 1 << 30).front();
+  EXPECT_EQ(after.dimension, 3);
+  EXPECT_EQ(after.z, before.z);
+  EXPECT_EQ(after.vz, before.vz);
+  EXPECT_EQ(after.image_z, before.image_z);
+  r = run(flat, fmt::format("--set initial.file={} --set initial.relax_time=0 --set system.dimension=2",
+                            q(file)));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  for (const char* part : {"initial.file", "3D state", "system.dimension = 2"})
+    EXPECT_NE(r.output.find(part), std::string::npos) << part << "\n" << r.output;
+}
+
 TEST_F(ThreeDimensionalRun, WhatThreeDimensionsCannotDoYetIsRefusedNamingTheKey) {
   struct Case {
     std::string set;
@@ -141,7 +162,7 @@ TEST_F(ThreeDimensionalRun, WhatThreeDimensionsCannotDoYetIsRefusedNamingTheKey)
       {"--set analysis.enabled=true", {"analysis.enabled", "not available in 3D yet"}},
       {"--set 'output.formats=[\"h5md\", \"gsd\"]'", {"output.formats[1]", "\"gsd\"", "h5md"}},
       {"--set system.dimension=4", {"system.dimension", "4", "2", "3"}},
-      {"--set system.number_density=0.6", {"system.number_density", "volume fraction", "spheres"}},
+      {"--set system.number_density=0.7", {"system.number_density", "volume fraction", "spheres"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.set);

@@ -33,9 +33,9 @@ inline constexpr int kMaxThreads = 4096;
 // Log-spaced analysis times per decade; each is an analysis frame written to disk.
 inline constexpr int kMaxTimesPerDecade = 10000;
 
-// Random sequential addition of spheres jams near volume fraction 0.38; 3D placement is refused
-// above this volume fraction at diameter r2.
-inline constexpr double kMaxPlacementFraction3 = 0.30;
+// Random sequential addition of spheres jams near volume fraction 0.384; 3D placement is refused
+// above this volume fraction at diameter r2 (0.31 for the paper's packing fraction in 3D).
+inline constexpr double kMaxPlacementFraction3 = 0.34;
 // 3D cells are numbered with int32 too: at most this many per side (1290^3 < 2^31).
 inline constexpr std::int64_t kMaxNeighborCellsPerSide3 = 1290;
 

@@ -365,6 +365,23 @@ ParticleState frame_state(const h5::Reader& reader, const Layout& layout, const 
   return state;
 }
 
+// Whether the file is a 3D granmd trajectory: box@dimension = 3 with 3-component values, written
+// by granmd (h5md/creator@name), in a cube (anything else 3D is refused: the check of frame_state
+// and read_box_length). 3D files of other writers are not read yet.
+bool granmd_cube(const h5::Reader& reader, const Layout& layout, const Element& position) {
+  if (position.dim != 3 || !reader.has_attribute(layout.box(), "dimension")) return false;
+  const auto d = reader.read_attribute<std::int64_t>(layout.box(), "dimension");
+  if (d.size() != 1 || d[0] != 3) return false;
+  if (!reader.has_attribute("h5md/creator", "name") ||
+      reader.read_string_attribute("h5md/creator", "name") != std::vector<std::string>{"granmd"})
+    return false;
+  const std::vector<double> e = reader.read<double>(reader.dataset(join(layout.box(), "edges")));
+  if (e.size() != 3 || e[2] != e[0])
+    reader.fail(fmt::format("dataset '{}' is not a cube [L, L, L]; granmd's 3D box is a cube",
+                            join(layout.box(), "edges")));
+  return true;
+}
+
 // The first `count` entries of a 1D series dataset (shorter -> InputError).
 template <class T>
 std::vector<T> series_head(const h5::Reader& reader, const std::string& path, hsize_t count) {
@@ -387,7 +404,8 @@ ParticleState read_h5md_frame(const std::filesystem::path& path, int frame) {
   const hsize_t fv = matching_frame(reader, position, f, velocity.group, velocity.time_dependent,
                                     velocity.frames, velocity.value.path);
   const double length = read_box_length(reader, layout, position, f);
-  ParticleState state = frame_state(reader, layout, position, velocity, length, f, fv, false);
+  ParticleState state = frame_state(reader, layout, position, velocity, length, f, fv, false,
+                                    granmd_cube(reader, layout, position));
   state.step = frame_series<std::int64_t>(reader, position, "step")[f];
   state.time = frame_series<double>(reader, position, "time")[f];
   state.dissipated = read_dissipated(reader, position, f);
@@ -404,18 +422,7 @@ std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path&
     reader.fail(fmt::format("dataset '{}' is not a time series; a granmd trajectory is expected",
                             position.value.path));
   const double length = read_box_length(reader, layout, position, 0);
-  // A 3D granmd trajectory (box@dimension = 3, a cube) gives 3D states.
-  bool three = false;
-  if (position.dim == 3 && reader.has_attribute(layout.box(), "dimension")) {
-    const auto d = reader.read_attribute<std::int64_t>(layout.box(), "dimension");
-    three = d.size() == 1 && d[0] == 3;
-  }
-  if (three) {
-    const std::vector<double> e = reader.read<double>(reader.dataset(join(layout.box(), "edges")));
-    if (e.size() != 3 || e[2] != e[0])
-      reader.fail(fmt::format("dataset '{}' is not a cube [L, L, L]; granmd's 3D box is a cube",
-                              join(layout.box(), "edges")));
-  }
+  const bool three = granmd_cube(reader, layout, position);
   // The writer appends values first and the step last, so the step dataset's length counts the
   // complete frames; a kill inside an append leaves at most one extra value frame.
   const h5::Dataset step_ds = reader.dataset(join(kPosition, "step"), kExpected);

@@ -38,6 +38,11 @@ ParticleState initial_state(Config& c) {
   ParticleState s;
   if (!c.initial.file.empty()) {
     s = read_initial_file(c.initial);  // H5MD, LAMMPS data or dump (trajectory_source.hpp)
+    if (s.dimension != c.system.dimension)
+      throw InputError(fmt::format("initial.file = \"{}\" holds a {}D state; system.dimension = {} "
+                                   "(a {}D run) needs a {}D one",
+                                   c.initial.file, s.dimension, c.system.dimension,
+                                   c.system.dimension, c.system.dimension));
     // The file defines N and the box; the resolved config says so.
     c.system.n_particles = static_cast<std::int64_t>(s.size());
     c.system.box_length = s.box.length;
