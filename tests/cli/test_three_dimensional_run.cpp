@@ -14,6 +14,7 @@
 
 #include "cli_support.hpp"
 #include "granmd/io/checkpoint.hpp"
+#include "granmd/io/gsd_file.hpp"
 #include "granmd/io/h5md.hpp"
 
 namespace granmd {
@@ -43,6 +44,7 @@ thermo_every = 0.05
 trajectory_times = [0.0, 0.5, 1.0]
 checkpoint_every = 0.25
 progress = "never"
+formats = ["h5md", "gsd", "xyz"]
 [analysis]
 enabled = false
 )";
@@ -105,6 +107,24 @@ TEST_F(ThreeDimensionalRun, RunsSpheresInACubeAndWritesTheThreeDimensionalTrajec
   const Checkpoint c = read_checkpoint(out / "checkpoint.h5");
   EXPECT_EQ(c.state.dimension, 3);
   EXPECT_EQ(c.state.step, 2000);
+
+  // GSD in HOOMD's 3D form: dimensions 3, the cube, (x, y, z) - L/2 in float32, the z images.
+  const gsd::GsdFileReader g(out / "trajectory.gsd");
+  ASSERT_EQ(g.frames(), 3u);
+  EXPECT_EQ(g.read<std::uint8_t>(*g.find(2, "configuration/dimensions")).front(), 3);
+  const float lf = static_cast<float>(L);
+  EXPECT_EQ(g.read<float>(*g.find(2, "configuration/box")), (std::vector<float>{lf, lf, lf, 0, 0, 0}));
+  const std::vector<float> p = g.read<float>(*g.find(2, "particles/position"));
+  const std::vector<std::int32_t> im = g.read<std::int32_t>(*g.find(2, "particles/image"));
+  for (std::size_t k = 0; k < last.size(); ++k) {
+    const double z = last.z[k] - 0.5 * L;  // last is in id order (the H5MD reader's)
+    EXPECT_NEAR(p[3 * k + 2] + (im[3 * k + 2] - last.image_z[k]) * L, z, 1e-4) << k;
+  }
+  // Extended XYZ: the cube, periodic in z, the third components.
+  const std::string xyz = read_file(out / "trajectory.xyz");
+  const double side = last.box.length;
+  EXPECT_NE(xyz.find(fmt::format("Lattice=\"{} 0 0 0 {} 0 0 0 {}\"", side, side, side)), std::string::npos);
+  EXPECT_NE(xyz.find("pbc=\"T T T\""), std::string::npos);
 }
 
 TEST_F(ThreeDimensionalRun, AKilledRunRestartsBitForBit) {
@@ -115,6 +135,8 @@ TEST_F(ThreeDimensionalRun, AKilledRunRestartsBitForBit) {
   r = granmd(fmt::format("run --restart {}", q(killed)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(read_file(straight / "thermo.csv") == read_file(killed / "thermo.csv"));
+  for (const char* name : {"trajectory.gsd", "trajectory.xyz"})  // rebuilt from trajectory.h5
+    EXPECT_TRUE(read_file(straight / name) == read_file(killed / name)) << name;
   const Checkpoint a = read_checkpoint(straight / "checkpoint.h5");
   const Checkpoint b = read_checkpoint(killed / "checkpoint.h5");
   EXPECT_EQ(a.state.x, b.state.x);
@@ -160,7 +182,6 @@ TEST_F(ThreeDimensionalRun, WhatThreeDimensionsCannotDoYetIsRefusedNamingTheKey)
   };
   const std::vector<Case> cases = {
       {"--set analysis.enabled=true", {"analysis.enabled", "not available in 3D yet"}},
-      {"--set 'output.formats=[\"h5md\", \"gsd\"]'", {"output.formats[1]", "\"gsd\"", "h5md"}},
       {"--set system.dimension=4", {"system.dimension", "4", "2", "3"}},
       {"--set system.number_density=0.7", {"system.number_density", "volume fraction", "spheres"}},
   };

@@ -370,22 +370,17 @@ void check_lattice(const Config& c, double L) {
                       toml_value(r1), L / m));
 }
 
-// What a 3D run can do today: the engine, its thermo log, checkpoints and restarts, the H5MD
-// trajectory, and a granmd 3D trajectory as initial.file. The rest of the pipeline is still two-dimensional; each is refused naming its key.
+// What a 3D run can do today: the engine, its thermo log, checkpoints and restarts, the
+// trajectories, and a granmd 3D trajectory as initial.file; not yet the in-situ analysis. The rest of the pipeline is still two-dimensional; each is refused naming its key.
 void check_dimension(const Config& c) {
   if (c.system.dimension != 3) return;
   const char* why = "is not available in 3D yet (system.dimension = 3 runs the engine, thermo.csv, "
-                    "checkpoints, the H5MD trajectory and starts from a granmd 3D trajectory; "
-                    "docs/config.md, \"[system]\")";
+                    "checkpoints, the trajectories (H5MD, GSD, XYZ) and starts from a granmd 3D "
+                    "trajectory; docs/config.md, \"[system]\")";
   if (c.analysis.enabled)
     throw InputError(fmt::format("analysis.enabled = true: the in-situ analysis {}; set "
                                  "analysis.enabled = false",
                                  why));
-  for (std::size_t k = 0; k < c.output.formats.size(); ++k)
-    if (c.output.formats[k] != "h5md")
-      throw InputError(fmt::format("output.formats[{}] = \"{}\": that trajectory format {}; use "
-                                   "[\"h5md\"]",
-                                   k, c.output.formats[k], why));
 }
 
 }  // namespace

@@ -139,6 +139,11 @@ void GsdTrajectoryWriter::append(const ParticleState& state) {
     w.image[k + 1] = images ? state.image_y[i] : 0;
     w.position[k] = centred(state.x[i], w.image[k]);
     w.position[k + 1] = centred(state.y[i], w.image[k + 1]);
+    if (state.dimension == 3) {  // 2D: z, vz and the z image stay 0
+      w.image[k + 2] = images ? state.image_z[i] : 0;
+      w.position[k + 2] = centred(state.z[i], w.image[k + 2]);
+      w.velocity[k + 2] = static_cast<float>(state.vz[i]);
+    }
     w.velocity[k] = static_cast<float>(state.vx[i]);
     w.velocity[k + 1] = static_cast<float>(state.vy[i]);
   }
@@ -146,9 +151,10 @@ void GsdTrajectoryWriter::append(const ParticleState& state) {
   gsd::GsdFileWriter& f = w.file;
   const bool first = f.frames() == 0;
   const auto step = static_cast<std::uint64_t>(state.step);
-  const std::uint8_t dimensions = 2;
+  const std::uint8_t dimensions = state.dimension == 3 ? 3 : 2;
   const float lf = static_cast<float>(w.box_length);
-  const std::array<float, 6> box{lf, lf, 0.0f, 0.0f, 0.0f, 0.0f};
+  // Lz = 0 marks a 2D box (HOOMD >= 3, freud); 3D: the cube.
+  const std::array<float, 6> box{lf, lf, dimensions == 3 ? lf : 0.0f, 0.0f, 0.0f, 0.0f};
   const auto n32 = static_cast<std::uint32_t>(n);
   f.write_chunk<std::uint64_t>(kStep, std::span(&step, 1), 1, 1);
   f.write_chunk<std::uint8_t>(kDimensions, std::span(&dimensions, 1), 1, 1);
