@@ -6,6 +6,10 @@
 
     sim = granmd.Simulation("configs/demo.toml", set=["system.n_particles=2000"])
     sim.advance(1000); sim.positions, sim.velocities, sim.thermo()
+    sim.images, sim.unwrapped_positions          # box crossings; x + image L (MSD)
+
+A Simulation with set=["system.dimension=3", "analysis.enabled=false", ...] runs spheres in a
+cube; its arrays are then (N, 3) (sim.dimension says which).
 
 Units are the project's (docs/analysis.md, "Units"): lengths in R1 (the hard-core radius),
 velocities in R1/tau, energies in eps, times in tau = R1 sqrt(m/eps). Arrays from other codes

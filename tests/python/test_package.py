@@ -184,6 +184,29 @@ def test_simulation_steps_as_granmd_run_does(run_dir):
         assert mine[name] == pytest.approx(float(last[name]), rel=1e-12, abs=1e-15), name
 
 
+def test_simulation_in_three_dimensions_steps_as_granmd_run_does(tmp_path):
+    overrides = ["system.dimension=3", "system.n_particles=1500", "system.number_density=0.2",
+                 "initial.relax_time=0.5", "run.duration=1.0", "analysis.enabled=false",
+                 "output.trajectory_times=[1.0]", "output.progress=never"]
+    run = tmp_path / "run3d"
+    cmd = [os.environ["GRANMD_BINARY"], "run", str(SOURCE / "configs" / "demo.toml"), "--out", str(run)]
+    for o in overrides:
+        cmd += ["--set", o]
+    subprocess.run(cmd, check=True, capture_output=True)
+    sim = granmd.Simulation(SOURCE / "configs" / "demo.toml", set=overrides)
+    assert sim.dimension == 3
+    with h5py.File(run / "trajectory.h5") as f:
+        p = f["particles/all"]
+        x, v, im = p["position/value"][-1], p["velocity/value"][-1], p["image/value"][-1]
+        step = int(p["position/step"][-1])
+    sim.advance(step - sim.step)
+    assert sim.positions.shape == (1500, 3)
+    np.testing.assert_array_equal(sim.positions, x)  # bit for bit, id order
+    np.testing.assert_array_equal(sim.velocities, v)
+    np.testing.assert_array_equal(sim.images, im)
+    np.testing.assert_array_equal(sim.unwrapped_positions, x + im * sim.box_length)
+
+
 def test_simulation_from_toml_text_and_its_errors(tmp_path):
     text = (SOURCE / "configs" / "demo.toml").read_text()
     sim = granmd.Simulation(None, toml=text, set=["system.n_particles=500", "initial.relax_time=0"])

@@ -134,12 +134,16 @@ class PySimulation {
     advance_through_stages(*start_.simulation, steps);
   }
 
-  py::array_t<double> positions() const { return pairs(&ParticleState::x, &ParticleState::y); }
-  py::array_t<double> velocities() const { return pairs(&ParticleState::vx, &ParticleState::vy); }
+  py::array_t<double> positions() const {
+    return rows(&ParticleState::x, &ParticleState::y, &ParticleState::z);
+  }
+  py::array_t<double> velocities() const {
+    return rows(&ParticleState::vx, &ParticleState::vy, &ParticleState::vz);
+  }
   // The box crossings since the initial state: positions + images * L are the unwrapped
   // positions (for displacements and the MSD).
   py::array_t<std::int32_t> images() const {
-    return pairs(&ParticleState::image_x, &ParticleState::image_y);
+    return rows(&ParticleState::image_x, &ParticleState::image_y, &ParticleState::image_z);
   }
   py::array_t<double> unwrapped_positions() const {
     const ParticleState& s = state();
@@ -147,12 +151,14 @@ class PySimulation {
     const py::array_t<std::int32_t> im = images();
     double* p = out.mutable_data();
     const std::int32_t* k = im.data();
-    for (std::size_t i = 0; i < 2 * s.size(); ++i) p[i] += k[i] * s.box.length;
+    const std::size_t d = static_cast<std::size_t>(s.dimension);
+    for (std::size_t i = 0; i < d * s.size(); ++i) p[i] += k[i] * s.box.length;
     return out;
   }
   double time() const { return state().time; }
   std::int64_t step() const { return state().step; }
   double box_length() const { return state().box.length; }
+  int dimension() const { return state().dimension; }
   double dt() const { return start_.simulation->dt(); }
   double dissipated_energy() const { return state().dissipated; }
   std::string config_toml() const { return to_toml(start_.config); }
@@ -169,16 +175,20 @@ class PySimulation {
   explicit PySimulation(StartedSimulation s) : start_(std::move(s)) {}
   const ParticleState& state() const { return start_.simulation->state(); }
 
-  // [N, 2] in id order (the engine may keep particles in another order: spatial sorting).
+  // [N, d] in id order (the engine may keep particles in another order: spatial sorting); the
+  // third array is read in 3D only.
   template <class T>
-  py::array_t<T> pairs(std::vector<T> ParticleState::*a, std::vector<T> ParticleState::*b) const {
+  py::array_t<T> rows(std::vector<T> ParticleState::*a, std::vector<T> ParticleState::*b,
+                      std::vector<T> ParticleState::*c) const {
     const ParticleState& s = state();
-    py::array_t<T> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{2}});
+    const std::size_t d = static_cast<std::size_t>(s.dimension);
+    py::array_t<T> out({static_cast<py::ssize_t>(s.size()), static_cast<py::ssize_t>(d)});
     T* p = out.mutable_data();
     for (std::size_t i = 0; i < s.size(); ++i) {
       const auto k = static_cast<std::size_t>(s.id[i]);
-      p[2 * k] = (s.*a)[i];
-      p[2 * k + 1] = (s.*b)[i];
+      p[d * k] = (s.*a)[i];
+      p[d * k + 1] = (s.*b)[i];
+      if (d == 3) p[d * k + 2] = (s.*c)[i];
     }
     return out;
   }
@@ -228,6 +238,7 @@ PYBIND11_MODULE(_granmd, m) {
       .def_property_readonly("time", &PySimulation::time)
       .def_property_readonly("step", &PySimulation::step)
       .def_property_readonly("box_length", &PySimulation::box_length)
+      .def_property_readonly("dimension", &PySimulation::dimension)
       .def_property_readonly("dt", &PySimulation::dt)
       .def_property_readonly("dissipated_energy", &PySimulation::dissipated_energy)
       .def_property_readonly("config_toml", &PySimulation::config_toml)
