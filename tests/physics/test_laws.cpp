@@ -428,5 +428,52 @@ TEST(SpringDashpot, HomogeneousCoolingFollowsHaffsLawWithTheEnskogRate) {
       << "measured " << slope << " Enskog " << slope_theory;
 }
 
+
+// Viscoelastic (Kuwabara-Kono) cooling is not Haff's law. For Hertz contacts with KK damping
+// the restitution rises towards 1 as impacts slow down: 1 - e ~ v^(1/5) (Brilliantov and
+// Poschel, "Kinetic theory of granular gases", ch. 6; Schwager and Poschel, Phys. Rev. E 57, 650
+// (1998)). Averaged over a Maxwellian at T, (1 - e^2) ~ T^(1/10), so dT/dt = -B T^(3/2 + 1/10)
+// = -B T^(8/5), whose solution T(t) = T0 (1 + t/tau0)^(-5/3) makes T^(-3/5) linear in t, where
+// Haff's T^(-1/2) of a constant e is not (T ~ t^(-5/3) late, not t^(-2)). The gas: N = 10 000
+// disks at n = 0.1, Hertz k_n = 2e4, damping 20 (e ~ 0.95 at the start), dt = 1e-3, relaxed
+// elastically for 15 tau, then cooled for 160 tau (T falls to ~0.15 T0). Measured: the
+// least-squares slope of T^(-3/5) on the second half [80, 160] is 0.991 of that on [10, 80]
+// (the first-order theory's form), T^(-1/2)'s 0.913 (Haff's form fails by 9 %; a constant e
+// would give the opposite, T^(-3/5) accelerating); ~8 s.
+TEST(HertzKuwabaraKono, CoolingMakesTMinusThreeFifthsLinearNotHaffs) {
+  const double dt = 1e-3;
+  SimulationSetup setup = law_setup("hertz", "kuwabara-kono", dt);
+  setup.forces.k_n = 2e4;
+  setup.forces.damping = 20.0;
+  setup.sort_every = 2000;
+  Simulation sim(testing::gas(10000, 0.1, 61), setup);
+  sim.set_friction(false);
+  sim.advance(std::lround(15.0 / dt));
+  sim.set_friction(true);
+  sim.recompute_forces();
+  const double T0 = sim.thermo().temperature;
+  std::vector<double> t, T;
+  for (int k = 1; k <= 16; ++k) {
+    sim.advance(std::lround(10.0 / dt));
+    t.push_back(10.0 * k);
+    T.push_back(sim.thermo().temperature / T0);
+  }
+  // Least-squares slope of T^(-p) against t over the samples [from, to).
+  auto slope = [&](double p, std::size_t from, std::size_t to) {
+    double st = 0, sy = 0, stt = 0, sty = 0;
+    const double m = static_cast<double>(to - from);
+    for (std::size_t k = from; k < to; ++k) {
+      const double y = std::pow(T[k], -p);
+      st += t[k]; sy += y; stt += t[k] * t[k]; sty += t[k] * y;
+    }
+    return (m * sty - st * sy) / (m * stt - st * st);
+  };
+  EXPECT_LT(T.back(), 0.25) << "the gas must have cooled";
+  const double kk = slope(0.6, 7, 16) / slope(0.6, 0, 8);      // [80, 160] over [10, 80]
+  const double haff = slope(0.5, 7, 16) / slope(0.5, 0, 8);
+  EXPECT_NEAR(kk, 1.0, 0.04) << "T^(-3/5) must grow linearly";
+  EXPECT_LT(haff, 0.95) << "T^(-1/2) must not (Haff's law is for a constant restitution): " << haff;
+}
+
 }  // namespace
 }  // namespace granmd
