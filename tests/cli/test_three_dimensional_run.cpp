@@ -1,7 +1,8 @@
 // `granmd run` with system.dimension = 3 on the real binary: spheres in a cube through the
 // engine's 3D kernels, thermo.csv, the 3D H5MD trajectory and checkpoints; a run killed between
 // checkpoints and restarted ends with the same thermo log, checkpoint and frames as a run done
-// straight through; what 3D cannot do yet is refused before the run, naming the key.
+// straight through; a bad 3D setting is refused before the run, naming the key (the analysis of
+// 3D runs: test_three_dimensional_analysis.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -175,13 +176,12 @@ TEST_F(ThreeDimensionalRun, StartsFromAThreeDimensionalTrajectory) {
     EXPECT_NE(r.output.find(part), std::string::npos) << part << "\n" << r.output;
 }
 
-TEST_F(ThreeDimensionalRun, WhatThreeDimensionsCannotDoYetIsRefusedNamingTheKey) {
+TEST_F(ThreeDimensionalRun, BadThreeDimensionalSettingsAreRefusedNamingTheKey) {
   struct Case {
     std::string set;
     std::vector<std::string> message;
   };
   const std::vector<Case> cases = {
-      {"--set analysis.enabled=true", {"analysis.enabled", "not available in 3D yet"}},
       {"--set system.dimension=4", {"system.dimension", "4", "2", "3"}},
       {"--set system.number_density=0.7", {"system.number_density", "volume fraction", "spheres"}},
   };

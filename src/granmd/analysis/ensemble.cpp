@@ -104,7 +104,8 @@ JackknifeResult jackknife(const std::vector<std::vector<double>>& runs,
   return j;
 }
 
-void CorrelationEnsemble::accumulate(const CorrelationResult& run) {
+template <int D>
+void CorrelationEnsembleD<D>::accumulate(const CorrelationResultD<D>& run) {
   if (c_raw_.empty()) {
     lattice_ = run.lattice;
     components_ = run.components;
@@ -123,7 +124,8 @@ void CorrelationEnsemble::accumulate(const CorrelationResult& run) {
   c0_.push_back(run.c0);
 }
 
-CorrelationEnsembleResult CorrelationEnsemble::reduce() const {
+template <int D>
+CorrelationEnsembleResult CorrelationEnsembleD<D>::reduce() const {
   require_runs("CorrelationEnsemble::reduce", c_raw_.size());
   CorrelationEnsembleResult out;
   out.runs = c_raw_.size();
@@ -160,6 +162,9 @@ CorrelationEnsembleResult CorrelationEnsemble::reduce() const {
   out.zero_stderr = length_at(0.0);
   return out;
 }
+
+template class CorrelationEnsembleD<2>;
+template class CorrelationEnsembleD<3>;
 
 double jackknife_stderr(const std::vector<std::vector<double>>& runs,
                         const std::function<double(std::span<const double>)>& estimator) {

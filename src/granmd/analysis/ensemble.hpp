@@ -100,19 +100,26 @@ struct CorrelationEnsembleResult {
   double zero_stderr = std::numeric_limits<double>::quiet_NaN();
 };
 
-class CorrelationEnsemble {
+// C(r) and S(k) of one field over K runs, in either dimension: the shells (r_n = n a, k_n = n
+// 2 pi / L) are the same integer shells of the M^D lattice in 2D and 3D, so the result type is
+// one.
+template <int D>
+class CorrelationEnsembleD {
  public:
   // Throws InputError if the lattice (M, L) or the components differ from the first run.
-  void accumulate(const CorrelationResult& run);
+  void accumulate(const CorrelationResultD<D>& run);
   // Throws InputError("... empty run list") if nothing was accumulated.
   CorrelationEnsembleResult reduce() const;
   std::size_t runs() const { return c_raw_.size(); }
 
  private:
-  Lattice lattice_;
+  LatticeD<D> lattice_;
   int components_ = 0;
   std::vector<std::vector<double>> c_raw_, c_norm_, s_;
   std::vector<double> c0_;
 };
+using CorrelationEnsemble = CorrelationEnsembleD<2>;
+extern template class CorrelationEnsembleD<2>;
+extern template class CorrelationEnsembleD<3>;
 
 }  // namespace granmd::analysis

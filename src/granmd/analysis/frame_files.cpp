@@ -132,10 +132,10 @@ void read_frame(const AnalysisFileContent& f, const fs::path& file, std::int64_t
     throw InputError(fmt::format("{}: file attribute step = '{}' is not an integer", file.string(), *step));
   }
   if (const int d = dimension_of(f); d != D)
-    throw InputError(fmt::format("{}: a {}D frame file, read as {}D ({})", file.string(), d, D,
-                                 D == 2 ? "the run reductions are two-dimensional; read_frame_file3 "
-                                          "reads a 3D frame"
-                                        : "read_frame_file reads a 2D frame"));
+    throw InputError(fmt::format("{}: a {}D frame file where a {}D frame is expected (the frames "
+                                 "of a run, or of the runs of an ensemble, all have the run's "
+                                 "system.dimension)",
+                                 file.string(), d, D));
   const bool clusters = f.find("clusters") != nullptr;
   for (const frame_schema::ScalarD<D>& s : frame_schema::kScalarsD<D>)
     if (s.set && (s.table != "clusters" || clusters)) s.set(r, f.scalar(s.table, s.name));
@@ -192,6 +192,10 @@ Out read_frame_file_as(const fs::path& file) {
 
 FrameFile read_frame_file(const fs::path& file) { return read_frame_file_as<FrameFile>(file); }
 FrameFile3 read_frame_file3(const fs::path& file) { return read_frame_file_as<FrameFile3>(file); }
+template <int D>
+FrameFileD<D> read_frame_file_d(const fs::path& file) { return read_frame_file_as<FrameFileD<D>>(file); }
+template FrameFileD<2> read_frame_file_d<2>(const fs::path&);
+template FrameFileD<3> read_frame_file_d<3>(const fs::path&);
 
 int frame_file_dimension(const fs::path& file) { return dimension_of(read_hdf5(file, /*descriptions=*/false)); }
 
@@ -223,9 +227,14 @@ void prepare_frames_dir(const fs::path& frames_dir) {
 fs::path analyse_and_write(const FrameAnalysis& analyse, const ParticleState& s, const Config& config,
                            const std::string& file, std::size_t k, const std::string& lattice_from,
                            const fs::path& frames_dir) {
-  FrameResult r;
+  const fs::path out = frame_file_path(frames_dir, s.step);
   try {
-    r = analyse(s.x, s.y, s.vx, s.vy, s.box.length, config.analysis.lattice, s.time);
+    if (s.dimension == 3)
+      write_frame_file(out, analyse(s.x, s.y, s.z, s.vx, s.vy, s.vz, s.box.length,
+                                    config.analysis.lattice, s.time), s.step);
+    else
+      write_frame_file(out, analyse(s.x, s.y, s.vx, s.vy, s.box.length, config.analysis.lattice,
+                                    s.time), s.step);
   } catch (const InputError& e) {
     throw InputError(fmt::format(
         "{}: frame {} (t = {}): {} (coarse-graining lattice{}: analysis.lattice = {}, "
@@ -233,8 +242,6 @@ fs::path analyse_and_write(const FrameAnalysis& analyse, const ParticleState& s,
         file, k, s.time, e.what(), lattice_from, config.analysis.lattice, config.analysis.cell_side,
         s.box.length));
   }
-  const fs::path out = frame_file_path(frames_dir, s.step);
-  write_frame_file(out, r, s.step);
   return out;
 }
 
@@ -271,6 +278,10 @@ std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path
                                    "= {}",
                                    traj.string(), k, s.size(), config_file.string(),
                                    config.system.n_particles));
+    if (s.dimension != config.system.dimension)
+      throw InputError(fmt::format("{}: frame {} is {}D but {} says system.dimension = {}",
+                                   traj.string(), k, s.dimension, config_file.string(),
+                                   config.system.dimension));
     written.push_back(analyse_and_write(analyse, s, config, traj.string(), static_cast<std::size_t>(k),
                                         " from " + config_file.string(), frames_dir));
   }
@@ -286,12 +297,13 @@ std::vector<fs::path> analyse_trajectory_file(const TrajectorySource& source, co
   std::int64_t last_step = -1;
   double last_time = 0.0;
   std::size_t first_n = 0;
+  int first_dimension = 2;
   for (std::size_t k = 0; k < source.frames(); ++k) {
     ParticleState s = source.frame(k);
     if (s.step < 0) continue;  // a granmd trajectory's elastic stage, as for a run directory
     // Lengths in R1 = length_unit file units; 1 leaves every value as it is (bit for bit).
     if (length_unit != 1.0) {
-      for (auto* v : {&s.x, &s.y, &s.vx, &s.vy})
+      for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz})  // z, vz empty in 2D
         for (double& value : *v) value /= length_unit;
       s.box = Box(s.box.length / length_unit);
     }
@@ -300,11 +312,14 @@ std::vector<fs::path> analyse_trajectory_file(const TrajectorySource& source, co
           "{}: frame {} is step {} at t = {}, after step {} at t = {}; a trajectory's frames must "
           "follow each other in step and time",
           file, k, s.step, s.time, last_step, last_time));
-    if (written.empty()) first_n = s.size();
-    if (s.size() != first_n)
-      throw InputError(fmt::format("{}: frame {} has {} particles but the first frame has {}; one "
-                                   "system is expected",
-                                   file, k, s.size(), first_n));
+    if (written.empty()) {
+      first_n = s.size();
+      first_dimension = s.dimension;
+    }
+    if (s.size() != first_n || s.dimension != first_dimension)
+      throw InputError(fmt::format("{}: frame {} has {} particles in {}D but the first frame has {} "
+                                   "in {}D; one system is expected",
+                                   file, k, s.size(), s.dimension, first_n, first_dimension));
     written.push_back(analyse_and_write(analyse, s, config, file, k, "", frames_dir));
     last_step = s.step;
     last_time = s.time;

@@ -20,8 +20,7 @@ void write_frame_file(const std::filesystem::path& file, const FrameResult3& fra
                       std::int64_t step);
 
 // A frame file read back: the frame as far as the file stores it (no grid, maps, vortex charges,
-// cluster labels or timings). FrameFile of run_reduction.hpp is the 2D one, a struct of its own
-// only because it was there first (it can become FrameFileD<2>).
+// cluster labels or timings). FrameFile (run_reduction.hpp) is FrameFileD<2>.
 template <int D>
 struct FrameFileD {
   std::filesystem::path file;
@@ -32,6 +31,10 @@ using FrameFile3 = FrameFileD<3>;
 // Throws InputError naming the file if it is not a 3D frame file (read_frame_file of
 // run_reduction.hpp, likewise, refuses a 3D one).
 FrameFile3 read_frame_file3(const std::filesystem::path& file);
+// Either: read_frame_file (D = 2, run_reduction.hpp) or read_frame_file3; InputError naming the
+// file when it holds a frame of the other dimension.
+template <int D>
+FrameFileD<D> read_frame_file_d(const std::filesystem::path& file);
 
 // 2 or 3: the dimension of the frame in `file` (frame/dimension, 2 when absent). Throws
 // InputError naming the file if it cannot be read or states another dimension.

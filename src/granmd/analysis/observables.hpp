@@ -46,7 +46,7 @@ inline constexpr std::array<FieldDescriptionD<D>, 2> kFieldsD = {{
     {"psi", 1, porod_exponent(D, 1), &FrameResultD<D>::psi, &FrameResultD<D>::psi_porod},
     {"u", D, porod_exponent(D, D), &FrameResultD<D>::u, &FrameResultD<D>::u_porod},
 }};
-// The 2D fields, which the run reductions walk (3 and 4, as they were before 3D).
+// The 2D fields (3 and 4, as they were before 3D); a reduction in D walks kFieldsD<D>.
 using FieldDescription = FieldDescriptionD<2>;
 inline constexpr const auto& kFields = kFieldsD<2>;
 static_assert(kFields[0].expected_porod == 3.0 && kFields[1].expected_porod == 4.0);
@@ -74,36 +74,54 @@ inline constexpr std::size_t kQuarter = 0;  // the paper's L
 // ---- frame scalars -----------------------------------------------------------------------------
 enum class InSummary { no, value, value_and_stderr };
 
-struct FrameScalar {
+template <int D>
+struct FrameScalarD {
   std::string_view name, units, definition;  // the column of the per-time table
-  double (*get)(const FrameResult&);
+  double (*get)(const FrameResultD<D>&);
   bool table_stderr;     // the table also has name_stderr (run-to-run standard error)
   InSummary summary;     // what summary.json shows (velocity: at the distribution times; others: at the end)
   std::string_view summary_definition = {};  // written after it in summary.json, if not empty
 };
+using FrameScalar = FrameScalarD<2>;
 
 // Velocity statistics (velocity_stats.csv; summary.json velocity.at), vortices of u (columns of
 // lengths.csv; summary.json end) and friends-of-friends clusters (clusters.csv; summary.json
-// end.clusters; absent when a frame was analysed without clusters).
-inline constexpr std::array<FrameScalar, 6> kVelocityScalars = {{
-    {"T", units::kTemperature, "<v^2>/2",
-     [](const FrameResult& f) { return f.velocity.temperature; }, true, InSummary::value_and_stderr},
-    {"kurtosis", units::kDimensionless, "<c^4>/<c^2>^2, x and y pooled (3 for MB)",
-     [](const FrameResult& f) { return f.velocity.kurtosis; }, true, InSummary::value_and_stderr},
-    {"kurtosis_x", units::kDimensionless, "<vx^4>/<vx^2>^2",
-     [](const FrameResult& f) { return f.velocity.kurtosis_x; }, false, InSummary::value},
-    {"kurtosis_y", units::kDimensionless, "<vy^4>/<vy^2>^2",
-     [](const FrameResult& f) { return f.velocity.kurtosis_y; }, false, InSummary::value},
-    {"tail_weight", units::kDimensionless, "P(|v_i| > 3 sqrt(T)) (0.0027 for MB)",
-     [](const FrameResult& f) { return f.velocity.tail_weight; }, true, InSummary::value_and_stderr},
-    {"chi2_per_bin", units::kDimensionless, "Pearson chi^2 against MB per bin (bins with >= 10 expected)",
-     [](const FrameResult& f) {
-       return f.velocity.chi2_bins > 0 ? f.velocity.chi2 / static_cast<double>(f.velocity.chi2_bins) : std::numeric_limits<double>::quiet_NaN();
-     },
-     true, InSummary::value},
-}};
+// end.clusters; absent when a frame was analysed without clusters). In 3D the velocity list has
+// kurtosis_z too and T is <v^2>/3; the vortex list is empty (a 3D frame has no vortices:
+// VorticesNotMeasured), so no table or summary has vortex columns there.
+template <int D>
+inline constexpr auto kVelocityScalarsD = [] {
+  using F = FrameResultD<D>;
+  constexpr bool two = D == 2;
+  std::array<FrameScalarD<D>, two ? 6 : 7> list{{
+      {"T", units::kTemperature, two ? "<v^2>/2" : "<v^2>/3",
+       [](const F& f) { return f.velocity.temperature; }, true, InSummary::value_and_stderr},
+      {"kurtosis", units::kDimensionless,
+       two ? "<c^4>/<c^2>^2, x and y pooled (3 for MB)" : "<c^4>/<c^2>^2, x, y and z pooled (3 for MB)",
+       [](const F& f) { return f.velocity.kurtosis; }, true, InSummary::value_and_stderr},
+      {"kurtosis_x", units::kDimensionless, "<vx^4>/<vx^2>^2",
+       [](const F& f) { return f.velocity.kurtosis_x; }, false, InSummary::value},
+      {"kurtosis_y", units::kDimensionless, "<vy^4>/<vy^2>^2",
+       [](const F& f) { return f.velocity.kurtosis_y; }, false, InSummary::value},
+      {"tail_weight", units::kDimensionless, "P(|v_i| > 3 sqrt(T)) (0.0027 for MB)",
+       [](const F& f) { return f.velocity.tail_weight; }, true, InSummary::value_and_stderr},
+      {"chi2_per_bin", units::kDimensionless, "Pearson chi^2 against MB per bin (bins with >= 10 expected)",
+       [](const F& f) {
+         return f.velocity.chi2_bins > 0 ? f.velocity.chi2 / static_cast<double>(f.velocity.chi2_bins)
+                                         : std::numeric_limits<double>::quiet_NaN();
+       },
+       true, InSummary::value},
+  }};
+  if constexpr (!two)
+    list[6] = {"kurtosis_z", units::kDimensionless, "<vz^4>/<vz^2>^2",
+               [](const F& f) { return f.velocity.kurtosis_z; }, false, InSummary::value};
+  return list;
+}();
 
-inline constexpr std::array<FrameScalar, 4> kVortexScalars = {{
+template <int D>
+inline constexpr auto kVortexScalarsD = std::array<FrameScalarD<D>, 0>{};
+template <>
+inline constexpr auto kVortexScalarsD<2> = std::array<FrameScalarD<2>, 4>{{
     {"vortex_density", units::kAreaDensity,
      "(plus + minus) / L^2: plaquettes of u with winding +-1 per area, mean over runs",
      [](const FrameResult& f) { return f.vortices.density_plus + f.vortices.density_minus; }, true,
@@ -116,22 +134,28 @@ inline constexpr std::array<FrameScalar, 4> kVortexScalars = {{
      [](const FrameResult& f) { return static_cast<double>(f.vortices.skipped); }, false, InSummary::value},
 }};
 
-inline constexpr std::array<FrameScalar, 4> kClusterScalars = {{
+template <int D>
+inline constexpr std::array<FrameScalarD<D>, 4> kClusterScalarsD = {{
     {"clusters", units::kDimensionless, "number of clusters (singletons included)",
-     [](const FrameResult& f) { return static_cast<double>(f.clusters.clusters); }, true,
+     [](const FrameResultD<D>& f) { return static_cast<double>(f.clusters.clusters); }, true,
      InSummary::value_and_stderr},
     {"largest", units::kParticles, "largest cluster",
-     [](const FrameResult& f) { return static_cast<double>(f.clusters.largest); }, true,
+     [](const FrameResultD<D>& f) { return static_cast<double>(f.clusters.largest); }, true,
      InSummary::value_and_stderr},
     {"mean_size", units::kParticles, "N / clusters",
-     [](const FrameResult& f) { return f.clusters.mean_size; }, true, InSummary::value_and_stderr},
+     [](const FrameResultD<D>& f) { return f.clusters.mean_size; }, true, InSummary::value_and_stderr},
     {"weight_mean_size", units::kParticles, "sum s^2 n_s / N",
-     [](const FrameResult& f) { return f.clusters.weight_mean_size; }, true, InSummary::value_and_stderr},
+     [](const FrameResultD<D>& f) { return f.clusters.weight_mean_size; }, true, InSummary::value_and_stderr},
 }};
 
+// The 2D lists, as they were before 3D.
+inline constexpr const auto& kVelocityScalars = kVelocityScalarsD<2>;
+inline constexpr const auto& kVortexScalars = kVortexScalarsD<2>;
+inline constexpr const auto& kClusterScalars = kClusterScalarsD<2>;
+
 // Position of a frame scalar in its list, by name (checked at compile time where it is used).
-template <std::size_t N>
-constexpr std::size_t index_of(const std::array<FrameScalar, N>& list, std::string_view name) {
+template <int D, std::size_t N>
+constexpr std::size_t index_of(const std::array<FrameScalarD<D>, N>& list, std::string_view name) {
   for (std::size_t i = 0; i < N; ++i)
     if (list[i].name == name) return i;
   return N;

@@ -50,8 +50,6 @@ void require_run_dir(const fs::path& dir) {
     throw InputError(fmt::format("{}: not a directory (expected a granmd run directory)", dir.string()));
 }
 
-namespace {
-
 Config load_run_config(const fs::path& dir, const ReductionOptions& options) {
   const fs::path file = dir / run_layout::kConfig;
   if (!fs::exists(file))
@@ -60,7 +58,9 @@ Config load_run_config(const fs::path& dir, const ReductionOptions& options) {
   return load_config(file, options.overrides);
 }
 
-void load_thermo(RunInput& run) {
+namespace {
+
+void load_thermo(RunBase& run) {
   const fs::path file = run.dir / run_layout::kThermo;
   if (!fs::exists(file)) {
     if (fs::exists(partial_path(file)))
@@ -91,7 +91,8 @@ void load_thermo(RunInput& run) {
                                  file.string(), run.t.size()));
 }
 
-void load_frames(RunInput& run, const fs::path& frames_dir, bool allow_posthoc) {
+template <int D>
+void load_frames(RunInputD<D>& run, const fs::path& frames_dir, bool allow_posthoc) {
   std::vector<fs::path> files = list_frame_files(frames_dir);
   if (files.empty() && allow_posthoc) {
     const fs::path traj = run.dir / run_layout::kTrajectory;
@@ -114,14 +115,14 @@ void load_frames(RunInput& run, const fs::path& frames_dir, bool allow_posthoc) 
   if (files.empty())
     throw InputError(fmt::format("{}: no frame_*.h5 files (no frames to reduce)", frames_dir.string()));
   for (const fs::path& f : files) {
-    FrameFile ff = read_frame_file(f);
+    FrameFileD<D> ff = read_frame_file_d<D>(f);
     if (ff.step < 0) continue;
     run.frames.push_back(std::move(ff));
   }
   if (run.frames.empty())
     throw InputError(fmt::format("{}: no frame files with t >= 0", frames_dir.string()));
-  const FrameResult& first = run.frames.front().frame;
-  for (const FrameFile& f : run.frames) {
+  const FrameResultD<D>& first = run.frames.front().frame;
+  for (const FrameFileD<D>& f : run.frames) {
     if (f.frame.box_length != first.box_length || f.frame.lattice != first.lattice ||
         f.frame.particles != first.particles)
       throw InputError(fmt::format(
@@ -134,10 +135,11 @@ void load_frames(RunInput& run, const fs::path& frames_dir, bool allow_posthoc) 
 
 }  // namespace
 
-RunInput load_run(const fs::path& dir, const fs::path& frames_dir, bool allow_posthoc,
-                  const ReductionOptions& options) {
+template <int D>
+RunInputD<D> load_run(const fs::path& dir, const fs::path& frames_dir, bool allow_posthoc,
+                      const ReductionOptions& options) {
   require_run_dir(dir);
-  RunInput run;
+  RunInputD<D> run;
   run.dir = dir;
   run.config = load_run_config(dir, options);
   run.frames_dir = frames_dir;
@@ -162,8 +164,8 @@ double length_unit_of(const std::string& assignment) {
 
 }  // namespace
 
-RunInput load_bare_trajectory(const fs::path& file, const fs::path& frames_dir,
-                              const ReductionOptions& options) {
+BareTrajectory analyse_bare_trajectory(const fs::path& file, const fs::path& frames_dir,
+                                       const ReductionOptions& options) {
   // The frame analysis and reduction keys may be set, and potential.r1 (the length unit); the
   // other keys describe a simulation, which a bare trajectory is not.
   double unit = 1.0;
@@ -187,25 +189,16 @@ RunInput load_bare_trajectory(const fs::path& file, const fs::path& frames_dir,
                                    listed_keys(kReductionOnly)));
     overrides.push_back(o);
   }
-  RunInput run;
+  BareTrajectory out;
+  RunBase& run = out.run;
   run.dir = file;
   run.config = parse_config("", "granmd analyze --set", overrides);
   run.frames_dir = frames_dir;
   run.frames_from_trajectory = true;
   run.bare = true;
   const TrajectorySource source(file);
-  analyse_trajectory_file(source, frames_dir, run.config, unit);
-  load_frames(run, frames_dir, /*allow_posthoc=*/false);
-  // The system as the file has it (the configuration's defaults describe no run).
-  const FrameResult& first = run.frames.front().frame;
-  run.config.system.n_particles = static_cast<std::int64_t>(first.particles);
-  run.config.system.box_length = first.box_length;
-  run.config.system.number_density.reset();
-  for (const FrameFile& f : run.frames) {
-    run.t.push_back(f.frame.time);
-    run.T.push_back(f.frame.velocity.temperature);
-    run.kurtosis_vx.push_back(f.frame.velocity.kurtosis_x);
-  }
+  const std::vector<fs::path> written = analyse_trajectory_file(source, frames_dir, run.config, unit);
+  out.dimension = frame_file_dimension(written.front());
   const std::string format(format_name(source.format()));
   run.source = Json::object();
   run.source["file"] = file.string();
@@ -221,11 +214,33 @@ RunInput load_bare_trajectory(const fs::path& file, const fs::path& frames_dir,
       source.has_times() ? std::string("tau = the file's time unit, times as the file gives them")
                          : std::string("the file records no times (a LAMMPS dump without ITEM: "
                                        "TIME; dump_modify ID time yes writes them): t is the step");
-  run.source["mass"] = "m = 1 (granmd's disks have unit mass): T = <v^2>/2 from the velocities";
+  run.source["mass"] = out.dimension == 3
+                          ? "m = 1 (granmd's spheres have unit mass): T = <v^2>/3 from the velocities"
+                          : "m = 1 (granmd's disks have unit mass): T = <v^2>/2 from the velocities";
+  return out;
+}
+
+template <int D>
+RunInputD<D> load_bare_trajectory(BareTrajectory analysed) {
+  RunInputD<D> run;
+  static_cast<RunBase&>(run) = std::move(analysed.run);
+  load_frames(run, run.frames_dir, /*allow_posthoc=*/false);
+  // The system as the file has it (the configuration's defaults describe no run).
+  const FrameResultD<D>& first = run.frames.front().frame;
+  run.config.system.dimension = D;
+  run.config.system.n_particles = static_cast<std::int64_t>(first.particles);
+  run.config.system.box_length = first.box_length;
+  run.config.system.number_density.reset();
+  for (const FrameFileD<D>& f : run.frames) {
+    run.t.push_back(f.frame.time);
+    run.T.push_back(f.frame.velocity.temperature);
+    run.kurtosis_vx.push_back(f.frame.velocity.kurtosis_x);
+  }
   return run;
 }
 
-void check_same_configuration(const std::vector<RunInput>& runs) {
+template <int D>
+void check_same_configuration(const std::vector<RunInputD<D>>& runs) {
   for (std::size_t k = 1; k < runs.size(); ++k) {
     const auto differences = differing_keys(runs[0].config, runs[k].config, kMayDifferInEnsemble);
     if (!differences.empty()) {
@@ -245,10 +260,11 @@ void check_same_configuration(const std::vector<RunInput>& runs) {
   }
 }
 
-void check_same_times(const std::vector<RunInput>& runs) {
-  const RunInput& a = runs[0];
+template <int D>
+void check_same_times(const std::vector<RunInputD<D>>& runs) {
+  const RunInputD<D>& a = runs[0];
   for (std::size_t k = 1; k < runs.size(); ++k) {
-    const RunInput& b = runs[k];
+    const RunInputD<D>& b = runs[k];
     const std::size_t n = std::min(a.frames.size(), b.frames.size());
     for (std::size_t i = 0; i <= n; ++i) {
       if (i == n) {
@@ -280,5 +296,15 @@ void check_same_times(const std::vector<RunInput>& runs) {
                                      (b.dir / run_layout::kThermo).string()));
   }
 }
+
+#define GRANMD_REDUCTION_INPUTS(D)                                                              \
+  template RunInputD<D> load_run<D>(const fs::path&, const fs::path&, bool,                       \
+                                    const ReductionOptions&);                                     \
+  template RunInputD<D> load_bare_trajectory<D>(BareTrajectory);                                  \
+  template void check_same_configuration<D>(const std::vector<RunInputD<D>>&);                    \
+  template void check_same_times<D>(const std::vector<RunInputD<D>>&);
+GRANMD_REDUCTION_INPUTS(2)
+GRANMD_REDUCTION_INPUTS(3)
+#undef GRANMD_REDUCTION_INPUTS
 
 }  // namespace granmd::analysis::reduction

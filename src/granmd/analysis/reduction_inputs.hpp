@@ -6,16 +6,17 @@
 #include <string>
 #include <vector>
 
+#include "granmd/analysis/frame_files.hpp"
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/config/config.hpp"
 
 namespace granmd::analysis::reduction {
 
-struct RunInput {
+// What a reduction knows of one run besides its frames.
+struct RunBase {
   std::filesystem::path dir;
   Config config;
   std::vector<double> t, T, kurtosis_vx;  // thermo rows with t >= 0
-  std::vector<FrameFile> frames;          // sorted by step, t >= 0
   std::filesystem::path frames_dir;
   bool frames_from_trajectory = false;    // analysed post hoc by this reduction
   // A bare trajectory (granmd analyze FILE): no config.toml and no thermo.csv. t, T and
@@ -26,29 +27,51 @@ struct RunInput {
   Json source;
 };
 
+// One run of dimension D (2: disks, 3: spheres; the run's system.dimension) and its frames.
+template <int D>
+struct RunInputD : RunBase {
+  std::vector<FrameFileD<D>> frames;  // sorted by step, t >= 0
+};
+using RunInput = RunInputD<2>;
+
 // Only the reduction's keys (kReductionOnly in the key table) may be overridden after a run, and
 // with --from-trajectory (posthoc) also the frame analysis's (kFrameAnalysis).
 void check_overrides(const ReductionOptions& options, bool posthoc = false);
 
 void require_run_dir(const std::filesystem::path& dir);
 
-// config.toml (with the overrides), thermo.csv and the frame files of frames_dir; without frame
-// files but with trajectory.h5, and allow_posthoc, the frames are first analysed post hoc there.
-RunInput load_run(const std::filesystem::path& dir, const std::filesystem::path& frames_dir,
-                  bool allow_posthoc, const ReductionOptions& options);
+// <dir>/config.toml with the overrides (InputError naming it when absent).
+Config load_run_config(const std::filesystem::path& dir, const ReductionOptions& options);
+
+// config.toml (with the overrides), thermo.csv and the frame files of frames_dir, which must be
+// D-dimensional (D = the run's system.dimension: the caller reads it with load_run_config); without
+// frame files but with trajectory.h5, and allow_posthoc, the frames are first analysed post hoc
+// there.
+template <int D>
+RunInputD<D> load_run(const std::filesystem::path& dir, const std::filesystem::path& frames_dir,
+                      bool allow_posthoc, const ReductionOptions& options);
 
 // A trajectory file of any writer (io/trajectory_source.hpp) as a run: its frames analysed into
 // frames_dir with the FrameAnalysis of the default configuration and `options` (the frame
 // analysis and reduction keys, and potential.r1 = the file's length of R1, by which lengths and
-// velocities are divided; R1 = 1 file unit by default), then read back as a RunInput with
+// velocities are divided; R1 = 1 file unit by default). `dimension` is that of its frames (2 or
+// 3, as the file holds them); load_bare_trajectory<dimension> then reads them back as a run with
 // bare = true.
-RunInput load_bare_trajectory(const std::filesystem::path& file,
-                              const std::filesystem::path& frames_dir,
-                              const ReductionOptions& options);
+struct BareTrajectory {
+  RunBase run;
+  int dimension = 2;
+};
+BareTrajectory analyse_bare_trajectory(const std::filesystem::path& file,
+                                       const std::filesystem::path& frames_dir,
+                                       const ReductionOptions& options);
+template <int D>
+RunInputD<D> load_bare_trajectory(BareTrajectory analysed);
 
 // The runs of an ensemble: one configuration up to the keys that may differ
 // (kMayDifferInEnsemble), distinct seeds, the same analysis and thermo times.
-void check_same_configuration(const std::vector<RunInput>& runs);
-void check_same_times(const std::vector<RunInput>& runs);
+template <int D>
+void check_same_configuration(const std::vector<RunInputD<D>>& runs);
+template <int D>
+void check_same_times(const std::vector<RunInputD<D>>& runs);
 
 }  // namespace granmd::analysis::reduction

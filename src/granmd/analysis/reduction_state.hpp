@@ -9,6 +9,8 @@
 //   reduction_summary   summary.json                                              (reduction_summary.cpp)
 //   reduction_tables    analysis.h5's tables and the CSV files                    (reduction_tables.cpp)
 //
+// Each is a template on the dimension D of the runs (ReductionD<D>), compiled for D = 2 and 3.
+//
 // Errors: derived numbers of K > 1 runs are jackknife standard errors over the runs, averaged
 // curves carry run-to-run standard errors; K = 1 gives NaN for both and the fit's own standard
 // error where a fit has one.
@@ -55,16 +57,17 @@ struct FieldPoint {
   double porod_error = nan;     // jackknife (K > 1), else the fit's standard error
 };
 
-// One analysis time, reduced over the runs.
-struct TimePoint {
+// One analysis time, reduced over the runs (3D: no vortex scalars, kVortexScalarsD<3> is empty).
+template <int D>
+struct TimePointD {
   std::int64_t step = 0;
   double t = nan;
   bool log_grid = false, distribution = false, histogram = false, growth_fit = false;
-  std::array<FieldPoint, kFields.size()> field;
-  FrameScalarStats<kVelocityScalars.size()> velocity;
-  FrameScalarStats<kVortexScalars.size()> vortices;
+  std::array<FieldPoint, kFieldsD<D>.size()> field;
+  FrameScalarStats<kVelocityScalarsD<D>.size()> velocity;
+  FrameScalarStats<kVortexScalarsD<D>.size()> vortices;
   bool clusters = false;  // every run has clusters at this time
-  FrameScalarStats<kClusterScalars.size()> cluster;
+  FrameScalarStats<kClusterScalarsD<D>.size()> cluster;
   CurveStats f_c;                   // the velocity histogram (histogram times only)
   std::vector<double> c, f_mb_c;
 };
@@ -75,18 +78,26 @@ struct GrowthEntry {
   std::string name() const { return std::string(kFields[field].name) + "_" + std::string(kLengths[length].tag); }
 };
 
-struct Reduction {
-  Reduction(const std::vector<RunInput>& inputs, std::filesystem::path out_dir, std::string kind_name);
+// The reduction of K runs of dimension D (2 or 3). The stages below are templates on D, compiled
+// for both in their own files; what differs is the frame type, the Porod expectations (d + n)
+// and the words of the definitions (<v^2>/d, the components pooled).
+template <int D>
+struct ReductionD {
+  static constexpr int dimension = D;
+  using Run = RunInputD<D>;
+  using Point = TimePointD<D>;
 
-  const std::vector<RunInput>& runs;
+  ReductionD(const std::vector<Run>& inputs, std::filesystem::path out_dir, std::string kind_name);
+
+  const std::vector<Run>& runs;
   std::filesystem::path out;
-  std::string kind;  // "run" or "ensemble"
+  std::string kind;  // "run", "ensemble" or "trajectory"
   std::size_t K;
   Settings settings;
   RunReduction result;  // what the caller gets (summary.json among it)
 
   Temperature temperature;
-  std::vector<TimePoint> points;
+  std::vector<Point> points;
   bool clusters = false;  // every analysis time has clusters
   double box = nan, cell = nan;
   int M = 0;
@@ -100,18 +111,33 @@ struct Reduction {
   std::string fit_or_jackknife() const;  // a fitted number's error: jackknife (K > 1) or the fit's
   double t0() const { return result.crossover.found ? result.crossover.crossover.t0 : nan; }
 };
+using Reduction = ReductionD<2>;
 
-void reduce_temperature(Reduction& r);
-void reduce_frames(Reduction& r);
-void fit_growth(Reduction& r);
-void summarise_porod(Reduction& r);
+// The words of a definition that depend on the dimension.
+template <int D>
+struct DimensionWords {
+  static constexpr std::string_view temperature = D == 2 ? "<v^2>/2" : "<v^2>/3";
+  static constexpr std::string_view components = D == 2 ? "vx, vy" : "vx, vy, vz";
+  static constexpr std::string_view particles = D == 2 ? "disks" : "spheres";
+};
 
-Json reduction_summary(const Reduction& r);
+template <int D>
+void reduce_temperature(ReductionD<D>& r);
+template <int D>
+void reduce_frames(ReductionD<D>& r);
+template <int D>
+void fit_growth(ReductionD<D>& r);
+template <int D>
+void summarise_porod(ReductionD<D>& r);
+
+template <int D>
+Json reduction_summary(const ReductionD<D>& r);
 
 struct Outputs {
   std::vector<Table> tables;                              // analysis.h5
   std::vector<std::pair<Table, std::string>> csv_files;   // table, file relative to the output dir
 };
-Outputs reduction_tables(const Reduction& r);
+template <int D>
+Outputs reduction_tables(const ReductionD<D>& r);
 
 }  // namespace granmd::analysis::reduction

@@ -14,10 +14,10 @@ namespace {
 Json window(double a, double b) { return Json(std::vector<double>{a, b}); }
 
 // The scalars of `list` that summary.json shows, from their statistics at one time.
-template <std::size_t N>
-void put_scalars(Json& o, const std::array<FrameScalar, N>& list, const FrameScalarStats<N>& stats) {
+template <int D, std::size_t N>
+void put_scalars(Json& o, const std::array<FrameScalarD<D>, N>& list, const FrameScalarStats<N>& stats) {
   for (std::size_t s = 0; s < N; ++s) {
-    const FrameScalar& d = list[s];
+    const FrameScalarD<D>& d = list[s];
     if (d.summary == InSummary::no) continue;
     const std::string name(d.name);
     o[name] = stats[s].mean;
@@ -26,7 +26,8 @@ void put_scalars(Json& o, const std::array<FrameScalar, N>& list, const FrameSca
   }
 }
 
-Json runs_and_system(const Reduction& r, Json j) {
+template <int D>
+Json runs_and_system(const ReductionD<D>& r, Json j) {
   const Config& c = r.runs[0].config;
   Json runs = Json::array();
   for (const auto& run : r.runs) {
@@ -44,9 +45,11 @@ Json runs_and_system(const Reduction& r, Json j) {
                         : "one run: run-to-run errors are null; fitted numbers carry the fit's "
                           "standard error";
   Json sys = Json::object();
+  sys["dimension"] = D;
   sys["N"] = r.N;
   sys["box_length"] = r.box;
-  sys["number_density"] = static_cast<double>(r.N) / (r.box * r.box);
+  const double volume = D == 2 ? r.box * r.box : r.box * r.box * r.box;  // L^d
+  sys["number_density"] = static_cast<double>(r.N) / volume;
   // A bare trajectory's file says nothing of friction, time step or run length.
   const bool bare = r.runs[0].bare;
   sys["mu"] = bare ? Json(nullptr) : Json(c.friction.mu);
@@ -60,7 +63,8 @@ Json runs_and_system(const Reduction& r, Json j) {
   return j;
 }
 
-Json haff_json(const Reduction& r) {
+template <int D>
+Json haff_json(const ReductionD<D>& r) {
   const HaffSummary& h = r.result.haff;
   Json haff = Json::object();
   haff["ok"] = h.ok;
@@ -80,7 +84,8 @@ Json haff_json(const Reduction& r) {
   return haff;
 }
 
-Json crossover_json(const Reduction& r) {
+template <int D>
+Json crossover_json(const ReductionD<D>& r) {
   const CrossoverSummary& cs = r.result.crossover;
   Json co = Json::object();
   co["found"] = cs.found;
@@ -102,7 +107,8 @@ Json crossover_json(const Reduction& r) {
   return co;
 }
 
-Json growth_json(const Reduction& r) {
+template <int D>
+Json growth_json(const ReductionD<D>& r) {
   Json gr = Json::object();
   gr["law"] = "L(t) = A t^theta, least squares of ln L on ln t";
   gr["window"] = window(r.result.growth_start, r.result.growth_end);
@@ -127,9 +133,12 @@ Json growth_json(const Reduction& r) {
   return gr;
 }
 
-Json porod_json(const Reduction& r) {
+template <int D>
+Json porod_json(const ReductionD<D>& r) {
   Json po = Json::object();
-  po["law"] = "S(k) ~ k^-p, least squares of ln S on ln k (expected p = 3 for psi, 4 for u)";
+  po["law"] = fmt::format("S(k) ~ k^-p, least squares of ln S on ln k (expected p = {} for psi, {} for u{})",
+                          kFieldsD<D>[kPsi].expected_porod, kFieldsD<D>[kU].expected_porod,
+                          D == 3 ? ": d + n in d = 3" : "");
   po["rule"] = fmt::format(
       "p is fitted at the last analysis time on the (run-averaged) S(k), k in [kl_min / L_0.25, "
       "kmax_fraction * k_max] with analysis.porod_kl_min = {}, analysis.porod_kmax_fraction = "
@@ -138,7 +147,7 @@ Json porod_json(const Reduction& r) {
       "deviation of those over sqrt(count) (neighbouring times are correlated)",
       r.settings.porod_kl_min, r.settings.porod_kmax_fraction);
   po["stderr_method"] = r.stderr_method();
-  for (std::size_t f = 0; f < kFields.size(); ++f) {
+  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
     const PorodSummary& s = f == kPsi ? r.result.porod_psi : r.result.porod_u;
     Json o = Json::object();
     o["ok"] = s.ok;
@@ -157,7 +166,8 @@ Json porod_json(const Reduction& r) {
   return po;
 }
 
-Json velocity_json(const Reduction& r) {
+template <int D>
+Json velocity_json(const ReductionD<D>& r) {
   Json at = Json::array();
   std::vector<double> times;
   for (const auto& p : r.points) {
@@ -166,36 +176,46 @@ Json velocity_json(const Reduction& r) {
     Json o = Json::object();
     o["time"] = p.t;
     o["step"] = static_cast<long long>(p.step);
-    put_scalars(o, kVelocityScalars, p.velocity);
+    put_scalars(o, kVelocityScalarsD<D>, p.velocity);
     at.push_back(o);
   }
   Json vd = Json::object();
-  vd["definition"] = "velocity components vx, vy pooled; kurtosis <c^4>/<c^2>^2 (3 for MB), "
-                     "tail_weight P(|v_i| > 3 sqrt(T)) (0.0027 for MB); mean over runs";
+  vd["definition"] = fmt::format("velocity components {} pooled; kurtosis <c^4>/<c^2>^2 (3 for MB), "
+                                 "tail_weight P(|v_i| > 3 sqrt(T)) (0.0027 for MB); mean over runs",
+                                 DimensionWords<D>::components);
   vd["distribution_times"] = times;
   vd["at"] = at;
   return vd;
 }
 
-Json end_json(const Reduction& r) {
-  const TimePoint& e = r.points.back();
+template <int D>
+Json end_json(const ReductionD<D>& r) {
+  const TimePointD<D>& e = r.points.back();
   Json end = Json::object();
   end["time"] = e.t;
   end["L_psi"] = e.field[kPsi].c.lengths.quarter.length;
   end["L_psi_stderr"] = e.field[kPsi].c.quarter_stderr;
   end["L_u"] = e.field[kU].c.lengths.quarter.length;
   end["L_u_stderr"] = e.field[kU].c.quarter_stderr;
-  put_scalars(end, kVortexScalars, e.vortices);
+  if constexpr (FrameResultD<D>::has_vortices) {
+    put_scalars(end, kVortexScalarsD<D>, e.vortices);
+  } else {
+    Json v = Json::object();
+    v["measured"] = false;
+    v["reason"] = std::string(VorticesNotMeasured::reason);
+    end["vortices"] = v;
+  }
   if (r.clusters) {
     Json cl = Json::object();
     cl["cut"] = r.runs[0].frames.back().frame.clusters.cut;
-    put_scalars(cl, kClusterScalars, e.cluster);
+    put_scalars(cl, kClusterScalarsD<D>, e.cluster);
     end["clusters"] = cl;
   }
   return end;
 }
 
-Json files_json(const Reduction& r) {
+template <int D>
+Json files_json(const ReductionD<D>& r) {
   Json files = Json::object();
   files["hdf5"] = run_layout::kAnalysisFile;
   Json csv = Json::array();
@@ -210,7 +230,8 @@ Json files_json(const Reduction& r) {
 
 }  // namespace
 
-Json reduction_summary(const Reduction& r) {
+template <int D>
+Json reduction_summary(const ReductionD<D>& r) {
   Json j = Json::object();
   j["kind"] = r.kind;
   j["granmd_version"] = std::string(kVersion);
@@ -221,9 +242,11 @@ Json reduction_summary(const Reduction& r) {
   temp["T0"] = r.result.T0;
   temp["T0_stderr"] = r.temperature.T0_stderr;
   temp["T0_definition"] =
-      r.runs[0].bare ? fmt::format("T = <v^2>/2 from the velocities of the first frame (t = {})",
-                                   r.temperature.t.front())
-                     : "T = <v^2>/2 from thermo.csv at t = 0 (first row with t >= 0), averaged over runs";
+      r.runs[0].bare ? fmt::format("T = {} from the velocities of the first frame (t = {})",
+                                   DimensionWords<D>::temperature, r.temperature.t.front())
+                     : fmt::format("T = {} from thermo.csv at t = 0 (first row with t >= 0), averaged "
+                                   "over runs",
+                                   DimensionWords<D>::temperature);
   j["temperature"] = temp;
   if (r.runs[0].bare) {
     // What a bare trajectory (granmd analyze FILE) cannot give, and the file it came from.
@@ -243,5 +266,8 @@ Json reduction_summary(const Reduction& r) {
   j["files"] = files_json(r);
   return j;
 }
+
+template Json reduction_summary<2>(const ReductionD<2>&);
+template Json reduction_summary<3>(const ReductionD<3>&);
 
 }  // namespace granmd::analysis::reduction

@@ -1,6 +1,7 @@
 // The tables of a reduction (reduction_state.hpp): analysis.h5 holds them all, each with units
 // and definitions (units.hpp); most are also written as CSV files (run_layout.hpp). The per-time
 // tables walk the observables' descriptions (observables.hpp).
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -25,41 +26,48 @@ double interpolate_log(const LocalExponent& a, double t) {
 }
 
 // One value per analysis time.
-template <class F>
-std::vector<double> per_time(const Reduction& r, F&& value) {
+template <int D, class F>
+std::vector<double> per_time(const ReductionD<D>& r, F&& value) {
   std::vector<double> v;
   for (const auto& p : r.points) v.push_back(value(p));
   return v;
 }
 
-std::vector<double> steps(const Reduction& r) {
-  return per_time(r, [](const TimePoint& p) { return static_cast<double>(p.step); });
+template <int D>
+std::vector<double> steps(const ReductionD<D>& r) {
+  return per_time(r, [](const auto& p) { return static_cast<double>(p.step); });
 }
-std::vector<double> times(const Reduction& r) {
-  return per_time(r, [](const TimePoint& p) { return p.t; });
+template <int D>
+std::vector<double> times(const ReductionD<D>& r) {
+  return per_time(r, [](const auto& p) { return p.t; });
 }
 
 // The columns of a list of frame scalars (mean over runs, and its run-to-run error where the
 // description asks for one); `stats` picks the list's statistics from a time point.
-template <std::size_t N, class Stats>
-void scalar_columns(Table& t, const Reduction& r, const std::array<FrameScalar, N>& list, Stats&& stats) {
+template <int D, std::size_t N, class Stats>
+void scalar_columns(Table& t, const ReductionD<D>& r, const std::array<FrameScalarD<D>, N>& list, Stats&& stats) {
   for (std::size_t s = 0; s < N; ++s) {
-    const FrameScalar& d = list[s];
+    const FrameScalarD<D>& d = list[s];
     t.column(std::string(d.name), std::string(d.units), std::string(d.definition),
-             per_time(r, [&](const TimePoint& p) { return stats(p)[s].mean; }));
+             per_time(r, [&](const auto& p) { return stats(p)[s].mean; }));
     if (d.table_stderr)
       t.column(std::string(d.name) + "_stderr", std::string(d.units), r.run_to_run(),
-               per_time(r, [&](const TimePoint& p) { return stats(p)[s].standard_error; }));
+               per_time(r, [&](const auto& p) { return stats(p)[s].standard_error; }));
   }
 }
 
-Table temperature_table(const Reduction& r) {
+template <int D>
+Table temperature_table(const ReductionD<D>& r) {
   const Temperature& T = r.temperature;
   const bool bare = r.runs[0].bare;
   Table tt("temperature",
-           bare ? "granular temperature T(t) = <v^2>/2 from the velocities of the trajectory's "
-                  "frames (a bare trajectory: no thermo.csv, so alpha, t0 and tau are skipped)"
-                : "granular temperature T(t) = <v^2>/2 from thermo.csv (rows with t >= 0), averaged over the runs");
+           bare ? fmt::format("granular temperature T(t) = {} from the velocities of the "
+                              "trajectory's frames (a bare trajectory: no thermo.csv, so alpha, t0 "
+                              "and tau are skipped)",
+                              DimensionWords<D>::temperature)
+                : fmt::format("granular temperature T(t) = {} from thermo.csv (rows with t >= 0), "
+                              "averaged over the runs",
+                              DimensionWords<D>::temperature));
   std::vector<double> alpha_i, alpha_se_i, tt0;
   LocalExponent se_curve = T.alpha;
   if (T.alpha.ok) se_curve.alpha = T.alpha_stderr;
@@ -86,7 +94,8 @@ Table temperature_table(const Reduction& r) {
   return tt;
 }
 
-Table local_exponent_table(const Reduction& r) {
+template <int D>
+Table local_exponent_table(const ReductionD<D>& r) {
   const Temperature& T = r.temperature;
   const CrossoverSummary& cs = r.result.crossover;
   Table ta("local_exponent",
@@ -106,7 +115,8 @@ Table local_exponent_table(const Reduction& r) {
   return ta;
 }
 
-Table lengths_table(const Reduction& r) {
+template <int D>
+Table lengths_table(const ReductionD<D>& r) {
   Table tl("lengths",
            "correlation lengths of the hardened density field psi and the velocity direction "
            "field u at every analysis time, read off C/C(0) averaged over the runs "
@@ -116,74 +126,78 @@ Table lengths_table(const Reduction& r) {
       .column("log_grid", units::kDimensionless,
               r.runs[0].bare ? "1 for every frame of a bare trajectory (each may be fitted)"
                              : "1 if t is one of the log-spaced analysis times",
-              per_time(r, [](const TimePoint& p) { return p.log_grid ? 1.0 : 0.0; }))
+              per_time(r, [](const auto& p) { return p.log_grid ? 1.0 : 0.0; }))
       .column("growth_fit", units::kDimensionless, "1 if t is used by the growth-exponent fits",
-              per_time(r, [](const TimePoint& p) { return p.growth_fit ? 1.0 : 0.0; }));
-  for (std::size_t f = 0; f < kFields.size(); ++f) {
-    const std::string name(kFields[f].name);
+              per_time(r, [](const auto& p) { return p.growth_fit ? 1.0 : 0.0; }));
+  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
+    const std::string name(kFieldsD<D>[f].name);
     for (const LengthDescription& ld : kLengths) {
       const std::string column = "L_" + name + "_" + std::string(ld.tag);
       tl.column(column, units::kLength, "length of " + name + " at " + std::string(ld.crossing) + "; NaN if not crossed",
-                per_time(r, [&](const TimePoint& p) { return (p.field[f].c.lengths.*ld.scale).length; }))
+                per_time(r, [&](const auto& p) { return (p.field[f].c.lengths.*ld.scale).length; }))
           .column(column + "_stderr", units::kLength, r.jackknifed(),
-                  per_time(r, [&](const TimePoint& p) { return p.field[f].c.*ld.stderr_; }));
+                  per_time(r, [&](const auto& p) { return p.field[f].c.*ld.stderr_; }));
     }
     tl.column("C0_" + name, units::kDimensionless, "C(0) of " + name + " (variance), mean over runs",
-              per_time(r, [&](const TimePoint& p) { return p.field[f].c.c0.mean; }))
+              per_time(r, [&](const auto& p) { return p.field[f].c.c0.mean; }))
         .column("C0_" + name + "_stderr", units::kDimensionless, r.run_to_run(),
-                per_time(r, [&](const TimePoint& p) { return p.field[f].c.c0.standard_error; }));
+                per_time(r, [&](const auto& p) { return p.field[f].c.c0.standard_error; }));
   }
-  scalar_columns(tl, r, kVortexScalars, [](const TimePoint& p) -> const auto& { return p.vortices; });
+  scalar_columns(tl, r, kVortexScalarsD<D>, [](const auto& p) -> const auto& { return p.vortices; });
   tl.scalar("M", units::kDimensionless, "boxes per side of the coarse-graining lattice", r.M)
       .scalar("cell_side", units::kLength, "box side a = L/M", r.cell)
       .scalar("box_length", units::kLength, "box side L", r.box);
   return tl;
 }
 
-Table porod_table(const Reduction& r) {
+template <int D>
+Table porod_table(const ReductionD<D>& r) {
   Table tp("porod",
            fmt::format("Porod exponent p of S(k) ~ k^-p at every analysis time, fitted on the "
                        "run-averaged S over k in [kl_min / L_0.25, kmax_fraction * k_max], "
                        "kl_min = {}, kmax_fraction = {}; NaN where fewer than 3 shells are in "
                        "the window", r.settings.porod_kl_min, r.settings.porod_kmax_fraction));
   tp.column("step", units::kDimensionless, "step", steps(r)).column("t", units::kTime, "analysis time", times(r));
-  for (std::size_t f = 0; f < kFields.size(); ++f) {
-    const std::string name(kFields[f].name);
-    auto fit = [f](const TimePoint& p) -> const PorodFit& { return p.field[f].porod; };
+  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
+    const std::string name(kFieldsD<D>[f].name);
+    auto fit = [f](const auto& p) -> const PorodFit& { return p.field[f].porod; };
     tp.column("p_" + name, units::kDimensionless,
-              fmt::format("Porod exponent of {} (expected {})", name, kFields[f].expected_porod),
-              per_time(r, [&](const TimePoint& p) { return fit(p).p; }))
+              fmt::format("Porod exponent of {} (expected {})", name, kFieldsD<D>[f].expected_porod),
+              per_time(r, [&](const auto& p) { return fit(p).p; }))
         .column("p_" + name + "_stderr", units::kDimensionless,
                 r.K > 1 ? r.jackknifed() : "fit standard error (one run)",
-                per_time(r, [&](const TimePoint& p) { return p.field[f].porod_error; }))
-        .column("k_min_" + name, units::kWavenumber, "window start", per_time(r, [&](const TimePoint& p) { return fit(p).k_min; }))
-        .column("k_max_" + name, units::kWavenumber, "window end", per_time(r, [&](const TimePoint& p) { return fit(p).k_max; }))
+                per_time(r, [&](const auto& p) { return p.field[f].porod_error; }))
+        .column("k_min_" + name, units::kWavenumber, "window start", per_time(r, [&](const auto& p) { return fit(p).k_min; }))
+        .column("k_max_" + name, units::kWavenumber, "window end", per_time(r, [&](const auto& p) { return fit(p).k_max; }))
         .column("points_" + name, units::kDimensionless, "k shells in the window",
-                per_time(r, [&](const TimePoint& p) { return static_cast<double>(fit(p).points); }));
+                per_time(r, [&](const auto& p) { return static_cast<double>(fit(p).points); }));
   }
   return tp;
 }
 
-Table velocity_stats_table(const Reduction& r) {
+template <int D>
+Table velocity_stats_table(const ReductionD<D>& r) {
   Table tv("velocity_stats", "velocity distribution statistics at every analysis time (components pooled), mean over runs");
   tv.column("step", units::kDimensionless, "step", steps(r))
       .column("t", units::kTime, "analysis time", times(r))
       .column("distribution_time", units::kDimensionless, "1 if t is one of analysis.distribution_times",
-              per_time(r, [](const TimePoint& p) { return p.distribution ? 1.0 : 0.0; }));
-  scalar_columns(tv, r, kVelocityScalars, [](const TimePoint& p) -> const auto& { return p.velocity; });
+              per_time(r, [](const auto& p) { return p.distribution ? 1.0 : 0.0; }));
+  scalar_columns(tv, r, kVelocityScalarsD<D>, [](const auto& p) -> const auto& { return p.velocity; });
   return tv;
 }
 
-Table clusters_table(const Reduction& r) {
+template <int D>
+Table clusters_table(const ReductionD<D>& r) {
   Table tc("clusters", fmt::format("friends-of-friends clusters (cut = {} R1) at every analysis time, mean over runs",
                                    r.runs[0].frames[0].frame.clusters.cut));
   tc.column("step", units::kDimensionless, "step", steps(r)).column("t", units::kTime, "analysis time", times(r));
-  scalar_columns(tc, r, kClusterScalars, [](const TimePoint& p) -> const auto& { return p.cluster; });
+  scalar_columns(tc, r, kClusterScalarsD<D>, [](const auto& p) -> const auto& { return p.cluster; });
   return tc;
 }
 
 // The size distribution at the last time: clusters of each size present in some run.
-Table cluster_sizes_table(const Reduction& r) {
+template <int D>
+Table cluster_sizes_table(const ReductionD<D>& r) {
   std::size_t smax = 0;
   for (const auto& run : r.runs) smax = std::max(smax, run.frames.back().frame.clusters.size_count.size());
   std::vector<std::vector<double>> counts;
@@ -209,7 +223,8 @@ Table cluster_sizes_table(const Reduction& r) {
   return ts;
 }
 
-Table runs_table(const Reduction& r) {
+template <int D>
+Table runs_table(const ReductionD<D>& r) {
   Table tr("runs", "the runs reduced here");
   std::vector<double> idx, seed, posthoc;
   for (std::size_t k = 0; k < r.K; ++k) {
@@ -225,7 +240,8 @@ Table runs_table(const Reduction& r) {
   return tr;
 }
 
-void fit_tables(const Reduction& r, std::vector<Table>& tables) {
+template <int D>
+void fit_tables(const ReductionD<D>& r, std::vector<Table>& tables) {
   const HaffSummary& h = r.result.haff;
   Table th("fits/haff", "Haff fit T(t) = T0/(1+t/tau)^2 of the run-averaged T(t), least squares on ln T");
   th.scalar("tau", units::kTime, "Haff time", h.fit.tau)
@@ -266,9 +282,9 @@ void fit_tables(const Reduction& r, std::vector<Table>& tables) {
     if (!e.g.warning.empty()) tg.attribute("warning", e.g.warning);
     tables.push_back(tg);
   }
-  for (std::size_t f = 0; f < kFields.size(); ++f) {
+  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
     const PorodSummary& s = f == kPsi ? r.result.porod_psi : r.result.porod_u;
-    Table tp("fits/porod/" + std::string(kFields[f].name),
+    Table tp("fits/porod/" + std::string(kFieldsD<D>[f].name),
              "Porod exponent at the last analysis time, on the (run-averaged) S(k)");
     tp.scalar("p", units::kDimensionless, "S ~ k^-p", s.fit.p)
         .scalar("p_stderr", units::kDimensionless, r.fit_or_jackknife(), s.p_error)
@@ -287,17 +303,19 @@ void fit_tables(const Reduction& r, std::vector<Table>& tables) {
 }
 
 // C(r) and S(k) of each field, and the velocity histogram where there is one, at one time.
-void curve_tables(const Reduction& r, const TimePoint& p, Outputs& out) {
+template <int D>
+void curve_tables(const ReductionD<D>& r, const TimePointD<D>& p, Outputs& out) {
   const std::string step = fmt::format("{:012d}", p.step);
   const std::string prefix = "frames/" + step + "/";
-  for (std::size_t f = 0; f < kFields.size(); ++f) {
-    const std::string name(kFields[f].name);
+  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
+    const std::string name(kFieldsD<D>[f].name);
     const CorrelationEnsembleResult& c = p.field[f].c;
     const double L = c.lengths.quarter.length, Llat = c.lengths.quarter.lattice;
     std::vector<double> rL, kL, SL;
     for (double x : c.r) rL.push_back(x / L);
     for (double k : c.k) kL.push_back(k * L);
-    for (double s : c.s) SL.push_back(s / (Llat * Llat));
+    const double Ld = D == 2 ? Llat * Llat : Llat * Llat * Llat;  // (L / a)^d
+    for (double s : c.s) SL.push_back(s / Ld);
     Table tc(prefix + name + "/correlation",
              "C(r)/C(0) of " + name + ", C_raw averaged over the runs and divided by its r = 0 value; unit shells");
     tc.column("r_lattice", units::kLatticeLength, "shell centre n", c.r_lattice)
@@ -314,10 +332,12 @@ void curve_tables(const Reduction& r, const TimePoint& p, Outputs& out) {
     Table ts(prefix + name + "/structure_factor",
              "S(k) of " + name + " per lattice site, mean over runs; shells of width 2 pi / L");
     ts.column("k", units::kWavenumber, "shell centre 2 pi n / L", c.k)
-        .column("S", units::kLatticeSites, "S(k), mean over runs (multiply by a^2 for R1^2)", c.s)
+        .column("S", units::kLatticeSites,
+                fmt::format("S(k), mean over runs (multiply by a^{0} for R1^{0})", D), c.s)
         .column("S_stderr", units::kLatticeSites, r.run_to_run(), c.s_stderr)
         .column("kL", units::kDimensionless, "k L_0.25 (scaling variable)", kL)
-        .column("S_over_L2", units::kDimensionless, "S / (L_0.25 / a)^2: the scaling form S/L^d with L in lattice units", SL)
+        .column(fmt::format("S_over_L{}", D), units::kDimensionless,
+                fmt::format("S / (L_0.25 / a)^{}: the scaling form S/L^d with L in lattice units", D), SL)
         .scalar("time", units::kTime, "analysis time", p.t)
         .scalar("L_0.25", units::kLength, "C/C(0) = 0.25", L)
         .scalar("porod_p", units::kDimensionless, "Porod exponent", p.field[f].porod.p)
@@ -326,9 +346,9 @@ void curve_tables(const Reduction& r, const TimePoint& p, Outputs& out) {
     out.csv_files.emplace_back(ts, "curves/" + name + "_structure_factor_" + step + ".csv");
   }
   if (!p.histogram) return;
-  constexpr std::size_t kT = index_of(kVelocityScalars, "T"), kKurtosis = index_of(kVelocityScalars, "kurtosis"),
-                        kTail = index_of(kVelocityScalars, "tail_weight");
-  static_assert(kT < kVelocityScalars.size() && kKurtosis < kVelocityScalars.size() && kTail < kVelocityScalars.size());
+  constexpr std::size_t kT = index_of(kVelocityScalarsD<D>, "T"), kKurtosis = index_of(kVelocityScalarsD<D>, "kurtosis"),
+                        kTail = index_of(kVelocityScalarsD<D>, "tail_weight");
+  static_assert(kT < kVelocityScalarsD<D>.size() && kKurtosis < kVelocityScalarsD<D>.size() && kTail < kVelocityScalarsD<D>.size());
   const double sT = std::sqrt(p.velocity[kT].mean);
   std::vector<double> v, fv, fvse, fmbv;
   for (std::size_t b = 0; b < p.c.size(); ++b) {
@@ -338,9 +358,10 @@ void curve_tables(const Reduction& r, const TimePoint& p, Outputs& out) {
     fmbv.push_back(p.f_mb_c[b] / sT);
   }
   Table th(prefix + "velocity",
-           "distribution of the velocity components (vx, vy pooled) as a density in c = v_i / "
-           "sqrt(T), each run scaled by its own T, mean over runs; the v columns are the same "
-           "density in velocity units with T the mean over runs");
+           fmt::format("distribution of the velocity components ({} pooled) as a density in c = "
+                       "v_i / sqrt(T), each run scaled by its own T, mean over runs; the v columns "
+                       "are the same density in velocity units with T the mean over runs",
+                       DimensionWords<D>::components));
   th.column("c", units::kDimensionless, "bin centre in units of sqrt(T)", p.c)
       .column("f_c", units::kDimensionless, "density of c, mean over runs", p.f_c.mean)
       .column("f_c_stderr", units::kDimensionless, r.run_to_run(), p.f_c.standard_error)
@@ -362,7 +383,8 @@ void curve_tables(const Reduction& r, const TimePoint& p, Outputs& out) {
 
 }  // namespace
 
-Outputs reduction_tables(const Reduction& r) {
+template <int D>
+Outputs reduction_tables(const ReductionD<D>& r) {
   Outputs out;
   auto both = [&](Table t, const std::string& file) {
     out.tables.push_back(t);
@@ -382,5 +404,8 @@ Outputs reduction_tables(const Reduction& r) {
   for (const auto& p : r.points) curve_tables(r, p, out);
   return out;
 }
+
+template Outputs reduction_tables<2>(const ReductionD<2>&);
+template Outputs reduction_tables<3>(const ReductionD<3>&);
 
 }  // namespace granmd::analysis::reduction

@@ -29,7 +29,8 @@ std::string crossover_reason(const Crossover& c, const LocalExponent& alpha) {
       kCrossoverLevel, c.alpha_max, c.t_max, alpha.t.back());
 }
 
-void crossover(Reduction& r) {
+template <int D>
+void crossover(ReductionD<D>& r) {
   Temperature& T = r.temperature;
   CrossoverSummary& cs = r.result.crossover;
   if (!T.alpha.ok) {
@@ -58,7 +59,8 @@ void crossover(Reduction& r) {
 
 // Haff's window: [analysis.haff_start, analysis.haff_end] if set, else up to half the time of
 // the maximum of alpha (Haff's law holds while alpha rises as 2t/(t + tau)).
-void haff(Reduction& r) {
+template <int D>
+void haff(ReductionD<D>& r) {
   const Temperature& T = r.temperature;
   const Settings& set = r.settings;
   const CrossoverSummary& cs = r.result.crossover;
@@ -97,7 +99,8 @@ void haff(Reduction& r) {
 
 }  // namespace
 
-void reduce_temperature(Reduction& r) {
+template <int D>
+void reduce_temperature(ReductionD<D>& r) {
   Temperature& T = r.temperature;
   T.t = r.runs[0].t;
   for (const auto& run : r.runs) {
@@ -128,5 +131,8 @@ void reduce_temperature(Reduction& r) {
   crossover(r);
   haff(r);
 }
+
+template void reduce_temperature<2>(ReductionD<2>&);
+template void reduce_temperature<3>(ReductionD<3>&);
 
 }  // namespace granmd::analysis::reduction

@@ -23,24 +23,32 @@ namespace fs = std::filesystem;
 
 namespace reduction {
 
-Reduction::Reduction(const std::vector<RunInput>& inputs, fs::path out_dir, std::string kind_name)
+template <int D>
+ReductionD<D>::ReductionD(const std::vector<Run>& inputs, fs::path out_dir, std::string kind_name)
     : runs(inputs), out(std::move(out_dir)), kind(std::move(kind_name)), K(inputs.size()) {
   const AnalysisConfig& a = inputs[0].config.analysis;
   settings = {a.haff_start, a.haff_end, a.growth_start, a.growth_end, a.porod_kl_min, a.porod_kmax_fraction};
 }
 
-std::string Reduction::stderr_method() const {
+template <int D>
+std::string ReductionD<D>::stderr_method() const {
   return K > 1 ? fmt::format("jackknife over the {} runs", K) : "least-squares fit (one run)";
 }
-std::string Reduction::run_to_run() const {
+template <int D>
+std::string ReductionD<D>::run_to_run() const {
   return K > 1 ? fmt::format("run-to-run standard error over K = {} runs", K)
                : "run-to-run standard error (NaN: one run)";
 }
-std::string Reduction::jackknifed() const {
+template <int D>
+std::string ReductionD<D>::jackknifed() const {
   return K > 1 ? fmt::format("jackknife standard error over K = {} runs", K)
                : "jackknife standard error (NaN: one run)";
 }
-std::string Reduction::fit_or_jackknife() const { return K > 1 ? jackknifed() : "fit standard error"; }
+template <int D>
+std::string ReductionD<D>::fit_or_jackknife() const { return K > 1 ? jackknifed() : "fit standard error"; }
+
+template struct ReductionD<2>;
+template struct ReductionD<3>;
 
 }  // namespace reduction
 
@@ -66,7 +74,8 @@ void remove_stale_curves(const fs::path& curves, const std::vector<fs::path>& wr
 
 // Every output is written before any is replaced (CommitGroup): a failure (a full disk) leaves
 // the previous reduction whole.
-void write_outputs(const reduction::Reduction& r, const reduction::Outputs& outputs) {
+template <int D>
+void write_outputs(const reduction::ReductionD<D>& r, const reduction::Outputs& outputs) {
   fs::create_directories(r.out / run_layout::kCurves);
   CommitGroup group;
   for (const auto& [table, name] : outputs.csv_files) write_csv(r.out / name, table);
@@ -95,11 +104,12 @@ void write_outputs(const reduction::Reduction& r, const reduction::Outputs& outp
   remove_stale_curves(r.out / run_layout::kCurves, written);
 }
 
-RunReduction reduce_runs(const std::vector<reduction::RunInput>& runs, const fs::path& out_dir,
+template <int D>
+RunReduction reduce_runs(const std::vector<reduction::RunInputD<D>>& runs, const fs::path& out_dir,
                          const std::string& kind, Clock::time_point started) {
   const double read_seconds = since(started);
   const auto start = Clock::now();
-  reduction::Reduction r(runs, out_dir, kind);
+  reduction::ReductionD<D> r(runs, out_dir, kind);
   reduction::reduce_temperature(r);
   reduction::reduce_frames(r);
   reduction::fit_growth(r);
@@ -123,12 +133,44 @@ std::vector<std::string> reduction_outputs() {
   return {run_layout::kReductionOutputs.begin(), run_layout::kReductionOutputs.end()};
 }
 
+namespace {
+
+// The run's system.dimension, which fixes the type of its frames.
+int run_dimension(const fs::path& run_dir, const ReductionOptions& options) {
+  reduction::require_run_dir(run_dir);
+  return reduction::load_run_config(run_dir, options).system.dimension;
+}
+
+template <int D>
+RunReduction reduce_one_run(const fs::path& run_dir, const fs::path& frames_dir, bool allow_posthoc,
+                            bool posthoc, const fs::path& out_dir, const ReductionOptions& options,
+                            Clock::time_point started) {
+  std::vector<reduction::RunInputD<D>> runs;
+  runs.push_back(reduction::load_run<D>(run_dir, frames_dir, allow_posthoc, options));
+  if (posthoc) runs.back().frames_from_trajectory = true;
+  return reduce_runs(runs, out_dir, "run", started);
+}
+
+template <int D>
+RunReduction reduce_runs_of(const std::vector<fs::path>& run_dirs, const fs::path& out_dir,
+                            const ReductionOptions& options, Clock::time_point started) {
+  std::vector<reduction::RunInputD<D>> runs;
+  for (const fs::path& d : run_dirs)
+    runs.push_back(reduction::load_run<D>(d, d / run_layout::kFrames, true, options));
+  reduction::check_same_configuration(runs);
+  reduction::check_same_times(runs);
+  return reduce_runs(runs, out_dir, "ensemble", started);
+}
+
+}  // namespace
+
 RunReduction reduce_run_directory(const fs::path& run_dir, const ReductionOptions& options) {
   const auto started = Clock::now();
   reduction::check_overrides(options);
-  std::vector<reduction::RunInput> runs;
-  runs.push_back(reduction::load_run(run_dir, run_dir / run_layout::kFrames, true, options));
-  return reduce_runs(runs, run_dir, "run", started);
+  const fs::path frames = run_dir / run_layout::kFrames;
+  return run_dimension(run_dir, options) == 3
+             ? reduce_one_run<3>(run_dir, frames, true, false, run_dir, options, started)
+             : reduce_one_run<2>(run_dir, frames, true, false, run_dir, options, started);
 }
 
 RunReduction reduce_run_from_trajectory(const fs::path& run_dir, const fs::path& out_dir,
@@ -138,19 +180,27 @@ RunReduction reduce_run_from_trajectory(const fs::path& run_dir, const fs::path&
   reduction::require_run_dir(run_dir);
   const fs::path frames_dir = out_dir / run_layout::kFrames;
   analyse_trajectory(run_dir, frames_dir, options.overrides);
-  std::vector<reduction::RunInput> runs;
-  runs.push_back(reduction::load_run(run_dir, frames_dir, false, options));
-  runs.back().frames_from_trajectory = true;
-  return reduce_runs(runs, out_dir, "run", started);
+  return run_dimension(run_dir, options) == 3
+             ? reduce_one_run<3>(run_dir, frames_dir, false, true, out_dir, options, started)
+             : reduce_one_run<2>(run_dir, frames_dir, false, true, out_dir, options, started);
 }
 
 RunReduction reduce_bare_trajectory(const fs::path& file, const fs::path& out_dir,
                                     const ReductionOptions& options) {
   const auto started = Clock::now();
-  std::vector<reduction::RunInput> runs;
-  runs.push_back(reduction::load_bare_trajectory(file, out_dir / run_layout::kFrames, options));
-  RunReduction r = reduce_runs(runs, out_dir, "trajectory", started);
-  const Json& source = runs[0].source;
+  reduction::BareTrajectory analysed =
+      reduction::analyse_bare_trajectory(file, out_dir / run_layout::kFrames, options);
+  const Json source = analysed.run.source;
+  RunReduction r;
+  if (analysed.dimension == 3) {
+    std::vector<reduction::RunInputD<3>> runs;
+    runs.push_back(reduction::load_bare_trajectory<3>(std::move(analysed)));
+    r = reduce_runs(runs, out_dir, "trajectory", started);
+  } else {
+    std::vector<reduction::RunInputD<2>> runs;
+    runs.push_back(reduction::load_bare_trajectory<2>(std::move(analysed)));
+    r = reduce_runs(runs, out_dir, "trajectory", started);
+  }
   r.notes = {
       fmt::format("{} read as {} ({} frames)", file.string(), source["format"].get<std::string>(),
                   source["frames"].get<std::size_t>()),
@@ -174,11 +224,18 @@ RunReduction reduce_ensemble(const std::vector<fs::path>& run_dirs, const fs::pa
                                    "overwrite that run's own reduction (choose another directory)",
                                    out_dir.string()));
   }
-  std::vector<reduction::RunInput> runs;
-  for (const fs::path& d : run_dirs) runs.push_back(reduction::load_run(d, d / run_layout::kFrames, true, options));
-  reduction::check_same_configuration(runs);
-  reduction::check_same_times(runs);
-  return reduce_runs(runs, out_dir, "ensemble", started);
+  // Every run's dimension must be the first's: check_same_configuration names the key and both
+  // runs when system.dimension differs, so the first run's dimension picks the frame type here.
+  const int d = run_dimension(run_dirs.front(), options);
+  for (const fs::path& dir : run_dirs)
+    if (const int e = run_dimension(dir, options); e != d)
+      throw InputError(fmt::format(
+          "mixed configurations: system.dimension = {} in {} but {} in {}; an ensemble needs runs "
+          "of one configuration",
+          d, (run_dirs.front() / run_layout::kConfig).string(), e,
+          (dir / run_layout::kConfig).string()));
+  return d == 3 ? reduce_runs_of<3>(run_dirs, out_dir, options, started)
+                : reduce_runs_of<2>(run_dirs, out_dir, options, started);
 }
 
 }  // namespace granmd::analysis

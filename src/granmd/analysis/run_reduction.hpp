@@ -27,6 +27,7 @@
 #include "granmd/analysis/analysis_file.hpp"
 #include "granmd/analysis/fits.hpp"
 #include "granmd/analysis/frame_analysis.hpp"
+#include "granmd/analysis/frame_files.hpp"
 #include "granmd/analysis/time_series.hpp"
 #include "granmd/config/config.hpp"
 
@@ -47,13 +48,10 @@ std::filesystem::path frame_file_path(const std::filesystem::path& dir, std::int
 void write_frame_file(const std::filesystem::path& file, const FrameResult& frame,
                       std::int64_t step);
 
-// A frame file read back: the FrameResult as far as the file stores it (no grid, maps, vortex
-// charges, cluster labels or timings).
-struct FrameFile {
-  std::filesystem::path file;
-  std::int64_t step = 0;
-  FrameResult frame;
-};
+// A 2D frame file read back (FrameFileD of frame_files.hpp): the FrameResult as far as the file
+// stores it (no grid, maps, vortex charges, cluster labels or timings). A 3D file is refused,
+// naming it (read_frame_file3 reads one).
+using FrameFile = FrameFileD<2>;
 FrameFile read_frame_file(const std::filesystem::path& file);
 
 // The frame_<step>.h5 files of a directory, sorted by step (temporary files are ignored); empty

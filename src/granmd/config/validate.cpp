@@ -370,19 +370,6 @@ void check_lattice(const Config& c, double L) {
                       toml_value(r1), L / m));
 }
 
-// What a 3D run can do today: the engine, its thermo log, checkpoints and restarts, the
-// trajectories, and a granmd 3D trajectory as initial.file; not yet the in-situ analysis. The rest of the pipeline is still two-dimensional; each is refused naming its key.
-void check_dimension(const Config& c) {
-  if (c.system.dimension != 3) return;
-  const char* why = "is not available in 3D yet (system.dimension = 3 runs the engine, thermo.csv, "
-                    "checkpoints, the trajectories (H5MD, GSD, XYZ) and starts from a granmd 3D "
-                    "trajectory; docs/config.md, \"[system]\")";
-  if (c.analysis.enabled)
-    throw InputError(fmt::format("analysis.enabled = true: the in-situ analysis {}; set "
-                                 "analysis.enabled = false",
-                                 why));
-}
-
 }  // namespace
 
 void validate(const Config& c) {
@@ -400,7 +387,6 @@ void validate(const Config& c) {
   check_analysis(c.analysis, dt);
   // Cross checks last: they rely on the single values being sane.
   const double L = c.box_length();
-  check_dimension(c);
   check_placement(c, L);
   check_neighbor_grid(c, L);
   check_lattice(c, L);

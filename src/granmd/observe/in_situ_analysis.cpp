@@ -7,6 +7,7 @@
 
 #include "granmd/analysis/analysis_times.hpp"
 #include "granmd/analysis/frame_analysis.hpp"
+#include "granmd/analysis/frame_files.hpp"
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/io/run_layout.hpp"
@@ -25,15 +26,21 @@ fs::path InSituAnalysis::frame_file(const fs::path& dir, std::int64_t step) {
 
 void InSituAnalysis::analyze(const ParticleState& s) {
   const std::size_t n = s.size();
-  std::vector<double> x(n), y(n), vx(n), vy(n);
+  const bool three = s.dimension == 3;
+  std::vector<double> x(n), y(n), z(three ? n : 0), vx(n), vy(n), vz(three ? n : 0);
   for (std::size_t i = 0; i < n; ++i) {  // id order
     const auto k = static_cast<std::size_t>(s.id[i]);
     x[k] = s.x[i]; y[k] = s.y[i]; vx[k] = s.vx[i]; vy[k] = s.vy[i];
+    if (three) { z[k] = s.z[i]; vz[k] = s.vz[i]; }
   }
   const analysis::FrameAnalysis analyse(analysis::frame_analysis_params(config_));
-  const analysis::FrameResult r =
-      analyse(x, y, vx, vy, s.box.length, config_.analysis.lattice, s.time);
-  analysis::write_frame_file(frame_file(dir_, s.step), r, s.step);
+  const fs::path file = frame_file(dir_, s.step);
+  if (three)
+    analysis::write_frame_file(file, analyse(x, y, z, vx, vy, vz, s.box.length, config_.analysis.lattice, s.time),
+                               s.step);
+  else
+    analysis::write_frame_file(file, analyse(x, y, vx, vy, s.box.length, config_.analysis.lattice, s.time),
+                               s.step);
 }
 
 void InSituAnalysis::forget_after(std::int64_t step) {
