@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "granmd/analysis/coarse_grain.hpp"
+#include "granmd/config/config.hpp"
 #include "granmd/analysis/correlation.hpp"
 #include "granmd/analysis/reference_correlation.hpp"
 #include "granmd/analysis/velocity_distribution.hpp"
@@ -45,6 +46,8 @@ TEST(Lattice3, ValidatesLikeTheSquareLattice) {
   expect_input_error([] { Lattice3(100.0, 1); }, {"lattice size M = 1", "M >= 2"});
   expect_input_error([] { Lattice3(100.0, 200); }, {"M = 200", "does not fit", "L/M"});
   expect_input_error([] { Lattice3(0.0, 8); }, {"box_length"});
+  // the configuration refuses such a lattice before a run, with the same bound
+  EXPECT_EQ(kMaxAnalysisLattice3, kMaxLatticeSizeIn<3>);
   const int too_big = kMaxLatticeSizeIn<3> + 1;
   expect_input_error([too_big] { Lattice3(10.0 * too_big, too_big); },
                      {fmt::format("M = {}", too_big), "M <="});

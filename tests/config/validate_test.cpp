@@ -107,6 +107,13 @@ const BadCase kBadCases[] = {
     {"lattice_cells_below_r1", "[analysis]\nlattice = 183",
      {"analysis.lattice", "<= L / potential.r1 = 182"}},
     {"times_per_decade", "[analysis]\ntimes_per_decade = 0", {"analysis.times_per_decade", ">= 1"}},
+    // 3D: at most 1024^3 coarse-graining boxes (L = 1062.7 here, 1063 boxes of side 1)
+    {"lattice_3d_cell_side",
+     "[system]\ndimension = 3\nn_particles = 120000000\nnumber_density = 0.1\n[analysis]\ncell_side = 1.0",
+     {"analysis.cell_side", "at most 1024^3 boxes", "1063^3"}},
+    {"lattice_3d_explicit",
+     "[system]\ndimension = 3\nn_particles = 120000000\nnumber_density = 0.1\n[analysis]\nlattice = 1025",
+     {"analysis.lattice", "<= 1024 in 3D"}},
     {"first_time", "[analysis]\nfirst_time = 0", {"analysis.first_time", "> 0"}},
     {"cluster_cut", "[analysis]\ncluster_cut = 0", {"analysis.cluster_cut", "> 0"}},
     {"haff_start", "[analysis]\nhaff_start = -1", {"analysis.haff_start", ">= 0"}},

@@ -38,6 +38,9 @@ inline constexpr int kMaxTimesPerDecade = 10000;
 inline constexpr double kMaxPlacementFraction3 = 0.34;
 // 3D cells are numbered with int32 too: at most this many per side (1290^3 < 2^31).
 inline constexpr std::int64_t kMaxNeighborCellsPerSide3 = 1290;
+// The 3D coarse-graining lattice has at most this many boxes per side (analysis/lattice.hpp,
+// kMaxLatticeSizeIn<3>: 1024^3 sites, one double field 8 GB); checked before a run.
+inline constexpr int kMaxAnalysisLattice3 = 1024;
 
 struct SystemConfig {
   // 2 (disks in a square, the paper's) or 3 (spheres in a cube: the engine's 3D kernels).

@@ -355,11 +355,21 @@ void check_lattice(const Config& c, double L) {
                         std::floor(L / r1)));
   }
   if (!a.enabled) return;
+  const bool three = c.system.dimension == 3;
   if (a.lattice > 0) {
     require(a.lattice >= 2, "analysis.lattice", a.lattice, "0 (derived) or >= 2");
+    if (three)
+      require(a.lattice <= kMaxAnalysisLattice3, "analysis.lattice", a.lattice,
+              fmt::format("<= {} in 3D (M^3 boxes)", kMaxAnalysisLattice3));
     return;
   }
   const double m = std::round(L / a.cell_side);
+  if (three)
+    require(m <= kMaxAnalysisLattice3, "analysis.cell_side", a.cell_side,
+            fmt::format(">= L / {:.1f} = {:.6g} in 3D, so that the lattice round(L / cell_side) "
+                        "has at most {}^3 boxes (it would have {:.0f}^3)",
+                        kMaxAnalysisLattice3 + 0.5, L / (kMaxAnalysisLattice3 + 0.5),
+                        kMaxAnalysisLattice3, m));
   require(m >= 2, "analysis.cell_side", a.cell_side,
           fmt::format("<= L / 1.5 = {:.6g} so that the lattice round(L / cell_side) has at least "
                       "2 x 2 cells (or set analysis.enabled = false)",
