@@ -313,8 +313,9 @@ TEST_F(GsdTrajectory, ReadErrorsNameTheFileTheChunkAndTheFrame) {
   const std::vector<float> square{10, 10, 0, 0, 0, 0};
   expect_input_error([&] { read_gsd_frame(write_variant(file("a.gsd"), "", "other", square, 2, 0)); },
                      {"a.gsd", "schema 'other'", "hoomd"});
-  expect_input_error([&] { read_gsd_frame(write_variant(file("b.gsd"), "", "hoomd", {10, 10, 10, 0, 0, 0}, 3, 0)); },
-                     {"b.gsd", "configuration/dimensions", "3 dimensions", "two-dimensional"});
+  expect_input_error([&] { read_gsd_frame(write_variant(file("b.gsd"), "", "hoomd", {10, 10, 12, 0, 0, 0}, 3, 0.5f)); },
+                     {"b.gsd", "a three-dimensional system", "chunk 'configuration/box' of frame 0",
+                      "10 x 10 x 12, not a cube"});
   expect_input_error([&] { read_gsd_frame(write_variant(file("c.gsd"), "", "hoomd", {10, 12, 0, 0, 0, 0}, 2, 0)); },
                      {"c.gsd", "chunk 'configuration/box' of frame 0", "not square"});
   expect_input_error([&] { read_gsd_frame(write_variant(file("d.gsd"), "", "hoomd", {10, 10, 0, 0.5, 0, 0}, 2, 0)); },

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -18,36 +19,71 @@ double square_side(double lx, double ly, const std::string& where) {
                                  where, lx, ly));
   if (std::abs(lx - ly) > kSquareTolerance * std::max(lx, ly))
     throw InputError(fmt::format("{}: the box is {} x {}, not square; granmd simulates a square "
-                                 "periodic box L x L",
+                                 "periodic box L x L (in 3D a cube [L, L, L])",
                                  where, lx, ly));
   return lx;
 }
 
-void check_planar(std::span<const double> z, std::span<const double> vx, std::span<const double> vy,
-                  std::span<const double> vz, double L,
-                  const std::function<std::string(std::size_t)>& where) {
-  constexpr std::string_view kRule =
-      "granmd is two-dimensional and reads a 3D file only when every particle has the same z and "
-      "vz = 0";
+namespace {
+
+constexpr std::string_view kRule =
+    "granmd reads a 3D file as a 2D system when every particle has the same z and vz = 0, else as "
+    "a 3D system, in a box periodic in x, y and z with three equal sides: a cube [L, L, L]";
+
+// Why the frame is not a flat (2D) system: "<where>: a three-dimensional system: ...", naming
+// the particle farthest from the first one's z, or the fastest in z; nothing when it is flat.
+std::optional<std::string> not_flat(const ThirdDimension& t, std::span<const double> vx,
+                                    std::span<const double> vy, double L) {
+  const std::span<const double> z = t.z, vz = t.vz;
   std::size_t far = 0;
   for (std::size_t i = 0; i < z.size(); ++i)
     if (std::abs(z[i] - z[0]) > std::abs(z[far] - z[0])) far = i;
   if (!z.empty() && !(std::abs(z[far] - z[0]) <= kPlanarTolerance * L))
-    throw InputError(fmt::format(
+    return fmt::format(
         "{}: a three-dimensional system: z = {} here but z = {} for the first particle ({}), more "
-        "than {:g} L = {:.6g} apart; {}",
-        where(far), z[far], z[0], where(0), kPlanarTolerance, kPlanarTolerance * L, kRule));
-  double v2 = 0;
+        "than {:g} L = {:.6g} apart",
+        t.z_at(far), z[far], z[0], t.z_at(0), kPlanarTolerance, kPlanarTolerance * L);
+  double v2 = 0;  // the largest in-plane speed, squared
   for (std::size_t i = 0; i < vx.size() && i < vy.size(); ++i)
     v2 = std::max(v2, vx[i] * vx[i] + vy[i] * vy[i]);
   std::size_t fast = 0;
   for (std::size_t i = 0; i < vz.size(); ++i)
     if (std::abs(vz[i]) > std::abs(vz[fast])) fast = i;
   if (!vz.empty() && !(std::abs(vz[fast]) <= kPlanarTolerance * std::sqrt(v2)))
-    throw InputError(fmt::format(
+    return fmt::format(
         "{}: a three-dimensional system: vz = {}, more than {:g} times the largest in-plane speed "
-        "{:.6g}; {}",
-        where(fast), vz[fast], kPlanarTolerance, std::sqrt(v2), kRule));
+        "{:.6g}",
+        t.vz_at(fast), vz[fast], kPlanarTolerance, std::sqrt(v2));
+  return std::nullopt;
+}
+
+}  // namespace
+
+int frame_dimension(const ThirdDimension& third, std::span<const double> vx,
+                    std::span<const double> vy, double L) {
+  const std::optional<std::string> breach = not_flat(third, vx, vy, L);
+  if (!breach) return 2;
+  // A 3D state: the box must be the cube of side L, periodic in z too (x and y are checked by
+  // the reader, with the square side L).
+  std::string box;
+  if (!third.lz)
+    box = fmt::format("the box ({}) has no z side", third.box_at);
+  else if (!(std::isfinite(*third.lz) &&
+             std::abs(*third.lz - L) <= kSquareTolerance * std::max(L, std::abs(*third.lz))))
+    box = fmt::format("the box ({}) is {} x {} x {}, not a cube", third.box_at, L, L, *third.lz);
+  else if (!third.periodic)
+    box = fmt::format("the box ({}) is not periodic in z (boundary {})", third.box_at,
+                      third.boundary);
+  if (!box.empty()) throw InputError(fmt::format("{}, and {}; {}", *breach, box, kRule));
+  if (third.z.empty())
+    throw InputError(fmt::format("{}, but the file has no z; a 3D system needs every particle's "
+                                 "x, y and z",
+                                 *breach));
+  if (third.vz.empty())
+    throw InputError(fmt::format("{}, but the file has no vz; a 3D system needs the velocities "
+                                 "vx, vy and vz",
+                                 *breach));
+  return 3;
 }
 
 bool into_box(double x, double lo, const Box& box, double& u, std::int64_t& image) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "granmd/io/atomic_file.hpp"
+#include "granmd/io/foreign_frame.hpp"
 #include "granmd/io/gsd_file.hpp"
 
 namespace granmd {
@@ -243,7 +244,8 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
                        frame, frames, frames - 1));
   const auto f = static_cast<std::uint64_t>(index);
 
-  // The box: square, untilted; 2D by configuration/dimensions = 2 or, without it, Lz = 0.
+  // The box: square, untilted; 2D by configuration/dimensions = 2 or, without it, Lz = 0; 3D
+  // (the schema's default) a 2D or a 3D state by foreign_frame.hpp's rule, below.
   const auto box = chunk_at(r, f, kBox);
   if (!box) r.fail(fmt::format("no chunk '{}' in frame {} or frame 0; a box is required", kBox, f));
   expect_shape(r, *box, 6, 1, "Lx, Ly, Lz, xy, xz, yz");
@@ -255,15 +257,16 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
   } else if (b[2] == 0) {
     dimensions = 2;
   }
-  if (dimensions != 2)
-    r.fail(fmt::format("chunk '{}' of frame {} says {} dimensions; granmd is two-dimensional "
-                       "(configuration/dimensions = 2)",
-                       kDimensions, f, dimensions));
+  if (dimensions != 2 && dimensions != 3)
+    r.fail(fmt::format("chunk '{}' of frame {} says {} dimensions; 2 or 3 is expected", kDimensions,
+                       f, dimensions));
   for (double v : b)
     if (!std::isfinite(v)) r.fail(*box, "holds a value that is not finite");
   if (!(b[0] > 0 && b[1] > 0)) r.fail(*box, fmt::format("has Lx = {}, Ly = {}; positive lengths are expected", b[0], b[1]));
   if (b[0] != b[1])
-    r.fail(*box, fmt::format("has Lx = {}, Ly = {}, not square; granmd simulates a square box", b[0], b[1]));
+    r.fail(*box, fmt::format("has Lx = {}, Ly = {}, not square; granmd simulates a square box (in "
+                             "3D a cube Lx = Ly = Lz)",
+                             b[0], b[1]));
   if (b[3] != 0 || b[4] != 0 || b[5] != 0)
     r.fail(*box, fmt::format("has tilts xy = {}, xz = {}, yz = {}; granmd needs a rectangular box "
                              "(tilts 0)",
@@ -304,34 +307,71 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
     image.assign(read.begin(), read.end());
   }
 
-  ParticleState state;
-  state.box = Box(length);
-  state.resize(n);
   const double half = 0.5 * length;
   for (std::size_t k = 0; k < n; ++k) {
     const double x = p[3 * k], y = p[3 * k + 1], z = p[3 * k + 2];
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
       r.fail(*pos, fmt::format("the position of particle {} is not finite ({}, {}, {})", k, x, y, z));
-    if (z != 0) r.fail(*pos, fmt::format("particle {} has z = {}; a 2D frame has z = 0", k, z));
-    if (std::abs(x) > 1e6 * length || std::abs(y) > 1e6 * length)
-      r.fail(*pos, fmt::format("particle {} is at ({}, {}), more than 1e6 box lengths (L = {}) "
+    if (dimensions == 2 && z != 0)
+      r.fail(*pos, fmt::format("particle {} has z = {}; a 2D frame has z = 0", k, z));
+    if (vel && (!std::isfinite(v[3 * k]) || !std::isfinite(v[3 * k + 1]) ||
+                !std::isfinite(v[3 * k + 2]) || (dimensions == 2 && v[3 * k + 2] != 0)))
+      r.fail(*vel, fmt::format("the velocity of particle {} is ({}, {}, {}); finite values{} are "
+                               "expected",
+                               k, v[3 * k], v[3 * k + 1], v[3 * k + 2],
+                               dimensions == 2 ? " with vz = 0" : ""));
+  }
+  // A 3D frame (HOOMD's own, granmd's 3D trajectory.gsd) is a 2D state when it holds a flat
+  // system, else a 3D state in the cube Lx = Ly = Lz (HOOMD's boxes are periodic in every
+  // direction); z is compared as stored, centred, which moves every z alike.
+  bool three = false;
+  if (dimensions == 3) {
+    std::vector<double> z(n), vx(n), vy(n), vz(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      z[k] = p[3 * k + 2];
+      vx[k] = v[3 * k];
+      vy[k] = v[3 * k + 1];
+      vz[k] = v[3 * k + 2];
+    }
+    const auto at = [&](const gsd::ChunkInfo& c) {
+      return [&path, c](std::size_t k) {
+        return fmt::format("{}: chunk '{}' of frame {}, particle {}", path.string(), c.name,
+                           c.frame, k);
+      };
+    };
+    foreign::ThirdDimension third;
+    third.z = z;
+    third.vz = vz;  // zero without a velocity chunk (the schema's default)
+    third.z_at = at(*pos);
+    if (vel) third.vz_at = at(*vel);
+    third.lz = b[2];
+    third.box_at = fmt::format("chunk '{}' of frame {}", box->name, box->frame);
+    three = foreign::frame_dimension(third, vx, vy, length) == 3;
+  }
+
+  ParticleState state;
+  state.dimension = three ? 3 : 2;
+  state.box = Box(length);
+  state.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = p[3 * k], y = p[3 * k + 1], z = p[3 * k + 2];
+    if (std::abs(x) > foreign::kFarFactor * length || std::abs(y) > foreign::kFarFactor * length ||
+        (three && std::abs(z) > foreign::kFarFactor * length))
+      r.fail(*pos, fmt::format("particle {} is at ({}, {}{}), more than 1e6 box lengths (L = {}) "
                                "from the box",
-                               k, x, y, length));
-    if (vel && (!std::isfinite(v[3 * k]) || !std::isfinite(v[3 * k + 1]) || v[3 * k + 2] != 0))
-      r.fail(*vel, fmt::format("the velocity of particle {} is ({}, {}, {}); finite values with "
-                               "vz = 0 are expected",
-                               k, v[3 * k], v[3 * k + 1], v[3 * k + 2]));
+                               k, x, y, three ? fmt::format(", {}", z) : std::string(), length));
     // HOOMD's [-L/2, L/2) back to granmd's [0, L); a fold adds to the file's image count.
-    std::int32_t fold_x = 0, fold_y = 0;
-    state.x[k] = state.box.wrap(x + half, fold_x);
-    state.y[k] = state.box.wrap(y + half, fold_y);
-    const std::int64_t ix = image[3 * k] + fold_x, iy = image[3 * k + 1] + fold_y;
-    if (ix < INT32_MIN || ix > INT32_MAX || iy < INT32_MIN || iy > INT32_MAX)
-      r.fail(fmt::format("particle {} has image counts ({}, {}) beyond int32", k, ix, iy));
-    state.image_x[k] = static_cast<std::int32_t>(ix);
-    state.image_y[k] = static_cast<std::int32_t>(iy);
+    std::int64_t ix = image[3 * k], iy = image[3 * k + 1], iz = three ? image[3 * k + 2] : 0;
+    if (!foreign::into_box(x, -half, state.box, state.x[k], ix) ||
+        !foreign::into_box(y, -half, state.box, state.y[k], iy) ||
+        (three && !foreign::into_box(z, -half, state.box, state.z[k], iz)) ||
+        !foreign::set_image(ix, state.image_x[k]) || !foreign::set_image(iy, state.image_y[k]) ||
+        (three && !foreign::set_image(iz, state.image_z[k])))
+      r.fail(fmt::format("particle {} has image counts ({}, {}{}) beyond int32", k, ix, iy,
+                         three ? fmt::format(", {}", iz) : std::string()));
     state.vx[k] = v[3 * k];
     state.vy[k] = v[3 * k + 1];
+    if (three) state.vz[k] = v[3 * k + 2];
     state.id[k] = static_cast<std::int64_t>(k);
   }
   if (const auto s = chunk_at(r, f, kStep)) {

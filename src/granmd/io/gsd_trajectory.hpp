@@ -73,10 +73,13 @@ class GsdTrajectoryWriter {
 
 // One frame of a HOOMD-schema GSD file as a state in id order (memory order = id, forces zero).
 // A chunk missing from the frame is taken from frame 0, as the schema says. Requirements:
-// schema "hoomd" 1.x; configuration/dimensions 2 (or absent with Lz = 0); a square box without
-// tilts; particles/position N x 3 with z = 0, finite (wrapped into [0, L) after adding L/2);
-// particles/velocity N x 3 finite with vz = 0 (zero if absent); configuration/step, and
-// log/granmd/time and log/granmd/dissipated_energy where present (else 0).
+// schema "hoomd" 1.x; a square box without tilts; particles/position N x 3, finite (wrapped into
+// [0, L) after adding L/2); particles/velocity N x 3 finite (zero if absent);
+// configuration/step, and log/granmd/time and log/granmd/dissipated_energy where present (else 0).
+// configuration/dimensions 2 (or absent with Lz = 0): a 2D state, z = 0 and vz = 0 required;
+// dimensions 3 (HOOMD-blue's 3D runs, granmd's 3D trajectory.gsd; the schema's default): a 2D
+// state when the system is flat, else a 3D state (z + L/2 wrapped, vz, the z image) in a cube
+// Lx = Ly = Lz (foreign_frame.hpp's rule).
 // frame = -1 is the last frame; other negative values count from the end.
 // Any problem -> InputError naming the file, the chunk and the frame.
 ParticleState read_gsd_frame(const std::filesystem::path& path, int frame = -1);

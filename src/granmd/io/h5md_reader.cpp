@@ -8,6 +8,7 @@
 #include <climits>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <span>
 
 #include "granmd/core/error.hpp"
@@ -47,8 +48,8 @@ Layout find_layout(const h5::Reader& reader) {
                           groups.size(), groups.empty() ? std::string("none") : listed));
 }
 
-// A particles/<group>/<name> element: value is [N, d] (fixed in time) or [frames, N, d], d = 2,
-// or 3 for a 2D system stored in three dimensions (every z equal, vz = 0: foreign_frame.hpp).
+// A particles/<group>/<name> element: value is [N, d] (fixed in time) or [frames, N, d], d = 2 or
+// 3 (a 3D file: a 2D or a 3D state by foreign_frame.hpp's rule).
 struct Element {
   std::string group;
   h5::Dataset value;
@@ -71,9 +72,8 @@ Element open_element(const h5::Reader& reader, const std::string& group) {
     e.frames = d[0];
     e.n = d[1];
   } else {
-    reader.fail(fmt::format("dataset '{}' has shape {}; [N, 2] or [frames, N, 2] is expected "
-                            "(granmd is two-dimensional; [N, 3] is read when every z is equal and "
-                            "vz = 0)",
+    reader.fail(fmt::format("dataset '{}' has shape {}; [N, d] or [frames, N, d] with d = 2 or 3 "
+                            "is expected",
                             e.value.path, h5::format_dims(d)));
   }
   e.dim = d.back();
@@ -179,16 +179,27 @@ Element open_velocity_like(const h5::Reader& reader, const Layout& layout, const
   return velocity;
 }
 
-// The box side L at frame f of the position. The edges are a dataset [d] (fixed in time), or a
-// time-dependent element edges/{value [frames, d], step, time} as LAMMPS's dump h5md writes it;
-// d is the positions' dimension; the box must be square in x and y and periodic there.
-double read_box_length(const h5::Reader& reader, const Layout& layout, const Element& position,
-                       hsize_t f) {
+// The box at frame f of the position: its square side L and, for three-dimensional positions,
+// what foreign::frame_dimension needs of the third side.
+struct BoxEdges {
+  double length = 0;
+  std::optional<double> lz;      // the third edge (3D positions)
+  bool periodic_z = true;        // box@boundary[2] is "periodic" (or there is no boundary)
+  std::string boundary_z;        // box@boundary[2] as written, for messages
+  std::string shown;             // the dataset of the edges, for messages
+};
+
+// The edges are a dataset [d] (fixed in time), or a time-dependent element
+// edges/{value [frames, d], step, time} as LAMMPS's dump h5md writes it; d is the positions'
+// dimension; the box must be square in x and y and periodic there.
+BoxEdges read_box(const h5::Reader& reader, const Layout& layout, const Element& position,
+                  hsize_t f) {
   const std::string box = layout.box();
   const std::string edges_path = join(box, "edges");
   std::vector<double> e;
   std::string shown = edges_path;  // the dataset named in messages
   hsize_t length = 0;
+  const std::string_view expected = position.dim == 3 ? "[L, L, L]" : "[L, L]";
   if (reader.has_group(edges_path)) {
     const h5::Dataset value = reader.dataset(join(edges_path, "value"), kExpected);
     shown = value.path;
@@ -205,8 +216,10 @@ double read_box_length(const h5::Reader& reader, const Layout& layout, const Ele
   } else {
     const h5::Dataset edges = reader.dataset(edges_path, kExpected);
     if (edges.rank() != 1)
-      reader.fail(fmt::format("dataset '{}' has shape {}; a two-dimensional box [L, L] is expected",
-                              edges_path, h5::format_dims(edges.dims)));
+      reader.fail(fmt::format("dataset '{}' has shape {}; a {} box {} is expected", edges_path,
+                              h5::format_dims(edges.dims),
+                              position.dim == 3 ? "three-dimensional" : "two-dimensional",
+                              expected));
     length = edges.dims[0];
     if (length == position.dim) e = reader.read<double>(edges);
   }
@@ -223,15 +236,16 @@ double read_box_length(const h5::Reader& reader, const Layout& layout, const Ele
   if (reader.has_attribute(box, "dimension")) {
     const auto d = reader.read_attribute<std::int64_t>(box, "dimension");
     if (d.size() != 1 || d[0] != static_cast<std::int64_t>(position.dim))
-      reader.fail(fmt::format("attribute 'dimension' of '{}' is {}; granmd is two-dimensional "
-                              "(dimension = 2, or 3 with every z equal and the box edges [L, L, "
-                              "Lz]) and the positions '{}' have {} components",
+      reader.fail(fmt::format("attribute 'dimension' of '{}' is {}, but the positions '{}' have {} "
+                              "components; the positions' dimension (2 or 3) is expected",
                               box, d.empty() ? std::string("empty") : fmt::format("{}", d[0]),
                               position.value.path, position.dim));
   }
+  BoxEdges out;
   if (reader.has_attribute(box, "boundary")) {
     const auto b = reader.read_string_attribute(box, "boundary");
-    // x and y must be periodic; a third boundary (z of a 2D system) is not used.
+    // x and y must be periodic; the third boundary matters for a 3D state only
+    // (foreign::frame_dimension: a 2D system stored in 3D may have any).
     const bool periodic =
         b.size() == position.dim && b[0] == "periodic" && b[1] == "periodic";
     if (!periodic) {
@@ -241,15 +255,23 @@ double read_box_length(const h5::Reader& reader, const Layout& layout, const Ele
                               "boundaries in x and y [\"periodic\", \"periodic\"{}]",
                               box, listed, position.dim == 3 ? ", ..." : ""));
     }
+    if (position.dim == 3) {
+      out.periodic_z = b[2] == "periodic";
+      out.boundary_z = fmt::format("\"{}\" in attribute 'boundary' of '{}'", b[2], box);
+    }
   }
   if (!std::isfinite(e[0]) || !std::isfinite(e[1]) || e[0] <= 0 || e[1] <= 0)
-    reader.fail(fmt::format("dataset '{}' is [{}, {}]; positive finite box lengths are expected",
-                            shown, e[0], e[1]));
+    reader.fail(fmt::format("dataset '{}' is [{}, {}{}]; positive finite box lengths are expected",
+                            shown, e[0], e[1], position.dim == 3 ? ", ..." : ""));
   if (std::abs(e[0] - e[1]) > foreign::kSquareTolerance * std::max(e[0], e[1]))
-    reader.fail(fmt::format("dataset '{}' is [{}, {}], not square; granmd simulates a square box "
-                            "[L, L]",
-                            shown, e[0], e[1]));
-  return e[0];
+    reader.fail(fmt::format("dataset '{}' is [{}, {}{}], not square; granmd simulates a square box "
+                            "[L, L] (in 3D a cube [L, L, L])",
+                            shown, e[0], e[1],
+                            position.dim == 3 ? fmt::format(", {}", e[2]) : std::string()));
+  out.length = e[0];
+  if (position.dim == 3) out.lz = e[2];
+  out.shown = shown;
+  return out;
 }
 
 // W at the frame: observables/dissipated_energy/value ([frames] or a scalar), 0 if absent.
@@ -295,80 +317,95 @@ std::vector<std::int64_t> read_images(const h5::Reader& reader, const Layout& la
 }
 
 // Positions of frame f and velocities of frame fv as a state in id order; step/time/W are the
-// caller's. Three-dimensional values must describe a 2D system (foreign_frame.hpp).
+// caller's. Three-dimensional values become a 2D or a 3D state by foreign_frame.hpp's rule;
+// `granmd_3d` (granmd's own 3D trajectory, granmd_3d below) is a 3D state whatever its z.
 ParticleState frame_state(const h5::Reader& reader, const Layout& layout, const Element& position,
-                          const Element& velocity, double length, hsize_t f, hsize_t fv,
-                          bool same_index, bool three = false) {
+                          const Element& velocity, const BoxEdges& box, hsize_t f, hsize_t fv,
+                          bool same_index, bool granmd_3d = false) {
   const std::vector<double> r = read_frame(reader, position, f);
   const std::vector<double> v = read_frame(reader, velocity, fv);
   const std::vector<std::int64_t> images = read_images(reader, layout, position, f, same_index);
-  const std::size_t d = position.dim;
+  const std::size_t d = position.dim, n = static_cast<std::size_t>(position.n);
+  const double length = box.length;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double z = d == 3 ? r[d * k + 2] : 0.0, vz = d == 3 ? v[d * k + 2] : 0.0;
+    if (!std::isfinite(r[d * k]) || !std::isfinite(r[d * k + 1]) || !std::isfinite(z))
+      reader.fail(fmt::format("dataset '{}', frame {}: the position of particle {} is not finite "
+                              "({}, {}{})",
+                              position.value.path, f, k, r[d * k], r[d * k + 1],
+                              d == 3 ? fmt::format(", {}", z) : std::string()));
+    if (!std::isfinite(v[d * k]) || !std::isfinite(v[d * k + 1]) || !std::isfinite(vz))
+      reader.fail(fmt::format("dataset '{}', frame {}: the velocity of particle {} is not finite "
+                              "({}, {}{})",
+                              velocity.value.path, fv, k, v[d * k], v[d * k + 1],
+                              d == 3 ? fmt::format(", {}", vz) : std::string()));
+  }
+  bool three = false;
+  if (d == 3) {
+    std::vector<double> z(n), vx(n), vy(n), vz(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      z[k] = r[3 * k + 2];
+      vx[k] = v[3 * k];
+      vy[k] = v[3 * k + 1];
+      vz[k] = v[3 * k + 2];
+    }
+    foreign::ThirdDimension third;
+    third.z = z;
+    third.vz = vz;
+    third.z_at = [&](std::size_t k) {
+      return fmt::format("{}: dataset '{}', frame {}, particle {}", reader.file(),
+                         position.value.path, f, k);
+    };
+    third.vz_at = [&](std::size_t k) {
+      return fmt::format("{}: dataset '{}', frame {}, particle {}", reader.file(),
+                         velocity.value.path, fv, k);
+    };
+    third.lz = box.lz;
+    third.periodic = box.periodic_z;
+    third.box_at = fmt::format("dataset '{}'", box.shown);
+    third.boundary = box.boundary_z;
+    three = granmd_3d || foreign::frame_dimension(third, vx, vy, length) == 3;
+  }
   ParticleState state;
   state.dimension = three ? 3 : 2;
   state.box = Box(length);
-  state.resize(static_cast<std::size_t>(position.n));
-  for (std::size_t k = 0; k < state.size(); ++k) {
+  state.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
     const double x = r[d * k], y = r[d * k + 1];
-    if (three) {  // granmd's own 3D trajectory: the third components as the first two
-      std::int64_t image_z = images.empty() ? 0 : images[d * k + 2];
-      if (!foreign::into_box(r[d * k + 2], 0.0, state.box, state.z[k], image_z) ||
-          !foreign::set_image(image_z, state.image_z[k]) || !std::isfinite(v[d * k + 2]))
-        reader.fail(fmt::format("dataset '{}', frame {}: particle {} has z = {}, vz = {}; finite "
-                                "values in or near the box are expected",
-                                position.value.path, f, k, r[d * k + 2], v[d * k + 2]));
-      state.vz[k] = v[d * k + 2];
-    }
-    if (!std::isfinite(x) || !std::isfinite(y) || (d == 3 && !std::isfinite(r[d * k + 2])))
-      reader.fail(fmt::format("dataset '{}', frame {}: the position of particle {} is not finite "
-                              "({}, {})",
-                              position.value.path, f, k, x, y));
-    if (!std::isfinite(v[d * k]) || !std::isfinite(v[d * k + 1]) ||
-        (d == 3 && !std::isfinite(v[d * k + 2])))
-      reader.fail(fmt::format("dataset '{}', frame {}: the velocity of particle {} is not finite "
-                              "({}, {})",
-                              velocity.value.path, fv, k, v[d * k], v[d * k + 1]));
     // Unwrapped coordinates (a few box lengths away) are wrapped, the boxes taken off added to
     // the file's image counts; a box with its origin elsewhere (LAMMPS's [-L/2, L/2): H5MD
-    // records no origin) is wrapped into [0, L) the same way.
+    // records no origin) is wrapped into [0, L) the same way, in z too for a 3D state.
     std::int64_t image_x = images.empty() ? 0 : images[d * k];
     std::int64_t image_y = images.empty() ? 0 : images[d * k + 1];
+    std::int64_t image_z = images.empty() || !three ? 0 : images[d * k + 2];
     if (!foreign::into_box(x, 0.0, state.box, state.x[k], image_x) ||
-        !foreign::into_box(y, 0.0, state.box, state.y[k], image_y))
-      reader.fail(fmt::format("dataset '{}', frame {}: particle {} is at ({}, {}), more than 1e6 "
+        !foreign::into_box(y, 0.0, state.box, state.y[k], image_y) ||
+        (three && !foreign::into_box(r[d * k + 2], 0.0, state.box, state.z[k], image_z)))
+      reader.fail(fmt::format("dataset '{}', frame {}: particle {} is at ({}, {}{}), more than 1e6 "
                               "box lengths (L = {}) from the box; positions in or near [0, L) are "
                               "expected",
-                              position.value.path, f, k, x, y, length));
+                              position.value.path, f, k, x, y,
+                              three ? fmt::format(", {}", r[d * k + 2]) : std::string(), length));
     state.vx[k] = v[d * k];
     state.vy[k] = v[d * k + 1];
+    if (three) state.vz[k] = v[d * k + 2];
     state.id[k] = static_cast<std::int64_t>(k);
     if (!foreign::set_image(image_x, state.image_x[k]) ||
-        !foreign::set_image(image_y, state.image_y[k]))
-      reader.fail(fmt::format("dataset '{}', frame {}: particle {} has image counts ({}, {}) "
+        !foreign::set_image(image_y, state.image_y[k]) ||
+        (three && !foreign::set_image(image_z, state.image_z[k])))
+      reader.fail(fmt::format("dataset '{}', frame {}: particle {} has image counts ({}, {}{}) "
                               "beyond the 32-bit range granmd keeps",
-                              join(layout.image(), "value"), f, k, image_x, image_y));
-  }
-  if (d == 3 && !three) {
-    std::vector<double> z(state.size()), vz(state.size());
-    for (std::size_t k = 0; k < state.size(); ++k) {
-      z[k] = r[3 * k + 2];
-      vz[k] = v[3 * k + 2];
-    }
-    foreign::check_planar(z, state.vx, state.vy, {}, length, [&](std::size_t k) {
-      return fmt::format("{}: dataset '{}', frame {}, particle {}", reader.file(),
-                         position.value.path, f, k);
-    });
-    foreign::check_planar({}, state.vx, state.vy, vz, length, [&](std::size_t k) {
-      return fmt::format("{}: dataset '{}', frame {}, particle {}", reader.file(),
-                         velocity.value.path, fv, k);
-    });
+                              join(layout.image(), "value"), f, k, image_x, image_y,
+                              three ? fmt::format(", {}", image_z) : std::string()));
   }
   return state;
 }
 
-// Whether the file is a 3D granmd trajectory: box@dimension = 3 with 3-component values, written
-// by granmd (h5md/creator@name), in a cube (anything else 3D is refused: the check of frame_state
-// and read_box_length). 3D files of other writers are not read yet.
-bool granmd_cube(const h5::Reader& reader, const Layout& layout, const Element& position) {
+// Whether the file is granmd's own 3D trajectory: box@dimension = 3 with 3-component values,
+// written by granmd (h5md/creator@name), in a cube. Its frames are 3D states whatever their z (a
+// 3D run of a few spheres might have them in one plane; a restart must not read it back as 2D);
+// files of other writers are 2D or 3D by foreign_frame.hpp's rule.
+bool granmd_3d(const h5::Reader& reader, const Layout& layout, const Element& position) {
   if (position.dim != 3 || !reader.has_attribute(layout.box(), "dimension")) return false;
   const auto d = reader.read_attribute<std::int64_t>(layout.box(), "dimension");
   if (d.size() != 1 || d[0] != 3) return false;
@@ -403,9 +440,9 @@ ParticleState read_h5md_frame(const std::filesystem::path& path, int frame) {
   const hsize_t f = resolve_frame(reader, position, frame);
   const hsize_t fv = matching_frame(reader, position, f, velocity.group, velocity.time_dependent,
                                     velocity.frames, velocity.value.path);
-  const double length = read_box_length(reader, layout, position, f);
-  ParticleState state = frame_state(reader, layout, position, velocity, length, f, fv, false,
-                                    granmd_cube(reader, layout, position));
+  const BoxEdges box = read_box(reader, layout, position, f);
+  ParticleState state = frame_state(reader, layout, position, velocity, box, f, fv, false,
+                                    granmd_3d(reader, layout, position));
   state.step = frame_series<std::int64_t>(reader, position, "step")[f];
   state.time = frame_series<double>(reader, position, "time")[f];
   state.dissipated = read_dissipated(reader, position, f);
@@ -421,8 +458,8 @@ std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path&
   if (!position.time_dependent)
     reader.fail(fmt::format("dataset '{}' is not a time series; a granmd trajectory is expected",
                             position.value.path));
-  const double length = read_box_length(reader, layout, position, 0);
-  const bool three = granmd_cube(reader, layout, position);
+  const BoxEdges box = read_box(reader, layout, position, 0);
+  const bool three = granmd_3d(reader, layout, position);
   // The writer appends values first and the step last, so the step dataset's length counts the
   // complete frames; a kill inside an append leaves at most one extra value frame.
   const h5::Dataset step_ds = reader.dataset(join(kPosition, "step"), kExpected);
@@ -436,7 +473,7 @@ std::vector<ParticleState> read_h5md_written_frames(const std::filesystem::path&
   std::vector<ParticleState> frames;
   for (hsize_t f = 0; f < count; ++f) {
     if (steps[f] > max_step) continue;
-    ParticleState state = frame_state(reader, layout, position, velocity, length, f, f, true, three);
+    ParticleState state = frame_state(reader, layout, position, velocity, box, f, f, true, three);
     state.step = steps[f];
     state.time = times[f];
     state.dissipated = w[f];

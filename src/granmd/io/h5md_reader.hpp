@@ -16,14 +16,17 @@ namespace granmd {
 //
 //  - the particles group: particles/all, else the one group under particles/ (LAMMPS's dump h5md
 //    names it after its atom group);
-//  - <group>/position/value and <group>/velocity/value: [N, 2] (fixed in time) or [frames, N, 2]
-//    (time-dependent), float32 or float64; both required, same N. [.., N, 3] is read as a 2D
-//    system when every z is equal and vz = 0 (foreign_frame.hpp), else refused;
+//  - <group>/position/value and <group>/velocity/value: [N, d] (fixed in time) or [frames, N, d]
+//    (time-dependent), d = 2 or 3, float32 or float64; both required, same N and d. [.., N, 3] is
+//    read as a 2D state when every z is equal and vz = 0, else as a 3D state (z folded into
+//    [0, L), vz, the z image), which needs a cube box [L, L, L] periodic in z too
+//    (foreign_frame.hpp); granmd's own 3D trajectory is always a 3D state;
 //  - the velocity of the position's frame: the velocity frame of the same step where both record
 //    steps (LAMMPS samples each element on its own interval), else the same index;
-//  - <group>/box/edges: a dataset [L, L] (or [L, L, Lz] in 3D), or a time-dependent element
-//    edges/{value [frames, d], step, time} (LAMMPS) whose frame of the same step is used; square
-//    in x and y; box@dimension equal to d and box@boundary periodic in x and y where present;
+//  - <group>/box/edges: a dataset [L, L] (or [L, L, Lz] in 3D: Lz = L for a 3D state), or a
+//    time-dependent element edges/{value [frames, d], step, time} (LAMMPS) whose frame of the same
+//    step is used; square in x and y; box@dimension equal to d and box@boundary periodic in x and
+//    y (and z for a 3D state) where present;
 //  - step/time of the position element if present (datasets [frames], or H5MD's scalar interval
 //    with an optional `offset` attribute), else 0; observables/dissipated_energy/value if present,
 //    else 0;

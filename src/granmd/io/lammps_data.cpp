@@ -102,7 +102,8 @@ void header_line(const LineReader& in, const Words& w, Header& h) {
     for (int k = 0; k < 3; ++k)
       if (in.real(w[k], "a tilt factor") != 0.0)
         in.fail(fmt::format("a tilted (triclinic) box, tilt factors {} {} {}; granmd simulates an "
-                            "orthogonal square box (tilt factors 0 0 0, or no 'xy xz yz' line)",
+                            "orthogonal square box, or cube (tilt factors 0 0 0, or no 'xy xz yz' "
+                            "line)",
                             std::string(w[0]), std::string(w[1]), std::string(w[2])));
     return;
   }
@@ -141,7 +142,7 @@ bool for_each_entry(LineReader& in, Entry&& entry) {
 
 struct Atoms {
   std::vector<double> x, y, z, vx, vy, vz;
-  std::vector<std::int64_t> image_x, image_y;  // the optional image flags (0 where absent)
+  std::vector<std::int64_t> image_x, image_y, image_z;  // the optional image flags (0 where absent)
   std::vector<std::size_t> atom_line, velocity_line;  // where each slot's atom / velocity is
   const Style* style = nullptr;
   std::size_t section_line = 0, velocities_line = 0;
@@ -219,6 +220,7 @@ void atom_line(const LineReader& in, const Words& w, Atoms& a, foreign::IdSlots&
     flags[i - s.columns] = in.integer(w[i], "an image flag");
   a.image_x[k] = flags[0];
   a.image_y[k] = flags[1];
+  a.image_z[k] = flags[2];
   a.atom_line[k] = in.number();
 }
 
@@ -293,7 +295,7 @@ ParticleState read_lammps_data(const std::filesystem::path& path) {
   const auto n = static_cast<std::size_t>(h.atoms);
   Atoms a;
   for (auto* v : {&a.x, &a.y, &a.z, &a.vx, &a.vy, &a.vz}) v->assign(n, 0.0);
-  for (auto* v : {&a.image_x, &a.image_y}) v->assign(n, 0);
+  for (auto* v : {&a.image_x, &a.image_y, &a.image_z}) v->assign(n, 0);
   a.atom_line.assign(n, 0);
   a.velocity_line.assign(n, 0);
   std::map<std::int64_t, Mass> masses;
@@ -367,29 +369,45 @@ ParticleState read_lammps_data(const std::filesystem::path& path) {
   const double L = foreign::square_side(
       h.hi[0] - h.lo[0], h.hi[1] - h.lo[1],
       fmt::format("{}:{}-{}", file, h.bounds_line[0], h.bounds_line[1]));
+  // 2D or 3D by the shared rule (foreign_frame.hpp): a data file records no boundaries (the
+  // input script's `boundary` does), so the box is taken as periodic; without a 'zlo zhi' line it
+  // has no z side (LAMMPS's default -0.5 0.5 is a 2D run's).
+  foreign::ThirdDimension third;
+  third.z = a.z;
+  third.vz = a.vz;
+  third.z_at = [&](std::size_t k) { return fmt::format("{}:{}", file, a.atom_line[k]); };
+  third.vz_at = [&](std::size_t k) { return fmt::format("{}:{}", file, a.velocity_line[k]); };
+  if (h.bounds_line[2] != 0) third.lz = h.hi[2] - h.lo[2];
+  third.box_at = h.bounds_line[2] != 0
+                     ? fmt::format("lines {}-{}", h.bounds_line[0], h.bounds_line[2])
+                     : fmt::format("lines {}-{}, no 'zlo zhi' line", h.bounds_line[0],
+                                   h.bounds_line[1]);
+  s.dimension = foreign::frame_dimension(third, a.vx, a.vy, L);
+  const bool three = s.dimension == 3;
   s.box = Box(L);
   s.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     // The image flags are kept (x + ix L is the unwrapped position LAMMPS tracked).
-    std::int64_t ix = a.image_x[k], iy = a.image_y[k];
+    std::int64_t ix = a.image_x[k], iy = a.image_y[k], iz = a.image_z[k];
     if (!foreign::into_box(a.x[k], h.lo[0], s.box, s.x[k], ix) ||
         !foreign::into_box(a.y[k], h.lo[1], s.box, s.y[k], iy) ||
-        !foreign::set_image(ix, s.image_x[k]) || !foreign::set_image(iy, s.image_y[k]))
-      throw InputError(fmt::format("{}:{}: atom id {} is at ({}, {}), more than {:g} box lengths "
+        (three && !foreign::into_box(a.z[k], h.lo[2], s.box, s.z[k], iz)) ||
+        !foreign::set_image(ix, s.image_x[k]) || !foreign::set_image(iy, s.image_y[k]) ||
+        (three && !foreign::set_image(iz, s.image_z[k])))
+      throw InputError(fmt::format("{}:{}: atom id {} is at ({}, {}{}), more than {:g} box lengths "
                                    "(L = {}) from the box; positions in or near the box are "
                                    "expected",
-                                   file, a.atom_line[k], k + 1, a.x[k], a.y[k], foreign::kFarFactor, L));
+                                   file, a.atom_line[k], k + 1, a.x[k], a.y[k],
+                                   three ? fmt::format(", {}", a.z[k]) : "", foreign::kFarFactor, L));
     s.vx[k] = a.vx[k];
     s.vy[k] = a.vy[k];
     s.fx[k] = s.fy[k] = 0.0;
+    if (three) {
+      s.vz[k] = a.vz[k];
+      s.fz[k] = 0.0;
+    }
     s.id[k] = static_cast<std::int64_t>(k);
   }
-  foreign::check_planar(a.z, a.vx, a.vy, {}, L, [&](std::size_t k) {
-    return fmt::format("{}:{}", file, a.atom_line[k]);
-  });
-  foreign::check_planar({}, a.vx, a.vy, a.vz, L, [&](std::size_t k) {
-    return fmt::format("{}:{}", file, a.velocity_line[k]);
-  });
   return s;
 }
 

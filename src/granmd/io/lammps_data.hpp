@@ -3,7 +3,8 @@
 // state: initial.file = "x.data" (docs/file-formats.md, "LAMMPS data files").
 //
 //  - header: "<N> atoms" (required), "<lo> <hi> xlo xhi" and "ylo yhi" (required; equal sides: the
-//    box is square), "zlo zhi" (optional), "xy xz yz" tilt factors (refused unless all zero),
+//    box is square), "zlo zhi" (optional; a 3D system needs it, equal to the others: a cube),
+//    "xy xz yz" tilt factors (refused unless all zero),
 //    other counts ("atom types", "bonds", ...) read and ignored;
 //  - "Atoms" section, atom_style atomic (id type x y z), sphere (id type diameter density x y z) or
 //    full (id molecule type q x y z), each optionally followed by the image flags ix iy iz; the
@@ -15,8 +16,10 @@
 //    rule of 2D codes), and every disk the same diameter;
 //  - other sections (Pair Coeffs, Bonds, ...) are skipped.
 // Ids 1..N in any order become 0..N-1 (id k -> k - 1); positions are moved by the box origin
-// (x - xlo) and wrapped into [0, L) (the image flags ix iy are kept as image counts, plus any fold); z must be
-// the same for every atom and vz zero (foreign_frame.hpp). Step and time are 0.
+// (x - xlo) and wrapped into [0, L) (the image flags ix iy are kept as image counts, plus any
+// fold). A flat system (every z equal, vz = 0: LAMMPS's `dimension 2`) is read as a 2D state, any
+// other as a 3D one (z - zlo wrapped, iz kept, vz), whose box must be a cube; the rule is
+// foreign_frame.hpp's (the file records no boundaries: periodic is assumed). Step and time are 0.
 // Every problem -> InputError "<file>:<line>: <what was found>; <what was expected>".
 #include <filesystem>
 

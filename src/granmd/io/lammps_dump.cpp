@@ -32,6 +32,7 @@ struct Header {
   bool box = false;
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   std::size_t box_line = 0;
+  std::string boundary_z;  // the z flag of ITEM: BOX BOUNDS ("pp", "ff", ...; "" when not written)
   std::vector<std::string> columns;
   std::size_t atoms_line = 0;  // the ITEM: ATOMS line
 };
@@ -47,14 +48,16 @@ void box_bounds(LineReader& in, std::string_view flags_text, Header& h) {
   flags.erase(flags.begin(), flags.begin() + 3);  // ITEM: BOX BOUNDS
   for (std::string_view f : flags)
     if (f == "xy" || f == "xz" || f == "yz" || f == "abc" || f == "origin")
-      in.fail(fmt::format("a triclinic box ('{}'); granmd simulates an orthogonal square box "
-                          "(ITEM: BOX BOUNDS pp pp pp)",
+      in.fail(fmt::format("a triclinic box ('{}'); granmd simulates an orthogonal square box, "
+                          "or cube (ITEM: BOX BOUNDS pp pp pp)",
                           flags_text));
-  // Old dumps write no flags; where they are, x and y must be periodic ("pp").
+  // Old dumps write no flags; where they are, x and y must be periodic ("pp"); z must be for a 3D
+  // system (foreign::frame_dimension, once the atoms are read).
   if (!flags.empty() && (flags.size() != 3 || flags[0] != "pp" || flags[1] != "pp"))
     in.fail(fmt::format("box boundaries '{}'; granmd needs a box periodic in x and y (ITEM: BOX "
-                        "BOUNDS pp pp <z>)",
+                        "BOUNDS pp pp <z>), and in z for a 3D system (pp pp pp)",
                         flags_text));
+  if (!flags.empty()) h.boundary_z = std::string(flags[2]);
   constexpr std::string_view kAxis[3] = {"x", "y", "z"};
   for (int d = 0; d < 3; ++d) {
     if (!in.next())
@@ -222,7 +225,7 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
                         have));
 
   std::vector<double> x(n), y(n), z(pos[2] != npos ? n : 0), vx(n), vy(n), vz(vel[2] != npos ? n : 0);
-  std::vector<std::int64_t> image_x(n, 0), image_y(n, 0);
+  std::vector<std::int64_t> image_x(n, 0), image_y(n, 0), image_z(n, 0);
   std::vector<std::size_t> line(n);
   foreign::IdSlots ids(n);
   std::int64_t first_type = 0;
@@ -250,6 +253,7 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
     if (!vz.empty()) vz[k] = in.real(w[vel[2]], "vz");
     if (image[0] != npos) image_x[k] = in.integer(w[image[0]], "an image flag ix");
     if (image[1] != npos) image_y[k] = in.integer(w[image[1]], "an image flag iy");
+    if (image[2] != npos) image_z[k] = in.integer(w[image[2]], "an image flag iz");
     if (type != npos) {
       const std::int64_t t = in.integer(w[type], "an atom type");
       if (first_type_line == 0) {
@@ -269,27 +273,47 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
   }
 
   ParticleState s;
-  s.box = Box(foreign::square_side(h.hi[0] - h.lo[0], h.hi[1] - h.lo[1],
-                                   fmt::format("{}:{}", file, h.box_line)));
+  const double L = foreign::square_side(h.hi[0] - h.lo[0], h.hi[1] - h.lo[1],
+                                        fmt::format("{}:{}", file, h.box_line));
+  // 2D or 3D by the shared rule (foreign_frame.hpp); the dump's z flag says whether z is periodic
+  // (old dumps write no flags: periodic).
+  const auto at = [&](std::size_t k) { return fmt::format("{}:{}", file, line[k]); };
+  foreign::ThirdDimension third;
+  third.z = z;
+  third.vz = vz;
+  third.z_at = at;
+  third.vz_at = at;
+  third.lz = h.hi[2] - h.lo[2];
+  third.periodic = h.boundary_z.empty() || h.boundary_z == "pp";
+  third.box_at = fmt::format("line {}", h.box_line);
+  third.boundary = fmt::format("'{}' in ITEM: BOX BOUNDS", h.boundary_z);
+  s.dimension = foreign::frame_dimension(third, vx, vy, L);
+  const bool three = s.dimension == 3;
+  s.box = Box(L);
   s.resize(n);
   s.step = *h.step;
   s.time = h.time ? *h.time : static_cast<double>(*h.step);
   for (std::size_t k = 0; k < n; ++k) {
     if (!foreign::into_box(x[k], h.lo[0], s.box, s.x[k], image_x[k]) ||
         !foreign::into_box(y[k], h.lo[1], s.box, s.y[k], image_y[k]) ||
-        !foreign::set_image(image_x[k], s.image_x[k]) || !foreign::set_image(image_y[k], s.image_y[k]))
-      throw InputError(fmt::format("{}:{}: atom id {} is at ({}, {}), more than {:g} box lengths "
+        (three && !foreign::into_box(z[k], h.lo[2], s.box, s.z[k], image_z[k])) ||
+        !foreign::set_image(image_x[k], s.image_x[k]) || !foreign::set_image(image_y[k], s.image_y[k]) ||
+        (three && !foreign::set_image(image_z[k], s.image_z[k])))
+      throw InputError(fmt::format("{}:{}: atom id {} is at ({}, {}{}), more than {:g} box lengths "
                                    "(L = {}) from the box; positions in or near the box are "
                                    "expected",
-                                   file, line[k], k + 1, x[k], y[k], foreign::kFarFactor,
+                                   file, line[k], k + 1, x[k], y[k],
+                                   three ? fmt::format(", {}", z[k]) : "", foreign::kFarFactor,
                                    s.box.length));
     s.vx[k] = vx[k];
     s.vy[k] = vy[k];
     s.fx[k] = s.fy[k] = 0.0;
+    if (three) {
+      s.vz[k] = vz[k];
+      s.fz[k] = 0.0;
+    }
     s.id[k] = static_cast<std::int64_t>(k);
   }
-  foreign::check_planar(z, vx, vy, vz, s.box.length,
-                        [&](std::size_t k) { return fmt::format("{}:{}", file, line[k]); });
   return s;
 }
 

@@ -5,12 +5,15 @@
 // A frame is a block of ITEM lines in any order (UNITS, TIME, TIMESTEP, NUMBER OF ATOMS, BOX
 // BOUNDS) ending with "ITEM: ATOMS <columns>" and one line per atom:
 //  - columns: id (required, 1..N in any order -> ids 0..N-1), x y (or xu yu unwrapped, xs ys /
-//    xsu ysu scaled by the box), vx vy (required); z / zu / zs / zsu and vz optional (then every z
-//    equal and vz = 0: foreign_frame.hpp); type (one type only) and mass (1) checked where present;
-//    other columns ignored;
+//    xsu ysu scaled by the box), vx vy (required); z / zu / zs / zsu and vz optional; image flags
+//    ix iy iz with wrapped columns; type (one type only) and mass (1) checked where present; other
+//    columns ignored;
+//  - two or three dimensions by foreign_frame.hpp's rule: a flat system (every z equal, vz = 0, or
+//    no z column) is a 2D state, any other a 3D one (which needs the vz column; iz is kept where
+//    written), whose box must be a cube periodic in z too ("pp pp pp");
 //  - box: orthogonal ("ITEM: BOX BOUNDS pp pp pp": x and y periodic), square in x and y; a
 //    triclinic box (xy xz yz, or abc origin) is refused; positions are moved by the box origin
-//    (x - xlo) and wrapped into [0, L);
+//    (x - xlo, and z - zlo in 3D) and wrapped into [0, L);
 //  - time: ITEM: TIME (`dump_modify ID time yes`) when written, else the frame has no time.
 // Every problem -> InputError "<file>:<line>: <what was found>; <what was expected>".
 #include <cstddef>

@@ -3,7 +3,8 @@
 // LAMMPS's dump h5md, h5py), a GSD file (HOOMD-blue, granmd's trajectory.gsd), a LAMMPS data file (one state) or a LAMMPS text dump. The format is
 // told from the content unless given; a frame is picked by index or by time. Used for the initial
 // state (initial.file, initial.format, initial.frame, initial.time) and by `granmd analyze FILE`.
-// The readers are h5md_reader.hpp, lammps_data.hpp and lammps_dump.hpp; what each accepts is in
+// The readers are h5md_reader.hpp, gsd_trajectory.hpp, lammps_data.hpp and lammps_dump.hpp; a
+// frame is a 2D or a 3D state by the rule of foreign_frame.hpp; what each accepts is in
 // docs/file-formats.md, "Files from other programs".
 #include <cstddef>
 #include <cstdint>
