@@ -40,6 +40,8 @@ def parse_times(text):
 
 
 def slug(red):
+    if red.dimension == 3:
+        return f"n{red.sigma:.2f}_mu{red.mu:.2f}_3d"
     return f"sigma{red.sigma:.2f}_mu{red.mu:.2f}"
 
 
@@ -55,7 +57,8 @@ def save(fig, out, stem, pdf=True):
 
 def draw_all(reds, primary, out, args, only):
     made, failed = [], []
-    for stem, caption, _ in F.FIGURES:
+    for f in F.FIGURES:
+        stem, caption = f.stem, f.caption_for(reds[primary].dimension)
         if only and stem not in only:
             continue
         t = time.time()
@@ -65,6 +68,8 @@ def draw_all(reds, primary, out, args, only):
             made.append((stem, caption))
             if args.verbose:
                 print(f"  {stem}: {time.time() - t:.1f} s", flush=True)
+        except F.NotDrawn as e:  # does not apply to the data (vortices in 3D): not a failure
+            print(f"granmd plot: {stem}: not drawn: {e}")
         except DataError as e:
             failed.append((stem, str(e)))
             print(f"granmd plot: {stem}: skipped: {e}", file=sys.stderr)
@@ -125,8 +130,12 @@ def main(argv=None):
     if not args.no_report:
         sets = [R.SetReport(r) for r in reds]
         title = args.title or ("granmd reproduction report" + (f": preset {args.preset}" if args.preset else ""))
-        present = [(stem, cap) for stem, cap, _ in F.FIGURES if (out / f"{stem}.png").is_file()]
-        path = R.build(sets, out, present, title, preset=args.preset, set_figure_dirs=set_dirs)
+        absent = F.not_drawn(reds, 0)   # figures that do not apply (vortices in 3D), with the reason
+        d = reds[0].dimension
+        present = [(f.stem, f.caption_for(d)) for f in F.FIGURES
+                   if f.stem not in absent and (out / f"{f.stem}.png").is_file()]
+        path = R.build(sets, out, present, title, preset=args.preset, set_figure_dirs=set_dirs,
+                       not_drawn=[(stem, F.BY_STEM[stem].caption_for(d), why) for stem, why in absent.items()])
         print(f"granmd plot: report: {path}")
     return 1 if failed else 0
 

@@ -313,6 +313,74 @@ TEST_F(Report, GranmdPlotAndReproduceForwardToTheScripts) {
   EXPECT_FALSE(fs::exists(root / "runs")) << "a dry run wrote files";
 }
 
+// ------------------------------------------------------------------------------------ 3D --
+TEST_F(Report, Reproduce3DWritesA3DReport) {
+  // A tiny 3D reproduction (3000 spheres at n = 0.45, 1 + 8 tau): every figure that applies is
+  // drawn (Figs. 6 and 8 from S/L^3; the vortex figure is not drawn, not measured in 3D, and that
+  // is no failure), the report says 3D and expects d + n, and report.json carries the dimension.
+  const fs::path config = root / "c3d.toml";
+  std::ofstream(config) << R"([system]
+dimension = 3
+n_particles = 3000
+number_density = 0.45
+[friction]
+mu = 0.1
+[initial]
+seed = 1
+relax_time = 1.0
+[run]
+duration = 8.0
+[output]
+thermo_every = 0.1
+trajectory_times = [4.0, 8.0]
+progress = "never"
+[analysis]
+enabled = true
+cell_side = 2.0
+first_time = 1.0
+distribution_times = [4.0, 8.0]
+)";
+  const fs::path preset = root / "tiny3d.toml";
+  std::ofstream(preset) << fmt::format(R"(name = "tiny3d"
+primary = "n045"
+[plot]
+times = [4, 8]
+[[sets]]
+name = "n045"
+config = "{}"
+seeds = [1]
+)", config.string());
+  const fs::path runs = root / "runs";
+  const Result r = python(kReproduce, fmt::format("{} --runs-dir {} --threads 1 --granmd {} --progress-every 0",
+                                                  q(preset), q(runs), GRANMD_BINARY));
+  ASSERT_EQ(r.rc, 0) << r.output;
+  const fs::path out = runs / "tiny3d" / "report";
+  EXPECT_EQ(r.output.find("skipped"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("S_over_L2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("vortices: not drawn: not measured in 3D: "), std::string::npos) << r.output;
+  for (const std::string& f : kFigures) {
+    const bool drawn = f != "vortices";
+    EXPECT_EQ(is_png(read(out / (f + ".png"))), drawn) << f << ".png";
+    EXPECT_EQ(fs::exists(out / (f + ".pdf")), drawn) << f << ".pdf";
+  }
+  const std::string md = read(out / "report.md");
+  for (const char* text : {"n = 0.45 R1^-3, μ = 0.10 (3D, N = 3000, 1 run)", "lattice 9^3 (box side",
+                           "rows marked (2D claim)", "| Porod tail S_psi ~ k^-(d+1) = k^-4 in 3D | 4 |",
+                           "| generalised Porod tail S_u ~ k^-(d+n) = k^-6 in 3D (n = 3) | 6 |",
+                           "S_psi(kL)/L^3 collapses", "of inelastic spheres", "L_psi ~ t^1/3 (2D claim)",
+                           "not measured in 3D: vortices are", "not drawn, not measured in 3D",
+                           "a point per sphere", "](fig6_psi_scaling.png)", "](fig8_u_scaling.png)"})
+    EXPECT_NE(md.find(text), std::string::npos) << "report.md lacks: " << text;
+  for (const char* text : {"σ =", "lattice 9^2", "no vortex counts", "of inelastic disks", "](vortices.png)"})
+    EXPECT_EQ(md.find(text), std::string::npos) << "report.md says: " << text;
+  const std::string js = read(out / "report.json");
+  EXPECT_NE(js.find("\"dimension\": 3"), std::string::npos) << js.substr(0, 400);
+  const Result c = python(kCheck, fmt::format("{} --min-rows 10", q(out)));
+  EXPECT_EQ(c.rc, 0) << c.output;
+  const Result edges = python(kSource / "tests" / "report" / "check_figure_edges.py", q(out));
+  EXPECT_EQ(edges.rc, 0) << edges.output;
+}
+
 // ---------------------------------------------------------------------------- reproduce --
 TEST_F(Report, ReproduceSkipsFinishedRestartsUnfinishedAndRerunsUncheckpointed) {
   // a preset of one set with three tiny runs

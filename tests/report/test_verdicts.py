@@ -2,12 +2,16 @@
 
 A synthetic reduction (summary.json and the tables the claims read) on which every claim of the
 paper agrees is perturbed, claim by claim, so that the claim disagrees, and then so that its
-errors cannot decide: the verdict must follow. Run by tests/report/test_report.cpp
-(Report.EveryVerdictFlips) with Debian's python3:  python3 tests/report/test_verdicts.py
+errors cannot decide: the verdict must follow. The same for a 3D reduction (system.dimension = 3:
+Porod d + n = 4 and 6, the Sonine a2 of spheres, S/L^3, no vortices), whose expectations differ
+from the 2D ones. Run by tests/report/test_report.cpp (Report.EveryVerdictFlips) with Debian's
+python3:  python3 tests/report/test_verdicts.py
 """
 import copy
+import json
 import math
 import sys
+import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python"))
@@ -175,9 +179,9 @@ def _scaling_C(field, shift, err):
     return f
 
 
-def _scaling_S(field, growth, err):
+def _scaling_S(field, growth, err, column="S_over_L2"):
     def f(summary, tables):
-        scale_curves(tables, f"{field}/structure_factor", "S_over_L2", lambda i: (1 + growth) ** (i / len(STEPS)))
+        scale_curves(tables, f"{field}/structure_factor", column, lambda i: (1 + growth) ** (i / len(STEPS)))
         for st in STEPS:
             t = tables[frame_name(st, f"{field}/structure_factor")]
             t.columns["S_stderr"] = [err] * len(t)
@@ -298,6 +302,138 @@ def check_cross_set():
     return failures
 
 
+# ------------------------------------------------------------------------------ 3D --
+def sonine_kurtosis(e, d):
+    """3 (1 + a2) of inelastic hard spheres (d = 3) or disks (d = 2), first Sonine approximation
+    (van Noije & Ernst 1998), written out here for each d on its own, not through the report's
+    sonine_a2: a2 = 16 (1-e)(1-2e^2) / (9 + 24 d - e (41 - 8 d) + 30 e^2 (1-e))."""
+    num_ = 16 * (1 - e) * (1 - 2 * e * e)
+    den = {2: 57 - 25 * e, 3: 81 - 17 * e}[d] + 30 * e * e * (1 - e)
+    return 3 * (1 + num_ / den)
+
+
+VORTEX_REASON = ("not measured: vortices are winding-number defects of a planar (2D) direction field; "
+                 "a three-dimensional frame has none")
+
+
+def base3d(mu=0.10):
+    """A 3D reduction (spheres) on which every claim agrees: p = d + n = 4 (psi) and 6 (u),
+    S/L^3 curves, the HCS kurtosis at the Sonine value of spheres, no vortex columns."""
+    summary, tables = base(mu=mu)
+    summary["system"].update(dimension=3, number_density=0.45, lattice_M=15)
+    summary["porod"]["psi"]["p"] = 4.0
+    summary["porod"]["u"]["p"] = 6.0
+    summary["end"]["vortices"] = {"measured": False, "reason": VORTEX_REASON}
+    cols = tables["lengths"].columns
+    del cols["vortex_density"], cols["vortex_density_stderr"]
+    for name, t in tables.items():
+        if name.endswith("structure_factor"):
+            t.columns["S_over_L3"] = t.columns.pop("S_over_L2")
+    ref = sonine_kurtosis(math.sqrt((1 - mu) / (1 + mu)), 3)
+    vs = tables["velocity_stats"]
+    vs.columns["kurtosis"] = [ref] * len(vs)
+    return summary, tables
+
+
+CASES_3D = {k: v for k, v in CASES.items() if k != "vortices"}
+CASES_3D.update({
+    "porod_psi": (_porod("psi", 3.0, 0.05), _porod("psi", 4.25, 0.1)),    # 3 (the 2D value) disagrees in 3D
+    "porod_u": (_porod("u", 4.0, 0.05), _porod("u", 5.75, 0.1)),          # 4 (the 2D value) disagrees in 3D
+})
+for f in ("psi", "u"):
+    CASES_3D[f"scaling_S_{f}"] = (_scaling_S(f, 2.0, 0.02, "S_over_L3"), _scaling_S(f, 0.45, 0.1, "S_over_L3"))
+
+
+def check_3d():
+    failures = []
+    summary, tables = base3d()
+    for key, (to_disagree, to_inconclusive) in CASES_3D.items():
+        c = claim(copy.deepcopy(summary), copy.deepcopy(tables), key)
+        if c.verdict != V.AGREES:
+            failures.append(f"3D {key}: base should agree, got {c.verdict} ({c.why})")
+        for want, perturb in ((V.DISAGREES, to_disagree), (V.INCONCLUSIVE, to_inconclusive)):
+            s2, t2 = copy.deepcopy(summary), copy.deepcopy(tables)
+            perturb(s2, t2)
+            c = claim(s2, t2, key)
+            if c.verdict != want:
+                failures.append(f"3D {key}: should {want}, got {c.verdict} ({c.why})")
+    # Porod: p_psi near 4 agrees and near 3 disagrees in 3D; the reverse in 2D
+    s2d, t2d = base()
+    for dim, (summ, tabs) in ((3, (summary, tables)), (2, (s2d, t2d))):
+        for p, want in ((4.0, V.AGREES if dim == 3 else V.DISAGREES), (3.0, V.DISAGREES if dim == 3 else V.AGREES)):
+            s2, t2 = copy.deepcopy(summ), copy.deepcopy(tabs)
+            s2["porod"]["psi"].update(p=p, p_stderr=0.05)
+            c = claim(s2, t2, "porod_psi")
+            if c.verdict != want:
+                failures.append(f"{dim}D porod_psi p = {p}: should {want}, got {c.verdict} ({c.why})")
+        c = claim(copy.deepcopy(summ), copy.deepcopy(tabs), "porod_u")
+        if c.expected != ("6" if dim == 3 else "4"):
+            failures.append(f"{dim}D porod_u expects {c.expected}")
+    # the vortex row: not measured in 3D, with the reason of summary.json (and without one)
+    for reason in (VORTEX_REASON, None):
+        s2 = copy.deepcopy(summary)
+        if reason is None:
+            del s2["end"]["vortices"]
+        c = claim(s2, copy.deepcopy(tables), "vortices")
+        if c.verdict != V.INCONCLUSIVE or not c.why.startswith("not measured in 3D") or "lengths.csv" in c.why:
+            failures.append(f"3D vortices: should be inconclusive 'not measured in 3D', got {c.verdict} ({c.why})")
+        if reason and "winding-number defects" not in c.why:
+            failures.append(f"3D vortices: the reason of summary.json is not given ({c.why})")
+    # Sonine: the kinetic theory of spheres (d = 3), not of disks
+    e = math.sqrt(0.9 / 1.1)
+    c = claim(copy.deepcopy(summary), copy.deepcopy(tables), "hcs_sonine")
+    if c.expected != f"{sonine_kurtosis(e, 3):.4f}" or c.expected == f"{sonine_kurtosis(e, 2):.4f}":
+        failures.append(f"3D hcs_sonine expects {c.expected}; spheres: {sonine_kurtosis(e, 3):.4f}, "
+                        f"disks: {sonine_kurtosis(e, 2):.4f}")
+    if "spheres" not in c.paper:
+        failures.append(f"3D hcs_sonine row says {c.paper!r}")
+    s2, t2 = copy.deepcopy(summary), copy.deepcopy(tables)
+    t2["velocity_stats"].columns["kurtosis"] = [sonine_kurtosis(e, 2)] * len(t2["velocity_stats"])
+    if claim(s2, t2, "hcs_sonine").verdict != V.DISAGREES:
+        failures.append("3D hcs_sonine: a kurtosis at the disks' value must disagree")
+    c2 = claim(*base(), "hcs_sonine")
+    if c2.expected != f"{sonine_kurtosis(e, 2):.4f}" or "disks" not in c2.paper:
+        failures.append(f"2D hcs_sonine expects {c2.expected} ({c2.paper})")
+    # labels: the paper's 2D claims are marked in 3D only; the d-dimensional expectations never
+    s3 = R.SetReport(Red(*base3d()))
+    s2 = R.SetReport(Red(*base()))
+    for c in s3.claims:
+        marked = c.paper.endswith("(2D claim)")
+        if marked != (c.key in R.TWO_D_CLAIMS):
+            failures.append(f"3D {c.key}: label {c.paper!r}")
+    for c in s2.claims:
+        if "2D claim" in c.paper:
+            failures.append(f"2D {c.key}: label {c.paper!r}")
+    if "S_psi(kL)/L^3" not in next(c.paper for c in s3.claims if c.key == "scaling_S_psi"):
+        failures.append("3D scaling_S_psi does not say S/L^3")
+    # a summary with system.dimension = 2 reads as one without the key (older files)
+    s_explicit, t_explicit = base()
+    s_explicit["system"]["dimension"] = 2
+    a = [(c.key, c.paper, c.expected, c.verdict, c.why) for c in R.SetReport(Red(s_explicit, t_explicit)).claims]
+    b = [(c.key, c.paper, c.expected, c.verdict, c.why) for c in s2.claims]
+    if a != b:
+        failures.append("system.dimension = 2 gives other claims than no dimension key")
+    # the report: 3D header, lattice M^3, the note under the table, report.json dimension
+    for sets, dim in (([s3], 3), ([s2], 2)):
+        with tempfile.TemporaryDirectory() as d:
+            # with a second set's figure folder (its name must not stand in for the dimension)
+            R.build(sets, d, [("fig1_density", "Fig. 1")], "t", set_figure_dirs={"other": "other_dir"},
+                    not_drawn=[("vortices", "Vortex density", "not measured in 3D: x")] if dim == 3 else None)
+            md = (Path(d) / "report.md").read_text(encoding="utf-8")
+            js = json.loads((Path(d) / "report.json").read_text(encoding="utf-8"))
+        if (R.THREE_D_NOTE in md) != (dim == 3) or (js.get("dimension") == 3) != (dim == 3):
+            failures.append(f"{dim}D report: note or report.json dimension wrong ({js.get('dimension')})")
+        lattice = "lattice 15^3 (box side" if dim == 3 else "lattice 128^2 (box side"
+        if lattice not in md:
+            failures.append(f"{dim}D report does not say '{lattice}'")
+        if dim == 3 and ("not drawn, not measured in 3D" not in md or "ln(S/L^3)" not in md
+                         or "inelastic spheres" not in md or "t0 larger for smaller n and mu (2D claim)" not in md):
+            failures.append("3D report: the not-drawn figure, S/L^3, spheres or the t0 row are missing")
+        if dim == 2 and (md.count("ln(S/L^2)") < 1 or "(2D claim)" in md or "spheres" in md):
+            failures.append("2D report: 3D wording leaked into it")
+    return failures
+
+
 def check_rules():
     f = []
     if V.against(0.48, 0.03, 1 / 3, 0.04).verdict != V.DISAGREES:
@@ -312,10 +448,10 @@ def check_rules():
 
 
 if __name__ == "__main__":
-    problems = check_rules() + check_claims() + check_resolution_rules() + check_cross_set()
+    problems = check_rules() + check_claims() + check_resolution_rules() + check_cross_set() + check_3d()
     for p in problems:
         print("FAIL:", p)
     n = len(CASES) * 3
-    print(f"test_verdicts: {n} claim verdicts, the resolution rules and the cross-set claims checked; "
-          f"{len(problems)} failure(s)")
+    print(f"test_verdicts: {n} claim verdicts (and {len(CASES_3D) * 3} in 3D), the resolution rules, the "
+          f"cross-set claims and the 3D expectations checked; {len(problems)} failure(s)")
     sys.exit(1 if problems else 0)

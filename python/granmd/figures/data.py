@@ -80,6 +80,24 @@ def num(v) -> float:
         return math.nan
 
 
+def dimension(summary) -> int:
+    """The dimension of a reduction from its summary.json (a dict): system.dimension, 2 where the
+    key is absent (files written before 3D existed) or not a number."""
+    d = num(lookup(summary, "system.dimension"))
+    return 3 if d == 3 else 2
+
+
+def vortices_not_measured(summary):
+    """Why a reduction has no vortex counts, "not measured in 3D: <summary.json
+    end.vortices.reason>" (vortices are defects of a planar direction field), or None where it
+    has them (2D)."""
+    if dimension(summary) != 3:
+        return None
+    reason = lookup(summary, "end.vortices.reason")
+    reason = str(reason) if reason else "vortices are defects of a planar (2D) direction field"
+    return "not measured in 3D: " + reason.removeprefix("not measured: ")
+
+
 def read_config(path) -> dict:
     path = Path(path)
     if not path.is_file():
@@ -108,7 +126,13 @@ class Reduced:
         return lookup(self.summary, dotted, default)
 
     @property
+    def dimension(self) -> int:
+        """2 or 3: summary.json system.dimension (reductions written before the key existed are 2D)."""
+        return dimension(self.summary)
+
+    @property
     def sigma(self) -> float:
+        """The number density: the paper's sigma (disks per R1^2) in 2D, n (spheres per R1^3) in 3D."""
         return num(self.get("system.number_density"))
 
     @property
@@ -120,10 +144,14 @@ class Reduced:
         s, m = self.sigma, self.mu
         k = self.get("run_count", 1)
         n = self.get("system.N", "?")
+        if self.dimension == 3:
+            return f"n = {s:.2f} R1^-3, μ = {m:.2f} (3D, N = {n}, {k} run{'s' if k != 1 else ''})"
         return f"σ = {s:.2f}, μ = {m:.2f} (N = {n}, {k} run{'s' if k != 1 else ''})"
 
     @property
     def short_label(self) -> str:
+        if self.dimension == 3:
+            return f"n = {self.sigma:.2f} R1^-3, μ = {self.mu:.2f} (3D)"
         return f"σ = {self.sigma:.2f}, μ = {self.mu:.2f}"
 
     # -- tables (tables.py: from analysis.h5, or the CSV files where there is none)
@@ -176,7 +204,7 @@ def trajectory_path(run_dir):
 
 
 class Trajectory:
-    """The H5MD frames of a run (positions and velocities in id order)."""
+    """The H5MD frames of a run (positions and velocities in id order, [N, d] per frame)."""
 
     def __init__(self, path):
         import h5py  # only needed for snapshots
@@ -190,6 +218,9 @@ class Trajectory:
         try:
             self.box = float(self._f["particles/all/box/edges"][0])
             self.times = np.asarray(self._f["particles/all/position/time"][:], dtype=float)
+            # positions are [frames, N, d]: d = 2 (disks) or 3 (spheres, box edges [L, L, L])
+            shape = self._f["particles/all/position/value"].shape
+            self.dimension = int(shape[2]) if len(shape) == 3 else 2
         except KeyError as e:
             raise DataError(f"{self.path}: not an H5MD trajectory ({e})") from None
 

@@ -24,8 +24,9 @@ from matplotlib import colors as mcolors  # noqa: E402
 from matplotlib.gridspec import GridSpec  # noqa: E402
 
 from . import units  # noqa: E402
-from .data import DataError, Trajectory, num, read_thermo, trajectory_path  # noqa: E402
+from .data import DataError, Trajectory, num, read_thermo, trajectory_path, vortices_not_measured  # noqa: E402
 from .units import latex  # noqa: E402
+from . import verdicts as V  # noqa: E402
 
 # Units come from the table where a figure reads one (Table.unit: the `units` attribute in
 # analysis.h5, the "[unit]" of the CSV header), from units.py where the file has none (thermo.csv,
@@ -128,6 +129,16 @@ def readable_log_axis(ax, which="y"):
             lab.set_fontsize(7)
 
 
+def slab_side(red, L):
+    """The thickness of the 3D slab of Figs. 1 and 2: one coarse-graining box, a =
+    summary.json system.cell_side (L / lattice_M, else 2 R1, where the summary lacks it)."""
+    a = num(red.get("system.cell_side"))
+    if not a > 0:
+        M = num(red.get("system.lattice_M"))
+        a = L / M if M > 0 else 2.0
+    return min(a, L)
+
+
 def time_label(table, column="t"):
     """The time axis label with the unit of the table's time column."""
     return units.label(r"$t$", table.unit(column, units.TIME))
@@ -198,8 +209,12 @@ def density_snapshots(red, times, corner):
         L = tr.box
         side = min(corner, L) if corner and corner > 0 else L
         whole = side >= L * (1 - 1e-9)
+        three = tr.dimension == 3
+        slab = slab_side(red, L) if three else math.nan
         for k, ax, t, pos, _ in frames_on(axes, tr, times):
             m = (pos[:, 0] < side) & (pos[:, 1] < side)
+            if three:  # a slab of spheres, 0 <= z < a, projected on xy (selection, not physics)
+                m &= pos[:, 2] < slab
             # marker: one disk diameter (R1) in points, at least 0.5 pt
             ax.set_xlim(0, side)
             ax.set_ylim(0, side)
@@ -208,10 +223,17 @@ def density_snapshots(red, times, corner):
             d = max(0.45, 230.0 / side * 1.0)
             d = max(0.45, min(d, w_pt / side))
             ax.scatter(pos[m, 0], pos[m, 1], s=d * d, c="k", marker="o", linewidths=0, rasterized=True)
-            ax.set_title(f"({'abcd'[k]}) t = {t:g}")
+            ax.set_title(f"({'abcd'[k]}) t = {t:g}" + (f", {int(m.sum())} spheres" if three else ""))
             ax.set_xlabel(X_LABEL)
             ax.set_ylabel(Y_LABEL)
             ax.grid(False)
+    if three:
+        what = ("the whole xy face" if whole else f"a {side:g}$^2$ corner of the {L:.1f}$^2$ face") \
+            + f" of the {L:.1f}$^3$ box"
+        fig.suptitle(f"Fig. 1: density snapshots, {red.short_label}, one run ({traj.parent.name});\n"
+                     f"a point per sphere of the slab 0 ≤ z < {slab:.3g} {latex(units.LENGTH)} (one coarse-graining "
+                     f"box),\nprojected on xy; {what}", fontsize=9)
+        return fig
     what = "the whole box" if whole else f"a {side:g}$^2$ corner of the {L:.1f}$^2$ box"
     fig.suptitle(f"Fig. 1: density snapshots, {red.short_label}, one run ({traj.parent.name});\n"
                  f"a point per disk, {what}", fontsize=9.5)
@@ -242,11 +264,14 @@ def velocity_field(red, times, corner_boxes):
             M = max(2, int(round(L / 7.125)))
         a = L / M
         m = min(int(corner_boxes), M) if corner_boxes and corner_boxes > 0 else M
+        three = tr.dimension == 3
         for k, ax, t, pos, vel in frames_on(axes, tr, times):
             # display coarse graining of this frame: box means over the same lattice
             ix = np.minimum((pos[:, 0] / a).astype(int), M - 1)
             iy = np.minimum((pos[:, 1] / a).astype(int), M - 1)
             sel = (ix < m) & (iy < m)
+            if three:  # one layer of boxes: the spheres with 0 <= z < a
+                sel &= pos[:, 2] < a
             b = iy[sel] * m + ix[sel]
             n = np.bincount(b, minlength=m * m).astype(float)
             vx = np.bincount(b, weights=vel[sel, 0], minlength=m * m)
@@ -254,7 +279,13 @@ def velocity_field(red, times, corner_boxes):
             full = n > 0
             vx[full] /= n[full]
             vy[full] /= n[full]
-            speed = np.hypot(vx, vy)
+            if three:
+                # the box's |V| in 3D; the arrows below are then the xy projection of V/|V|
+                vz = np.bincount(b, weights=vel[sel, 2], minlength=m * m)
+                vz[full] /= n[full]
+                speed = np.sqrt(vx * vx + vy * vy + vz * vz)
+            else:
+                speed = np.hypot(vx, vy)
             T = math.nan
             if thermo is not None and "temperature" in thermo:
                 j = int(np.argmin(np.abs(thermo["time"] - t)))
@@ -281,6 +312,14 @@ def velocity_field(red, times, corner_boxes):
     sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     cb = fig.colorbar(sm, cax=cax, extend="max")
     cb.set_label(r"box speed $|\mathbf{V}_{box}| / \sqrt{T(t)}$  (darker = faster)")
+    if three:
+        what = (f"the layer 0 ≤ z < {a:.3g} {latex(units.LENGTH)} of the {M}$^3$ lattice" if m >= M else
+                f"a {m}$^2$ corner of the layer 0 ≤ z < {a:.3g} {latex(units.LENGTH)} of the {M}$^3$ lattice")
+        fig.suptitle(f"Fig. 2: coarse-grained velocity field, {red.short_label}, one run;\n{what}, boxes of side "
+                     f"{a:.3g} {latex(units.LENGTH)};\narrow: the xy projection of the direction V/|V| of the box's mean "
+                     "velocity (shorter: more along z;\nbox means of the frame, for display); shade: the box's |V| in 3D; "
+                     "empty boxes blank", fontsize=8.5)
+        return fig
     what = f"the whole {M}$^2$ lattice" if m >= M else f"a {m}$^2$ corner of the {M}$^2$ lattice"
     fig.suptitle(f"Fig. 2: coarse-grained velocity field, {red.short_label}, one run; {what}, boxes of side {a:.3g} {latex(units.LENGTH)}\n"
                  "arrow: direction of the box's mean velocity (box means of the frame, for display); empty boxes blank",
@@ -386,7 +425,9 @@ def temperature(reds, primary=0):
     ax_a.set_ylim(0, 2.3)
     ax_a.legend(loc="upper left", fontsize=6.8)
     fig.suptitle("Fig. 3: temperature decay; the paper's \"Haff's law T ~ t^-1\" is a slip: Haff's "
-                 "law is T0/(1+t/τ)² ~ t^-2", fontsize=9)
+                 "law is T0/(1+t/τ)² ~ t^-2"
+                 + ("\nspheres in 3D: T = <v²>/3; the t^-3/2, t^-1 guides and the 1.25 rule are the paper's (2D)"
+                    if ref.dimension == 3 else ""), fontsize=9)
     return fig
 
 
@@ -404,6 +445,7 @@ def velocity_distributions(red, times):
             if pool[i] not in chosen:
                 chosen.append(pool[i])
         chosen = sorted(chosen, key=lambda a: a[0])[:4]
+    three = red.dimension == 3
     fig = plt.figure(figsize=(11.5, 6.4), constrained_layout=True)
     gs = GridSpec(2, 4, figure=fig, height_ratios=[1.15, 1])
     for k in range(4):
@@ -420,7 +462,7 @@ def velocity_distributions(red, times):
         ax.semilogy(c, fmb, "-", color="#c2401a", lw=1.1, label=r"MB at $T(t)$")
         ax.set_ylim(1e-6, 1.0)
         ax.set_xlim(-6, 6)
-        ax.set_xlabel(r"$v_i/\sqrt{T(t)}$,  $i = x, y$")
+        ax.set_xlabel(r"$v_i/\sqrt{T(t)}$,  $i = x, y, z$" if three else r"$v_i/\sqrt{T(t)}$,  $i = x, y$")
         if k == 0:
             ax.set_ylabel(r"$f(v_i)\,\sqrt{T}$  (density of $v_i/\sqrt{T}$)")
         ax.set_title(f"({'abcd'[k]}) t = {time:g}")
@@ -433,7 +475,7 @@ def velocity_distributions(red, times):
     m = tv > 0
     ax = fig.add_subplot(gs[1, 0:2])
     se = vs["kurtosis_stderr"]
-    ax.semilogx(tv[m], vs["kurtosis"][m], "o-", ms=2.5, color="#1f4e9c", label="kurtosis (x, y pooled)")
+    ax.semilogx(tv[m], vs["kurtosis"][m], "o-", ms=2.5, color="#1f4e9c", label="kurtosis (x, y, z pooled)" if three else "kurtosis (x, y pooled)")
     ms = m & np.isfinite(se)
     if ms.any():
         ax.fill_between(tv[ms], (vs["kurtosis"] - 2 * se)[ms], (vs["kurtosis"] + 2 * se)[ms], alpha=0.2, color="#1f4e9c", lw=0)
@@ -454,7 +496,7 @@ def velocity_distributions(red, times):
     k = red.get("run_count", 1)
     fig.suptitle(f"Fig. 4: velocity distribution f(v_i), {red.label}"
                  f"{'; mean over the runs, error bars: run-to-run s.e.' if k > 1 else ''}; "
-                 "each frame scaled by its own T", fontsize=9)
+                 "each frame scaled by its own T" + (" = <v²>/3 (spheres)" if three else ""), fontsize=9)
     return fig
 
 
@@ -516,7 +558,7 @@ def growth(reds, field, primary=0):
     if math.isfinite(cell) and M > 0:
         length = latex(tl.unit("box_length", units.LENGTH))
         note(ax, (f"{ref.short_label}: " if len(reds) > 1 else "")
-                 + f"box side {num(ref.get('system.box_length')):.4g} {length}, lattice {int(M)}$^2$;\n"
+                 + f"box side {num(ref.get('system.box_length')):.4g} {length}, lattice {int(M)}$^{ref.dimension}$;\n"
                  f"largest shell {math.floor((M - 1) / 2) * cell:.3g} {length}", loc="lower right", size=7)
     win = ref.get("growth.window") or [math.nan, math.nan]
     fig.suptitle(rf"Fig. {5 if field == 'psi' else 7}: domain size $L_{{{sym}}}(t)$; filled: points of the fit "
@@ -530,7 +572,8 @@ def growth(reds, field, primary=0):
 # --------------------------------------------------- 6 / 8. scaling of C and S --
 def scaling(red, field, times):
     sym = r"\psi" if field == "psi" else "u"
-    porod = 3 if field == "psi" else 4
+    d = red.dimension
+    porod = V.porod_exponent(field, d)
     if times:
         corr = curve_times(red, f"{field}/correlation", times)
     else:  # late times: the growth window (log-spaced), else the last few
@@ -557,7 +600,7 @@ def scaling(red, field, times):
         a1.plot(x[m], C[m], markers[j % 6] + "-", ms=3, lw=0.8, color=colors[j], mfc="none",
                 label=f"t = {t:.3g}, L = {L:.3g}")
         ts = red.frame(step, f"{field}/structure_factor")
-        kl, s = ts["kL"], ts["S_over_L2"]
+        kl, s = ts["kL"], ts[f"S_over_L{d}"]
         ms = positive(kl, s)
         p, pse = ts.scalar("porod_p"), ts.scalar("porod_p_stderr")
         a2.loglog(kl[ms], s[ms], markers[j % 6], ms=3, mfc="none", color=colors[j],
@@ -576,7 +619,8 @@ def scaling(red, field, times):
     if isinstance(last_kl, np.ndarray) and last_kl.size:
         xa = last_kl[int(0.8 * (last_kl.size - 1))]
         ya = interp_log(last_kl, last_s, xa)
-        guide(a2, xa, ya, -porod, (xa / 3, last_kl[-1]), rf"$k^{{-{porod}}}$ (Porod{'' if field == 'psi' else ', generalised'})",
+        guide(a2, xa, ya, -porod, (xa / 3, last_kl[-1]), rf"$k^{{-{porod}}}$ (Porod{'' if field == 'psi' else ', generalised'})" if d == 2 else
+              rf"$k^{{-{porod}}}$ (Porod{'' if field == 'psi' else ', generalised'}: d + n = {porod})",
               style="-", factor=1.4)
         pw = red.get(f"porod.{field}.k_window")
         Lend = num(red.get(f"end.L_{field}"))
@@ -584,12 +628,12 @@ def scaling(red, field, times):
             a2.axvspan(num(pw[0]) * Lend, num(pw[1]) * Lend, color="#c2401a", alpha=0.08, lw=0,
                        label="Porod fit window (last time)")
     a2.set_xlabel(rf"$k L_{{{sym}}}(t)$")
-    a2.set_ylabel(rf"$S_{{{sym}}}(k,t)\,/\,(L_{{{sym}}}/a)^2$")
+    a2.set_ylabel(rf"$S_{{{sym}}}(k,t)\,/\,(L_{{{sym}}}/a)^{d}$")
     a2.set_title("(b) structure factor; p from S ~ k^-p fits (porod.csv)")
     a2.legend(loc="lower left", fontsize=6.8)
     fig.suptitle(f"Fig. {6 if field == 'psi' else 8}: scaling of C and S of the "
                  f"{'hardened density field ψ = ±1' if field == 'psi' else 'velocity direction field u = V/|V|'}, "
-                 f"{red.label}, {int(num(red.get('system.lattice_M')))}$^2$ lattice", fontsize=9)
+                 f"{red.label}, {int(num(red.get('system.lattice_M')))}$^{d}$ lattice", fontsize=9)
     return fig
 
 
@@ -635,7 +679,15 @@ def energy_budget(red):
 
 
 # -------------------------------------------------------------------- vortices --
+class NotDrawn(Exception):
+    """A figure that does not apply to the data (the vortices of a 3D run): not an error; the
+    message says why (the plot log and the report print it)."""
+
+
 def vortices(red):
+    why = vortices_not_measured(red.summary)
+    if why:
+        raise NotDrawn(why)
     tl = red.table("lengths")
     t, Lu, nv = tl["t"], tl["L_u_0.25"], tl["vortex_density"]
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10.0, 4.0), constrained_layout=True)
@@ -726,36 +778,53 @@ def clusters(red):
 
 # ------------------------------------------------------------------------ registry --
 class Figure(NamedTuple):
-    """A figure of the reproduction: its file stem, its caption in the report, and how it is
-    drawn from the reduced directories (reds, the index of the primary set, and the options)."""
+    """A figure of the reproduction: its file stem, its caption in the report, how it is drawn
+    from the reduced directories (reds, the index of the primary set, and the options), its
+    caption for a 3D primary set where that differs, and why it is not drawn (None: it is)."""
 
     stem: str
     caption: str
     draw: Callable  # (reds, primary, times, corner, velocity_corner) -> matplotlib Figure
+    caption_3d: str | None = None
+    not_drawn: Callable | None = None  # (reds, primary) -> None, or the reason it does not apply
+
+    def caption_for(self, dimension):
+        return self.caption_3d if dimension == 3 and self.caption_3d else self.caption
+
+    def why_not(self, reds, primary):
+        return self.not_drawn(reds, primary) if self.not_drawn else None
 
 
 # Every figure, once, in the report's order (docs/reproduce.md, "Figures").
 FIGURES = [
     Figure("fig1_density", "Density snapshots: a point per disk (Fig. 1 of the paper)",
-           lambda reds, i, times, corner, vcorner: density_snapshots(reds[i], times, corner)),
+           lambda reds, i, times, corner, vcorner: density_snapshots(reds[i], times, corner),
+           "Density snapshots: a point per sphere of a slab one coarse-graining box thick, projected on xy "
+           "(Fig. 1 of the paper, in 3D)"),
     Figure("fig2_velocity_field", "Coarse-grained velocity field: an arrow per box, shaded by speed (Fig. 2)",
-           lambda reds, i, times, corner, vcorner: velocity_field(reds[i], times, vcorner)),
+           lambda reds, i, times, corner, vcorner: velocity_field(reds[i], times, vcorner),
+           "Coarse-grained velocity field of one layer of boxes: an arrow per box (the xy projection of V/|V|), "
+           "shaded by speed (Fig. 2, in 3D)"),
     Figure("fig3_temperature", "T(t)/T(0) against t and t/t0, and the local exponent alpha(t) (Fig. 3)",
            lambda reds, i, times, corner, vcorner: temperature(reds, i)),
     Figure("fig4_velocity_distribution", "Velocity distribution f(v_i) with Maxwell-Boltzmann at the same T (Fig. 4)",
-           lambda reds, i, times, corner, vcorner: velocity_distributions(reds[i], times)),
+           lambda reds, i, times, corner, vcorner: velocity_distributions(reds[i], times),
+           "Velocity distribution f(v_i), i = x, y, z, with Maxwell-Boltzmann at the same T = <v^2>/3 (Fig. 4)"),
     Figure("fig5_L_psi", "Density domain size L_psi(t) with the fitted exponent and t^1/3 (Fig. 5)",
            lambda reds, i, times, corner, vcorner: growth(reds, "psi", i)),
     Figure("fig6_psi_scaling", "C_psipsi vs r/L_psi and S_psi/L^2 vs kL with k^-3 (Fig. 6)",
-           lambda reds, i, times, corner, vcorner: scaling(reds[i], "psi", times)),
+           lambda reds, i, times, corner, vcorner: scaling(reds[i], "psi", times),
+           "C_psipsi vs r/L_psi and S_psi/L^3 vs kL with k^-4, Porod's d + 1 in 3D (Fig. 6)"),
     Figure("fig7_L_u", "Velocity domain size L_u(t) with the fitted exponent and t^1/3 (Fig. 7)",
            lambda reds, i, times, corner, vcorner: growth(reds, "u", i)),
     Figure("fig8_u_scaling", "C_uu vs r/L_u and S_u/L^2 vs kL with k^-4 (Fig. 8)",
-           lambda reds, i, times, corner, vcorner: scaling(reds[i], "u", times)),
+           lambda reds, i, times, corner, vcorner: scaling(reds[i], "u", times),
+           "C_uu vs r/L_u and S_u/L^3 vs kL with k^-6, the generalised Porod d + n in 3D (Fig. 8)"),
     Figure("energy_budget", "KE, PE, W and KE + PE + W against t",
            lambda reds, i, times, corner, vcorner: energy_budget(reds[i])),
     Figure("vortices", "Vortex density against L_u^-2 and against t",
-           lambda reds, i, times, corner, vcorner: vortices(reds[i])),
+           lambda reds, i, times, corner, vcorner: vortices(reds[i]),
+           not_drawn=lambda reds, i: vortices_not_measured(reds[i].summary)),
     Figure("clusters", "Cluster-size distribution and cluster sizes in time",
            lambda reds, i, times, corner, vcorner: clusters(reds[i])),
 ]
@@ -763,6 +832,20 @@ BY_STEM = {f.stem: f for f in FIGURES}
 
 
 def draw(name, reds, primary, times, corner, velocity_corner):
+    """The figure `name`; NotDrawn where it does not apply to the data (Figure.not_drawn)."""
     if name not in BY_STEM:
         raise DataError(f"unknown figure {name}")
+    why = BY_STEM[name].why_not(reds, primary)
+    if why:
+        raise NotDrawn(why)
     return BY_STEM[name].draw(reds, primary, times, corner, velocity_corner)
+
+
+def not_drawn(reds, primary=0):
+    """{stem: reason} of the figures that do not apply to these reductions (none in 2D)."""
+    out = {}
+    for f in FIGURES:
+        why = f.why_not(reds, primary)
+        if why:
+            out[f.stem] = why
+    return out

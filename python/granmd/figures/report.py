@@ -20,7 +20,7 @@ import markdown.treeprocessors
 
 from . import atomic
 from . import verdicts as V
-from .data import DataError, frame_name, lookup, num, read_config
+from .data import DataError, dimension, frame_name, lookup, num, read_config, vortices_not_measured
 
 AGREES, DISAGREES, INCONCLUSIVE = V.AGREES, V.DISAGREES, V.INCONCLUSIVE
 
@@ -99,6 +99,35 @@ VERDICT_RULES = f"""\
 - Haff's law in the HCS (not a claim of the paper): agrees if the fit converged and the rms
   residual of ln T in its window is below {HAFF_MAX_RMS}, else disagrees.
 """
+
+# The claims of the paper, all made for disks in 2D; in a 3D report their rows are marked TWO_D_MARK.
+# Haff's law, Porod's d + n, the Sonine a2 and dynamical scaling are d-dimensional expectations.
+TWO_D_CLAIMS = ("alpha_early", "alpha_late", "alpha_early@elastic", "alpha_late@elastic", "theta_psi", "theta_psi@0.5",
+                "theta_psi@zero", "theta_u", "theta_u@0.5", "theta_u@zero", "vortices", "mb_early",
+                "mb_early_exact", "mb_late", "t0_order", "collapse_T")
+TWO_D_MARK = " (2D claim)"
+THREE_D_NOTE = ("The runs are in 3D (spheres in a periodic cube). The paper makes no claim about 3D; rows marked "
+                "(2D claim) apply the paper's 2D statements to the 3D run. Haff's law, the Porod exponents d + n "
+                "(4 for psi, 6 for u in 3D), the Sonine a2 of inelastic spheres and dynamical scaling are "
+                "d-dimensional expectations; vortices are 2D defects and are not measured in 3D.")
+
+
+def verdict_rules(d=2):
+    """The verdict rules as printed in a report of dimension d (VERDICT_RULES in 2D)."""
+    if d != 3:
+        return VERDICT_RULES
+    text = VERDICT_RULES
+    for old, new in (
+            ("ln(S/L^2)", "ln(S/L^3)"),
+            ("theory of inelastic disks", "theory of inelastic spheres"),
+            (f"shells and spans a factor >= {MIN_POROD_RATIO:g}.",
+             f"shells and spans a factor >= {MIN_POROD_RATIO:g}. The expected\n  exponent is d + n (n = 1 for "
+             "psi, n = d for the direction u): 4 and 6 in 3D (3 and 4 in 2D, the paper's),\n  with the same tol."),
+            ("- The vortex origin of the k^-4 tail", "- (2D only; not measured in 3D) The vortex origin of the k^-4 tail")):
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
+
 
 READINGS = """\
 - **L**: the paper's L is where C/C(0) falls to 0.25 ("decays from 1 to 0.25"); C/C(0) = 0.5 and
@@ -219,6 +248,7 @@ class SetReport:
     def __init__(self, red, name=None):
         self.red = red
         self.s = red.summary
+        self.d = dimension(self.s)      # 2, or 3 (spheres): the expectations and labels follow it
         self.name = name or red.short_label
         self.claims = self._claims()
 
@@ -257,6 +287,10 @@ class SetReport:
         out.append(self._vortices())
         out += self._scaling()
         out += self._velocity()
+        if self.d == 3:
+            for c in out:
+                if c.key in TWO_D_CLAIMS:
+                    c.paper += TWO_D_MARK
         return out
 
     def _haff(self):
@@ -391,7 +425,12 @@ class SetReport:
 
     def _porod(self):
         out = []
-        for field_, c, label in (("psi", 3, "Porod tail S_psi ~ k^-3"), ("u", 4, "generalised Porod tail S_u ~ k^-4")):
+        if self.d == 3:
+            rows = (("psi", V.porod_exponent("psi", 3), "Porod tail S_psi ~ k^-(d+1) = k^-4 in 3D"),
+                    ("u", V.porod_exponent("u", 3), "generalised Porod tail S_u ~ k^-(d+n) = k^-6 in 3D (n = 3)"))
+        else:
+            rows = (("psi", 3, "Porod tail S_psi ~ k^-3"), ("u", 4, "generalised Porod tail S_u ~ k^-4"))
+        for field_, c, label in rows:
             key = f"porod.{field_}"
             p = self.n(f"{key}.p", f"{key}.p_stderr")
             kw = self.g(f"{key}.k_window") or [math.nan, math.nan]
@@ -429,6 +468,9 @@ class SetReport:
 
     def _vortices(self):
         label = "k^-4 from vortices: vortex density ~ L_u^-2"
+        why_not = vortices_not_measured(self.s)
+        if why_not:
+            return Claim("vortices", label, "n_v L_u^2 const", None, "", INCONCLUSIVE, why_not)
         lengths = self.table("lengths")
         rows = self._window_rows("u")
         if lengths is None or "vortex_density" not in lengths:
@@ -476,7 +518,7 @@ class SetReport:
                         L_here = next((a / b for a, b in zip(kl, k) if b > 0 and math.isfinite(a / b)), math.nan)
                         if math.isfinite(k_cap) and not (x / L_here <= k_cap):
                             continue
-                        sl = _column(c, "S_over_L2")
+                        sl = _column(c, f"S_over_L{self.d}")
                         rel = [se / s if s > 0 else math.nan for s, se in zip(_column(c, "S"), _column(c, "S_stderr"))]
                         y = _interp(x, kl, [math.log(v) if v > 0 else math.nan for v in sl])
                         vals.append(y)
@@ -492,7 +534,7 @@ class SetReport:
             window = (f"{len(rows)} times in [{fmt(rows[0][2])}, {fmt(rows[-1][2])}]" if rows else "growth window after t0")
             out.append(Claim(f"scaling_C_{field_}", f"dynamical scaling: C_{field_}(r/L) collapses (Fig. {fig}a)",
                              "collapse", None, window, vc.verdict, vc.why))
-            out.append(Claim(f"scaling_S_{field_}", f"dynamical scaling: S_{field_}(kL)/L^2 collapses (Fig. {fig}b)",
+            out.append(Claim(f"scaling_S_{field_}", f"dynamical scaling: S_{field_}(kL)/L^{self.d} collapses (Fig. {fig}b)",
                              "collapse", None, window, vs.verdict, vs.why))
         return out
 
@@ -520,7 +562,7 @@ class SetReport:
         # kinetic theory's reference for the homogeneous state (not a claim of the paper)
         if math.isfinite(mu) and 0 <= mu < 1:
             e = math.sqrt((1 - mu) / (1 + mu))
-            ref = 3 * (1 + sonine_a2(e))
+            ref = 3 * (1 + sonine_a2(e, self.d))
             # In the homogeneous state: the kurtosis of velocity_stats.csv over the Haff window
             # must sit at the reference (a plateau of a factor SONINE_RATIO in t).
             vs = self.table("velocity_stats")
@@ -530,7 +572,7 @@ class SetReport:
             else:
                 v = V.plateau(_column(vs, "t"), _column(vs, "kurtosis"), _column(vs, "kurtosis_stderr"),
                               ref, TOLERANCE["kurtosis_exact"], SONINE_RATIO, num(hw[0]), num(hw[1]))
-            out.append(Claim("hcs_sonine", f"HCS: kurtosis 3(1 + a2) of inelastic disks, e = {e:.4f} "
+            out.append(Claim("hcs_sonine", f"HCS: kurtosis 3(1 + a2) of inelastic {'spheres' if self.d == 3 else 'disks'}, e = {e:.4f} "
                              "(kinetic theory, not the paper)", f"{ref:.4f}", None,
                              f"kurtosis(t) over the Haff window t in [{fmt(num(hw[0]))}, {fmt(num(hw[1]))}] "
                              "(velocity_stats.csv)", v.verdict, v.why))
@@ -554,8 +596,16 @@ class SetReport:
         return f"{var} in [{fmt(num(w[0]))}, {fmt(num(w[1]))}]"
 
 
+def _cross_label(sets, label):
+    """A cross-set claim's label; marked as the paper's 2D claim when the primary set is 3D."""
+    return label + TWO_D_MARK if sets and sets[0].d == 3 else label
+
+
 def t0_ordering(sets):
     """The cross-set claim: t0 is larger for smaller sigma and smaller mu."""
+    three = bool(sets) and sets[0].d == 3
+    density = "n" if three else "sigma"   # the number density: n (R1^-3) of spheres, the paper's sigma of disks
+    label = _cross_label(sets, f"t0 larger for smaller {density} and mu")
     pairs = []
     for i, a in enumerate(sets):
         for b in sets[i + 1:]:
@@ -570,10 +620,10 @@ def t0_ordering(sets):
             pairs.append((x.value, x.stderr, xb, y.value, y.stderr, yb,
                           f"t0({lo.red.short_label}) = {show(x, xb)} vs t0({hi.red.short_label}) = {show(y, yb)}"))
     if not pairs:
-        return Claim("t0_order", "t0 larger for smaller sigma and mu", "ordering", None,
-                     "needs two sets that differ in sigma or mu only", INCONCLUSIVE, "only one set")
+        return Claim("t0_order", label, "ordering", None,
+                     f"needs two sets that differ in {density} or mu only", INCONCLUSIVE, "only one set")
     v = V.order(pairs)
-    return Claim("t0_order", "t0 larger for smaller sigma and mu", "ordering", None,
+    return Claim("t0_order", label, "ordering", None,
                  f"{len(pairs)} pairs", v.verdict, v.why)
 
 
@@ -597,7 +647,7 @@ def friction_law(s):
 
 def temperature_collapse(sets):
     """Fig. 3: T(t)/T(0) against t/t0 is one curve for every (sigma, mu) set."""
-    label = "T(t)/T(0) against t/t0 collapses for all sets (Fig. 3)"
+    label = _cross_label(sets, "T(t)/T(0) against t/t0 collapses for all sets (Fig. 3)")
     curves = []
     for s in sets:
         tab = s.table("temperature")
@@ -631,14 +681,16 @@ def _cell(c: Claim):
     return f"{fmt_number(c.measured)}: **{c.verdict}**" if c.measured else f"**{c.verdict}**"
 
 
-def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
+def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None, not_drawn=None):
     """Writes report.md, report.html and report.json into out_dir; returns the path of report.md.
 
     sets: [SetReport], the first is the primary set; figures: [(file stem, caption)] present in
-    out_dir (PNG and PDF); set_figure_dirs: {set name: relative dir} for the other sets' figures."""
+    out_dir (PNG and PDF); set_figure_dirs: {set name: relative dir} for the other sets' figures;
+    not_drawn: [(file stem, caption, reason)] of the figures that do not apply (vortices in 3D)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     primary = sets[0]
+    dim = primary.d   # 3: the 3D note, verdict rules and report.json key
     order = t0_ordering(sets)
     collapse_T = temperature_collapse(sets)
     now = _dt.datetime.now().strftime("%Y-%m-%d %H:%M")
@@ -652,7 +704,7 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
     md.append(f"- granmd {primary.g('granmd_version', '?')} (git {primary.g('git_revision', '?')})")
     for s in sets:
         md.append(f"- {s.red.label}: box {fmt(num(s.g('system.box_length')))} R1, lattice "
-                  f"{int(num(s.g('system.lattice_M')) or 0)}^2 (box side {fmt(num(s.g('system.cell_side')))} R1), "
+                  f"{int(num(s.g('system.lattice_M')) or 0)}^{s.d} (box side {fmt(num(s.g('system.cell_side')))} R1), "
                   f"t up to {fmt(num(s.g('system.duration')))}; `{s.red.dir}`")
     md.append("")
 
@@ -666,6 +718,8 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
         cells = [f"**{cross.verdict}** (across the sets)"] + ["—"] * (len(sets) - 1)
         md.append(f"| {cross.paper} | {cross.expected} | " + " | ".join(cells) + " |")
     md.append("")
+    if dim == 3:
+        md.append(THREE_D_NOTE + "\n")
     md.append(f"t0 ordering: {order.why}\n")
     md.append(f"Collapse of T(t)/T(0) against t/t0: {collapse_T.window}: {collapse_T.why}\n")
 
@@ -691,6 +745,8 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
     md.append(f"Figures of {primary.red.label} (PNG; PDF next to each).\n")
     for stem, caption in figures:
         md.append(f"### {stem}\n\n{caption}.\n\n![{stem}]({stem}.png)\n")
+    for stem, caption, why in not_drawn or []:
+        md.append(f"### {stem}\n\n{caption}: not drawn, {why}.\n")
     if set_figure_dirs:
         md.append("Figures of the other sets:\n")
         for name, d in set_figure_dirs.items():
@@ -706,7 +762,7 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
     laws = sorted({friction_law(s_) for s_ in sets})
     md.append(f"The runs of this report use the friction law(s): {', '.join(laws)}.\n")
     md.append("## Verdict rules\n")
-    md.append(VERDICT_RULES)
+    md.append(verdict_rules(dim))
 
     # sources
     md.append("## Numbers and where they come from\n")
@@ -728,8 +784,11 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
     atomic.write_text(out_dir / "report.md", text)
     atomic.write_text(out_dir / "report.html", _html(title, text))
     js = {"title": title, "preset": preset, "generated": now, "sets": []}
+    if dim == 3:  # (absent: 2D, as summary.json system.dimension; 2D report.json is unchanged)
+        js["dimension"] = dim
     for s in sets:
-        js["sets"].append({"label": s.red.short_label, "dir": str(s.red.dir), "claims": [
+        js["sets"].append({"label": s.red.short_label, "dir": str(s.red.dir),
+                           **({"dimension": s.d} if s.d == 3 else {}), "claims": [
             {"key": c.key, "paper": c.paper, "expected": c.expected,
              "value": None if not c.measured or not math.isfinite(c.measured.value) else c.measured.value,
              "stderr": None if not c.measured or not math.isfinite(c.measured.stderr) else c.measured.stderr,
@@ -737,6 +796,8 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None):
              "verdict": c.verdict, "why": c.why} for c in s.claims]})
     js["t0_ordering"] = {"verdict": order.verdict, "why": order.why}
     js["collapse_T"] = {"verdict": collapse_T.verdict, "why": collapse_T.why}
+    if not_drawn:
+        js["not_drawn"] = {stem: why for stem, _, why in not_drawn}
     atomic.write_text(out_dir / "report.json", json.dumps(js, indent=1))
     return out_dir / "report.md"
 

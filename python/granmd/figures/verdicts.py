@@ -35,6 +35,15 @@ def _f(v, digits=3):
     return fmt(v, digits)
 
 
+def porod_exponent(field: str, dimension: int = 2) -> int:
+    """The (generalised) Porod exponent of S(k) ~ k^-(d + n) at large k for domains of an
+    n-component field in d dimensions (sharp walls, or point defects of a unit vector field):
+    psi = +-1 has n = 1, the velocity direction u = V/|V| has n = d components. 2D: 3 and 4
+    (the paper's); 3D: 4 and 6."""
+    n = 1 if field == "psi" else dimension
+    return dimension + n
+
+
 @dataclass
 class Verdict:
     verdict: str
