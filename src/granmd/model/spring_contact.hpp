@@ -13,23 +13,17 @@
 #include <string_view>
 
 #include "granmd/model/pair_law.hpp"
+#include "granmd/model/soft_contact.hpp"
 
 namespace granmd {
 
-struct SpringContact {
+struct SpringContact : SoftContact {
   static constexpr std::string_view name = "spring";
   // Parameters: D = potential.r1, k_n = potential.k_n.
   template <class Params, class F>
   static decltype(auto) with(const Params& p, F&& f) {
-    return f(SpringContact{p.potential.r1, p.k_n});
+    return f(SpringContact{{p.potential.r1, p.k_n}});
   }
-
-  double diameter = 1.0;  // D: the contact distance
-  double k_n = 2000.0;    // stiffness
-
-  double cutoff() const { return diameter; }
-  double cutoff2() const { return diameter * diameter; }
-  double core() const { return 0.5 * diameter; }
 
   template <int D>
   [[gnu::always_inline]] NormalForce<D> force(const PairGeometry<D>& p) const {

@@ -1,0 +1,18 @@
+#pragma once
+// What the soft-contact normal laws share (spring_contact.hpp, hertz_contact.hpp): disks (or
+// spheres) of diameter D = potential.r1 that repel only while they overlap, r < D, with a
+// stiffness k_n = potential.k_n (units set by each law's power of the overlap). A pair at
+// r <= D/2, an overlap beyond a radius, is a broken state, reported like the shell's core
+// overlap: the laws model small overlaps.
+namespace granmd {
+
+struct SoftContact {
+  double diameter = 1.0;  // D: the contact distance (R1)
+  double k_n = 2000.0;    // stiffness
+
+  double cutoff() const { return diameter; }
+  double cutoff2() const { return diameter * diameter; }
+  double core() const { return 0.5 * diameter; }
+};
+
+}  // namespace granmd
