@@ -8,7 +8,7 @@
     sim.advance(1000); sim.positions, sim.velocities, sim.thermo()
     sim.images, sim.unwrapped_positions          # box crossings; x + image L (MSD)
 
-A Simulation with set=["system.dimension=3", "analysis.enabled=false", ...] runs spheres in a
+A Simulation with set=["system.dimension=3", ...] runs spheres in a
 cube; its arrays are then (N, 3) (sim.dimension says which).
 
 Units are the project's (docs/analysis.md, "Units"): lengths in R1 (the hard-core radius),
