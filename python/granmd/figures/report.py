@@ -571,7 +571,8 @@ class SetReport:
                 v = not_resolved("no velocity_stats.csv or no Haff window (the homogeneous stage)")
             else:
                 v = V.plateau(_column(vs, "t"), _column(vs, "kurtosis"), _column(vs, "kurtosis_stderr"),
-                              ref, TOLERANCE["kurtosis_exact"], SONINE_RATIO, num(hw[0]), num(hw[1]))
+                              ref, TOLERANCE["kurtosis_exact"], SONINE_RATIO, num(hw[0]), num(hw[1]),
+                              what="the kurtosis")
             out.append(Claim("hcs_sonine", f"HCS: kurtosis 3(1 + a2) of inelastic {'spheres' if self.d == 3 else 'disks'}, e = {e:.4f} "
                              "(kinetic theory, not the paper)", f"{ref:.4f}", None,
                              f"kurtosis(t) over the Haff window t in [{fmt(num(hw[0]))}, {fmt(num(hw[1]))}] "
@@ -721,7 +722,8 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None, not_
     if dim == 3:
         md.append(THREE_D_NOTE + "\n")
     md.append(f"t0 ordering: {order.why}\n")
-    md.append(f"Collapse of T(t)/T(0) against t/t0: {collapse_T.window}: {collapse_T.why}\n")
+    md.append(f"Collapse of T(t)/T(0) against t/t0: "
+              f"{collapse_T.window + ': ' if collapse_T.window else ''}{collapse_T.why}\n")
 
     # details
     for s in sets:

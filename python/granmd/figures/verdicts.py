@@ -111,7 +111,8 @@ def worst(verdicts) -> Verdict:
     return Verdict(AGREES, vs[0].why if len(vs) == 1 else f"all {len(vs)} agree; e.g. {vs[-1].why}")
 
 
-def plateau(t, a, s, c: float, tol: float, min_ratio: float, t_from=0.0, t_to=math.inf) -> Verdict:
+def plateau(t, a, s, c: float, tol: float, min_ratio: float, t_from=0.0, t_to=math.inf,
+            what="the local exponent") -> Verdict:
     """The regime claim "a(t) = c" (a local exponent): an interval of times in [t_from, t_to]
     spanning at least a factor min_ratio over which a(t) stays in the band c +- tol.
     agrees: such an interval exists with every point's 2-sigma interval inside the band;
@@ -120,9 +121,9 @@ def plateau(t, a, s, c: float, tol: float, min_ratio: float, t_from=0.0, t_to=ma
     pts = [(ti, ai, si) for ti, ai, si in zip(t, a, s)
            if math.isfinite(ti) and ti > 0 and t_from <= ti <= t_to and math.isfinite(ai)]
     if len(pts) < 2:
-        return Verdict(INCONCLUSIVE, f"fewer than two values of the local exponent in [{_f(t_from)}, {_f(t_to)}]")
+        return Verdict(INCONCLUSIVE, f"fewer than two values of {what} in [{_f(t_from)}, {_f(t_to)}]")
     if not all(math.isfinite(p[2]) for p in pts):
-        return Verdict(INCONCLUSIVE, "no error estimate of the local exponent (one run)")
+        return Verdict(INCONCLUSIVE, f"no error estimate of {what} (one run)")
 
     def longest(ok):
         best, start = (1.0, None, None), None
