@@ -1,7 +1,7 @@
 """granmd from Python: the paper's per-frame analysis on anyone's arrays, and the engine.
 
     import granmd
-    r = granmd.analyze_frame(positions, velocities, box)        # numpy arrays, any 2D square box
+    r = granmd.analyze_frame(positions, velocities, box)        # numpy arrays: a square, or a cube (3D)
     r.length("psi", "0.25"), r.table("velocity/stats")["kurtosis"], r.fields["psi"]
 
     sim = granmd.Simulation("configs/demo.toml", set=["system.n_particles=2000"])
@@ -48,13 +48,16 @@ class FrameResult:
     "velocity/histogram", "velocity/stats", "vortices", "clusters"}, each
     {"definition", "columns": {name: array}, "scalars": {name: value}, "units": {...},
     "definitions": {...}} (docs/file-formats.md, "Frame files").
-    fields (with fields=True): M x M arrays indexed [y, x]: count, psi, ux, uy, vx, vy.
+    fields (with fields=True): M x M arrays indexed [y, x]: count, psi, ux, uy, vx, vy; in 3D
+    M x M x M arrays indexed [z, y, x], with uz and vz too. dimension: 2 or 3 (a 3D frame's
+    "vortices" table holds no number: vortices are not measured in 3D).
     """
 
     def __init__(self, raw):
         self.tables = raw["tables"]
         self.lattice = raw["lattice"]
         self.cell_side = raw["cell_side"]
+        self.dimension = raw.get("dimension", 2)
         self.fields = raw.get("fields")
 
     def table(self, name):
@@ -81,11 +84,12 @@ class FrameResult:
         return t["k"], t["S"]
 
     def __repr__(self):
-        return f"FrameResult(M={self.lattice}, tables={list(self.tables)})"
+        return f"FrameResult(dimension={self.dimension}, M={self.lattice}, tables={list(self.tables)})"
 
 
-def _box_length(box):
-    """The side L of a square 2D box given as L, (Lx, Ly), or a GSD/freud box [Lx, Ly, Lz, xy, xz, yz]."""
+def _box_length(box, three=False):
+    """The side L of the box given as L, (Lx, Ly[, Lz]) or a GSD/freud box [Lx, Ly, Lz, xy, xz,
+    yz]: a square in 2D; with three=True (a 3D frame) a cube, Lx = Ly = Lz (L alone: the cube L^3)."""
     import numpy as np
 
     b = np.atleast_1d(np.asarray(box, dtype=float))
@@ -96,16 +100,21 @@ def _box_length(box):
             raise ValueError(f"box {b.tolist()}: tilted boxes are not supported (tilt factors must be 0)")
         if b[0] != b[1]:
             raise ValueError(f"box {b.tolist()}: the analysis needs a square box (Lx = Ly)")
+        if three and (b.size == 2 or b[2] != b[0]):
+            raise ValueError(f"box {b.tolist()}: the positions are 3D (their z varies); the 3D analysis "
+                             "needs a cube box, L or (L, L, L) or [L, L, L, 0, 0, 0]")
         L = float(b[0])
     else:
-        raise ValueError(f"box: expected L, (Lx, Ly) or [Lx, Ly, Lz, xy, xz, yz], got {b.size} numbers")
+        raise ValueError(f"box: expected L, (Lx, Ly), (Lx, Ly, Lz) or [Lx, Ly, Lz, xy, xz, yz], got {b.size} numbers")
     if not np.isfinite(L) or L <= 0:
         raise ValueError(f"box: the side must be finite and > 0, got {L}")
     return L
 
 
-def _columns(a, name, n=None):
-    """x and y of an (N, 2) or (N, 3) array (a 3rd column must be constant: a 2D system)."""
+def _columns(a, name, n=None, three=None):
+    """The columns of an (N, 2) or (N, 3) array: (x, y) for a 2D system, (x, y, z) for a 3D one.
+    A third column that is constant is a 2D system stored in 3D (HOOMD, LAMMPS `dimension 2`);
+    one that varies makes the system 3D. three (for velocities): the positions' answer."""
     import numpy as np
 
     a = np.asarray(a, dtype=float)
@@ -113,8 +122,14 @@ def _columns(a, name, n=None):
         raise ValueError(f"{name}: expected an array of shape (N, 2) or (N, 3), got {a.shape}")
     if n is not None and a.shape[0] != n:
         raise ValueError(f"{name}: {a.shape[0]} rows, but positions have {n}")
+    if three is None:
+        three = a.shape[1] == 3 and a.shape[0] > 0 and np.ptp(a[:, 2]) != 0
+    if three:
+        if a.shape[1] != 3:
+            raise ValueError(f"{name}: the positions are 3D (their z varies), so (N, 3) velocities are needed, got {a.shape}")
+        return tuple(np.ascontiguousarray(a[:, d]) for d in range(3))
     if a.shape[1] == 3 and a.shape[0] and np.ptp(a[:, 2]) != 0:
-        raise ValueError(f"{name}: the third column varies: a 3D system (the analysis is 2D)")
+        raise ValueError(f"{name}: the third column varies but the positions are 2D (their z is constant)")
     return np.ascontiguousarray(a[:, 0]), np.ascontiguousarray(a[:, 1])
 
 
@@ -122,28 +137,32 @@ def analyze_frame(positions, velocities, box, *, origin=None, time=0.0, lattice=
                   cell_side=None, cluster_cut=None, clusters=True, fields=False):
     """The paper's analysis of one frame (granmd's FrameAnalysis), as `granmd analyze` does it.
 
-    positions, velocities: (N, 2) or (N, 3) arrays (z ignored if constant). box: L, (Lx, Ly) or a
-    GSD/freud box (square, no tilt). origin: the box's lower corner, default 0 (granmd, LAMMPS
-    with xlo = 0) or -L/2 when any position is negative (HOOMD, freud); positions are wrapped into
-    [0, L) from there. lattice: M (boxes per side; default: round(L / cell_side)); cell_side,
-    cluster_cut default to granmd's (7.125 and 1.1 R1). Returns a FrameResult.
+    positions, velocities: (N, 2) or (N, 3) arrays. A constant third column is a 2D system stored
+    in 3D (ignored); a varying one is a 3D system, analysed on the M^3 lattice (C and S over
+    spherical shells, no vortices), which needs (N, 3) velocities and a cube box. box: L, (Lx, Ly),
+    (Lx, Ly, Lz) or a GSD/freud box (square or cube, no tilt). origin: the box's lower corner,
+    default 0 (granmd, LAMMPS with xlo = 0) or -L/2 when any position is negative (HOOMD, freud);
+    positions are wrapped into [0, L) from there. lattice: M (boxes per side; default:
+    round(L / cell_side)); cell_side, cluster_cut default to granmd's (7.125 and 1.1 R1).
+    Returns a FrameResult (its `dimension` is 2 or 3).
     Raises ValueError for bad input (the message names the array or parameter).
     """
     import numpy as np
 
     core = _core()
-    L = _box_length(box)
-    x, y = _columns(positions, "positions")
-    vx, vy = _columns(velocities, "velocities", x.size)
-    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+    pos = _columns(positions, "positions")
+    three = len(pos) == 3
+    L = _box_length(box, three)
+    vel = _columns(velocities, "velocities", pos[0].size, three)
+    if not all(np.all(np.isfinite(c)) for c in pos):
         raise ValueError("positions: not all finite")
     if origin is None:
-        origin = -L / 2 if x.size and min(x.min(), y.min()) < 0 else 0.0
-    x = np.mod(x - origin, L)
-    y = np.mod(y - origin, L)
-    # np.mod can return L itself for tiny negative inputs (rounding): fold those to 0
-    x[x >= L] = 0.0
-    y[y >= L] = 0.0
+        origin = -L / 2 if pos[0].size and min(c.min() for c in pos) < 0 else 0.0
+    wrapped = []
+    for c in pos:
+        c = np.mod(c - origin, L)
+        c[c >= L] = 0.0  # np.mod can return L itself for tiny negative inputs (rounding)
+        wrapped.append(c)
     kw = {}
     if lattice is not None:
         kw["lattice"] = int(lattice)
@@ -151,8 +170,8 @@ def analyze_frame(positions, velocities, box, *, origin=None, time=0.0, lattice=
         kw["cell_side"] = float(cell_side)
     if cluster_cut is not None:
         kw["cluster_cut"] = float(cluster_cut)
-    raw = core.analyze_frame(x, y, vx, vy, L, time=float(time), clusters=bool(clusters),
-                             fields=bool(fields), **kw)
+    analyse = core.analyze_frame3 if three else core.analyze_frame
+    raw = analyse(*wrapped, *vel, L, time=float(time), clusters=bool(clusters), fields=bool(fields), **kw)
     return FrameResult(raw)
 
 

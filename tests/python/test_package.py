@@ -144,12 +144,67 @@ def test_other_box_conventions_give_the_same_analysis(run_dir):
             assert hoomd.length(field, which) == pytest.approx(ref.length(field, which), rel=1e-12)
 
 
+def test_three_dimensional_frames_equal_the_cli_frame_files(tmp_path):
+    """A 3D run's trajectory frames analysed from Python give its in-situ frame files' numbers,
+    and the 3D fields are the box counts and hardened density of the positions."""
+    out = tmp_path / "run3d"
+    sets = ["system.dimension=3", "system.n_particles=3000", "system.number_density=0.1",
+            "initial.relax_time=0.1", "run.duration=2", "output.trajectory_times=[0,2]",
+            "analysis.cell_side=2.6", "analysis.distribution_times=[2]", "output.progress=never",
+            "run.threads=1"]
+    cmd = [BINARY, "run", str(SOURCE / "configs" / "demo.toml"), "--out", str(out)]
+    for s in sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=True, capture_output=True, text=True)
+    for k in (0, 1):
+        x, v, L, t, step = trajectory_frame(out, k)
+        assert x.shape == (3000, 3)
+        mine = granmd.analyze_frame(x, v, L, time=t, cell_side=2.6)
+        assert mine.dimension == 3 and mine.lattice == 12
+        cli = frame_file(out, step)
+        # the file's vortices group holds no dataset, only measured = "no" and the reason
+        assert set(mine.tables) - set(cli) == {"vortices"} and set(cli) < set(mine.tables)
+        with h5py.File(out / "analysis" / f"frame_{step:012d}.h5") as f:
+            assert "measured" in f["vortices"].attrs
+        compared = 0
+        for table, values in cli.items():
+            got = mine.table(table)
+            assert set(values) == set(got), table
+            for name, value in values.items():
+                np.testing.assert_array_equal(np.asarray(got[name], dtype=float),
+                                              np.asarray(value, dtype=float), err_msg=f"{table}/{name}")
+                compared += 1
+        assert compared > 60
+    # fields [z, y, x]: counts from floor(x / a), psi hardened at the mean count N / M^3
+    M = 12
+    r = granmd.analyze_frame(x, v, L, lattice=M, fields=True)
+    a = L / M
+    idx = [np.minimum((x[:, d] / a).astype(int), M - 1) for d in range(3)]
+    count = np.zeros((M, M, M), int)
+    np.add.at(count, (idx[2], idx[1], idx[0]), 1)
+    np.testing.assert_array_equal(r.fields["count"], count)
+    np.testing.assert_array_equal(r.fields["psi"], np.where(count > len(x) / M**3, 1.0, -1.0))
+    vz = np.zeros((M, M, M))
+    np.add.at(vz, (idx[2], idx[1], idx[0]), v[:, 2])
+    np.testing.assert_allclose(r.fields["vz"], np.where(count > 0, vz / np.maximum(count, 1), 0), atol=1e-13)
+    stats = r.table("velocity/stats")
+    np.testing.assert_allclose(stats["T"], np.mean(np.sum(v**2, axis=1)) / 3, rtol=1e-12)
+    assert r.table("vortices") == {}  # not measured in 3D
+
+
 @pytest.mark.parametrize("call, message", [
     (lambda x, v, L: granmd.analyze_frame(x, v, (L, L / 2)), "square box"),
     (lambda x, v, L: granmd.analyze_frame(x, v, [L, L, 1, 0.1, 0, 0]), "tilted"),
     (lambda x, v, L: granmd.analyze_frame(x[:, :1], v, L), "positions: expected an array of shape"),
     (lambda x, v, L: granmd.analyze_frame(x, v[:-1], L), "velocities: 1999 rows"),
-    (lambda x, v, L: granmd.analyze_frame(np.column_stack([x, np.arange(len(x))]), v, L), "3D system"),
+    (lambda x, v, L: granmd.analyze_frame(np.column_stack([x, np.arange(len(x))]), v, L),
+     "positions are 3D .* velocities are needed"),
+    (lambda x, v, L: granmd.analyze_frame(np.column_stack([x, np.arange(len(x))]),
+                                          np.column_stack([v, v[:, 0]]), (L, L)), "cube box"),
+    (lambda x, v, L: granmd.analyze_frame(np.column_stack([x, np.arange(len(x))]),
+                                          np.column_stack([v, v[:, 0]]), [L, L, L / 2, 0, 0, 0]), "cube box"),
+    (lambda x, v, L: granmd.analyze_frame(x, np.column_stack([v, np.arange(len(v))]), L),
+     "velocities: the third column varies but the positions are 2D"),
     (lambda x, v, L: granmd.analyze_frame(np.where(np.arange(len(x))[:, None] == 3, np.nan, x), v, L),
      "not all finite"),
     (lambda x, v, L: granmd.analyze_frame(x, v, -1.0), "side must be finite and > 0"),

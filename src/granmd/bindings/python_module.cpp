@@ -114,6 +114,58 @@ py::dict analyze_frame(const Doubles& x, const Doubles& y, const Doubles& vx, co
   return out;
 }
 
+// M x M x M lattice field (index [(z*M + y)*M + x]) as a numpy array [z, y, x].
+template <class T>
+py::array_t<T> field3_of(const std::vector<T>& v, int m) {
+  const auto M = static_cast<py::ssize_t>(m);
+  py::array_t<T> out({M, M, M});
+  std::copy(v.begin(), v.end(), out.mutable_data());
+  return out;
+}
+
+// The same for a 3D frame: x, y, z in [0, L) (a cube), id order; no vortices (FrameResult3). The
+// fields are [z, y, x] arrays; u and v have the components ux, uy, uz and vx, vy, vz.
+py::dict analyze_frame3(const Doubles& x, const Doubles& y, const Doubles& z, const Doubles& vx,
+                        const Doubles& vy, const Doubles& vz, double box_length, double time,
+                        int lattice, double cell_side, double cluster_cut, bool clusters,
+                        bool fields) {
+  const py::ssize_t n = x.ndim() == 1 ? x.shape(0) : -1;
+  if (n < 0) throw InputError("x: expected a 1D array");
+  const std::span<const double> xs = column(x, "x", n), ys = column(y, "y", n), zs = column(z, "z", n);
+  const std::span<const double> vxs = column(vx, "vx", n), vys = column(vy, "vy", n),
+                                vzs = column(vz, "vz", n);
+  analysis::FrameAnalysisParams params;
+  params.cell_side = cell_side;
+  params.cluster_cut = cluster_cut;
+  params.clusters = clusters;
+  params.keep_grid = fields;
+  analysis::FrameResult3 r;
+  {
+    py::gil_scoped_release unlocked;
+    r = analysis::FrameAnalysis(params)(xs, ys, zs, vxs, vys, vzs, box_length, lattice, time);
+  }
+  py::dict tables;
+  for (const analysis::Table& t : analysis::frame_tables(r)) tables[py::str(t.name)] = dict_of(t);
+  py::dict out;
+  out["tables"] = tables;
+  out["lattice"] = r.lattice;
+  out["cell_side"] = box_length / r.lattice;
+  out["dimension"] = 3;
+  if (fields) {
+    const int m = r.grid.lattice.size();
+    py::dict f;
+    f["count"] = field3_of(r.grid.count, m);
+    f["psi"] = field3_of(r.grid.psi, m);
+    const char* axis[] = {"x", "y", "z"};
+    for (int d = 0; d < 3; ++d) {
+      f[py::str(std::string("u") + axis[d])] = field3_of(r.grid.u[d], m);
+      f[py::str(std::string("v") + axis[d])] = field3_of(r.grid.v[d], m);
+    }
+    out["fields"] = f;
+  }
+  return out;
+}
+
 // ---- the engine ---------------------------------------------------------------------------
 // A Simulation as `granmd run` starts it (run/simulation_start.hpp): the resolved configuration,
 // its initial state (random placement or initial.file) at t = -initial.relax_time, the elastic
@@ -224,6 +276,13 @@ PYBIND11_MODULE(_granmd, m) {
         py::arg("cell_side") = d.analysis.cell_side, py::arg("cluster_cut") = d.analysis.cluster_cut,
         py::arg("clusters") = true, py::arg("fields") = false,
         "FrameAnalysis of one frame (positions in [0, L), id order): the tables of a frame file");
+  m.def("analyze_frame3", &analyze_frame3, py::arg("x"), py::arg("y"), py::arg("z"), py::arg("vx"),
+        py::arg("vy"), py::arg("vz"), py::arg("box_length"), py::arg("time") = 0.0,
+        py::arg("lattice") = d.analysis.lattice, py::arg("cell_side") = d.analysis.cell_side,
+        py::arg("cluster_cut") = d.analysis.cluster_cut, py::arg("clusters") = true,
+        py::arg("fields") = false,
+        "FrameAnalysis of one 3D frame (positions in the cube [0, L)^3, id order): the tables of a "
+        "3D frame file");
 
   py::class_<PySimulation>(m, "Simulation")
       .def(py::init<const std::string&, const std::vector<std::string>&>(), py::arg("config_file"),
