@@ -1,7 +1,8 @@
 // `granmd run` started from three-dimensional files of another writer: the LAMMPS-written 3D data
 // file and dump (tests/io/data/lammps3d) start a 3D run with system.dimension = 3, its first
 // trajectory frame the file's state (parsed here by hand); a file of the other dimension is
-// refused before anything is written, naming initial.file and system.dimension.
+// refused before anything is written, naming initial.file and system.dimension; `granmd analyze`
+// reads the dump as a bare 3D trajectory.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -17,6 +18,7 @@
 
 #include "cli_support.hpp"
 #include "granmd/core/particle_state.hpp"
+#include "granmd/analysis/analysis_file.hpp"
 #include "granmd/io/h5md_reader.hpp"
 
 namespace granmd {
@@ -195,6 +197,26 @@ TEST_F(Foreign3dInput, AFileOfTheOtherDimensionIsRefusedNamingBothKeys) {
         << r.output;
     EXPECT_FALSE(fs::exists(out));  // refused before the run directory is made
   }
+}
+
+// `granmd analyze` on the LAMMPS 3D dump alone: a bare 3D trajectory, every frame analysed on the
+// M^3 lattice and reduced; T at each frame = <v^2>/3 of the dump's velocities (summed here).
+TEST_F(Foreign3dInput, AnalyzeReadsTheLammps3dDumpAsA3dTrajectory) {
+  const fs::path out = dir_ / "bare";
+  const CommandResult r = granmd_cmd(fmt::format("analyze {} --out {} --set analysis.cell_side=3",
+                                                 quoted(kDump), quoted(out)));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const analysis::Json s = analysis::Json::parse(testing::read_file(out / "summary.json"));
+  EXPECT_EQ(s["kind"], "trajectory");
+  EXPECT_EQ(s["system"]["dimension"], 3);
+  EXPECT_EQ(s["system"]["N"], kAtoms);
+  EXPECT_EQ(s["system"]["box_length"], kL);
+  EXPECT_EQ(s["system"]["lattice_M"], 4);
+  EXPECT_EQ(s["end"]["vortices"]["measured"], false);
+  double sum = 0;
+  for (const auto& [id, row] : dump_rows(kDump, 0))
+    for (double c : row.v) sum += c * c;
+  EXPECT_NEAR(s["temperature"]["T0"].get<double>(), sum / (3.0 * kAtoms), 1e-12);
 }
 
 }  // namespace
