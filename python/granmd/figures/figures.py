@@ -256,12 +256,11 @@ def velocity_field(red, times, corner_boxes):
         for ax in axes:
             placeholder(ax, "no trajectory.h5 in the run directory")
         return fig
-    M = int(num(red.get("system.lattice_M")))
+    M = num(red.get("system.lattice_M"))  # NaN where the summary lacks it
     thermo = read_thermo(run)
     with Trajectory(traj) as tr:
         L = tr.box
-        if not M > 0:
-            M = max(2, int(round(L / 7.125)))
+        M = int(M) if M > 0 else max(2, int(round(L / 7.125)))
         a = L / M
         m = min(int(corner_boxes), M) if corner_boxes and corner_boxes > 0 else M
         three = tr.dimension == 3
