@@ -128,7 +128,14 @@ def main(argv=None):
     if not args.report_only:
         print(f"granmd plot: {len(made)} figures in {out} ({time.time() - t_start:.1f} s)")
     if not args.no_report:
-        sets = [R.SetReport(r) for r in reds]
+        # A reduction that lacks what a verdict reads (a table or column) is an input error: named,
+        # exit status 2, and no report is written (a report missing rows would read as complete).
+        try:
+            sets = [R.SetReport(r) for r in reds]
+        except DataError as e:
+            print(f"granmd plot: error: the report cannot be written: {e} (redo the reduction with "
+                  "granmd analyze)", file=sys.stderr)
+            return 2
         title = args.title or ("granmd reproduction report" + (f": preset {args.preset}" if args.preset else ""))
         absent = F.not_drawn(reds, 0)   # figures that do not apply (vortices in 3D), with the reason
         d = reds[0].dimension

@@ -406,6 +406,9 @@ class Reproduce:
 
         rc = plot.main(argv)
         report = out / "report.md"
+        if rc == 2:  # an input error (named above): a report.md left by an earlier plot is stale
+            self.log("[failed]  the report could not be written (see above)")
+            return 1
         if not report.is_file():
             self.log("[failed]  no report was written")
             return 1

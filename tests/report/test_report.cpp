@@ -165,6 +165,28 @@ TEST_F(Report, PlotOfADirectoryWithoutAnalysisNamesTheProblem) {
   EXPECT_NE(r.output.find("granmd analyze"), std::string::npos) << r.output;
 }
 
+// A reduction whose tables lack what the report reads (velocity_stats.csv without its kurtosis
+// column, and no analysis.h5 to read instead) is an error naming the file and the column, with
+// exit status 2: not a Python traceback.
+TEST_F(Report, ReportOfAReductionMissingAColumnNamesTheFile) {
+  make_run();
+  const fs::path broken = root / "broken";
+  fs::copy(run_dir, broken, fs::copy_options::recursive);
+  fs::remove(broken / "analysis.h5");
+  const Result drop = shell(fmt::format(
+      "{} -c \"import csv,sys; p=sys.argv[1]; rows=list(csv.DictReader(open(p))); "
+      "cols=[c for c in rows[0] if c != 'kurtosis']; w=csv.DictWriter(open(p,'w',newline=''), cols, extrasaction='ignore'); "
+      "w.writeheader(); w.writerows(rows)\" {}",
+      GRANMD_PYTHON, q(broken / "velocity_stats.csv")));
+  ASSERT_EQ(drop.rc, 0) << drop.output;
+  const Result r = python(kPlot, fmt::format("{} --out {} --report-only", q(broken), q(root / "broken-report")));
+  EXPECT_EQ(r.rc, 2) << r.output;
+  EXPECT_NE(r.output.find("velocity_stats"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'kurtosis'"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(root / "broken-report" / "report.md"));
+}
+
 // ------------------------------------------------------------------------------ report --
 TEST_F(Report, ReportNumbersEqualTheSummary) {
   make_run();
