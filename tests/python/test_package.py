@@ -60,6 +60,20 @@ def frame_file(run, step):
     return out
 
 
+def equal_tables(cli, mine):
+    """Asserts that every dataset of a frame file (frame_file) equals the same name in a
+    FrameResult, exactly; returns how many were compared."""
+    compared = 0
+    for table, values in cli.items():
+        got = mine.table(table)
+        assert set(values) == set(got), table
+        for name, value in values.items():
+            np.testing.assert_array_equal(np.asarray(got[name], dtype=float),
+                                          np.asarray(value, dtype=float), err_msg=f"{table}/{name}")
+            compared += 1
+    return compared
+
+
 def test_import_needs_neither_numpy_nor_the_extension(tmp_path):
     # a copy of the package without the compiled part: import works, the analysis explains
     pkg = tmp_path / "granmd"
@@ -81,15 +95,7 @@ def test_analysis_equals_the_cli_frame_files(run_dir):
         mine = granmd.analyze_frame(x, v, L, time=t)
         cli = frame_file(run_dir, step)
         assert set(cli) == set(mine.tables)
-        compared = 0
-        for table, values in cli.items():
-            got = mine.table(table)
-            assert set(values) == set(got), table
-            for name, value in values.items():
-                np.testing.assert_array_equal(np.asarray(got[name], dtype=float),
-                                              np.asarray(value, dtype=float), err_msg=f"{table}/{name}")
-                compared += 1
-        assert compared > 60
+        assert equal_tables(cli, mine) > 60
 
 
 def test_fields_and_correlation_against_brute_force(run_dir):
@@ -166,15 +172,7 @@ def test_three_dimensional_frames_equal_the_cli_frame_files(tmp_path):
         assert set(mine.tables) - set(cli) == {"vortices"} and set(cli) < set(mine.tables)
         with h5py.File(out / "analysis" / f"frame_{step:012d}.h5") as f:
             assert "measured" in f["vortices"].attrs
-        compared = 0
-        for table, values in cli.items():
-            got = mine.table(table)
-            assert set(values) == set(got), table
-            for name, value in values.items():
-                np.testing.assert_array_equal(np.asarray(got[name], dtype=float),
-                                              np.asarray(value, dtype=float), err_msg=f"{table}/{name}")
-                compared += 1
-        assert compared > 60
+        assert equal_tables(cli, mine) > 60
     # fields [z, y, x]: counts from floor(x / a), psi hardened at the mean count N / M^3
     M = 12
     r = granmd.analyze_frame(x, v, L, lattice=M, fields=True)

@@ -10,6 +10,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -44,10 +45,11 @@ py::array_t<double> numpy_of(const std::vector<double>& v) {
   return out;
 }
 
-// M x M lattice field (index [y*M + x], analysis/coarse_grain.hpp) as a numpy array [y, x].
+// An M^D lattice field (row-major, x fastest: analysis/coarse_grain.hpp) as a numpy array
+// [y, x] (D = 2) or [z, y, x] (D = 3).
 template <class T>
-py::array_t<T> field_of(const std::vector<T>& v, int m) {
-  py::array_t<T> out({static_cast<py::ssize_t>(m), static_cast<py::ssize_t>(m)});
+py::array_t<T> field_of(const std::vector<T>& v, int m, int dimension) {
+  py::array_t<T> out(std::vector<py::ssize_t>(static_cast<std::size_t>(dimension), m));
   std::copy(v.begin(), v.end(), out.mutable_data());
   return out;
 }
@@ -76,6 +78,52 @@ py::dict dict_of(const analysis::Table& t) {
   return d;
 }
 
+analysis::FrameAnalysisParams frame_params(double cell_side, double cluster_cut, bool clusters,
+                                           bool fields) {
+  analysis::FrameAnalysisParams params;
+  params.cell_side = cell_side;
+  params.cluster_cut = cluster_cut;
+  params.clusters = clusters;
+  params.keep_grid = fields;
+  return params;
+}
+
+// A frame's result as Python sees it: its tables (those of a frame file), M, the box side and,
+// with `fields`, the lattice fields count, psi, u and v by component (ux, uy[, uz], vx, ...).
+template <int D>
+py::dict frame_dict(const analysis::FrameResultD<D>& r, double box_length, bool fields) {
+  py::dict tables;
+  for (const analysis::Table& t : analysis::frame_tables(r)) tables[py::str(t.name)] = dict_of(t);
+  py::dict out;
+  out["tables"] = tables;
+  out["lattice"] = r.lattice;
+  out["cell_side"] = box_length / r.lattice;
+  out["dimension"] = D;
+  if (fields) {
+    const int m = r.grid.lattice.size();
+    std::array<const std::vector<double>*, D> u, v;
+    if constexpr (D == 2) {
+      u = {&r.grid.ux, &r.grid.uy};
+      v = {&r.grid.vx, &r.grid.vy};
+    } else {
+      for (int d = 0; d < D; ++d) {
+        u[d] = &r.grid.u[d];
+        v[d] = &r.grid.v[d];
+      }
+    }
+    py::dict f;
+    f["count"] = field_of(r.grid.count, m, D);
+    f["psi"] = field_of(r.grid.psi, m, D);
+    const char* axis[] = {"x", "y", "z"};
+    for (int d = 0; d < D; ++d) {
+      f[py::str(std::string("u") + axis[d])] = field_of(*u[d], m, D);
+      f[py::str(std::string("v") + axis[d])] = field_of(*v[d], m, D);
+    }
+    out["fields"] = f;
+  }
+  return out;
+}
+
 // x, y in [0, L) (python/granmd/__init__.py wraps them), id order.
 py::dict analyze_frame(const Doubles& x, const Doubles& y, const Doubles& vx, const Doubles& vy,
                        double box_length, double time, int lattice, double cell_side,
@@ -84,47 +132,16 @@ py::dict analyze_frame(const Doubles& x, const Doubles& y, const Doubles& vx, co
   if (n < 0) throw InputError("x: expected a 1D array");
   const std::span<const double> xs = column(x, "x", n), ys = column(y, "y", n);
   const std::span<const double> vxs = column(vx, "vx", n), vys = column(vy, "vy", n);
-  analysis::FrameAnalysisParams params;
-  params.cell_side = cell_side;
-  params.cluster_cut = cluster_cut;
-  params.clusters = clusters;
-  params.keep_grid = fields;
+  const analysis::FrameAnalysis analyse(frame_params(cell_side, cluster_cut, clusters, fields));
   analysis::FrameResult r;
   {
     py::gil_scoped_release unlocked;  // the analysis touches no Python object
-    r = analysis::FrameAnalysis(params)(xs, ys, vxs, vys, box_length, lattice, time);
+    r = analyse(xs, ys, vxs, vys, box_length, lattice, time);
   }
-  py::dict tables;
-  for (const analysis::Table& t : analysis::frame_tables(r)) tables[py::str(t.name)] = dict_of(t);
-  py::dict out;
-  out["tables"] = tables;
-  out["lattice"] = r.lattice;
-  out["cell_side"] = box_length / r.lattice;
-  if (fields) {
-    const int m = r.grid.lattice.size();
-    py::dict f;
-    f["count"] = field_of(r.grid.count, m);
-    f["psi"] = field_of(r.grid.psi, m);
-    f["ux"] = field_of(r.grid.ux, m);
-    f["uy"] = field_of(r.grid.uy, m);
-    f["vx"] = field_of(r.grid.vx, m);
-    f["vy"] = field_of(r.grid.vy, m);
-    out["fields"] = f;
-  }
-  return out;
+  return frame_dict(r, box_length, fields);
 }
 
-// M x M x M lattice field (index [(z*M + y)*M + x]) as a numpy array [z, y, x].
-template <class T>
-py::array_t<T> field3_of(const std::vector<T>& v, int m) {
-  const auto M = static_cast<py::ssize_t>(m);
-  py::array_t<T> out({M, M, M});
-  std::copy(v.begin(), v.end(), out.mutable_data());
-  return out;
-}
-
-// The same for a 3D frame: x, y, z in [0, L) (a cube), id order; no vortices (FrameResult3). The
-// fields are [z, y, x] arrays; u and v have the components ux, uy, uz and vx, vy, vz.
+// The same for a 3D frame: x, y, z in [0, L) (a cube), id order; no vortices (FrameResult3).
 py::dict analyze_frame3(const Doubles& x, const Doubles& y, const Doubles& z, const Doubles& vx,
                         const Doubles& vy, const Doubles& vz, double box_length, double time,
                         int lattice, double cell_side, double cluster_cut, bool clusters,
@@ -134,36 +151,13 @@ py::dict analyze_frame3(const Doubles& x, const Doubles& y, const Doubles& z, co
   const std::span<const double> xs = column(x, "x", n), ys = column(y, "y", n), zs = column(z, "z", n);
   const std::span<const double> vxs = column(vx, "vx", n), vys = column(vy, "vy", n),
                                 vzs = column(vz, "vz", n);
-  analysis::FrameAnalysisParams params;
-  params.cell_side = cell_side;
-  params.cluster_cut = cluster_cut;
-  params.clusters = clusters;
-  params.keep_grid = fields;
+  const analysis::FrameAnalysis analyse(frame_params(cell_side, cluster_cut, clusters, fields));
   analysis::FrameResult3 r;
   {
     py::gil_scoped_release unlocked;
-    r = analysis::FrameAnalysis(params)(xs, ys, zs, vxs, vys, vzs, box_length, lattice, time);
+    r = analyse(xs, ys, zs, vxs, vys, vzs, box_length, lattice, time);
   }
-  py::dict tables;
-  for (const analysis::Table& t : analysis::frame_tables(r)) tables[py::str(t.name)] = dict_of(t);
-  py::dict out;
-  out["tables"] = tables;
-  out["lattice"] = r.lattice;
-  out["cell_side"] = box_length / r.lattice;
-  out["dimension"] = 3;
-  if (fields) {
-    const int m = r.grid.lattice.size();
-    py::dict f;
-    f["count"] = field3_of(r.grid.count, m);
-    f["psi"] = field3_of(r.grid.psi, m);
-    const char* axis[] = {"x", "y", "z"};
-    for (int d = 0; d < 3; ++d) {
-      f[py::str(std::string("u") + axis[d])] = field3_of(r.grid.u[d], m);
-      f[py::str(std::string("v") + axis[d])] = field3_of(r.grid.v[d], m);
-    }
-    out["fields"] = f;
-  }
-  return out;
+  return frame_dict(r, box_length, fields);
 }
 
 // ---- the engine ---------------------------------------------------------------------------
