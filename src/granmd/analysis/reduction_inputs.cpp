@@ -50,6 +50,8 @@ void require_run_dir(const fs::path& dir) {
     throw InputError(fmt::format("{}: not a directory (expected a granmd run directory)", dir.string()));
 }
 
+namespace {
+
 Config load_run_config(const fs::path& dir, const ReductionOptions& options) {
   const fs::path file = dir / run_layout::kConfig;
   if (!fs::exists(file))
@@ -57,8 +59,6 @@ Config load_run_config(const fs::path& dir, const ReductionOptions& options) {
                                  dir.string()));
   return load_config(file, options.overrides);
 }
-
-namespace {
 
 void load_thermo(RunBase& run) {
   const fs::path file = run.dir / run_layout::kThermo;
@@ -135,13 +135,18 @@ void load_frames(RunInputD<D>& run, const fs::path& frames_dir, bool allow_posth
 
 }  // namespace
 
-template <int D>
-RunInputD<D> load_run(const fs::path& dir, const fs::path& frames_dir, bool allow_posthoc,
-                      const ReductionOptions& options) {
+RunBase open_run(const fs::path& dir, const ReductionOptions& options) {
   require_run_dir(dir);
-  RunInputD<D> run;
+  RunBase run;
   run.dir = dir;
   run.config = load_run_config(dir, options);
+  return run;
+}
+
+template <int D>
+RunInputD<D> load_run(RunBase opened, const fs::path& frames_dir, bool allow_posthoc) {
+  RunInputD<D> run;
+  static_cast<RunBase&>(run) = std::move(opened);
   run.frames_dir = frames_dir;
   load_thermo(run);
   load_frames(run, frames_dir, allow_posthoc);
@@ -239,8 +244,7 @@ RunInputD<D> load_bare_trajectory(BareTrajectory analysed) {
   return run;
 }
 
-template <int D>
-void check_same_configuration(const std::vector<RunInputD<D>>& runs) {
+void check_same_configuration(const std::vector<RunBase>& runs) {
   for (std::size_t k = 1; k < runs.size(); ++k) {
     const auto differences = differing_keys(runs[0].config, runs[k].config, kMayDifferInEnsemble);
     if (!differences.empty()) {
@@ -298,10 +302,8 @@ void check_same_times(const std::vector<RunInputD<D>>& runs) {
 }
 
 #define GRANMD_REDUCTION_INPUTS(D)                                                              \
-  template RunInputD<D> load_run<D>(const fs::path&, const fs::path&, bool,                       \
-                                    const ReductionOptions&);                                     \
+  template RunInputD<D> load_run<D>(RunBase, const fs::path&, bool);                              \
   template RunInputD<D> load_bare_trajectory<D>(BareTrajectory);                                  \
-  template void check_same_configuration<D>(const std::vector<RunInputD<D>>&);                    \
   template void check_same_times<D>(const std::vector<RunInputD<D>>&);
 GRANMD_REDUCTION_INPUTS(2)
 GRANMD_REDUCTION_INPUTS(3)

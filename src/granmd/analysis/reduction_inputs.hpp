@@ -40,16 +40,16 @@ void check_overrides(const ReductionOptions& options, bool posthoc = false);
 
 void require_run_dir(const std::filesystem::path& dir);
 
-// <dir>/config.toml with the overrides (InputError naming it when absent).
-Config load_run_config(const std::filesystem::path& dir, const ReductionOptions& options);
+// A run directory opened: its dir and its config.toml with the overrides (InputError naming the
+// directory or the file when either is missing). The config's system.dimension says which
+// load_run<D> reads its frames.
+RunBase open_run(const std::filesystem::path& dir, const ReductionOptions& options);
 
-// config.toml (with the overrides), thermo.csv and the frame files of frames_dir, which must be
-// D-dimensional (D = the run's system.dimension: the caller reads it with load_run_config); without
-// frame files but with trajectory.h5, and allow_posthoc, the frames are first analysed post hoc
-// there.
+// An opened run completed: thermo.csv and the frame files of frames_dir, which must be
+// D-dimensional; without frame files but with trajectory.h5, and allow_posthoc, the frames are
+// first analysed post hoc there.
 template <int D>
-RunInputD<D> load_run(const std::filesystem::path& dir, const std::filesystem::path& frames_dir,
-                      bool allow_posthoc, const ReductionOptions& options);
+RunInputD<D> load_run(RunBase run, const std::filesystem::path& frames_dir, bool allow_posthoc);
 
 // A trajectory file of any writer (io/trajectory_source.hpp) as a run: its frames analysed into
 // frames_dir with the FrameAnalysis of the default configuration and `options` (the frame
@@ -68,9 +68,9 @@ template <int D>
 RunInputD<D> load_bare_trajectory(BareTrajectory analysed);
 
 // The runs of an ensemble: one configuration up to the keys that may differ
-// (kMayDifferInEnsemble), distinct seeds, the same analysis and thermo times.
-template <int D>
-void check_same_configuration(const std::vector<RunInputD<D>>& runs);
+// (kMayDifferInEnsemble; so one dimension), distinct seeds (checked on the opened runs, before
+// any frame is read), the same analysis and thermo times.
+void check_same_configuration(const std::vector<RunBase>& runs);
 template <int D>
 void check_same_times(const std::vector<RunInputD<D>>& runs);
 

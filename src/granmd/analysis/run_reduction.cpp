@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <type_traits>
 
 #include <fmt/format.h>
 
@@ -135,31 +136,22 @@ std::vector<std::string> reduction_outputs() {
 
 namespace {
 
-// The run's system.dimension, which fixes the type of its frames.
-int run_dimension(const fs::path& run_dir, const ReductionOptions& options) {
-  reduction::require_run_dir(run_dir);
-  return reduction::load_run_config(run_dir, options).system.dimension;
+// f(std::integral_constant<int, D>{}) for D = `dimension`: the instantiation of the reduction
+// whose frame type the runs have (2 or 3; validation admits no other).
+template <class F>
+RunReduction with_dimension(int dimension, F&& f) {
+  if (dimension == 3) return f(std::integral_constant<int, 3>{});
+  return f(std::integral_constant<int, 2>{});
 }
 
 template <int D>
-RunReduction reduce_one_run(const fs::path& run_dir, const fs::path& frames_dir, bool allow_posthoc,
-                            bool posthoc, const fs::path& out_dir, const ReductionOptions& options,
+RunReduction reduce_one_run(reduction::RunBase opened, const fs::path& frames_dir,
+                            bool allow_posthoc, bool posthoc, const fs::path& out_dir,
                             Clock::time_point started) {
   std::vector<reduction::RunInputD<D>> runs;
-  runs.push_back(reduction::load_run<D>(run_dir, frames_dir, allow_posthoc, options));
+  runs.push_back(reduction::load_run<D>(std::move(opened), frames_dir, allow_posthoc));
   if (posthoc) runs.back().frames_from_trajectory = true;
   return reduce_runs(runs, out_dir, "run", started);
-}
-
-template <int D>
-RunReduction reduce_runs_of(const std::vector<fs::path>& run_dirs, const fs::path& out_dir,
-                            const ReductionOptions& options, Clock::time_point started) {
-  std::vector<reduction::RunInputD<D>> runs;
-  for (const fs::path& d : run_dirs)
-    runs.push_back(reduction::load_run<D>(d, d / run_layout::kFrames, true, options));
-  reduction::check_same_configuration(runs);
-  reduction::check_same_times(runs);
-  return reduce_runs(runs, out_dir, "ensemble", started);
 }
 
 }  // namespace
@@ -167,22 +159,24 @@ RunReduction reduce_runs_of(const std::vector<fs::path>& run_dirs, const fs::pat
 RunReduction reduce_run_directory(const fs::path& run_dir, const ReductionOptions& options) {
   const auto started = Clock::now();
   reduction::check_overrides(options);
-  const fs::path frames = run_dir / run_layout::kFrames;
-  return run_dimension(run_dir, options) == 3
-             ? reduce_one_run<3>(run_dir, frames, true, false, run_dir, options, started)
-             : reduce_one_run<2>(run_dir, frames, true, false, run_dir, options, started);
+  reduction::RunBase run = reduction::open_run(run_dir, options);
+  return with_dimension(run.config.system.dimension, [&](auto d) {
+    return reduce_one_run<decltype(d)::value>(std::move(run), run_dir / run_layout::kFrames, true,
+                                              false, run_dir, started);
+  });
 }
 
 RunReduction reduce_run_from_trajectory(const fs::path& run_dir, const fs::path& out_dir,
                                         const ReductionOptions& options) {
   const auto started = Clock::now();
   reduction::check_overrides(options, /*posthoc=*/true);
-  reduction::require_run_dir(run_dir);
+  reduction::RunBase run = reduction::open_run(run_dir, options);
   const fs::path frames_dir = out_dir / run_layout::kFrames;
   analyse_trajectory(run_dir, frames_dir, options.overrides);
-  return run_dimension(run_dir, options) == 3
-             ? reduce_one_run<3>(run_dir, frames_dir, false, true, out_dir, options, started)
-             : reduce_one_run<2>(run_dir, frames_dir, false, true, out_dir, options, started);
+  return with_dimension(run.config.system.dimension, [&](auto d) {
+    return reduce_one_run<decltype(d)::value>(std::move(run), frames_dir, false, true, out_dir,
+                                              started);
+  });
 }
 
 RunReduction reduce_bare_trajectory(const fs::path& file, const fs::path& out_dir,
@@ -191,16 +185,11 @@ RunReduction reduce_bare_trajectory(const fs::path& file, const fs::path& out_di
   reduction::BareTrajectory analysed =
       reduction::analyse_bare_trajectory(file, out_dir / run_layout::kFrames, options);
   const Json source = analysed.run.source;
-  RunReduction r;
-  if (analysed.dimension == 3) {
-    std::vector<reduction::RunInputD<3>> runs;
-    runs.push_back(reduction::load_bare_trajectory<3>(std::move(analysed)));
-    r = reduce_runs(runs, out_dir, "trajectory", started);
-  } else {
-    std::vector<reduction::RunInputD<2>> runs;
-    runs.push_back(reduction::load_bare_trajectory<2>(std::move(analysed)));
-    r = reduce_runs(runs, out_dir, "trajectory", started);
-  }
+  RunReduction r = with_dimension(analysed.dimension, [&](auto d) {
+    std::vector<reduction::RunInputD<decltype(d)::value>> runs;
+    runs.push_back(reduction::load_bare_trajectory<decltype(d)::value>(std::move(analysed)));
+    return reduce_runs(runs, out_dir, "trajectory", started);
+  });
   r.notes = {
       fmt::format("{} read as {} ({} frames)", file.string(), source["format"].get<std::string>(),
                   source["frames"].get<std::size_t>()),
@@ -224,18 +213,20 @@ RunReduction reduce_ensemble(const std::vector<fs::path>& run_dirs, const fs::pa
                                    "overwrite that run's own reduction (choose another directory)",
                                    out_dir.string()));
   }
-  // Every run's dimension must be the first's: check_same_configuration names the key and both
-  // runs when system.dimension differs, so the first run's dimension picks the frame type here.
-  const int d = run_dimension(run_dirs.front(), options);
-  for (const fs::path& dir : run_dirs)
-    if (const int e = run_dimension(dir, options); e != d)
-      throw InputError(fmt::format(
-          "mixed configurations: system.dimension = {} in {} but {} in {}; an ensemble needs runs "
-          "of one configuration",
-          d, (run_dirs.front() / run_layout::kConfig).string(), e,
-          (dir / run_layout::kConfig).string()));
-  return d == 3 ? reduce_runs_of<3>(run_dirs, out_dir, options, started)
-                : reduce_runs_of<2>(run_dirs, out_dir, options, started);
+  // One configuration (so one dimension) and distinct seeds, before any frame is read.
+  std::vector<reduction::RunBase> opened;
+  for (const fs::path& d : run_dirs) opened.push_back(reduction::open_run(d, options));
+  reduction::check_same_configuration(opened);
+  return with_dimension(opened.front().config.system.dimension, [&](auto dim) {
+    constexpr int D = decltype(dim)::value;
+    std::vector<reduction::RunInputD<D>> runs;
+    for (reduction::RunBase& run : opened) {
+      const fs::path frames = run.dir / run_layout::kFrames;
+      runs.push_back(reduction::load_run<D>(std::move(run), frames, true));
+    }
+    reduction::check_same_times(runs);
+    return reduce_runs(runs, out_dir, "ensemble", started);
+  });
 }
 
 }  // namespace granmd::analysis
