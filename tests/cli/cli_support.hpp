@@ -5,11 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace granmd::testing {
 
@@ -84,6 +87,36 @@ inline std::string read_file(const std::filesystem::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// A path in single quotes, for a shell command line.
+inline std::string quoted(const std::filesystem::path& p) {
+  std::string s(1, '\'');
+  s += p.string();
+  s += '\'';
+  return s;
+}
+
+// Column `name` of a CSV file with a header row, as numbers ("nan" read as NaN); a name not in
+// the header is a test failure.
+inline std::vector<double> csv_column(const std::filesystem::path& csv, const std::string& name) {
+  std::istringstream in(read_file(csv));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream h(line);
+  for (std::string c; std::getline(h, c, ',');) header.push_back(c);
+  const auto it = std::find(header.begin(), header.end(), name);
+  EXPECT_NE(it, header.end()) << name << " not in " << csv;
+  const auto at = static_cast<std::size_t>(it - header.begin());
+  std::vector<double> values;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    for (std::size_t k = 0; std::getline(row, cell, ','); ++k)
+      if (k == at) values.push_back(std::strtod(cell.c_str(), nullptr));
+  }
+  return values;
 }
 
 }  // namespace granmd::testing

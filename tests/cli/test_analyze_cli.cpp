@@ -18,12 +18,14 @@
 
 #include "granmd/analysis/analysis_reader.hpp"
 #include "granmd/analysis/run_reduction.hpp"
+#include "cli_support.hpp"
 #include "tiny_run.hpp"
 
 namespace granmd {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::quoted;
 
 struct Result {
   int rc = -1;
@@ -43,7 +45,6 @@ Result run(const std::string& args) {
   return r;
 }
 
-std::string quoted(const fs::path& p) { return fmt::format("'{}'", p.string()); }
 
 // One tiny run shared by the tests of this file (about a second at one thread).
 class AnalyzeCli : public ::testing::Test {

@@ -28,6 +28,7 @@ namespace granmd {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::quoted;
 using testing::read_file;
 using testing::write_file;
 
@@ -83,7 +84,6 @@ Status granmd_env(const std::string& env, const std::string& args) {
 }
 Status granmd(const std::string& args) { return granmd_env("", args); }
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
 // Starts `command` through /bin/sh without waiting; returns its pid (the shell execs it).
 pid_t spawn(const std::string& command) {
@@ -103,15 +103,15 @@ class Faults : public testing::ScratchDirTest {
   // A run of the test config into `run`, stopped by GRANMD_FAULT_AT_STEP=`at` ("N" or "N:SIG").
   Status faulted_run(const fs::path& run, const std::string& at) const {
     return granmd_env("GRANMD_FAULT_AT_STEP=" + at,
-                      fmt::format("run {} --out {}", q(config()), q(run)));
+                      fmt::format("run {} --out {}", quoted(config()), quoted(run)));
   }
 
   // The run done straight through to `duration`.
   fs::path straight(double duration) {
     const fs::path out = dir_ / fmt::format("straight-{}", duration);
     if (!fs::exists(out / "timing.json")) {
-      const Status s = granmd(fmt::format("run {} --out {} --set run.duration={}", q(config()),
-                                          q(out), duration));
+      const Status s = granmd(fmt::format("run {} --out {} --set run.duration={}", quoted(config()),
+                                          quoted(out), duration));
       EXPECT_EQ(s.code, 0) << s.output;
     }
     return out;
@@ -161,7 +161,7 @@ TEST_F(Faults, KillNineAtSeveralPointsThenRestartLosesNothing) {
     Status s = faulted_run(run, std::to_string(step));
     ASSERT_EQ(s.signal, SIGKILL) << step << "\n" << s.output;
     EXPECT_FALSE(fs::exists(run / "thermo.csv")) << "a killed run must not look finished";
-    s = granmd("run --restart " + q(run));
+    s = granmd("run --restart " + quoted(run));
     ASSERT_EQ(s.code, 0) << step << "\n" << s.output;
     expect_same_run(ref, run);
   }
@@ -171,11 +171,11 @@ TEST_F(Faults, KillBeforeTheFirstCheckpointIsRefusedClearly) {
   const fs::path run = dir_ / "early";
   Status s = faulted_run(run, "-150");
   ASSERT_EQ(s.signal, SIGKILL) << s.output;
-  s = granmd("run --restart " + q(run));
+  s = granmd("run --restart " + quoted(run));
   EXPECT_EQ(s.code, 2) << s.output;
   EXPECT_NE(s.output.find("no checkpoint.h5"), std::string::npos) << s.output;
   // --force may start it again.
-  s = granmd(fmt::format("run {} --out {} --force", q(config()), q(run)));
+  s = granmd(fmt::format("run {} --out {} --force", quoted(config()), quoted(run)));
   EXPECT_EQ(s.code, 0) << s.output;
 }
 
@@ -194,7 +194,7 @@ TEST_F(Faults, SignalsWriteACheckpointAndExitWith128PlusTheSignal) {
     EXPECT_GE(c.state.step, 800);
     EXPECT_LT(c.state.step, 1000);
     EXPECT_TRUE(temporaries(run).empty());
-    s = granmd("run --restart " + q(run));
+    s = granmd("run --restart " + quoted(run));
     ASSERT_EQ(s.code, 0) << s.output;
     expect_same_run(ref, run);
   }
@@ -204,12 +204,12 @@ TEST_F(Faults, SignalsWriteACheckpointAndExitWith128PlusTheSignal) {
 TEST_F(Faults, ARealSigtermAtAnArbitraryMomentResumesBitForBit) {
   const std::string longer = "--set system.n_particles=20000 --set run.duration=2.0";
   const fs::path ref = dir_ / "ref";
-  Status s = granmd(fmt::format("run {} --out {} {}", q(config()), q(ref), longer));
+  Status s = granmd(fmt::format("run {} --out {} {}", quoted(config()), quoted(ref), longer));
   ASSERT_EQ(s.code, 0) << s.output;
   const fs::path run = dir_ / "term";
   const std::string log = (dir_ / "term.log").string();
   const pid_t pid = spawn(fmt::format("{} run {} --out {} {} > {} 2>&1", GRANMD_BINARY,
-                                      q(config()), q(run), longer, log));
+                                      quoted(config()), quoted(run), longer, log));
   ASSERT_GE(pid, 0);
   // Wait until it is in the friction stage, then stop it.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
@@ -225,7 +225,7 @@ TEST_F(Faults, ARealSigtermAtAnArbitraryMomentResumesBitForBit) {
   ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping politely\n" << output;
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << output;
   EXPECT_NE(output.find("SIGTERM"), std::string::npos) << output;
-  s = granmd("run --restart " + q(run));
+  s = granmd("run --restart " + quoted(run));
   ASSERT_EQ(s.code, 0) << s.output;
   expect_same_run(ref, run);
 }
@@ -233,15 +233,15 @@ TEST_F(Faults, ARealSigtermAtAnArbitraryMomentResumesBitForBit) {
 TEST_F(Faults, ExtendedRunKilledAfterNewFramesKeepsThemAll) {
   const fs::path ref = straight(4.0);
   const fs::path run = dir_ / "extended";
-  Status s = granmd(fmt::format("run {} --out {}", q(config()), q(run)));
+  Status s = granmd(fmt::format("run {} --out {}", quoted(config()), quoted(run)));
   ASSERT_EQ(s.code, 0) << s.output;
   // Extend to t = 4 (step 8000) and kill it at 6600: frames at 4000 and 6000 and the checkpoint
   // at 6500 are written, trajectory.h5 still holds the first leg's frames only.
-  s = granmd_env("GRANMD_FAULT_AT_STEP=6600", "run --restart " + q(run) + " --set run.duration=4.0");
+  s = granmd_env("GRANMD_FAULT_AT_STEP=6600", "run --restart " + quoted(run) + " --set run.duration=4.0");
   ASSERT_EQ(s.signal, SIGKILL) << s.output;
   ASSERT_TRUE(fs::exists(run / "trajectory.h5"));
   ASSERT_TRUE(fs::exists(run / "trajectory.h5.partial"));
-  s = granmd("run --restart " + q(run) + " --set run.duration=4.0");
+  s = granmd("run --restart " + quoted(run) + " --set run.duration=4.0");
   ASSERT_EQ(s.code, 0) << s.output;
   EXPECT_EQ(s.output.find("warning"), std::string::npos) << s.output;
   expect_same_run(ref, run);
@@ -272,7 +272,7 @@ TEST_F(Faults, KilledInsideATrajectoryAppendResumes) {
     }
     EXPECT_GE(H5Fclose(f), 0);
   }
-  s = granmd("run --restart " + q(run));
+  s = granmd("run --restart " + quoted(run));
   ASSERT_EQ(s.code, 0) << s.output;
   expect_same_run(ref, run);
 }
@@ -284,7 +284,7 @@ TEST_F(Faults, StaleTemporariesOfAKilledWriterAreRemoved) {
   // What a writer killed before its rename leaves.
   write_file(run / "checkpoint.h5.tmp.99999", "half a checkpoint");
   write_file(run / "analysis" / "frame_000000000700.h5.tmp.99999", "half a frame");
-  s = granmd("run --restart " + q(run));
+  s = granmd("run --restart " + quoted(run));
   ASSERT_EQ(s.code, 0) << s.output;
   EXPECT_TRUE(temporaries(run).empty());
 }
@@ -333,7 +333,7 @@ TEST_F(Faults, EditedOrCorruptedCheckpointsAreRefusedNamingTheDataset) {
   };
   for (const auto& [dataset, change] : cases) {
     edit(change);
-    s = granmd("run --restart " + q(run));
+    s = granmd("run --restart " + quoted(run));
     EXPECT_EQ(s.code, 2) << dataset << "\n" << s.output;
     EXPECT_NE(s.output.find(ckpt.string()), std::string::npos) << s.output;
     EXPECT_NE(s.output.find(dataset), std::string::npos) << s.output;
@@ -341,12 +341,12 @@ TEST_F(Faults, EditedOrCorruptedCheckpointsAreRefusedNamingTheDataset) {
   // A truncated file (a disk that lost its tail).
   fs::copy_file(good, ckpt, fs::copy_options::overwrite_existing);
   fs::resize_file(ckpt, fs::file_size(ckpt) / 2);
-  s = granmd("run --restart " + q(run));
+  s = granmd("run --restart " + quoted(run));
   EXPECT_EQ(s.code, 2) << s.output;
   EXPECT_NE(s.output.find(ckpt.string()), std::string::npos) << s.output;
   // The good checkpoint back: the run continues to the same bits.
   fs::copy_file(good, ckpt, fs::copy_options::overwrite_existing);
-  s = granmd("run --restart " + q(run));
+  s = granmd("run --restart " + quoted(run));
   ASSERT_EQ(s.code, 0) << s.output;
   expect_same_run(ref, run);
 }
@@ -358,7 +358,7 @@ struct StoppedRun {
   pid_t pid = -1;
   StoppedRun(const fs::path& config, const fs::path& out, const fs::path& log) {
     pid = spawn(fmt::format("env GRANMD_FAULT_AT_STEP=600:{} {} run {} --out {} > {} 2>&1",
-                            SIGSTOP, GRANMD_BINARY, q(config), q(out), q(log)));
+                            SIGSTOP, GRANMD_BINARY, quoted(config), quoted(out), quoted(log)));
     int status = 0;
     waitpid(pid, &status, WUNTRACED);
     stopped = WIFSTOPPED(status);
@@ -379,9 +379,9 @@ TEST_F(Faults, ASecondProcessOnARunDirectoryIsRefused) {
   ASSERT_TRUE(holder.stopped);
   // Another run into the same directory, with or without --force; a restart; an analysis.
   for (const std::string& args :
-       {fmt::format("run {} --out {}", q(config()), q(run)),
-        fmt::format("run {} --out {} --force", q(config()), q(run)),
-        "run --restart " + q(run), "analyze " + q(run)}) {
+       {fmt::format("run {} --out {}", quoted(config()), quoted(run)),
+        fmt::format("run {} --out {} --force", quoted(config()), quoted(run)),
+        "run --restart " + quoted(run), "analyze " + quoted(run)}) {
     const Status s = granmd(args);
     EXPECT_EQ(s.code, 2) << args << "\n" << s.output;
     EXPECT_NE(s.output.find("in use by pid " + std::to_string(holder.pid)), std::string::npos)
@@ -396,11 +396,11 @@ TEST_F(Faults, ASecondProcessOnARunDirectoryIsRefused) {
 TEST_F(Faults, TwoRunsStartedTogetherNeverMixTheirFiles) {
   const fs::path run = dir_ / "race";
   const std::string a = fmt::format("{} run {} --out {} --set initial.seed=1", GRANMD_BINARY,
-                                    q(config()), q(run));
+                                    quoted(config()), quoted(run));
   const std::string b = fmt::format("{} run {} --out {} --set initial.seed=2", GRANMD_BINARY,
-                                    q(config()), q(run));
+                                    quoted(config()), quoted(run));
   const Status s = run_shell(fmt::format("sh -c \"({}) > {} 2>&1 & ({}) > {} 2>&1 & wait\"", a,
-                                         q(dir_ / "a.log"), b, q(dir_ / "b.log")));
+                                         quoted(dir_ / "a.log"), b, quoted(dir_ / "b.log")));
   ASSERT_EQ(s.code, 0) << s.output;
   const std::string la = read_file(dir_ / "a.log"), lb = read_file(dir_ / "b.log");
   const bool a_done = la.find("run finished") != std::string::npos;
@@ -438,12 +438,12 @@ TEST_F(Faults, ForceValidatesTheWholeNewRunBeforeRemovingTheOld) {
     w.close();
   }
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--set initial.file=" + q(dir_ / "missing.h5"), "missing.h5"},
+      {"--set initial.file=" + quoted(dir_ / "missing.h5"), "missing.h5"},
       {"--set friction.mu=-1", "friction.mu"},
-      {"--set initial.file=" + q(overlapping), "initial.file"},
+      {"--set initial.file=" + quoted(overlapping), "initial.file"},
   };
   for (const auto& [set, named] : cases) {
-    const Status s = granmd(fmt::format("run {} --out {} --force {}", q(config()), q(run), set));
+    const Status s = granmd(fmt::format("run {} --out {} --force {}", quoted(config()), quoted(run), set));
     EXPECT_EQ(s.code, 2) << set << "\n" << s.output;
     EXPECT_NE(s.output.find(named), std::string::npos) << s.output;
     EXPECT_TRUE(read_file(run / "thermo.csv") == before) << "--force removed the old run: " << set;
@@ -453,10 +453,10 @@ TEST_F(Faults, ForceValidatesTheWholeNewRunBeforeRemovingTheOld) {
 
 TEST_F(Faults, RestartRefusesAConfigAndAnOutDirectory) {
   const fs::path run = straight(1.0);
-  Status s = granmd(fmt::format("run {} --restart {}", q(config()), q(run)));
+  Status s = granmd(fmt::format("run {} --restart {}", quoted(config()), quoted(run)));
   EXPECT_EQ(s.code, 2) << s.output;
   EXPECT_NE(s.output.find("CONFIG"), std::string::npos) << s.output;
-  s = granmd(fmt::format("run --restart {} --out {}", q(run), q(dir_ / "elsewhere")));
+  s = granmd(fmt::format("run --restart {} --out {}", quoted(run), quoted(dir_ / "elsewhere")));
   EXPECT_EQ(s.code, 2) << s.output;
   EXPECT_NE(s.output.find("--out"), std::string::npos) << s.output;
   EXPECT_FALSE(fs::exists(dir_ / "elsewhere"));
@@ -467,12 +467,12 @@ TEST_F(Faults, AnalyzeNeverWritesIntoARunOutsideItsList) {
   const fs::path b = dir_ / "b";
   const fs::path c = dir_ / "c";
   for (const auto& [dir, seed] : {std::pair{b, 2}, std::pair{c, 3}}) {
-    const Status s = granmd(fmt::format("run {} --out {} --set initial.seed={}", q(config()),
-                                        q(dir), seed));
+    const Status s = granmd(fmt::format("run {} --out {} --set initial.seed={}", quoted(config()),
+                                        quoted(dir), seed));
     ASSERT_EQ(s.code, 0) << s.output;
   }
   const std::string summary_c = read_file(c / "summary.json");
-  const Status s = granmd(fmt::format("analyze {} {} --out {}", q(a), q(b), q(c)));
+  const Status s = granmd(fmt::format("analyze {} {} --out {}", quoted(a), quoted(b), quoted(c)));
   EXPECT_EQ(s.code, 2) << s.output;
   EXPECT_NE(s.output.find(c.string()), std::string::npos) << s.output;
   EXPECT_TRUE(read_file(c / "summary.json") == summary_c) << "c's reduction was overwritten";
@@ -485,11 +485,11 @@ TEST_F(Faults, ExitCodesFollowTheTable) {
   EXPECT_EQ(granmd("frobnicate").code, 2);
   EXPECT_EQ(granmd("--help").code, 0);
   // A bad key: 2.
-  EXPECT_EQ(granmd(fmt::format("run {} --out {} --set run.duration=-1", q(config()),
-                               q(dir_ / "x"))).code, 2);
+  EXPECT_EQ(granmd(fmt::format("run {} --out {} --set run.duration=-1", quoted(config()),
+                               quoted(dir_ / "x"))).code, 2);
   // A physical breakdown during the run: 3 (a time step far too large for the impact speed).
   const Status s = granmd(fmt::format("run {} --out {} --set integrator.dt=0.05 --set "
-                                      "initial.speed=30", q(config()), q(dir_ / "broken")));
+                                      "initial.speed=30", quoted(config()), quoted(dir_ / "broken")));
   EXPECT_EQ(s.code, 3) << s.output;
 }
 
@@ -547,7 +547,7 @@ TEST_F(Faults, AnalyzeOnAFullDiskLeavesTheOldReductionUntouched) {
   std::map<std::string, std::string> before;
   for (const char* f : {"analysis.h5", "summary.json", "lengths.csv", "temperature.csv"})
     before[f] = read_file(run / f);
-  const Status s = run_shell(disk.wrap("analyze " + q(run)));
+  const Status s = run_shell(disk.wrap("analyze " + quoted(run)));
   ASSERT_TRUE(s.exited) << "crashed (signal " << s.signal << ")\n" << s.output;
   EXPECT_EQ(s.code, 1) << s.output;
   EXPECT_TRUE(s.output.find("No space left on device") != std::string::npos ||
@@ -560,7 +560,7 @@ TEST_F(Faults, AnalyzeOnAFullDiskLeavesTheOldReductionUntouched) {
 TEST_F(Faults, ARunOnAFullDiskStopsCleanlyAndKeepsItsLastCheckpoint) {
   SmallDisk disk(dir_ / "disk", 700, 100);  // the checkpoint is ~130 KiB
   const fs::path run = dir_ / "disk" / "run";
-  const Status s = run_shell(disk.wrap(fmt::format("run {} --out {}", q(config()), q(run))));
+  const Status s = run_shell(disk.wrap(fmt::format("run {} --out {}", quoted(config()), quoted(run))));
   ASSERT_TRUE(s.exited) << "crashed (signal " << s.signal << ")\n" << s.output;
   EXPECT_EQ(s.code, 1) << s.output;
   EXPECT_NE(s.output.find(run.string()), std::string::npos) << "the message names the file\n"

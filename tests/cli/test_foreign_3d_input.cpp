@@ -25,6 +25,7 @@ namespace granmd {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::quoted;
 using testing::CommandResult;
 
 const fs::path kDir = fs::path(GRANMD_SOURCE_DIR) / "tests/io/data/lammps3d";
@@ -37,7 +38,6 @@ constexpr double kL = 12.0;
 constexpr std::array<double, 3> kLo{-5.0, -6.0, -2.0};
 constexpr std::size_t kAtoms = 27;
 
-std::string quoted(const fs::path& p) { return fmt::format("'{}'", p.string()); }
 
 CommandResult granmd_cmd(const std::string& args) {
   return testing::run_command(fmt::format("OMP_NUM_THREADS=1 {} {}", GRANMD_BINARY, args));

@@ -28,12 +28,12 @@ namespace granmd {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::quoted;
 using testing::CommandResult;
 
 const fs::path kData = fs::path(GRANMD_SOURCE_DIR) / "tests/data/lammps/gas2d.data";
 const fs::path kDump = fs::path(GRANMD_SOURCE_DIR) / "tests/data/lammps/gas2d.dump";
 
-std::string quoted(const fs::path& p) { return fmt::format("'{}'", p.string()); }
 
 CommandResult granmd_cmd(const std::string& args) {
   return testing::run_command(fmt::format("OMP_NUM_THREADS=1 {} {}", GRANMD_BINARY, args));

@@ -26,6 +26,8 @@ namespace granmd {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::csv_column;
+using testing::quoted;
 using testing::read_file;
 using testing::run_command;
 
@@ -57,7 +59,6 @@ times_per_decade = 5
 distribution_times = [1.0]
 )";
 
-std::string q(const fs::path& p) { return fmt::format("'{}'", p.string()); }
 
 class ThreeDimensionalAnalysis : public testing::ScratchDirTest {
  protected:
@@ -66,27 +67,6 @@ class ThreeDimensionalAnalysis : public testing::ScratchDirTest {
     return testing::granmd_run(config(), out, extra);
   }
 };
-
-// Column `name` of a CSV file (header row, numbers; "nan" read as NaN).
-std::vector<double> csv_column(const fs::path& csv, const std::string& name) {
-  std::istringstream in(read_file(csv));
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) header.push_back(c);
-  const auto it = std::find(header.begin(), header.end(), name);
-  EXPECT_NE(it, header.end()) << name << " not in " << csv;
-  const auto at = static_cast<std::size_t>(it - header.begin());
-  std::vector<double> values;
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::string cell;
-    for (std::size_t k = 0; std::getline(row, cell, ','); ++k)
-      if (k == at) values.push_back(std::strtod(cell.c_str(), nullptr));
-  }
-  return values;
-}
 
 std::string csv_header(const fs::path& csv) {
   std::istringstream in(read_file(csv));
@@ -195,7 +175,7 @@ TEST_F(ThreeDimensionalAnalysis, TheRunReducesItsFramesAndAgreesWithDirectSums) 
 TEST_F(ThreeDimensionalAnalysis, PostHocFramesOfSpheresEqualTheInSituFrames) {
   const fs::path out = dir_ / "run";
   ASSERT_EQ(run(out).exit_code, 0);
-  const auto r = testing::granmd("analyze --from-trajectory " + q(out));
+  const auto r = testing::granmd("analyze --from-trajectory " + quoted(out));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto posthoc = analysis::list_frame_files(out / "analysis_posthoc" / "analysis");
   ASSERT_EQ(posthoc.size(), 3u);
@@ -221,7 +201,7 @@ TEST_F(ThreeDimensionalAnalysis, AnEnsembleOfSphereRunsAveragesThem) {
   const fs::path a = dir_ / "a", b = dir_ / "b", ens = dir_ / "ensemble";
   ASSERT_EQ(run(a).exit_code, 0);
   ASSERT_EQ(run(b, "--set initial.seed=5").exit_code, 0);
-  auto r = testing::granmd(fmt::format("analyze {} {} --out {}", q(a), q(b), q(ens)));
+  auto r = testing::granmd(fmt::format("analyze {} {} --out {}", quoted(a), quoted(b), quoted(ens)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::vector<double> Ta = csv_column(a / "velocity_stats.csv", "T"),
                             Tb = csv_column(b / "velocity_stats.csv", "T"),
@@ -236,7 +216,7 @@ TEST_F(ThreeDimensionalAnalysis, AnEnsembleOfSphereRunsAveragesThem) {
 
   const fs::path flat = dir_ / "flat";
   ASSERT_EQ(run(flat, "--set system.dimension=2 --set initial.seed=6").exit_code, 0);
-  r = testing::granmd(fmt::format("analyze {} {} --out {}", q(a), q(flat), q(dir_ / "mixed")));
+  r = testing::granmd(fmt::format("analyze {} {} --out {}", quoted(a), quoted(flat), quoted(dir_ / "mixed")));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("system.dimension"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "mixed" / "summary.json"));
@@ -248,7 +228,7 @@ TEST_F(ThreeDimensionalAnalysis, ABareThreeDimensionalTrajectoryIsAnalysed) {
   const fs::path out = dir_ / "run", bare = dir_ / "bare";
   ASSERT_EQ(run(out, "--set analysis.enabled=false").exit_code, 0);
   const auto r = testing::granmd(fmt::format("analyze {} --out {} --set analysis.cell_side=2.6",
-                                             q(out / "trajectory.h5"), q(bare)));
+                                             quoted(out / "trajectory.h5"), quoted(bare)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const analysis::Json s = summary_of(bare);
   EXPECT_EQ(s["kind"], "trajectory");

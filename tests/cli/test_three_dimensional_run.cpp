@@ -22,6 +22,7 @@ namespace granmd {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::quoted;
 using testing::granmd;
 using testing::read_file;
 using testing::run_command;
@@ -50,7 +51,6 @@ formats = ["h5md", "gsd", "xyz"]
 enabled = false
 )";
 
-std::string q(const fs::path& p) { return fmt::format("'{}'", p.string()); }
 
 class ThreeDimensionalRun : public testing::ScratchDirTest {
  protected:
@@ -60,24 +60,6 @@ class ThreeDimensionalRun : public testing::ScratchDirTest {
   }
 };
 
-// The thermo column `name` of a run's thermo.csv.
-std::vector<double> column(const fs::path& csv, const std::string& name) {
-  std::istringstream in(read_file(csv));
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) header.push_back(c);
-  const auto at = static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-  std::vector<double> values;
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::string cell;
-    for (std::size_t k = 0; std::getline(row, cell, ','); ++k)
-      if (k == at) values.push_back(std::stod(cell));
-  }
-  return values;
-}
 
 TEST_F(ThreeDimensionalRun, RunsSpheresInACubeAndWritesTheThreeDimensionalTrajectory) {
   const fs::path out = dir_ / "run";
@@ -100,8 +82,8 @@ TEST_F(ThreeDimensionalRun, RunsSpheresInACubeAndWritesTheThreeDimensionalTrajec
   double v2 = 0;
   for (std::size_t i = 0; i < last.size(); ++i)
     v2 += last.vx[i] * last.vx[i] + last.vy[i] * last.vy[i] + last.vz[i] * last.vz[i];
-  const std::vector<double> T = column(out / "thermo.csv", "temperature");
-  const std::vector<double> W = column(out / "thermo.csv", "dissipated_energy");
+  const std::vector<double> T = testing::csv_column(out / "thermo.csv", "temperature");
+  const std::vector<double> W = testing::csv_column(out / "thermo.csv", "dissipated_energy");
   ASSERT_FALSE(T.empty());
   EXPECT_NEAR(T.back(), v2 / (3.0 * 3000), 1e-12 * T.back());
   EXPECT_GT(W.back(), 0.0);
@@ -133,7 +115,7 @@ TEST_F(ThreeDimensionalRun, AKilledRunRestartsBitForBit) {
   ASSERT_EQ(run(straight).exit_code, 0);
   auto r = run(killed, "", "GRANMD_FAULT_AT_STEP=1300");
   ASSERT_NE(r.exit_code, 0) << r.output;
-  r = granmd(fmt::format("run --restart {}", q(killed)));
+  r = granmd(fmt::format("run --restart {}", quoted(killed)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(read_file(straight / "thermo.csv") == read_file(killed / "thermo.csv"));
   for (const char* name : {"trajectory.gsd", "trajectory.xyz"})  // rebuilt from trajectory.h5
@@ -161,7 +143,7 @@ TEST_F(ThreeDimensionalRun, StartsFromAThreeDimensionalTrajectory) {
   const fs::path first = dir_ / "first", second = dir_ / "second", flat = dir_ / "flat";
   ASSERT_EQ(run(first).exit_code, 0);
   const fs::path file = first / "trajectory.h5";
-  auto r = run(second, fmt::format("--set initial.file={} --set initial.relax_time=0", q(file)));
+  auto r = run(second, fmt::format("--set initial.file={} --set initial.relax_time=0", quoted(file)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto before = read_h5md_written_frames(file, 1 << 30).back();
   const auto after = read_h5md_written_frames(second / "trajectory.h5", 1 << 30).front();
@@ -170,7 +152,7 @@ TEST_F(ThreeDimensionalRun, StartsFromAThreeDimensionalTrajectory) {
   EXPECT_EQ(after.vz, before.vz);
   EXPECT_EQ(after.image_z, before.image_z);
   r = run(flat, fmt::format("--set initial.file={} --set initial.relax_time=0 --set system.dimension=2",
-                            q(file)));
+                            quoted(file)));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   for (const char* part : {"initial.file", "3D state", "system.dimension = 2"})
     EXPECT_NE(r.output.find(part), std::string::npos) << part << "\n" << r.output;

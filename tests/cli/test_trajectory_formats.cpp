@@ -23,6 +23,7 @@ namespace granmd {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::quoted;
 using testing::CommandResult;
 using testing::granmd;
 using testing::read_file;
@@ -52,7 +53,6 @@ author = "Format Tester"
 enabled = false
 )";
 
-std::string q(const fs::path& p) { return fmt::format("'{}'", p.string()); }
 
 class TrajectoryFormats : public testing::ScratchDirTest {
  protected:
@@ -154,7 +154,7 @@ TEST_F(TrajectoryFormats, KilledAndRestartedRunsKeepTheSameFramesInEveryFormat) 
     ASSERT_NE(r.exit_code, 0) << r.output;
     EXPECT_TRUE(fs::exists(out / "trajectory.gsd.partial"));
     EXPECT_FALSE(fs::exists(out / "trajectory.gsd"));
-    r = granmd(fmt::format("run --restart {}", q(out)));
+    r = granmd(fmt::format("run --restart {}", quoted(out)));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     for (const char* name : {"trajectory.gsd", "trajectory.xyz"})
       EXPECT_TRUE(read_file(out / name) == read_file(ref1 / name)) << step << ": " << name << " differs";
@@ -162,9 +162,9 @@ TEST_F(TrajectoryFormats, KilledAndRestartedRunsKeepTheSameFramesInEveryFormat) 
     expect_same_frames(out);
     // Extended, killed once more on the way, restarted.
     r = run_command(fmt::format("env GRANMD_FAULT_AT_STEP=3300 {} run --restart {} --set run.duration=2.0",
-                                GRANMD_BINARY, q(out)));
+                                GRANMD_BINARY, quoted(out)));
     ASSERT_NE(r.exit_code, 0) << r.output;
-    r = granmd(fmt::format("run --restart {} --set run.duration=2.0 --set 'output.author=\"Someone Else\"'", q(out)));
+    r = granmd(fmt::format("run --restart {} --set run.duration=2.0 --set 'output.author=\"Someone Else\"'", quoted(out)));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(read_file(out / "trajectory.gsd") == read_file(ref2 / "trajectory.gsd")) << step;
     EXPECT_TRUE(read_file(out / "trajectory.xyz") == read_file(ref2 / "trajectory.xyz")) << step;
@@ -180,19 +180,19 @@ TEST_F(TrajectoryFormats, ExportWritesTheRunsOwnFilesAgain) {
   ASSERT_EQ(run(out).exit_code, 0);
   for (const char* format : {"gsd", "xyz"}) {
     const fs::path target = dir_ / fmt::format("exported.{}", format);
-    const CommandResult r = granmd(fmt::format("export {} --format {} --out {}", q(out), format, q(target)));
+    const CommandResult r = granmd(fmt::format("export {} --format {} --out {}", quoted(out), format, quoted(target)));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(read_file(target) == read_file(out / fmt::format("trajectory.{}", format))) << format;
   }
   // A file as input: the output defaults to its name with the format's extension.
   fs::copy_file(out / "trajectory.h5", dir_ / "copy.h5");
-  CommandResult r = granmd(fmt::format("export {} --format gsd --frames 0,-1", q(dir_ / "copy.h5")));
+  CommandResult r = granmd(fmt::format("export {} --format gsd --frames 0,-1", quoted(dir_ / "copy.h5")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_EQ(gsd_frame_count(dir_ / "copy.gsd"), 2);
   EXPECT_EQ(read_gsd_frame(dir_ / "copy.gsd", 0).step, 0);
   EXPECT_EQ(read_gsd_frame(dir_ / "copy.gsd", 1).step, 2000);
   // An existing output is replaced whole.
-  r = granmd(fmt::format("export {} --format gsd --frames 2 --out {}", q(out), q(dir_ / "copy.gsd")));
+  r = granmd(fmt::format("export {} --format gsd --frames 2 --out {}", quoted(out), quoted(dir_ / "copy.gsd")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(gsd_frame_count(dir_ / "copy.gsd"), 1);
   EXPECT_EQ(read_gsd_frame(dir_ / "copy.gsd", 0).step, 1000);
@@ -207,21 +207,21 @@ TEST_F(TrajectoryFormats, ExportErrorsAreClearAndLeaveNothingHalfWritten) {
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
     for (const std::string& p : parts) EXPECT_NE(r.output.find(p), std::string::npos) << p << " not in\n" << r.output;
   };
-  expect_error(fmt::format("{} --format gsd", q(dir_ / "nothing")), {"nothing", "no such run directory or file"});
-  expect_error(fmt::format("{} --format pdb", q(out)), {"pdb", "gsd", "xyz"});
+  expect_error(fmt::format("{} --format gsd", quoted(dir_ / "nothing")), {"nothing", "no such run directory or file"});
+  expect_error(fmt::format("{} --format pdb", quoted(out)), {"pdb", "gsd", "xyz"});
   write_file(dir_ / "garbage.h5", "not hdf5 at all");
-  expect_error(fmt::format("{} --format xyz --out {}", q(dir_ / "garbage.h5"), q(dir_ / "keep.gsd")),
+  expect_error(fmt::format("{} --format xyz --out {}", quoted(dir_ / "garbage.h5"), quoted(dir_ / "keep.gsd")),
                {"garbage.h5", "not an HDF5 file"});
-  expect_error(fmt::format("{} --format gsd --frames 0,9 --out {}", q(out), q(dir_ / "keep.gsd")),
+  expect_error(fmt::format("{} --format gsd --frames 0,9 --out {}", quoted(out), quoted(dir_ / "keep.gsd")),
                {"--frames", "frame 9", "4 frame(s)"});
-  expect_error(fmt::format("{} --format gsd --frames 1,x --out {}", q(out), q(dir_ / "keep.gsd")),
+  expect_error(fmt::format("{} --format gsd --frames 1,x --out {}", quoted(out), quoted(dir_ / "keep.gsd")),
                {"'x' is not a frame index"});
-  expect_error(fmt::format("{} --format gsd", q(dir_)), {"no trajectory.h5"});
+  expect_error(fmt::format("{} --format gsd", quoted(dir_)), {"no trajectory.h5"});
   EXPECT_EQ(read_file(dir_ / "keep.gsd"), "an older output");
   EXPECT_FALSE(fs::exists(dir_ / "keep.gsd.partial"));
   // An unfinished run names its .partial.
   fs::rename(out / "trajectory.h5", out / "trajectory.h5.partial");
-  expect_error(fmt::format("{} --format gsd", q(out)), {"has not finished", "trajectory.h5.partial"});
+  expect_error(fmt::format("{} --format gsd", quoted(out)), {"has not finished", "trajectory.h5.partial"});
   // A frame with a negative step (an elastic-stage frame of another H5MD writer) cannot go into
   // GSD, whose step is unsigned, and the message says so; XYZ takes it.
   const fs::path negative = dir_ / "negative.h5";
@@ -234,10 +234,10 @@ with h5py.File('{}', 'w') as f:
     f['particles/all/velocity/value'] = np.zeros((2, 3, 2))
 ")", GRANMD_PYTHON, negative.string()));
   ASSERT_EQ(py.exit_code, 0) << py.output;
-  expect_error(fmt::format("{} --format gsd", q(negative)), {"negative.h5", "frame 0 has step -10", "unsigned"});
+  expect_error(fmt::format("{} --format gsd", quoted(negative)), {"negative.h5", "frame 0 has step -10", "unsigned"});
   EXPECT_FALSE(fs::exists(dir_ / "negative.gsd"));
   EXPECT_FALSE(fs::exists(dir_ / "negative.gsd.partial"));
-  const CommandResult xyz = granmd(fmt::format("export {} --format xyz", q(negative)));
+  const CommandResult xyz = granmd(fmt::format("export {} --format xyz", quoted(negative)));
   EXPECT_EQ(xyz.exit_code, 0) << xyz.output;
   EXPECT_NE(read_file(dir_ / "negative.xyz").find("Step=-10 "), std::string::npos);
 }
