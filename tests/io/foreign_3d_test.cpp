@@ -39,34 +39,6 @@ constexpr double kL = 12.0;
 constexpr std::array<double, 3> kLo{-5.0, -6.0, -2.0};
 constexpr std::size_t kAtoms = 27;
 
-std::vector<std::string> lines_of(const fs::path& p) {
-  std::vector<std::string> lines;
-  std::istringstream in(read_text(p));
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-// The numbers after the id of each line of a data file's section, by id.
-std::map<long, std::vector<double>> section_rows(const std::vector<std::string>& lines,
-                                                 const std::string& name) {
-  std::map<long, std::vector<double>> rows;
-  std::size_t i = 0;
-  while (i < lines.size() && lines[i].rfind(name, 0) != 0) ++i;
-  for (++i; i < lines.size(); ++i) {
-    if (lines[i].empty()) {
-      if (!rows.empty()) break;
-      continue;
-    }
-    std::istringstream words(lines[i]);
-    long id = 0;
-    words >> id;
-    std::vector<double> values;
-    for (double v; words >> v;) values.push_back(v);
-    rows[id] = values;
-  }
-  return rows;
-}
-
 // The atom rows of every frame of a dump, by id: the numbers after the id.
 std::vector<std::map<long, std::vector<double>>> dump_frames(const fs::path& p) {
   const std::vector<std::string> lines = lines_of(p);
@@ -75,23 +47,12 @@ std::vector<std::map<long, std::vector<double>>> dump_frames(const fs::path& p) 
     if (lines[i].rfind("ITEM: ATOMS", 0) != 0) continue;
     auto& rows = frames.emplace_back();
     for (std::size_t a = 1; a <= kAtoms; ++a) {
-      std::istringstream words(lines.at(i + a));
       long id = 0;
-      words >> id;
-      std::vector<double> values;
-      for (double v; words >> v;) values.push_back(v);
-      rows[id] = values;
+      std::vector<double> values = numbers_after_id(lines.at(i + a), id);
+      rows[id] = std::move(values);
     }
   }
   return frames;
-}
-
-// The line number (1-based) of the first line starting with `prefix`.
-std::size_t line_of(const std::vector<std::string>& lines, const std::string& prefix) {
-  for (std::size_t i = 0; i < lines.size(); ++i)
-    if (lines[i].rfind(prefix, 0) == 0) return i + 1;
-  ADD_FAILURE() << "no line starts with " << prefix;
-  return 0;
 }
 
 // Folds u into [0, L) by whole boxes, counted in `image` (the expectation, written with a plain

@@ -60,6 +60,50 @@ inline std::string read_text(const fs::path& path) {
   return s.str();
 }
 
+// A text fixture's lines, and LAMMPS data-file sections parsed by hand (independently of the
+// readers under test).
+inline std::vector<std::string> lines_of(const fs::path& p) {
+  std::vector<std::string> lines;
+  std::istringstream in(read_text(p));
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// The numbers after the id on an atom's line ("id v1 v2 ..."), and the id.
+inline std::vector<double> numbers_after_id(const std::string& line, long& id) {
+  std::istringstream words(line);
+  words >> id;
+  std::vector<double> values;
+  for (double v; words >> v;) values.push_back(v);
+  return values;
+}
+
+// The rows of a data file's section ("Atoms", "Velocities"): id -> the numbers after the id.
+inline std::map<long, std::vector<double>> section_rows(const std::vector<std::string>& lines,
+                                                        const std::string& name) {
+  std::map<long, std::vector<double>> rows;
+  std::size_t i = 0;
+  while (i < lines.size() && lines[i].rfind(name, 0) != 0) ++i;
+  for (++i; i < lines.size(); ++i) {
+    if (lines[i].empty()) {
+      if (!rows.empty()) break;
+      continue;
+    }
+    long id = 0;
+    std::vector<double> values = numbers_after_id(lines[i], id);
+    rows[id] = std::move(values);
+  }
+  return rows;
+}
+
+// The line number (1-based) of the first line starting with `prefix`.
+inline std::size_t line_of(const std::vector<std::string>& lines, const std::string& prefix) {
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (lines[i].rfind(prefix, 0) == 0) return i + 1;
+  ADD_FAILURE() << "no line starts with " << prefix;
+  return 0;
+}
+
 // Frame k of the LAMMPS fixture tests/data/lammps/gas2d.dump (144 atoms, "id type x y z vx vy
 // vz") parsed by hand, independently of the dump reader: id -> (x, y, vx, vy).
 inline std::map<long, std::vector<double>> lammps_fixture_frame(std::size_t k) {

@@ -19,43 +19,6 @@ namespace {
 
 const fs::path kFixture = fs::path(GRANMD_SOURCE_DIR) / "tests/data/lammps/gas2d.data";
 
-// The fixture's lines, and the rows of one of its sections parsed by hand (independently of the
-// reader): id -> the numbers of its line.
-std::vector<std::string> lines_of(const fs::path& p) {
-  std::vector<std::string> lines;
-  std::istringstream in(read_text(p));
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-std::map<long, std::vector<double>> section_rows(const std::vector<std::string>& lines,
-                                                 const std::string& name) {
-  std::map<long, std::vector<double>> rows;
-  std::size_t i = 0;
-  while (i < lines.size() && lines[i].rfind(name, 0) != 0) ++i;
-  for (++i; i < lines.size(); ++i) {
-    if (lines[i].empty()) {
-      if (!rows.empty()) break;
-      continue;
-    }
-    std::istringstream words(lines[i]);
-    long id = 0;
-    words >> id;
-    std::vector<double> values;
-    for (double v; words >> v;) values.push_back(v);
-    rows[id] = values;
-  }
-  return rows;
-}
-
-// The line number (1-based) of the first line starting with `prefix`.
-std::size_t line_of(const std::vector<std::string>& lines, const std::string& prefix) {
-  for (std::size_t i = 0; i < lines.size(); ++i)
-    if (lines[i].rfind(prefix, 0) == 0) return i + 1;
-  ADD_FAILURE() << "no line starts with " << prefix;
-  return 0;
-}
-
 class LammpsDataTest : public IoTest {
  protected:
   // The fixture with line `number` (1-based) replaced by `text` ("" deletes nothing: it blanks).
