@@ -190,6 +190,17 @@ Out read_frame_file_as(const fs::path& file) {
 }
 }  // namespace
 
+void write_analysed_frame(const fs::path& file, const FrameAnalysis& analyse, int dimension,
+                          std::span<const double> x, std::span<const double> y,
+                          std::span<const double> z, std::span<const double> vx,
+                          std::span<const double> vy, std::span<const double> vz, double L, int M,
+                          double time, std::int64_t step) {
+  if (dimension == 3)
+    write_frame_file(file, analyse(x, y, z, vx, vy, vz, L, M, time), step);
+  else
+    write_frame_file(file, analyse(x, y, vx, vy, L, M, time), step);
+}
+
 FrameFile read_frame_file(const fs::path& file) { return read_frame_file_as<FrameFile>(file); }
 FrameFile3 read_frame_file3(const fs::path& file) { return read_frame_file_as<FrameFile3>(file); }
 template <int D>
@@ -229,12 +240,8 @@ fs::path analyse_and_write(const FrameAnalysis& analyse, const ParticleState& s,
                            const fs::path& frames_dir) {
   const fs::path out = frame_file_path(frames_dir, s.step);
   try {
-    if (s.dimension == 3)
-      write_frame_file(out, analyse(s.x, s.y, s.z, s.vx, s.vy, s.vz, s.box.length,
-                                    config.analysis.lattice, s.time), s.step);
-    else
-      write_frame_file(out, analyse(s.x, s.y, s.vx, s.vy, s.box.length, config.analysis.lattice,
-                                    s.time), s.step);
+    write_analysed_frame(out, analyse, s.dimension, s.x, s.y, s.z, s.vx, s.vy, s.vz, s.box.length,
+                         config.analysis.lattice, s.time, s.step);
   } catch (const InputError& e) {
     throw InputError(fmt::format(
         "{}: frame {} (t = {}): {} (coarse-graining lattice{}: analysis.lattice = {}, "

@@ -10,6 +10,7 @@
 // 3D, and every 2D file written since (their bytes did not change).
 #include <cstdint>
 #include <filesystem>
+#include <span>
 
 #include "granmd/analysis/frame_analysis.hpp"
 
@@ -18,6 +19,15 @@ namespace granmd::analysis {
 // Writes one 3D frame's tables (frame_tables) to `file`, with the step as a file attribute.
 void write_frame_file(const std::filesystem::path& file, const FrameResult3& frame,
                       std::int64_t step);
+
+// One frame of either dimension analysed and written to `file`: positions and velocities in id
+// order (z and vz empty in 2D; `dimension` says which), in the box [0, L)^d, lattice M (0: the
+// analysis's own). The in-situ observer and the post-hoc analyses call this.
+void write_analysed_frame(const std::filesystem::path& file, const FrameAnalysis& analyse,
+                          int dimension, std::span<const double> x, std::span<const double> y,
+                          std::span<const double> z, std::span<const double> vx,
+                          std::span<const double> vy, std::span<const double> vz, double L, int M,
+                          double time, std::int64_t step);
 
 // A frame file read back: the frame as far as the file stores it (no grid, maps, vortex charges,
 // cluster labels or timings). FrameFile (run_reduction.hpp) is FrameFileD<2>.

@@ -34,13 +34,8 @@ void InSituAnalysis::analyze(const ParticleState& s) {
     if (three) { z[k] = s.z[i]; vz[k] = s.vz[i]; }
   }
   const analysis::FrameAnalysis analyse(analysis::frame_analysis_params(config_));
-  const fs::path file = frame_file(dir_, s.step);
-  if (three)
-    analysis::write_frame_file(file, analyse(x, y, z, vx, vy, vz, s.box.length, config_.analysis.lattice, s.time),
-                               s.step);
-  else
-    analysis::write_frame_file(file, analyse(x, y, vx, vy, s.box.length, config_.analysis.lattice, s.time),
-                               s.step);
+  analysis::write_analysed_frame(frame_file(dir_, s.step), analyse, s.dimension, x, y, z, vx, vy, vz,
+                                 s.box.length, config_.analysis.lattice, s.time, s.step);
 }
 
 void InSituAnalysis::forget_after(std::int64_t step) {
