@@ -118,7 +118,6 @@ template <int D>
 struct DimensionWords {
   static constexpr std::string_view temperature = D == 2 ? "<v^2>/2" : "<v^2>/3";
   static constexpr std::string_view components = D == 2 ? "vx, vy" : "vx, vy, vz";
-  static constexpr std::string_view particles = D == 2 ? "disks" : "spheres";
 };
 
 template <int D>
