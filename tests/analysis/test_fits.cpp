@@ -129,6 +129,66 @@ TEST(HaffFit, BadInputGivesAReason) {
   expect_input_error([&] { haff_fit(t, T3, 0.0, 3.0); }, {"T has 3"});
 }
 
+// The free-exponent fit against curves of known p: Haff's p = 2, the viscoelastic (Hertz +
+// Kuwabara-Kono) p = 5/3, and p = 1.5; the window reaches a few tau as in the paper runs.
+TEST(HaffExponentFit, RecoversTheExponentOfExactCurves) {
+  for (const double p : {2.0, 5.0 / 3.0, 1.5}) {
+    std::vector<double> t, T;
+    for (int i = 0; i <= 60; ++i) {
+      t.push_back(0.5 * i);
+      T.push_back(0.48 / std::pow(1.0 + t.back() / 11.25, p));
+    }
+    const HaffExponentFit f = haff_exponent_fit(t, T, 0.0, 30.0);
+    ASSERT_TRUE(f.ok) << f.reason;
+    EXPECT_NEAR(f.p, p, 1e-7) << "p = " << p;
+    EXPECT_NEAR(f.tau / 11.25, 1.0, 1e-7) << "p = " << p;
+    EXPECT_NEAR(f.T0 / 0.48, 1.0, 1e-9) << "p = " << p;
+    EXPECT_EQ(f.points, 61u);
+    // the p = 2 fit on the same curve is what the old rule accepted: small rms, wrong law
+    if (p != 2.0) {
+      const HaffFit h = haff_fit(t, T, 0.0, 30.0);
+      EXPECT_LT(h.residual_rms, 0.03) << "p = " << p;
+    }
+  }
+}
+
+TEST(HaffExponentFit, StandardErrorOfPMatchesTheScatterOverRealisations) {
+  Rng rng(5);
+  std::vector<double> ps;
+  double se = 0;
+  const int runs = 200;
+  for (int k = 0; k < runs; ++k) {
+    std::vector<double> t, T;
+    for (int i = 0; i <= 120; ++i) {
+      t.push_back(0.5 * i);
+      T.push_back(0.5 / std::pow(1.0 + t.back() / 10.0, 1.85) * std::exp(0.01 * testing::gaussian(rng)));
+    }
+    const HaffExponentFit f = haff_exponent_fit(t, T, 0.0, 60.0);
+    ASSERT_TRUE(f.ok) << f.reason;
+    ps.push_back(f.p);
+    se += f.p_stderr / runs;
+  }
+  double m = 0, v = 0;
+  for (double x : ps) m += x / runs;
+  for (double x : ps) v += (x - m) * (x - m) / (runs - 1);
+  EXPECT_NEAR(m, 1.85, 3 * std::sqrt(v / runs));
+  EXPECT_NEAR(std::sqrt(v) / se, 1.0, 0.15);
+}
+
+TEST(HaffExponentFit, AWindowFarBelowTauCannotSeparatePAndTau) {
+  // t << tau: T ~ T0 (1 - p t / tau), only p / tau is determined
+  std::vector<double> t, T;
+  for (int i = 0; i <= 20; ++i) {
+    t.push_back(0.01 * i);
+    T.push_back(0.5 / std::pow(1.0 + t.back() / 1000.0, 2.0));
+  }
+  const HaffExponentFit f = haff_exponent_fit(t, T, 0.0, 0.2);
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.reason.find("not separately determined"), std::string::npos) << f.reason;
+  const std::vector<double> t3 = {0, 1, 2}, T3 = {1, 0.5, 0.3};
+  EXPECT_NE(haff_exponent_fit(t3, T3, 0.0, 3.0).reason.find("expected at least 4"), std::string::npos);
+}
+
 TEST(PorodFit, RecoversTheTailExponent) {
   const double Lbox = 912.87;
   std::vector<double> k, S;

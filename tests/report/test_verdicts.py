@@ -3,7 +3,7 @@
 A synthetic reduction (summary.json and the tables the claims read) on which every claim of the
 paper agrees is perturbed, claim by claim, so that the claim disagrees, and then so that its
 errors cannot decide: the verdict must follow. The same for a 3D reduction (system.dimension = 3:
-Porod d + n = 4 and 6, the Sonine a2 of spheres, S/L^3, no vortices), whose expectations differ
+Porod d + n = 4 and 6, S/L^3, no vortices), whose expectations differ
 from the 2D ones. Run by tests/report/test_report.cpp (Report.EveryVerdictFlips) with Debian's
 python3:  python3 tests/report/test_verdicts.py
 """
@@ -60,7 +60,9 @@ def base(sigma=0.30, mu=0.10, t0=170.0):
     summary = {
         "run_count": 10,
         "system": {"box_length": 912.87, "cell_side": BOX, "duration": 530.0, "mu": mu, "lattice_M": 128},
-        "haff": {"ok": True, "tau": 11.0, "tau_stderr": 0.1, "residual_rms_lnT": 0.01, "window": [0, 20]},
+        "haff": {"ok": True, "tau": 11.0, "tau_stderr": 0.1, "residual_rms_lnT": 0.01, "window": [0, 20],
+                 "exponent": {"ok": True, "p": 2.0, "p_stderr": 0.005, "p_systematic": 0.01,
+                              "p_total_stderr": math.hypot(0.005, 0.01)}},
         "crossover": {"found": True, "t0": t0, "t0_stderr": 3.0, "alpha_max": 1.5, "t_alpha_max": 50,
                       "alpha_end": 1.0, "alpha_end_stderr": 0.01},
         "growth": {"window": [TIMES[0], TIMES[-1]]},
@@ -85,10 +87,9 @@ def base(sigma=0.30, mu=0.10, t0=170.0):
     cols["vortex_density"] = [0.3 / l ** 2 for l in L]
     cols["vortex_density_stderr"] = [0.003 / l ** 2 for l in L]
     tables["lengths"] = Table(cols)
-    # the HCS kurtosis at kinetic theory's 3 (1 + a2) over the Haff window [0, 20]
-    ref = 3 * (1 + R.sonine_a2(math.sqrt((1 - mu) / (1 + mu))))
+    # the HCS kurtosis (reported, no verdict)
     tv = [0.5 * 1.2 ** i for i in range(30)]
-    tables["velocity_stats"] = Table({"t": tv, "kurtosis": [ref] * len(tv),
+    tables["velocity_stats"] = Table({"t": tv, "kurtosis": [2.93] * len(tv),
                                           "kurtosis_stderr": [0.002] * len(tv)})
     x = [0.1 * i for i in range(1, 40)]
     for f in ("psi", "u"):
@@ -188,16 +189,16 @@ def _scaling_S(field, growth, err, column="S_over_L2"):
     return f
 
 
-def _sonine(offset, err):
+def _haff_p(p, err):
     def f(summary, tables):
-        t = tables["velocity_stats"]
-        t.columns["kurtosis"] = [k + offset for k in t["kurtosis"]]
-        t.columns["kurtosis_stderr"] = [err] * len(t)
+        summary["haff"]["exponent"].update(p=p, p_total_stderr=err)
     return f
 
 
 CASES = {
-    "hcs_sonine": (_sonine(0.08, 0.002), _sonine(0.008, 0.004)),
+    # T ~ (1 + t/tau)^(-5/3) (whose p = 2 fit has rms 0.017 < 0.03, what the old rule accepted);
+    # p = 1.85 with the window's systematic error: between the two laws
+    "haff": (_haff_p(5 / 3, 0.01), _haff_p(1.85, 0.03)),
     "alpha_early": (_alpha_tables(1.30, 0.01), _alpha_tables(1.42, 0.02)),
     "alpha_late": (_late_alpha(1.3, 0.01), _late_alpha(1.08, 0.02)),
     "porod_psi": (_porod("psi", 4.0, 0.05), _porod("psi", 3.25, 0.1)),
@@ -241,7 +242,11 @@ def check_resolution_rules():
             {"L_psi_0.25": [v / 3 for v in t["lengths"]["L_psi_0.25"]]}),
         "L range too small": lambda s, t: t["lengths"].columns.update({"L_psi_0.25": [20.0] * len(STEPS)}),
         "finite size": lambda s, t: setp(s, "end.L_psi", 400.0),
-        "few points": lambda s, t: s["growth"]["psi_0.25"].update(points=3),
+        "few points": lambda s, t: t["lengths"].columns.update(
+            {"growth_fit": [1, 1, 1] + [0] * (len(STEPS) - 3)}),
+        # the nominal window [170, 530] spans 3.1, the fitted times 210 to 450 only 2.14
+        "fitted span short of the nominal one": lambda s, t: t["lengths"].columns.update(
+            {"growth_fit": [0] + [1] * 7 + [0, 0]}),
         "no t0": lambda s, t: setp(s, "crossover.found", False) or setp(s, "crossover.t0", math.nan),
     }
     for name, perturb in cases.items():
@@ -250,6 +255,51 @@ def check_resolution_rules():
         c = claim(s2, t2, "theta_psi")
         if c.verdict != V.INCONCLUSIVE or "not resolved" not in c.why:
             failures.append(f"theta_psi, {name}: should be inconclusive (not resolved), got {c.verdict} ({c.why})")
+    # the nominal window passes the span rule; the fitted times (2.14) do not
+    s2, t2 = copy.deepcopy(summary), copy.deepcopy(tables)
+    t2["lengths"].columns["growth_fit"] = [0] + [1] * 7 + [0, 0]
+    c = claim(s2, t2, "theta_u")
+    if "a factor 2.143 < 2.5" not in c.why:
+        failures.append(f"theta_u with fitted times 210-450: the reason should name the fitted span ({c.why})")
+    # the late alpha series ends at 2.43 t0: a plateau of 2.5 cannot exist, so not "disagrees"
+    for value in (1.0, 1.3):
+        s2, t2 = copy.deepcopy(summary), copy.deepcopy(tables)
+        _late_alpha(value, 0.001)(s2, t2)
+        le = t2["local_exponent"]
+        keep = [i for i, x in enumerate(le["t"]) if x <= 2.43 * 170]
+        for k in list(le.columns):
+            le.columns[k] = [le.columns[k][i] for i in keep]
+        c = claim(s2, t2, "alpha_late")
+        if c.verdict != V.INCONCLUSIVE or "not resolved" not in c.why or "no span of the required length" not in c.why:
+            failures.append(f"alpha_late = {value} on a series of 2.43 t0: should be not resolved, got {c.verdict} ({c.why})")
+    # a hump through the band (alpha rises to 1.478 and falls, inside 1.5 +- 0.1 over a factor
+    # 3.3, tiny errors): a crossover, not a regime
+    s2, t2 = copy.deepcopy(summary), copy.deepcopy(tables)
+    le = t2["local_exponent"]
+    le.columns["alpha"] = [1.478 - 0.078 * (math.log(x / 60.0) / math.log(1.82)) ** 2 if x < 170 else a
+                           for x, a in zip(le["t"], le["alpha"])]
+    le.columns["alpha_stderr"] = [0.0014] * len(le)
+    c = claim(s2, t2, "alpha_early")
+    if c.verdict != V.DISAGREES or "crossover" not in c.why:
+        failures.append(f"alpha_early on a hump: should disagree (a crossover), got {c.verdict} ({c.why})")
+    # one run: a fit's own error (6x too small) must not decide; neither may two runs
+    for runs in (1, 2):
+        s2, t2 = copy.deepcopy(summary), copy.deepcopy(tables)
+        s2["run_count"] = runs
+        s2["growth"]["psi_zero"].update(theta=0.199, theta_stderr=0.0085)
+        c = claim(s2, t2, "theta_psi@zero")
+        if c.verdict != V.INCONCLUSIVE or "would give disagrees" not in c.why:
+            failures.append(f"{runs} run(s), theta 0.199 +- 0.0085: should be inconclusive, got {c.verdict} ({c.why})")
+    s2, t2 = copy.deepcopy(summary), copy.deepcopy(tables)
+    s2["growth"]["psi_zero"].update(theta=0.199, theta_stderr=0.0085)
+    if claim(s2, t2, "theta_psi@zero").verdict != V.DISAGREES:
+        failures.append("10 runs, theta 0.199 +- 0.0085: should disagree")
+    # an older summary.json without the free-exponent fit: Haff cannot be judged
+    s2, t2 = copy.deepcopy(summary), copy.deepcopy(tables)
+    del s2["haff"]["exponent"]
+    c = claim(s2, t2, "haff")
+    if c.verdict != V.INCONCLUSIVE or "haff.exponent" not in c.why:
+        failures.append(f"haff without haff.exponent: should be inconclusive, got {c.verdict} ({c.why})")
     # with one run and no errors, regimes and distributions cannot be decided
     s2, t2 = copy.deepcopy(summary), copy.deepcopy(tables)
     t2["local_exponent"].columns["alpha_stderr"] = [math.nan] * len(t2["local_exponent"])
@@ -303,22 +353,13 @@ def check_cross_set():
 
 
 # ------------------------------------------------------------------------------ 3D --
-def sonine_kurtosis(e, d):
-    """3 (1 + a2) of inelastic hard spheres (d = 3) or disks (d = 2), first Sonine approximation
-    (van Noije & Ernst 1998), written out here for each d on its own, not through the report's
-    sonine_a2: a2 = 16 (1-e)(1-2e^2) / (9 + 24 d - e (41 - 8 d) + 30 e^2 (1-e))."""
-    num_ = 16 * (1 - e) * (1 - 2 * e * e)
-    den = {2: 57 - 25 * e, 3: 81 - 17 * e}[d] + 30 * e * e * (1 - e)
-    return 3 * (1 + num_ / den)
-
-
 VORTEX_REASON = ("not measured: vortices are winding-number defects of a planar (2D) direction field; "
                  "a three-dimensional frame has none")
 
 
 def base3d(mu=0.10):
     """A 3D reduction (spheres) on which every claim agrees: p = d + n = 4 (psi) and 6 (u),
-    S/L^3 curves, the HCS kurtosis at the Sonine value of spheres, no vortex columns."""
+    S/L^3 curves, no vortex columns."""
     summary, tables = base(mu=mu)
     summary["system"].update(dimension=3, number_density=0.45, lattice_M=15)
     summary["porod"]["psi"]["p"] = 4.0
@@ -329,9 +370,6 @@ def base3d(mu=0.10):
     for name, t in tables.items():
         if name.endswith("structure_factor"):
             t.columns["S_over_L3"] = t.columns.pop("S_over_L2")
-    ref = sonine_kurtosis(math.sqrt((1 - mu) / (1 + mu)), 3)
-    vs = tables["velocity_stats"]
-    vs.columns["kurtosis"] = [ref] * len(vs)
     return summary, tables
 
 
@@ -379,21 +417,10 @@ def check_3d():
             failures.append(f"3D vortices: should be inconclusive 'not measured in 3D', got {c.verdict} ({c.why})")
         if reason and "winding-number defects" not in c.why:
             failures.append(f"3D vortices: the reason of summary.json is not given ({c.why})")
-    # Sonine: the kinetic theory of spheres (d = 3), not of disks
-    e = math.sqrt(0.9 / 1.1)
-    c = claim(copy.deepcopy(summary), copy.deepcopy(tables), "hcs_sonine")
-    if c.expected != f"{sonine_kurtosis(e, 3):.4f}" or c.expected == f"{sonine_kurtosis(e, 2):.4f}":
-        failures.append(f"3D hcs_sonine expects {c.expected}; spheres: {sonine_kurtosis(e, 3):.4f}, "
-                        f"disks: {sonine_kurtosis(e, 2):.4f}")
-    if "spheres" not in c.paper:
-        failures.append(f"3D hcs_sonine row says {c.paper!r}")
-    s2, t2 = copy.deepcopy(summary), copy.deepcopy(tables)
-    t2["velocity_stats"].columns["kurtosis"] = [sonine_kurtosis(e, 2)] * len(t2["velocity_stats"])
-    if claim(s2, t2, "hcs_sonine").verdict != V.DISAGREES:
-        failures.append("3D hcs_sonine: a kurtosis at the disks' value must disagree")
-    c2 = claim(*base(), "hcs_sonine")
-    if c2.expected != f"{sonine_kurtosis(e, 2):.4f}" or "disks" not in c2.paper:
-        failures.append(f"2D hcs_sonine expects {c2.expected} ({c2.paper})")
+    # no verdict against smooth-particle kinetic theory (another collision rule), in 2D or 3D
+    for summ, tabs in (base3d(), base()):
+        if any(c.key == "hcs_sonine" for c in R.SetReport(Red(summ, tabs)).claims):
+            failures.append("the HCS kurtosis must not be judged against 3(1 + a2) of smooth particles")
     # labels: the paper's 2D claims are marked in 3D only; the d-dimensional expectations never
     s3 = R.SetReport(Red(*base3d()))
     s2 = R.SetReport(Red(*base()))
@@ -426,8 +453,7 @@ def check_3d():
         lattice = "lattice 15^3 (box side" if dim == 3 else "lattice 128^2 (box side"
         if lattice not in md:
             failures.append(f"{dim}D report does not say '{lattice}'")
-        if dim == 3 and ("not drawn, not measured in 3D" not in md or "ln(S/L^3)" not in md
-                         or "inelastic spheres" not in md or "t0 larger for smaller n and mu (2D claim)" not in md):
+        if dim == 3 and ("not drawn, not measured in 3D" not in md or "ln(S/L^3)" not in md or "t0 larger for smaller n and mu (2D claim)" not in md):
             failures.append("3D report: the not-drawn figure, S/L^3, spheres or the t0 row are missing")
         if dim == 2 and (md.count("ln(S/L^2)") < 1 or "(2D claim)" in md or "spheres" in md):
             failures.append("2D report: 3D wording leaked into it")

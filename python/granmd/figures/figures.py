@@ -423,10 +423,8 @@ def temperature(reds, primary=0):
     ax_a.set_title(r"(c) $\alpha(t)$, band: ±2 s.e. (runs); circle: $t_0$")
     ax_a.set_ylim(0, 2.3)
     ax_a.legend(loc="upper left", fontsize=6.8)
-    fig.suptitle("Fig. 3: temperature decay; the paper's \"Haff's law T ~ t^-1\" is a slip: Haff's "
-                 "law is T0/(1+t/τ)² ~ t^-2"
-                 + ("\nspheres in 3D: T = <v²>/3; the t^-3/2, t^-1 guides and the 1.25 rule are the paper's (2D)"
-                    if ref.dimension == 3 else ""), fontsize=9)
+    fig.suptitle("Fig. 3: temperature T(t) and its local exponent α(t)"
+                 + ("; spheres, T = <v²>/3" if ref.dimension == 3 else ""), fontsize=9)
     return fig
 
 
@@ -560,10 +558,9 @@ def growth(reds, field, primary=0):
                  + f"box side {num(ref.get('system.box_length')):.4g} {length}, lattice {int(M)}$^{ref.dimension}$;\n"
                  f"largest shell {math.floor((M - 1) / 2) * cell:.3g} {length}", loc="lower right", size=7)
     win = ref.get("growth.window") or [math.nan, math.nan]
-    fig.suptitle(rf"Fig. {5 if field == 'psi' else 7}: domain size $L_{{{sym}}}(t)$; filled: points of the fit "
-                 rf"$L = A t^\theta$ (thick lines, from summary.json);" + "\n"
-                 + f"fit window [{num(win[0]):.3g}, {num(win[1]):.3g}]"
-                 + (f" for {ref.short_label}" if len(reds) > 1 else ""),
+    fig.suptitle(rf"Fig. {5 if field == 'psi' else 7}: domain size $L_{{{sym}}}(t)$ and the fit $L = A t^\theta$ "
+                 f"over [{num(win[0]):.3g}, {num(win[1]):.3g}]"
+                 + (f" ({ref.short_label})" if len(reds) > 1 else ""),
                  fontsize=8.5)
     return fig
 
@@ -804,17 +801,22 @@ FIGURES = [
            lambda reds, i, times, corner, vcorner: velocity_field(reds[i], times, vcorner),
            "Coarse-grained velocity field of one layer of boxes: an arrow per box (the xy projection of V/|V|), "
            "shaded by speed (Fig. 2, in 3D)"),
-    Figure("fig3_temperature", "T(t)/T(0) against t and t/t0, and the local exponent alpha(t) (Fig. 3)",
+    Figure("fig3_temperature", "T(t)/T(0) against t and t/t0, and the local exponent alpha(t) (Fig. 3). Dotted: "
+           "Haff's law T0/(1+t/tau)^2 fitted on the shaded window (the paper writes Haff's law as T ~ t^-1; it is "
+           "t^-2 at t >> tau); dash-dot: t0; band: +-2 standard errors over the runs. In 3D the t^-3/2 and t^-1 "
+           "guides and the 1.25 rule are the paper's 2D ones",
            lambda reds, i, times, corner, vcorner: temperature(reds, i)),
     Figure("fig4_velocity_distribution", "Velocity distribution f(v_i) with Maxwell-Boltzmann at the same T (Fig. 4)",
            lambda reds, i, times, corner, vcorner: velocity_distributions(reds[i], times),
            "Velocity distribution f(v_i), i = x, y, z, with Maxwell-Boltzmann at the same T = <v^2>/3 (Fig. 4)"),
-    Figure("fig5_L_psi", "Density domain size L_psi(t) with the fitted exponent and t^1/3 (Fig. 5)",
+    Figure("fig5_L_psi", "Density domain size L_psi(t) with the fitted exponent and t^1/3 (Fig. 5). Filled "
+           "markers: the analysis times the fit L = A t^theta used (thick line; theta from summary.json)",
            lambda reds, i, times, corner, vcorner: growth(reds, "psi", i)),
     Figure("fig6_psi_scaling", "C_psipsi vs r/L_psi and S_psi/L^2 vs kL with k^-3 (Fig. 6)",
            lambda reds, i, times, corner, vcorner: scaling(reds[i], "psi", times),
            "C_psipsi vs r/L_psi and S_psi/L^3 vs kL with k^-4, Porod's d + 1 in 3D (Fig. 6)"),
-    Figure("fig7_L_u", "Velocity domain size L_u(t) with the fitted exponent and t^1/3 (Fig. 7)",
+    Figure("fig7_L_u", "Velocity domain size L_u(t) with the fitted exponent and t^1/3 (Fig. 7). Filled "
+           "markers: the analysis times the fit L = A t^theta used (thick line; theta from summary.json)",
            lambda reds, i, times, corner, vcorner: growth(reds, "u", i)),
     Figure("fig8_u_scaling", "C_uu vs r/L_u and S_u/L^2 vs kL with k^-4 (Fig. 8)",
            lambda reds, i, times, corner, vcorner: scaling(reds[i], "u", times),

@@ -35,15 +35,16 @@ TOLERANCE = {
     "C": 0.05,           # the collapse of C(r/L)
     "lnS": 0.40,         # the collapse of S(kL)/L^2: a factor 1.5
     "ln_vortex": 0.40,   # vortex density x L_u^2 constant: within a factor 1.5
+    "haff_p": 1 / 6,     # Haff's p = 2 against 5/3 (viscoelastic cooling) and 3/2
 }
+FLAT_FRACTION = 0.2      # a regime of alpha is flat: it changes by at most FLAT_FRACTION * tol (0.02) over its span
+MIN_RUNS_FOR_ERRORS = 3  # an error that decides a verdict comes from at least this many runs
 PLATEAU_RATIO = 2.5      # a regime of alpha spans at least this factor in t (the paper's late window: 2.8)
-SONINE_RATIO = 2.0       # the HCS kurtosis at kinetic theory's value over a factor 2 in t (the HCS is short)
 MIN_GROWTH_POINTS, MIN_GROWTH_RATIO = 6, 2.5     # growth window: >= 6 times, t_end / t_start >= 2.5
 MIN_L_BOXES = 2.0        # every fitted L at least 2 coarse-graining boxes
 MIN_L_RANGE = 1.3        # L_end / L_start over the fit window (1/3 over a factor 2.5 in t: 1.36)
 MAX_LENGTH_FRACTION = 0.25                       # L at the end over the box side L_box
 MIN_POROD_POINTS, MIN_POROD_RATIO = 5, 2.0       # Porod window: >= 5 k shells, k_max / k_min >= 2
-HAFF_MAX_RMS = 0.03                              # rms residual of ln T for "Haff describes the HCS"
 SCALING_R = (0.5, 1.0, 1.5, 2.0)                 # r / L where the C(r/L) collapse is tested
 SCALING_KL = (2.0, 4.0, 8.0)                     # k L where the S(kL)/L^2 collapse is tested
 COLLAPSE_X = (0.5, 1.0, 2.0)                     # t / t0 where the T(t)/T(0) collapse is tested
@@ -57,20 +58,27 @@ VERDICT_RULES = f"""\
   rule below fails (then the reason starts with "not resolved"). tol = {TOLERANCE['alpha']} for alpha
   (3/2 against 2 and 1), {TOLERANCE['theta']} for the growth exponent theta (1/3 against 1/4 and 1/2),
   {TOLERANCE['porod']} for the Porod exponent p, {TOLERANCE['kurtosis']} for the kurtosis read as the
-  paper does (MB by eye), {TOLERANCE['kurtosis_exact']} for "exactly MB".
-- s is the jackknife (or run-to-run) standard error over the runs of an ensemble. With one run,
-  only fits have errors (theta, p, tau: the fit's standard error, which understates the error
-  because the times of one run are correlated); quantities without an error (alpha(t), the
-  kurtosis, the curves) give **inconclusive** with one run.
+  paper does (MB by eye), {TOLERANCE['kurtosis_exact']} for "exactly MB", {TOLERANCE['haff_p']:.3g} for Haff's exponent.
+- Every rule is applied to the data actually used: the times a fit used (not the nominal window),
+  the span of times a series actually covers. A rule that the data cannot satisfy (a required
+  span longer than the series) gives "not resolved", never **disagrees**.
+- s is the jackknife (or run-to-run) standard error over the runs of an ensemble. An error
+  decides a verdict only if it comes from at least {MIN_RUNS_FOR_ERRORS} runs: a fit's own error from one run
+  understates the run-to-run scatter (up to 6x for the growth exponents, docs/figures/paper/examination.md),
+  and a jackknife over two runs is itself uncertain by a factor of order 1. With fewer runs every verdict
+  is **inconclusive**, and the reason says what the numbers alone would give.
 - A regime of the local exponent alpha(t) = -dlnT/dlnt (the paper's "T ~ t^-3/2 early" and
   "T ~ t^-1 late") is a **plateau**: an interval spanning at least a factor {PLATEAU_RATIO:g} in t over
-  which alpha stays in c +- {TOLERANCE['alpha']}. agrees if every point of such an interval has its
-  2-sigma interval inside the band; disagrees if no interval of that span even touches the band;
-  inconclusive otherwise. Early means t <= t0, late t >= t0. A maximum of alpha is not a regime.
+  which alpha stays in c +- {TOLERANCE['alpha']} and is flat: its spread D (largest minus smallest alpha over
+  the interval, error s_D from those two) is at most {FLAT_FRACTION:g} tol = {FLAT_FRACTION * TOLERANCE['alpha']:g}. agrees if every point of
+  such an interval has its 2-sigma interval inside the band and D + 2 s_D <= {FLAT_FRACTION * TOLERANCE['alpha']:g}; disagrees if no
+  interval of that span even touches the band with D - 2 s_D <= {FLAT_FRACTION * TOLERANCE['alpha']:g} (a maximum or a sweep through the
+  band is a crossover, not a regime); not resolved if the series covers less than a factor
+  {PLATEAU_RATIO:g} of the window; inconclusive otherwise. Early means t <= t0, late t >= t0.
 - Growth exponents (L ~ t^theta), resolution rules: the fit window starts at or after t0 (the
-  clustered regime the claim is about), has >= {MIN_GROWTH_POINTS} analysis times and spans a factor
-  >= {MIN_GROWTH_RATIO:g} in t; every fitted L is >= {MIN_L_BOXES:g} coarse-graining boxes; L grows by a factor
-  >= {MIN_L_RANGE:g} over the window; L at the end is <= {MAX_LENGTH_FRACTION} of the box side (finite size).
+  clustered regime the claim is about); the times the fit used (lengths.csv growth_fit = 1) are
+  >= {MIN_GROWTH_POINTS} and span a factor >= {MIN_GROWTH_RATIO:g} in t; every fitted L is >= {MIN_L_BOXES:g} coarse-graining boxes; L grows
+  by a factor >= {MIN_L_RANGE:g} over the fitted times; L at the end is <= {MAX_LENGTH_FRACTION} of the box side (finite size).
   The claim is reported for the three readings of L: C/C(0) = 0.25 (the paper's), 0.5 and the
   first zero.
 - Porod exponents: the k window holds >= {MIN_POROD_POINTS} shells and spans a factor >= {MIN_POROD_RATIO:g}.
@@ -85,30 +93,34 @@ VERDICT_RULES = f"""\
 - The vortex origin of the k^-4 tail of S_u (point defects of the direction field): the number of
   vortices per area times L_u^2 is constant in the growth window (ln, tol {TOLERANCE['ln_vortex']}).
 - Velocity distributions: MB early = the kurtosis of the components at the first distribution time
-  before t0 against 3, read by eye (tol {TOLERANCE['kurtosis']}) and exactly (tol {TOLERANCE['kurtosis_exact']}); the kinetic
-  theory of inelastic disks predicts a negative Sonine coefficient a2 in the homogeneous state,
-  kurtosis 3 (1 + a2) (row "HCS: kurtosis 3(1 + a2)", e = sqrt((1-mu)/(1+mu))): a plateau of the
-  kurtosis at that value, within {TOLERANCE['kurtosis_exact']}, over a factor {SONINE_RATIO:g} in t inside the Haff
-  window. Non-MB late = the kurtosis at the last distribution
-  time, which must be after t0, differs from 3 by more than tol {TOLERANCE['kurtosis']}: agrees if
-  |x - 3| - 2 s > tol, disagrees if |x - 3| + 2 s <= tol.
+  before t0 against 3, read by eye (tol {TOLERANCE['kurtosis']}) and exactly (tol {TOLERANCE['kurtosis_exact']}). Non-MB late = the
+  kurtosis at the last distribution time, which must be after t0, differs from 3 by more than tol
+  {TOLERANCE['kurtosis']}: agrees if |x - 3| - 2 s > tol, disagrees if |x - 3| + 2 s <= tol. The kurtosis of the
+  homogeneous stage is reported without a verdict: kinetic theory's 3 (1 + a2(e)) holds for smooth
+  particles with a constant normal restitution e, and this model's friction acts along the whole
+  relative velocity (it damps the tangential part too), a collision rule for which no reference is
+  derived here.
 - t0 larger for smaller sigma and mu: every pair of sets that differ in sigma only or mu only;
   agrees if every difference exceeds 2 combined standard errors, disagrees if one is reversed by
   more than 2, otherwise (or without errors) inconclusive. A t0 not reached by the end of a run
   is a lower bound (t0 > t_end): it can decide one side only.
-- Haff's law in the HCS (not a claim of the paper): agrees if the fit converged and the rms
-  residual of ln T in its window is below {HAFF_MAX_RMS}, else disagrees.
+- Haff's law in the HCS (not a claim of the paper), judged by its exponent: T0/(1 + t/tau)^p is
+  fitted with p free on Haff's window; p against 2 with tol {TOLERANCE['haff_p']:.3g} (half the distance to 5/3, the
+  cooling of viscoelastic particles), the error being the run-to-run error and the window's
+  systematic error (the largest change of p when the window's start moves by 10 % and 20 % of its
+  length and its end back by 20 %) combined. A small rms residual of the p = 2 fit is not a test:
+  p = 5/3 and 3/2 curves also pass rms < 0.03 on such a window.
 """
 
 # The claims of the paper, all made for disks in 2D; in a 3D report their rows are marked TWO_D_MARK.
-# Haff's law, Porod's d + n, the Sonine a2 and dynamical scaling are d-dimensional expectations.
+# Haff's law, Porod's d + n and dynamical scaling are d-dimensional expectations.
 TWO_D_CLAIMS = ("alpha_early", "alpha_late", "alpha_early@elastic", "alpha_late@elastic", "theta_psi", "theta_psi@0.5",
                 "theta_psi@zero", "theta_u", "theta_u@0.5", "theta_u@zero", "vortices", "mb_early",
                 "mb_early_exact", "mb_late", "t0_order", "collapse_T")
 TWO_D_MARK = " (2D claim)"
 THREE_D_NOTE = ("The runs are in 3D (spheres in a periodic cube). The paper makes no claim about 3D; rows marked "
                 "(2D claim) apply the paper's 2D statements to the 3D run. Haff's law, the Porod exponents d + n "
-                "(4 for psi, 6 for u in 3D), the Sonine a2 of inelastic spheres and dynamical scaling are "
+                "(4 for psi, 6 for u in 3D) and dynamical scaling are "
                 "d-dimensional expectations; vortices are 2D defects and are not measured in 3D.")
 
 
@@ -119,7 +131,6 @@ def verdict_rules(d=2):
     text = VERDICT_RULES
     for old, new in (
             ("ln(S/L^2)", "ln(S/L^3)"),
-            ("theory of inelastic disks", "theory of inelastic spheres"),
             (f"shells and spans a factor >= {MIN_POROD_RATIO:g}.",
              f"shells and spans a factor >= {MIN_POROD_RATIO:g}. The expected\n  exponent is d + n (n = 1 for "
              "psi, n = d for the direction u): 4 and 6 in 3D (3 and 4 in 2D, the paper's),\n  with the same tol."),
@@ -217,12 +228,10 @@ def not_resolved(why):
     return V.Verdict(INCONCLUSIVE, "not resolved: " + why)
 
 
-def sonine_a2(e, d=2):
-    """The Sonine coefficient a2 of the homogeneous cooling state of inelastic hard spheres with
-    constant normal restitution e in d dimensions (van Noije & Ernst 1998, first Sonine
-    approximation): a2 = 16 (1-e)(1-2e^2) / (9 + 24 d - e (41 - 8 d) + 30 e^2 (1 - e)).
-    The velocity-component kurtosis is 3 (1 + a2). A reference value, not a fit."""
-    return 16 * (1 - e) * (1 - 2 * e * e) / (9 + 24 * d - e * (41 - 8 * d) + 30 * e * e * (1 - e))
+def _count(v):
+    """A count read from summary.json (run_count, N); 0 if missing."""
+    x = num(v)
+    return int(x) if math.isfinite(x) else 0
 
 
 def _column(table, name):
@@ -287,6 +296,14 @@ class SetReport:
         out.append(self._vortices())
         out += self._scaling()
         out += self._velocity()
+        runs = _count(self.g("run_count"))
+        if runs < MIN_RUNS_FOR_ERRORS:
+            for c in out:
+                if c.verdict in (AGREES, DISAGREES):
+                    c.why = (f"{runs} run{'s' if runs != 1 else ''}: an error from fewer than {MIN_RUNS_FOR_ERRORS} runs is not "
+                             f"calibrated (one run's fit error understates the run-to-run scatter); the numbers alone "
+                             f"would give {c.verdict}: {c.why}")
+                    c.verdict = INCONCLUSIVE
         if self.d == 3:
             for c in out:
                 if c.key in TWO_D_CLAIMS:
@@ -294,18 +311,28 @@ class SetReport:
         return out
 
     def _haff(self):
-        haff = self.n("haff.tau", "haff.tau_stderr")
-        rms = self.n("haff.residual_rms_lnT")
+        """Haff's law judged by its exponent: T0/(1 + t/tau)^p fitted with p free on Haff's
+        window (summary.json haff.exponent), against p = 2, with the window's systematic error
+        (the largest change of p when the window moves) added to the run-to-run error."""
+        p = self.n("haff.exponent.p", "haff.exponent.p_total_stderr")
         win = self.g("haff.window") or []
-        if self.g("haff.ok"):
-            v = V.Verdict(AGREES, f"rms residual of ln T = {fmt(rms.value, 2)} < {HAFF_MAX_RMS}") \
-                if rms.value < HAFF_MAX_RMS else \
-                V.Verdict(DISAGREES, f"rms residual of ln T = {fmt(rms.value, 2)} >= {HAFF_MAX_RMS}")
+        extra = [self.n("haff.exponent.p_stderr"), self.n("haff.exponent.p_systematic"),
+                 self.n("haff.tau", "haff.tau_stderr"), self.n("haff.exponent.tau_p2_systematic"),
+                 self.n("haff.residual_rms_lnT"), self.n("haff.T0", "haff.T0_stderr")]
+        if not self.g("haff.ok"):
+            v = not_resolved(str(self.g("haff.reason", "fit failed")))
+        elif self.g("haff.exponent") is None:
+            v = not_resolved("summary.json has no free-exponent fit (haff.exponent: reduced by an older "
+                             "granmd; run granmd analyze again)")
+        elif not self.g("haff.exponent.ok"):
+            v = not_resolved(str(self.g("haff.exponent.reason", "the free-exponent fit failed")))
         else:
-            v = V.Verdict(INCONCLUSIVE, str(self.g("haff.reason", "fit failed")))
-        return Claim("haff", "HCS: Haff's law T0/(1+t/tau)^2 (not the paper's claim; it writes t^-1)",
-                     "tau (fit)", haff, self._window(win, "t"), v.verdict, v.why,
-                     extra=[rms, self.n("haff.T0", "haff.T0_stderr")])
+            v = V.against(p.value, p.stderr, 2.0, TOLERANCE["haff_p"])
+            v = V.Verdict(v.verdict, v.why + f" (error: run-to-run {fmt(extra[0].value, 2)} and the window's "
+                                              f"systematic {fmt(extra[1].value, 2)} combined)")
+        return Claim("haff", "HCS: Haff's law T0/(1+t/tau)^2, judged by p of T0/(1+t/tau)^p "
+                     "(not the paper's claim; it writes t^-1)", "p = 2", p, self._window(win, "t"),
+                     v.verdict, v.why, extra=extra)
 
     def _alpha(self):
         t0 = self.t0()
@@ -326,7 +353,8 @@ class SetReport:
                 t, a, s = [], [], []
             else:
                 t, a, s = _column(la, "t"), _column(la, "alpha"), _column(la, "alpha_stderr")
-                v = V.plateau(t, a, s, c, TOLERANCE["alpha"], PLATEAU_RATIO, lo, hi)
+                v = V.plateau(t, a, s, c, TOLERANCE["alpha"], PLATEAU_RATIO, lo, hi,
+                              flat_tol=FLAT_FRACTION * TOLERANCE["alpha"])
             window = (f"alpha(t) for t in [{fmt(lo)}, {fmt(hi) if math.isfinite(hi) else 'the end'}] "
                       "(local_exponent.csv)")
             shown = am if key == "alpha_early" else self.n("crossover.alpha_end", "crossover.alpha_end_stderr")
@@ -343,8 +371,14 @@ class SetReport:
         transforms exactly: alpha' = -dlnT/dln t' = alpha t'/t, and so does its error; t0' is
         where alpha' falls through 1.25 after its maximum (the same rule as t0)."""
         t_e = relax_time(self)
+        rows = (("alpha_early@elastic", "early: alpha = 3/2 (reading: t from the start of the elastic stage)", 1.5),
+                ("alpha_late@elastic", "late: alpha = 1 (reading: t from the start of the elastic stage)", 1.0))
         if la is None or not len(la) or not math.isfinite(t_e) or t_e <= 0:
-            return []
+            # the rows are there whatever the data, so that every set has the same claims
+            why = ("no local_exponent.csv" if la is None or not len(la) else
+                   "initial.relax_time unknown (no config.toml of the runs next to this reduction)"
+                   if not math.isfinite(t_e) else f"no elastic stage (initial.relax_time = {fmt(t_e)})")
+            return [Claim(key, label, fmt(c), None, "", *vars(not_resolved(why)).values()) for key, label, c in rows]
         t = _column(la, "t")
         a = [ai * (ti + t_e) / ti for ti, ai in zip(t, _column(la, "alpha"))]
         s = [si * (ti + t_e) / ti for ti, si in zip(t, _column(la, "alpha_stderr"))]
@@ -366,7 +400,8 @@ class SetReport:
             if key.startswith("alpha_late") and not math.isfinite(t0p):
                 v = not_resolved("t0' not reached (alpha' does not fall through 1.25 after its maximum)")
             else:
-                v = V.plateau(tp, a, s, c, TOLERANCE["alpha"], PLATEAU_RATIO, lo, hi)
+                v = V.plateau(tp, a, s, c, TOLERANCE["alpha"], PLATEAU_RATIO, lo, hi,
+                              flat_tol=FLAT_FRACTION * TOLERANCE["alpha"])
             out.append(Claim(key, label, fmt(c), None,
                              f"alpha' = alpha (t + {fmt(t_e)})/t against t' = t + {fmt(t_e)}; t0' = {fmt(t0p)}",
                              v.verdict, v.why))
@@ -386,22 +421,28 @@ class SetReport:
             return not_resolved("t0 not found: the clustered regime is not reached"), window
         if a < 0.99 * t0:
             return not_resolved(f"the fit window starts at t = {fmt(a)}, before t0 = {fmt(t0)}"), window
-        if pts < MIN_GROWTH_POINTS:
-            return not_resolved(f"{pts} analysis times in the window (< {MIN_GROWTH_POINTS})"), window
-        if not (a > 0 and b / a >= MIN_GROWTH_RATIO):
-            return not_resolved(f"the window spans a factor {fmt(b / a if a > 0 else math.nan)} < {MIN_GROWTH_RATIO:g}"), window
         lengths = self.table("lengths")
         col = f"L_{field_}_{tag}"
         box = num(self.g("system.cell_side"))
-        if lengths is not None and col in lengths and "growth_fit" in lengths:
-            L = [l for l, f in zip(_column(lengths, col), _column(lengths, "growth_fit")) if f == 1]
-            L = [l for l in L if math.isfinite(l)]
-            if L:
-                window += f", L from {fmt(L[0])} to {fmt(L[-1])} R1 ({fmt(L[0] / box)} to {fmt(L[-1] / box)} boxes)"
-                if min(L) < MIN_L_BOXES * box:
-                    return not_resolved(f"L down to {fmt(min(L) / box)} boxes (< {MIN_L_BOXES:g}): the domains are not resolved"), window
-                if L[-1] / L[0] < MIN_L_RANGE:
-                    return not_resolved(f"L grows by a factor {fmt(L[-1] / L[0])} (< {MIN_L_RANGE:g}) over the window"), window
+        if lengths is None or col not in lengths or "growth_fit" not in lengths or "t" not in lengths:
+            return not_resolved(f"no {col} and growth_fit columns in lengths.csv: the times the fit used "
+                                "are unknown"), window
+        used = [(t, l) for t, l, f in zip(_column(lengths, "t"), _column(lengths, col), _column(lengths, "growth_fit"))
+                if f == 1 and math.isfinite(l) and l > 0 and math.isfinite(t) and t > 0]
+        if len(used) < MIN_GROWTH_POINTS:
+            return not_resolved(f"the fit used {len(used)} analysis times (< {MIN_GROWTH_POINTS})"), window
+        ta, tb = used[0][0], used[-1][0]
+        L = [l for _, l in used]
+        window += (f"; fitted: t = {fmt(ta)} to {fmt(tb)} (a factor {fmt(tb / ta)}), L from {fmt(L[0])} to "
+                   f"{fmt(L[-1])} R1 ({fmt(L[0] / box)} to {fmt(L[-1] / box)} boxes)")
+        if tb / ta < MIN_GROWTH_RATIO:
+            return not_resolved(f"the fitted times span a factor {fmt(tb / ta)} < {MIN_GROWTH_RATIO:g} (t = {fmt(ta)} "
+                                f"to {fmt(tb)}; the nominal window [{fmt(a)}, {fmt(b)}] is wider than the analysis "
+                                "times in it)"), window
+        if min(L) < MIN_L_BOXES * box:
+            return not_resolved(f"L down to {fmt(min(L) / box)} boxes (< {MIN_L_BOXES:g}): the domains are not resolved"), window
+        if L[-1] / L[0] < MIN_L_RANGE:
+            return not_resolved(f"L grows by a factor {fmt(L[-1] / L[0])} (< {MIN_L_RANGE:g}) over the fitted times"), window
         Lend = num(self.g(f"end.L_{field_}"))
         Lbox = num(self.g("system.box_length"))
         if Lend > MAX_LENGTH_FRACTION * Lbox:
@@ -527,6 +568,9 @@ class SetReport:
                         tests_s.append(V.collapse(vals, errs, TOLERANCE["lnS"], f"times at kL = {x:g}"))
             if len(rows) < 2:
                 vc = vs = not_resolved("fewer than two resolved times after t0 in the growth window")
+            elif all(c is None for c in curves_c) and all(c is None for c in curves_s):
+                vc = vs = not_resolved(f"the reduction directory holds no per-time curves ({field_}/correlation, "
+                                       f"{field_}/structure_factor: analysis.h5 or curves/*.csv)")
             else:
                 vc = V.worst(tests_c)
                 vs = V.worst(tests_s) if tests_s else not_resolved(
@@ -559,24 +603,6 @@ class SetReport:
                 not_resolved(f"the first distribution time {fmt(tk0)} is after t0 = {fmt(t0)}")
             out.append(Claim(key, label, "kurtosis 3", k0, f"t = {fmt(tk0)}", v.verdict, v.why,
                              extra=[self.n("velocity.at.0.tail_weight")] if key == "mb_early" else []))
-        # kinetic theory's reference for the homogeneous state (not a claim of the paper)
-        if math.isfinite(mu) and 0 <= mu < 1:
-            e = math.sqrt((1 - mu) / (1 + mu))
-            ref = 3 * (1 + sonine_a2(e, self.d))
-            # In the homogeneous state: the kurtosis of velocity_stats.csv over the Haff window
-            # must sit at the reference (a plateau of a factor SONINE_RATIO in t).
-            vs = self.table("velocity_stats")
-            hw = self.g("haff.window") or [math.nan, math.nan]
-            if vs is None or not len(vs) or not self.g("haff.ok"):
-                v = not_resolved("no velocity_stats.csv or no Haff window (the homogeneous stage)")
-            else:
-                v = V.plateau(_column(vs, "t"), _column(vs, "kurtosis"), _column(vs, "kurtosis_stderr"),
-                              ref, TOLERANCE["kurtosis_exact"], SONINE_RATIO, num(hw[0]), num(hw[1]),
-                              what="the kurtosis")
-            out.append(Claim("hcs_sonine", f"HCS: kurtosis 3(1 + a2) of inelastic {'spheres' if self.d == 3 else 'disks'}, e = {e:.4f} "
-                             "(kinetic theory, not the paper)", f"{ref:.4f}", None,
-                             f"kurtosis(t) over the Haff window t in [{fmt(num(hw[0]))}, {fmt(num(hw[1]))}] "
-                             "(velocity_stats.csv)", v.verdict, v.why))
         last = len(at) - 1
         kl = self.n(f"velocity.at.{last}.kurtosis", f"velocity.at.{last}.kurtosis_stderr")
         tkl = num(self.g(f"velocity.at.{last}.time"))
@@ -589,6 +615,23 @@ class SetReport:
         out.append(Claim("mb_late", "late: deviations from MB in the tails", "kurtosis != 3", kl,
                          f"t = {fmt(tkl)}", v.verdict, v.why, extra=[self.n(f"velocity.at.{last}.tail_weight")]))
         return out
+
+    def hcs_kurtosis_note(self):
+        """The kurtosis in the homogeneous stage, measured, with no verdict: the kinetic-theory
+        value 3 (1 + a2(e)) is for smooth particles with a constant normal restitution, and this
+        collision rule is another (docs/analysis.md, "The homogeneous cooling state")."""
+        vs = self.table("velocity_stats")
+        hw = self.g("haff.window") or [math.nan, math.nan]
+        if vs is None or not len(vs) or "kurtosis" not in vs or not self.g("haff.ok"):
+            return ""
+        t_end = num(hw[1])
+        rows = [i for i, t in enumerate(_column(vs, "t")) if math.isfinite(t) and num(hw[0]) <= t <= t_end]
+        if not rows:
+            return ""
+        i = rows[-1]
+        k, sk = float(vs["kurtosis"][i]), float(vs["kurtosis_stderr"][i])
+        return (f"{self.red.label}: kurtosis {fmt_number(Number(k, sk))} at t = {fmt(float(vs['t'][i]))}, the end of "
+                f"Haff's window (velocity_stats.csv).")
 
     @staticmethod
     def _window(w, var):
@@ -629,7 +672,11 @@ def t0_ordering(sets):
 
 
 def relax_time(s):
-    """initial.relax_time of the set's first run (config.toml), NaN if unknown."""
+    """initial.relax_time of the runs: summary.json system.relax_time, else the set's first run's
+    config.toml; NaN if unknown."""
+    known = num(s.g("system.relax_time"))
+    if math.isfinite(known):
+        return known
     run = s.red.first_run()
     try:
         return float(read_config(run / "config.toml")["initial"]["relax_time"]) if run else math.nan
@@ -672,6 +719,54 @@ def temperature_collapse(sets):
                  f"ln(T/T0) at t/t0 = {', '.join(f'{x:g}' for x in COLLAPSE_X)}, {len(curves)} sets", v.verdict, v.why)
 
 
+def _reason_class(why):
+    """The kind of reason a verdict is inconclusive, for the summary of what a report decides."""
+    if " run: an error from fewer than" in why or " runs: an error from fewer than" in why:
+        return f"errors from fewer than {MIN_RUNS_FOR_ERRORS} runs"
+    if "no error estimate" in why:
+        return "no error estimate (one run)"
+    if why.startswith("not resolved"):
+        rest = why[len("not resolved: "):]
+        for key, label in (("boxes (<", "domains smaller than the resolution rule's 2 boxes"),
+                           ("span", "spans of time or k shorter than the rules ask"),
+                           ("factor", "spans of time or k shorter than the rules ask"),
+                           ("t0", "t0 not reached or a window before it"),
+                           ("shells", "too few k shells for a Porod fit"),
+                           ("curves", "no per-time curves in the reduction")):
+            if key in rest:
+                return label
+        return "data that cannot test the claim (not resolved)"
+    return "errors that straddle the edge of the band"
+
+
+def decidable(sets, cross):
+    """Lines saying, for each set, how many claims its data decide and why the others are not:
+    the first thing a reader of a small run needs to know."""
+    from collections import Counter
+    out = []
+    for s in sets:
+        decided = [c for c in s.claims if c.verdict != INCONCLUSIVE]
+        why = Counter(_reason_class(c.why) for c in s.claims if c.verdict == INCONCLUSIVE)
+        runs = _count(s.g("run_count"))
+        n = _count(s.g("system.N"))
+        line = (f"{s.red.short_label}: N = {n}, {runs} run{'s' if runs != 1 else ''}: {len(decided)} of {len(s.claims)} "
+                "claims decided")
+        if decided:
+            line += " (" + ", ".join(f"{c.key} {c.verdict}" for c in decided) + ")"
+        if why:
+            line += "; the rest inconclusive: " + ", ".join(f"{k} ({v})" for k, v in why.most_common())
+        out.append(line + ".")
+    cross_decided = [c for c in cross if c.verdict != INCONCLUSIVE]
+    out.append(f"Across the sets: {len(cross_decided)} of {len(cross)} claims decided"
+               + (" (" + ", ".join(f"{c.key} {c.verdict}" for c in cross_decided) + ")" if cross_decided else "")
+               + ".")
+    if all(c.verdict == INCONCLUSIVE for s in sets for c in s.claims):
+        out.append("At this size nothing is decided: the paper's claims need the paper's N = 250 000 (domains of "
+                   f"several boxes), t up to 500 and at least {MIN_RUNS_FOR_ERRORS} runs per set for errors "
+                   "(`granmd reproduce paper-core`, docs/reproduce.md); the figures still show the behaviour.")
+    return out
+
+
 # ------------------------------------------------------------------------ output --
 def cell(text):
     """Table-cell text: no line breaks, no bare pipes."""
@@ -709,6 +804,11 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None, not_
                   f"t up to {fmt(num(s.g('system.duration')))}; `{s.red.dir}`")
     md.append("")
 
+    md.append("## What this report can decide\n")
+    for line in decidable(sets, (order, collapse_T)):
+        md.append(f"- {line}")
+    md.append("")
+
     # at a glance
     md.append("## Verdicts at a glance\n")
     md.append("| claim of the paper | paper | " + " | ".join(s.red.short_label for s in sets) + " |")
@@ -724,6 +824,12 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None, not_
     md.append(f"t0 ordering: {order.why}\n")
     md.append(f"Collapse of T(t)/T(0) against t/t0: "
               f"{collapse_T.window + ': ' if collapse_T.window else ''}{collapse_T.why}\n")
+    notes = [n_ for n_ in (s_.hcs_kurtosis_note() for s_ in sets) if n_]
+    if notes:
+        md.append("The kurtosis of the homogeneous stage, measured and not judged (kinetic theory's 3 (1 + a2(e)) "
+                  "is for smooth particles with a constant normal restitution; this model's friction acts along the "
+                  "whole relative velocity, a collision rule for which no reference is derived here): "
+                  + " ".join(notes) + "\n")
 
     # details
     for s in sets:

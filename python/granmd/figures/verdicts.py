@@ -112,43 +112,73 @@ def worst(verdicts) -> Verdict:
 
 
 def plateau(t, a, s, c: float, tol: float, min_ratio: float, t_from=0.0, t_to=math.inf,
-            what="the local exponent") -> Verdict:
+            what="the local exponent", flat_tol=None) -> Verdict:
     """The regime claim "a(t) = c" (a local exponent): an interval of times in [t_from, t_to]
-    spanning at least a factor min_ratio over which a(t) stays in the band c +- tol.
-    agrees: such an interval exists with every point's 2-sigma interval inside the band;
-    disagrees: no interval of that span has even its points' 2-sigma intervals touching the band;
-    inconclusive: otherwise (or no errors). The longest spans are reported."""
+    spanning at least a factor min_ratio over which a(t) stays in the band c +- tol and is flat:
+    its spread D (largest minus smallest value over the interval, error s_D from those two)
+    is at most flat_tol (default tol / 2), so that a maximum or a sweep through the band (a
+    crossover) is not taken for a regime.
+    agrees: such an interval exists with every point's 2-sigma interval inside the band and
+            D + 2 s_D <= flat_tol;
+    disagrees: no interval of that span has its points' 2-sigma intervals touching the band
+            with D - 2 s_D <= flat_tol;
+    inconclusive: otherwise, without errors, or (not resolved) when the data in [t_from, t_to]
+            span less than min_ratio: a rule that the data cannot satisfy cannot disagree.
+    The longest spans are reported."""
+    flat_tol = tol / 2 if flat_tol is None else flat_tol
     pts = [(ti, ai, si) for ti, ai, si in zip(t, a, s)
            if math.isfinite(ti) and ti > 0 and t_from <= ti <= t_to and math.isfinite(ai)]
     if len(pts) < 2:
         return Verdict(INCONCLUSIVE, f"fewer than two values of {what} in [{_f(t_from)}, {_f(t_to)}]")
+    available = pts[-1][0] / pts[0][0]
+    if available < min_ratio:
+        return Verdict(INCONCLUSIVE, f"not resolved: {what} is known from t = {_f(pts[0][0])} to "
+                                     f"{_f(pts[-1][0])} in this window, a factor {_f(available)} < "
+                                     f"{_f(min_ratio)}: no span of the required length exists")
     if not all(math.isfinite(p[2]) for p in pts):
         return Verdict(INCONCLUSIVE, f"no error estimate of {what} (one run)")
 
-    def longest(ok):
-        best, start = (1.0, None, None), None
-        for i, p in enumerate(pts):
-            if ok(p):
-                start = p[0] if start is None else start
-                ratio = p[0] / start
+    def longest(in_band, flat):
+        """The longest (ratio, t_a, t_b, spread) over intervals whose points are all in_band and
+        whose spread passes flat(D, s_D)."""
+        best = (1.0, None, None, math.nan)
+        n = len(pts)
+        for i in range(n):
+            if not in_band(pts[i]):
+                continue
+            hi = lo = pts[i]
+            for j in range(i, n):
+                p = pts[j]
+                if not in_band(p):
+                    break
+                hi = p if p[1] > hi[1] else hi
+                lo = p if p[1] < lo[1] else lo
+                D, sD = hi[1] - lo[1], math.hypot(hi[2], lo[2]) if hi is not lo else 0.0
+                if not flat(D, sD):
+                    break
+                ratio = p[0] / pts[i][0]
                 if ratio > best[0]:
-                    best = (ratio, start, p[0])
-            else:
-                start = None
+                    best = (ratio, pts[i][0], p[0], D)
         return best
 
-    inside = longest(lambda p: abs(p[1] - c) + Z * p[2] <= tol)
-    touching = longest(lambda p: abs(p[1] - c) - Z * p[2] <= tol)
+    inside = longest(lambda p: abs(p[1] - c) + Z * p[2] <= tol, lambda D, sD: D + Z * sD <= flat_tol)
+    touching = longest(lambda p: abs(p[1] - c) - Z * p[2] <= tol, lambda D, sD: D - Z * sD <= flat_tol)
+    in_band_only = longest(lambda p: abs(p[1] - c) + Z * p[2] <= tol, lambda D, sD: True)
     peak = max(pts, key=lambda p: -abs(p[1] - c))
-    span = (f"longest span inside the band {_f(c)} +- {_f(tol)}: a factor {_f(inside[0])}"
-            + (f" (t = {_f(inside[1])} to {_f(inside[2])})" if inside[1] is not None else "")
-            + f"; compatible with it: a factor {_f(touching[0])}"
-            + (f" (t = {_f(touching[1])} to {_f(touching[2])})" if touching[1] is not None else "")
+
+    def one(name, b):
+        return (f"{name}: a factor {_f(b[0])}" + (f" (t = {_f(b[1])} to {_f(b[2])}, spread {_f(b[3])})"
+                                                   if b[1] is not None else ""))
+    span = (f"longest flat span (spread <= {_f(flat_tol)}) inside the band {_f(c)} +- {_f(tol)}: "
+            + one("", inside)[2:]
+            + "; " + one("compatible with it", touching)
+            + "; " + one("inside the band, flat or not", in_band_only)
             + f"; closest value {_f(peak[1])} +- {_f(peak[2], 2)} at t = {_f(peak[0])}")
     if inside[0] >= min_ratio:
         return Verdict(AGREES, f"a plateau: {span} >= {_f(min_ratio)}")
     if touching[0] < min_ratio:
-        return Verdict(DISAGREES, f"no plateau of a factor {_f(min_ratio)}: {span}")
+        hump = " (in the band but not flat: a crossover, not a regime)" if in_band_only[0] >= min_ratio else ""
+        return Verdict(DISAGREES, f"no flat plateau of a factor {_f(min_ratio)}{hump}: {span}")
     return Verdict(INCONCLUSIVE, f"the errors cannot decide a plateau of a factor {_f(min_ratio)}: {span}")
 
 

@@ -90,6 +90,29 @@ PowerLawFit power_law_fit(std::span<const double> x, std::span<const double> y, 
   return out;
 }
 
+// The samples of a Haff fit: (t, ln T) inside [t_min, t_max]; the reason they cannot be
+// fitted (a bad window, t < 0, T not finite and > 0, fewer than min_points), or empty.
+static std::string haff_samples(std::string_view where, std::span<const double> t,
+                         std::span<const double> T, double t_min, double t_max,
+                         std::size_t min_points, std::vector<double>& ts,
+                         std::vector<double>& ys) {
+  std::string reason = window_problem(where, t_min, t_max);
+  if (!reason.empty()) return reason;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!(t[i] >= t_min && t[i] <= t_max)) continue;
+    if (t[i] < 0.0)
+      return fmt::format("{}: t[{}] = {}; expected t >= 0 in the window", where, i, t[i]);
+    if (!(T[i] > 0.0 && std::isfinite(T[i])))
+      return fmt::format("{}: T[{}] = {}; expected finite T > 0", where, i, T[i]);
+    ts.push_back(t[i]);
+    ys.push_back(std::log(T[i]));
+  }
+  if (ts.size() < min_points)
+    return fmt::format("{}: window [{}, {}] holds {} samples; expected at least {}", where,
+                       t_min, t_max, ts.size(), min_points);
+  return {};
+}
+
 HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_min,
                  double t_max) {
   constexpr std::string_view where = "haff_fit";
@@ -97,28 +120,10 @@ HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_
   HaffFit out;
   out.t_min = t_min;
   out.t_max = t_max;
-  out.reason = window_problem(where, t_min, t_max);
-  if (!out.reason.empty()) return out;
   std::vector<double> ts, ys;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (!(t[i] >= t_min && t[i] <= t_max)) continue;
-    if (t[i] < 0.0) {
-      out.reason = fmt::format("haff_fit: t[{}] = {}; expected t >= 0 in the window", i, t[i]);
-      return out;
-    }
-    if (!(T[i] > 0.0 && std::isfinite(T[i]))) {
-      out.reason = fmt::format("haff_fit: T[{}] = {}; expected finite T > 0", i, T[i]);
-      return out;
-    }
-    ts.push_back(t[i]);
-    ys.push_back(std::log(T[i]));
-  }
+  out.reason = haff_samples(where, t, T, t_min, t_max, 3, ts, ys);
+  if (!out.reason.empty()) return out;
   const std::size_t n = ts.size();
-  if (n < 3) {
-    out.reason = fmt::format("haff_fit: window [{}, {}] holds {} samples; expected at least 3",
-                             t_min, t_max, n);
-    return out;
-  }
   out.points = n;
 
   // model ln T = a - 2 ln(1 + t e^-b); a solved exactly for fixed b (profile).
@@ -205,6 +210,111 @@ HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_
   out.residual_rms = std::sqrt(ssr / static_cast<double>(n));
   out.ok = std::isfinite(out.tau);
   if (!out.ok) out.reason = "the fit gave no finite tau";
+  return out;
+}
+
+HaffExponentFit haff_exponent_fit(std::span<const double> t, std::span<const double> T,
+                                  double t_min, double t_max) {
+  constexpr std::string_view where = "haff_exponent_fit";
+  detail::require_same_length(where, "t", t.size(), "T", T.size());
+  HaffExponentFit out;
+  out.t_min = t_min;
+  out.t_max = t_max;
+  std::vector<double> ts, ys;
+  out.reason = haff_samples(where, t, T, t_min, t_max, 4, ts, ys);
+  if (!out.reason.empty()) return out;
+  const std::size_t n = ts.size();
+  out.points = n;
+  // For b = ln tau: x_i = ln(1 + t_i e^-b), ln T_i = a - p x_i, (a, p) by linear least squares.
+  struct Linear { double a = 0, p = 0, ssr = std::numeric_limits<double>::infinity(); };
+  auto solve = [&](double b) {
+    Linear L;
+    double mx = 0, my = 0;
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] = std::log1p(ts[i] * std::exp(-b));
+      mx += x[i];
+      my += ys[i];
+    }
+    mx /= static_cast<double>(n);
+    my /= static_cast<double>(n);
+    double sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      sxx += (x[i] - mx) * (x[i] - mx);
+      sxy += (x[i] - mx) * (ys[i] - my);
+    }
+    if (!(sxx > 0)) return L;
+    L.p = -sxy / sxx;
+    L.a = my + L.p * mx;
+    L.ssr = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = ys[i] - L.a + L.p * x[i];
+      L.ssr += r * r;
+    }
+    return L;
+  };
+  double tmax_pos = 0.0, tmin_pos = 0.0;
+  for (double v : ts) {
+    tmax_pos = std::max(tmax_pos, v);
+    if (v > 0.0 && (tmin_pos == 0.0 || v < tmin_pos)) tmin_pos = v;
+  }
+  if (!(tmax_pos > tmin_pos && tmin_pos > 0.0)) {
+    out.reason = fmt::format("{}: the window [{}, {}] needs samples at two times t > 0", where,
+                             t_min, t_max);
+    return out;
+  }
+  // Scan tau over [1e-2 t_min+, 1e2 t_max] (241 points), then golden section on the bracket.
+  constexpr int kScan = 240;
+  const double b_lo = std::log(tmin_pos) - std::log(1e2), b_hi = std::log(tmax_pos) + std::log(1e2);
+  const double db = (b_hi - b_lo) / kScan;
+  int best = 0;
+  double best_ssr = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= kScan; ++i) {
+    const double s = solve(b_lo + db * i).ssr;
+    if (s < best_ssr) { best_ssr = s; best = i; }
+  }
+  if (best == 0 || best == kScan) {
+    out.reason = fmt::format(
+        "{}: the least squares put tau at the edge of its scan ({:.3g}): over [{}, {}] the "
+        "exponent and tau are not separately determined",
+        where, std::exp(b_lo + db * best), t_min, t_max);
+    return out;
+  }
+  double lo = b_lo + db * (best - 1), hi = b_lo + db * (best + 1);
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = hi - g * (hi - lo), d = lo + g * (hi - lo);
+  double fc = solve(c).ssr, fd = solve(d).ssr;
+  for (int it = 0; it < 200 && hi - lo > 1e-13; ++it) {
+    if (fc < fd) { hi = d; d = c; fd = fc; c = hi - g * (hi - lo); fc = solve(c).ssr; }
+    else { lo = c; c = d; fc = fd; d = lo + g * (hi - lo); fd = solve(d).ssr; }
+  }
+  const double b = 0.5 * (lo + hi);
+  const Linear L = solve(b);
+  // Covariance of (a, p, b): sigma^2 (J^T J)^-1, J rows (1, -x_i, p t_i e^-b / (1 + t_i e^-b)).
+  double H[3][3] = {};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = ts[i] * std::exp(-b);
+    const double J[3] = {1.0, -std::log1p(u), L.p * u / (1.0 + u)};
+    for (int r = 0; r < 3; ++r)
+      for (int q = 0; q < 3; ++q) H[r][q] += J[r] * J[q];
+  }
+  const double det = H[0][0] * (H[1][1] * H[2][2] - H[1][2] * H[2][1]) -
+                     H[0][1] * (H[1][0] * H[2][2] - H[1][2] * H[2][0]) +
+                     H[0][2] * (H[1][0] * H[2][1] - H[1][1] * H[2][0]);
+  const double s2 = L.ssr / static_cast<double>(n - 3);
+  // diagonal of the inverse: cofactors / det
+  const double inv00 = (H[1][1] * H[2][2] - H[1][2] * H[2][1]) / det;
+  const double inv11 = (H[0][0] * H[2][2] - H[0][2] * H[2][0]) / det;
+  const double inv22 = (H[0][0] * H[1][1] - H[0][1] * H[1][0]) / det;
+  out.T0 = std::exp(L.a);
+  out.p = L.p;
+  out.tau = std::exp(b);
+  out.T0_stderr = out.T0 * std::sqrt(s2 * inv00);
+  out.p_stderr = std::sqrt(s2 * inv11);
+  out.tau_stderr = out.tau * std::sqrt(s2 * inv22);
+  out.residual_rms = std::sqrt(L.ssr / static_cast<double>(n));
+  out.ok = std::isfinite(out.p) && std::isfinite(out.tau);
+  if (!out.ok) out.reason = fmt::format("{}: the fit gave no finite p and tau", where);
   return out;
 }
 

@@ -12,6 +12,14 @@
 // tau). Covariance sigma^2 (J^T J)^-1 at the optimum, sigma^2 = SSR/(n-2); the standard errors
 // of T0 and tau follow by the delta method (se(T0) = T0 se(ln T0), se(tau) = tau se(ln tau)).
 //
+// Haff with a free exponent: T(t) = T0 / (1 + t/tau)^p on [t_min, t_max], least squares on ln T
+// in (ln T0, p, ln tau). For fixed tau the model ln T = ln T0 - p ln(1 + t/tau) is linear in
+// (ln T0, p), solved exactly; the residual is minimised over ln tau by a log-spaced scan
+// followed by golden-section refinement. Covariance sigma^2 (J^T J)^-1 (3 x 3) at the optimum,
+// sigma^2 = SSR/(n-3). p = 2 is Haff's law; the free p tests it (p and tau are separately
+// determined only when the window reaches t ~ tau: a minimum at the edge of the scan is
+// ok = false with that reason).
+//
 // Porod tail S(k) ~ k^-p: a power-law fit over k in [kl_min / L, kmax_fraction * k_last], L the
 // domain length (e.g. L_0.25 in length units), k_last the largest k given; defaults kl_min = 3
 // and kmax_fraction = 0.5 (past a few domain sizes, below half the lattice cut-off where the
@@ -61,6 +69,22 @@ struct HaffFit {
 // than 3 samples in it. Mismatched lengths throw InputError.
 HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_min,
                  double t_max);
+
+struct HaffExponentFit {
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  double T0 = nan, tau = nan, p = nan;
+  double T0_stderr = nan, tau_stderr = nan, p_stderr = nan;
+  double t_min = nan, t_max = nan;
+  std::size_t points = 0;
+  double residual_rms = nan;  // sqrt(SSR / n) in ln T
+  bool ok = false;
+  std::string reason;         // why not, when !ok
+};
+
+// ok = false with the reason: as haff_fit, or fewer than 4 samples, or the optimum at the edge
+// of the tau scan. Mismatched lengths throw InputError.
+HaffExponentFit haff_exponent_fit(std::span<const double> t, std::span<const double> T,
+                                  double t_min, double t_max);
 
 struct PorodFit {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();

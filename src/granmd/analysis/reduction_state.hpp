@@ -31,6 +31,10 @@ namespace granmd::analysis::reduction {
 inline constexpr double nan = kNaN;
 inline constexpr double kCrossoverLevel = 1.25;  // t0: alpha = 1.25 on the way down
 inline constexpr LocalExponentParams kAlphaParams{};  // w = 0.1, h = 0.02
+// Haff's window moved to measure its systematic error: (start + f_s (end - start),
+// end - f_e (end - start)) for each (f_s, f_e).
+inline constexpr std::array<std::pair<double, double>, 5> kHaffWindowShifts{
+    {{0.1, 0.0}, {0.2, 0.0}, {0.0, 0.2}, {0.1, 0.2}, {0.2, 0.2}}};
 // Why a bare trajectory (RunInput::bare) has no alpha(t), t0 or Haff fit.
 inline constexpr std::string_view kSkippedNoThermo =
     "skipped: no thermo.csv (a bare trajectory: T(t) only at its frames)";

@@ -1,6 +1,8 @@
 // summary.json of a reduction (reduction_state.hpp): the fitted numbers, each with its error,
 // window and rule; the frame scalars at the distribution times and at the end, as the
 // observables' descriptions (observables.hpp) say.
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "granmd/analysis/reduction_state.hpp"
@@ -55,12 +57,43 @@ Json runs_and_system(const ReductionD<D>& r, Json j) {
   sys["mu"] = bare ? Json(nullptr) : Json(c.friction.mu);
   sys["dt"] = bare ? Json(nullptr) : Json(c.integrator.dt);
   sys["duration"] = bare ? Json(nullptr) : Json(c.run.duration);
+  // the elastic stage before t = 0: the report's second reading of the time origin needs it
+  sys["relax_time"] = bare ? Json(nullptr) : Json(c.initial.relax_time);
   sys["lattice_M"] = r.M;
   sys["cell_side"] = r.cell;
   j["system"] = sys;
   j["analysis_times"] = r.points.size();
   j["thermo_rows"] = r.temperature.t.size();
   return j;
+}
+
+// Haff's law tested by its exponent: the free-p fit, its errors, the shifted windows.
+Json haff_exponent_json(const HaffSummary& h) {
+  const HaffExponentFit& f = h.exponent;
+  Json e = Json::object();
+  e["law"] = "T(t) = T0 / (1 + t/tau)^p, p free, least squares on ln T; Haff: p = 2";
+  e["ok"] = f.ok;
+  if (!f.ok) {
+    e["reason"] = f.reason;
+    return e;
+  }
+  e["p"] = f.p;
+  e["p_stderr"] = h.p_error;
+  e["p_fit_stderr"] = f.p_stderr;
+  e["p_systematic"] = h.p_systematic;
+  e["p_total_stderr"] = std::hypot(h.p_error, h.p_systematic);
+  e["tau"] = f.tau;
+  e["tau_fit_stderr"] = f.tau_stderr;
+  e["T0"] = f.T0;
+  e["residual_rms_lnT"] = f.residual_rms;
+  e["tau_p2_systematic"] = h.tau_systematic;
+  e["systematic_rule"] =
+      "largest |change| of p (and of the p = 2 fit's tau) over the windows whose start moves by "
+      "10 % and 20 % of the window's length and whose end moves back by 20 %";
+  Json shifted = Json::array();
+  for (const auto& w : h.shifted) shifted.push_back({{"window", {w.start, w.end}}, {"p", w.p}, {"tau_p2", w.tau}});
+  e["shifted_windows"] = shifted;
+  return e;
 }
 
 template <int D>
@@ -81,6 +114,7 @@ Json haff_json(const ReductionD<D>& r) {
   haff["points"] = h.fit.points;
   haff["residual_rms_lnT"] = h.fit.residual_rms;
   haff["stderr_method"] = r.stderr_method();
+  if (h.ok) haff["exponent"] = haff_exponent_json(h);
   return haff;
 }
 

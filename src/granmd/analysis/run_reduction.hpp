@@ -93,6 +93,14 @@ struct HaffSummary {
   double T0_error = kNaN;
   double window_start = kNaN, window_end = kNaN;
   std::string window_rule;
+  // Haff's law tested by its exponent: T0 / (1 + t/tau)^p with p free, on the same window.
+  HaffExponentFit exponent;
+  double p_error = kNaN;        // jackknife over runs (K > 1), else exponent.p_stderr
+  // The window's systematic error: the largest change of p (and of the p = 2 fit's tau) when
+  // the window's start moves by 10 % and 20 % of its length and its end by -20 % (kHaffWindowShifts).
+  double p_systematic = kNaN, tau_systematic = kNaN;
+  struct Shifted { double start, end, p, tau; };
+  std::vector<Shifted> shifted;
 };
 
 struct CrossoverSummary {
