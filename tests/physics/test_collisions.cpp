@@ -2,6 +2,7 @@
 // any repulsive potential and any speed (physics-notes); an oblique collision converges as dt -> 0.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -65,6 +66,62 @@ TEST(Collision, ObliqueCollisionConvergesAsDtShrinks) {
   // Momentum is conserved exactly by the pair (third law).
   EXPECT_NEAR(ref.vx[0] + ref.vx[1], 0.0, 1e-14);
   EXPECT_NEAR(ref.vy[0] + ref.vy[1], 0.0, 1e-14);
+}
+
+// The relative motion of two disks of unit mass integrated on its own by RK4 (r = r0 - r1,
+// g = v0 - v1: dg/dt = 2 |F_n| (r/|r| - mu g/|g|) inside the shell), from the same start as
+// two_disks, until the pair leaves the shell; returns the fraction of the relative kinetic
+// energy lost. An integration independent of the engine's integrator and pair loop.
+double reference_loss(double relative_speed, double impact, double mu) {
+  const double r1 = 1.0, r2 = 1.1, v0 = 10.0;
+  auto accel = [&](const std::array<double, 4>& y) {
+    const double d = std::hypot(y[0], y[1]);
+    std::array<double, 4> out{y[2], y[3], 0.0, 0.0};
+    if (d >= r2) return out;
+    const double f = 2.0 * v0 * (r2 - r1) * (r2 - d) / std::pow(d - r1, 3);
+    const double gn = std::hypot(y[2], y[3]);
+    out[2] = 2.0 * f * (y[0] / d - mu * y[2] / gn);
+    out[3] = 2.0 * f * (y[1] / d - mu * y[3] / gn);
+    return out;
+  };
+  std::array<double, 4> y{-1.15, -impact, relative_speed, 0.0};
+  const double h = 2e-6 / relative_speed;
+  bool inside = false;
+  for (long k = 0; k < 100000000; ++k) {
+    auto add = [](const std::array<double, 4>& a, const std::array<double, 4>& b, double c) {
+      return std::array<double, 4>{a[0] + c * b[0], a[1] + c * b[1], a[2] + c * b[2], a[3] + c * b[3]};
+    };
+    const auto k1 = accel(y), k2 = accel(add(y, k1, h / 2)), k3 = accel(add(y, k2, h / 2)),
+               k4 = accel(add(y, k3, h));
+    for (int i = 0; i < 4; ++i) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    const double d = std::hypot(y[0], y[1]);
+    inside = inside || d < r2;
+    if (inside && d >= r2 && y[0] * y[2] + y[1] * y[3] > 0) break;
+  }
+  return 1.0 - (y[2] * y[2] + y[3] * y[3]) / (relative_speed * relative_speed);
+}
+
+// The loss of an oblique collision, which the kinetic theory of the homogeneous stage rests on
+// (docs/figures/paper/examination.md, "Haff's exponent"): the engine's equals the independent
+// integration, and it is nearly the same at slow and fast impacts (the shell's collision is
+// almost scale-free), so this collision rule by itself gives Haff's p = 2.
+TEST(Collision, ObliqueLossMatchesAnIndependentIntegrationAndBarelyDependsOnSpeed) {
+  const double mu = 0.1;
+  for (double impact : {0.3, 0.7, 0.95}) {
+    double loss_at[2];
+    int k = 0;
+    for (double speed : {0.3, 1.4}) {  // relative kinetic energies g^2/4 = 0.0225 and 0.49
+      const ParticleState s = collide(speed, impact, mu, 1e-5 / speed);
+      const double gx = s.vx[0] - s.vx[1], gy = s.vy[0] - s.vy[1];
+      const double loss = 1.0 - (gx * gx + gy * gy) / (speed * speed);
+      EXPECT_NEAR(loss, reference_loss(speed, impact, mu), 5e-4) << "b " << impact << " g " << speed;
+      EXPECT_GT(loss, 0.12) << "b " << impact;  // friction along g: most of the head-on 0.18 even when grazing
+      loss_at[k++] = loss;
+    }
+    // within 3 % (grazing impacts vary most; averaged over collisions the loss moves by 0.7 %
+    // between T = 0.04 and 0.5, scripts/examine_hcs.py)
+    EXPECT_LT(std::abs(loss_at[0] / loss_at[1] - 1.0), 0.03) << "b " << impact;
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -227,6 +228,32 @@ TEST(SpringDashpot, RestitutionErrorShrinksWithDt) {
   EXPECT_GT(coarse, 0.0);
   EXPECT_LT(fine, coarse / 5.0) << coarse << " " << fine;
   EXPECT_LT(coarse, 4e-3);  // ~2 gamma_n dt / m_eff... with gamma_n = 4.5
+}
+
+// The same largest error at the default dt and below, for a strongly and a weakly damped dashpot
+// (docs/laws.md, "The time step", quotes these numbers): the error grows with gamma_n, i.e. as e
+// falls, so a small e needs a smaller dt for the same accuracy.
+TEST(SpringDashpot, RestitutionErrorGrowsAsEFalls) {
+  auto largest_error = [&](double e, double dt) {
+    double worst = 0.0;
+    for (double v : {0.3, 0.7, 1.0, 2.0, 3.7}) {
+      SimulationSetup setup = law_setup("spring", "dashpot", dt);
+      setup.forces.restitution = e;
+      worst = std::max(worst, std::abs(collide(setup, v).restitution - e) / e);
+    }
+    return worst;
+  };
+  double previous = 0.0;
+  for (double e : {0.8, 0.5}) {
+    const double coarse = largest_error(e, 5e-4), fine = largest_error(e, 5e-5),
+                 finest = largest_error(e, 1e-5);
+    std::printf("dashpot e = %.1f: largest relative error of e %.3g at dt = 5e-4, %.3g at 5e-5, %.3g at 1e-5\n",
+                e, coarse, fine, finest);
+    EXPECT_LT(fine, coarse / 5.0) << e;
+    EXPECT_LT(finest, fine) << e;
+    EXPECT_GT(coarse, previous) << "the error grows as e falls";
+    previous = coarse;
+  }
 }
 
 // Hertz, elastic: the contact lasts t_c = 2 I x_max / v with x_max = (5 m_eff v^2 / (4 k))^(2/5)

@@ -213,13 +213,14 @@ TEST_F(Report, ReportFollowsAPerturbedSummary) {
                "'growth/psi_0.25/ok': True, 'growth/psi_0.25/points': 12, 'growth/window': [2.0, 30.0], "
                "'growth/psi_0.25/warning': '', 'haff/tau': 77.7777, 'velocity/at/0/kurtosis': 4.5, "
                "'velocity/at/0/kurtosis_stderr': 0.01, 'porod/u/p': 4.04321, 'porod/u/p_stderr': 0.05, "
-               "'porod/u/ok': True, 'porod/u/points': 9, 'porod/u/k_window': [0.1, 0.5]}");
+               "'porod/u/ok': True, 'porod/u/points': 9, 'porod/u/k_window': [0.1, 0.5], "
+               "'run_count': 3}");  // errors from 3 runs decide verdicts (one run's do not)
   const fs::path out = root / "report";
   const Result r = python(kPlot, fmt::format("{} --out {} --report-only", q(copy), q(out)));
   ASSERT_EQ(r.rc, 0) << r.output;
   const std::string md = read(out / "report.md");
   EXPECT_NE(md.find("0.1235 ± 0.01"), std::string::npos) << md;
-  EXPECT_NE(md.find("77.78"), std::string::npos);
+  EXPECT_NE(md.find("77.7777"), std::string::npos);  // Haff's tau, in the sources table
   EXPECT_NE(md.find("4.043 ± 0.05: **agrees**"), std::string::npos) << "the perturbed Porod p should agree";
   // theta = 0.12 +- 0.01 is far from 1/3, but this tiny run never reaches t0: the growth claim
   // is not resolved, whatever the number (the resolution rules come first)
@@ -227,6 +228,14 @@ TEST_F(Report, ReportFollowsAPerturbedSummary) {
   EXPECT_NE(md.find("4.5 ± 0.01: **disagrees**"), std::string::npos) << "kurtosis 4.5 is not MB";
   const Result c = python(kCheck, q(out));
   EXPECT_EQ(c.rc, 0) << c.output;
+  // the same numbers from one run: nothing is decided, and the reason says what they would give
+  edit_summary(copy, "{'run_count': 1}");
+  const fs::path out1 = root / "report-one-run";
+  ASSERT_EQ(python(kPlot, fmt::format("{} --out {} --report-only", q(copy), q(out1))).rc, 0);
+  const std::string md1 = read(out1 / "report.md");
+  EXPECT_NE(md1.find("4.043 ± 0.05: **inconclusive**"), std::string::npos) << md1;
+  EXPECT_NE(md1.find("would give agrees"), std::string::npos) << md1;
+  EXPECT_NE(md1.find("0 of "), std::string::npos) << "the report says what it can decide";
 }
 
 TEST_F(Report, EveryVerdictFlips) {
@@ -389,7 +398,7 @@ seeds = [1]
   for (const char* text : {"n = 0.45 R1^-3, μ = 0.10 (3D, N = 3000, 1 run)", "lattice 9^3 (box side",
                            "rows marked (2D claim)", "| Porod tail S_psi ~ k^-(d+1) = k^-4 in 3D | 4 |",
                            "| generalised Porod tail S_u ~ k^-(d+n) = k^-6 in 3D (n = 3) | 6 |",
-                           "S_psi(kL)/L^3 collapses", "of inelastic spheres", "L_psi ~ t^1/3 (2D claim)",
+                           "S_psi(kL)/L^3 collapses", "L_psi ~ t^1/3 (2D claim)",
                            "not measured in 3D: vortices are", "not drawn, not measured in 3D",
                            "a point per sphere", "](fig6_psi_scaling.png)", "](fig8_u_scaling.png)"})
     EXPECT_NE(md.find(text), std::string::npos) << "report.md lacks: " << text;

@@ -139,20 +139,24 @@ class Reduced:
     def mu(self) -> float:
         return num(self.get("system.mu"))
 
+    def _mu_text(self) -> str:
+        """μ = 0.10, or what a bare trajectory (another program's file) cannot say."""
+        return f"μ = {self.mu:.2f}" if math.isfinite(self.mu) else "μ unknown (a trajectory file)"
+
     @property
     def label(self) -> str:
-        s, m = self.sigma, self.mu
+        s = self.sigma
         k = self.get("run_count", 1)
         n = self.get("system.N", "?")
         if self.dimension == 3:
-            return f"n = {s:.2f} R1^-3, μ = {m:.2f} (3D, N = {n}, {k} run{'s' if k != 1 else ''})"
-        return f"σ = {s:.2f}, μ = {m:.2f} (N = {n}, {k} run{'s' if k != 1 else ''})"
+            return f"n = {s:.2f} R1^-3, {self._mu_text()} (3D, N = {n}, {k} run{'s' if k != 1 else ''})"
+        return f"σ = {s:.2f}, {self._mu_text()} (N = {n}, {k} run{'s' if k != 1 else ''})"
 
     @property
     def short_label(self) -> str:
         if self.dimension == 3:
-            return f"n = {self.sigma:.2f} R1^-3, μ = {self.mu:.2f} (3D)"
-        return f"σ = {self.sigma:.2f}, μ = {self.mu:.2f}"
+            return f"n = {self.sigma:.2f} R1^-3, {self._mu_text()} (3D)"
+        return f"σ = {self.sigma:.2f}, {self._mu_text()}"
 
     # -- tables (tables.py: from analysis.h5, or the CSV files where there is none)
     def table(self, name) -> Table:

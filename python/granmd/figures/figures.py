@@ -11,6 +11,7 @@ files do not keep the coarse-grained grid.
 """
 from __future__ import annotations
 
+from pathlib import Path
 import math
 from typing import Callable, NamedTuple
 
@@ -391,7 +392,13 @@ def temperature(reds, primary=0):
         ax_s.axvline(1.0, color="0.5", lw=0.6, ls="-.")
     else:
         x, y = tt["t"], tt["T_over_T0"]
-    if not any_t0:
+    bare = [r.get("skipped.crossover") for r in reds if r.get("skipped.crossover")]
+    if not any_t0 and bare and len(bare) == len(reds):
+        # a trajectory file without a thermo series: alpha and t0 are not measured (said once)
+        placeholder(ax_s, "not measured: t0 and α(t) need a thermo series;\n"
+                    "a trajectory file has T only at its frames\n(summary.json skipped)")
+        ax_a.set_visible(False)
+    elif not any_t0:
         placeholder(ax_s, "t0 not found in any set:\nα(t) does not fall back through 1.25\n"
                     "within the run (summary.json crossover.reason)")
     else:
@@ -634,6 +641,12 @@ def scaling(red, field, times):
 
 
 # ----------------------------------------------------------------- energy budget --
+def thermo_of_first_run(red):
+    """Whether the set's first run has a thermo.csv (the energy budget needs it)."""
+    run = red.first_run()
+    return run is not None and (Path(run) / "thermo.csv").is_file()
+
+
 def energy_budget(red):
     run = red.first_run()
     fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(11.5, 3.7), constrained_layout=True)
@@ -822,7 +835,9 @@ FIGURES = [
            lambda reds, i, times, corner, vcorner: scaling(reds[i], "u", times),
            "C_uu vs r/L_u and S_u/L^3 vs kL with k^-6, the generalised Porod d + n in 3D (Fig. 8)"),
     Figure("energy_budget", "KE, PE, W and KE + PE + W against t",
-           lambda reds, i, times, corner, vcorner: energy_budget(reds[i])),
+           lambda reds, i, times, corner, vcorner: energy_budget(reds[i]),
+           not_drawn=lambda reds, i: None if thermo_of_first_run(reds[i]) else
+           "no thermo.csv: the reduction is of a trajectory file, or its runs are not next to it"),
     Figure("vortices", "Vortex density against L_u^-2 and against t",
            lambda reds, i, times, corner, vcorner: vortices(reds[i]),
            not_drawn=lambda reds, i: vortices_not_measured(reds[i].summary)),

@@ -260,6 +260,7 @@ class SetReport:
         self.d = dimension(self.s)      # 2, or 3 (spheres): the expectations and labels follow it
         self.name = name or red.short_label
         self.claims = self._claims()
+        self.hcs_note = self.hcs_kurtosis_note()   # read here: a missing column is an error before any output
 
     # -- access with provenance
     def n(self, key, err_key=None) -> Number:
@@ -296,6 +297,16 @@ class SetReport:
         out.append(self._vortices())
         out += self._scaling()
         out += self._velocity()
+        skipped_t0 = self.g("skipped.crossover")
+        if skipped_t0 and not self.g("crossover.found"):
+            # a trajectory file: t0 and alpha are not measured at all (not "not reached")
+            for c in out:
+                if c.verdict == INCONCLUSIVE and ("t0" in c.why or "alpha" in c.why or "local exponent" in c.why
+                                                  or "Haff" in c.why or "thermo" in c.why):
+                    what = (self.g("skipped.haff") if c.key == "haff" else
+                            self.g("skipped.local_exponent") if c.key.startswith("alpha") else
+                            f"the claim is tested after t0; {skipped_t0}")
+                    c.why = f"not measured: {what}"
         runs = _count(self.g("run_count"))
         if runs < MIN_RUNS_FOR_ERRORS:
             for c in out:
@@ -622,14 +633,15 @@ class SetReport:
         collision rule is another (docs/analysis.md, "The homogeneous cooling state")."""
         vs = self.table("velocity_stats")
         hw = self.g("haff.window") or [math.nan, math.nan]
-        if vs is None or not len(vs) or "kurtosis" not in vs or not self.g("haff.ok"):
+        if vs is None or not len(vs) or not self.g("haff.ok"):
             return ""
         t_end = num(hw[1])
+        kurt, kurt_se = _column(vs, "kurtosis"), _column(vs, "kurtosis_stderr")  # a missing column is an error
         rows = [i for i, t in enumerate(_column(vs, "t")) if math.isfinite(t) and num(hw[0]) <= t <= t_end]
         if not rows:
             return ""
         i = rows[-1]
-        k, sk = float(vs["kurtosis"][i]), float(vs["kurtosis_stderr"][i])
+        k, sk = kurt[i], kurt_se[i]
         return (f"{self.red.label}: kurtosis {fmt_number(Number(k, sk))} at t = {fmt(float(vs['t'][i]))}, the end of "
                 f"Haff's window (velocity_stats.csv).")
 
@@ -723,6 +735,9 @@ def _reason_class(why):
     """The kind of reason a verdict is inconclusive, for the summary of what a report decides."""
     if " run: an error from fewer than" in why or " runs: an error from fewer than" in why:
         return f"errors from fewer than {MIN_RUNS_FOR_ERRORS} runs"
+    if why.startswith("not measured"):
+        return "not measured on this data (a trajectory file has no thermo series)" \
+            if "thermo" in why else "not measured on this data"
     if "no error estimate" in why:
         return "no error estimate (one run)"
     if why.startswith("not resolved"):
@@ -801,7 +816,8 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None, not_
     for s in sets:
         md.append(f"- {s.red.label}: box {fmt(num(s.g('system.box_length')))} R1, lattice "
                   f"{int(num(s.g('system.lattice_M')) or 0)}^{s.d} (box side {fmt(num(s.g('system.cell_side')))} R1), "
-                  f"t up to {fmt(num(s.g('system.duration')))}; `{s.red.dir}`")
+                  + (f"t up to {fmt(num(s.g('system.duration')))}" if math.isfinite(num(s.g('system.duration')))
+                     else f"t up to {fmt(num(s.g('end.time')))} (the last frame)") + f"; `{s.red.dir}`")
     md.append("")
 
     md.append("## What this report can decide\n")
@@ -824,7 +840,7 @@ def build(sets, out_dir, figures, title, preset=None, set_figure_dirs=None, not_
     md.append(f"t0 ordering: {order.why}\n")
     md.append(f"Collapse of T(t)/T(0) against t/t0: "
               f"{collapse_T.window + ': ' if collapse_T.window else ''}{collapse_T.why}\n")
-    notes = [n_ for n_ in (s_.hcs_kurtosis_note() for s_ in sets) if n_]
+    notes = [s_.hcs_note for s_ in sets if s_.hcs_note]
     if notes:
         md.append("The kurtosis of the homogeneous stage, measured and not judged (kinetic theory's 3 (1 + a2(e)) "
                   "is for smooth particles with a constant normal restitution; this model's friction acts along the "
