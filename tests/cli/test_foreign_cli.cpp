@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
@@ -129,6 +130,29 @@ TEST_F(ForeignCli, LammpsDataFileStartsARun) {
   const ParticleState first = read_h5md_frame(out / "trajectory.h5", 0);
   EXPECT_EQ(first.step, 0);
   expect_same_state(first, read_lammps_data(kData));
+}
+
+// A FIFO blocks in open until a writer comes and /dev/zero never ends: both hung `granmd run`
+// (issue 23). Only regular files are read: exit 2 at once, naming the file, nothing written.
+TEST_F(ForeignCli, SpecialFilesAreRefusedAtOnce) {
+  const fs::path fifo = root() / "state.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const fs::path& special : {fifo, fs::path("/dev/zero")}) {
+    for (const std::string format : {"", "format = \"lammps-data\"\n"}) {
+      const fs::path cfg = write_config("special.toml", config_from(special, format));
+      const fs::path out = root() / "from_special";
+      const CommandResult r =
+          testing::run_command(fmt::format("OMP_NUM_THREADS=1 timeout 20 {} run {} --out {}", GRANMD_BINARY,
+                                           quoted(cfg), quoted(out)));
+      EXPECT_EQ(r.exit_code, 2) << special << " " << format << r.output;  // not 124: no hang
+      EXPECT_NE(r.output.find(special.string() + ": not a regular file"), std::string::npos) << r.output;
+      EXPECT_FALSE(fs::exists(out / "config.toml")) << "nothing is written before the input is read";
+    }
+    const CommandResult a = testing::run_command(
+        fmt::format("OMP_NUM_THREADS=1 timeout 20 {} analyze {} --out {}", GRANMD_BINARY, quoted(special),
+                    quoted(root() / "analyze_special")));
+    EXPECT_EQ(a.exit_code, 2) << a.output;
+  }
 }
 
 TEST_F(ForeignCli, LammpsDumpFrameChosenByTimeOrIndexStartsARun) {

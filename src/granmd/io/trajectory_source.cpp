@@ -38,10 +38,22 @@ std::string_view format_name(TrajectoryFormat format) {
   return "auto";
 }
 
-TrajectoryFormat detect_trajectory_format(const fs::path& path) {
+// Only regular files are read: a FIFO blocks in open until a writer comes, and a device such as
+// /dev/zero never ends; both would hang the program before it can answer a signal.
+static void require_regular_file(const fs::path& path) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path.string() + ": file not found");
-  if (fs::is_directory(path, ec)) throw InputError(path.string() + ": is a directory, not a file");
+  const fs::file_status st = fs::status(path, ec);  // follows symbolic links
+  if (ec || !fs::exists(st)) throw InputError(path.string() + ": file not found");
+  if (fs::is_directory(st)) throw InputError(path.string() + ": is a directory, not a file");
+  if (!fs::is_regular_file(st))
+    throw InputError(path.string() + ": not a regular file (" +
+                     (fs::is_fifo(st) ? "a FIFO" : fs::is_character_file(st) || fs::is_block_file(st)
+                                                       ? "a device" : fs::is_socket(st) ? "a socket" : "a special file") +
+                     "); only regular files are read");
+}
+
+TrajectoryFormat detect_trajectory_format(const fs::path& path) {
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot be opened for reading");
   // HDF5's signature is at offset 0 for every file granmd and LAMMPS write (HDF5 also allows
@@ -64,6 +76,7 @@ TrajectoryFormat detect_trajectory_format(const fs::path& path) {
 
 TrajectorySource::TrajectorySource(fs::path path, TrajectoryFormat format)
     : path_(std::move(path)), format_(format) {
+  require_regular_file(path_);
   if (format_ == TrajectoryFormat::automatic) format_ = detect_trajectory_format(path_);
   switch (format_) {
     case TrajectoryFormat::h5md:
