@@ -130,6 +130,12 @@ TEST_F(LammpsDataTest, EveryBadFileNamesFileLineAndExpectation) {
        {fmt::format(":{}: ", atoms_header), "unknown header keyword 'atomz'", "'<N> atoms'"}},
       {"bad_count", {{atoms_header, "14x atoms"}}, {},
        {fmt::format(":{}: ", atoms_header), "expected a header line", "got '14x atoms'"}},
+      // counts that cannot fit in the file: refused before anything is allocated (100000000 took
+      // 10 GB and 51 s, 9e18 asked std::vector for more than max_size, issue 23)
+      {"huge_count", {{atoms_header, "100000000 atoms"}}, {},
+       {fmt::format(":{}: ", atoms_header), "'<N> atoms' says 100000000 atoms", "bytes"}},
+      {"absurd_count", {{atoms_header, "9000000000000000000 atoms"}}, {},
+       {fmt::format(":{}: ", atoms_header), "says 9000000000000000000 atoms"}},
       {"no_atoms_section", {{atoms, "Nothing # atomic"}}, {},
        {"the file ends after line", "no Atoms section", "expected a line 'Atoms' followed by the 144 atoms"}},
       {"duplicate_id", {{second, atom(first, "2", "1", "0")}}, {},

@@ -133,6 +133,11 @@ TEST_F(LammpsDumpTest, EveryBadDumpNamesFileLineAndExpectation) {
       {"not_a_dump", "x y z\n1 2 3\n", {":1: ", "expected ITEM: TIMESTEP", "got 'x y z'"}},
       {"no_timestep", "ITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ATOMS id x y vx vy\n1 0 0 0 0\n",
        {":7: ", "ITEM: ATOMS before ITEM: TIMESTEP"}},
+      // a header count that cannot fit in the file is refused before anything is allocated for it
+      // (it took 10 GB and 51 s, issue 23)
+      {"huge_count", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n100000000\nITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n"
+                     "-0.5 0.5\nITEM: ATOMS id type x y vx vy\n1 1 0 0 0 0\n",
+       {":4: ", "'ITEM: NUMBER OF ATOMS' says 100000000 atoms", "bytes"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);

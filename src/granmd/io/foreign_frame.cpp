@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <string_view>
@@ -113,6 +114,17 @@ std::size_t IdSlots::take(std::int64_t id, const LineReader& at) {
   if (seen != 0) at.fail(fmt::format("atom id {} appears twice (first at line {})", id, seen));
   seen = at.number();
   return static_cast<std::size_t>(id - 1);
+}
+
+void require_atoms_fit(const LineReader& at, std::int64_t atoms, std::string_view what) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(at.file(), ec);
+  if (ec) return;  // not a sized file: the reader's own checks apply
+  const auto most = static_cast<std::int64_t>(size / kMinAtomLineBytes);
+  if (atoms > most)
+    at.fail(fmt::format("'{}' says {} atoms, but the file has {} bytes: at most {} atom lines of "
+                        "{} bytes or more fit in it (a damaged or truncated file)",
+                        what, atoms, size, most, kMinAtomLineBytes));
 }
 
 }  // namespace granmd::foreign

@@ -18,6 +18,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "granmd/core/box.hpp"
@@ -90,6 +91,14 @@ class IdSlots {
  private:
   std::vector<std::size_t> line_;  // line where each slot's id was seen, 0 = not yet
 };
+
+
+// A text file's atom count bounded by its size before anything is allocated for it: an atom's
+// line holds at least an id, a type and two coordinates ("1 1 0 0\n", kMinAtomLineBytes), so a
+// count above file size / kMinAtomLineBytes is a damaged header. Fails at the reader's current
+// line, naming `what` (the header field) and the file's size.
+inline constexpr std::int64_t kMinAtomLineBytes = 8;
+void require_atoms_fit(const LineReader& at, std::int64_t atoms, std::string_view what);
 
 }  // namespace foreign
 }  // namespace granmd

@@ -84,6 +84,7 @@ void header_line(const LineReader& in, const Words& w, Header& h) {
     h.atoms = in.integer(w[0], "the number of atoms");
     h.atoms_line = in.number();
     if (h.atoms < 1) in.fail(fmt::format("expected at least 1 atom, got {}", h.atoms));
+    foreign::require_atoms_fit(in, h.atoms, "<N> atoms");
     return;
   }
   constexpr std::string_view kBounds[3] = {"xlo xhi", "ylo yhi", "zlo zhi"};

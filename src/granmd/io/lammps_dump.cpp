@@ -113,6 +113,7 @@ bool read_header(LineReader& in, Header& h, LammpsDumpFrame& start) {
         in.fail(fmt::format("expected the number of atoms (one integer), got '{}'", in.line()));
       const std::int64_t n = in.integer(w[0], "the number of atoms");
       if (n < 1) in.fail(fmt::format("expected at least 1 atom, got {}", n));
+      foreign::require_atoms_fit(in, n, "ITEM: NUMBER OF ATOMS");
       h.atoms = static_cast<std::size_t>(n);
     } else if (starts_with(name, "BOX BOUNDS")) {
       box_bounds(in, name, h);
