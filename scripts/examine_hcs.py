@@ -24,7 +24,10 @@ stage (`output.trajectory_times`). The script
    (variance 2T per component), and the energy per particle is T;
 3. measures, on the same frames, what a homogeneous theory leaves out: the kinetic energy of the
    coarse-grained flow (box means on the analysis lattice; excess over the 1/n_b noise of
-   uncorrelated velocities) and the excess density variance (over Poisson);
+   uncorrelated velocities) and the density variance of the boxes over Poisson's (below 1 in a
+   fluid of hard cores; its growth is the onset of clustering); and the cooling rate the
+   homogeneous theory gives if the flow's energy does not cool, zeta (1 - x)^(3/2) (only the
+   thermal part (1 - x) T is dissipated by collisions, at the rate of its own temperature);
 4. compares zeta measured (centred differences of the mean ln T) with zeta predicted, integrates
    the predicted law dT/dt = -zeta(T) T into T_kt(t) and fits it, like the data, with
    T0/(1 + t/tau)^p (its own least-squares code, independent of the C++ one, so the measured p
@@ -235,16 +238,23 @@ def main(argv):
             zeta_meas = -(lnT[j + 1] - lnT[j - 1]) / (2 * dt)
         Fi = float(np.interp(Tm[j], Tg, F))
         zeta_kt = 1.5 * math.sqrt(math.pi) * n * chi[i] * R2 * Fi * math.sqrt(Tm[j])
+        # if the energy of the coarse-grained flow (a fraction x) is not dissipated by collisions,
+        # only the thermal part (1 - x) T cools, at the homogeneous rate of its own temperature:
+        # -dlnT/dt = zeta_kt(T) (1 - x)^(3/2)
+        x_flow = max(float(flow[i]), 0.0)
         rows.append({"t": x, "T": float(Tm[j]), "chi": float(chi[i]), "F": Fi, "zeta_measured": zeta_meas,
                      "zeta_kinetic_theory": zeta_kt, "ratio": zeta_meas / zeta_kt,
+                     "ratio_flow_excluded": zeta_meas / (zeta_kt * (1 - x_flow) ** 1.5),
                      "flow_energy_excess": float(flow[i]), "flow_energy_excess_stderr": float(flow_se[i]),
                      "density_variance_excess": float(dens[i])})
     result["frames"] = rows
-    print("\n| t | T | g(R2+) | F(T) | zeta measured | zeta kinetic theory | ratio | flow energy excess | density variance excess |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("\n| t | T | g(R2+) | F(T) | zeta measured | zeta kinetic theory | ratio | ratio, flow not cooling | "
+          "flow energy excess | density variance / Poisson - 1 |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r_ in rows:
         print(f"| {r_['t']:g} | {r_['T']:.4f} | {r_['chi']:.4f} | {r_['F']:.5f} | {r_['zeta_measured']:.5f} | "
-              f"{r_['zeta_kinetic_theory']:.5f} | {r_['ratio']:.4f} | {r_['flow_energy_excess']:.5f} ± "
+              f"{r_['zeta_kinetic_theory']:.5f} | {r_['ratio']:.4f} | {r_['ratio_flow_excluded']:.4f} | "
+              f"{r_['flow_energy_excess']:.5f} ± "
               f"{r_['flow_energy_excess_stderr']:.5f} | {r_['density_variance_excess']:.4f} |")
 
     # 4. the homogeneous prediction integrated: chi from the frames (linear in t), F(T)
@@ -281,14 +291,17 @@ def main(argv):
     a1.semilogy(tt, T0 / (1 + tt / tau) ** p, "C3:", label=f"fit of the data, p = {p:.3f}")
     a1.set_xlabel("t [tau]"); a1.set_ylabel("T [eps/k_B]"); a1.legend(fontsize=7)
     a1.set_title("(a) T(t) in the homogeneous stage")
-    a2.plot([r_["t"] for r_ in rows], [r_["ratio"] for r_ in rows], "o-")
+    a2.plot([r_["t"] for r_ in rows], [r_["ratio"] for r_ in rows], "o-", label="homogeneous")
+    a2.plot([r_["t"] for r_ in rows], [r_["ratio_flow_excluded"] for r_ in rows], "s--",
+            label="the flow's energy not cooling")
+    a2.legend(fontsize=7)
     a2.axhline(1.0, color="0.5", lw=0.8)
     a2.set_xlabel("t [tau]"); a2.set_ylabel("zeta measured / zeta kinetic theory")
     a2.set_title("(b) cooling rate against homogeneous theory")
     a3.errorbar([r_["t"] for r_ in rows], [r_["flow_energy_excess"] for r_ in rows],
                 [2 * r_["flow_energy_excess_stderr"] for r_ in rows], fmt="o-", label="flow energy excess")
-    a3.plot([r_["t"] for r_ in rows], [r_["density_variance_excess"] for r_ in rows], "s--",
-            label="density variance excess")
+    a3.plot([r_["t"] for r_ in rows], [r_["density_variance_excess"] - rows[0]["density_variance_excess"] for r_ in rows],
+            "s--", label="density variance / Poisson, change since t = 0")
     a3.set_xlabel("t [tau]"); a3.set_ylabel("fraction"); a3.legend(fontsize=7)
     a3.set_title(f"(c) inhomogeneity on the {M}^2 lattice")
     fig.savefig(args.out / "hcs.png", dpi=130)

@@ -1,7 +1,9 @@
 // `granmd run` as a user drives it: bad input gives a clear error naming the key or file and a
 // non-zero exit, and leaves nothing half-written; a seed fixes the output bit for bit for 1 and
 // 2 threads; 2000 steps == 1000 + restart + 1000.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 #include "granmd/io/checkpoint.hpp"
@@ -66,6 +68,28 @@ void expect_same_frames(const fs::path& a, const fs::path& b) {
     EXPECT_EQ(sa.vx, sb.vx);
     EXPECT_EQ(sa.image_x, sb.image_x);
     EXPECT_EQ(sa.image_y, sb.image_y);
+  }
+}
+
+// timing.json says what ran (issue 28): with run.adapt_threads = false and 2 threads every step
+// ran on 2 threads (it said steps_on_one_thread_fraction = 1); below kParallelMin (4096)
+// particles on 1, whatever the setting.
+TEST(RunCli, TimingSaysHowManyThreadsTheStepsRanOn) {
+  const fs::path dir = fresh_dir("run-timing");
+  struct Case { int n; int threads; const char* adapt; int used; double on_one; bool governed; };
+  for (const Case c : {Case{6000, 2, "false", 2, 0.0, false}, Case{2000, 2, "false", 1, 1.0, false},
+                       Case{6000, 1, "true", 1, 1.0, false}, Case{2000, 2, "true", 1, 1.0, false}}) {
+    const fs::path out = dir / fmt::format("n{}-t{}-{}", c.n, c.threads, c.adapt);
+    const auto r = granmd(fmt::format("run {} --out {} --threads {} --set system.n_particles={} "
+                                      "--set run.adapt_threads={} --set run.duration=0.2 --set analysis.enabled=false",
+                                      small_config(dir).string(), out.string(), c.threads, c.n, c.adapt));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto j = nlohmann::json::parse(read_file(out / "timing.json"));
+    SCOPED_TRACE(out.string());
+    EXPECT_EQ(j["threads"].get<int>(), c.threads);
+    EXPECT_EQ(j["threads_used"].get<int>(), c.used);
+    EXPECT_EQ(j["threads_governed"].get<bool>(), c.governed);
+    EXPECT_EQ(j["steps_on_one_thread_fraction"].get<double>(), c.on_one);
   }
 }
 

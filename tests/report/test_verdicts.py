@@ -345,6 +345,16 @@ def check_cross_set():
     ss[2].s["crossover"].update(t0=300.0)                        # (0.20, 0.10) at 300 < 530: reversed
     if R.t0_ordering(ss).verdict != V.DISAGREES:
         failures.append("t0(0.20, 0.10) = 300 below the bound 530 of t0(0.30, 0.10) must disagree")
+    # errors from fewer than 3 runs do not decide across the sets either
+    ss = sets((170, 60, 430), 3.0)
+    ss[1].s["run_count"] = 2
+    if R.t0_ordering(ss).verdict != V.INCONCLUSIVE:
+        failures.append("t0 ordering with a 2-run set's error must be inconclusive")
+    ss = sets((170, 60, 430), collapse_shift=0.3)
+    for s_ in ss:
+        s_.s["run_count"] = 1
+    if R.temperature_collapse(ss).verdict != V.INCONCLUSIVE:
+        failures.append("T collapse of one-run sets must be inconclusive")
     for shift, err_scale, want in ((0.0, 1.0, V.AGREES), (0.3, 1.0, V.DISAGREES), (0.05, 20.0, V.INCONCLUSIVE)):
         c = R.temperature_collapse(sets((170, 60, 430), collapse_shift=shift, err_scale=err_scale))
         if c.verdict != want:

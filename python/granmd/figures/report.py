@@ -66,7 +66,8 @@ VERDICT_RULES = f"""\
   decides a verdict only if it comes from at least {MIN_RUNS_FOR_ERRORS} runs: a fit's own error from one run
   understates the run-to-run scatter (up to 6x for the growth exponents, docs/figures/paper/examination.md),
   and a jackknife over two runs is itself uncertain by a factor of order 1. With fewer runs every verdict
-  is **inconclusive**, and the reason says what the numbers alone would give.
+  is **inconclusive**, and the reason says what the numbers alone would give; across the sets (t0
+  ordering, the collapse of T(t)/T(0)) such a set's errors count as none.
 - A regime of the local exponent alpha(t) = -dlnT/dlnt (the paper's "T ~ t^-3/2 early" and
   "T ~ t^-1 late") is a **plateau**: an interval spanning at least a factor {PLATEAU_RATIO:g} in t over
   which alpha stays in c +- {TOLERANCE['alpha']} and is flat: its spread D (largest minus smallest alpha over
@@ -285,8 +286,14 @@ class SetReport:
         by the end of the run: then t0 is only known to be later than that."""
         t0 = self.t0()
         if math.isfinite(t0.value) or self.g("crossover.found"):
+            if not self.errors_calibrated():   # the same rule as for a set's own claims
+                t0 = Number(t0.value, math.nan, t0.source, t0.stderr_source)
             return t0, False
         return Number(num(self.g("system.duration")), 0.0, "summary.json: system.duration"), True
+
+    def errors_calibrated(self):
+        """Whether this set's errors may decide a verdict: they come from >= MIN_RUNS_FOR_ERRORS runs."""
+        return _count(self.g("run_count")) >= MIN_RUNS_FOR_ERRORS
 
     # -- the claims
     def _claims(self):
@@ -713,7 +720,8 @@ def temperature_collapse(sets):
         tab = s.table("temperature")
         if tab is None or not s.g("crossover.found") or "t_over_t0" not in tab:
             continue
-        curves.append((s, _column(tab, "t_over_t0"), _column(tab, "T_over_T0"), _column(tab, "T_over_T0_stderr")))
+        errors = _column(tab, "T_over_T0_stderr") if s.errors_calibrated() else [math.nan] * len(tab)
+        curves.append((s, _column(tab, "t_over_t0"), _column(tab, "T_over_T0"), errors))
     if len(curves) < 2:
         return Claim("collapse_T", label, "collapse", None, "", INCONCLUSIVE,
                      "fewer than two sets with t0 found")

@@ -268,7 +268,12 @@ class RunDriver {
     }
     progress.finish();
     omp_set_num_threads(max_threads_);
-    steps_on_one_fraction_ = max_threads_ > 1 ? governor.steps_on_one_fraction() : 1.0;
+    // What really ran: the governor's record when it governed; otherwise every step ran on
+    // max_threads_ threads, or on one below kParallelMin particles (the engine's own rule).
+    governed_ = govern;
+    thread_switches_ = governor.switches();
+    threads_used_ = sim_->state().size() > kParallelMin ? max_threads_ : 1;
+    steps_on_one_fraction_ = govern ? governor.steps_on_one_fraction() : (threads_used_ == 1 ? 1.0 : 0.0);
     thread_note_ = governor.switches() > 0
                        ? fmt::format(" ({:.0f} % of the steps on 1 thread: the cores were shared)",
                                      100.0 * governor.steps_on_one_fraction())
@@ -419,6 +424,9 @@ class RunDriver {
     j["steps"] = static_cast<long long>(summary.steps);
     j["particles"] = static_cast<unsigned long>(sim_->state().size());
     j["threads"] = max_threads_;
+    j["threads_used"] = threads_used_;  // the most threads a step ran on (1 below kParallelMin particles)
+    j["threads_governed"] = governed_;  // run.adapt_threads and more than one thread to choose from
+    j["thread_switches"] = thread_switches_;
     j["steps_on_one_thread_fraction"] = steps_on_one_fraction_;
     j["particle_steps_per_second"] = summary.particle_steps_per_second;
     fmt::print("{}", table);
@@ -430,7 +438,10 @@ class RunDriver {
   DirectoryLock lock_;  // held from before the first write until the last one
   FaultInjection fault_;
   int max_threads_ = 1;                 // run.threads (or all cores), what the governor may use
-  double steps_on_one_fraction_ = 0.0;  // of the loop's steps, run on 1 thread by the governor
+  double steps_on_one_fraction_ = 0.0;  // of the loop's steps, run on 1 thread
+  bool governed_ = false;
+  int threads_used_ = 1;
+  long long thread_switches_ = 0;
   bool thread_switch_reported_ = false;
   std::string thread_note_;
   Config config_;
