@@ -116,6 +116,9 @@ const BadCase kBadCases[] = {
      {"analysis.lattice", "<= 1024 in 3D"}},
     {"first_time", "[analysis]\nfirst_time = 0", {"analysis.first_time", "> 0"}},
     {"cluster_cut", "[analysis]\ncluster_cut = 0", {"analysis.cluster_cut", "> 0"}},
+    // refused here, not after the run has written its files (issue 23)
+    {"cluster_cut_half_box", "[analysis]\ncluster_cut = 100", {"analysis.cluster_cut", "< L/2 = 91.2"}},
+    {"cluster_cut_tiny", "[analysis]\ncluster_cut = 5e-324", {"analysis.cluster_cut", ">= potential.r1 / 10"}},
     {"haff_start", "[analysis]\nhaff_start = -1", {"analysis.haff_start", ">= 0"}},
     {"haff_end_negative", "[analysis]\nhaff_end = -1", {"analysis.haff_end", ">= 0"}},
     {"haff_end_before_start", "[analysis]\nhaff_start = 10\nhaff_end = 5",

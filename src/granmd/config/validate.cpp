@@ -355,6 +355,14 @@ void check_lattice(const Config& c, double L) {
                         std::floor(L / r1)));
   }
   if (!a.enabled) return;
+  // The cluster analysis (friends of friends closer than cluster_cut) needs the minimum image,
+  // cut < L/2; and a cut below a tenth of the core diameter finds no contact at all while its
+  // cell grid of side cut grows as (L / cut)^d. Checked here, before any file is written.
+  require(a.cluster_cut < 0.5 * L, "analysis.cluster_cut", a.cluster_cut,
+          fmt::format("< L/2 = {:.6g} (the minimum image; L is the box side)", 0.5 * L));
+  require(a.cluster_cut >= 0.1 * r1, "analysis.cluster_cut", a.cluster_cut,
+          fmt::format(">= potential.r1 / 10 = {:.6g} (pairs closer than the cut are in contact; "
+                      "the default is potential.r2)", 0.1 * r1));
   const bool three = c.system.dimension == 3;
   if (a.lattice > 0) {
     require(a.lattice >= 2, "analysis.lattice", a.lattice, "0 (derived) or >= 2");
