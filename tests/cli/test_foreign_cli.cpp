@@ -223,6 +223,12 @@ with gsd.hoomd.open(name={}, mode="wb") as f:
                              quoted(root() / "bad_gsd")));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("records no times"), std::string::npos) << r.output;
+  // granmd analyze on the same file: its frames' times are their steps (it refused the file:
+  // "frame 1 is step 500 at t = 0, after step 0 at t = 0", issue 23)
+  r = granmd_cmd(fmt::format("analyze {} --out {}", quoted(gsd_file), quoted(root() / "gsd_analysis")));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json summary = read_json(root() / "gsd_analysis" / "summary.json");
+  EXPECT_EQ(summary["end"]["time"].get<double>(), 500.0) << summary.dump(1);
 }
 
 TEST_F(ForeignCli, AnalyzeOwnTrajectoryFileEqualsTheRunsFrames) {

@@ -116,7 +116,13 @@ ParticleState TrajectorySource::frame(std::size_t k) const {
     case TrajectoryFormat::h5md: return read_h5md_frame(path_, static_cast<int>(k));
     case TrajectoryFormat::lammps_data: return read_lammps_data(path_);
     case TrajectoryFormat::lammps_dump: return read_lammps_dump_frame(path_, dump_[k]);
-    case TrajectoryFormat::gsd: return read_gsd_frame(path_, static_cast<int>(k));
+    case TrajectoryFormat::gsd: {
+      // A HOOMD-written GSD has no log/granmd/time: the frame's time is its step, as the index
+      // says (times_), not 0 (which made every later frame "after" the first at t = 0).
+      ParticleState s = read_gsd_frame(path_, static_cast<int>(k));
+      if (!has_times_) s.time = times_[k];
+      return s;
+    }
     case TrajectoryFormat::automatic: break;
   }
   throw std::logic_error("TrajectorySource: format not resolved");
