@@ -93,6 +93,18 @@ TEST(RunCli, TimingSaysHowManyThreadsTheStepsRanOn) {
   }
 }
 
+// --threads is run.threads: a negative count is refused the same way, naming the key, before
+// anything is written (--threads -1 ran on all cores, issue 23)
+TEST(RunCli, ThreadsFlagIsValidatedAsRunThreads) {
+  const fs::path dir = fresh_dir("run-threads-flag");
+  for (const char* how : {"--threads -1", "--set run.threads=-1"}) {
+    const auto r = granmd(fmt::format("run {} --out {} {}", small_config(dir).string(), (dir / "out").string(), how));
+    EXPECT_EQ(r.exit_code, 2) << how << r.output;
+    EXPECT_NE(r.output.find("run.threads"), std::string::npos) << how << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out" / "config.toml")) << how;
+  }
+}
+
 TEST(RunCli, WritesTheRunDirectory) {
   const fs::path dir = fresh_dir("run-layout");
   const auto r = granmd("run " + small_config(dir).string() + " --out " + (dir / "out").string());

@@ -319,7 +319,8 @@ int cli_main(int argc, char** argv) {
   run_cmd->add_option("--set", run.overrides, "override a key: section.key=value (repeatable)");
   run_cmd->add_option("--out", run.out_dir, "run directory to create")->default_val("runs/run");
   run_cmd->add_option("--restart", restart_dir, "continue the run in this directory from its checkpoint");
-  run_cmd->add_option("--threads", threads, "OpenMP threads (same as --set run.threads=N)");
+  CLI::Option* threads_option =
+      run_cmd->add_option("--threads", threads, "OpenMP threads (same as --set run.threads=N)");
   run_cmd->add_flag("--force", run.force, "replace an existing run directory");
 
   std::vector<std::string> analyze_dirs;
@@ -383,7 +384,9 @@ int cli_main(int argc, char** argv) {
   try {
     if (*run_cmd) {
       run.command_line = joined(argc, argv);
-      if (threads > 0) run.overrides.push_back(fmt::format("run.threads={}", threads));
+      // every given value goes through run.threads' validation (--threads -1 ran on all cores
+      // while --set run.threads=-1 was refused); 0 is "all cores" for both
+      if (threads_option->count() > 0) run.overrides.push_back(fmt::format("run.threads={}", threads));
       if (!restart_dir.empty()) {
         // A restart continues the run in its directory from its own config.toml; a CONFIG or an
         // --out would be silently ignored, so they are refused.
