@@ -105,6 +105,19 @@ TEST(RunCli, ThreadsFlagIsValidatedAsRunThreads) {
   }
 }
 
+// A run directory whose name is not UTF-8 (bytes from another encoding): the run completes and
+// run.json holds the name with U+FFFD (it exited 1 "invalid UTF-8 byte" after writing config.toml)
+TEST(RunCli, ADirectoryNameThatIsNotUtf8IsNoError) {
+  const fs::path dir = fresh_dir("run-utf8");
+  const fs::path out = dir / std::string("r\xff");
+  const auto r = granmd(fmt::format("run {} --out '{}' --set run.duration=0.1 --set analysis.enabled=false",
+                                    small_config(dir).string(), out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(read_file(out / "run.json"));
+  EXPECT_NE(j["command_line"].get<std::string>().find("r\xef\xbf\xbd"), std::string::npos) << j.dump();
+  EXPECT_TRUE(fs::exists(out / "timing.json"));
+}
+
 TEST(RunCli, WritesTheRunDirectory) {
   const fs::path dir = fresh_dir("run-layout");
   const auto r = granmd("run " + small_config(dir).string() + " --out " + (dir / "out").string());

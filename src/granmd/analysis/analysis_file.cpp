@@ -213,7 +213,9 @@ std::filesystem::path csv_metadata_path(const std::filesystem::path& csv) {
 }
 
 void write_json(const std::filesystem::path& file, const Json& value) {
-  write_text_atomically(file, value.dump(2) + "\n");
+  // Bytes that are not UTF-8 (a directory name, an author given in another encoding) are
+  // written as U+FFFD rather than failing after the run's other files exist.
+  write_text_atomically(file, value.dump(2, ' ', false, Json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace granmd::analysis

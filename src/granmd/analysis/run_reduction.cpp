@@ -96,7 +96,8 @@ void write_outputs(const reduction::ReductionD<D>& r, const reduction::Outputs& 
     seeds.push_back(std::to_string(run.config.initial.seed));
   }
   attrs.emplace_back("run_dirs", joined(dirs, "\n"));
-  if (r.runs[0].bare) attrs.emplace_back("source", r.runs[0].source.dump());
+  if (r.runs[0].bare)
+    attrs.emplace_back("source", r.runs[0].source.dump(-1, ' ', false, Json::error_handler_t::replace));
   attrs.emplace_back("seeds", joined(seeds, ","));
   write_hdf5(r.out / run_layout::kAnalysisFile, outputs.tables, attrs);
   write_json(r.out / run_layout::kSummary, r.result.summary);

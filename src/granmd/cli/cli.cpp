@@ -184,7 +184,7 @@ void print_keys(bool json) {
     nlohmann::ordered_json out = nlohmann::ordered_json::array();
     for (const KeyInfo& k : keys)
       out.push_back({{"key", k.name}, {"default", k.default_value}, {"facts", fact_names(k.facts)}});
-    fmt::print("{}\n", out.dump(1));
+    fmt::print("{}\n", out.dump(1, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   std::size_t width = 0;
