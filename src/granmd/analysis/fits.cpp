@@ -113,18 +113,27 @@ static std::string haff_samples(std::string_view where, std::span<const double> 
   return {};
 }
 
-HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_min,
-                 double t_max) {
-  constexpr std::string_view where = "haff_fit";
+// The start of either Haff fit: the window and the samples (ts, ln T) in it, or the reason
+// there are none to fit (then out.reason is set and the caller returns out).
+template <class Fit>
+Fit haff_fit_start(std::string_view where, std::span<const double> t, std::span<const double> T,
+                   double t_min, double t_max, std::size_t min_points, std::vector<double>& ts,
+                   std::vector<double>& ys) {
   detail::require_same_length(where, "t", t.size(), "T", T.size());
-  HaffFit out;
+  Fit out;
   out.t_min = t_min;
   out.t_max = t_max;
+  out.reason = haff_samples(where, t, T, t_min, t_max, min_points, ts, ys);
+  if (out.reason.empty()) out.points = ts.size();
+  return out;
+}
+
+HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_min,
+                 double t_max) {
   std::vector<double> ts, ys;
-  out.reason = haff_samples(where, t, T, t_min, t_max, 3, ts, ys);
+  HaffFit out = haff_fit_start<HaffFit>("haff_fit", t, T, t_min, t_max, 3, ts, ys);
   if (!out.reason.empty()) return out;
   const std::size_t n = ts.size();
-  out.points = n;
 
   // model ln T = a - 2 ln(1 + t e^-b); a solved exactly for fixed b (profile).
   auto profile_a = [&](double b) {
@@ -216,15 +225,10 @@ HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_
 HaffExponentFit haff_exponent_fit(std::span<const double> t, std::span<const double> T,
                                   double t_min, double t_max) {
   constexpr std::string_view where = "haff_exponent_fit";
-  detail::require_same_length(where, "t", t.size(), "T", T.size());
-  HaffExponentFit out;
-  out.t_min = t_min;
-  out.t_max = t_max;
   std::vector<double> ts, ys;
-  out.reason = haff_samples(where, t, T, t_min, t_max, 4, ts, ys);
+  HaffExponentFit out = haff_fit_start<HaffExponentFit>(where, t, T, t_min, t_max, 4, ts, ys);
   if (!out.reason.empty()) return out;
   const std::size_t n = ts.size();
-  out.points = n;
   // For b = ln tau: x_i = ln(1 + t_i e^-b), ln T_i = a - p x_i, (a, p) by linear least squares.
   struct Linear { double a = 0, p = 0, ssr = std::numeric_limits<double>::infinity(); };
   auto solve = [&](double b) {
