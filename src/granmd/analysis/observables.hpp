@@ -93,7 +93,7 @@ template <int D>
 inline constexpr auto kVelocityScalarsD = [] {
   using F = FrameResultD<D>;
   constexpr bool two = D == 2;
-  std::array<FrameScalarD<D>, two ? 6 : 7> list{{
+  std::array<FrameScalarD<D>, two ? 7 : 8> list{{
       {"T", units::kTemperature, two ? "<v^2>/2" : "<v^2>/3",
        [](const F& f) { return f.velocity.temperature; }, true, InSummary::value_and_stderr},
       {"kurtosis", units::kDimensionless,
@@ -103,6 +103,12 @@ inline constexpr auto kVelocityScalarsD = [] {
        [](const F& f) { return f.velocity.kurtosis_x; }, false, InSummary::value},
       {"kurtosis_y", units::kDimensionless, "<vy^4>/<vy^2>^2",
        [](const F& f) { return f.velocity.kurtosis_y; }, false, InSummary::value},
+      // the x/y asymmetry of one run is collective (box-scale flows along an axis), so its error
+      // is the run-to-run one of the difference, not the components' sampling errors
+      {"kurtosis_x_minus_y", units::kDimensionless,
+       "<vx^4>/<vx^2>^2 - <vy^4>/<vy^2>^2 (0 for an isotropic gas)",
+       [](const F& f) { return f.velocity.kurtosis_x - f.velocity.kurtosis_y; }, true,
+       InSummary::value_and_stderr},
       {"tail_weight", units::kDimensionless, "P(|v_i| > 3 sqrt(T)) (0.0027 for MB)",
        [](const F& f) { return f.velocity.tail_weight; }, true, InSummary::value_and_stderr},
       {"chi2_per_bin", units::kDimensionless, "Pearson chi^2 against MB per bin (bins with >= 10 expected)",
@@ -113,7 +119,7 @@ inline constexpr auto kVelocityScalarsD = [] {
        true, InSummary::value},
   }};
   if constexpr (!two)
-    list[6] = {"kurtosis_z", units::kDimensionless, "<vz^4>/<vz^2>^2",
+    list[7] = {"kurtosis_z", units::kDimensionless, "<vz^4>/<vz^2>^2",
                [](const F& f) { return f.velocity.kurtosis_z; }, false, InSummary::value};
   return list;
 }();
