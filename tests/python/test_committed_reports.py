@@ -1,4 +1,4 @@
-"""The committed reports (docs/figures/paper, docs/figures/paper-3d) are what the present rules give
+"""The committed reports (docs/figures/paper, paper-small, paper-3d) are what the present rules give
 on the committed tables: each is written again from the reductions it names (report.json "dir",
 paths relative to the source tree) into a temporary directory, and every verdict and every
 measured value must equal the committed report.json's. A change of a rule or of a reduction that
@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 SOURCE = Path(__file__).resolve().parents[2]
-REPORTS = ["docs/figures/paper", "docs/figures/paper-3d"]
+REPORTS = ["docs/figures/paper", "docs/figures/paper-small", "docs/figures/paper-3d"]
 
 
 @pytest.mark.parametrize("report", REPORTS)
