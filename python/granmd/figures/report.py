@@ -314,8 +314,8 @@ class SetReport:
                             self.g("skipped.local_exponent") if c.key.startswith("alpha") else
                             f"the claim is tested after t0; {skipped_t0}")
                     c.why = f"not measured: {what}"
-        runs = _count(self.g("run_count"))
-        if runs < MIN_RUNS_FOR_ERRORS:
+        if not self.errors_calibrated():
+            runs = _count(self.g("run_count"))
             for c in out:
                 if c.verdict in (AGREES, DISAGREES):
                     c.why = (f"{runs} run{'s' if runs != 1 else ''}: an error from fewer than {MIN_RUNS_FOR_ERRORS} runs is not "
@@ -603,7 +603,6 @@ class SetReport:
     def _velocity(self):
         at = self.g("velocity.at") or []
         t0 = self.t0().value
-        mu = num(self.g("system.mu"))
         out = []
         if not at:
             for key, label in (("mb_early", "early: Maxwell-Boltzmann velocities"),

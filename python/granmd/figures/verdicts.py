@@ -112,11 +112,11 @@ def worst(verdicts) -> Verdict:
 
 
 def plateau(t, a, s, c: float, tol: float, min_ratio: float, t_from=0.0, t_to=math.inf,
-            what="the local exponent", flat_tol=None) -> Verdict:
+            what="the local exponent", *, flat_tol: float) -> Verdict:
     """The regime claim "a(t) = c" (a local exponent): an interval of times in [t_from, t_to]
     spanning at least a factor min_ratio over which a(t) stays in the band c +- tol and is flat:
     its spread D (largest minus smallest value over the interval, error s_D from those two)
-    is at most flat_tol (default tol / 2), so that a maximum or a sweep through the band (a
+    is at most flat_tol, so that a maximum or a sweep through the band (a
     crossover) is not taken for a regime.
     agrees: such an interval exists with every point's 2-sigma interval inside the band and
             D + 2 s_D <= flat_tol;
@@ -125,7 +125,6 @@ def plateau(t, a, s, c: float, tol: float, min_ratio: float, t_from=0.0, t_to=ma
     inconclusive: otherwise, without errors, or (not resolved) when the data in [t_from, t_to]
             span less than min_ratio: a rule that the data cannot satisfy cannot disagree.
     The longest spans are reported."""
-    flat_tol = tol / 2 if flat_tol is None else flat_tol
     pts = [(ti, ai, si) for ti, ai, si in zip(t, a, s)
            if math.isfinite(ti) and ti > 0 and t_from <= ti <= t_to and math.isfinite(ai)]
     if len(pts) < 2:
@@ -166,13 +165,13 @@ def plateau(t, a, s, c: float, tol: float, min_ratio: float, t_from=0.0, t_to=ma
     in_band_only = longest(lambda p: abs(p[1] - c) + Z * p[2] <= tol, lambda D, sD: True)
     peak = max(pts, key=lambda p: -abs(p[1] - c))
 
-    def one(name, b):
-        return (f"{name}: a factor {_f(b[0])}" + (f" (t = {_f(b[1])} to {_f(b[2])}, spread {_f(b[3])})"
-                                                   if b[1] is not None else ""))
+    def factor(b):
+        return f"a factor {_f(b[0])}" + (f" (t = {_f(b[1])} to {_f(b[2])}, spread {_f(b[3])})"
+                                         if b[1] is not None else "")
     span = (f"longest flat span (spread <= {_f(flat_tol)}) inside the band {_f(c)} +- {_f(tol)}: "
-            + one("", inside)[2:]
-            + "; " + one("compatible with it", touching)
-            + "; " + one("inside the band, flat or not", in_band_only)
+            + factor(inside)
+            + "; compatible with it: " + factor(touching)
+            + "; inside the band, flat or not: " + factor(in_band_only)
             + f"; closest value {_f(peak[1])} +- {_f(peak[2], 2)} at t = {_f(peak[0])}")
     if inside[0] >= min_ratio:
         return Verdict(AGREES, f"a plateau: {span} >= {_f(min_ratio)}")

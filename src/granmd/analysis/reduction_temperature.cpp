@@ -57,8 +57,36 @@ void crossover(ReductionD<D>& r) {
   }
 }
 
+// The free exponent p of T0 / (1 + t/tau)^p on Haff's window, its run-to-run error, and the
+// window's systematic error: p and the p = 2 tau refitted on windows whose start moves by
+// 10 % and 20 % of the window's length and whose end moves back by 20 %. A fit on the mean
+// T(t) of many runs has a tiny statistical error; how much the answer depends on where the
+// window is put is then the larger error, and a verdict must include it.
 template <int D>
-void haff_exponent(ReductionD<D>& r, double a, double b);
+void haff_exponent(ReductionD<D>& r, double a, double b) {
+  const Temperature& T = r.temperature;
+  HaffSummary& h = r.result.haff;
+  h.exponent = haff_exponent_fit(T.t, T.T_mean, a, b);
+  if (!h.exponent.ok) return;
+  h.p_error = r.K > 1 ? jackknife_stderr(T.T_runs, [&](std::span<const double> mean) {
+    const HaffExponentFit f = haff_exponent_fit(T.t, mean, a, b);
+    return f.ok ? f.p : nan;
+  }) : h.exponent.p_stderr;
+  double p_sys = 0.0, tau_sys = 0.0;
+  bool every_window_fitted = true;
+  for (const auto& [start_shift, end_shift] : kHaffWindowShifts) {
+    const double s = a + start_shift * (b - a), e = b - end_shift * (b - a);
+    const HaffExponentFit f = haff_exponent_fit(T.t, T.T_mean, s, e);
+    const HaffFit f2 = haff_fit(T.t, T.T_mean, s, e);
+    h.shifted.push_back({s, e, f.ok ? f.p : nan, f2.ok ? f2.tau : nan});
+    every_window_fitted = every_window_fitted && f.ok && f2.ok;
+    if (f.ok) p_sys = std::max(p_sys, std::abs(f.p - h.exponent.p));
+    if (f2.ok) tau_sys = std::max(tau_sys, std::abs(f2.tau - h.fit.tau));
+  }
+  // a shifted window the data cannot fit leaves the systematic error unknown (NaN), not small
+  h.p_systematic = every_window_fitted ? p_sys : nan;
+  h.tau_systematic = every_window_fitted ? tau_sys : nan;
+}
 
 // Haff's window: [analysis.haff_start, analysis.haff_end] if set, else up to half the time of
 // the maximum of alpha (Haff's law holds while alpha rises as 2t/(t + tau)).
@@ -99,37 +127,6 @@ void haff(ReductionD<D>& r) {
   h.tau_error = r.K > 1 ? jackknife_stderr(T.T_runs, fitted(&HaffFit::tau)) : h.fit.tau_stderr;
   h.T0_error = r.K > 1 ? jackknife_stderr(T.T_runs, fitted(&HaffFit::T0)) : h.fit.T0_stderr;
   haff_exponent(r, a, b);
-}
-
-// The free exponent p of T0 / (1 + t/tau)^p on Haff's window, its run-to-run error, and the
-// window's systematic error: p and the p = 2 tau refitted on windows whose start moves by
-// 10 % and 20 % of the window's length and whose end moves back by 20 %. A fit on the mean
-// T(t) of many runs has a tiny statistical error; how much the answer depends on where the
-// window is put is then the larger error, and a verdict must include it.
-template <int D>
-void haff_exponent(ReductionD<D>& r, double a, double b) {
-  const Temperature& T = r.temperature;
-  HaffSummary& h = r.result.haff;
-  h.exponent = haff_exponent_fit(T.t, T.T_mean, a, b);
-  if (!h.exponent.ok) return;
-  h.p_error = r.K > 1 ? jackknife_stderr(T.T_runs, [&](std::span<const double> mean) {
-    const HaffExponentFit f = haff_exponent_fit(T.t, mean, a, b);
-    return f.ok ? f.p : nan;
-  }) : h.exponent.p_stderr;
-  h.p_systematic = 0.0;
-  h.tau_systematic = 0.0;
-  for (const auto& [start_shift, end_shift] : kHaffWindowShifts) {
-    const double s = a + start_shift * (b - a), e = b - end_shift * (b - a);
-    const HaffExponentFit f = haff_exponent_fit(T.t, T.T_mean, s, e);
-    const HaffFit f2 = haff_fit(T.t, T.T_mean, s, e);
-    h.shifted.push_back({s, e, f.ok ? f.p : nan, f2.ok ? f2.tau : nan});
-    if (!f.ok || !f2.ok) {  // a window the data cannot fit: no systematic error to quote
-      h.p_systematic = h.tau_systematic = nan;
-      continue;
-    }
-    h.p_systematic = std::max(h.p_systematic, std::abs(f.p - h.exponent.p));
-    h.tau_systematic = std::max(h.tau_systematic, std::abs(f2.tau - h.fit.tau));
-  }
 }
 
 }  // namespace

@@ -76,8 +76,8 @@ TrajectoryFormat detect_trajectory_format(const fs::path& path) {
 
 TrajectorySource::TrajectorySource(fs::path path, TrajectoryFormat format)
     : path_(std::move(path)), format_(format) {
-  require_regular_file(path_);
-  if (format_ == TrajectoryFormat::automatic) format_ = detect_trajectory_format(path_);
+  if (format_ == TrajectoryFormat::automatic) format_ = detect_trajectory_format(path_);  // checks the file
+  else require_regular_file(path_);
   switch (format_) {
     case TrajectoryFormat::h5md:
       frames_ = static_cast<std::size_t>(h5md_frame_count(path_));
