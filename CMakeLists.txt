@@ -12,7 +12,34 @@ endif()
 # IEEE semantics (no reassociation, no FMA contraction across thread layouts).
 # -fno-trapping-math changes no value (we never test floating-point exception flags); it lets
 # the compiler compute both arms of a select, which the vectorised drift loop needs.
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=x86-64-v2 -ffp-contract=off -fno-trapping-math")
+#
+# The instruction set: GRANMD_ARCH = "portable" (default) builds for any machine of this
+# architecture (x86-64-v2 on x86-64, every x86 node since 2009; the compiler's own default on
+# aarch64, POWER and others), "native" for the building machine (-march=native, or -mcpu=native
+# where the compiler has no -march=native), anything else is given to -march as it is
+# (e.g. x86-64-v3). The results are the same bits whatever the choice: -ffp-contract=off forbids
+# fusing a*b+c into an FMA (the one way an ISA with FMA changes a rounding), and nothing is
+# reassociated (tests/python/test_portable_build.py compares a portable and a native build).
+set(GRANMD_ARCH "portable" CACHE STRING "instruction set: portable, native, or a -march value")
+include(CheckCXXCompilerFlag)
+if(GRANMD_ARCH STREQUAL "portable")
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+    set(GRANMD_ARCH_FLAGS "-march=x86-64-v2")
+  else()
+    set(GRANMD_ARCH_FLAGS "")
+  endif()
+elseif(GRANMD_ARCH STREQUAL "native")
+  check_cxx_compiler_flag("-march=native" GRANMD_HAS_MARCH_NATIVE)
+  if(GRANMD_HAS_MARCH_NATIVE)
+    set(GRANMD_ARCH_FLAGS "-march=native")
+  else()
+    set(GRANMD_ARCH_FLAGS "-mcpu=native")
+  endif()
+else()
+  set(GRANMD_ARCH_FLAGS "-march=${GRANMD_ARCH}")
+endif()
+message(STATUS "granmd: GRANMD_ARCH=${GRANMD_ARCH} (${GRANMD_ARCH_FLAGS})")
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 ${GRANMD_ARCH_FLAGS} -ffp-contract=off -fno-trapping-math")
 add_compile_options(-Wall -Wextra -Wpedantic)
 # The static libraries also go into the Python extension (a shared object), so they are compiled
 # position-independent; -fno-semantic-interposition keeps the optimiser free to inline and
@@ -33,10 +60,20 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(HDF5 REQUIRED COMPONENTS C)
-find_package(GTest REQUIRED)
-set(PYBIND11_FINDPYTHON ON)
-set(Python_EXECUTABLE ${GRANMD_PYTHON})
-find_package(pybind11 CONFIG REQUIRED)
+# The program needs only the libraries above. GoogleTest is for the tests, pybind11 for the
+# Python extension (granmd._granmd: `import granmd`'s analysis and Simulation; granmd plot and
+# reproduce run without it). A cluster build of the program alone:
+#   cmake -S . -B build -DGRANMD_BUILD_TESTS=OFF -DGRANMD_BUILD_PYTHON=OFF
+option(GRANMD_BUILD_TESTS "build the tests (needs GoogleTest)" ON)
+option(GRANMD_BUILD_PYTHON "build the Python extension granmd._granmd (needs pybind11)" ON)
+if(GRANMD_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(GRANMD_BUILD_PYTHON)
+  set(PYBIND11_FINDPYTHON ON)
+  set(Python_EXECUTABLE ${GRANMD_PYTHON})
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
 
 # Git revision and version, recorded in every run directory: written at configure time and
 # refreshed at every build (cmake/write_version.cmake), so it names the sources that were built.
@@ -98,15 +135,18 @@ target_link_libraries(granmd PRIVATE granmd_lib)
 # The Python extension granmd._granmd (pybind11), built into the package's own folder so that
 # `import granmd` works from the source tree (python/, or the repository root through the
 # `granmd` link) right after the build.
-pybind11_add_module(granmd_python MODULE NO_EXTRAS src/granmd/bindings/python_module.cpp)
-set_target_properties(granmd_python PROPERTIES OUTPUT_NAME _granmd
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/python/granmd)
-target_link_libraries(granmd_python PRIVATE granmd_engine)
+if(GRANMD_BUILD_PYTHON)
+  pybind11_add_module(granmd_python MODULE NO_EXTRAS src/granmd/bindings/python_module.cpp)
+  set_target_properties(granmd_python PROPERTIES OUTPUT_NAME _granmd
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/python/granmd)
+  target_link_libraries(granmd_python PRIVATE granmd_engine)
+endif()
 
 include(cmake/install.cmake)
 
 # Tests: one executable per folder under tests/. A folder named like a module (config, io,
 # analysis) links only that module, physics/ and unit/ the engine, cli/ the whole program.
+if(GRANMD_BUILD_TESTS)
 enable_testing()
 include(GoogleTest)
 file(GLOB GRANMD_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/tests/*)
@@ -144,6 +184,9 @@ foreach(t ${GRANMD_PYTESTS})
   set_tests_properties(python.${name} PROPERTIES LABELS python
     ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;GRANMD_BINARY=${CMAKE_BINARY_DIR}/granmd;GRANMD_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endforeach()
+# It builds the program a second time (the native ISA, without tests or the extension): minutes.
+set_tests_properties(python.test_portable_build PROPERTIES TIMEOUT 1800)
+endif()
 
 # Benchmarks (Google Benchmark) are built on request: cmake -DGRANMD_BENCH=ON
 option(GRANMD_BENCH "build micro-benchmarks in bench/" OFF)

@@ -9,6 +9,12 @@
 install(TARGETS granmd RUNTIME DESTINATION bin)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/configs/ DESTINATION share/granmd/configs)
 
+# Without the extension (GRANMD_BUILD_PYTHON=OFF) the package still runs granmd plot and reproduce.
+if(GRANMD_BUILD_PYTHON)
+  set(GRANMD_INSTALL_EXTENSION "file(INSTALL \"$<TARGET_FILE:granmd_python>\" DESTINATION \"\${pydir}/granmd\")")
+else()
+  set(GRANMD_INSTALL_EXTENSION "")
+endif()
 execute_process(COMMAND ${GRANMD_PYTHON} -c "import sys; print(f'{sys.version_info[0]}.{sys.version_info[1]}')"
   OUTPUT_VARIABLE GRANMD_PYTHON_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE)
 install(CODE "
@@ -21,8 +27,9 @@ install(CODE "
     set(pydir \"\${prefix}/lib/python${GRANMD_PYTHON_VERSION}/site-packages\")
   endif()
   file(INSTALL \"${CMAKE_SOURCE_DIR}/python/granmd\" DESTINATION \"\${pydir}\"
-       PATTERN \"__pycache__\" EXCLUDE PATTERN \"*.pyc\" EXCLUDE PATTERN \"_installed.py\" EXCLUDE)
-  file(INSTALL \"$<TARGET_FILE:granmd_python>\" DESTINATION \"\${pydir}/granmd\")
+       PATTERN \"__pycache__\" EXCLUDE PATTERN \"*.pyc\" EXCLUDE PATTERN \"_installed.py\" EXCLUDE
+       PATTERN \"_granmd*.so\" EXCLUDE)
+  ${GRANMD_INSTALL_EXTENSION}
   # Where the installed package finds the configs and the program (granmd/paths.py).
   file(WRITE \"\$ENV{DESTDIR}\${pydir}/granmd/_installed.py\"
        \"# written by cmake --install\\nDATA_DIR = '\${prefix}/share/granmd'\\nBINARY = '\${prefix}/bin/granmd'\\n\")

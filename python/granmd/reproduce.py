@@ -2,6 +2,9 @@
 
     granmd reproduce PRESET [--runs-dir DIR] [--threads N] [--jobs J] [--granmd PATH]
                      [--set section.key=value ...] [--no-figures] [--reanalyze] [--dry-run]
+                     [--only SET[/SEED] ...] [--status] [--plan json]
+                     [--scheduler slurm [--partition P] [--account A] [--time T]
+                      [--cpus-per-run C] [--array-limit K] [--sbatch LINE ...]]
 
 PRESET is a name (configs/presets/<name>.toml: paper, paper-small, demo; an installed granmd has
 them under share/granmd/configs/presets) or the path of a preset
@@ -18,6 +21,16 @@ and each set into DIR/<preset>/<set>/ensemble, granmd.plot draws the figures and
 report into DIR/<preset>/report/, and the path of report.md is printed as the last line.
 A killed reproduce loses at most the runs in progress since their last checkpoint: run it again.
 `granmd reproduce ARGS` runs `python3 -m granmd.reproduce --granmd <itself> ARGS`.
+
+--only SET or SET/SEED (repeatable) limits the runs that are (re)done; the ensembles and the
+report follow only when every run of the preset is finished. --status prints where every run
+stands (done / running / partial / missing, t reached, rate, ETA; granmd.run_status) and runs
+nothing. --plan json prints every run, its directory, state, configuration overrides and the
+command that would (re)do it, for other workflow tools, and runs nothing.
+--scheduler slurm writes the batch scripts into DIR/<preset>/slurm/ and submits them: one job
+array with a task per unfinished run, requeued after a SIGTERM before its wall-time limit, and a
+dependent job for the reductions, figures and report (granmd.slurm; docs/reproduce.md, "On a
+Slurm cluster"). With --dry-run it writes the scripts and submits nothing.
 """
 from __future__ import annotations
 
@@ -33,8 +46,18 @@ import time
 import tomllib
 from pathlib import Path
 
-from granmd import paths
+from granmd import paths, run_status, slurm
 from granmd.figures.tables import DataError, read_csv
+
+
+def key_defaults(granmd):
+    """{key: default value} of every configuration key, from `granmd keys --json` (the values a
+    run gets for the keys its configuration does not set)."""
+    try:
+        out = subprocess.run([granmd, "keys", "--json"], capture_output=True, text=True, check=True).stdout
+        return {k["key"]: parse_value(k["default"]) for k in json.loads(out) if k.get("default") not in (None, "")}
+    except (OSError, subprocess.CalledProcessError, ValueError, KeyError) as e:
+        raise ReproduceError(f"{granmd} keys --json failed ({e}); is the binary from this source tree?")
 
 
 def keys_with_fact(granmd, fact):
@@ -175,6 +198,7 @@ def same_value(a, b):
 
 class Run:
     restart_keys = set()  # keys a restart may change, from the binary (Reproduce sets it)
+    defaults = {}  # every key's default, from the binary (Reproduce sets it)
 
     def __init__(self, preset, pset, seed, runs_dir, extra):
         self.set = pset["name"]
@@ -194,6 +218,11 @@ class Run:
                 self.expected.pop(other, None)
         self.expected.setdefault("run.duration", 500.0)
         self.duration = float(self.expected["run.duration"])
+
+    def value(self, key):
+        """The value the preset gives `key` in this run (its configuration, overrides, else the
+        key's default)."""
+        return self.expected.get(key, self.defaults.get(key))
 
     @property
     def label(self):
@@ -262,6 +291,7 @@ class Reproduce:
         self.base = self.runs_dir / self.preset.name
         self.granmd = self.find_granmd(args.granmd)
         Run.restart_keys = keys_with_fact(self.granmd, "may_change_on_restart")
+        Run.defaults = key_defaults(self.granmd)
         self.children = []
         self.log_path = self.base / "reproduce.log"
 
@@ -306,6 +336,8 @@ class Reproduce:
 
     def run_cmd(self, cmd, log_file=None, echo=True):
         """Runs a command; its output goes to log_file (and to stdout when echo). Returns rc."""
+        if log_file:
+            Path(log_file).parent.mkdir(parents=True, exist_ok=True)
         out = open(log_file, "a", encoding="utf-8") if log_file else None
         try:
             if out:
@@ -325,12 +357,43 @@ class Reproduce:
             if out:
                 out.close()
 
+    def select(self, runs):
+        """The runs --only names (all without it), in the preset's order."""
+        if not self.args.only:
+            return list(runs)
+        sets = {s["name"] for s in self.preset.sets}
+        chosen = set()
+        for item in self.args.only:
+            name, _, seed = item.partition("/")
+            if name not in sets:
+                raise ReproduceError(f"--only {item}: no set '{name}' in preset {self.preset.name} "
+                                     f"(sets: {', '.join(sorted(sets))})")
+            if seed:
+                seed = seed[4:] if seed.startswith("seed") else seed
+                match = [r for r in runs if r.set == name and str(r.seed) == seed]
+                if not match:
+                    seeds = [str(r.seed) for r in runs if r.set == name]
+                    raise ReproduceError(f"--only {item}: set {name} has no seed {seed} (seeds: {', '.join(seeds)})")
+            else:
+                match = [r for r in runs if r.set == name]
+            chosen.update(r.label for r in match)
+        return [r for r in runs if r.label in chosen]
+
     def main(self):
         a = self.args
-        signal.signal(signal.SIGTERM, self.terminate)
-        signal.signal(signal.SIGINT, self.terminate)
         p = self.preset
         runs = [Run(p, s, seed, self.runs_dir, a.set) for s in p.sets for seed in s["seeds"]]
+        if a.status:
+            return self.status(runs)
+        selected = self.select(runs)
+        if a.plan:
+            return self.plan(runs, selected)
+        if a.task:
+            return self.task(runs)
+        if a.scheduler == "slurm":
+            return self.submit_slurm(selected)
+        signal.signal(signal.SIGTERM, self.terminate)
+        signal.signal(signal.SIGINT, self.terminate)
         self.log(f"preset {p.name} ({p.path}): {len(p.sets)} set(s), {len(runs)} run(s) in {self.base}")
         self.log(f"granmd: {self.granmd}")
         # 1. runs
@@ -341,6 +404,14 @@ class Reproduce:
                 self.log(f"[skip]    {r.label}: {why}")
             else:
                 todo.append((r, kind, why))
+        if a.collect and todo:
+            raise ReproduceError(f"--collect: {len(todo)} run(s) of {len(runs)} are not finished: "
+                                 + ", ".join(f"{r.label} ({why})" for r, _, why in todo)
+                                 + f"; see granmd reproduce {p.name} --status")
+        if a.only:
+            chosen = {r.label for r in selected}
+            waiting = [t for t in todo if t[0].label not in chosen]
+            todo = [t for t in todo if t[0].label in chosen]
         if a.dry_run:
             for r, kind, why in todo:
                 self.log(f"[{kind}] {r.label}: {why}: " + " ".join(r.command(self.granmd, kind, a.threads)))
@@ -368,6 +439,11 @@ class Reproduce:
             self.log("some runs failed; no ensemble analysis, figures or report. Fix and run again "
                      "(finished runs are kept)")
             return 1
+        if a.only and waiting:
+            self.log(f"--only: the runs asked for are done; {len(waiting)} other run(s) of the preset are "
+                     "not finished, so no ensemble analysis, figures or report yet: "
+                     + ", ".join(r.label for r, _, _ in waiting))
+            return 0
         # 2. analysis of each run, then of each set
         ensembles = {}
         for s in p.sets:
@@ -416,6 +492,103 @@ class Reproduce:
             self.log("some figures could not be drawn (see above); the report lists those that were")
         self.log(f"done: {report}")
         print(report)
+        return 0
+
+    # --------------------------------------------------------- status, plan, task, slurm --
+    def status(self, runs):
+        rows = [run_status.status_of(r) for r in runs]
+        print(f"granmd reproduce {self.preset.name}: {self.base}")
+        print(run_status.table(rows, slurm.queue_states(self.base / "slurm")))
+        return 0
+
+    def plan(self, runs, selected):
+        a = self.args
+        chosen = {r.label for r in selected}
+        out = {"preset": self.preset.name, "preset_file": str(self.preset.path), "runs_dir": str(self.base),
+               "granmd": self.granmd, "primary": self.preset.primary, "runs": []}
+        for r in runs:
+            if r.label not in chosen:
+                continue
+            kind, why = r.state()
+            out["runs"].append({"set": r.set, "seed": r.seed, "label": r.label, "dir": str(r.dir),
+                                "config": str(r.config), "overrides": r.overrides, "state": kind,
+                                "reason": why, "duration": r.duration,
+                                "command": None if kind == "finished" else r.command(self.granmd, kind, a.threads)})
+        out["collect"] = self.reproduce_argv() + ["--collect"]
+        json.dump(out, sys.stdout, indent=1)
+        print()
+        return 0
+
+    def reproduce_argv(self):
+        """`granmd reproduce PRESET` with this invocation's options that every task and the
+        collect step share (absolute paths)."""
+        a = self.args
+        argv = [self.granmd, "reproduce", str(self.preset.path), "--runs-dir", str(self.runs_dir)]
+        for o in a.set:
+            argv += ["--set", o]
+        if a.no_figures:
+            argv.append("--no-figures")
+        return argv
+
+    def task(self, runs):
+        """One run, as a batch task does it: started, continued from its checkpoint, or nothing
+        when finished. This process becomes granmd run (exec): its exit code, its signals."""
+        item = self.args.task
+        name, _, seed = item.partition("/")
+        seed = seed[4:] if seed.startswith("seed") else seed
+        match = [r for r in runs if r.set == name and str(r.seed) == seed]
+        if not match:
+            raise ReproduceError(f"--task {item}: no such run in preset {self.preset.name}")
+        r = match[0]
+        kind, why = r.state()
+        if kind == "finished":
+            print(f"granmd reproduce: [skip] {r.label}: {why}", flush=True)
+            return 0
+        cmd = r.command(self.granmd, kind, self.args.threads)
+        print(f"granmd reproduce: [{kind}] {r.label}: {why}\n$ " + " ".join(cmd), flush=True)
+        r.dir.parent.mkdir(parents=True, exist_ok=True)
+        os.execv(cmd[0], cmd)
+
+    def submit_slurm(self, selected):
+        a = self.args
+        opts = a
+        opts.cpus_per_run = a.cpus_per_run or a.threads or 1
+        if opts.cpus_per_run < 1:
+            raise ReproduceError(f"--cpus-per-run {opts.cpus_per_run}: must be at least 1")
+        if a.array_limit is not None and a.array_limit < 1:
+            raise ReproduceError(f"--array-limit {a.array_limit}: must be at least 1")
+        if a.signal_before < 10:
+            raise ReproduceError(f"--signal-before {a.signal_before}: at least 10 s are needed to write a checkpoint")
+        try:
+            slurm.check_walltime(a.time)
+            slurm.check_walltime(a.collect_time)
+            if a.time and slurm.walltime_seconds(a.time) <= a.signal_before:
+                raise slurm.SlurmError(f"--time {a.time}: not longer than --signal-before {a.signal_before} s: "
+                                       "every task would be stopped before it starts stepping")
+            tasks = []
+            for r in selected:
+                kind, why = r.state()
+                if kind == "finished":
+                    print(f"granmd reproduce: [skip]    {r.label}: {why}")
+                else:
+                    tasks.append(r.label)
+            slurm_dir = self.base / "slurm"
+            scripts = slurm.write_scripts(slurm_dir, self.preset.name, self.reproduce_argv(), tasks, opts)
+            record = slurm.submit(slurm_dir, scripts, tasks, a.dry_run)
+        except slurm.SlurmError as e:
+            raise ReproduceError(str(e)) from None
+        print(f"granmd reproduce: {len(tasks)} run(s) to do of {len(selected)}; scripts in {slurm_dir}")
+        if a.dry_run:
+            for c in record["commands"]:
+                print(f"granmd reproduce: [dry-run] {c}")
+            return 0
+        if record.get("array_job"):
+            print(f"granmd reproduce: submitted the runs as job array {record['array_job']} "
+                  f"({len(tasks)} task(s)), logs in {slurm_dir / 'logs'}")
+        print(f"granmd reproduce: submitted the reductions, figures and report as job {record['collect_job']}"
+              + (f" (after {record['array_job']})" if record.get("array_job") else ""))
+        print(f"granmd reproduce: follow with: granmd reproduce {self.preset.path} --runs-dir {self.runs_dir} --status")
+        print(f"{record.get('array_job') or ''} {record['collect_job']}".strip())
         return 0
 
     def run_log(self, r):
@@ -524,7 +697,40 @@ def main(argv=None):
     ap.add_argument("--finished-only", action="store_true",
                     help="run nothing: analyse, plot and report the finished runs only (a partial "
                          "report into RUNS_DIR/<preset>/report-partial while the others run)")
+    ap.add_argument("--only", action="append", default=[], metavar="SET[/SEED]",
+                    help="(re)do only these runs (repeatable); the report follows when all are finished")
+    ap.add_argument("--status", action="store_true",
+                    help="print where every run stands (done/running/partial/missing, t, rate, ETA); run nothing")
+    ap.add_argument("--plan", choices=["json"], default=None,
+                    help="print every run, its directory, state, overrides and command as JSON; run nothing")
+    ap.add_argument("--collect", action="store_true",
+                    help="run nothing: the ensembles, figures and report, or an error naming the unfinished runs")
+    ap.add_argument("--task", default=None, metavar="SET/SEED", help=argparse.SUPPRESS)
+    g = ap.add_argument_group("Slurm (--scheduler slurm)")
+    g.add_argument("--scheduler", choices=["local", "slurm"], default="local",
+                   help="local: run here (--jobs at a time); slurm: write batch scripts and submit them")
+    g.add_argument("--partition", default=None, help="sbatch --partition")
+    g.add_argument("--account", default=None, help="sbatch --account")
+    g.add_argument("--time", default=None, metavar="WALLTIME",
+                   help="wall time per task (sbatch --time, e.g. 12:00:00); a run longer than that "
+                        "is checkpointed and requeued")
+    g.add_argument("--collect-time", default=None, metavar="WALLTIME",
+                   help="wall time of the reductions-and-report job (default: --time)")
+    g.add_argument("--cpus-per-run", type=int, default=None,
+                   help="CPUs (threads) per run (default: --threads, else 1)")
+    g.add_argument("--array-limit", type=int, default=None, metavar="K",
+                   help="at most K runs at once (the array's %%K)")
+    g.add_argument("--signal-before", type=int, default=300, metavar="SECONDS",
+                   help="SIGTERM this long before the wall-time limit (default 300)")
+    g.add_argument("--sbatch", action="append", default=[], metavar="OPTION",
+                   help="an extra sbatch option for every job, e.g. --sbatch=--qos=short (repeatable)")
     args = ap.parse_args(argv)
+    modes = [n for n, on in (("--status", args.status), ("--plan", args.plan), ("--task", args.task),
+                             ("--collect", args.collect), ("--finished-only", args.finished_only)) if on]
+    if len(modes) > 1:
+        ap.error(f"{' and '.join(modes)} do not go together")
+    if args.scheduler == "slurm" and modes:
+        ap.error(f"--scheduler slurm and {modes[0]} do not go together")
     try:
         for o in args.set:
             parse_override(o, "--set")

@@ -9,6 +9,7 @@
 //   DIR/trajectory.gsd       the same frames as GSD (HOOMD schema), if output.formats has "gsd"
 //   DIR/trajectory.xyz       the same frames as extended XYZ, if output.formats has "xyz"
 //   DIR/checkpoint.h5        the last checkpoint (restart)
+//   DIR/progress.json        where the run stands (state, step, rate, ETA; observe/progress_file.hpp)
 //   DIR/analysis/frame_<step, 12 digits>.h5   one frame's analysis (in situ or post hoc)
 //   DIR/.granmd.lock         the one-writer lock (io/directory_lock.hpp)
 // and the reduction's outputs, in the run directory or an ensemble's directory:
@@ -34,6 +35,7 @@ inline constexpr const char* kTrajectory = "trajectory.h5";
 inline constexpr const char* kTrajectoryGsd = "trajectory.gsd";
 inline constexpr const char* kTrajectoryXyz = "trajectory.xyz";
 inline constexpr const char* kCheckpoint = "checkpoint.h5";
+inline constexpr const char* kProgress = "progress.json";
 inline constexpr const char* kFrames = "analysis";  // folder of frame_<step>.h5
 
 inline constexpr const char* kAnalysisFile = "analysis.h5";
@@ -49,10 +51,10 @@ inline constexpr std::array<const char*, 2> kClusterTableFiles = {"clusters.csv"
 
 // What a fresh run in an old directory removes: the run's own files (a ".partial" of a file
 // lives beside it) and everything a reduction writes.
-inline constexpr std::array<const char*, 13> kRunFiles = {
+inline constexpr std::array<const char*, 14> kRunFiles = {
     "config.toml", "run.json", "timing.json", "thermo.csv", "thermo.csv.partial", "trajectory.h5",
     "trajectory.h5.partial", "trajectory.gsd", "trajectory.gsd.partial", "trajectory.xyz",
-    "trajectory.xyz.partial", "checkpoint.h5", "analysis"};
+    "trajectory.xyz.partial", "checkpoint.h5", "progress.json", "analysis"};
 // (each CSV with its <name>.csv-metadata.json, analysis_file.hpp)
 inline constexpr std::array<const char*, 20> kReductionOutputs = {
     "analysis.h5", "summary.json", "temperature.csv", "local_exponent.csv", "lengths.csv",

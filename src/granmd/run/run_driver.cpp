@@ -10,6 +10,7 @@
 #include <fstream>
 #include <set>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -29,6 +30,7 @@
 #include "granmd/io/xyz_trajectory.hpp"
 #include "granmd/observe/in_situ_analysis.hpp"
 #include "granmd/observe/progress.hpp"
+#include "granmd/observe/progress_file.hpp"
 #include "granmd/observe/trigger.hpp"
 #include "granmd/run/interrupt.hpp"
 #include "granmd/run/memory_estimate.hpp"
@@ -243,6 +245,9 @@ class RunDriver {
     const std::int64_t first = sim_->state().step;
     ProgressLine progress(config_.output.progress, first, last_step_, sim_->state().size(),
                           config_.integrator.dt);
+    progress_file_.emplace(dir_ / run_layout::kProgress, last_step_, sim_->state().size(),
+                           config_.integrator.dt);
+    progress_file_->update(first);
     max_threads_ = omp_get_max_threads();
     // Below kParallelMin particles the engine runs on one thread whatever the setting: nothing
     // to govern.
@@ -263,6 +268,7 @@ class RunDriver {
       report_thread_switch(governor);
       observe();
       progress.update(sim_->state().step);
+      progress_file_->update(sim_->state().step);
       fault_.maybe_raise(sim_->state().step);
       if (const int sig = interrupt_signal()) stop_on_request(sig);
     }
@@ -298,6 +304,7 @@ class RunDriver {
     summary.particle_steps_per_second =
         wall > 0 ? static_cast<double>(summary.steps) * static_cast<double>(sim_->state().size()) / wall : 0.0;
     report_timing(summary);
+    progress_file_->finish(sim_->state().step, "finished");
     return summary;
   }
 
@@ -320,6 +327,7 @@ class RunDriver {
       ScopedTimer timer(sim_->timers(), Activity::output);
       if (!checkpoint_every_(s.step)) write_checkpoint_now();
     }
+    if (progress_file_) progress_file_->finish(s.step, "stopped");
     throw Interrupted(fmt::format("{} received: stopped at step {} (t = {:.6g}) with a checkpoint in "
                                   "{}; continue with: granmd run --restart {}",
                                   signal_name(sig), s.step, s.time,
@@ -455,6 +463,7 @@ class RunDriver {
   GsdTrajectoryWriter gsd_;  // output.formats "gsd", "xyz": the frames of trajectory_ again
   XyzTrajectoryWriter xyz_;
   std::unique_ptr<InSituAnalysis> analysis_;
+  std::optional<ProgressFile> progress_file_;  // progress.json, from the first step on
 };
 
 }  // namespace
