@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# granmd cost per particle-step against N, and memory per particle (docs/benchmarks.md).
+# granmd cost per particle-step against N, and memory per particle (docs/benchmarks.md);
+# `bench/scaling.sh threads`: strong scaling with threads at the paper's N (bench/thread_scaling.sh).
 #
 #   bench/scaling.sh                                  # N = 1e4 ... 4e6, sigma 0.3, mu 0.1, 1 thread
+#   bench/scaling.sh threads                          # N = 250000, threads 1 2 4 ... nproc
 #   NS="10000 100000" PARTICLE_STEPS=2e8 bench/scaling.sh     # quick
 #
 # Each point is one bench/engine_steps run (the time-step loop alone, no I/O, no analysis) from
@@ -28,6 +30,7 @@
 #   WORK            work dir (results.csv, run dirs)      [build/bench-work]
 set -euo pipefail
 
+if [[ "${1:-}" == threads ]]; then exec "$(dirname "${BASH_SOURCE[0]}")/thread_scaling.sh"; fi
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 ENGINE_STEPS="${ENGINE_STEPS:-$root/build/engine_steps}"

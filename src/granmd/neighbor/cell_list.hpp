@@ -59,6 +59,15 @@ class CellList {
     return runs;
   }
   const std::vector<std::int32_t>& order() const { return order_; }  // particles sorted by cell
+  // order()[starts()[c] .. starts()[c + 1]) are the particles of cell c.
+  const std::vector<std::int32_t>& starts() const { return start_; }
+
+  // The counting sort's two ways, the same order (tests/physics/test_cell_list.cpp): the serial
+  // reference, and T threads (build() takes it above kParallelMin particles with T > 1).
+  void build_serial(std::span<const double> x, std::span<const double> y, std::span<const double> z,
+                    std::size_t n_cells);
+  void build_parallel(std::span<const double> x, std::span<const double> y, std::span<const double> z,
+                      std::size_t n_cells, int threads);
 
  private:
   // Cell index c in -1..last+1 folded into 0..last, with the shift that brings the folded
@@ -97,6 +106,7 @@ class CellList {
   std::vector<std::int32_t> start_;  // size n_side^D + 1
   std::vector<std::int32_t> order_;
   std::vector<std::int32_t> cell_;   // cell of each particle (scratch)
+  std::vector<std::int32_t> counts_, scratch_;  // the parallel build's row counters and buffer
 };
 
 }  // namespace granmd
