@@ -48,7 +48,7 @@ cpus=$(nproc)
 mem=$(awk '/MemTotal/ {print int($2/1024/2)}' /proc/meminfo)
 cat > "$dir/slurm.conf" <<CONF
 ClusterName=granmd-one-node
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmctldPort=$(free_port)
 SlurmdPort=$(free_port)
 SlurmUser=root
@@ -77,7 +77,7 @@ ReturnToService=2
 JobRequeue=1
 MinJobAge=600
 KillWait=10
-NodeName=$host CPUs=$cpus RealMemory=$mem State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem State=UNKNOWN
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF="$dir/slurm.conf"

@@ -120,3 +120,34 @@ def test_status_of_a_half_finished_ensemble(tmp_path):
     pj.write_text(json.dumps(p))
     text, rows = status(preset, runs)
     assert rows["s/seed3"].split()[1] == "running" and "on elsewhere" in rows["s/seed3"], text
+
+
+def test_plan_json_and_only(tmp_path):
+    """--plan json lists every run with its state and command and runs nothing; --only runs just
+    the runs named and stops before the ensembles while others are unfinished."""
+    preset = preset_file(tmp_path)
+    runs = tmp_path / "runs"
+    base = ["--runs-dir", str(runs), "--threads", "1", "--no-figures", "--progress-every", "0"]
+    r = subprocess.run([GRANMD, "reproduce", str(preset), *base, "--plan", "json"], capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    plan = json.loads(r.stdout)
+    assert [x["label"] for x in plan["runs"]] == [f"s/seed{k}" for k in (1, 2, 3, 4)]
+    assert all(x["state"] == "missing" and x["command"][1] == "run" for x in plan["runs"])
+    assert "initial.seed=3" in plan["runs"][2]["overrides"] and plan["collect"][-1] == "--collect"
+    assert not runs.exists(), "--plan ran something"
+    bad = subprocess.run([GRANMD, "reproduce", str(preset), *base, "--only", "s/seed9"], capture_output=True,
+                         text=True, timeout=120)
+    assert bad.returncode == 2 and "set s has no seed 9" in bad.stderr, bad.stderr
+    r = subprocess.run([GRANMD, "reproduce", str(preset), *base, "--only", "s/seed2"], capture_output=True,
+                       text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "3 other run(s) of the preset are not finished" in r.stdout, r.stdout
+    assert (runs / "half" / "s" / "seed2" / "timing.json").is_file()
+    assert not (runs / "half" / "s" / "seed1").exists() and not (runs / "half" / "s" / "ensemble").exists()
+    plan = json.loads(subprocess.run([GRANMD, "reproduce", str(preset), *base, "--plan", "json", "--only", "s/seed2"],
+                                     capture_output=True, text=True, timeout=120).stdout)
+    assert [(x["label"], x["state"], x["command"]) for x in plan["runs"]] == [("s/seed2", "finished", None)]
+    c = subprocess.run([GRANMD, "reproduce", str(preset), *base, "--collect"], capture_output=True, text=True,
+                       timeout=120)
+    assert c.returncode == 2 and "3 run(s) of 4 are not finished" in c.stderr, c.stderr
