@@ -553,7 +553,7 @@ TEST(RunReduction, ErrorsNameTheFile) {
   const fs::path run = tmp.path() / "run";
   write_run(run, s);
   expect_input_error([&] { reduce_run_directory(tmp.path() / "nope"); },
-                     {(tmp.path() / "nope").string(), "run directory not found"});
+                     {(tmp.path() / "nope").string(), "no such file or directory"});
   // no thermo.csv (the run died: only the .partial is there)
   fs::rename(run / "thermo.csv", run / "thermo.csv.partial");
   expect_input_error([&] { reduce_run_directory(run); }, {"thermo.csv", "did not finish"});

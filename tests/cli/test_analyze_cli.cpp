@@ -178,7 +178,7 @@ TEST_F(AnalyzeCli, TruncatedTrajectoryAndMissingRunFailNamingTheFile) {
   r = run("analyze " + quoted(missing));
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.output.find(missing.string()), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("not found"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no such file or directory"), std::string::npos) << r.output;
 }
 
 TEST_F(AnalyzeCli, EnsembleErrors) {

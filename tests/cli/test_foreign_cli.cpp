@@ -204,7 +204,7 @@ with gsd.hoomd.open(name={}, mode="wb") as f:
         pos[:, 1] = y.ravel()
         s.particles.position = pos
         vel = np.zeros((n, 3), np.float32)
-        vel[:, 0] = np.linspace(-1, 1, n)
+        vel[:, 0] = np.linspace(-1, 1, n) * (1 + step / 500)  # each frame its own (gsd omits a chunk equal to frame 0's)
         s.particles.velocity = vel
         f.append(s)
 )", quoted(gsd_file)));
@@ -217,7 +217,7 @@ with gsd.hoomd.open(name={}, mode="wb") as f:
   EXPECT_EQ(first.box.length, 24.0);
   expect_same_state(first, read_gsd_frame(gsd_file, 1));
   EXPECT_NEAR(first.x[0], 0.31, 2e-6);  // -L/2 + 0.31 as float32, shifted by L/2 into [0, L)
-  EXPECT_FLOAT_EQ(first.vx[99], 1.0f);
+  EXPECT_FLOAT_EQ(first.vx[99], 2.0f);
   // the file records steps only: a time cannot pick a frame, and the message says why
   r = granmd_cmd(fmt::format("run {} --out {} --set initial.time=1", quoted(write_config("gsd_t.toml", config_from(gsd_file))),
                              quoted(root() / "bad_gsd")));

@@ -296,7 +296,8 @@ std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path
 }
 
 std::vector<fs::path> analyse_trajectory_file(const TrajectorySource& source, const fs::path& frames_dir,
-                                              const Config& config, double length_unit) {
+                                              const Config& config, double length_unit,
+                                              std::optional<double> time_per_step) {
   const std::string file = source.path().string();
   const FrameAnalysis analyse(frame_analysis_params(config));
   prepare_frames_dir(frames_dir);
@@ -308,6 +309,7 @@ std::vector<fs::path> analyse_trajectory_file(const TrajectorySource& source, co
   for (std::size_t k = 0; k < source.frames(); ++k) {
     ParticleState s = source.frame(k);
     if (s.step < 0) continue;  // a granmd trajectory's elastic stage, as for a run directory
+    if (time_per_step && !source.has_times()) s.time = static_cast<double>(s.step) * *time_per_step;
     // Lengths in R1 = length_unit file units; 1 leaves every value as it is (bit for bit).
     if (length_unit != 1.0) {
       for (auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz})  // z, vz empty in 2D

@@ -45,7 +45,9 @@ void check_overrides(const ReductionOptions& options, bool posthoc) {
 void require_run_dir(const fs::path& dir) {
   std::error_code ec;
   if (!fs::exists(dir, ec))
-    throw InputError(fmt::format("{}: run directory not found", dir.string()));
+    throw InputError(fmt::format("{}: no such file or directory (granmd analyze takes run "
+                                 "directories or one trajectory file: H5MD, GSD, LAMMPS dump or data file)",
+                                 dir.string()));
   if (!fs::is_directory(dir, ec))
     throw InputError(fmt::format("{}: not a directory (expected a granmd run directory)", dir.string()));
 }
@@ -156,6 +158,15 @@ RunInputD<D> load_run(RunBase opened, const fs::path& frames_dir, bool allow_pos
 namespace {
 
 // potential.r1=D of a bare trajectory's --set: the file's length of R1 (its disk diameter).
+double positive_value_of(const std::string& assignment, const char* expected) {
+  const std::string value = assignment.substr(assignment.find('=') + 1);
+  char* end = nullptr;
+  const double d = std::strtod(value.c_str(), &end);
+  if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(d) || !(d > 0))
+    throw InputError(fmt::format("granmd analyze --set {}: expected {}", assignment, expected));
+  return d;
+}
+
 double length_unit_of(const std::string& assignment) {
   const std::string value = assignment.substr(assignment.find('=') + 1);
   char* end = nullptr;
@@ -174,11 +185,17 @@ BareTrajectory analyse_bare_trajectory(const fs::path& file, const fs::path& fra
   // The frame analysis and reduction keys may be set, and potential.r1 (the length unit); the
   // other keys describe a simulation, which a bare trajectory is not.
   double unit = 1.0;
+  std::optional<double> dt;  // integrator.dt: the time of a step, for a file that records no times
   std::vector<std::string> overrides;
   for (const std::string& o : options.overrides) {
     const std::string key = o.substr(0, o.find('='));
     if (key == "potential.r1" && o.find('=') != std::string::npos) {
       unit = length_unit_of(o);
+      continue;
+    }
+    if (key == "integrator.dt" && o.find('=') != std::string::npos) {
+      dt = positive_value_of(o, "integrator.dt=DT, DT > 0 the time of one step in the file's time unit "
+                                "(t = step x DT for a file that records no times)");
       continue;
     }
     const auto frame_keys = keys_with(kFrameAnalysis), reduction_keys = keys_with(kReductionOnly);
@@ -187,8 +204,8 @@ BareTrajectory analyse_bare_trajectory(const fs::path& file, const fs::path& fra
                      std::find(reduction_keys.begin(), reduction_keys.end(), key) != reduction_keys.end());
     if (!ok)
       throw InputError(fmt::format("granmd analyze {} --set {}: a trajectory file takes only the "
-                                   "frame analysis keys ({}), the reduction keys ({}) and "
-                                   "potential.r1 (the file's length of R1); expected "
+                                   "frame analysis keys ({}), the reduction keys ({}), "
+                                   "potential.r1 (the file's length of R1) and integrator.dt (the time of a step, for a file without times); expected "
                                    "section.key=value",
                                    file.string(), o, listed_keys(kFrameAnalysis),
                                    listed_keys(kReductionOnly)));
@@ -202,7 +219,12 @@ BareTrajectory analyse_bare_trajectory(const fs::path& file, const fs::path& fra
   run.frames_from_trajectory = true;
   run.bare = true;
   const TrajectorySource source(file);
-  const std::vector<fs::path> written = analyse_trajectory_file(source, frames_dir, run.config, unit);
+  if (dt && source.has_times())
+    throw InputError(fmt::format("granmd analyze {} --set integrator.dt: the file records its frames' "
+                                 "times, which are used as they are; integrator.dt is for a file that "
+                                 "records only steps (HOOMD-blue's GSD, a LAMMPS dump without ITEM: TIME)",
+                                 file.string()));
+  const std::vector<fs::path> written = analyse_trajectory_file(source, frames_dir, run.config, unit, dt);
   out.dimension = frame_file_dimension(written.front());
   const std::string format(format_name(source.format()));
   run.source = Json::object();
@@ -216,9 +238,14 @@ BareTrajectory analyse_bare_trajectory(const fs::path& file, const fs::path& fra
                                 "positions, box and velocities were divided by it",
                                 unit, unit);
   run.source["time_unit"] =
-      source.has_times() ? std::string("tau = the file's time unit, times as the file gives them")
-                         : std::string("the file records no times (a LAMMPS dump without ITEM: "
-                                       "TIME; dump_modify ID time yes writes them): t is the step");
+      source.has_times()
+          ? std::string("tau = the file's time unit, times as the file gives them")
+          : dt ? fmt::format("the file records no times: t = step x {} (--set integrator.dt = {}), in "
+                             "the time unit of that dt",
+                             *dt, *dt)
+               : std::string("the file records no times (HOOMD-blue's GSD; a LAMMPS dump without "
+                             "ITEM: TIME, dump_modify ID time yes writes them): t is the step "
+                             "(--set integrator.dt=DT gives t = step x DT)");
   run.source["mass"] = out.dimension == 3
                           ? "m = 1 (granmd's spheres have unit mass): T = <v^2>/3 from the velocities"
                           : "m = 1 (granmd's disks have unit mass): T = <v^2>/2 from the velocities";

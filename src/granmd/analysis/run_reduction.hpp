@@ -20,6 +20,7 @@
 // Every problem with the inputs is an InputError naming the directory, file or key.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -70,10 +71,13 @@ std::vector<std::filesystem::path> analyse_trajectory(const std::filesystem::pat
 // through io/trajectory_source.hpp): every frame with step >= 0 analysed with the FrameAnalysis
 // of `config`, positions, box and velocities divided by `length_unit` (the file's length of R1),
 // into <frames_dir>/frame_<step>.h5 (stale frame files there removed first). The frames' steps
-// and times must increase and N and L stay the same. Returns the files written.
+// and times must increase and N and L stay the same. A file that records no times (HOOMD-blue's
+// GSD, a LAMMPS dump without ITEM: TIME) has t = step, or t = step x time_per_step when given
+// (`granmd analyze FILE --set integrator.dt=DT`). Returns the files written.
 std::vector<std::filesystem::path> analyse_trajectory_file(const TrajectorySource& source,
                                                            const std::filesystem::path& frames_dir,
-                                                           const Config& config, double length_unit);
+                                                           const Config& config, double length_unit,
+                                                           std::optional<double> time_per_step = {});
 
 struct ReductionOptions {
   // "analysis.key=value" overrides of the reduction keys (haff_start, haff_end, growth_start,

@@ -293,6 +293,16 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
   const std::vector<double> p = r.read_real(*pos);
   std::vector<double> v(3 * static_cast<std::size_t>(n), 0.0);
   std::optional<gsd::ChunkInfo> vel = per_particle(kVelocity);
+  // GSD's rule gives a frame without a chunk frame 0's; for positions and types that is how
+  // static data is stored, but velocities change every step: frame 0's are not this frame's.
+  // HOOMD-blue's write.GSD stores them only in frame 0 unless asked (dynamic 'momentum').
+  if (vel && vel->frame != f)
+    r.fail(fmt::format("frame {} has no chunk '{}' of its own; by the GSD rule it would take frame "
+                       "0's velocities, which are not this frame's (HOOMD-blue's write.GSD stores "
+                       "velocities in frame 0 only unless dynamic=['property', 'momentum']); "
+                       "granmd needs each frame's velocities: write them in every frame, or "
+                       "analyse frame 0 alone",
+                       f, kVelocity));
   if (vel) {
     expect_shape(r, *vel, n, 3, fmt::format("particles/N = {} rows of vx, vy, vz", n));
     v = r.read_real(*vel);

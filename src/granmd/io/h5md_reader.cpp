@@ -200,28 +200,54 @@ BoxEdges read_box(const h5::Reader& reader, const Layout& layout, const Element&
   std::string shown = edges_path;  // the dataset named in messages
   hsize_t length = 0;
   const std::string_view expected = position.dim == 3 ? "[L, L, L]" : "[L, L]";
+  // H5MD allows the edges as a vector [d] (a rectangular box) or as a d x d matrix whose rows
+  // are the edge vectors (MDAnalysis writes [frames, 3, 3] always); a matrix with zeros off
+  // its diagonal is the rectangular box of its diagonal, any other is triclinic and refused.
+  auto diagonal = [&](const std::vector<double>& m, hsize_t d, const std::string& where) {
+    std::vector<double> diag(d);
+    for (hsize_t i = 0; i < d; ++i)
+      for (hsize_t j = 0; j < d; ++j) {
+        const double v = m[i * d + j];
+        if (i == j) diag[i] = v;
+        else if (v != 0)
+          reader.fail(fmt::format("dataset '{}' is a triclinic box (edge matrix element [{}][{}] = "
+                                  "{}); granmd needs a rectangular box: a matrix with zeros off its "
+                                  "diagonal, or the edges as a vector",
+                                  where, i, j, v));
+      }
+    return diag;
+  };
   if (reader.has_group(edges_path)) {
     const h5::Dataset value = reader.dataset(join(edges_path, "value"), kExpected);
     shown = value.path;
-    if (value.rank() != 2 || value.dims[0] == 0)
-      reader.fail(fmt::format("dataset '{}' has shape {}; a time-dependent box [frames, {}] is "
-                              "expected",
-                              value.path, h5::format_dims(value.dims), position.dim));
+    const bool matrix = value.rank() == 3 && value.dims[1] == value.dims[2];
+    if ((value.rank() != 2 && !matrix) || value.dims[0] == 0)
+      reader.fail(fmt::format("dataset '{}' has shape {}; a time-dependent box [frames, {}] (or "
+                              "[frames, {}, {}], an edge matrix) is expected",
+                              value.path, h5::format_dims(value.dims), position.dim, position.dim,
+                              position.dim));
     length = value.dims[1];
     if (length == position.dim) {
       const hsize_t b = matching_frame(reader, position, f, edges_path, true, value.dims[0], value.path);
-      const std::array<hsize_t, 2> start{b, 0}, count{1, length};
-      e = reader.read<double>(value, start, count);
+      if (matrix) {
+        const std::array<hsize_t, 3> start{b, 0, 0}, count{1, length, length};
+        e = diagonal(reader.read<double>(value, start, count), length, value.path);
+      } else {
+        const std::array<hsize_t, 2> start{b, 0}, count{1, length};
+        e = reader.read<double>(value, start, count);
+      }
     }
   } else {
     const h5::Dataset edges = reader.dataset(edges_path, kExpected);
-    if (edges.rank() != 1)
-      reader.fail(fmt::format("dataset '{}' has shape {}; a {} box {} is expected", edges_path,
-                              h5::format_dims(edges.dims),
+    const bool matrix = edges.rank() == 2 && edges.dims[0] == edges.dims[1];
+    if (edges.rank() != 1 && !matrix)
+      reader.fail(fmt::format("dataset '{}' has shape {}; a {} box {} (or an edge matrix) is expected",
+                              edges_path, h5::format_dims(edges.dims),
                               position.dim == 3 ? "three-dimensional" : "two-dimensional",
                               expected));
     length = edges.dims[0];
-    if (length == position.dim) e = reader.read<double>(edges);
+    if (length == position.dim)
+      e = matrix ? diagonal(reader.read<double>(edges), length, edges_path) : reader.read<double>(edges);
   }
   if (length != position.dim) {
     if (position.dim == 2)

@@ -1,0 +1,140 @@
+"""`granmd analyze FILE` on files as their own writers make them: the gsd package's HOOMD schema
+with HOOMD-blue's defaults (no times; velocities in frame 0 only unless asked) and MDAnalysis's
+H5MD writer (a [frames, 3, 3] edge matrix, a 2D system stored in 3D). Each is analysed correctly,
+with the temperature of every frame equal to <v^2>/2 of the velocities written, or refused with
+the reason; none is analysed wrongly in silence.
+"""
+from __future__ import annotations
+
+import csv
+import os
+import subprocess
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+SOURCE = Path(__file__).resolve().parents[2]
+BUILD = Path(os.environ.get("GRANMD_BUILD_DIR", SOURCE / "build"))
+GRANMD = os.environ.get("GRANMD_BINARY", str(BUILD / "granmd"))
+N, L = 2000, 80.0
+STEPS = [0, 1000, 2000, 3000]
+
+
+def frames(seed=3):
+    rng = np.random.default_rng(seed)
+    out = []
+    for k, step in enumerate(STEPS):
+        pos = np.c_[rng.uniform(-L / 2, L / 2, (N, 2)), np.zeros(N)].astype(np.float32)
+        vel = np.c_[rng.normal(scale=1.0 / (1 + k), size=(N, 2)), np.zeros(N)].astype(np.float32)
+        out.append((step, pos, vel))
+    return out
+
+
+def analyze(path, out, *sets):
+    cmd = [GRANMD, "analyze", str(path), "--out", str(out)]
+    for s in sets:
+        cmd += ["--set", s]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+
+
+def temperatures(out):
+    with open(out / "temperature.csv") as f:
+        rows = list(csv.DictReader(f))
+    return [float(r["t"]) for r in rows], [float(r["T"]) for r in rows]
+
+
+def expected_T(vel):
+    v = vel[:, :2].astype(np.float64)
+    return float(np.mean(np.sum(v * v, axis=1)) / 2)
+
+
+def write_gsd(path, every_frame_velocity):
+    import gsd.hoomd
+
+    try:  # gsd >= 3 takes "w"; gsd 2 (Debian 12) "wb"
+        handle = gsd.hoomd.open(str(path), "w")
+    except ValueError:
+        handle = gsd.hoomd.open(str(path), "wb")
+    with handle as f:
+        for k, (step, pos, vel) in enumerate(frames()):
+            s = gsd.hoomd.Frame() if hasattr(gsd.hoomd, "Frame") else gsd.hoomd.Snapshot()
+            s.configuration.step = step
+            s.configuration.dimensions = 2
+            s.configuration.box = [L, L, 0, 0, 0, 0]
+            s.particles.N = N
+            s.particles.position = pos
+            if k == 0 or every_frame_velocity:  # HOOMD's write.GSD: velocities in frame 0 only
+                s.particles.velocity = vel
+            f.append(s)
+
+
+def test_hoomd_gsd_with_velocities_in_frame_0_only_is_refused_naming_it(tmp_path):
+    path = tmp_path / "hoomd-default.gsd"
+    write_gsd(path, every_frame_velocity=False)
+    r = analyze(path, tmp_path / "out")
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert "frame 1 has no chunk 'particles/velocity' of its own" in r.stderr, r.stderr
+    assert "momentum" in r.stderr and not (tmp_path / "out" / "summary.json").exists()
+
+
+def test_hoomd_gsd_without_times_has_t_step_or_step_times_dt(tmp_path):
+    path = tmp_path / "hoomd-momentum.gsd"
+    write_gsd(path, every_frame_velocity=True)
+    r = analyze(path, tmp_path / "steps")
+    assert r.returncode == 0, r.stderr
+    t, T = temperatures(tmp_path / "steps")
+    assert t == [float(s) for s in STEPS]
+    assert T == pytest.approx([expected_T(v) for _, _, v in frames()], rel=1e-12)
+    r = analyze(path, tmp_path / "dt", "integrator.dt=0.005")
+    assert r.returncode == 0, r.stderr
+    t, _ = temperatures(tmp_path / "dt")
+    assert t == pytest.approx([s * 0.005 for s in STEPS], rel=1e-15)
+    assert "t = step x 0.005" in (tmp_path / "dt" / "summary.json").read_text()
+    bad = analyze(path, tmp_path / "bad", "integrator.dt=-1")
+    assert bad.returncode == 2 and "integrator.dt=DT, DT > 0" in bad.stderr, bad.stderr
+
+
+def write_mdanalysis_h5md(path, tilt=0.0):
+    warnings.simplefilter("ignore")
+    import MDAnalysis as mda
+    from MDAnalysis.coordinates.H5MD import H5MDWriter
+
+    u = mda.Universe.empty(N, trajectory=True, velocities=True)
+    with H5MDWriter(str(path), N, velocities=True, convert_units=False) as w:
+        for k, (step, pos, vel) in enumerate(frames()):
+            u.atoms.positions = pos + np.array([L / 2, L / 2, 0], dtype=np.float32)
+            u.atoms.velocities = vel
+            u.trajectory.ts.dimensions = [L, L, L, 90, 90, 90 - tilt]
+            u.trajectory.ts.time = 0.5 * k
+            u.trajectory.ts.data["step"] = step
+            w.write(u)
+
+
+def test_mdanalysis_h5md_with_a_3x3_box_is_read(tmp_path):
+    path = tmp_path / "mda.h5md"
+    write_mdanalysis_h5md(path)
+    import h5py
+
+    with h5py.File(path) as f:  # what MDAnalysis writes: an edge matrix per frame
+        assert f["particles/trajectory/box/edges/value"].shape == (len(STEPS), 3, 3)
+    r = analyze(path, tmp_path / "out")
+    assert r.returncode == 0, r.stderr
+    t, T = temperatures(tmp_path / "out")
+    assert t == [0.0, 0.5, 1.0, 1.5]
+    assert T == pytest.approx([expected_T(v) for _, _, v in frames()], rel=1e-6)  # float32 in the file
+
+
+def test_mdanalysis_h5md_with_a_triclinic_box_is_refused(tmp_path):
+    path = tmp_path / "tilted.h5md"
+    write_mdanalysis_h5md(path, tilt=10.0)
+    r = analyze(path, tmp_path / "out")
+    assert r.returncode == 2, r.stderr
+    assert "triclinic box" in r.stderr and "box/edges/value" in r.stderr, r.stderr
+
+
+def test_a_missing_input_says_what_analyze_takes(tmp_path):
+    r = analyze(tmp_path / "nonexistent.gsd", tmp_path / "out")
+    assert r.returncode == 2
+    assert "no such file or directory" in r.stderr and "trajectory file" in r.stderr, r.stderr
