@@ -138,3 +138,24 @@ def test_a_missing_input_says_what_analyze_takes(tmp_path):
     r = analyze(tmp_path / "nonexistent.gsd", tmp_path / "out")
     assert r.returncode == 2
     assert "no such file or directory" in r.stderr and "trajectory file" in r.stderr, r.stderr
+
+
+def test_compressed_xyz_and_binary_inputs_are_refused_by_name_without_raw_bytes(tmp_path):
+    import gzip
+
+    dump = tmp_path / "lj2d.dump"
+    dump.write_text("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\n")
+    gz = tmp_path / "lj2d.dump.gz"
+    gz.write_bytes(gzip.compress(dump.read_bytes()))
+    r = analyze(gz, tmp_path / "out")
+    assert r.returncode == 2 and "gzip-compressed" in r.stderr and "gzip -dk" in r.stderr, r.stderr
+    xyz = tmp_path / "trajectory.xyz"
+    xyz.write_text('2\nLattice="10 0 0 0 10 0 0 0 0" Properties=species:S:1:pos:R:2 Time=0\nA 1 1\nA 2 2\n')
+    r = analyze(xyz, tmp_path / "out")
+    assert r.returncode == 2 and "an extended XYZ file" in r.stderr, r.stderr
+    junk = tmp_path / "junk.data"
+    junk.write_bytes(b"LAMMPS data\n\n1 atoms\n1 atom types\n0 \x1b[2J\x07\xff xlo xhi\n0 10 ylo yhi\n\n"
+                     b"Atoms # atomic\n\n1 1 1 1 0\n")
+    r = analyze(junk, tmp_path / "out")
+    assert r.returncode == 2, r.stderr
+    assert "\x1b" not in r.stderr and "\x07" not in r.stderr and "\\x1b[2J\\x07\\xff xlo xhi" in r.stderr, repr(r.stderr)

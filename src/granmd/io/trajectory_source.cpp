@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 
 #include <fmt/format.h>
@@ -65,12 +66,44 @@ TrajectoryFormat detect_trajectory_format(const fs::path& path) {
   // GSD's magic number 0x65DF65DF65DF65DF, little-endian, at offset 0 (gsd_file.hpp)
   constexpr char kGsd[8] = {'\xdf', '\x65', '\xdf', '\x65', '\xdf', '\x65', '\xdf', '\x65'};
   if (in.gcount() == 8 && std::equal(head, head + 8, kGsd)) return TrajectoryFormat::gsd;
+  // Compressed files are refused by name (the readers seek in a file; decompress it first).
+  const auto starts = [&](std::initializer_list<unsigned char> magic) {
+    if (in.gcount() < static_cast<std::streamsize>(magic.size())) return false;
+    std::size_t k = 0;
+    for (unsigned char m : magic)
+      if (static_cast<unsigned char>(head[k++]) != m) return false;
+    return true;
+  };
+  const char* compression = starts({0x1f, 0x8b})                         ? "gzip"
+                            : starts({'B', 'Z', 'h'})                    ? "bzip2"
+                            : starts({0xfd, '7', 'z', 'X', 'Z', 0x00})   ? "xz"
+                            : starts({0x28, 0xb5, 0x2f, 0xfd})           ? "zstd"
+                                                                         : nullptr;
+  if (compression)
+    throw InputError(fmt::format("{}: a {}-compressed file; granmd reads trajectories uncompressed "
+                                 "(H5MD, GSD, LAMMPS dumps and data files): decompress it first "
+                                 "(e.g. {} -dk {}) and give the decompressed file",
+                                 path.string(), compression,
+                                 std::string_view(compression) == "gzip" ? "gzip" : compression,
+                                 path.string()));
   in.clear();
   in.seekg(0);
-  std::string line;
+  std::string line, second;
   while (std::getline(in, line))
     if (line.find_first_not_of(" \t\r") != std::string::npos) break;
+  std::getline(in, second);
   if (line.rfind("ITEM:", 0) == 0) return TrajectoryFormat::lammps_dump;
+  // Extended XYZ (granmd export --format xyz, ASE, OVITO): a count line, then Lattice=/Properties=
+  const bool count_line = !line.empty() && line.find_first_not_of(" \t\r0123456789") == std::string::npos;
+  if (count_line && (second.find("Lattice=") != std::string::npos || second.find("Properties=") != std::string::npos))
+    throw InputError(fmt::format("{}: an extended XYZ file (granmd export --format xyz writes them for "
+                                 "OVITO and ASE); granmd reads H5MD, GSD, LAMMPS dumps and data files: "
+                                 "give the run's trajectory.h5 or trajectory.gsd instead",
+                                 path.string()));
+  if (line.find('\0') != std::string::npos)
+    throw InputError(fmt::format("{}: a binary file that is neither HDF5 (H5MD) nor GSD; granmd reads "
+                                 "H5MD, GSD, LAMMPS dumps and data files",
+                                 path.string()));
   return TrajectoryFormat::lammps_data;
 }
 
