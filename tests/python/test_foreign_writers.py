@@ -159,3 +159,9 @@ def test_compressed_xyz_and_binary_inputs_are_refused_by_name_without_raw_bytes(
     r = analyze(junk, tmp_path / "out")
     assert r.returncode == 2, r.stderr
     assert "\x1b" not in r.stderr and "\x07" not in r.stderr and "\\x1b[2J\\x07\\xff xlo xhi" in r.stderr, repr(r.stderr)
+
+
+def test_an_unknown_command_is_named_with_the_list():
+    r = subprocess.run([GRANMD, "frobnicate"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2
+    assert "unknown command 'frobnicate'" in r.stderr and "run, analyze" in r.stderr, r.stderr

@@ -331,8 +331,8 @@ int cli_main(int argc, char** argv) {
       app.add_subcommand("analyze", "analyse run directories: one run, or several as an ensemble "
                                     "(docs/analysis.md, \"Run and ensemble reduction\")");
   analyze_cmd->add_option("runs", analyze_dirs,
-                          "run directories, or one trajectory file (H5MD of any writer, a LAMMPS "
-                          "dump or data file; with --out)")->required();
+                          "run directories, or one trajectory file (H5MD of any writer, GSD "
+                          "(HOOMD-blue), a LAMMPS dump or data file; with --out)")->required();
   analyze_cmd->add_option("--out", analyze_out,
                           "output directory: required for an ensemble; with --from-trajectory "
                           "default RUN/analysis_posthoc; one run without it is reduced into itself");
@@ -343,7 +343,7 @@ int cli_main(int argc, char** argv) {
                           "change a fit window, e.g. analysis.growth_start=100 (only analysis.haff_*, "
                           "analysis.growth_*, analysis.porod_*; with --from-trajectory or a "
                           "trajectory file also analysis.cell_side, analysis.lattice, "
-                          "analysis.cluster_cut; with a file potential.r1, its length of R1)");
+                          "analysis.cluster_cut; with a file potential.r1, its length of R1, and integrator.dt, the time of a step when the file records only steps)");
 
   bool keys_json = false;
   CLI::App* keys_cmd = app.add_subcommand(
@@ -374,6 +374,21 @@ int cli_main(int argc, char** argv) {
   }
 
   try {
+    // A first word that is not a command: say so and list them (CLI11 would say only that a
+    // subcommand is required).
+    if (argc > 1 && argv[1][0] != '-') {
+      bool known = false;
+      std::string names;
+      for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+        known = known || sub->get_name() == argv[1];
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+      }
+      if (!known) {
+        std::fprintf(stderr, "granmd: error: unknown command '%s'; the commands are %s (granmd --help)\n",
+                     argv[1], names.c_str());
+        return kExitBadInput;
+      }
+    }
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // CLI11 prints the message (or the help); its own codes (104-109) are replaced by ours.
