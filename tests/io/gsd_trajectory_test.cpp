@@ -263,7 +263,8 @@ print("ok")
 }
 
 // A HOOMD-schema file written by gsd.hoomd itself is read by read_gsd_frame: frame-0 fallback of
-// chunks, centring, step.
+// static chunks (the box, N), centring, step. (Velocities are each frame's own:
+// tests/python/test_foreign_writers.py refuses a frame that has none.)
 TEST_F(GsdTrajectory, ReadsAFileWrittenByPython3Gsd) {
   const auto path = file("hoomd.gsd");
   const char* script = R"PY(
@@ -276,7 +277,7 @@ with gsd.hoomd.open(sys.argv[1], 'wb') as t:
         s.configuration.box = [10, 10, 0, 0, 0, 0]
         s.particles.N = 3
         s.particles.position = [[-5, -5, 0], [0, 0, 0], [4.5, -0.5 - 6 * i, 0]]
-        s.particles.velocity = [[1, 2, 0], [3, 4, 0], [5, 6, 0]]  # equal in both frames: stored once
+        s.particles.velocity = [[1, 2 + i, 0], [3, 4, 0], [5, 6, 0]]  # each frame its own (an equal chunk is not stored)
         s.particles.image = [[1, -1, 0], [0, 0, 0], [-3, 2 + i, 0]]
         t.append(s)
 )PY";
@@ -287,7 +288,7 @@ with gsd.hoomd.open(sys.argv[1], 'wb') as t:
   EXPECT_EQ(s.box.length, 10.0);
   EXPECT_EQ(s.x, (std::vector<double>{0, 5, 9.5}));
   EXPECT_EQ(s.y, (std::vector<double>{0, 5, 8.5}));
-  EXPECT_EQ(s.vy, (std::vector<double>{2, 4, 6}));
+  EXPECT_EQ(s.vy, (std::vector<double>{3, 4, 6}));
   // HOOMD's image counts, plus the fold of y = -6.5 (below -L/2) into the box: 8.5, image 3 - 1.
   EXPECT_EQ(s.image_x, (std::vector<std::int32_t>{1, 0, -3}));
   EXPECT_EQ(s.image_y, (std::vector<std::int32_t>{-1, 0, 2}));

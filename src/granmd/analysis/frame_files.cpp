@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "granmd/core/interrupt.hpp"
+
 #include "granmd/analysis/analysis_reader.hpp"
 #include "granmd/analysis/axis_names.hpp"
 #include "granmd/analysis/frame_files.hpp"
@@ -235,6 +237,17 @@ void prepare_frames_dir(const fs::path& frames_dir) {
 // Frame k of `file` (particles in id order, as the in-situ observer passes them) analysed and
 // written as frame_<step>.h5; a refused frame names the file, the frame and the lattice keys
 // (`lattice_from` says where they were read).
+// Between frames: a polite stop (SIGTERM, Ctrl-C) ends the post-hoc analysis here; the frames
+// written so far stay, no reduction is written (the previous one is unchanged).
+void stop_if_interrupted(const fs::path& frames_dir) {
+  if (const int sig = interrupt_signal())
+    throw Interrupted(fmt::format("{} received: the post-hoc analysis into {} stopped between frames; "
+                                  "no reduction was written (the previous one is unchanged); run the "
+                                  "same command again to redo it",
+                                  signal_name(sig), frames_dir.string()),
+                      sig);
+}
+
 fs::path analyse_and_write(const FrameAnalysis& analyse, const ParticleState& s, const Config& config,
                            const std::string& file, std::size_t k, const std::string& lattice_from,
                            const fs::path& frames_dir) {
@@ -278,6 +291,7 @@ std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path
   prepare_frames_dir(frames_dir);
   std::vector<fs::path> written;
   for (int k = 0; k < frames; ++k) {
+    stop_if_interrupted(frames_dir);
     const ParticleState s = read_h5md_frame(traj, k);
     if (s.step < 0) continue;
     if (static_cast<std::int64_t>(s.size()) != config.system.n_particles)
@@ -307,6 +321,7 @@ std::vector<fs::path> analyse_trajectory_file(const TrajectorySource& source, co
   std::size_t first_n = 0;
   int first_dimension = 2;
   for (std::size_t k = 0; k < source.frames(); ++k) {
+    stop_if_interrupted(frames_dir);
     ParticleState s = source.frame(k);
     if (s.step < 0) continue;  // a granmd trajectory's elastic stage, as for a run directory
     if (time_per_step && !source.has_times()) s.time = static_cast<double>(s.step) * *time_per_step;

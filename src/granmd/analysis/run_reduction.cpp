@@ -14,6 +14,7 @@
 #include "granmd/core/units.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
+#include "granmd/core/interrupt.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/run_layout.hpp"
 #include "granmd/version.hpp"
@@ -102,6 +103,12 @@ void write_outputs(const reduction::ReductionD<D>& r, const reduction::Outputs& 
   write_hdf5(r.out / run_layout::kAnalysisFile, outputs.tables, attrs);
   write_json(r.out / run_layout::kSummary, r.result.summary);
   const std::vector<fs::path> written = group.targets();
+  // A polite stop (SIGTERM, Ctrl-C) up to here drops the new files: the old reduction stays.
+  if (const int sig = interrupt_signal())
+    throw Interrupted(fmt::format("{} received: the reduction into {} stopped before it replaced "
+                                  "anything; the previous reduction there is unchanged",
+                                  signal_name(sig), r.out.string()),
+                      sig);
   group.commit();
   remove_stale_curves(r.out / run_layout::kCurves, written);
 }

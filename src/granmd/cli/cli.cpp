@@ -19,6 +19,7 @@
 
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/core/error.hpp"
+#include "granmd/core/interrupt.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/directory_lock.hpp"
 #include "granmd/io/gsd_trajectory.hpp"
@@ -432,6 +433,7 @@ int cli_main(int argc, char** argv) {
     } else if (*export_cmd) {
       export_trajectory(export_input, export_format, export_out, export_frames_spec);
     } else if (*analyze_cmd) {
+      const InterruptGuard polite_stop;  // SIGTERM/SIGINT/SIGHUP: stop between frames or before the commit
       print_reduction(analyze(analyze_dirs, analyze_out, from_trajectory, reduction));
     }
   } catch (const Interrupted& e) {

@@ -4,7 +4,11 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <algorithm>
 #include <cstdio>
+#include <stdexcept>
 #include <memory>
 #include <string>
 #include <system_error>
@@ -58,6 +62,7 @@ void commit_file(const std::filesystem::path& from, const std::filesystem::path&
 namespace {
 thread_local CommitGroup* g_group = nullptr;
 }
+void commit_with_journal(const std::vector<std::pair<std::filesystem::path, std::filesystem::path>>& pending);
 
 CommitGroup::CommitGroup() : outer_(g_group) { g_group = this; }
 
@@ -78,7 +83,102 @@ void CommitGroup::commit() {
     outer_->pending_.insert(outer_->pending_.end(), pending_.begin(), pending_.end());
     return;
   }
-  for (const auto& [tmp, target] : pending_) commit_file(tmp, target);
+  if (pending_.size() == 1) {
+    commit_file(pending_.front().first, pending_.front().second);
+    return;
+  }
+  if (pending_.empty()) return;
+  commit_with_journal(pending_);
+}
+
+// Several files replaced as one: their data is synced, then a journal naming every
+// (temporary -> final) pair is committed (the one atomic step: from here on the new set is the
+// result), the renames follow, and the journal goes. A process killed before the journal's rename
+// leaves the old files and temporaries that the next start removes; killed after it, the next
+// start finishes the renames from the journal (finish_interrupted_commit), so no reader under the
+// directory lock ever sees old and new files mixed.
+void commit_with_journal(const std::vector<std::pair<std::filesystem::path, std::filesystem::path>>& pending) {
+  namespace fs = std::filesystem;
+  // The journal lives in the deepest directory holding every target (a reduction's directory).
+  fs::path root = pending.front().second.parent_path();
+  for (const auto& [tmp, target] : pending) {
+    while (!root.empty()) {
+      const auto rel = target.lexically_relative(root);
+      if (!rel.empty() && *rel.begin() != "..") break;
+      root = root.parent_path();
+    }
+  }
+  if (root.empty()) root = ".";
+  std::string text = "granmd commit journal 1\n";
+  std::vector<fs::path> dirs;
+  for (const auto& [tmp, target] : pending) {
+    fsync_path(tmp, false);
+    text += tmp.lexically_relative(root).string() + "\t" + target.lexically_relative(root).string() + "\n";
+    if (std::find(dirs.begin(), dirs.end(), target.parent_path()) == dirs.end()) dirs.push_back(target.parent_path());
+  }
+  text += "end\n";
+  const fs::path journal = root / kCommitJournal;
+  const fs::path journal_tmp = temporary_path(journal);
+  {
+    std::unique_ptr<std::FILE, FileCloser> file(std::fopen(journal_tmp.c_str(), "wb"));
+    if (!file) throw_errno(journal_tmp.string() + ": cannot create");
+    if (std::fwrite(text.data(), 1, text.size(), file.get()) != text.size())
+      throw_errno(journal_tmp.string() + ": cannot write");
+    if (std::fclose(file.release()) != 0) throw_errno(journal_tmp.string() + ": cannot write");
+  }
+  commit_file(journal_tmp, journal);
+  // Fault injection for the kill tests (tests/cli/test_kill_reduction.cpp):
+  // GRANMD_FAULT_AT_RENAME=K kills the process (SIGKILL) after the K-th rename of a group.
+  const char* fault = std::getenv("GRANMD_FAULT_AT_RENAME");
+  const long kill_after = fault ? std::atol(fault) : 0;
+  long renamed = 0;
+  for (const auto& [tmp, target] : pending) {
+    if (std::rename(tmp.c_str(), target.c_str()) != 0)
+      throw_errno("cannot rename " + tmp.string() + " to " + target.string());
+    if (++renamed == kill_after) std::raise(SIGKILL);
+  }
+  for (const fs::path& d : dirs) fsync_path(d.empty() ? fs::path(".") : d, true);
+  if (std::remove(journal.c_str()) != 0) throw_errno(journal.string() + ": cannot remove");
+  fsync_path(root, true);
+}
+
+int finish_interrupted_commit(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  const fs::path journal = dir / kCommitJournal;
+  std::error_code ec;
+  if (!fs::is_regular_file(journal, ec)) return 0;
+  std::FILE* f = std::fopen(journal.c_str(), "rb");
+  if (!f) throw_errno(journal.string() + ": cannot open");
+  std::string text;
+  char buf[4096];
+  for (std::size_t k; (k = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, k);
+  std::fclose(f);
+  // A journal is renamed into place whole; one without its end line is not granmd's.
+  if (text.rfind("granmd commit journal 1\n", 0) != 0 || text.size() < 4 || text.compare(text.size() - 4, 4, "end\n") != 0)
+    throw std::runtime_error(journal.string() + ": not a complete granmd commit journal; remove it by hand "
+                             "after checking the directory");
+  int renamed = 0;
+  std::size_t at = text.find('\n') + 1;
+  std::vector<fs::path> dirs;
+  while (at < text.size()) {
+    const std::size_t end = text.find('\n', at);
+    const std::string line = text.substr(at, end - at);
+    at = end + 1;
+    if (line == "end") break;
+    const std::size_t tab = line.find('\t');
+    if (tab == std::string::npos) continue;
+    const fs::path tmp = dir / line.substr(0, tab), target = dir / line.substr(tab + 1);
+    if (fs::exists(tmp, ec)) {  // not renamed yet when the writer died
+      if (std::rename(tmp.c_str(), target.c_str()) != 0)
+        throw_errno("cannot rename " + tmp.string() + " to " + target.string());
+      ++renamed;
+      if (std::find(dirs.begin(), dirs.end(), target.parent_path()) == dirs.end()) dirs.push_back(target.parent_path());
+    }
+  }
+  for (const fs::path& d : dirs) fsync_path(d, true);
+  if (std::remove(journal.c_str()) != 0) throw_errno(journal.string() + ": cannot remove");
+  fsync_path(dir, true);
+  return renamed;
 }
 
 std::vector<std::filesystem::path> CommitGroup::targets() const {

@@ -61,4 +61,14 @@ std::filesystem::path partial_path(const std::filesystem::path& path);
 // fsync `from`, rename it over `to`, fsync the directory. `from` must be closed already.
 void commit_file(const std::filesystem::path& from, const std::filesystem::path& to);
 
+// The journal of a CommitGroup of several files (atomic_file.cpp, commit_with_journal), in the
+// directory that holds them all, while their renames are in progress.
+inline constexpr const char* kCommitJournal = ".granmd-commit";
+
+// Finishes the renames of a CommitGroup whose process died after committing its journal in
+// `dir` (a no-op without one): the files become the new set whole. Returns how many temporaries
+// were renamed. Call only while holding the directory's lock (remove_stale_temporaries does,
+// before it removes temporaries, which would otherwise lose the new set's pending files).
+int finish_interrupted_commit(const std::filesystem::path& dir);
+
 }  // namespace granmd

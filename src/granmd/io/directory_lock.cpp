@@ -1,5 +1,7 @@
 #include "granmd/io/directory_lock.hpp"
 
+#include "granmd/io/atomic_file.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -84,6 +86,9 @@ DirectoryLock::~DirectoryLock() {
 int remove_stale_temporaries(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return 0;
+  // An interrupted group commit first (its pending files are temporaries here or below).
+  finish_interrupted_commit(dir);
+  if (dir.has_parent_path()) finish_interrupted_commit(dir.parent_path());
   int removed = 0;
   for (fs::directory_iterator it(dir, ec), end; it != end && !ec; it.increment(ec)) {
     const std::string name = it->path().filename().string();

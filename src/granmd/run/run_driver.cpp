@@ -32,7 +32,7 @@
 #include "granmd/observe/progress.hpp"
 #include "granmd/observe/progress_file.hpp"
 #include "granmd/observe/trigger.hpp"
-#include "granmd/run/interrupt.hpp"
+#include "granmd/core/interrupt.hpp"
 #include "granmd/run/memory_estimate.hpp"
 #include "granmd/run/thread_governor.hpp"
 #include "granmd/run/simulation.hpp"

@@ -1,4 +1,4 @@
-#include "granmd/run/interrupt.hpp"
+#include "granmd/core/interrupt.hpp"
 
 #include <unistd.h>
 
