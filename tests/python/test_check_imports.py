@@ -1,0 +1,31 @@
+"""scripts/check_imports.py: every third-party import of python/, tests/ and scripts/ comes from a
+package that scripts/install_deps.sh installs (a fresh clone once failed `make test` on a pandas
+import that only a hand-installed machine had)."""
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+SOURCE = Path(__file__).resolve().parents[2]
+CHECK = SOURCE / "scripts" / "check_imports.py"
+
+
+def test_the_tree_imports_only_what_the_install_script_installs():
+    r = subprocess.run([sys.executable, str(CHECK), str(SOURCE)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "numpy" in r.stdout and "h5py" in r.stdout
+
+
+def test_a_missing_or_unlisted_module_fails_naming_it(tmp_path):
+    (tmp_path / "scripts").mkdir()
+    (tmp_path / "tests").mkdir()
+    (tmp_path / "python").mkdir()
+    text = (SOURCE / "scripts" / "install_deps.sh").read_text()
+    assert " python3-markdown " in text
+    (tmp_path / "scripts" / "install_deps.sh").write_text(text.replace(" python3-markdown ", " "))
+    (tmp_path / "python" / "uses.py").write_text("import os\n\ndef f():\n    import markdown\n    import freud_is_not_here\n")
+    r = subprocess.run([sys.executable, str(CHECK), str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 1, r.stdout
+    assert "freud_is_not_here: not installed (imported by python/uses.py)" in r.stdout, r.stdout
+    assert "markdown: from Debian package(s) python3-markdown, which scripts/install_deps.sh does not list" in r.stdout, r.stdout
