@@ -58,10 +58,10 @@ TEST_F(XyzTrajectory, FrameTextIsExtendedXyz) {
   w.close();
   EXPECT_EQ(read_text(path),
             "2\n"
-            "Lattice=\"10 0 0 0 10 0 0 0 1\" Properties=species:S:1:pos:R:3:velo:R:3:id:I:1 "
+            "Lattice=\"10 0 0 0 10 0 0 0 1\" Properties=species:S:1:pos:R:3:velo:R:3:momenta:R:3:id:I:1 "
             "Time=0.02 Step=40 dissipated_energy=1.5 pbc=\"T T F\"\n"
-            "X 0.1 2 0 3 -1e-300 0 0\n"
-            "X 9.5 1 0 -0.5 0.25 0 1\n");
+            "X 0.1 2 0 3 -1e-300 0 3 -1e-300 0 0\n"
+            "X 9.5 1 0 -0.5 0.25 0 -0.5 0.25 0 1\n");
 }
 
 TEST_F(XyzTrajectory, EveryValueReadsBackExactlyInIdOrder) {
@@ -79,9 +79,12 @@ TEST_F(XyzTrajectory, EveryValueReadsBackExactlyInIdOrder) {
     for (std::size_t k = 0; k < kN; ++k) {
       ASSERT_TRUE(std::getline(in, line));
       std::istringstream row(line);
-      std::string species, x, y, z, vx, vy, vz;
+      std::string species, x, y, z, vx, vy, vz, px, py, pz;
       long long id = -1;
-      row >> species >> x >> y >> z >> vx >> vy >> vz >> id;
+      row >> species >> x >> y >> z >> vx >> vy >> vz >> px >> py >> pz >> id;
+      EXPECT_EQ(px, vx);  // momenta = m v, m = 1
+      EXPECT_EQ(py, vy);
+      EXPECT_EQ(pz, "0");
       EXPECT_EQ(species, "X");
       EXPECT_EQ(id, static_cast<long long>(k));
       EXPECT_EQ(bits(std::strtod(x.c_str(), nullptr)), bits(o.x[k])) << line;
@@ -165,13 +168,14 @@ for i, (step, t, a) in enumerate(frames):
     lattice = np.array(info["Lattice"].split(), dtype=float).reshape(3, 3)
     assert (lattice == np.diag([L, L, 1.0])).all(), lattice
     assert info["pbc"] == "T T F"
-    assert info["Properties"] == "species:S:1:pos:R:3:velo:R:3:id:I:1"
+    assert info["Properties"] == "species:S:1:pos:R:3:velo:R:3:momenta:R:3:id:I:1"
     assert int(info["Step"]) == step and float(info["Time"]) == t, info
     rows = [r.split() for r in text[at:at + n]]; at += n
     assert all(r[0] == "X" for r in rows)
     cols = np.array([[float(v) for v in r[1:]] for r in rows])
     assert (cols[:, [0, 1, 3, 4]] == a).all()          # exact: shortest round-trip text
-    assert (cols[:, 6] == np.arange(n)).all()
+    assert (cols[:, [6, 7]] == a[:, 2:]).all()          # momenta = m v, m = 1
+    assert (cols[:, 9] == np.arange(n)).all()
     assert (cols[:, 0:2] >= 0).all() and (cols[:, 0:2] < L).all()
 
 # ASE (python3-ase), the reader OVITO's and ASE's users have: cell, pbc, positions, velocities,
@@ -184,6 +188,9 @@ for (step, t, a), at_ in zip(frames, atoms):
     assert (at_.cell.array == np.diag([L, L, 1.0])).all() and list(at_.pbc) == [True, True, False]
     assert (at_.positions[:, :2] == a[:, :2]).all() and (at_.positions[:, 2] == 0).all()
     assert (at_.arrays["velo"][:, :2] == a[:, 2:]).all()
+    # ASE's own velocities and kinetic energy (momenta / masses, X has mass 1)
+    assert (at_.get_velocities()[:, :2] == a[:, 2:]).all() and (at_.get_velocities()[:, 2] == 0).all()
+    assert abs(at_.get_kinetic_energy() - 0.5 * (a[:, 2:] ** 2).sum()) <= 1e-12 * max(1.0, (a[:, 2:] ** 2).sum())
     assert (at_.arrays["id"] == np.arange(n)).all()
     assert at_.info["Step"] == step and at_.info["Time"] == t, at_.info
 print("ok")

@@ -80,17 +80,20 @@ void XyzTrajectoryWriter::append(const ParticleState& state) {
   const bool three = state.dimension == 3;
   const std::string c = fmt::format("{}", three ? box_length_ : 1.0);
   fmt::format_to(put,
-                 "{}\nLattice=\"{} 0 0 0 {} 0 0 0 {}\" Properties=species:S:1:pos:R:3:velo:R:3:id:I:1 "
+                 "{}\nLattice=\"{} 0 0 0 {} 0 0 0 {}\" Properties=species:S:1:pos:R:3:velo:R:3:momenta:R:3:id:I:1 "
                  "Time={} Step={} dissipated_energy={} pbc=\"T T {}\"\n",
                  n, box_length_, box_length_, c, state.time, state.step, state.dissipated,
                  three ? "T" : "F");
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = slot_[k];
+    // momenta = m v with m = 1 (ASE's column: atoms.get_velocities() and the kinetic energy come
+    // from it; species X has mass 1 there); velo for OVITO, which reads velocities by that name
     if (three)
-      fmt::format_to(put, "X {} {} {} {} {} {} {}\n", state.x[i], state.y[i], state.z[i], state.vx[i],
-                     state.vy[i], state.vz[i], k);
+      fmt::format_to(put, "X {} {} {} {} {} {} {} {} {} {}\n", state.x[i], state.y[i], state.z[i], state.vx[i],
+                     state.vy[i], state.vz[i], state.vx[i], state.vy[i], state.vz[i], k);
     else
-      fmt::format_to(put, "X {} {} 0 {} {} 0 {}\n", state.x[i], state.y[i], state.vx[i], state.vy[i], k);
+      fmt::format_to(put, "X {} {} 0 {} {} 0 {} {} 0 {}\n", state.x[i], state.y[i], state.vx[i], state.vy[i],
+                     state.vx[i], state.vy[i], k);
   }
   if (std::fwrite(out.data(), 1, out.size(), file_.get()) != out.size() || std::fflush(file_.get()) != 0)
     throw_errno(writing_, "cannot write");
