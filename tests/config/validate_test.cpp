@@ -467,3 +467,18 @@ TEST(ConfigBounds, ShippedPresetsGiveValidRuns) {
 
 }  // namespace
 }  // namespace granmd
+
+namespace granmd {
+namespace {
+
+// output.author goes into an HDF5 attribute (64 KB at most): refused before the run writes anything.
+TEST(Validate, AnOverlongAuthorIsRefusedNamingTheKey) {
+  Config c = default_config();
+  c.output.author = std::string(4096, 'a');
+  EXPECT_NO_THROW(validate(c));
+  c.output.author = std::string(70000, 'a');
+  EXPECT_INPUT_ERROR(validate(c), {"output.author", "at most 4096 bytes", "70000 bytes"});
+}
+
+}  // namespace
+}  // namespace granmd

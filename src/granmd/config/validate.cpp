@@ -226,6 +226,13 @@ void check_output(const OutputConfig& o, double dt) {
   check_times("output.trajectory_times", o.trajectory_times, dt);
   check_interval("output.checkpoint_every", o.checkpoint_every, dt, "0 (only at the end)");
   require_one_of("output.progress", o.progress, {"auto", "always", "never"});
+  // The author goes into an HDF5 attribute of every H5MD file, whose header holds at most 64 KB
+  // (a longer one fails when the first trajectory frame is written, after the run started).
+  constexpr std::size_t kMaxAuthor = 4096;
+  if (o.author.size() > kMaxAuthor)
+    throw InputError(fmt::format("output.author must be at most {} bytes (it is written into every "
+                                 "H5MD file's h5md/author attribute), got {} bytes",
+                                 kMaxAuthor, o.author.size()));
   for (std::size_t i = 0; i < o.formats.size(); ++i) {
     const std::string item = fmt::format("output.formats[{}]", i);
     require_one_of(item, o.formats[i], {"h5md", "gsd", "xyz"});
