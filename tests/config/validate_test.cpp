@@ -482,3 +482,22 @@ TEST(Validate, AnOverlongAuthorIsRefusedNamingTheKey) {
 
 }  // namespace
 }  // namespace granmd
+
+namespace granmd {
+namespace {
+
+// A dense state given as initial.file (a 40 x 40 lattice of spacing 1.05 in L = 42: area
+// fraction 0.71, beyond random placement's jamming) is not refused by the placement check,
+// which only random starts use; the same density without a file is.
+TEST(Validate, TheRandomPlacementCheckIsForRandomStartsOnly) {
+  Config c = default_config();
+  c.system.n_particles = 1600;
+  c.system.number_density.reset();
+  c.system.box_length = 42.0;
+  EXPECT_INPUT_ERROR(validate(c), {"random placement"});
+  c.initial.file = "lattice.h5";
+  EXPECT_NO_THROW(validate(c));
+}
+
+}  // namespace
+}  // namespace granmd

@@ -412,7 +412,9 @@ void validate(const Config& c) {
   check_analysis(c.analysis, dt);
   // Cross checks last: they rely on the single values being sane.
   const double L = c.box_length();
-  check_placement(c, L);
+  // Random placement is the start of a run without initial.file only: a file's state is taken
+  // as it is (its overlaps, if any, are named when the forces are first computed).
+  if (c.initial.file.empty()) check_placement(c, L);
   check_neighbor_grid(c, L);
   check_lattice(c, L);
 }
