@@ -31,6 +31,10 @@ __all__ = ["analyze_frame", "FrameResult", "Simulation", "PhysicsError", "units"
 
 def _core():
     """The compiled extension, with a message saying how to build it when it is missing."""
+    import os
+    # As the granmd program does (apps/granmd.cpp): OpenMP threads wait passively unless the user
+    # chose otherwise; libgomp reads this once, when the extension loads it.
+    os.environ.setdefault("OMP_WAIT_POLICY", "passive")
     try:
         from . import _granmd
     except ImportError as e:

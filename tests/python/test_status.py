@@ -151,3 +151,16 @@ def test_plan_json_and_only(tmp_path):
     c = subprocess.run([GRANMD, "reproduce", str(preset), *base, "--collect"], capture_output=True, text=True,
                        timeout=120)
     assert c.returncode == 2 and "3 run(s) of 4 are not finished" in c.stderr, c.stderr
+
+
+def test_the_wait_policy_is_passive_unless_the_user_sets_one(tmp_path):
+    """granmd sets OMP_WAIT_POLICY=passive when it is unset (libgomp reads it at load: granmd runs
+    itself again), keeps a user's value, and timing.json says which was in force."""
+    for env_value, expected in ((None, "passive"), ("active", "active"), ("PASSIVE", "PASSIVE")):
+        env = {k: v for k, v in os.environ.items() if k != "OMP_WAIT_POLICY"}
+        if env_value is not None:
+            env["OMP_WAIT_POLICY"] = env_value
+        d = tmp_path / f"run-{expected}"
+        r = subprocess.run(run_args(d, 1, "run.duration=1"), capture_output=True, text=True, timeout=300, env=env)
+        assert r.returncode == 0, r.stderr
+        assert json.loads((d / "timing.json").read_text())["omp_wait_policy"] == expected

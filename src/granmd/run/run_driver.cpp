@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <ctime>
 #include <fstream>
@@ -433,6 +434,9 @@ class RunDriver {
     j["particles"] = static_cast<unsigned long>(sim_->state().size());
     j["threads"] = max_threads_;
     j["threads_used"] = threads_used_;  // the most threads a step ran on (1 below kParallelMin particles)
+    // The OpenMP wait policy in force ("passive" unless the user set another: apps/granmd.cpp).
+    const char* wait_policy = std::getenv("OMP_WAIT_POLICY");
+    j["omp_wait_policy"] = wait_policy ? wait_policy : "";
     j["threads_governed"] = governed_;  // run.adapt_threads and more than one thread to choose from
     j["thread_switches"] = thread_switches_;
     j["steps_on_one_thread_fraction"] = steps_on_one_fraction_;
