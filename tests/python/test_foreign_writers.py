@@ -9,7 +9,7 @@ from __future__ import annotations
 import csv
 import os
 import subprocess
-import warnings
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -96,20 +96,36 @@ def test_hoomd_gsd_without_times_has_t_step_or_step_times_dt(tmp_path):
     assert bad.returncode == 2 and "integrator.dt=DT, DT > 0" in bad.stderr, bad.stderr
 
 
-def write_mdanalysis_h5md(path, tilt=0.0):
-    warnings.simplefilter("ignore")
-    import MDAnalysis as mda
-    from MDAnalysis.coordinates.H5MD import H5MDWriter
+MDA_WRITER = """
+import sys, warnings
+import numpy as np
+warnings.simplefilter("ignore")
+import MDAnalysis as mda
+from MDAnalysis.coordinates.H5MD import H5MDWriter
+path, n, L, tilt = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+data = np.load(sys.argv[5])
+u = mda.Universe.empty(n, trajectory=True, velocities=True)
+with H5MDWriter(path, n, velocities=True, convert_units=False) as w:
+    for k, step in enumerate(data["steps"]):
+        u.atoms.positions = data["pos"][k] + np.array([L / 2, L / 2, 0], dtype=np.float32)
+        u.atoms.velocities = data["vel"][k]
+        u.trajectory.ts.dimensions = [L, L, L, 90, 90, 90 - tilt]
+        u.trajectory.ts.time = 0.5 * k
+        u.trajectory.ts.data["step"] = int(step)
+        w.write(u)
+"""
 
-    u = mda.Universe.empty(N, trajectory=True, velocities=True)
-    with H5MDWriter(str(path), N, velocities=True, convert_units=False) as w:
-        for k, (step, pos, vel) in enumerate(frames()):
-            u.atoms.positions = pos + np.array([L / 2, L / 2, 0], dtype=np.float32)
-            u.atoms.velocities = vel
-            u.trajectory.ts.dimensions = [L, L, L, 90, 90, 90 - tilt]
-            u.trajectory.ts.time = 0.5 * k
-            u.trajectory.ts.data["step"] = step
-            w.write(u)
+
+def write_mdanalysis_h5md(path, tilt=0.0):
+    """MDAnalysis's own H5MD writer, in a process of its own (as a user's script would be: it
+    releases the file when it ends)."""
+    fr = frames()
+    arrays = path.with_suffix(".npz")
+    np.savez(arrays, steps=np.array([s for s, _, _ in fr]), pos=np.array([p for _, p, _ in fr]),
+             vel=np.array([v for _, _, v in fr]))
+    r = subprocess.run([sys.executable, "-c", MDA_WRITER, str(path), str(N), str(L), str(tilt), str(arrays)],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
 
 
 def test_mdanalysis_h5md_with_a_3x3_box_is_read(tmp_path):
@@ -165,3 +181,19 @@ def test_an_unknown_command_is_named_with_the_list():
     r = subprocess.run([GRANMD, "frobnicate"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2
     assert "unknown command 'frobnicate'" in r.stderr and "run, analyze" in r.stderr, r.stderr
+
+
+def test_an_overlapping_lammps_start_names_the_lammps_ids_and_no_impact(tmp_path):
+    data = tmp_path / "ov.data"
+    data.write_text("LAMMPS data file\n\n4 atoms\n1 atom types\n0 20 xlo xhi\n0 20 ylo yhi\n-0.5 0.5 zlo zhi\n\n"
+                    "Atoms # atomic\n\n1 1 1.0 1.0 0.0\n2 1 5.0 5.0 0.0\n3 1 5.5 5.0 0.0\n4 1 10.0 10.0 0.0\n\n"
+                    "Velocities\n\n1 0.1 0 0\n2 0 0.1 0\n3 0 0 0\n4 0.1 0.1 0\n")
+    for relax in (0, 1):
+        cfg = tmp_path / f"ov{relax}.toml"
+        cfg.write_text(f'[initial]\nfile = "{data}"\nrelax_time = {relax}\n[run]\nduration = 1\n'
+                       '[analysis]\nenabled = false\n')
+        r = subprocess.run([GRANMD, "run", str(cfg), "--out", str(tmp_path / f"run{relax}")], capture_output=True,
+                           text=True, timeout=120)
+        assert r.returncode == 2, r.stderr
+        assert "the atoms with LAMMPS ids 2 and 3 overlap: r = 0.500000" in r.stderr, r.stderr
+        assert "impact" not in r.stderr, r.stderr

@@ -252,14 +252,14 @@ void BasicSimulation<D>::check_pair_totals() const {
         "time step. Hint: reduce integrator.dt (now {}) or the initial speed, or raise "
         "potential.k_n.",
         state_.step, state_.time, state_.id[i], state_.id[j], totals_.bad_r,
-        setup_.forces.core(), setup_.forces.dt));
+        setup_.forces.core(), setup_.forces.dt), state_.id[i], state_.id[j], totals_.bad_r);
   }
   throw PhysicsError(fmt::format(
       "core overlap at step {} (t = {}): particles {} and {} are at r = {:.6f} <= R1 = {}. "
       "The hard core was crossed, which the potential forbids: the impact was too fast for "
       "the time step. Hint: reduce integrator.dt (now {}) or the initial speed.",
       state_.step, state_.time, state_.id[i], state_.id[j], totals_.bad_r,
-      setup_.forces.potential.r1, setup_.forces.dt));
+      setup_.forces.potential.r1, setup_.forces.dt), state_.id[i], state_.id[j], totals_.bad_r);
 }
 
 template <int D>

@@ -70,9 +70,22 @@ StartedSimulation start_simulation(Config c) {
     if (started.simulation->state().step < 0) started.simulation->recompute_forces();  // elastic stage
   } catch (const PhysicsError& e) {
     if (config.initial.file.empty()) throw;
-    // A state that is broken before the first step is bad input, not a breakdown of the run.
+    // A state that is broken before the first step is bad input, not a breakdown of the run:
+    // no impact has happened yet, so the message says what the file holds, with its own ids.
     std::string what = e.what();
     what = what.substr(0, what.find(" Hint:"));
+    if (e.id_a >= 0) {
+      const TrajectoryFormat format = parse_trajectory_format(config.initial.format, "initial.format");
+      const TrajectoryFormat read_as =
+          format == TrajectoryFormat::automatic ? detect_trajectory_format(config.initial.file) : format;
+      const bool lammps = read_as == TrajectoryFormat::lammps_data || read_as == TrajectoryFormat::lammps_dump;
+      // LAMMPS ids are 1..N (the readers require it) and granmd's are the id - 1; other files'
+      // particles are numbered 0..N-1 in the file's (id) order.
+      what = lammps ? fmt::format("the atoms with LAMMPS ids {} and {} overlap: r = {:.6f}", e.id_a + 1,
+                                  e.id_b + 1, e.distance)
+                    : fmt::format("particles {} and {} (0-based, in the file's order) overlap: r = {:.6f}",
+                                  e.id_a, e.id_b, e.distance);
+    }
     const std::string closest =
         config.potential.law == "shell"
             ? fmt::format("potential.r1 = {}", config.potential.r1)
