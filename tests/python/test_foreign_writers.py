@@ -197,3 +197,49 @@ def test_an_overlapping_lammps_start_names_the_lammps_ids_and_no_impact(tmp_path
         assert r.returncode == 2, r.stderr
         assert "the atoms with LAMMPS ids 2 and 3 overlap: r = 0.500000" in r.stderr, r.stderr
         assert "impact" not in r.stderr, r.stderr
+
+
+def lammps_dump(units):
+    rng = np.random.default_rng(5)
+    lines = []
+    for step in (0, 100):
+        if units:
+            lines += ["ITEM: UNITS", units]
+        lines += ["ITEM: TIMESTEP", str(step), "ITEM: NUMBER OF ATOMS", str(N), "ITEM: BOX BOUNDS pp pp pp",
+                  f"0 {L}", f"0 {L}", "-0.5 0.5", "ITEM: ATOMS id type x y z vx vy vz"]
+        for i in range(N):
+            x, y = rng.uniform(0, L, 2)
+            vx, vy = rng.normal(size=2)
+            lines.append(f"{i + 1} 1 {x} {y} 0 {vx} {vy} 0")
+    return "\n".join(lines) + "\n"
+
+
+def test_one_unit_rule_lammps_dumps_in_lj_only_and_gsd_masses_of_one(tmp_path):
+    ok = tmp_path / "lj.dump"
+    ok.write_text(lammps_dump("lj"))
+    r = analyze(ok, tmp_path / "lj")
+    assert r.returncode == 0, r.stderr
+    real = tmp_path / "real.dump"
+    real.write_text(lammps_dump("real"))
+    r = analyze(real, tmp_path / "real")
+    assert r.returncode == 2, r.stderr
+    assert "in LAMMPS units 'real'" in r.stderr and "lj units only" in r.stderr, r.stderr
+    import gsd.hoomd
+
+    path = tmp_path / "argon.gsd"
+    try:
+        handle = gsd.hoomd.open(str(path), "w")
+    except ValueError:
+        handle = gsd.hoomd.open(str(path), "wb")
+    with handle as f:
+        s = gsd.hoomd.Frame() if hasattr(gsd.hoomd, "Frame") else gsd.hoomd.Snapshot()
+        s.configuration.dimensions = 2
+        s.configuration.box = [L, L, 0, 0, 0, 0]
+        s.particles.N = N
+        _, pos, vel = frames()[0]
+        s.particles.position = pos
+        s.particles.velocity = vel
+        s.particles.mass = np.full(N, 39.9, dtype=np.float32)
+        f.append(s)
+    r = analyze(path, tmp_path / "argon")
+    assert r.returncode == 2 and "has mass 39.9" in r.stderr and "unit mass" in r.stderr, r.stderr

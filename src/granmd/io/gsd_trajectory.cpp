@@ -308,6 +308,17 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
     v = r.read_real(*vel);
   }
 
+  // One rule for every format: granmd's particles have unit mass (HOOMD's default, which gsd
+  // does not even store); other masses would make T = <v^2>/d wrong.
+  if (const auto mass = per_particle("particles/mass")) {
+    expect_shape(r, *mass, n, 1, fmt::format("particles/N = {} masses", n));
+    const std::vector<double> m = r.read_real(*mass);
+    for (std::size_t k = 0; k < m.size(); ++k)
+      if (m[k] != 1.0)
+        r.fail(*mass, fmt::format("particle {} has mass {}; granmd's particles have unit mass (as "
+                                  "HOOMD's default): scale the file to reduced units with m = 1",
+                                  k, m[k]));
+  }
   std::vector<std::int64_t> image(3 * static_cast<std::size_t>(n), 0);
   if (const auto im = per_particle(kImage)) {
     expect_shape(r, *im, n, 3, fmt::format("particles/N = {} rows of image counts", n));

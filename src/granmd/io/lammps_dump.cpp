@@ -106,6 +106,16 @@ bool read_header(LineReader& in, Header& h, LammpsDumpFrame& start) {
       h.time = in.real(w[0], "the time");
     } else if (name == "UNITS") {
       value_line(in, "ITEM: UNITS");
+      // One rule for every format: granmd's particles have unit mass (a data file's masses are
+      // checked, lammps_data.cpp). Only lj units can say that; real, metal, si, ... give masses
+      // in g/mol or kg and velocities in A/fs or m/s, which no rescaling of lengths fixes.
+      const Words w = in.words();
+      if (w.size() != 1 || w[0] != "lj")
+        in.fail(fmt::format("the dump is in LAMMPS units '{}'; granmd's particles have unit mass and it "
+                            "reads LAMMPS files in lj units only (units lj, every mass 1), as it does "
+                            "data files: rerun with units lj, or convert the positions and velocities to "
+                            "reduced units first",
+                            in.line()));
     } else if (name == "NUMBER OF ATOMS") {
       value_line(in, "ITEM: NUMBER OF ATOMS");
       const Words w = in.words();
