@@ -123,13 +123,14 @@ def test_array_with_a_sigterm_and_requeue_equals_a_local_reproduce(cluster, tmp_
 
     wait_for("s/seed1 to pass its first checkpoint", stepping, 180, poll=0.1)
     assert not (d0 / "timing.json").exists(), "the run finished before it could be signalled: make it longer"
-    r = sh(["scancel", "--signal=TERM", f"{array}_0"], env)
-    assert r.returncode == 0, r.stderr
+    # (scancel may exit non-zero, e.g. 229 = ESLURM_ALREADY_DONE % 256, although the step got the
+    # signal: Slurm 22.05 reports on the array's other records too. The effect is checked below.)
+    scancel = sh(["scancel", "--signal=TERM", f"{array}_0"], env)
 
     wait_for("the collect job to end", lambda: job_state(collect, env) in ("COMPLETED", "FAILED", "CANCELLED",
                                                                          "TIMEOUT", "OUT_OF_MEMORY"), 600, poll=1)
     log0 = (runs / "tiny" / "slurm" / "logs" / f"run-{array}_0.out").read_text()
-    assert "SIGTERM received: stopped at step" in log0, log0
+    assert "SIGTERM received: stopped at step" in log0, f"scancel rc {scancel.returncode}: {scancel.stderr}\n{log0}"
     assert "requeueing" in log0 and "restart 1" in log0, log0
     assert "[restart] s/seed1" in log0, log0
     collect_log = (runs / "tiny" / "slurm" / "logs" / f"collect-{collect}.out").read_text()
