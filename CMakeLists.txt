@@ -41,11 +41,18 @@ endif()
 message(STATUS "granmd: GRANMD_ARCH=${GRANMD_ARCH} (${GRANMD_ARCH_FLAGS})")
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 ${GRANMD_ARCH_FLAGS} -ffp-contract=off -fno-trapping-math")
 add_compile_options(-Wall -Wextra -Wpedantic)
+# make's builds (make run, make test, so CI) turn warnings into errors; a build by hand with
+# another compiler, whose new warnings are not errors here, does not.
+option(GRANMD_WERROR "treat compiler warnings as errors" OFF)
+if(GRANMD_WERROR)
+  add_compile_options(-Werror)
+endif()
 # The static libraries also go into the Python extension (a shared object), so they are compiled
 # position-independent; -fno-semantic-interposition keeps the optimiser free to inline and
 # specialise as it does for the executable (-fPIE, Debian's default), docs/benchmarks.md.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-fno-semantic-interposition)
+include(cmake/sanitize.cmake)
 
 # The Python that runs the figures and the report, and that the extension is built for:
 # Debian's, which has numpy, matplotlib and h5py (scripts/install_deps.sh). GRANMD_PYTHON in the
@@ -143,6 +150,7 @@ if(GRANMD_BUILD_PYTHON)
 endif()
 
 include(cmake/install.cmake)
+include(cmake/fuzz.cmake)
 
 # Tests: one executable per folder under tests/. A folder named like a module (config, io,
 # analysis) links only that module, physics/ and unit/ the engine, cli/ the whole program.
@@ -186,6 +194,17 @@ foreach(t ${GRANMD_PYTESTS})
 endforeach()
 # It builds the program a second time (the native ISA, without tests or the extension): minutes.
 set_tests_properties(python.test_portable_build PROPERTIES TIMEOUT 1800)
+
+# The gates (label gate): the formatting of every C++ file, and the sanitizer + fuzzing build of
+# scripts/sanitize_and_fuzz.sh (clang, its own build tree under this one: minutes). Not inside a
+# sanitizer build itself.
+if(NOT GRANMD_SANITIZE AND NOT GRANMD_FUZZ)
+  add_test(NAME gate.format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_format.sh)
+  add_test(NAME gate.sanitize_and_fuzz
+    COMMAND ${CMAKE_SOURCE_DIR}/scripts/sanitize_and_fuzz.sh ${CMAKE_BINARY_DIR}/sanitize)
+  set_tests_properties(gate.format gate.sanitize_and_fuzz PROPERTIES LABELS gate)
+  set_tests_properties(gate.sanitize_and_fuzz PROPERTIES TIMEOUT 2400)
+endif()
 endif()
 
 # Benchmarks (Google Benchmark) are built on request: cmake -DGRANMD_BENCH=ON

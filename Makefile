@@ -3,6 +3,7 @@
 #              demo preset (run, analysis, figures, report; a second call re-plots only) and
 #              prints the report's path
 #   make test  installs missing Debian packages, builds and runs every test
+#   make bench builds the benchmarks and runs a short one (docs/benchmarks.md)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
@@ -12,7 +13,7 @@ deps:
 	@bash scripts/install_deps.sh
 
 configure: deps
-	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DGRANMD_WERROR=ON > /dev/null
 
 # everything: the program, the tests, the benchmarks' targets when enabled
 build: configure
@@ -27,6 +28,18 @@ run: binary
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+# The benchmarks (docs/benchmarks.md): a Release build with -DGRANMD_BENCH=ON in build-bench, then
+# the cost per particle-step at N = 1e4, 1e5 and 2.5e5 (bench/scaling.sh, a few minutes). The
+# full tables: bench/scaling.sh, bench/compare_lammps.sh (needs Debian's lammps), bench/*.sh.
+BENCH_BUILD ?= build-bench
+bench: deps
+	@cmake -S . -B $(BENCH_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DGRANMD_BENCH=ON \
+	  -DGRANMD_BUILD_TESTS=OFF -DGRANMD_BUILD_PYTHON=OFF > /dev/null
+	@cmake --build $(BENCH_BUILD) -j $(JOBS) --target engine_steps granmd
+	@ENGINE_STEPS=$(BENCH_BUILD)/engine_steps GRANMD=$(BENCH_BUILD)/granmd \
+	  WORK=$(BENCH_BUILD)/bench-work NS="10000 100000 250000" PARTICLE_STEPS=2e8 REPEATS=1 \
+	  bash bench/scaling.sh
 
 clean:
 	rm -rf $(BUILD)
