@@ -19,8 +19,14 @@ if(GRANMD_FUZZ)
     GRANMD_FUZZ_FORMAT=granmd::TrajectoryFormat::lammps_dump GRANMD_FUZZ_SUFFIX=".dump")
   granmd_fuzz_target(fuzz_detect fuzz_trajectory.cpp
     GRANMD_FUZZ_FORMAT=granmd::TrajectoryFormat::automatic GRANMD_FUZZ_SUFFIX=".in")
+  # Raw bytes of HDF5 files mostly test the HDF5 library's parser (fuzz/hdf5_mutator.hpp): these
+  # two are for runs by hand (corpus: fuzz/hdf5-bases/<kind>/); CI runs the content targets.
+  granmd_fuzz_target(fuzz_h5md_content fuzz_hdf5.cpp GRANMD_FUZZ_KIND="h5md"
+    GRANMD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  granmd_fuzz_target(fuzz_checkpoint_content fuzz_hdf5.cpp GRANMD_FUZZ_KIND="checkpoint"
+    GRANMD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   granmd_fuzz_target(fuzz_config fuzz_config.cpp)
   granmd_fuzz_target(fuzz_checkpoint fuzz_checkpoint.cpp)
   add_custom_target(fuzz_targets DEPENDS fuzz_gsd fuzz_h5md fuzz_lammps_data fuzz_lammps_dump
-    fuzz_detect fuzz_config fuzz_checkpoint)
+    fuzz_detect fuzz_config fuzz_checkpoint fuzz_h5md_content fuzz_checkpoint_content)
 endif()

@@ -8,7 +8,8 @@ pkgs=(build-essential cmake ninja-build pkg-config git
       nlohmann-json3-dev pybind11-dev
       python3 python3-numpy python3-matplotlib python3-h5py python3-markdown python3-pytest
       python3-pandas python3-scipy python3-gsd python3-mdanalysis python3-ase
-      slurm-wlm munge)
+      slurm-wlm munge
+      clang clang-format libomp-dev libclang-rt-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

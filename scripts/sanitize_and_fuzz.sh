@@ -5,7 +5,8 @@
 #      to the sources), with the fast tests (config, io, analysis) and the fuzz targets of fuzz/;
 #   2. runs those tests under the sanitizers: any out-of-bounds access, use after free, leak or
 #      undefined behaviour fails them;
-#   3. runs every fuzz target on its committed corpus (fuzz/corpus/<target>/) and on
+#   3. runs every fuzz target on its committed corpus (fuzz/corpus/<target>/; the HDF5 readers
+#      through their content targets, fuzz/hdf5_mutator.hpp says why) and on
 #      FUZZ_RUNS (default 4000) inputs mutated from it with a fixed seed, so that a CI run is
 #      repeatable: a crash, a hang of more than 10 s on one input or an allocation of more than
 #      1 GB (one or in all) is a failure, and the input that caused it is kept in
@@ -23,10 +24,12 @@ jobs="${JOBS:-$(nproc)}"
 cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" -DCMAKE_C_FLAGS_DEBUG="-O1 -gline-tables-only" \
-  -DGRANMD_SANITIZE=ON -DGRANMD_FUZZ=ON -DGRANMD_BUILD_PYTHON=OFF -DGRANMD_ARCH=portable >/dev/null
+  -DGRANMD_SANITIZE=ON -DGRANMD_FUZZ=ON -DGRANMD_BUILD_PYTHON=OFF -DGRANMD_ARCH=portable \
+  -DGRANMD_WERROR=ON >/dev/null
 cmake --build "$build" -j "$jobs" --target test_config test_io test_analysis fuzz_targets
 
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
+export LSAN_OPTIONS="suppressions=$src/fuzz/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export OMP_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE
 status=0

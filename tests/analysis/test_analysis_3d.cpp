@@ -48,8 +48,8 @@ TEST(Lattice3, ValidatesLikeTheSquareLattice) {
   expect_input_error([] { Lattice3(0.0, 8); }, {"box_length"});
   // the configuration refuses such a lattice before a run, with the same bound
   EXPECT_EQ(kMaxAnalysisLattice3, kMaxLatticeSizeIn<3>);
-  const int too_big = kMaxLatticeSizeIn<3> + 1;
-  expect_input_error([too_big] { Lattice3(10.0 * too_big, too_big); },
+  constexpr int too_big = kMaxLatticeSizeIn<3> + 1;
+  expect_input_error([] { Lattice3(10.0 * too_big, too_big); },
                      {fmt::format("M = {}", too_big), "M <="});
   const Lattice3 l(15.0, 5);
   EXPECT_EQ(l.sites(), 125u);

@@ -67,16 +67,25 @@ class VelocityDistributionD {
   // Throws InputError on mismatched lengths, an empty frame or non-finite velocities (naming vx,
   // vy, vz). A frame with T = 0 (all velocities zero) is counted in `frames` but adds no samples.
   void accumulate(const std::array<std::span<const double>, D>& components);
+  // (The components are assigned one by one, not braced: clang 14 instantiates a constrained
+  // member's body in an explicit instantiation even when its constraint fails.)
   void accumulate(std::span<const double> vx, std::span<const double> vy)
     requires(D == 2)
   {
-    accumulate({vx, vy});
+    std::array<std::span<const double>, D> c;
+    c[0] = vx;
+    c[1] = vy;
+    accumulate(c);
   }
   void accumulate(std::span<const double> vx, std::span<const double> vy,
                   std::span<const double> vz)
     requires(D == 3)
   {
-    accumulate({vx, vy, vz});
+    std::array<std::span<const double>, D> c;
+    c[0] = vx;
+    c[1] = vy;
+    if constexpr (D == 3) c[2] = vz;
+    accumulate(c);
   }
   VelocityStats reduce() const;
 
