@@ -136,7 +136,8 @@ target_link_libraries(granmd PRIVATE granmd_lib)
 # `import granmd` works from the source tree (python/, or the repository root through the
 # `granmd` link) right after the build.
 if(GRANMD_BUILD_PYTHON)
-  pybind11_add_module(granmd_python MODULE NO_EXTRAS src/granmd/bindings/python_module.cpp)
+  pybind11_add_module(granmd_python MODULE NO_EXTRAS src/granmd/bindings/python_module.cpp
+    src/granmd/bindings/frame_bindings.cpp src/granmd/bindings/simulation_bindings.cpp)
   set_target_properties(granmd_python PROPERTIES OUTPUT_NAME _granmd
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/python/granmd)
   target_link_libraries(granmd_python PRIVATE granmd_engine)

@@ -18,9 +18,10 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# only the program (what make run needs: no test executables)
+# only the program and, when the build has it (GRANMD_BUILD_PYTHON, on by default), the Python
+# extension granmd._granmd (import granmd's analysis classes and Simulation): no test executables
 binary: configure
-	@cmake --build $(BUILD) -j $(JOBS) --target granmd
+	@cmake --build $(BUILD) -j $(JOBS) --target granmd $$(grep -qs '^GRANMD_BUILD_PYTHON:BOOL=ON' $(BUILD)/CMakeCache.txt && echo granmd_python)
 
 run: binary
 	@$(BUILD)/granmd reproduce demo --runs-dir runs --threads $(JOBS)

@@ -206,7 +206,7 @@ def test_three_dimensional_frames_equal_the_cli_frame_files(tmp_path):
     (lambda x, v, L: granmd.analyze_frame(np.where(np.arange(len(x))[:, None] == 3, np.nan, x), v, L),
      "not all finite"),
     (lambda x, v, L: granmd.analyze_frame(x, v, -1.0), "side must be finite and > 0"),
-    (lambda x, v, L: granmd.analyze_frame(x, v, L, lattice=1), "M"),
+    (lambda x, v, L: granmd.analyze_frame(x, v, L, lattice=1), "lattice = 1"),
 ])
 def test_bad_input_is_a_value_error_naming_it(run_dir, call, message):
     x, v, L, _, _ = trajectory_frame(run_dir, 0)
@@ -272,7 +272,7 @@ def test_simulation_from_toml_text_and_its_errors(tmp_path):
     assert sim.dissipated_energy > 0
     with pytest.raises(ValueError, match="friction.mu"):
         granmd.Simulation(SOURCE / "configs" / "demo.toml", set=["friction.mu=-1"])
-    with pytest.raises(ValueError, match="nope.toml"):
+    with pytest.raises(FileNotFoundError, match="nope.toml"):
         granmd.Simulation(tmp_path / "nope.toml")
-    with pytest.raises(ValueError, match="steps must be >= 0"):
+    with pytest.raises(ValueError, match="steps = -1: expected >= 0"):
         sim.advance(-1)
