@@ -280,3 +280,29 @@ def test_every_public_name_has_a_docstring_compiled_ones_too():
         if len((f.__doc__ or "").strip().splitlines()) < 3:
             missing.append(f.__name__)
     assert not missing, missing
+
+
+def test_mdanalysis_velocities_and_atom_groups_are_read_from_the_frame(run_dir):
+    """An in-memory MDAnalysis Universe with velocities (float32, as MDAnalysis keeps them): its
+    Universe and its AtomGroup give the analysis of the same float32 arrays as (box, points)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        import MDAnalysis as mda
+    x, v, L, t, _ = trajectory_frame(run_dir, 1)
+    u = mda.Universe.empty(len(x), trajectory=True, velocities=True)
+    u.atoms.positions = np.c_[x, np.zeros(len(x))].astype(np.float32)
+    u.atoms.velocities = np.c_[v, np.zeros(len(v))].astype(np.float32)
+    u.trajectory.ts.dimensions = [L, L, L, 90, 90, 90]
+    u.trajectory.ts.time = t
+    x32, v32 = x.astype(np.float32), v.astype(np.float32)
+    for system in (u, u.atoms):
+        mine = granmd.VelocityDistribution().compute(system)
+        ref = granmd.VelocityDistribution().compute((L, x32), velocities=v32, time=t)
+        assert mine.T == ref.T and mine.time == np.float32(t)
+        np.testing.assert_array_equal(mine.f_c, ref.f_c)
+        lengths = granmd.Lengths().compute(system)
+        np.testing.assert_array_equal(lengths.u_correlation,
+                                      granmd.Lengths().compute((L, x32), velocities=v32).u_correlation)
+    u.trajectory.ts.dimensions = [L, L, L, 90, 90, 80]
+    with pytest.raises(ValueError, match="only orthogonal boxes"):
+        granmd.Lengths().compute(u)
