@@ -80,6 +80,16 @@ def _analyse(frame, *, lattice=0, cell_side=CELL_SIDE, cluster_cut=CLUSTER_CUT, 
                    cell_side=cell_side, cluster_cut=cluster_cut, clusters=clusters, fields=fields)
 
 
+def _smallest_lattice(frame, who):
+    """M = 2 for the measurements the lattice does not enter (velocities, clusters): FrameAnalysis
+    coarse-grains every frame, and 2 boxes per side cost least. A box side must stay >= 1 R1
+    (analysis/lattice.cpp), so L < 2 cannot be analysed: lengths must be in R1 or a unit like it."""
+    if frame.box_length < 2:
+        raise ValueError(f"{who}: box side L = {frame.box_length} < 2: granmd's frame analysis needs "
+                         "boxes of side >= 1 (R1) on a lattice of >= 2 per side; give lengths in R1")
+    return 2
+
+
 def _value(table, name, doc, needs_velocities=False):
     """A read-only property: `name` (a column or scalar) of frame-file table `table`."""
     def get(self):
@@ -223,9 +233,8 @@ class VelocityDistribution(_FrameMeasurement):
         super().__init__()
 
     def _run(self, frame):
-        # The lattice does not enter the velocity statistics; the smallest one (M = 2, if the box
-        # allows a cell side >= R1) keeps the unused coarse graining cheap.
-        return _analyse(frame, lattice=2 if frame.box_length >= 2 else 0, cell_side=self._cell_side)
+        # The lattice does not enter the velocity statistics (the tables are the same for any M).
+        return _analyse(frame, lattice=_smallest_lattice(frame, "VelocityDistribution"))
 
     T = _value("velocity/stats", "T", "Granular temperature <v^2>/d ((velocity unit)^2; eps for granmd, m = 1).")
     kurtosis = _value("velocity/stats", "kurtosis", "<v_i^4>/<v_i^2>^2, components pooled (3 Gaussian).")
@@ -293,7 +302,8 @@ class Clusters(_FrameMeasurement):
     def _run(self, frame):
         if not self._cut < frame.box_length / 2:
             raise ValueError(f"cut = {self._cut}: must be < L/2 = {frame.box_length / 2} (minimum image)")
-        return _analyse(frame, lattice=2 if frame.box_length >= 2 else 0, cluster_cut=self._cut, clusters=True)
+        return _analyse(frame, lattice=_smallest_lattice(frame, "Clusters"), cluster_cut=self._cut,
+                        clusters=True)
 
     sizes = _value("clusters", "size", "Cluster sizes present (particles), ascending.")
     counts = _value("clusters", "count", "Number of clusters of each size in sizes.")

@@ -164,7 +164,6 @@ def frame_of(system, *, velocities=None, time=None, origin=None):
     """The Frame of `system` (see the module docstring). velocities: (N, d) array overriding the
     system's; time: the frame's time overriding the system's (default 0); origin: the box's lower
     corner overriding the rule above."""
-
     box, points, own_velocities, own_origin, own_time = _unpack(system)
     pos = columns(points, "positions")
     three = len(pos) == 3

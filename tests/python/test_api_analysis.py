@@ -233,6 +233,8 @@ def test_bad_parameters_are_value_errors_naming_them(make, message):
     (lambda x, v, L: granmd.VelocityDistribution().compute((L, x), velocities=np.full_like(v, np.inf)),
      ValueError, "velocities: not all finite"),
     (lambda x, v, L: granmd.Clusters(cut=L / 2).compute((L, x)), ValueError, "cut = .*L/2"),
+    (lambda x, v, L: granmd.VelocityDistribution().compute((1.5, x * 1.5 / L), velocities=v), ValueError,
+     "VelocityDistribution: box side L = 1.5 < 2"),
     (lambda x, v, L: granmd.Lengths(lattice=10 * int(L)).compute((L, x)), ValueError, "M = "),
     (lambda x, v, L: granmd.Lengths().compute(((L, L / 2), x)), ValueError, "square box"),
     (lambda x, v, L: granmd.Lengths().compute((L, x, v)), ValueError, r"\(box, points\)"),
