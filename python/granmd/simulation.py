@@ -95,7 +95,7 @@ class Simulation:
         Ctrl-C stops it at a whole step (KeyboardInterrupt; the state stays consistent).
         OverflowError if step + steps exceeds int64. Returns self."""
         steps = _steps(steps)
-        if steps > INT64_MAX - self.step:
+        if steps > INT64_MAX or self.step + steps > INT64_MAX:  # (Python ints: no overflow here)
             raise OverflowError(f"steps = {steps}: step {self.step} + steps exceeds the largest step "
                                 f"{INT64_MAX} (int64)")
         self._sim.advance(steps)

@@ -79,6 +79,10 @@ def test_configuration_errors_are_the_python_ones(tmp_path):
 
 
 def test_step_counts_are_int64_safe_and_integers():
+    elastic = granmd.Simulation(DEMO, set=[*SMALL, "initial.relax_time=1"])
+    assert elastic.step < 0
+    with pytest.raises(OverflowError):  # fits step + steps, but not int64 itself
+        elastic.advance(2**63 + 10)
     sim = granmd.Simulation(DEMO, set=SMALL)
     sim.advance(10)
     started = time.monotonic()
