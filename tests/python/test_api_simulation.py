@@ -109,8 +109,8 @@ def test_step_counts_are_int64_safe_and_integers():
 INTERRUPTED = """
 import sys, granmd
 sim = granmd.Simulation(sys.argv[1], set=sys.argv[2:])
-print("ready", flush=True)
-try:
+try:  # "ready" inside the try: a signal landing right after it is caught too
+    print("ready", flush=True)
     sim.advance(10**15)
 except KeyboardInterrupt:
     print("interrupted at step", sim.step, flush=True)
