@@ -18,13 +18,12 @@
 #include <fmt/format.h>
 
 #include "granmd/analysis/run_reduction.hpp"
+#include "granmd/cli/export_command.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/core/interrupt.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/directory_lock.hpp"
-#include "granmd/io/gsd_trajectory.hpp"
 #include "granmd/io/h5md.hpp"
-#include "granmd/io/xyz_trajectory.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/config/config.hpp"
 #include "granmd/io/run_layout.hpp"
@@ -197,107 +196,6 @@ void print_keys(bool json) {
   }
 }
 
-// `granmd export`'s --frames: "all", or frame indices "0,3,-1" (negative from the end, as in
-// Python), each at most once; returned as indices into the file's `count` frames.
-std::vector<int> export_frames(const std::string& spec, int count, const std::string& file) {
-  std::vector<int> frames;
-  if (spec == "all") {
-    for (int f = 0; f < count; ++f) frames.push_back(f);
-    return frames;
-  }
-  std::size_t at = 0;
-  while (at <= spec.size()) {
-    const std::size_t comma = std::min(spec.find(',', at), spec.size());
-    const std::string item = spec.substr(at, comma - at);
-    std::size_t used = 0;
-    int f = 0;
-    try {
-      f = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (item.empty() || used != item.size())
-      throw InputError(fmt::format("granmd export --frames {}: '{}' is not a frame index; give all, or "
-                                   "indices like 0,5,-1", spec, item));
-    const int index = f < 0 ? count + f : f;
-    if (index < 0 || index >= count)
-      throw InputError(fmt::format("granmd export --frames {}: frame {} requested, but {} has {} "
-                                   "frame(s) (0..{}, or -1 for the last)", spec, f, file, count, count - 1));
-    if (std::find(frames.begin(), frames.end(), index) != frames.end())
-      throw InputError(fmt::format("granmd export --frames {}: frame {} is listed twice", spec, index));
-    frames.push_back(index);
-    at = comma + 1;
-  }
-  return frames;
-}
-
-// `granmd export`: frames of an H5MD trajectory (a run directory's trajectory.h5, or any file
-// read_h5md_frame accepts) as GSD or extended XYZ. The output is written as "<out>.partial" and
-// renamed when complete, so an existing output is replaced whole or not at all; a run directory
-// is locked meanwhile (a restart extending it must not race the export).
-void export_trajectory(const std::string& input, const std::string& format, std::string out,
-                       const std::string& frames_spec) {
-  namespace fs = std::filesystem;
-  if (format != "gsd" && format != "xyz")
-    throw InputError(fmt::format("granmd export --format {}: unknown format; the formats are gsd "
-                                 "(HOOMD-blue, freud, OVITO, MDAnalysis) and xyz (extended XYZ: OVITO, ASE)",
-                                 format));
-  std::error_code ec;
-  if (!fs::exists(input, ec))
-    throw InputError(fmt::format("granmd export {}: no such run directory or file", input));
-  fs::path file = input;
-  double diameter = 1.0;  // particles/diameter in R1: potential.r1, which is 1 unless a config says
-  DirectoryLock lock;
-  if (fs::is_directory(input, ec)) {
-    file = fs::path(input) / run_layout::kTrajectory;
-    if (!fs::exists(file, ec)) {
-      const fs::path partial = partial_path(file);
-      throw InputError(fs::exists(partial, ec)
-                           ? fmt::format("granmd export {}: the run has not finished (there is only {}); "
-                                         "export that file by naming it, or finish the run with "
-                                         "granmd run --restart {}", input, partial.string(), input)
-                           : fmt::format("granmd export {}: no {} there (not a run directory, or a run "
-                                         "without output.trajectory_times)", input, run_layout::kTrajectory));
-    }
-    if (fs::exists(fs::path(input) / run_layout::kConfig, ec))
-      diameter = load_config(fs::path(input) / run_layout::kConfig).potential.r1;
-    lock = DirectoryLock(input, "granmd export");
-    if (out.empty()) out = (fs::path(input) / (format == "gsd" ? run_layout::kTrajectoryGsd
-                                                               : run_layout::kTrajectoryXyz)).string();
-  } else if (out.empty()) {
-    out = fs::path(input).replace_extension(format).string();
-  }
-  if (fs::exists(out, ec) && fs::equivalent(out, file, ec))
-    throw InputError(fmt::format("granmd export --out {}: that is the input file", out));
-  const int count = h5md_frame_count(file);
-  const std::vector<int> frames = export_frames(frames_spec, count, file.string());
-  if (frames.empty()) throw InputError(fmt::format("granmd export {}: {} holds no frames", input, file.string()));
-  // Frames are read and written one at a time (a trajectory may not fit in memory); a failure
-  // on the way removes "<out>.partial" and leaves `out` as it was.
-  const bool gsd = format == "gsd";
-  GsdTrajectoryWriter gsd_writer;
-  XyzTrajectoryWriter xyz_writer;
-  try {
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-      const ParticleState state = read_h5md_frame(file, frames[k]);
-      if (gsd && state.step < 0)
-        throw InputError(fmt::format("{}: frame {} has step {}, but GSD's configuration/step is "
-                                     "unsigned (a frame of the elastic stage?); leave it out with "
-                                     "--frames, or export as xyz", file.string(), frames[k], state.step));
-      if (k == 0 && gsd)
-        gsd_writer.open(out, state.size(), state.box.length, {fmt::format("granmd {}", kVersion), diameter});
-      if (k == 0 && !gsd) xyz_writer.open(out, state.size(), state.box.length);
-      if (gsd) gsd_writer.append(state);
-      else xyz_writer.append(state);
-    }
-    if (gsd) gsd_writer.close();
-    else xyz_writer.close();
-  } catch (...) {
-    fs::remove(partial_path(out), ec);
-    throw;
-  }
-  fmt::print("granmd: exported {} frame(s) of {} to {}\n", frames.size(), file.string(), out);
-}
 
 // Exit codes (README.md, "Exit codes"): one table, used by every subcommand.
 constexpr int kExitIoFailure = 1;   // a file could not be written or read by the system
@@ -352,16 +250,19 @@ int cli_main(int argc, char** argv) {
               "(change on --restart, differ within an ensemble, change in analyze; docs/config.md)");
   keys_cmd->add_flag("--json", keys_json, "as JSON: [{key, default, facts}]");
 
-  std::string export_input, export_format, export_out, export_frames_spec = "all";
+  ExportRequest export_request;
   CLI::App* export_cmd = app.add_subcommand(
-      "export", "convert a run's trajectory.h5 (or an H5MD file) to GSD or extended XYZ "
-                "(docs/file-formats.md)");
-  export_cmd->add_option("input", export_input, "run directory or H5MD file")->required();
-  export_cmd->add_option("--format", export_format, "gsd or xyz")->required();
-  export_cmd->add_option("--out", export_out,
-                         "output file (default: RUN/trajectory.gsd or .xyz; FILE with the "
-                         "format's extension)");
-  export_cmd->add_option("--frames", export_frames_spec, "all (default), or indices like 0,5,-1");
+      "export", "convert a run's trajectory.h5 (or an H5MD file) to GSD, extended XYZ, H5MD (a 3D "
+                "box for MDAnalysis: --h5md-box 3d) or a LAMMPS data file (docs/file-formats.md)");
+  export_cmd->add_option("input", export_request.input, "run directory or H5MD file")->required();
+  export_cmd->add_option("--format", export_request.format, "gsd, xyz, h5md or lammps-data")->required();
+  export_cmd->add_option("--out", export_request.out,
+                         "output file (default: RUN/trajectory.gsd or .xyz, RUN/trajectory_3d.h5, "
+                         "RUN/state_<step>.data; FILE with the format's extension)");
+  export_cmd->add_option("--frames,--frame", export_request.frames,
+                         "all (default), or indices like 0,5,-1 (lammps-data: one frame, default -1)");
+  export_cmd->add_option("--h5md-box", export_request.h5md_box,
+                         "h5md: 2d (granmd's layout, default) or 3d (box [L, L, 1], z = 0: MDAnalysis)");
 
   // plot and reproduce are Python (matplotlib) programs in python/: forwarded with their arguments.
   CLI::App* plot_cmd = app.add_subcommand(
@@ -431,7 +332,7 @@ int cli_main(int argc, char** argv) {
     } else if (*keys_cmd) {
       print_keys(keys_json);
     } else if (*export_cmd) {
-      export_trajectory(export_input, export_format, export_out, export_frames_spec);
+      export_trajectory(export_request);
     } else if (*analyze_cmd) {
       const InterruptGuard polite_stop;  // SIGTERM/SIGINT/SIGHUP: stop between frames or before the commit
       print_reduction(analyze(analyze_dirs, analyze_out, from_trajectory, reduction));

@@ -24,7 +24,8 @@ using namespace h5md_layout;
 struct H5mdTrajectoryWriter::Impl {
   std::filesystem::path path, partial;
   std::size_t n = 0;
-  std::size_t d = 2;  // components per particle
+  std::size_t d = 2;        // components per particle in the file
+  int state_dimension = 2;  // of the states appended (2 with d = 3: metadata.flat_z_edge)
   double box_length = 0.0;
   std::size_t frames = 0;
   std::vector<double> positions, velocities;  // one frame in id order, [N, d] row-major
@@ -33,9 +34,11 @@ struct H5mdTrajectoryWriter::Impl {
   // The file is declared before the datasets so that it is destroyed (closed) after them.
   h5::Handle file;
   h5::Handle step, time, position, velocity, image, dissipated;
+  h5::Handle edges;              // flat_z_edge: box/edges/value, [frames, 3]; else not used
+  std::vector<double> box_edges;  // the edges of every frame
 
   void close_datasets() {
-    for (h5::Handle* h : {&step, &time, &position, &velocity, &image, &dissipated}) h->reset();
+    for (h5::Handle* h : {&step, &time, &position, &velocity, &image, &dissipated, &edges}) h->reset();
   }
 };
 
@@ -57,11 +60,15 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
 
   if (metadata.dimension != 2 && metadata.dimension != 3)
     throw std::invalid_argument("H5mdTrajectoryWriter::open: dimension must be 2 or 3");
+  const bool flat = metadata.flat_z_edge != 0.0;
+  if (flat && !(metadata.dimension == 2 && std::isfinite(metadata.flat_z_edge) && metadata.flat_z_edge > 0))
+    throw std::invalid_argument("H5mdTrajectoryWriter::open: flat_z_edge must be positive, for a 2D system");
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->partial = partial_path(path);
   impl->n = n_particles;
-  impl->d = static_cast<std::size_t>(metadata.dimension);
+  impl->state_dimension = metadata.dimension;
+  impl->d = flat ? 3 : static_cast<std::size_t>(metadata.dimension);
   impl->box_length = box_length;
   impl->positions.resize(impl->d * n_particles);
   impl->velocities.resize(impl->d * n_particles);
@@ -84,14 +91,24 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
     h5::write_string_attribute(f, "h5md/author", "name",
                                metadata.author.empty() ? "unknown" : metadata.author);
     h5::create_group(f, "h5md/creator");
-    h5::write_string_attribute(f, "h5md/creator", "name", "granmd");
+    h5::write_string_attribute(f, "h5md/creator", "name", flat ? kFlatCreator : "granmd");
     h5::write_string_attribute(f, "h5md/creator", "version", metadata.version);
 
     h5::create_group(f, kBox);
-    h5::write_attribute<int>(f, kBox, "dimension", metadata.dimension);
-    h5::write_string_attribute(f, kBox, "boundary",
-                               std::vector<std::string>(impl->d, "periodic"));
-    h5::write_dataset(f, join(kBox, "edges"), std::vector<double>(impl->d, box_length));
+    h5::write_attribute<int>(f, kBox, "dimension", static_cast<int>(impl->d));
+    std::vector<std::string> boundary(impl->d, "periodic");
+    impl->box_edges.assign(impl->d, box_length);
+    if (flat) {
+      // z is not a direction of the system: no boundary there, and an edge only so that the
+      // box is a box (a zero edge makes the cell singular for MDAnalysis and OVITO).
+      boundary[2] = "none";
+      impl->box_edges[2] = metadata.flat_z_edge;
+    }
+    h5::write_string_attribute(f, kBox, "boundary", boundary);
+    // MDAnalysis reads the box of a frame from box/edges/value only (a time-dependent element),
+    // so the flat flavour writes it so, sampled with the positions; granmd's layout keeps the
+    // fixed dataset (its box never changes).
+    if (!flat) h5::write_dataset(f, join(kBox, "edges"), impl->box_edges);
     // Identity and kind of each row, fixed in time (H5MD's id and species elements): row k is
     // particle id k, and every disk is of the one species 0.
     std::vector<std::int64_t> ids(n_particles);
@@ -117,16 +134,25 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
     // the unwrapped position (for displacements and the MSD).
     impl->image = h5::create_series(f, join(kImage, "value"), h5::TypeOf<int>::file(), frame);
     impl->dissipated = h5::create_series(f, join(kDissipated, "value"), F64::file(), {});
+    const std::string box_edges = join(kBox, "edges");
+    if (flat) {
+      impl->edges = h5::create_series(f, join(box_edges, "value"), F64::file(), std::array<hsize_t, 1>{3});
+      for (const char* shared : {"step", "time"}) h5::hard_link(f, join(kPosition, shared), join(box_edges, shared));
+    }
     // H5MD units module: declared under h5md/modules, then a `unit` attribute on each value, in
     // granmd's units (core/units.hpp, the one statement of them); steps are counts, no unit.
     h5::create_group(f, "h5md/modules/units");
     h5::write_attribute<int>(f, "h5md/modules/units", "version", std::array<int, 2>{1, 0});
     h5::write_string_attribute(f, "h5md/modules/units", "system", units::kStatement);
-    for (const auto& [object, unit] :
-         {std::pair{join(kPosition, "value"), units::kLength}, std::pair{join(kBox, "edges"), units::kLength},
-          std::pair{join(kVelocity, "value"), units::kVelocity}, std::pair{join(kPosition, "time"), units::kTime},
-          std::pair{join(kDissipated, "value"), units::kEnergy}})
-      h5::write_string_attribute(f, object, "unit", unit);
+    // The flat flavour is for MDAnalysis, which refuses a unit it does not know (R1, tau: a
+    // RuntimeError) on position, velocity, time and box edges: those go without `unit` (open it
+    // with convert_units=False); the units statement above still says what they are.
+    if (!flat)
+      for (const auto& [object, unit] :
+           {std::pair{join(kPosition, "value"), units::kLength}, std::pair{box_edges, units::kLength},
+            std::pair{join(kVelocity, "value"), units::kVelocity}, std::pair{join(kPosition, "time"), units::kTime}})
+        h5::write_string_attribute(f, object, "unit", unit);
+    h5::write_string_attribute(f, join(kDissipated, "value"), "unit", units::kEnergy);
 
     h5::write_string_dataset(f, "parameters/config_toml", metadata.config_toml);
     h5::write_attribute<std::uint64_t>(f, "parameters", "seed", metadata.seed);
@@ -155,9 +181,10 @@ void H5mdTrajectoryWriter::append(const ParticleState& state) {
       state.id.size() != n)
     throw std::invalid_argument(fmt::format(
         "H5mdTrajectoryWriter::append: the state has {} particles, the trajectory {}", n, w.n));
-  if (static_cast<std::size_t>(state.dimension) != w.d)
+  if (state.dimension != w.state_dimension)
     throw std::invalid_argument(fmt::format(
-        "H5mdTrajectoryWriter::append: a {}D state for a {}D trajectory", state.dimension, w.d));
+        "H5mdTrajectoryWriter::append: a {}D state for a {}D trajectory", state.dimension,
+        w.state_dimension));
   if (state.box.length != w.box_length)
     throw std::invalid_argument(fmt::format(
         "H5mdTrajectoryWriter::append: box length {} differs from the trajectory's {}",
@@ -181,10 +208,14 @@ void H5mdTrajectoryWriter::append(const ParticleState& state) {
     w.velocities[k + 1] = state.vy[i];
     w.images[k] = images ? state.image_x[i] : 0;
     w.images[k + 1] = images ? state.image_y[i] : 0;
-    if (w.d == 3) {
+    if (w.state_dimension == 3) {
       w.positions[k + 2] = state.z[i];
       w.velocities[k + 2] = state.vz[i];
       w.images[k + 2] = images ? state.image_z[i] : 0;
+    } else if (w.d == 3) {  // a flat system in a 3D box: the plane z = 0
+      w.positions[k + 2] = 0.0;
+      w.velocities[k + 2] = 0.0;
+      w.images[k + 2] = 0;
     }
   }
   // Values first, step/time last: a frame counts once its step is there.
@@ -192,6 +223,7 @@ void H5mdTrajectoryWriter::append(const ParticleState& state) {
   h5::append<double>(w.velocity, w.velocities);
   h5::append<int>(w.image, w.images);
   h5::append<double>(w.dissipated, std::span<const double>(&state.dissipated, 1));
+  if (w.edges) h5::append<double>(w.edges, w.box_edges);
   h5::append<double>(w.time, std::span<const double>(&state.time, 1));
   h5::append<std::int64_t>(w.step, std::span<const std::int64_t>(&state.step, 1));
   // Hand the frame to the operating system now, so that it survives a crash of the run.

@@ -27,7 +27,16 @@ struct H5mdMetadata {
   std::uint64_t seed = 0;    // -> parameters@seed
   double diameter = 1.0;     // -> particles/all/diameter (every disk): potential.r1, in R1
   int dimension = 2;         // 2 (square box, [N, 2] values) or 3 (cube, [N, 3])
+  // 2D only, `granmd export --format h5md --h5md-box 3d`: a flat system stored in a 3D box, for
+  // readers that know no 2D box (MDAnalysis: "only supports 3-dimensional simulation boxes").
+  // > 0: box@dimension = 3, edges [L, L, flat_z_edge], boundary [periodic, periodic, none],
+  // [N, 3] values with z = vz = 0 and z image 0, creator@name kFlatCreator (not "granmd": granmd
+  // reads the file back by the rule for other writers' files, under which a flat system is a 2D
+  // state; its own 3D trajectories, creator "granmd", are 3D states whatever their z).
+  double flat_z_edge = 0.0;
 };
+
+inline constexpr const char* kFlatCreator = "granmd export --h5md-box 3d";
 
 // Appends frames to an H5MD file during a run.
 //

@@ -1,0 +1,202 @@
+#include "granmd/cli/export_command.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "granmd/config/config_io.hpp"
+#include "granmd/core/error.hpp"
+#include "granmd/io/atomic_file.hpp"
+#include "granmd/io/directory_lock.hpp"
+#include "granmd/io/gsd_trajectory.hpp"
+#include "granmd/io/h5md.hpp"
+#include "granmd/io/lammps_data_writer.hpp"
+#include "granmd/io/run_layout.hpp"
+#include "granmd/io/xyz_trajectory.hpp"
+#include "granmd/version.hpp"
+
+namespace granmd {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The z edge of `--h5md-box 3d`: one R1, the thickness of a disk, as the extended XYZ cell's third
+// vector (a slab for viewers; nothing depends on its value, the system being flat).
+constexpr double kFlatZEdge = 1.0;
+
+// `granmd export`'s --frames: "all", or frame indices "0,3,-1" (negative from the end, as in
+// Python), each at most once; returned as indices into the file's `count` frames.
+std::vector<int> export_frames(const std::string& spec, int count, const std::string& file) {
+  std::vector<int> frames;
+  if (spec == "all") {
+    for (int f = 0; f < count; ++f) frames.push_back(f);
+    return frames;
+  }
+  std::size_t at = 0;
+  while (at <= spec.size()) {
+    const std::size_t comma = std::min(spec.find(',', at), spec.size());
+    const std::string item = spec.substr(at, comma - at);
+    std::size_t used = 0;
+    int f = 0;
+    try {
+      f = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size())
+      throw InputError(fmt::format("granmd export --frames {}: '{}' is not a frame index; give all, or "
+                                   "indices like 0,5,-1", spec, item));
+    const int index = f < 0 ? count + f : f;
+    if (index < 0 || index >= count)
+      throw InputError(fmt::format("granmd export --frames {}: frame {} requested, but {} has {} "
+                                   "frame(s) (0..{}, or -1 for the last)", spec, f, file, count, count - 1));
+    if (std::find(frames.begin(), frames.end(), index) != frames.end())
+      throw InputError(fmt::format("granmd export --frames {}: frame {} is listed twice", spec, index));
+    frames.push_back(index);
+    at = comma + 1;
+  }
+  return frames;
+}
+
+std::string file_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The default output of a format: beside the run's trajectory, or the input file renamed.
+std::string default_out(const ExportRequest& r, bool run_directory) {
+  const fs::path input = r.input;
+  if (r.format == "gsd" || r.format == "xyz")
+    return run_directory ? (input / (r.format == "gsd" ? run_layout::kTrajectoryGsd : run_layout::kTrajectoryXyz)).string()
+                         : fs::path(input).replace_extension(r.format).string();
+  if (r.format == "h5md") {
+    const std::string name = fmt::format("trajectory_{}.h5", r.h5md_box);
+    return run_directory ? (input / name).string()
+                         : (input.parent_path() / fmt::format("{}_{}.h5", input.stem().string(), r.h5md_box)).string();
+  }
+  return {};  // lammps-data: named after the frame's step, once it is read
+}
+
+}  // namespace
+
+// Frames are read from the H5MD file one at a time (a trajectory may not fit in memory) and
+// written by the format's writer: the trajectories as "<out>.partial" renamed when complete, the
+// LAMMPS data file through write_text_atomically, so an existing output is replaced whole or not
+// at all. A run directory is locked meanwhile (a restart extending it must not race the export).
+void export_trajectory(const ExportRequest& request) {
+  const std::string& format = request.format;
+  if (format != "gsd" && format != "xyz" && format != "h5md" && format != "lammps-data")
+    throw InputError(fmt::format("granmd export --format {}: unknown format; the formats are gsd "
+                                 "(HOOMD-blue, freud, OVITO, MDAnalysis), xyz (extended XYZ: OVITO, "
+                                 "ASE), h5md (with --h5md-box 3d: MDAnalysis) and lammps-data (one "
+                                 "frame as a LAMMPS data file: LAMMPS read_data, OVITO, MDAnalysis)",
+                                 format));
+  if (request.h5md_box != "2d" && request.h5md_box != "3d")
+    throw InputError(fmt::format("granmd export --h5md-box {}: expected 2d (granmd's layout) or 3d (a "
+                                 "flat system in a box [L, L, 1], for MDAnalysis)", request.h5md_box));
+  if (request.h5md_box != "2d" && format != "h5md")
+    throw InputError(fmt::format("granmd export --h5md-box {}: only for --format h5md, not {}",
+                                 request.h5md_box, format));
+  const std::string& input = request.input;
+  std::error_code ec;
+  if (!fs::exists(input, ec))
+    throw InputError(fmt::format("granmd export {}: no such run directory or file", input));
+  fs::path file = input;
+  double diameter = 1.0;  // particles/diameter in R1: potential.r1, which is 1 unless a config says
+  std::string config_toml;
+  std::uint64_t seed = 0;
+  DirectoryLock lock;
+  const bool run_directory = fs::is_directory(input, ec);
+  if (run_directory) {
+    file = fs::path(input) / run_layout::kTrajectory;
+    if (!fs::exists(file, ec)) {
+      const fs::path partial = partial_path(file);
+      throw InputError(fs::exists(partial, ec)
+                           ? fmt::format("granmd export {}: the run has not finished (there is only {}); "
+                                         "export that file by naming it, or finish the run with "
+                                         "granmd run --restart {}", input, partial.string(), input)
+                           : fmt::format("granmd export {}: no {} there (not a run directory, or a run "
+                                         "without output.trajectory_times)", input, run_layout::kTrajectory));
+    }
+    if (fs::exists(fs::path(input) / run_layout::kConfig, ec)) {
+      const Config config = load_config(fs::path(input) / run_layout::kConfig);
+      diameter = config.potential.r1;
+      seed = config.initial.seed;
+      config_toml = file_text(fs::path(input) / run_layout::kConfig);
+    }
+    lock = DirectoryLock(input, "granmd export");
+  }
+  std::string out = request.out.empty() ? default_out(request, run_directory) : request.out;
+  const auto same_as_input = [&](const std::string& o) {
+    if (fs::exists(o, ec) && fs::equivalent(o, file, ec))
+      throw InputError(fmt::format("granmd export --out {}: that is the input file", o));
+  };
+  if (!out.empty()) same_as_input(out);
+  const int count = h5md_frame_count(file);
+  const bool lammps = format == "lammps-data";
+  // A LAMMPS data file holds one state: the last frame unless --frames names one.
+  const std::string spec = !request.frames.empty() ? request.frames : lammps ? "-1" : "all";
+  const std::vector<int> frames = export_frames(spec, count, file.string());
+  if (frames.empty()) throw InputError(fmt::format("granmd export {}: {} holds no frames", input, file.string()));
+  if (lammps && frames.size() != 1)
+    throw InputError(fmt::format("granmd export --frames {}: a LAMMPS data file holds one state; name "
+                                 "one frame (--frame K, default -1: the last)", spec));
+
+  if (lammps) {
+    const ParticleState state = read_h5md_frame(file, frames[0]);
+    if (out.empty()) {
+      const std::string name = fmt::format("state_{}.data", state.step);
+      out = run_directory ? (fs::path(input) / name).string()
+                          : (fs::path(input).parent_path() / fmt::format("{}_{}", fs::path(input).stem().string(), name)).string();
+      same_as_input(out);
+    }
+    write_lammps_data(out, state, kVersion, fmt::format("{} frame {}", file.string(), frames[0]));
+    fmt::print("granmd: exported frame {} (step {}) of {} to {}\n", frames[0], state.step, file.string(), out);
+    return;
+  }
+
+  // A failure on the way removes "<out>.partial" and leaves `out` as it was.
+  GsdTrajectoryWriter gsd_writer;
+  XyzTrajectoryWriter xyz_writer;
+  H5mdTrajectoryWriter h5md_writer;
+  try {
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const ParticleState state = read_h5md_frame(file, frames[k]);
+      if (format == "gsd" && state.step < 0)
+        throw InputError(fmt::format("{}: frame {} has step {}, but GSD's configuration/step is "
+                                     "unsigned (a frame of the elastic stage?); leave it out with "
+                                     "--frames, or export as xyz", file.string(), frames[k], state.step));
+      if (k == 0 && format == "gsd")
+        gsd_writer.open(out, state.size(), state.box.length, {fmt::format("granmd {}", kVersion), diameter});
+      if (k == 0 && format == "xyz") xyz_writer.open(out, state.size(), state.box.length);
+      if (k == 0 && format == "h5md") {
+        if (request.h5md_box == "3d" && state.dimension != 2)
+          throw InputError(fmt::format("granmd export --h5md-box 3d: {} holds a 3D system, whose H5MD "
+                                       "file has a 3D box already; export it with --h5md-box 2d (the default)",
+                                       file.string()));
+        H5mdMetadata metadata{config_toml, kVersion, kGitRevision, "", seed, diameter, state.dimension};
+        if (request.h5md_box == "3d") metadata.flat_z_edge = kFlatZEdge;
+        h5md_writer.open(out, state.size(), state.box.length, metadata);
+      }
+      if (format == "gsd") gsd_writer.append(state);
+      else if (format == "xyz") xyz_writer.append(state);
+      else h5md_writer.append(state);
+    }
+    gsd_writer.close();
+    xyz_writer.close();
+    h5md_writer.close();
+  } catch (...) {
+    fs::remove(partial_path(out), ec);
+    throw;
+  }
+  fmt::print("granmd: exported {} frame(s) of {} to {}\n", frames.size(), file.string(), out);
+}
+
+}  // namespace granmd
