@@ -186,6 +186,19 @@ foreach(t ${GRANMD_PYTESTS})
 endforeach()
 # It builds the program a second time (the native ISA, without tests or the extension): minutes.
 set_tests_properties(python.test_portable_build PROPERTIES TIMEOUT 1800)
+
+# The interop tests: granmd's files opened by OVITO, freud, MDAnalysis, gsd and ASE from PyPI, in
+# the virtual environment of `scripts/install_deps.sh --test-venv` (make test makes it); one ctest
+# entry per file, failing with that command's name when the environment is missing.
+set(GRANMD_TEST_VENV "${CMAKE_SOURCE_DIR}/.venv-tests" CACHE PATH "virtual environment of tests/interop")
+file(GLOB GRANMD_INTEROP_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/interop/test_*.py)
+foreach(t ${GRANMD_INTEROP_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  add_test(NAME interop.${name}
+    COMMAND ${GRANMD_PYTHON} ${CMAKE_SOURCE_DIR}/tests/interop/venv_pytest.py ${GRANMD_TEST_VENV} ${t})
+  set_tests_properties(interop.${name} PROPERTIES LABELS interop
+    ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;GRANMD_BINARY=${CMAKE_BINARY_DIR}/granmd;GRANMD_BUILD_DIR=${CMAKE_BINARY_DIR};QT_QPA_PLATFORM=offscreen")
+endforeach()
 endif()
 
 # Benchmarks (Google Benchmark) are built on request: cmake -DGRANMD_BENCH=ON

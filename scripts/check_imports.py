@@ -4,6 +4,11 @@ scripts/install_deps.sh: a missing install step fails here (in CI), not on a use
 
     /usr/bin/python3 scripts/check_imports.py [ROOT]
 
+The interop tests (tests/interop/) run in the virtual environment that `install_deps.sh
+--test-venv` makes from scripts/test-requirements.txt (PyPI): a module imported there must be
+provided by a line of that file, pinned as name==version (the module is the distribution's name,
+lower case with - as _, or the line's "# import NAME" comment: freud-analysis provides freud).
+
 Reads every .py file under python/, tests/ and scripts/ with `ast` (imports inside functions
 included), keeps the top-level names that are neither the standard library nor the project's own
 (granmd, and modules that live beside the importing file), finds each with this interpreter and
@@ -56,6 +61,29 @@ def with_dependencies(packages):
     return out
 
 
+INTEROP = Path("tests") / "interop"
+REQUIREMENTS = Path("scripts") / "test-requirements.txt"
+
+
+def pinned_modules(requirements):
+    """module (lower case) -> the requirement line that provides it; lines that are not name==version are
+    returned as problems."""
+    modules, problems = {}, []
+    for number, line in enumerate(requirements.read_text().splitlines(), 1):
+        spec, _, comment = line.partition("#")
+        spec = spec.strip()
+        if not spec:
+            continue
+        m = re.fullmatch(r"([A-Za-z0-9][A-Za-z0-9._-]*)==([A-Za-z0-9.+!-]+)", spec)
+        if not m:
+            problems.append(f"{REQUIREMENTS}:{number}: '{spec}' is not pinned as name==version")
+            continue
+        named = re.fullmatch(r"\s*import\s+([A-Za-z_][A-Za-z0-9_]*)\s*", comment)
+        module = named.group(1) if named else m.group(1).replace("-", "_")
+        modules[module.lower()] = spec  # distribution names are case-insensitive (MDAnalysis)
+    return modules, problems
+
+
 def owner(path):
     r = subprocess.run(["dpkg-query", "-S", str(path)], capture_output=True, text=True)
     if r.returncode != 0:
@@ -66,15 +94,24 @@ def owner(path):
 def main(argv):
     root = Path(argv[0] if argv else Path(__file__).resolve().parents[1])
     packages = with_dependencies(listed_packages(root / "scripts" / "install_deps.sh"))
-    used = {}
+    used, used_by_interop = {}, {}
     for folder in ("python", "tests", "scripts"):
         for path in sorted((root / folder).rglob("*.py")):
             local = {p.stem for p in path.parent.glob("*.py")} | {p.name for p in path.parent.iterdir() if p.is_dir()}
+            relative = path.relative_to(root)
+            into = used_by_interop if INTEROP in relative.parents else used
             for name in imports_of(path):
                 if name in sys.stdlib_module_names or name in ("granmd", "__future__") or name in local:
                     continue
-                used.setdefault(name, set()).add(str(path.relative_to(root)))
+                into.setdefault(name, set()).add(str(relative))
     problems = []
+    if used_by_interop:
+        pinned, problems = pinned_modules(root / REQUIREMENTS)
+        for name in sorted(used_by_interop):
+            if name.lower() not in pinned:
+                where = ", ".join(sorted(used_by_interop[name])[:3])
+                problems.append(f"{name}: imported by {where}, but no line of {REQUIREMENTS} provides it; pin "
+                                "its distribution there (name==version, '# import NAME' where the names differ)")
     for name in sorted(used):
         where = ", ".join(sorted(used[name])[:3]) + (" ..." if len(used[name]) > 3 else "")
         spec = importlib.util.find_spec(name)
@@ -95,6 +132,9 @@ def main(argv):
     if not problems:
         print(f"check_imports: {len(used)} third-party module(s), each from a package of scripts/install_deps.sh: "
               + ", ".join(sorted(used)))
+        if used_by_interop:
+            print(f"check_imports: {len(used_by_interop)} module(s) of {INTEROP}/, each pinned in {REQUIREMENTS}: "
+                  + ", ".join(sorted(used_by_interop)))
     return 1 if problems else 0
 
 
