@@ -30,7 +30,7 @@ def imports_of(path):
     try:
         tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
     except SyntaxError as e:
-        raise SystemExit(f"check_imports: {path}: {e}")
+        raise SystemExit(f"check_imports: {path}: {e}") from None
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             for alias in node.names:

@@ -85,20 +85,25 @@ TEST_F(ExportFormats, ALammpsDataFileOfAFrameReadsBackBitForBit) {
   expect_same_state(read_lammps_data(data), last);
   EXPECT_NE(read_file(data).find("Atoms # atomic"), std::string::npos);
   // --frame K picks another one; the image counts are exercised (disks crossed the edges by t = 1).
-  r = granmd(fmt::format("export {} --format lammps-data --frame 1 --out {}", quoted(run_), quoted(dir_ / "f1.data")));
+  r = granmd(fmt::format("export {} --format lammps-data --frame 1 --out {}", quoted(run_),
+                         quoted(dir_ / "f1.data")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   expect_same_state(read_lammps_data(dir_ / "f1.data"), read_h5md_frame(trajectory, 1));
   EXPECT_TRUE(std::ranges::any_of(last.image_x, [](std::int32_t i) { return i != 0; }));
-  // Continuing from it: the file is a valid initial.file (granmd's LAMMPS reader, as LAMMPS's read_data).
-  r = testing::granmd_run(config(), dir_ / "continued",
-                          fmt::format("--set initial.file={} --set run.duration=0.01 --set 'output.trajectory_times=[0.0]'",
-                                      quoted(data)));
+  // Continuing from it: the file is a valid initial.file (granmd's LAMMPS reader, as LAMMPS's
+  // read_data).
+  r = testing::granmd_run(
+      config(), dir_ / "continued",
+      fmt::format(
+          "--set initial.file={} --set run.duration=0.01 --set 'output.trajectory_times=[0.0]'",
+          quoted(data)));
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
 TEST_F(ExportFormats, TheH5mdFlavourWithA3dBoxHoldsTheRunsFrames) {
   const fs::path trajectory = run_ / "trajectory.h5";
-  const CommandResult r = granmd(fmt::format("export {} --format h5md --h5md-box 3d", quoted(run_)));
+  const CommandResult r =
+      granmd(fmt::format("export {} --format h5md --h5md-box 3d", quoted(run_)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const fs::path flat = run_ / "trajectory_3d.h5";
   ASSERT_EQ(h5md_frame_count(flat), 3);
@@ -116,16 +121,19 @@ TEST_F(ExportFormats, ErrorsAreClearAndWriteNothing) {
   const auto expect_error = [&](const std::string& args, const std::vector<std::string>& parts) {
     const CommandResult r = granmd(fmt::format("export {} {}", quoted(run_), args));
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
-    for (const std::string& p : parts) EXPECT_NE(r.output.find(p), std::string::npos) << p << " not in\n" << r.output;
+    for (const std::string& p : parts)
+      EXPECT_NE(r.output.find(p), std::string::npos) << p << " not in\n" << r.output;
   };
-  expect_error(fmt::format("--format lammps-data --frames 0,1 --out {}", quoted(dir_ / "keep.data")),
-               {"one state", "--frame K"});
+  expect_error(
+      fmt::format("--format lammps-data --frames 0,1 --out {}", quoted(dir_ / "keep.data")),
+      {"one state", "--frame K"});
   expect_error(fmt::format("--format lammps-data --frame 7 --out {}", quoted(dir_ / "keep.data")),
                {"frame 7", "3 frame(s)"});
   expect_error("--format gsd --h5md-box 3d", {"--h5md-box 3d", "only for --format h5md"});
   expect_error("--format h5md --h5md-box 4d", {"--h5md-box 4d", "2d", "3d"});
   expect_error("--format pdb", {"pdb", "gsd", "xyz", "h5md", "lammps-data"});
-  expect_error(fmt::format("--format h5md --out {}", quoted(run_ / "trajectory.h5")), {"that is the input file"});
+  expect_error(fmt::format("--format h5md --out {}", quoted(run_ / "trajectory.h5")),
+               {"that is the input file"});
   EXPECT_EQ(read_file(dir_ / "keep.data"), "an older output");
   EXPECT_FALSE(fs::exists(run_ / "trajectory.gsd"));
   EXPECT_FALSE(fs::exists(run_ / "trajectory_4d.h5"));

@@ -26,7 +26,6 @@ import csv
 import h5py
 import numpy as np
 import pytest
-
 from conftest import granmd
 
 R2 = 1.1  # potential.r2's default, the cut of both observables in this run

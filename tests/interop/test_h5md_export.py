@@ -15,8 +15,6 @@ import pytest
 
 
 def test_the_runs_own_2d_trajectory_is_refused_by_mdanalysis(run_dir):
-    import MDAnalysis as mda
-
     from MDAnalysis.coordinates.H5MD import H5MDReader
 
     with pytest.raises(ValueError, match="only supports 3-dimensional simulation boxes"):

@@ -95,9 +95,10 @@ with h5py.File(path, 'r') as f:
     assert 'system' in f['h5md/modules/units'].attrs
 print('ok')
 )";
-  const PythonResult r = run_python(dir_, script, {path.string(), std::to_string(kN), fmt::format("{}", kLength),
-                                                   std::to_string(id), fmt::format("{}", states[1].x[0]),
-                                                   fmt::format("{}", states[1].y[0])});
+  const PythonResult r =
+      run_python(dir_, script,
+                 {path.string(), std::to_string(kN), fmt::format("{}", kLength), std::to_string(id),
+                  fmt::format("{}", states[1].x[0]), fmt::format("{}", states[1].y[0])});
   EXPECT_PYTHON_OK(r);
 }
 

@@ -58,7 +58,8 @@ ParticleState three_dimensional_state() {
 
 // The rows of a section, id -> the numbers after it, parsed by hand with strtod (istream's >>
 // refuses the denormals this test writes).
-std::map<long, std::vector<double>> rows_of(const std::vector<std::string>& lines, const std::string& section) {
+std::map<long, std::vector<double>> rows_of(const std::vector<std::string>& lines,
+                                            const std::string& section) {
   std::map<long, std::vector<double>> rows;
   std::size_t i = line_of(lines, section);  // 1-based: the index of the line after it
   for (++i; i < lines.size() && (rows.empty() || !lines[i].empty()); ++i) {
@@ -120,12 +121,17 @@ TEST_F(LammpsDataWriterTest, TheLinesAreLammpsAtomStyleAtomic) {
   write_lammps_data(path, s, "9.9", "run/trajectory.h5 frame 3");
   const std::vector<std::string> lines = lines_of(path);
   ASSERT_FALSE(lines.empty());
-  EXPECT_EQ(lines[0].rfind("LAMMPS data file from granmd 9.9: run/trajectory.h5 frame 3, step 12345, t = 6.25 tau", 0), 0u)
+  EXPECT_EQ(
+      lines[0].rfind(
+          "LAMMPS data file from granmd 9.9: run/trajectory.h5 frame 3, step 12345, t = 6.25 tau",
+          0),
+      0u)
       << lines[0];
-  for (const std::string& expected : {fmt::format("{} atoms", kN), std::string("1 atom types"),
-                                      fmt::format("0 {} xlo xhi", kLength), fmt::format("0 {} ylo yhi", kLength),
-                                      std::string("-0.5 0.5 zlo zhi"), std::string("Masses"), std::string("1 1"),
-                                      std::string("Atoms # atomic"), std::string("Velocities")})
+  for (const std::string& expected :
+       {fmt::format("{} atoms", kN), std::string("1 atom types"),
+        fmt::format("0 {} xlo xhi", kLength), fmt::format("0 {} ylo yhi", kLength),
+        std::string("-0.5 0.5 zlo zhi"), std::string("Masses"), std::string("1 1"),
+        std::string("Atoms # atomic"), std::string("Velocities")})
     EXPECT_NE(std::find(lines.begin(), lines.end(), expected), lines.end()) << expected;
   // Rows by hand (io_test_support's parser, not the reader): LAMMPS id = granmd id + 1, in id
   // order, "id type x y z ix iy iz" and "id vx vy vz".
@@ -136,7 +142,9 @@ TEST_F(LammpsDataWriterTest, TheLinesAreLammpsAtomStyleAtomic) {
   const std::size_t first_atom = line_of(lines, "Atoms") + 2;
   for (std::size_t i = 0; i < kN; ++i) {
     const long lammps_id = static_cast<long>(s.id[i]) + 1;
-    EXPECT_EQ(lines.at(first_atom - 1 + static_cast<std::size_t>(s.id[i])).rfind(fmt::format("{} 1 ", lammps_id), 0), 0u);
+    EXPECT_EQ(lines.at(first_atom - 1 + static_cast<std::size_t>(s.id[i]))
+                  .rfind(fmt::format("{} 1 ", lammps_id), 0),
+              0u);
     const std::vector<double>& a = atoms.at(lammps_id);
     ASSERT_EQ(a.size(), 7u);
     EXPECT_EQ(a[0], 1.0);  // the one type
@@ -162,7 +170,8 @@ TEST_F(LammpsDataWriterTest, AFailedWriteLeavesTheOldFileAndNoTemporary) {
   EXPECT_THROW(write_lammps_data(path, bad, "9.9", "x"), std::invalid_argument);
   EXPECT_EQ(read_text(path), "old content\n");
   EXPECT_EQ(listing(), std::vector<std::string>{"state.data"});
-  EXPECT_THROW(write_lammps_data(file("missing/state.data"), awkward_state(), "9.9", "x"), std::system_error);
+  EXPECT_THROW(write_lammps_data(file("missing/state.data"), awkward_state(), "9.9", "x"),
+               std::system_error);
   EXPECT_EQ(listing(), std::vector<std::string>{"state.data"});
   // A good write replaces it whole.
   write_lammps_data(path, awkward_state(), "9.9", "x");

@@ -19,13 +19,13 @@
 
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/cli/export_command.hpp"
+#include "granmd/config/config.hpp"
+#include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/core/interrupt.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/directory_lock.hpp"
 #include "granmd/io/h5md.hpp"
-#include "granmd/config/config_io.hpp"
-#include "granmd/config/config.hpp"
 #include "granmd/io/run_layout.hpp"
 #include "granmd/io/trajectory_source.hpp"
 #include "granmd/run/run_driver.hpp"
@@ -196,7 +196,6 @@ void print_keys(bool json) {
   }
 }
 
-
 // Exit codes (README.md, "Exit codes"): one table, used by every subcommand.
 constexpr int kExitIoFailure = 1;   // a file could not be written or read by the system
 constexpr int kExitBadInput = 2;    // the command line, a config key, an input file
@@ -252,17 +251,21 @@ int cli_main(int argc, char** argv) {
 
   ExportRequest export_request;
   CLI::App* export_cmd = app.add_subcommand(
-      "export", "convert a run's trajectory.h5 (or an H5MD file) to GSD, extended XYZ, H5MD (a 3D "
-                "box for MDAnalysis: --h5md-box 3d) or a LAMMPS data file (docs/file-formats.md)");
+      "export",
+      "convert a run's trajectory.h5 (or an H5MD file) to GSD, extended XYZ, H5MD (a 3D "
+      "box for MDAnalysis: --h5md-box 3d) or a LAMMPS data file (docs/file-formats.md)");
   export_cmd->add_option("input", export_request.input, "run directory or H5MD file")->required();
-  export_cmd->add_option("--format", export_request.format, "gsd, xyz, h5md or lammps-data")->required();
+  export_cmd->add_option("--format", export_request.format, "gsd, xyz, h5md or lammps-data")
+      ->required();
   export_cmd->add_option("--out", export_request.out,
                          "output file (default: RUN/trajectory.gsd or .xyz, RUN/trajectory_3d.h5, "
                          "RUN/state_<step>.data; FILE with the format's extension)");
-  export_cmd->add_option("--frames,--frame", export_request.frames,
-                         "all (default), or indices like 0,5,-1 (lammps-data: one frame, default -1)");
-  export_cmd->add_option("--h5md-box", export_request.h5md_box,
-                         "h5md: 2d (granmd's layout, default) or 3d (box [L, L, 1], z = 0: MDAnalysis)");
+  export_cmd->add_option(
+      "--frames,--frame", export_request.frames,
+      "all (default), or indices like 0,5,-1 (lammps-data: one frame, default -1)");
+  export_cmd->add_option(
+      "--h5md-box", export_request.h5md_box,
+      "h5md: 2d (granmd's layout, default) or 3d (box [L, L, 1], z = 0: MDAnalysis)");
 
   // plot and reproduce are Python (matplotlib) programs in python/: forwarded with their arguments.
   CLI::App* plot_cmd = app.add_subcommand(

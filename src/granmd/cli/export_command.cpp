@@ -45,18 +45,21 @@ std::vector<int> export_frames(const std::string& spec, int count, const std::st
     int f = 0;
     try {
       f = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
+    } catch (const std::exception&) { used = 0; }
     if (item.empty() || used != item.size())
-      throw InputError(fmt::format("granmd export --frames {}: '{}' is not a frame index; give all, or "
-                                   "indices like 0,5,-1", spec, item));
+      throw InputError(
+          fmt::format("granmd export --frames {}: '{}' is not a frame index; give all, or "
+                      "indices like 0,5,-1",
+                      spec, item));
     const int index = f < 0 ? count + f : f;
     if (index < 0 || index >= count)
-      throw InputError(fmt::format("granmd export --frames {}: frame {} requested, but {} has {} "
-                                   "frame(s) (0..{}, or -1 for the last)", spec, f, file, count, count - 1));
+      throw InputError(
+          fmt::format("granmd export --frames {}: frame {} requested, but {} has {} "
+                      "frame(s) (0..{}, or -1 for the last)",
+                      spec, f, file, count, count - 1));
     if (std::find(frames.begin(), frames.end(), index) != frames.end())
-      throw InputError(fmt::format("granmd export --frames {}: frame {} is listed twice", spec, index));
+      throw InputError(
+          fmt::format("granmd export --frames {}: frame {} is listed twice", spec, index));
     frames.push_back(index);
     at = comma + 1;
   }
@@ -74,12 +77,16 @@ std::string file_text(const fs::path& path) {
 std::string default_out(const ExportRequest& r, bool run_directory) {
   const fs::path input = r.input;
   if (r.format == "gsd" || r.format == "xyz")
-    return run_directory ? (input / (r.format == "gsd" ? run_layout::kTrajectoryGsd : run_layout::kTrajectoryXyz)).string()
+    return run_directory ? (input / (r.format == "gsd" ? run_layout::kTrajectoryGsd
+                                                       : run_layout::kTrajectoryXyz))
+                               .string()
                          : fs::path(input).replace_extension(r.format).string();
   if (r.format == "h5md") {
     const std::string name = fmt::format("trajectory_{}.h5", r.h5md_box);
-    return run_directory ? (input / name).string()
-                         : (input.parent_path() / fmt::format("{}_{}.h5", input.stem().string(), r.h5md_box)).string();
+    return run_directory
+               ? (input / name).string()
+               : (input.parent_path() / fmt::format("{}_{}.h5", input.stem().string(), r.h5md_box))
+                     .string();
   }
   return {};  // lammps-data: named after the frame's step, once it is read
 }
@@ -93,14 +100,17 @@ std::string default_out(const ExportRequest& r, bool run_directory) {
 void export_trajectory(const ExportRequest& request) {
   const std::string& format = request.format;
   if (format != "gsd" && format != "xyz" && format != "h5md" && format != "lammps-data")
-    throw InputError(fmt::format("granmd export --format {}: unknown format; the formats are gsd "
-                                 "(HOOMD-blue, freud, OVITO, MDAnalysis), xyz (extended XYZ: OVITO, "
-                                 "ASE), h5md (with --h5md-box 3d: MDAnalysis) and lammps-data (one "
-                                 "frame as a LAMMPS data file: LAMMPS read_data, OVITO, MDAnalysis)",
-                                 format));
+    throw InputError(
+        fmt::format("granmd export --format {}: unknown format; the formats are gsd "
+                    "(HOOMD-blue, freud, OVITO, MDAnalysis), xyz (extended XYZ: OVITO, "
+                    "ASE), h5md (with --h5md-box 3d: MDAnalysis) and lammps-data (one "
+                    "frame as a LAMMPS data file: LAMMPS read_data, OVITO, MDAnalysis)",
+                    format));
   if (request.h5md_box != "2d" && request.h5md_box != "3d")
-    throw InputError(fmt::format("granmd export --h5md-box {}: expected 2d (granmd's layout) or 3d (a "
-                                 "flat system in a box [L, L, 1], for MDAnalysis)", request.h5md_box));
+    throw InputError(
+        fmt::format("granmd export --h5md-box {}: expected 2d (granmd's layout) or 3d (a "
+                    "flat system in a box [L, L, 1], for MDAnalysis)",
+                    request.h5md_box));
   if (request.h5md_box != "2d" && format != "h5md")
     throw InputError(fmt::format("granmd export --h5md-box {}: only for --format h5md, not {}",
                                  request.h5md_box, format));
@@ -118,12 +128,15 @@ void export_trajectory(const ExportRequest& request) {
     file = fs::path(input) / run_layout::kTrajectory;
     if (!fs::exists(file, ec)) {
       const fs::path partial = partial_path(file);
-      throw InputError(fs::exists(partial, ec)
-                           ? fmt::format("granmd export {}: the run has not finished (there is only {}); "
-                                         "export that file by naming it, or finish the run with "
-                                         "granmd run --restart {}", input, partial.string(), input)
-                           : fmt::format("granmd export {}: no {} there (not a run directory, or a run "
-                                         "without output.trajectory_times)", input, run_layout::kTrajectory));
+      throw InputError(
+          fs::exists(partial, ec)
+              ? fmt::format("granmd export {}: the run has not finished (there is only {}); "
+                            "export that file by naming it, or finish the run with "
+                            "granmd run --restart {}",
+                            input, partial.string(), input)
+              : fmt::format("granmd export {}: no {} there (not a run directory, or a run "
+                            "without output.trajectory_times)",
+                            input, run_layout::kTrajectory));
     }
     if (fs::exists(fs::path(input) / run_layout::kConfig, ec)) {
       const Config config = load_config(fs::path(input) / run_layout::kConfig);
@@ -144,21 +157,27 @@ void export_trajectory(const ExportRequest& request) {
   // A LAMMPS data file holds one state: the last frame unless --frames names one.
   const std::string spec = !request.frames.empty() ? request.frames : lammps ? "-1" : "all";
   const std::vector<int> frames = export_frames(spec, count, file.string());
-  if (frames.empty()) throw InputError(fmt::format("granmd export {}: {} holds no frames", input, file.string()));
+  if (frames.empty())
+    throw InputError(fmt::format("granmd export {}: {} holds no frames", input, file.string()));
   if (lammps && frames.size() != 1)
-    throw InputError(fmt::format("granmd export --frames {}: a LAMMPS data file holds one state; name "
-                                 "one frame (--frame K, default -1: the last)", spec));
+    throw InputError(
+        fmt::format("granmd export --frames {}: a LAMMPS data file holds one state; name "
+                    "one frame (--frame K, default -1: the last)",
+                    spec));
 
   if (lammps) {
     const ParticleState state = read_h5md_frame(file, frames[0]);
     if (out.empty()) {
       const std::string name = fmt::format("state_{}.data", state.step);
       out = run_directory ? (fs::path(input) / name).string()
-                          : (fs::path(input).parent_path() / fmt::format("{}_{}", fs::path(input).stem().string(), name)).string();
+                          : (fs::path(input).parent_path() /
+                             fmt::format("{}_{}", fs::path(input).stem().string(), name))
+                                .string();
       same_as_input(out);
     }
     write_lammps_data(out, state, kVersion, fmt::format("{} frame {}", file.string(), frames[0]));
-    fmt::print("granmd: exported frame {} (step {}) of {} to {}\n", frames[0], state.step, file.string(), out);
+    fmt::print("granmd: exported frame {} (step {}) of {} to {}\n", frames[0], state.step,
+               file.string(), out);
     return;
   }
 
@@ -170,24 +189,32 @@ void export_trajectory(const ExportRequest& request) {
     for (std::size_t k = 0; k < frames.size(); ++k) {
       const ParticleState state = read_h5md_frame(file, frames[k]);
       if (format == "gsd" && state.step < 0)
-        throw InputError(fmt::format("{}: frame {} has step {}, but GSD's configuration/step is "
-                                     "unsigned (a frame of the elastic stage?); leave it out with "
-                                     "--frames, or export as xyz", file.string(), frames[k], state.step));
+        throw InputError(
+            fmt::format("{}: frame {} has step {}, but GSD's configuration/step is "
+                        "unsigned (a frame of the elastic stage?); leave it out with "
+                        "--frames, or export as xyz",
+                        file.string(), frames[k], state.step));
       if (k == 0 && format == "gsd")
-        gsd_writer.open(out, state.size(), state.box.length, {fmt::format("granmd {}", kVersion), diameter});
+        gsd_writer.open(out, state.size(), state.box.length,
+                        {fmt::format("granmd {}", kVersion), diameter});
       if (k == 0 && format == "xyz") xyz_writer.open(out, state.size(), state.box.length);
       if (k == 0 && format == "h5md") {
         if (request.h5md_box == "3d" && state.dimension != 2)
-          throw InputError(fmt::format("granmd export --h5md-box 3d: {} holds a 3D system, whose H5MD "
-                                       "file has a 3D box already; export it with --h5md-box 2d (the default)",
-                                       file.string()));
-        H5mdMetadata metadata{config_toml, kVersion, kGitRevision, "", seed, diameter, state.dimension};
+          throw InputError(
+              fmt::format("granmd export --h5md-box 3d: {} holds a 3D system, whose H5MD "
+                          "file has a 3D box already; export it with --h5md-box 2d (the default)",
+                          file.string()));
+        H5mdMetadata metadata{config_toml, kVersion, kGitRevision,   "",
+                              seed,        diameter, state.dimension};
         if (request.h5md_box == "3d") metadata.flat_z_edge = kFlatZEdge;
         h5md_writer.open(out, state.size(), state.box.length, metadata);
       }
-      if (format == "gsd") gsd_writer.append(state);
-      else if (format == "xyz") xyz_writer.append(state);
-      else h5md_writer.append(state);
+      if (format == "gsd")
+        gsd_writer.append(state);
+      else if (format == "xyz")
+        xyz_writer.append(state);
+      else
+        h5md_writer.append(state);
     }
     gsd_writer.close();
     xyz_writer.close();

@@ -6,11 +6,11 @@
 namespace granmd {
 
 struct ExportRequest {
-  std::string input;           // run directory or H5MD file
-  std::string format;          // gsd, xyz, h5md or lammps-data
-  std::string out;             // output file; empty: the default of the format
-  std::string frames;          // "all", or indices "0,5,-1"; empty: all (lammps-data: the last)
-  std::string h5md_box = "2d"; // h5md: "2d" (granmd's layout) or "3d" (a flat system in a 3D box)
+  std::string input;            // run directory or H5MD file
+  std::string format;           // gsd, xyz, h5md or lammps-data
+  std::string out;              // output file; empty: the default of the format
+  std::string frames;           // "all", or indices "0,5,-1"; empty: all (lammps-data: the last)
+  std::string h5md_box = "2d";  // h5md: "2d" (granmd's layout) or "3d" (a flat system in a 3D box)
 };
 
 // Bad input (unknown format, missing run, frame out of range, ...) -> InputError before anything

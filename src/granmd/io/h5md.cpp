@@ -34,11 +34,12 @@ struct H5mdTrajectoryWriter::Impl {
   // The file is declared before the datasets so that it is destroyed (closed) after them.
   h5::Handle file;
   h5::Handle step, time, position, velocity, image, dissipated;
-  h5::Handle edges;              // flat_z_edge: box/edges/value, [frames, 3]; else not used
+  h5::Handle edges;               // flat_z_edge: box/edges/value, [frames, 3]; else not used
   std::vector<double> box_edges;  // the edges of every frame
 
   void close_datasets() {
-    for (h5::Handle* h : {&step, &time, &position, &velocity, &image, &dissipated, &edges}) h->reset();
+    for (h5::Handle* h : {&step, &time, &position, &velocity, &image, &dissipated, &edges})
+      h->reset();
   }
 };
 
@@ -61,8 +62,10 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
   if (metadata.dimension != 2 && metadata.dimension != 3)
     throw std::invalid_argument("H5mdTrajectoryWriter::open: dimension must be 2 or 3");
   const bool flat = metadata.flat_z_edge != 0.0;
-  if (flat && !(metadata.dimension == 2 && std::isfinite(metadata.flat_z_edge) && metadata.flat_z_edge > 0))
-    throw std::invalid_argument("H5mdTrajectoryWriter::open: flat_z_edge must be positive, for a 2D system");
+  if (flat &&
+      !(metadata.dimension == 2 && std::isfinite(metadata.flat_z_edge) && metadata.flat_z_edge > 0))
+    throw std::invalid_argument(
+        "H5mdTrajectoryWriter::open: flat_z_edge must be positive, for a 2D system");
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->partial = partial_path(path);
@@ -136,8 +139,10 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
     impl->dissipated = h5::create_series(f, join(kDissipated, "value"), F64::file(), {});
     const std::string box_edges = join(kBox, "edges");
     if (flat) {
-      impl->edges = h5::create_series(f, join(box_edges, "value"), F64::file(), std::array<hsize_t, 1>{3});
-      for (const char* shared : {"step", "time"}) h5::hard_link(f, join(kPosition, shared), join(box_edges, shared));
+      impl->edges =
+          h5::create_series(f, join(box_edges, "value"), F64::file(), std::array<hsize_t, 1>{3});
+      for (const char* shared : {"step", "time"})
+        h5::hard_link(f, join(kPosition, shared), join(box_edges, shared));
     }
     // H5MD units module: declared under h5md/modules, then a `unit` attribute on each value, in
     // granmd's units (core/units.hpp, the one statement of them); steps are counts, no unit.
@@ -148,9 +153,10 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
     // RuntimeError) on position, velocity, time and box edges: those go without `unit` (open it
     // with convert_units=False); the units statement above still says what they are.
     if (!flat)
-      for (const auto& [object, unit] :
-           {std::pair{join(kPosition, "value"), units::kLength}, std::pair{box_edges, units::kLength},
-            std::pair{join(kVelocity, "value"), units::kVelocity}, std::pair{join(kPosition, "time"), units::kTime}})
+      for (const auto& [object, unit] : {std::pair{join(kPosition, "value"), units::kLength},
+                                         std::pair{box_edges, units::kLength},
+                                         std::pair{join(kVelocity, "value"), units::kVelocity},
+                                         std::pair{join(kPosition, "time"), units::kTime}})
         h5::write_string_attribute(f, object, "unit", unit);
     h5::write_string_attribute(f, join(kDissipated, "value"), "unit", units::kEnergy);
 
@@ -182,9 +188,9 @@ void H5mdTrajectoryWriter::append(const ParticleState& state) {
     throw std::invalid_argument(fmt::format(
         "H5mdTrajectoryWriter::append: the state has {} particles, the trajectory {}", n, w.n));
   if (state.dimension != w.state_dimension)
-    throw std::invalid_argument(fmt::format(
-        "H5mdTrajectoryWriter::append: a {}D state for a {}D trajectory", state.dimension,
-        w.state_dimension));
+    throw std::invalid_argument(
+        fmt::format("H5mdTrajectoryWriter::append: a {}D state for a {}D trajectory",
+                    state.dimension, w.state_dimension));
   if (state.box.length != w.box_length)
     throw std::invalid_argument(fmt::format(
         "H5mdTrajectoryWriter::append: box length {} differs from the trajectory's {}",

@@ -33,7 +33,8 @@ namespace granmd {
 // The file's text. `source` goes into the title line (where the state comes from, e.g.
 // "run/trajectory.h5 frame 3"). A state whose ids are not a permutation of 0..N-1 throws
 // std::invalid_argument.
-std::string lammps_data_text(const ParticleState& state, std::string_view version, std::string_view source);
+std::string lammps_data_text(const ParticleState& state, std::string_view version,
+                             std::string_view source);
 
 // lammps_data_text written atomically to `path`; failures throw std::system_error naming it.
 void write_lammps_data(const std::filesystem::path& path, const ParticleState& state,
