@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <bit>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -112,6 +113,21 @@ TEST_F(ExportFormats, TheH5mdFlavourWithA3dBoxHoldsTheRunsFrames) {
     EXPECT_EQ(a.step, b.step);
     EXPECT_EQ(a.time, b.time);
     EXPECT_EQ(a.dissipated, b.dissipated);
+    expect_same_state(a, b);
+  }
+}
+
+TEST_F(ExportFormats, TheH5mdDefaultIsGranmdsLayoutForASubsetOfFrames) {
+  const fs::path trajectory = run_ / "trajectory.h5";
+  const CommandResult r =
+      granmd(fmt::format("export {} --format h5md --frames 0,-1", quoted(run_)));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path copy = run_ / "trajectory_2d.h5";
+  ASSERT_EQ(h5md_frame_count(copy), 2);
+  for (const auto& [k, f] : {std::pair{0, 0}, std::pair{1, 2}}) {
+    const ParticleState a = read_h5md_frame(copy, k), b = read_h5md_frame(trajectory, f);
+    EXPECT_EQ(a.step, b.step);
+    EXPECT_EQ(a.time, b.time);
     expect_same_state(a, b);
   }
 }
