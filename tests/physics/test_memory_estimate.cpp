@@ -5,7 +5,9 @@
 #include <malloc.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <cstdlib>
 #include <fstream>
 #include <optional>
@@ -14,6 +16,7 @@
 #include "engine_fixtures.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
+#include "granmd/neighbor/cell_list.hpp"
 #include "granmd/run/memory_estimate.hpp"
 
 namespace granmd {
@@ -101,7 +104,8 @@ TEST(MemoryEstimate, MatchesTheCapacitiesOfStateAndLists) {
 TEST(MemoryEstimate, MatchesTheResidentMemoryOfAnEngine) {
   const std::int64_t n = 200000;
   const Config c = engine_config(n);
-  const std::uint64_t estimate = estimate_run_bytes(c, n);
+  // The growth is the heap's: the estimate less the program's own resident memory.
+  const std::uint64_t estimate = estimate_run_bytes(c, n) - static_cast<std::uint64_t>(kProgramBytes);
   malloc_trim(0);  // free heap pages of earlier tests go back, so they are not reused unseen
   const double before = resident_bytes();
   double grown = 0;
@@ -116,16 +120,104 @@ TEST(MemoryEstimate, MatchesTheResidentMemoryOfAnEngine) {
   EXPECT_LE(ratio, 1.5) << "estimate " << estimate << " bytes, resident growth " << grown;
 }
 
-TEST(MemoryEstimate, DiluteGasCountsTheNeighbourCells) {
-  // 1000 disks at density 1e-5: L = 1e4, (L / 1.4)^2 = 5.1e7 cells of 8 bytes, no longer the
-  // placement's 8.3e7 cells of side r2 (those would be 2 GB of vectors).
+TEST(MemoryEstimate, DiluteGasCountsTheCappedNeighbourCells) {
+  // 1000 disks at density 1e-5: L = 1e4, (L / 1.4)^2 = 5.1e7 cells by their side alone; the
+  // engine caps the grid at max(64 N, 2^20) = 2^20 cells (1024^2), 8 bytes each, and the
+  // placement grid at ~2 N cells.
   Config c = engine_config(1000);
   c.system.number_density = 1e-5;
   validate(c);
   const MemoryEstimate e = estimate_run_memory(c, 1000);
   EXPECT_EQ(e.terms.front().name, "neighbour cells");
-  EXPECT_GT(term(e, "neighbour cells"), 4e8);
+  EXPECT_EQ(term(e, "neighbour cells"), 1000u * 8 + 1024u * 1024 * 8);
   EXPECT_LT(term(e, "initial placement grid"), 100000u);
+}
+
+// A 3D configuration of n spheres at number density `density` (N / L^3), engine only.
+Config engine_config_3d(std::int64_t n, double density) {
+  Config c = engine_config(n);
+  c.system.dimension = 3;
+  c.system.number_density = density;
+  validate(c);
+  return c;
+}
+
+TEST(MemoryEstimate, ThreeDimensionalCellsAreCubic) {
+  // 2e5 spheres at n = 0.3: L = (N / n)^(1/3) = 87.36, floor(L / 1.4) = 62 cells per side, 62^3
+  // of them (the 2D formula counted 62^2).
+  const Config c = engine_config_3d(200000, 0.3);
+  const double side = std::floor(c.box_length() / 1.4);
+  ASSERT_EQ(side, 62.0);
+  EXPECT_EQ(CellList::cells_per_side_for(c.box_length(), 1.4, 200000, 3), 62);
+  EXPECT_EQ(term(estimate_run_memory(c, 200000), "neighbour cells"),
+            static_cast<std::uint64_t>(200000 * 8 + side * side * side * 8));
+}
+
+TEST(MemoryEstimate, ThreeDimensionalListsScaleWithTheNumberDensity) {
+  // The listed partners of a sphere are n (4 pi / 3) ((r2 + skin)^3 - r2^3): at fixed N the list
+  // doubles with the number density; at fixed density every term is linear in N.
+  const MemoryEstimate low = estimate_run_memory(engine_config_3d(100000, 0.15), 100000);
+  const MemoryEstimate high = estimate_run_memory(engine_config_3d(100000, 0.30), 100000);
+  const double per_pair = 4 * (1.75 + 1.5) + 8;  // outer list entry (with growth) + contact entry
+  const double shell = 4.0 / 3.0 * std::numbers::pi * (std::pow(1.4, 3) - std::pow(1.1, 3));
+  const double pairs_low = 100000 * 1.6 * 0.15 * shell;
+  const double lists_low = static_cast<double>(term(low, "outer neighbour list") + term(low, "contact list"));
+  const double lists_high =
+      static_cast<double>(term(high, "outer neighbour list") + term(high, "contact list"));
+  EXPECT_NEAR(lists_high - lists_low, pairs_low * per_pair, 16.0);
+  const Config big = engine_config_3d(400000, 0.3);
+  const double ratio = static_cast<double>(estimate_run_bytes(big, 400000) - kProgramBytes) /
+                       static_cast<double>(estimate_run_bytes(engine_config_3d(100000, 0.3), 100000) -
+                                           kProgramBytes);
+  EXPECT_NEAR(ratio, 4.0, 0.05);
+}
+
+TEST(MemoryEstimate, TwentyMillionSpheresAreNotTwoHundredGigabytes) {
+  // The 2D formulas gave 195 GB for 2e7 spheres at n = 0.3 (N / L^2 as the density: 122 for
+  // 0.3); per sphere the 3D run holds its state (124 bytes), cells (8 + 8 / 0.3 / 1.4^3 ~ 18),
+  // ~3.3 listed partners (4 x 3.25 + 8 bytes each) and the placement: ~0.25 kB, so ~5-6 GB.
+  const Config c = engine_config_3d(20000000, 0.3);
+  const double gb = static_cast<double>(estimate_run_bytes(c, 20000000)) / 1e9;
+  EXPECT_GT(gb, 3.0);
+  EXPECT_LT(gb, 12.0);
+}
+
+TEST(MemoryEstimate, ADilute3DGasHasACappedGrid) {
+  // 5000 spheres at n = 1e-6: L = 1710, (L / 1.4)^3 = 1.8e9 cells (14.6 GB) by their side; the
+  // engine's grid is capped at 2^20 cells (101^3 = 1030301 of them), so the run is ~30 MB.
+  const Config c = engine_config_3d(5000, 1e-6);
+  EXPECT_EQ(CellList::cells_per_side_for(c.box_length(), 1.4, 5000, 3), 101);
+  const MemoryEstimate e = estimate_run_memory(c, 5000);
+  EXPECT_EQ(term(e, "neighbour cells"), 5000u * 8 + 1030301u * 8);
+  EXPECT_LT(e.total, 60000000u);
+}
+
+TEST(MemoryEstimate, ThreeDimensionalLatticeIsCubic) {
+  // analysis.lattice = 200 in 3D (20000 spheres in L = 200): 8e6 sites (the 2D formula counted
+  // 4e4); measured ~90 bytes a site (docs/benchmarks.md).
+  Config c = engine_config_3d(20000, 2.5e-3);
+  c.analysis.enabled = true;
+  c.analysis.lattice = 200;
+  c.analysis.cluster_cut = 1.1;
+  validate(c);
+  const MemoryEstimate e = estimate_run_memory(c, 20000);
+  EXPECT_EQ(e.terms.front().name, "analysis lattice");
+  EXPECT_GT(term(e, "analysis lattice"), 8e6 * 80);
+  EXPECT_LT(term(e, "analysis lattice"), 8e6 * 200);
+}
+
+TEST(CellGrid, TheCapBindsOnlyInADiluteGas) {
+  // The paper's 2D gas (N = 250000 at sigma = 0.3: L = 912.9, 652 cells a side, 1.7 a disk) and a
+  // 3D gas at n = 0.3 keep the grid of their cell side; the cap binds below ~1 / (64 x 1.4^d).
+  const double L2 = std::sqrt(250000 / 0.3);
+  EXPECT_EQ(CellList::cells_per_side_for(L2, 1.4, 250000, 2), static_cast<int>(std::floor(L2 / 1.4)));
+  const double L3 = std::cbrt(250000 / 0.3);
+  EXPECT_EQ(CellList::cells_per_side_for(L3, 1.4, 250000, 3), static_cast<int>(std::floor(L3 / 1.4)));
+  // 1e5 disks at sigma = 1e-4: L / 1.4 = 22588 a side, capped at 64 N = 6.4e6 cells: 2529^2.
+  const int side = CellList::cells_per_side_for(std::sqrt(1e5 / 1e-4), 1.4, 100000, 2);
+  EXPECT_EQ(side, 2529);
+  EXPECT_LE(static_cast<double>(side) * side, 6.4e6);
+  EXPECT_GT(static_cast<double>(side + 1) * (side + 1), 6.4e6);
 }
 
 TEST(CheckMemory, RefusesTwoHundredMillionDisksInOneGigabyte) {

@@ -10,9 +10,21 @@
 
 namespace granmd {
 
+int CellList::cells_per_side_for(double box_length, double min_side, std::size_t n,
+                                 int dimension) {
+  const double by_side = std::floor(box_length / min_side);
+  const double cap = std::max(kMaxCellsPerParticle * static_cast<double>(n), kMinCellCap);
+  // The largest side whose side^d cells fit under the cap (pow rounding corrected both ways).
+  double by_count = std::floor(std::pow(cap, 1.0 / dimension));
+  while (std::pow(by_count + 1.0, dimension) <= cap) by_count += 1.0;
+  while (by_count > 1.0 && std::pow(by_count, dimension) > cap) by_count -= 1.0;
+  // Below 2^31 (start_ is int32): the cap is far smaller for any N that fits in memory.
+  return static_cast<int>(std::min({by_side, by_count, 2147483647.0}));
+}
+
 void CellList::build(std::span<const double> x, std::span<const double> y,
                      std::span<const double> z, const Box& box, double min_side) {
-  n_side_ = static_cast<int>(std::floor(box.length / min_side));
+  n_side_ = cells_per_side_for(box.length, min_side, x.size(), z.empty() ? 2 : 3);
   if (n_side_ < 3) {
     throw InputError("box side " + std::to_string(box.length) +
                      " is smaller than 3 neighbour cells of side " + std::to_string(min_side));

@@ -14,6 +14,17 @@ namespace granmd {
 
 class CellList {
  public:
+  // Cells per side of the grid for n particles in a box of side L (dimension 2 or 3): L/min_side,
+  // but no more than max(kMaxCellsPerParticle n, kMinCellCap) cells in all. Wider cells still
+  // hold every partner within min_side in the 3^d stencil. Without the cap a dilute gas gets a
+  // grid that grows with the volume, not with N: 5000 spheres at number density 1e-6 (L = 1710,
+  // min_side 1.4) would have 1.8e9 cells, 14.6 GB of int32 rebuilt at every list build. The cap
+  // does not bind in a gas denser than ~1 / (64 min_side^d) (the paper's: ~1.7 cells a disk), so
+  // the grid there, and the particle order that follows it, is unchanged.
+  static constexpr double kMaxCellsPerParticle = 64.0;
+  static constexpr double kMinCellCap = 1048576.0;  // 2^20 cells, 8 MB: small boxes unchanged
+  static int cells_per_side_for(double box_length, double min_side, std::size_t n, int dimension);
+
   // z empty: a 2D grid; else a 3D one.
   void build(std::span<const double> x, std::span<const double> y, std::span<const double> z,
              const Box& box, double min_side);

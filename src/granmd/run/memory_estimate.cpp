@@ -1,19 +1,17 @@
 #include "granmd/run/memory_estimate.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <numbers>
-#include <sstream>
 #include <string>
 
 #include <fmt/format.h>
 
 #include "granmd/core/error.hpp"
 #include "granmd/init/initial_state.hpp"
+#include "granmd/neighbor/cell_list.hpp"
 #include "granmd/neighbor/contact_list.hpp"
 
 namespace granmd {
@@ -25,6 +23,9 @@ namespace {
 // Simulation's positions at the last crossing count (2 x double); a spatial sort
 // (Simulation::sort_particles) holds one more array while it permutes.
 constexpr double kStatePerParticle = 7 * 8 + 2 * 4 + 2 * 8 + 8;
+// 3D: x, y, z, vx, vy, vz, fx, fy, fz, id (10 x 8), three image counts (3 x 4), the crossing
+// positions (3 x 8) and the sort's array (8).
+constexpr double kStatePerParticle3 = 10 * 8 + 3 * 4 + 3 * 8 + 8;
 // CellList: order_ and cell_ (int32 per particle); start_ and the build's fill copy (int32 per
 // cell).
 constexpr double kCellsPerParticle = 4 + 4;
@@ -43,6 +44,8 @@ constexpr double kContactPerOuterPair = 4 + 4;
 // (40). About 5 % of the disks in the gas; twice that is budgeted for the clusters.
 constexpr double kForcedFraction = 0.1;
 constexpr double kWorkspacePerForced = 24 + 4 + 40;
+// 3D: the sparse force (i, fx, fy, fz: 32 bytes), dense_set (4), the frictional record (56).
+constexpr double kWorkspacePerForced3 = 32 + 4 + 56;
 // Listed partners per disk: the shell keeps pairs beyond r2 almost always (V0 = 10 against a
 // kinetic energy ~0.5), so a disk has sigma pi ((r2 + skin)^2 - r2^2) partners in a uniform
 // gas; correlations and the onset of clustering raise that (measured: x1.35 after placement,
@@ -57,16 +60,35 @@ constexpr double kPlacementPerCell = 4;
 // positions and index, union-find parent and size, labels, label of root (4 + 16 + 4 + 8 + 4
 // + 4); the cluster grid of side cluster_cut (start and fill, int32).
 constexpr double kAnalysisPerParticle = 32 + 40;
+// 3D: six copies in id order (48), the clusters with three sorted coordinates (4 + 24 + 4 + 8 +
+// 4 + 4).
+constexpr double kAnalysisPerParticle3 = 48 + 48;
 constexpr double kClusterPerCell = 4 + 4;
 // Per lattice site: the coarse grid (count 4, V 16, psi 8, unit vector 16), an FFT pass (real
 // 8, half-plane complex ~8, spectrum ~4), the kept maps C and S of psi and u (4 x 8), the
 // spectral plan's shell tables (~10), the vortex charges (4) and the frame tables that write
 // the maps (~32): rounded up.
 constexpr double kAnalysisPerSite = 160;
+// 3D, per site of the M^3 lattice: the coarse grid (count 4, V 24, psi 8, u 24), an FFT pass
+// (real 8, half-space complex ~8, spectrum ~4), the kept C and S maps of psi and u and the shell
+// tables, not all alive at once (no vortex charges in 3D). Measured from the peak RSS
+// (docs/benchmarks.md, "Memory preflight"): 90 bytes a site at M = 200, 94 at M = 100; budgeted
+// with 20 % to spare.
+constexpr double kAnalysisPerSite3 = 110;
 // Thermo log (run/run_driver.cpp): each row a vector of the 13 thermo columns (104 bytes, 24
 // of vector and ~16 of malloc header), copied column by column when a checkpoint is written
 // (104).
 constexpr double kThermoPerRow = 104 + 24 + 16 + 104;
+
+// The cells of the cluster finder's grid (analysis/clusters.cpp): side floor(L / cut), at most
+// 8 N + 1024 cells in all (the same cap as there), none below 3 per side (brute force).
+double cluster_cells(double L, double cut, double n, int d) {
+  double side = std::floor(L / cut);
+  const double most = 8.0 * n + 1024.0;
+  side = std::min(side, std::floor(std::pow(most, 1.0 / d)) + 1);
+  while (side >= 3 && std::pow(side, d) > most) side -= 1;
+  return side < 3 ? 0.0 : std::pow(side, d);
+}
 
 std::uint64_t to_bytes(double b) {
   if (!(b < 1.8e19)) return std::numeric_limits<std::uint64_t>::max();
@@ -75,94 +97,39 @@ std::uint64_t to_bytes(double b) {
 
 double gb(std::uint64_t bytes) { return static_cast<double>(bytes) / 1e9; }
 
-// ---- Available memory ----------------------------------------------------------------------------
-
-// The first whitespace-separated word of a file, "" if it cannot be read.
-std::string first_word(const std::string& path) {
-  std::ifstream in(path);
-  std::string word;
-  if (in) in >> word;
-  return word;
-}
-
-// A non-negative integer as the kernel writes it; false for "max", "" and anything else.
-bool parse_count(const std::string& text, double& out) {
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return false;
-  out = std::strtod(text.c_str(), nullptr);
-  return true;
-}
-
-// MemAvailable of /proc/meminfo, bytes (infinity when absent).
-double meminfo_available() {
-  std::ifstream in("/proc/meminfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("MemAvailable:", 0) != 0) continue;
-    std::istringstream words(line.substr(13));
-    double kb = 0;
-    if (words >> kb) return kb * 1024.0;
-  }
-  return std::numeric_limits<double>::infinity();
-}
-
-// The cgroup's limit less its current use, bytes (infinity when there is no limit). cgroup v2:
-// the process's own group (from /proc/self/cgroup, "0::/path") or the root of the mount;
-// cgroup v1: the memory controller's mount.
-double cgroup_available() {
-  std::string own;
-  {
-    std::ifstream in("/proc/self/cgroup");
-    std::string line;
-    while (std::getline(in, line))
-      if (line.rfind("0::", 0) == 0) own = line.substr(3);
-  }
-  std::vector<std::string> dirs;
-  if (!own.empty() && own != "/") dirs.push_back("/sys/fs/cgroup" + own);
-  dirs.push_back("/sys/fs/cgroup");
-  for (const std::string& dir : dirs) {
-    double limit = 0;
-    if (!parse_count(first_word(dir + "/memory.max"), limit)) continue;
-    double used = 0;
-    if (!parse_count(first_word(dir + "/memory.current"), used)) used = 0;
-    return std::max(0.0, limit - used);
-  }
-  double limit = 0;
-  // v1 writes a huge number (~2^63) for "no limit".
-  if (parse_count(first_word("/sys/fs/cgroup/memory/memory.limit_in_bytes"), limit) &&
-      limit < 1e18) {
-    double used = 0;
-    if (!parse_count(first_word("/sys/fs/cgroup/memory/memory.usage_in_bytes"), used)) used = 0;
-    return std::max(0.0, limit - used);
-  }
-  return std::numeric_limits<double>::infinity();
-}
-
 }  // namespace
 
 MemoryEstimate estimate_run_memory(const Config& c, std::int64_t n_particles) {
   const double n = static_cast<double>(std::max<std::int64_t>(n_particles, 0));
+  const int d = c.system.dimension == 3 ? 3 : 2;
+  const bool three = d == 3;
   const double L = c.box_length();
-  const double sigma = n / (L * L);
+  const double sigma = n / std::pow(L, d);  // number density, N / L^d
   const double r2 = c.potential.r2;
   const std::string n_key = "system.n_particles";
 
-  // Listed entries (each pair both ways) of the outer list.
+  // Listed entries (each pair both ways) of the outer list: the partners in the shell between
+  // r2 and r2 + skin, of measure pi (R^2 - r2^2) in 2D and (4 pi / 3) (R^3 - r2^3) in 3D.
   const double range = r2 + c.neighbor.skin;
-  const double outer_pairs =
-      n * kListMargin * sigma * std::numbers::pi * (range * range - r2 * r2);
-  const double cells_per_side = std::floor(L / (r2 + c.neighbor.skin));
+  const double shell = three ? 4.0 / 3.0 * std::numbers::pi * (std::pow(range, 3) - std::pow(r2, 3))
+                             : std::numbers::pi * (range * range - r2 * r2);
+  const double outer_pairs = n * kListMargin * sigma * shell;
+  // The engine's own grid rule (capped in a dilute gas: neighbor/cell_list.hpp).
+  const double cells_per_side = CellList::cells_per_side_for(
+      L, range, static_cast<std::size_t>(n), d);
   const double blocks = std::ceil(n / static_cast<double>(ContactList::kBlock));
 
   MemoryEstimate e;
-  const double state = n * kStatePerParticle;
-  const double cells = n * kCellsPerParticle + cells_per_side * cells_per_side * kCellsPerCell;
+  const double state = n * (three ? kStatePerParticle3 : kStatePerParticle);
+  const double cells = n * kCellsPerParticle + std::pow(cells_per_side, d) * kCellsPerCell;
   const double outer = n * kOuterPerParticle + outer_pairs * kOuterPerPair;
   // Per block also the small vectors of the lists, schedules and workspace (~10 x 24 bytes).
   const double contacts = outer_pairs * kContactPerOuterPair + blocks * 256;
-  const double workspace = n * kForcedFraction * kWorkspacePerForced;
+  const double workspace =
+      n * kForcedFraction * (three ? kWorkspacePerForced3 : kWorkspacePerForced);
 
-  const PlacementGrid grid = placement_grid(L, r2, static_cast<std::size_t>(n));
-  const double grid_cells = static_cast<double>(grid.side) * static_cast<double>(grid.side);
+  const PlacementGrid grid = placement_grid(L, r2, static_cast<std::size_t>(n), d);
+  const double grid_cells = std::pow(static_cast<double>(grid.side), d);
   const double placement =
       c.initial.file.empty() ? n * kPlacementPerParticle + grid_cells * kPlacementPerCell : 0.0;
 
@@ -173,11 +140,11 @@ MemoryEstimate estimate_run_memory(const Config& c, std::int64_t n_particles) {
     double m = static_cast<double>(c.analysis.lattice);
     if (m <= 0) m = std::round(L / c.analysis.cell_side);
     else lattice_key = "analysis.lattice";
-    lattice = m * m * kAnalysisPerSite;
-    const double cluster_side = std::floor(L / c.analysis.cluster_cut);
-    per_frame = n * kAnalysisPerParticle + cluster_side * cluster_side * kClusterPerCell;
+    lattice = std::pow(m, d) * (three ? kAnalysisPerSite3 : kAnalysisPerSite);
+    per_frame = n * (three ? kAnalysisPerParticle3 : kAnalysisPerParticle) +
+                cluster_cells(L, c.analysis.cluster_cut, n, d) * kClusterPerCell;
   } else if (!c.output.trajectory_times.empty()) {
-    per_frame = n * 32;
+    per_frame = n * 8.0 * 2 * d;  // positions and velocities in id order
   }
   const double rows = std::floor((c.initial.relax_time + c.run.duration) / c.output.thermo_every) + 2;
   const double thermo = rows * kThermoPerRow;
@@ -194,31 +161,15 @@ MemoryEstimate estimate_run_memory(const Config& c, std::int64_t n_particles) {
   std::stable_sort(e.terms.begin(), e.terms.end(),
                    [](const MemoryTerm& a, const MemoryTerm& b) { return a.bytes > b.bytes; });
   // The placement grid is freed before the lists are built, so the peak is the state with the
-  // larger of the two phases; the thermo log lives through both.
+  // larger of the two phases; the thermo log lives through both. The program itself (code,
+  // libraries, HDF5 and FFTW state, the thread stacks) is resident at any size.
   const double engine = cells + outer + contacts + workspace + lattice + per_frame;
-  e.total = to_bytes(state + std::max(placement, engine) + thermo);
+  e.total = to_bytes(kProgramBytes + state + std::max(placement, engine) + thermo);
   return e;
 }
 
 std::uint64_t estimate_run_bytes(const Config& c, std::int64_t n_particles) {
   return estimate_run_memory(c, n_particles).total;
-}
-
-std::uint64_t available_memory_bytes() {
-  if (const char* env = std::getenv("GRANMD_MEMORY_LIMIT_BYTES"); env != nullptr && *env) {
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(env, &end);
-    if (errno != 0 || end == env || *end != '\0' || !std::isfinite(v) || v <= 0)
-      throw InputError(fmt::format(
-          "environment variable GRANMD_MEMORY_LIMIT_BYTES = '{}' must be a positive number of "
-          "bytes (such as 8e9)",
-          env));
-    return to_bytes(v);
-  }
-  const double available = std::min(meminfo_available(), cgroup_available());
-  return std::isfinite(available) ? to_bytes(available)
-                                  : std::numeric_limits<std::uint64_t>::max();
 }
 
 void check_memory(const Config& c, std::int64_t n_particles) {
@@ -236,9 +187,9 @@ void check_memory(const Config& c, std::int64_t n_particles) {
   if (main.key == "system.n_particles")
     hint = fmt::format("reduce system.n_particles (now {})", n_particles);
   else if (main.key == "analysis.cell_side")
-    hint = fmt::format("increase analysis.cell_side (now {}: the M x M lattice dominates) or set "
+    hint = fmt::format("increase analysis.cell_side (now {}: the lattice of M^{} boxes dominates) or set "
                        "analysis.enabled = false",
-                       c.analysis.cell_side);
+                       c.analysis.cell_side, c.system.dimension);
   else if (main.key == "analysis.lattice")
     hint = fmt::format("reduce analysis.lattice (now {})", c.analysis.lattice);
   else
