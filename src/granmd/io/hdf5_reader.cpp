@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <stdexcept>
 
+#include "granmd/core/available_memory.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/io/hdf5_handle.hpp"
 #include "granmd/io/hdf5_internal.hpp"
@@ -96,6 +98,64 @@ herr_t list_attribute(hid_t, const char* name, const H5A_info_t*, void* data) {
   }
 }
 
+// The most a filter can shrink data: deflate's limit is 1032:1 (a 258-byte match in ~2 bits),
+// and the other filters HDF5 ships (shuffle, fletcher32, szip, nbit, scale-offset) shrink less.
+// A filtered dataset may therefore hold at most this many times the file's bytes.
+constexpr double kMaxFilterRatio = 1032.0;
+
+// Largest fraction of the available memory one read may take (as run/memory_estimate.hpp's
+// kMaxMemoryFraction: the rest is for the program and what the reader builds from the values).
+constexpr double kMaxReadFraction = 0.9;
+
+// The product of the dims as a double (a corrupt or hostile file may give dims whose product
+// overflows 64 bits).
+double element_count(std::span<const hsize_t> dims) {
+  double n = 1;
+  for (const hsize_t d : dims) n *= static_cast<double>(d);
+  return n;
+}
+
+std::string bytes_text(double bytes) {
+  return bytes >= 1e9 ? fmt::format("{:.3g} GB", bytes / 1e9)
+       : bytes >= 1e6 ? fmt::format("{:.3g} MB", bytes / 1e6)
+       : bytes >= 1e3 ? fmt::format("{:.3g} kB", bytes / 1e3)
+                      : fmt::format("{:.0f} bytes", bytes);
+}
+
+// A dataset's shape is only a promise of its header: a chunked dataset may be declared with
+// 2^32 rows of which no chunk was ever written (HDF5 then reads the fill value), so its shape
+// alone would have the readers allocate far more than the file holds. The values of a dataset
+// take at most the file's size, kMaxFilterRatio times that when it is compressed, plus one chunk
+// that a writer killed between extending the dataset and writing it left unwritten (granmd's
+// own series, chunked by frame: h5md.cpp). Anything larger is refused before it is read.
+void check_fits_in_file(const Reader& reader, const Dataset& ds, double element_bytes) {
+  const double values = element_count(ds.dims) * element_bytes;
+  hsize_t file_bytes = 0;
+  if (H5Fget_filesize(reader.id(), &file_bytes) < 0)
+    reader.fail("cannot read the size of the file" + detail());
+  Handle plist(H5Dget_create_plist(ds.handle.get()), H5Pclose);
+  if (!plist) reader.fail("cannot read the layout of dataset '" + ds.path + "'" + detail());
+  const bool filtered = H5Pget_nfilters(plist.get()) > 0;
+  double chunk_bytes = 0;
+  if (H5Pget_layout(plist.get()) == H5D_CHUNKED) {
+    Dims chunk(std::max<std::size_t>(ds.rank(), 1), 0);
+    const int rank = H5Pget_chunk(plist.get(), static_cast<int>(chunk.size()), chunk.data());
+    if (rank < 0) reader.fail("cannot read the chunks of dataset '" + ds.path + "'" + detail());
+    chunk.resize(static_cast<std::size_t>(rank));
+    chunk_bytes = element_count(chunk) * element_bytes;
+  }
+  const double capacity = (filtered ? kMaxFilterRatio : 1.0) * static_cast<double>(file_bytes) +
+                          chunk_bytes;
+  if (values <= capacity) return;
+  reader.fail(fmt::format(
+      "dataset '{}' has shape {}: {} of values, more than the {}-byte file can hold {}; a "
+      "truncated or corrupt file, or a sparse dataset whose rows were never written, is refused "
+      "before it is read",
+      ds.path, format_dims(ds.dims), bytes_text(values), file_bytes,
+      filtered ? fmt::format("compressed (at most {:.0f}:1)", kMaxFilterRatio)
+               : std::string("uncompressed")));
+}
+
 }  // namespace
 
 // ---- Reading ----
@@ -175,8 +235,10 @@ Dataset Reader::describe(Handle handle, const std::string& path) const {
     fail("dataset '" + path + "' is empty (null dataspace)");
   ds.dims = extent(space.get());
   ds.type_class = H5Tget_class(type.get());
+  const double element_bytes = static_cast<double>(H5Tget_size(type.get()));
   if (std::string why; !close_all(why, space, type))
     fail("cannot close the dataspace or type of dataset '" + path + "'" + why);
+  check_fits_in_file(*this, ds, element_bytes);
   return ds;
 }
 
@@ -305,8 +367,21 @@ void Reader::check_class(const Dataset& ds, H5T_class_t wanted) const {
                      class_name(ds.type_class), class_name(wanted)));
 }
 
+// Every read() allocates its selection first: bounded here by the memory this process may use
+// (available_memory.hpp), at 8 bytes a value (double and int64, the widest types read), so that
+// a dataset that fits in its file but not in memory is an InputError naming it, not a
+// std::bad_alloc (or the kernel's OOM killer) later.
 std::size_t Reader::selection_size(const Dataset& ds, std::span<const hsize_t> count) const {
-  return static_cast<std::size_t>(count.empty() ? ds.elements() : product(count));
+  const double n = count.empty() ? element_count(ds.dims) : element_count(count);
+  const double available = static_cast<double>(available_memory_bytes());
+  if (8.0 * n > kMaxReadFraction * available)
+    fail(fmt::format("reading {} of dataset '{}' (shape {}) needs {} of memory, but {} is "
+                     "available{}",
+                     count.empty() ? std::string("all") : "the selection " + format_dims(count),
+                     ds.path, format_dims(ds.dims), bytes_text(8.0 * n), bytes_text(available),
+                     std::getenv("GRANMD_MEMORY_LIMIT_BYTES") ? " (GRANMD_MEMORY_LIMIT_BYTES)"
+                                                              : " (MemAvailable / cgroup limit)"));
+  return static_cast<std::size_t>(n);
 }
 
 void Reader::read_raw(const Dataset& ds, hid_t memory_type, void* out,
