@@ -237,8 +237,9 @@ void prepare_frames_dir(const fs::path& frames_dir) {
 // Frame k of `file` (particles in id order, as the in-situ observer passes them) analysed and
 // written as frame_<step>.h5; a refused frame names the file, the frame and the lattice keys
 // (`lattice_from` says where they were read).
-// Between frames: a polite stop (SIGTERM, Ctrl-C) ends the post-hoc analysis here; the frames
-// written so far stay, no reduction is written (the previous one is unchanged).
+// Between frames: a polite stop (SIGTERM, Ctrl-C) ends the post-hoc analysis here; no reduction
+// is written, and the frames of --from-trajectory and of a trajectory file, written into a
+// staging directory (run_reduction.cpp), are dropped: the previous frames and reduction stay.
 void stop_if_interrupted(const fs::path& frames_dir) {
   if (const int sig = interrupt_signal())
     throw Interrupted(fmt::format("{} received: the post-hoc analysis into {} stopped between frames; "

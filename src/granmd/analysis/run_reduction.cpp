@@ -65,13 +65,41 @@ std::string joined(const std::vector<std::string>& v, const char* sep) {
   return s;
 }
 
-// curves/ files of an earlier reduction that this one did not write (other analysis times).
-void remove_stale_curves(const fs::path& curves, const std::vector<fs::path>& written) {
+// curves/ files of an earlier reduction that this one did not write (other analysis times) go in
+// the same switch as the new files (a kill between the two would leave old curves beside the new
+// summary).
+void remove_stale_curves(CommitGroup& group, const fs::path& curves,
+                         const std::vector<fs::path>& written) {
   std::error_code ec;
-  std::vector<fs::path> stale;
   for (const auto& entry : fs::directory_iterator(curves, ec))
-    if (std::find(written.begin(), written.end(), entry.path()) == written.end()) stale.push_back(entry.path());
-  for (const fs::path& p : stale) fs::remove(p, ec);
+    if (std::find(written.begin(), written.end(), entry.path()) == written.end())
+      group.remove_on_commit(entry.path());
+}
+
+// A post-hoc analysis writes its frames into this directory beside frames/ (same file system),
+// and they replace frames/'s files in the reduction's own commit (CommitGroup, commit journal):
+// a kill at any moment leaves the old frames with the old reduction, or the new with the new.
+// A staging directory left by a kill is emptied by the next post-hoc analysis.
+constexpr const char* kFramesStaging = ".frames.staging";
+
+// The staged frames renamed into frames_dir, and frames_dir's frames of other steps removed, when
+// `group` commits.
+void stage_frames(CommitGroup& group, const std::vector<fs::path>& staged,
+                  const fs::path& frames_dir) {
+  fs::create_directories(frames_dir);
+  std::vector<fs::path> finals;
+  for (const fs::path& p : staged) {
+    finals.push_back(frames_dir / p.filename());
+    group.rename_on_commit(p, finals.back());
+  }
+  for (const fs::path& old : list_frame_files(frames_dir))
+    if (std::find(finals.begin(), finals.end(), old) == finals.end()) group.remove_on_commit(old);
+}
+
+// After the switch: the empty staging directory goes (a failure to remove it loses nothing).
+void remove_staging(const fs::path& staging) {
+  std::error_code ignored;
+  fs::remove(staging, ignored);
 }
 
 // Every output is written before any is replaced (CommitGroup): a failure (a full disk) leaves
@@ -102,7 +130,7 @@ void write_outputs(const reduction::ReductionD<D>& r, const reduction::Outputs& 
   attrs.emplace_back("seeds", joined(seeds, ","));
   write_hdf5(r.out / run_layout::kAnalysisFile, outputs.tables, attrs);
   write_json(r.out / run_layout::kSummary, r.result.summary);
-  const std::vector<fs::path> written = group.targets();
+  remove_stale_curves(group, r.out / run_layout::kCurves, group.targets());
   // A polite stop (SIGTERM, Ctrl-C) up to here drops the new files: the old reduction stays.
   if (const int sig = interrupt_signal())
     throw Interrupted(fmt::format("{} received: the reduction into {} stopped before it replaced "
@@ -110,7 +138,6 @@ void write_outputs(const reduction::ReductionD<D>& r, const reduction::Outputs& 
                                   signal_name(sig), r.out.string()),
                       sig);
   group.commit();
-  remove_stale_curves(r.out / run_layout::kCurves, written);
 }
 
 template <int D>
@@ -152,13 +179,16 @@ RunReduction with_dimension(int dimension, F&& f) {
   return f(std::integral_constant<int, 2>{});
 }
 
+// `frames_dir`: where the frames are read; `final_frames_dir`, where they are once the
+// reduction is committed (a post-hoc analysis's staging directory differs from it).
 template <int D>
 RunReduction reduce_one_run(reduction::RunBase opened, const fs::path& frames_dir,
                             bool allow_posthoc, bool posthoc, const fs::path& out_dir,
-                            Clock::time_point started) {
+                            Clock::time_point started, const fs::path& final_frames_dir) {
   std::vector<reduction::RunInputD<D>> runs;
   runs.push_back(reduction::load_run<D>(std::move(opened), frames_dir, allow_posthoc));
   if (posthoc) runs.back().frames_from_trajectory = true;
+  runs.back().frames_dir = final_frames_dir;
   return reduce_runs(runs, out_dir, "run", started);
 }
 
@@ -170,7 +200,8 @@ RunReduction reduce_run_directory(const fs::path& run_dir, const ReductionOption
   reduction::RunBase run = reduction::open_run(run_dir, options);
   return with_dimension(run.config.system.dimension, [&](auto d) {
     return reduce_one_run<decltype(d)::value>(std::move(run), run_dir / run_layout::kFrames, true,
-                                              false, run_dir, started);
+                                              false, run_dir, started,
+                                              run_dir / run_layout::kFrames);
   });
 }
 
@@ -179,25 +210,36 @@ RunReduction reduce_run_from_trajectory(const fs::path& run_dir, const fs::path&
   const auto started = Clock::now();
   reduction::check_overrides(options, /*posthoc=*/true);
   reduction::RunBase run = reduction::open_run(run_dir, options);
-  const fs::path frames_dir = out_dir / run_layout::kFrames;
-  analyse_trajectory(run_dir, frames_dir, options.overrides);
-  return with_dimension(run.config.system.dimension, [&](auto d) {
-    return reduce_one_run<decltype(d)::value>(std::move(run), frames_dir, false, true, out_dir,
-                                              started);
+  const fs::path frames_dir = out_dir / run_layout::kFrames, staging = out_dir / kFramesStaging;
+  // The frames are written (each whole) before the group exists: a group defers every write.
+  const std::vector<fs::path> staged = analyse_trajectory(run_dir, staging, options.overrides);
+  CommitGroup frames_and_reduction;
+  stage_frames(frames_and_reduction, staged, frames_dir);
+  RunReduction r = with_dimension(run.config.system.dimension, [&](auto d) {
+    return reduce_one_run<decltype(d)::value>(std::move(run), staging, false, true, out_dir,
+                                              started, frames_dir);
   });
+  frames_and_reduction.commit();
+  remove_staging(staging);
+  return r;
 }
 
 RunReduction reduce_bare_trajectory(const fs::path& file, const fs::path& out_dir,
                                     const ReductionOptions& options) {
   const auto started = Clock::now();
-  reduction::BareTrajectory analysed =
-      reduction::analyse_bare_trajectory(file, out_dir / run_layout::kFrames, options);
+  const fs::path frames_dir = out_dir / run_layout::kFrames, staging = out_dir / kFramesStaging;
+  reduction::BareTrajectory analysed = reduction::analyse_bare_trajectory(file, staging, options);
   const Json source = analysed.run.source;
+  CommitGroup frames_and_reduction;  // after the frames are written (a group defers every write)
+  stage_frames(frames_and_reduction, list_frame_files(staging), frames_dir);
   RunReduction r = with_dimension(analysed.dimension, [&](auto d) {
     std::vector<reduction::RunInputD<decltype(d)::value>> runs;
     runs.push_back(reduction::load_bare_trajectory<decltype(d)::value>(std::move(analysed)));
+    runs.back().frames_dir = frames_dir;
     return reduce_runs(runs, out_dir, "trajectory", started);
   });
+  frames_and_reduction.commit();
+  remove_staging(staging);
   r.notes = {
       fmt::format("{} read as {} ({} frames)", file.string(), source["format"].get<std::string>(),
                   source["frames"].get<std::size_t>()),

@@ -71,8 +71,17 @@ CommitGroup::~CommitGroup() {
   if (done_) return;
   for (const auto& [tmp, target] : pending_) {
     std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
+    if (!tmp.empty()) std::filesystem::remove(tmp, ignored);
   }
+}
+
+void CommitGroup::rename_on_commit(const std::filesystem::path& from,
+                                   const std::filesystem::path& to) {
+  pending_.emplace_back(from, to);
+}
+
+void CommitGroup::remove_on_commit(const std::filesystem::path& path) {
+  pending_.emplace_back(std::filesystem::path(), path);
 }
 
 void CommitGroup::commit() {
@@ -83,7 +92,7 @@ void CommitGroup::commit() {
     outer_->pending_.insert(outer_->pending_.end(), pending_.begin(), pending_.end());
     return;
   }
-  if (pending_.size() == 1) {
+  if (pending_.size() == 1 && !pending_.front().first.empty()) {
     commit_file(pending_.front().first, pending_.front().second);
     return;
   }
@@ -109,11 +118,13 @@ void commit_with_journal(const std::vector<std::pair<std::filesystem::path, std:
     }
   }
   if (root.empty()) root = ".";
-  std::string text = "granmd commit journal 1\n";
+  // Version 2: a line with an empty first field removes its target (version 1 had renames only).
+  std::string text = "granmd commit journal 2\n";
   std::vector<fs::path> dirs;
   for (const auto& [tmp, target] : pending) {
-    fsync_path(tmp, false);
-    text += tmp.lexically_relative(root).string() + "\t" + target.lexically_relative(root).string() + "\n";
+    if (!tmp.empty()) fsync_path(tmp, false);
+    text += (tmp.empty() ? std::string() : tmp.lexically_relative(root).string()) + "\t" +
+            target.lexically_relative(root).string() + "\n";
     if (std::find(dirs.begin(), dirs.end(), target.parent_path()) == dirs.end()) dirs.push_back(target.parent_path());
   }
   text += "end\n";
@@ -133,8 +144,12 @@ void commit_with_journal(const std::vector<std::pair<std::filesystem::path, std:
   const long kill_after = fault ? std::atol(fault) : 0;
   long renamed = 0;
   for (const auto& [tmp, target] : pending) {
-    if (std::rename(tmp.c_str(), target.c_str()) != 0)
+    if (tmp.empty()) {
+      if (std::remove(target.c_str()) != 0 && errno != ENOENT)
+        throw_errno("cannot remove " + target.string());
+    } else if (std::rename(tmp.c_str(), target.c_str()) != 0) {
       throw_errno("cannot rename " + tmp.string() + " to " + target.string());
+    }
     if (++renamed == kill_after) std::raise(SIGKILL);
   }
   for (const fs::path& d : dirs) fsync_path(d.empty() ? fs::path(".") : d, true);
@@ -154,7 +169,9 @@ int finish_interrupted_commit(const std::filesystem::path& dir) {
   for (std::size_t k; (k = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, k);
   std::fclose(f);
   // A journal is renamed into place whole; one without its end line is not granmd's.
-  if (text.rfind("granmd commit journal 1\n", 0) != 0 || text.size() < 4 || text.compare(text.size() - 4, 4, "end\n") != 0)
+  const bool known = text.rfind("granmd commit journal 1\n", 0) == 0 ||
+                     text.rfind("granmd commit journal 2\n", 0) == 0;
+  if (!known || text.size() < 4 || text.compare(text.size() - 4, 4, "end\n") != 0)
     throw std::runtime_error(journal.string() + ": not a complete granmd commit journal; remove it by hand "
                              "after checking the directory");
   int renamed = 0;
@@ -167,7 +184,14 @@ int finish_interrupted_commit(const std::filesystem::path& dir) {
     if (line == "end") break;
     const std::size_t tab = line.find('\t');
     if (tab == std::string::npos) continue;
-    const fs::path tmp = dir / line.substr(0, tab), target = dir / line.substr(tab + 1);
+    const fs::path target = dir / line.substr(tab + 1);
+    if (tab == 0) {  // a removal (version 2)
+      if (std::remove(target.c_str()) != 0 && errno != ENOENT)
+        throw_errno("cannot remove " + target.string());
+      if (std::find(dirs.begin(), dirs.end(), target.parent_path()) == dirs.end()) dirs.push_back(target.parent_path());
+      continue;
+    }
+    const fs::path tmp = dir / line.substr(0, tab);
     if (fs::exists(tmp, ec)) {  // not renamed yet when the writer died
       if (std::rename(tmp.c_str(), target.c_str()) != 0)
         throw_errno("cannot rename " + tmp.string() + " to " + target.string());
@@ -183,7 +207,8 @@ int finish_interrupted_commit(const std::filesystem::path& dir) {
 
 std::vector<std::filesystem::path> CommitGroup::targets() const {
   std::vector<std::filesystem::path> out;
-  for (const auto& [tmp, target] : pending_) out.push_back(target);
+  for (const auto& [tmp, target] : pending_)
+    if (!tmp.empty()) out.push_back(target);
   return out;
 }
 

@@ -40,11 +40,18 @@ class CommitGroup {
   void commit();
   // The final names written so far (relative order kept).
   std::vector<std::filesystem::path> targets() const;
+  // A file written and closed elsewhere (a staging directory: a post-hoc analysis's frames) that
+  // becomes `to` with the others; same file system.
+  void rename_on_commit(const std::filesystem::path& from, const std::filesystem::path& to);
+  // A file of the old set that the new set has no place for (a frame or a curve of a time the new
+  // reduction does not have): removed in the same switch, so no old file outlives it.
+  void remove_on_commit(const std::filesystem::path& path);
 
  private:
   friend void write_file_atomically(const std::filesystem::path&,
                                     const std::function<void(const std::filesystem::path&)>&);
-  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> pending_;  // tmp -> final
+  // tmp -> final; an empty tmp: remove final.
+  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> pending_;
   CommitGroup* outer_ = nullptr;
   bool done_ = false;
 };
