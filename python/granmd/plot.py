@@ -19,6 +19,7 @@ its arguments here unchanged.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 import traceback
@@ -114,6 +115,14 @@ def main(argv=None):
         print(f"granmd plot: error: {e}", file=sys.stderr)
         return 2
     out = Path(args.out) if args.out else reds[0].dir / "figures"
+    try:  # a read-only run directory: one line, not a traceback per figure
+        out.mkdir(parents=True, exist_ok=True)
+        if not os.access(out, os.W_OK | os.X_OK):
+            raise PermissionError(13, "Permission denied")
+    except OSError as e:
+        print(f"granmd plot: error: cannot write the figures to {out}: {e.strerror} (a read-only "
+              "directory? give --out DIR elsewhere)", file=sys.stderr)
+        return 2
     t_start = time.time()
     made, failed = ([], []) if args.report_only else draw_all(reds, 0, out, args, only)
     set_dirs = {}

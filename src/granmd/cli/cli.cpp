@@ -127,6 +127,25 @@ bool same_directory(const std::filesystem::path& a, const std::filesystem::path&
          std::filesystem::equivalent(a, b, ec);
 }
 
+// f(lock) with the output directory `out` locked (created if missing) and its stale temporaries
+// removed; when f throws (a refusal: the run is still running, a bad key) and `out` did not exist
+// before, the directory goes again, so that a refused command leaves nothing behind.
+template <class F>
+auto removing_new_output_on_failure(const std::filesystem::path& out, F&& f) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool made = !fs::exists(out, ec);
+  DirectoryLock lock(out, "granmd analyze: output");
+  try {
+    for (const char* sub : {"", "curves"}) remove_stale_temporaries(out / sub);
+    return f(lock);
+  } catch (...) {
+    lock = DirectoryLock();
+    if (made) remove_if_only_lock(out);
+    throw;
+  }
+}
+
 // `granmd analyze`: one run reduced into itself, one run post hoc (--from-trajectory), or an
 // ensemble into --out. The output directory is locked (one writer: a run still running there,
 // or a second analyze, is refused instead of mixing files), and a run's own reduction belongs to
@@ -154,9 +173,9 @@ analysis::RunReduction analyze(const std::vector<std::string>& runs, const std::
                                    "directory of its own; give --out DIR",
                                    runs[0]));
     (void)detect_trajectory_format(runs[0]);  // unreadable input is refused before --out is made
-    DirectoryLock lock(out, "granmd analyze: output");
-    for (const char* sub : {"", "curves"}) remove_stale_temporaries(fs::path(out) / sub);
-    return analysis::reduce_bare_trajectory(runs[0], out, options);
+    return removing_new_output_on_failure(out, [&](DirectoryLock&) {
+      return analysis::reduce_bare_trajectory(runs[0], out, options);
+    });
   }
   fs::path out_dir;
   if (from_trajectory) {
@@ -168,14 +187,14 @@ analysis::RunReduction analyze(const std::vector<std::string>& runs, const std::
     if (out.empty()) throw InputError("granmd analyze: several runs form an ensemble; give --out DIR");
     out_dir = out;
   }
-  DirectoryLock lock;
-  if (std::all_of(runs.begin(), runs.end(), [](const std::string& d) { return fs::is_directory(d); })) {
-    lock = DirectoryLock(out_dir, "granmd analyze: output");  // else the reduction names the missing run
-    for (const char* sub : {"", "curves"}) remove_stale_temporaries(out_dir / sub);
-  }
-  if (from_trajectory) return analysis::reduce_run_from_trajectory(runs[0], out_dir, options);
-  if (into_itself) return analysis::reduce_run_directory(runs[0], options);
-  return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir, options);
+  // Without every run directory, no lock: the reduction names the missing run.
+  if (!std::all_of(runs.begin(), runs.end(), [](const std::string& d) { return fs::is_directory(d); }))
+    return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir, options);
+  return removing_new_output_on_failure(out_dir, [&](DirectoryLock&) {
+    if (from_trajectory) return analysis::reduce_run_from_trajectory(runs[0], out_dir, options);
+    if (into_itself) return analysis::reduce_run_directory(runs[0], options);
+    return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir, options);
+  });
 }
 
 // `granmd keys`: the key table (config_keys.hpp) for people and for scripts.
@@ -261,7 +280,14 @@ void export_trajectory(const std::string& input, const std::string& format, std:
     }
     if (fs::exists(fs::path(input) / run_layout::kConfig, ec))
       diameter = load_config(fs::path(input) / run_layout::kConfig).potential.r1;
-    lock = DirectoryLock(input, "granmd export");
+    // A read-only run cannot be extended by a restart, so it needs no lock to be read, and it
+    // could not hold one; its export goes elsewhere (--out).
+    const bool read_only = ::access(input.c_str(), W_OK) != 0;
+    if (read_only && out.empty())
+      throw InputError(fmt::format("granmd export {}: the run directory is not writable ({}); give "
+                                   "--out FILE in a writable directory",
+                                   input, std::strerror(errno)));
+    if (!read_only) lock = DirectoryLock(input, "granmd export");
     if (out.empty()) out = (fs::path(input) / (format == "gsd" ? run_layout::kTrajectoryGsd
                                                                : run_layout::kTrajectoryXyz)).string();
   } else if (out.empty()) {
@@ -269,6 +295,10 @@ void export_trajectory(const std::string& input, const std::string& format, std:
   }
   if (fs::exists(out, ec) && fs::equivalent(out, file, ec))
     throw InputError(fmt::format("granmd export --out {}: that is the input file", out));
+  // What a killed export left: under the run's lock its partial outputs there, elsewhere the
+  // temporaries of dead processes beside --out.
+  if (lock.held()) remove_stale_temporaries(input);
+  remove_orphaned_temporaries(out);
   const int count = h5md_frame_count(file);
   const std::vector<int> frames = export_frames(frames_spec, count, file.string());
   if (frames.empty()) throw InputError(fmt::format("granmd export {}: {} holds no frames", input, file.string()));

@@ -3,19 +3,24 @@
 #include "granmd/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
+#include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
+#include "granmd/io/run_layout.hpp"
 
 namespace granmd {
 namespace fs = std::filesystem;
@@ -83,13 +88,40 @@ DirectoryLock::~DirectoryLock() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+// The partial outputs of an interrupted `granmd export` into its run directory (the default
+// --out, trajectory.gsd or .xyz). A run writes the same names while it runs, and a restart
+// rebuilds them from trajectory.h5's frames; so a `.partial` of a format is an export's only in a
+// finished run (trajectory.h5 there, no trajectory.h5.partial) whose config.toml does not list
+// that format in output.formats. An unreadable configuration keeps them.
+int remove_interrupted_exports(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_regular_file(dir / run_layout::kTrajectory, ec) ||
+      fs::exists(partial_path(dir / run_layout::kTrajectory), ec) ||
+      !fs::is_regular_file(dir / run_layout::kConfig, ec))
+    return 0;
+  std::vector<std::string> formats;
+  try {
+    formats = load_config(dir / run_layout::kConfig).output.formats;
+  } catch (const std::exception&) {
+    return 0;
+  }
+  int removed = 0;
+  for (const auto& [format, name] : {std::pair{"gsd", run_layout::kTrajectoryGsd},
+                                     std::pair{"xyz", run_layout::kTrajectoryXyz}}) {
+    if (std::find(formats.begin(), formats.end(), format) != formats.end()) continue;
+    std::error_code rm;
+    if (fs::remove(partial_path(dir / name), rm)) ++removed;
+  }
+  return removed;
+}
+
 int remove_stale_temporaries(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return 0;
   // An interrupted group commit first (its pending files are temporaries here or below).
   finish_interrupted_commit(dir);
   if (dir.has_parent_path()) finish_interrupted_commit(dir.parent_path());
-  int removed = 0;
+  int removed = remove_interrupted_exports(dir);
   for (fs::directory_iterator it(dir, ec), end; it != end && !ec; it.increment(ec)) {
     const std::string name = it->path().filename().string();
     const std::size_t at = name.rfind(".tmp.");
@@ -100,6 +132,37 @@ int remove_stale_temporaries(const fs::path& dir) {
     if (fs::remove(it->path(), rm)) ++removed;
   }
   return removed;
+}
+
+int remove_orphaned_temporaries(const fs::path& file) {
+  const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  const std::string name = file.filename().string();
+  int removed = 0;
+  std::error_code ec;
+  for (const std::string& stem : {name + ".tmp.", name + ".partial.tmp."}) {
+    for (fs::directory_iterator it(dir, ec), end; it != end && !ec; it.increment(ec)) {
+      const std::string entry = it->path().filename().string();
+      if (entry.size() <= stem.size() || entry.compare(0, stem.size(), stem) != 0) continue;
+      const std::string pid = entry.substr(stem.size());
+      if (pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+      if (::kill(static_cast<pid_t>(std::stol(pid)), 0) == 0 || errno != ESRCH) continue;
+      std::error_code rm;
+      if (fs::remove(it->path(), rm)) ++removed;
+    }
+  }
+  return removed;
+}
+
+bool remove_if_only_lock(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return false;
+  for (fs::recursive_directory_iterator it(dir, ec), end; it != end && !ec; it.increment(ec)) {
+    if (it->is_directory(ec)) continue;
+    if (it.depth() == 0 && it->path().filename() == DirectoryLock::kFileName) continue;
+    return false;
+  }
+  if (ec) return false;
+  return fs::remove_all(dir, ec) > 0 && !ec;
 }
 
 }  // namespace granmd

@@ -37,8 +37,21 @@ class DirectoryLock {
 
 // Removes "<name>.tmp.<pid>" files (write_file_atomically's temporaries) left directly in `dir`
 // (not in its subdirectories: call it for each one the caller owns) by a
-// process that died while writing. Call only while holding the directory's lock: then no other
+// process that died while writing, after finishing an interrupted group commit there
+// (atomic_file.hpp), and the trajectory.{gsd,xyz}.partial of an interrupted `granmd export` into
+// a finished run directory (directory_lock.cpp, remove_interrupted_exports). Call only while holding the directory's lock: then no other
 // granmd is writing there and every temporary is stale. Returns how many were removed.
 int remove_stale_temporaries(const std::filesystem::path& dir);
+
+// Removes "<file>.tmp.<pid>" and "<file>.partial.tmp.<pid>" beside `file` whose process is gone
+// (kill(pid, 0) fails with ESRCH): the temporaries of a killed writer of `file` in a directory
+// that no lock guards (`granmd export --out` anywhere). A live pid's are left alone. Returns how
+// many were removed.
+int remove_orphaned_temporaries(const std::filesystem::path& file);
+
+// Removes `dir` when it holds no file but the lock file (empty subdirectories aside): an output
+// directory that this process created for a command that was then refused, so that the refusal
+// leaves nothing behind. Call after the lock is released. Returns whether it was removed.
+bool remove_if_only_lock(const std::filesystem::path& dir);
 
 }  // namespace granmd
