@@ -127,7 +127,7 @@ bool same_directory(const std::filesystem::path& a, const std::filesystem::path&
          std::filesystem::equivalent(a, b, ec);
 }
 
-// f(lock) with the output directory `out` locked (created if missing) and its stale temporaries
+// f() with the output directory `out` locked (created if missing) and its stale temporaries
 // removed; when f throws (a refusal: the run is still running, a bad key) and `out` did not exist
 // before, the directory goes again, so that a refused command leaves nothing behind.
 template <class F>
@@ -138,7 +138,7 @@ auto removing_new_output_on_failure(const std::filesystem::path& out, F&& f) {
   DirectoryLock lock(out, "granmd analyze: output");
   try {
     for (const char* sub : {"", "curves"}) remove_stale_temporaries(out / sub);
-    return f(lock);
+    return f();
   } catch (...) {
     lock = DirectoryLock();
     if (made) remove_if_only_lock(out);
@@ -173,7 +173,7 @@ analysis::RunReduction analyze(const std::vector<std::string>& runs, const std::
                                    "directory of its own; give --out DIR",
                                    runs[0]));
     (void)detect_trajectory_format(runs[0]);  // unreadable input is refused before --out is made
-    return removing_new_output_on_failure(out, [&](DirectoryLock&) {
+    return removing_new_output_on_failure(out, [&] {
       return analysis::reduce_bare_trajectory(runs[0], out, options);
     });
   }
@@ -190,7 +190,7 @@ analysis::RunReduction analyze(const std::vector<std::string>& runs, const std::
   // Without every run directory, no lock: the reduction names the missing run.
   if (!std::all_of(runs.begin(), runs.end(), [](const std::string& d) { return fs::is_directory(d); }))
     return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir, options);
-  return removing_new_output_on_failure(out_dir, [&](DirectoryLock&) {
+  return removing_new_output_on_failure(out_dir, [&] {
     if (from_trajectory) return analysis::reduce_run_from_trajectory(runs[0], out_dir, options);
     if (into_itself) return analysis::reduce_run_directory(runs[0], options);
     return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir, options);
