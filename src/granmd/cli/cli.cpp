@@ -126,6 +126,25 @@ bool same_directory(const std::filesystem::path& a, const std::filesystem::path&
          std::filesystem::equivalent(a, b, ec);
 }
 
+// f() with the output directory `out` locked (created if missing) and its stale temporaries
+// removed; when f throws (a refusal: the run is still running, a bad key) and `out` did not exist
+// before, the directory goes again, so that a refused command leaves nothing behind.
+template <class F>
+auto removing_new_output_on_failure(const std::filesystem::path& out, F&& f) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool made = !fs::exists(out, ec);
+  DirectoryLock lock(out, "granmd analyze: output");
+  try {
+    for (const char* sub : {"", "curves"}) remove_stale_temporaries(out / sub);
+    return f();
+  } catch (...) {
+    lock = DirectoryLock();
+    if (made) remove_if_only_lock(out);
+    throw;
+  }
+}
+
 // `granmd analyze`: one run reduced into itself, one run post hoc (--from-trajectory), or an
 // ensemble into --out. The output directory is locked (one writer: a run still running there,
 // or a second analyze, is refused instead of mixing files), and a run's own reduction belongs to
@@ -153,9 +172,9 @@ analysis::RunReduction analyze(const std::vector<std::string>& runs, const std::
                                    "directory of its own; give --out DIR",
                                    runs[0]));
     (void)detect_trajectory_format(runs[0]);  // unreadable input is refused before --out is made
-    DirectoryLock lock(out, "granmd analyze: output");
-    for (const char* sub : {"", "curves"}) remove_stale_temporaries(fs::path(out) / sub);
-    return analysis::reduce_bare_trajectory(runs[0], out, options);
+    return removing_new_output_on_failure(out, [&] {
+      return analysis::reduce_bare_trajectory(runs[0], out, options);
+    });
   }
   fs::path out_dir;
   if (from_trajectory) {
@@ -167,14 +186,14 @@ analysis::RunReduction analyze(const std::vector<std::string>& runs, const std::
     if (out.empty()) throw InputError("granmd analyze: several runs form an ensemble; give --out DIR");
     out_dir = out;
   }
-  DirectoryLock lock;
-  if (std::all_of(runs.begin(), runs.end(), [](const std::string& d) { return fs::is_directory(d); })) {
-    lock = DirectoryLock(out_dir, "granmd analyze: output");  // else the reduction names the missing run
-    for (const char* sub : {"", "curves"}) remove_stale_temporaries(out_dir / sub);
-  }
-  if (from_trajectory) return analysis::reduce_run_from_trajectory(runs[0], out_dir, options);
-  if (into_itself) return analysis::reduce_run_directory(runs[0], options);
-  return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir, options);
+  // Without every run directory, no lock: the reduction names the missing run.
+  if (!std::all_of(runs.begin(), runs.end(), [](const std::string& d) { return fs::is_directory(d); }))
+    return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir, options);
+  return removing_new_output_on_failure(out_dir, [&] {
+    if (from_trajectory) return analysis::reduce_run_from_trajectory(runs[0], out_dir, options);
+    if (into_itself) return analysis::reduce_run_directory(runs[0], options);
+    return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir, options);
+  });
 }
 
 // `granmd keys`: the key table (config_keys.hpp) for people and for scripts.

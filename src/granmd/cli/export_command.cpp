@@ -2,7 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -144,7 +148,14 @@ void export_trajectory(const ExportRequest& request) {
       seed = config.initial.seed;
       config_toml = file_text(fs::path(input) / run_layout::kConfig);
     }
-    lock = DirectoryLock(input, "granmd export");
+    // A read-only run cannot be extended by a restart, so it needs no lock to be read, and it
+    // could not hold one; its export goes elsewhere (--out).
+    const bool read_only = ::access(input.c_str(), W_OK) != 0;
+    if (read_only && request.out.empty())
+      throw InputError(fmt::format("granmd export {}: the run directory is not writable ({}); give "
+                                   "--out FILE in a writable directory",
+                                   input, std::strerror(errno)));
+    if (!read_only) lock = DirectoryLock(input, "granmd export");
   }
   std::string out = request.out.empty() ? default_out(request, run_directory) : request.out;
   const auto same_as_input = [&](const std::string& o) {
@@ -152,6 +163,10 @@ void export_trajectory(const ExportRequest& request) {
       throw InputError(fmt::format("granmd export --out {}: that is the input file", o));
   };
   if (!out.empty()) same_as_input(out);
+  // What a killed export left: under the run's lock its partial outputs there, elsewhere the
+  // temporaries of dead processes beside --out.
+  if (lock.held()) remove_stale_temporaries(input);
+  if (!out.empty()) remove_orphaned_temporaries(out);
   const int count = h5md_frame_count(file);
   const bool lammps = format == "lammps-data";
   // A LAMMPS data file holds one state: the last frame unless --frames names one.
@@ -174,6 +189,7 @@ void export_trajectory(const ExportRequest& request) {
                              fmt::format("{}_{}", fs::path(input).stem().string(), name))
                                 .string();
       same_as_input(out);
+      remove_orphaned_temporaries(out);
     }
     write_lammps_data(out, state, kVersion, fmt::format("{} frame {}", file.string(), frames[0]));
     fmt::print("granmd: exported frame {} (step {}) of {} to {}\n", frames[0], state.step,
