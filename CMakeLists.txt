@@ -218,6 +218,10 @@ foreach(t ${GRANMD_INTEROP_TESTS})
   set_tests_properties(interop.${name} PROPERTIES LABELS interop
     ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;GRANMD_BINARY=${CMAKE_BINARY_DIR}/granmd;GRANMD_BUILD_DIR=${CMAKE_BINARY_DIR};QT_QPA_PLATFORM=offscreen")
 endforeach()
+# The Python lint gate (ruff.toml), with the ruff that the same environment pins.
+add_test(NAME gate.ruff COMMAND sh -c "test -x '${GRANMD_TEST_VENV}/bin/ruff' || { echo 'no ruff: run scripts/install_deps.sh --test-venv'; exit 1; }; exec '${GRANMD_TEST_VENV}/bin/ruff' check --no-cache python tests scripts bench fuzz"
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(gate.ruff PROPERTIES LABELS gate)
 endif()
 
 # Benchmarks (Google Benchmark) are built on request: cmake -DGRANMD_BENCH=ON

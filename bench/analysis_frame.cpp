@@ -24,9 +24,10 @@ int main(int argc, char** argv) {
   for (int r = 0; r < repeats; ++r) {
     const analysis::FrameResult f = analyse(s.x, s.y, s.vx, s.vy, L, m, 0.0);
     const analysis::FrameTimings& t = f.timings;
-    std::printf("N %ld M %d: total %.4f s (coarse %.4f, C+S %.4f, velocity %.4f, vortices %.4f, "
-                "clusters %.4f)\n", n, m, t.total, t.coarse_grain, t.correlation, t.velocity,
-                t.vortices, t.clusters);
+    std::printf(
+        "N %ld M %d: total %.4f s (coarse %.4f, C+S %.4f, velocity %.4f, vortices %.4f, "
+        "clusters %.4f)\n",
+        n, m, t.total, t.coarse_grain, t.correlation, t.velocity, t.vortices, t.clusters);
     totals.push_back(t.total);
   }
   std::sort(totals.begin(), totals.end());

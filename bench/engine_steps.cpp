@@ -69,22 +69,22 @@ int main(int argc, char** argv) {
   std::sort(sorted.begin(), sorted.end());
   const double wall = sorted[sorted.size() / 2];
   const double first_wall = walls.front();
-  std::printf("N %ld sigma %g mu %g threads %d steps %ld wall %.4f s  %.4g particle-steps/s  "
-              "forces %.1f%% neighbor %.1f%% integration %.1f%%  builds %lld  windows %ld "
-              "(wall min %.4f max %.4f s)\n",
-              n, sigma, mu, omp_get_max_threads(), timed, wall, n * double(timed) / wall,
-              100 * timers.get(Activity::forces) / first_wall,
-              100 * timers.get(Activity::neighbor) / first_wall,
-              100 * timers.get(Activity::integration) / first_wall,
-              static_cast<long long>(sim.neighbor_list().builds), windows, sorted.front(),
-              sorted.back());
+  std::printf(
+      "N %ld sigma %g mu %g threads %d steps %ld wall %.4f s  %.4g particle-steps/s  "
+      "forces %.1f%% neighbor %.1f%% integration %.1f%%  builds %lld  windows %ld "
+      "(wall min %.4f max %.4f s)\n",
+      n, sigma, mu, omp_get_max_threads(), timed, wall, n * double(timed) / wall,
+      100 * timers.get(Activity::forces) / first_wall,
+      100 * timers.get(Activity::neighbor) / first_wall,
+      100 * timers.get(Activity::integration) / first_wall,
+      static_cast<long long>(sim.neighbor_list().builds), windows, sorted.front(), sorted.back());
   std::size_t inner = 0;
   for (const auto& b : sim.contact_list().i) inner += b.size();
-  std::printf("  per particle: %.3f outer-list entries, %.3f inner-list entries, %.3f contacts; "
-              "contact-list builds %lld, interleaved steps %lld of %ld\n",
-              double(sim.neighbor_list().neighbors.size()) / n, double(inner) / n,
-              double(sim.pair_totals().contacts) / n,
-              static_cast<long long>(sim.contact_list().builds),
-              static_cast<long long>(sim.interleaved_steps()), warmup + timed);
+  std::printf(
+      "  per particle: %.3f outer-list entries, %.3f inner-list entries, %.3f contacts; "
+      "contact-list builds %lld, interleaved steps %lld of %ld\n",
+      double(sim.neighbor_list().neighbors.size()) / n, double(inner) / n,
+      double(sim.pair_totals().contacts) / n, static_cast<long long>(sim.contact_list().builds),
+      static_cast<long long>(sim.interleaved_steps()), warmup + timed);
   return 0;
 }

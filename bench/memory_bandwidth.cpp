@@ -30,7 +30,11 @@ int main(int argc, char** argv) {
   }
   std::vector<double> a(n), b(n), c(n);
 #pragma omp parallel for schedule(static)  // first touch by the threads that use the pages
-  for (long i = 0; i < n; ++i) { a[i] = 0.0; b[i] = 1.0 + 1e-9 * i; c[i] = 2.0; }
+  for (long i = 0; i < n; ++i) {
+    a[i] = 0.0;
+    b[i] = 1.0 + 1e-9 * i;
+    c[i] = 2.0;
+  }
   std::vector<double> triad, read;
   double sink = 0.0;
   for (int r = 0; r < repeats; ++r) {

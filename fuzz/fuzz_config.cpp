@@ -17,9 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // finding (to_toml wrote what parse_config does not take back).
     try {
       (void)parse_config(to_toml(config), "round-trip.toml");
-    } catch (const InputError&) {
-      std::abort();
-    }
+    } catch (const InputError&) { std::abort(); }
   });
   return 0;
 }

@@ -12,6 +12,7 @@
 //     bounded), std::logic_error and its children (a reader's internal check failed);
 //   - more than -malloc_limit_mb in one allocation or -rss_limit_mb in all (over-allocation),
 //     more than -timeout seconds on one input (a hang); scripts/sanitize_and_fuzz.sh sets both.
+#include <unistd.h>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -21,7 +22,6 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 
 #include "granmd/core/error.hpp"
 
@@ -33,7 +33,10 @@ inline const std::filesystem::path& input_path(const char* suffix) {
     const char* dir = std::getenv("TMPDIR");
     std::filesystem::path p = std::filesystem::path(dir && *dir ? dir : "/tmp") /
                               ("granmd-fuzz-" + std::to_string(::getpid()) + suffix);
-    std::atexit([] { std::error_code ec; std::filesystem::remove(input_path(""), ec); });
+    std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove(input_path(""), ec);
+    });
     return p;
   }();
   return path;

@@ -10,7 +10,6 @@
 #include "fuzz_input.hpp"
 #include "granmd/io/trajectory_source.hpp"
 
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace granmd;
   const auto& path = fuzz::write_input(data, size, GRANMD_FUZZ_SUFFIX);

@@ -61,10 +61,17 @@ inline constexpr std::array<hsize_t, 12> kExtents = {
 
 // Values a hostile dataset may hold, written through a double memory type (HDF5 converts, with
 // clipping, to the dataset's type).
-inline constexpr std::array<double, 11> kValues = {
-    std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
-    -std::numeric_limits<double>::infinity(), 1e300, -1e300, -1.0, 0.0, 9.3e18, 1e-320, 0.5,
-    2147483648.0};
+inline constexpr std::array<double, 11> kValues = {std::numeric_limits<double>::quiet_NaN(),
+                                                   std::numeric_limits<double>::infinity(),
+                                                   -std::numeric_limits<double>::infinity(),
+                                                   1e300,
+                                                   -1e300,
+                                                   -1.0,
+                                                   0.0,
+                                                   9.3e18,
+                                                   1e-320,
+                                                   0.5,
+                                                   2147483648.0};
 
 inline hid_t pick_type(std::uint8_t k) {
   switch (k % 7) {
@@ -93,9 +100,9 @@ inline void make_dataset(hid_t file, const std::string& path, hid_t type,
   H5Ldelete(file, path.c_str(), H5P_DEFAULT);
   std::vector<hsize_t> maxdims(dims.size(), H5S_UNLIMITED), chunk(dims.size());
   for (std::size_t i = 0; i < dims.size(); ++i) chunk[i] = std::clamp<hsize_t>(dims[i], 1, 16);
-  hid_t space = dims.empty() ? H5Screate(H5S_SCALAR)
-                             : H5Screate_simple(static_cast<int>(dims.size()), dims.data(),
-                                                maxdims.data());
+  hid_t space = dims.empty()
+                    ? H5Screate(H5S_SCALAR)
+                    : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data());
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   if (!dims.empty()) H5Pset_chunk(dcpl, static_cast<int>(dims.size()), chunk.data());
   hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
@@ -250,9 +257,8 @@ inline void write_mutated(std::span<const std::uint8_t> input,
 // The base files of a target: fuzz/hdf5-bases/<kind>/*.h5 in the source tree.
 inline std::vector<std::filesystem::path> base_files(const char* kind) {
   std::vector<std::filesystem::path> out;
-  for (const auto& e :
-       std::filesystem::directory_iterator(std::filesystem::path(GRANMD_SOURCE_DIR) / "fuzz" /
-                                           "hdf5-bases" / kind))
+  for (const auto& e : std::filesystem::directory_iterator(
+           std::filesystem::path(GRANMD_SOURCE_DIR) / "fuzz" / "hdf5-bases" / kind))
     if (e.path().extension() == ".h5") out.push_back(e.path());
   std::sort(out.begin(), out.end());
   if (out.empty()) std::abort();

@@ -195,7 +195,6 @@ def main(argv):
     ts, Ts = zip(*(read_thermo(r) for r in args.runs))
     t = ts[0]
     Tm = np.mean(np.stack(Ts), 0)
-    Tse = np.std(np.stack(Ts), 0, ddof=1) / math.sqrt(len(Ts))
     keep = (t >= 0) & (t <= args.window_end + 1e-9)
     if args.ensemble:
         ens = read_table(args.ensemble / "temperature.csv")

@@ -27,9 +27,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "python"))
+import matplotlib  # noqa: E402
+
 from granmd.figures.tables import Tables, frame_name  # noqa: E402
 
-import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 

@@ -55,8 +55,15 @@ def _core():
     return _granmd
 
 
-from .analyses import (Clusters, FrameResult, Lengths, StructureFactor,  # noqa: E402
-                       VelocityDistribution, Vortices, analyze_frame)
+from .analyses import (  # noqa: E402
+    Clusters,
+    FrameResult,
+    Lengths,
+    StructureFactor,
+    VelocityDistribution,
+    Vortices,
+    analyze_frame,
+)
 from .simulation import Simulation, TrajectoryWriter  # noqa: E402
 
 

@@ -37,7 +37,7 @@ def parse_times(text):
     try:
         return [float(x) for x in text.replace(" ", "").split(",") if x]
     except ValueError:
-        raise SystemExit(f"granmd plot: --times {text!r}: expected comma-separated numbers, e.g. 50,150,300,500")
+        raise SystemExit(f"granmd plot: --times {text!r}: expected comma-separated numbers, e.g. 50,150,300,500") from None
 
 
 def slug(red):

@@ -35,10 +35,10 @@ Slurm cluster"). With --dry-run it writes the scripts and submits nothing.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import shutil
-import json
 import signal
 import subprocess
 import sys
@@ -57,7 +57,7 @@ def key_defaults(granmd):
         out = subprocess.run([granmd, "keys", "--json"], capture_output=True, text=True, check=True).stdout
         return {k["key"]: parse_value(k["default"]) for k in json.loads(out) if k.get("default") not in (None, "")}
     except (OSError, subprocess.CalledProcessError, ValueError, KeyError) as e:
-        raise ReproduceError(f"{granmd} keys --json failed ({e}); is the binary from this source tree?")
+        raise ReproduceError(f"{granmd} keys --json failed ({e}); is the binary from this source tree?") from e
 
 
 def keys_with_fact(granmd, fact):
@@ -74,7 +74,7 @@ def keys_with_fact(granmd, fact):
         out = subprocess.run([granmd, "keys", "--json"], capture_output=True, text=True, check=True).stdout
         return {k["key"] for k in json.loads(out) if fact in k["facts"]}
     except (OSError, subprocess.CalledProcessError, ValueError, KeyError) as e:
-        raise ReproduceError(f"{granmd} keys --json failed ({e}); is the binary from this source tree?")
+        raise ReproduceError(f"{granmd} keys --json failed ({e}); is the binary from this source tree?") from e
 
 
 class ReproduceError(RuntimeError):

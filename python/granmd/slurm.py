@@ -29,7 +29,6 @@ import shlex
 import shutil
 import subprocess
 import time
-from pathlib import Path
 
 REQUEUE_EXIT = 143  # 128 + SIGTERM: granmd stopped politely with a checkpoint
 

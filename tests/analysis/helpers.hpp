@@ -43,7 +43,10 @@ struct Gas {
 inline Gas random_gas(std::size_t n, double L, std::uint64_t seed, double T = 0.5) {
   Rng rng(seed);
   Gas g;
-  g.x.resize(n); g.y.resize(n); g.vx.resize(n); g.vy.resize(n);
+  g.x.resize(n);
+  g.y.resize(n);
+  g.vx.resize(n);
+  g.vy.resize(n);
   const double sd = std::sqrt(T);
   for (std::size_t i = 0; i < n; ++i) {
     g.x[i] = rng.uniform() * L;

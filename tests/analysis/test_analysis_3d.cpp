@@ -12,10 +12,10 @@
 #include <gtest/gtest.h>
 
 #include "granmd/analysis/coarse_grain.hpp"
-#include "granmd/config/config.hpp"
 #include "granmd/analysis/correlation.hpp"
 #include "granmd/analysis/reference_correlation.hpp"
 #include "granmd/analysis/velocity_distribution.hpp"
+#include "granmd/config/config.hpp"
 #include "helpers.hpp"
 
 namespace granmd::analysis {
@@ -94,8 +94,8 @@ TEST(CoarseGrain3, MatchesBoxByBoxMembership) {
   const Lattice3 lat(L, M);
   const std::size_t N = 700;  // ~3 per box: some boxes empty, some above the mean
   const Gas3 gas = random_gas3(N, L, 42);
-  const CoarseGrid3 g = coarse_grain<3>({gas.x[0], gas.x[1], gas.x[2]},
-                                        {gas.v[0], gas.v[1], gas.v[2]}, lat);
+  const CoarseGrid3 g =
+      coarse_grain<3>({gas.x[0], gas.x[1], gas.x[2]}, {gas.v[0], gas.v[1], gas.v[2]}, lat);
   ASSERT_EQ(g.count.size(), cube(M));
   EXPECT_EQ(g.particles, N);
   EXPECT_DOUBLE_EQ(g.mean_count, static_cast<double>(N) / cube(M));
@@ -178,10 +178,10 @@ void expect_same(const CorrelationResult3& fast, const CorrelationResult3& ref) 
   EXPECT_EQ(fast.k_count, ref.k_count);
   using Curve = std::vector<double> CorrelationResult3::*;
   const std::pair<Curve, const char*> curves[] = {
-      {&CorrelationResult3::mean, "mean"}, {&CorrelationResult3::c_map, "c_map"},
+      {&CorrelationResult3::mean, "mean"},   {&CorrelationResult3::c_map, "c_map"},
       {&CorrelationResult3::s_map, "s_map"}, {&CorrelationResult3::c_raw, "c_raw"},
-      {&CorrelationResult3::c, "c"}, {&CorrelationResult3::s, "s"},
-      {&CorrelationResult3::r, "r"}, {&CorrelationResult3::k, "k"}};
+      {&CorrelationResult3::c, "c"},         {&CorrelationResult3::s, "s"},
+      {&CorrelationResult3::r, "r"},         {&CorrelationResult3::k, "k"}};
   for (const auto& [curve, name] : curves) expect_all_near(fast.*curve, ref.*curve, tol, name);
   for (auto l :
        {&CorrelationLengths::quarter, &CorrelationLengths::half, &CorrelationLengths::zero}) {
@@ -232,9 +232,7 @@ TEST_P(Fft3MatchesDirectSum, UnitVectorFieldWithEmptyBoxes) {
   // The lengths are those of the dimension-free rule on the normalised curve.
   const CorrelationLengths expect = correlation_lengths(fast.c, lat.cell_side());
   EXPECT_EQ(fast.lengths.zero.crossed, expect.zero.crossed);
-  if (expect.zero.crossed) {
-    EXPECT_EQ(fast.lengths.zero.length, expect.zero.length);
-  }
+  if (expect.zero.crossed) { EXPECT_EQ(fast.lengths.zero.length, expect.zero.length); }
 }
 
 INSTANTIATE_TEST_SUITE_P(Lattices, Fft3MatchesDirectSum, ::testing::Values(6, 7, 8, 9, 10));

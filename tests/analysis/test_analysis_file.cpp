@@ -1,8 +1,8 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "../common/file_size_limit.hpp"
 #include <hdf5.h>
+#include "../common/file_size_limit.hpp"
 
 #include "granmd/analysis/analysis_file.hpp"
 #include "granmd/analysis/analysis_reader.hpp"
@@ -35,7 +35,8 @@ class AnalysisFile : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::size_t files_in_dir() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
+    return static_cast<std::size_t>(
+        std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
   }
   static std::string read(const fs::path& p) {
     std::ifstream in(p);
@@ -118,11 +119,14 @@ TEST_F(AnalysisFile, Hdf5IsSelfDescribing) {
 TEST_F(AnalysisFile, Hdf5RejectsBadTablesAndPaths) {
   Table dup("a");
   dup.column("x", "1", "", {1.0}).scalar("x", "1", "", 2.0);
-  expect_input_error([&] { write_hdf5(dir_ / "a.h5", std::vector<Table>{dup}); }, {"duplicate name 'x'"});
+  expect_input_error([&] { write_hdf5(dir_ / "a.h5", std::vector<Table>{dup}); },
+                     {"duplicate name 'x'"});
   Table slash("a");
   slash.column("x/y", "1", "", {1.0});
-  expect_input_error([&] { write_hdf5(dir_ / "a.h5", std::vector<Table>{slash}); }, {"contains '/'"});
-  expect_input_error([&] { write_hdf5(dir_ / "a.h5", std::vector<Table>{Table("a//b")}); }, {"empty path component"});
+  expect_input_error([&] { write_hdf5(dir_ / "a.h5", std::vector<Table>{slash}); },
+                     {"contains '/'"});
+  expect_input_error([&] { write_hdf5(dir_ / "a.h5", std::vector<Table>{Table("a//b")}); },
+                     {"empty path component"});
   const std::vector<Table> twice = {sample_table(), sample_table()};
   expect_input_error([&] { write_hdf5(dir_ / "a.h5", twice); }, {"written twice"});
   // A directory that cannot be written is an I/O failure (exit 1), not bad input (exit 2).
@@ -142,23 +146,34 @@ TEST_F(AnalysisFile, Hdf5RefusesNamesThatCollideAcrossTablesNamingTheTable) {
   column.column("b", "1", "", {1.0});
   Table below("a/b/c");
   below.scalar("x", "1", "", 1.0);
-  expect_input_error([&] { write_hdf5(dir_ / "a.h5", std::vector<Table>{column, below}); },
-                     {"a.h5", "table 'a/b/c'", "group 'a/b'"});
+  expect_input_error(
+      [&] {
+        write_hdf5(dir_ / "a.h5", std::vector<Table>{column, below});
+      },
+      {"a.h5", "table 'a/b/c'", "group 'a/b'"});
   Table group("a/b");
   group.scalar("x", "1", "", 1.0);
-  expect_input_error([&] { write_hdf5(dir_ / "a.h5", std::vector<Table>{group, column}); },
-                     {"a.h5", "'a/b' is written twice"});
+  expect_input_error(
+      [&] {
+        write_hdf5(dir_ / "a.h5", std::vector<Table>{group, column});
+      },
+      {"a.h5", "'a/b' is written twice"});
   Table first("t"), second("t");
   first.attribute("field", "psi");
   second.attribute("field", "u");
-  expect_input_error([&] { write_hdf5(dir_ / "a.h5", std::vector<Table>{first, second}); },
-                     {"a.h5", "attribute 'field' of table 't' is written twice"});
+  expect_input_error(
+      [&] {
+        write_hdf5(dir_ / "a.h5", std::vector<Table>{first, second});
+      },
+      {"a.h5", "attribute 'field' of table 't' is written twice"});
   Table defined("d", "a definition");
   defined.attribute("definition", "again");
   expect_input_error([&] { write_hdf5(dir_ / "a.h5", std::vector<Table>{defined}); },
                      {"attribute 'definition' of table 'd'"});
   expect_input_error(
-      [&] { write_hdf5(dir_ / "a.h5", std::vector<Table>{}, {{"granmd_analysis_format", "2"}}); },
+      [&] {
+        write_hdf5(dir_ / "a.h5", std::vector<Table>{}, {{"granmd_analysis_format", "2"}});
+      },
       {"file attribute 'granmd_analysis_format' is written twice"});
   // Two tables may share a group when their names do not collide.
   Table more("t");
@@ -197,8 +212,8 @@ void write_old_format(const fs::path& file) {
   attr(ds, "definition", "shell centre");
   H5Dclose(ds);
   const double length = 2.25;
-  const hid_t s = H5Dcreate2(g, "L_0.25", H5T_IEEE_F64LE, scalar, H5P_DEFAULT, H5P_DEFAULT,
-                             H5P_DEFAULT);
+  const hid_t s =
+      H5Dcreate2(g, "L_0.25", H5T_IEEE_F64LE, scalar, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Dwrite(s, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &length);
   attr(s, "units", "R1");
   attr(s, "definition", "length \u2013 where C = 1/4");
@@ -281,8 +296,7 @@ TEST_F(AnalysisFile, Hdf5OnAFullDiskFailsNamingTheFileAndKeepsTheOldOne) {
   // Small values stay in HDF5's buffers until a dataset or the file is closed: a close fails.
   Table big("big");
   for (int i = 0; i < 40; ++i)
-    big.column(std::string("c").append(std::to_string(i)), "1", std::string(200, 'd'),
-               {1.0, 2.0});
+    big.column(std::string("c").append(std::to_string(i)), "1", std::string(200, 'd'), {1.0, 2.0});
   try {
     const FileSizeLimit limit(4096);
     write_hdf5(file, std::vector<Table>{big});

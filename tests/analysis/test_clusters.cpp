@@ -19,9 +19,13 @@ void expect_same_partition(const ClusterResult& fast, const ClusterResult& ref) 
 }
 
 TEST(Clusters, CellListMatchesBruteForce) {
-  struct Case { std::size_t n; double L; double cut; };
-  for (const Case c : {Case{3000, 100.0, 1.1}, Case{3000, 60.0, 1.1}, Case{2000, 40.0, 1.1}, Case{10, 4.0, 1.1},
-                       Case{7, 3.0, 1.1}, Case{3000, 100.0, 2.5}}) {
+  struct Case {
+    std::size_t n;
+    double L;
+    double cut;
+  };
+  for (const Case c : {Case{3000, 100.0, 1.1}, Case{3000, 60.0, 1.1}, Case{2000, 40.0, 1.1},
+                       Case{10, 4.0, 1.1}, Case{7, 3.0, 1.1}, Case{3000, 100.0, 2.5}}) {
     const auto g = testing::random_gas(c.n, c.L, 1000 + c.n);
     const ClusterParams p{c.cut, true};
     const ClusterResult fast = find_clusters(g.x, g.y, c.L, p);
@@ -31,9 +35,7 @@ TEST(Clusters, CellListMatchesBruteForce) {
     for (std::size_t s = 0; s < fast.size_count.size(); ++s) total += s * fast.size_count[s];
     EXPECT_EQ(total, c.n);
     EXPECT_DOUBLE_EQ(fast.mean_size, static_cast<double>(c.n) / fast.clusters);
-    if (c.n >= 1000) {
-      EXPECT_GT(fast.clusters, 1u);
-    }
+    if (c.n >= 1000) { EXPECT_GT(fast.clusters, 1u); }
   }
 }
 

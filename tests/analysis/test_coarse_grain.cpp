@@ -65,7 +65,8 @@ TEST(CoarseGrain, RejectsBadInput) {
   expect_input_error([&] { coarse_grain(at_L, ok, v, v, lat); }, {"x[1] = 10", "[0, L)"});
   expect_input_error([&] { coarse_grain(ok, negative, v, v, lat); }, {"y[0]", "[0, L)"});
   expect_input_error([&] { coarse_grain(nan, ok, v, v, lat); }, {"x[0]"});
-  expect_input_error([&] { coarse_grain(ok, ok, v, short_v, lat); }, {"vy has 1 elements", "x has 2"});
+  expect_input_error([&] { coarse_grain(ok, ok, v, short_v, lat); },
+                     {"vy has 1 elements", "x has 2"});
   expect_input_error([&] { coarse_grain(ok, ok, nan, v, lat); }, {"vx[0]", "not finite"});
   expect_input_error([&] { coarse_grain(ok, ok, v, v, Lattice{}); }, {"lattice"});
 }

@@ -50,9 +50,7 @@ TEST(Correlation, StripeLengthIsProportionalToTheStripeWidth) {
     const double L = c.lengths.quarter.lattice;
     // the angular average of the triangle wave: g(r) ~ 1 - 8 r / (pi P) for r < P/2
     EXPECT_NEAR(L / P, 0.75 * std::numbers::pi / 8.0, 0.03) << "P = " << P;
-    if (prev > 0.0) {
-      EXPECT_NEAR(L / prev, 2.0, 0.08) << "P = " << P;
-    }
+    if (prev > 0.0) { EXPECT_NEAR(L / prev, 2.0, 0.08) << "P = " << P; }
     prev = L;
     EXPECT_NEAR(c.lengths.quarter.length, L * lat.cell_side(), 1e-12);
   }

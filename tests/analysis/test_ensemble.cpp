@@ -93,7 +93,8 @@ TEST(Ensemble, CorrelationAveragesFirstThenExtractsLengths) {
   EXPECT_EQ(r.s.size(), runs[0].s.size());
   // another lattice cannot join
   const int M2 = 16;
-  const auto other = FieldCorrelation(Lattice(M2 * 7.0, M2)).scalar(testing::sign_field(M2 * M2, 1));
+  const auto other =
+      FieldCorrelation(Lattice(M2 * 7.0, M2)).scalar(testing::sign_field(M2 * M2, 1));
   expect_input_error([&] { ens.accumulate(other); }, {"M = 16", "same lattice"});
 }
 

@@ -96,7 +96,8 @@ TEST(HaffFit, StandardErrorsMatchTheScatterOverRealisations) {
     std::vector<double> t, T;
     for (int i = 0; i < 100; ++i) {
       t.push_back(5.0 * i);
-      T.push_back(0.5 / std::pow(1.0 + t.back() / 40.0, 2) * std::exp(0.01 * testing::gaussian(rng)));
+      T.push_back(0.5 / std::pow(1.0 + t.back() / 40.0, 2) *
+                  std::exp(0.01 * testing::gaussian(rng)));
     }
     const HaffFit f = haff_fit(t, T, 0.0, 500.0);
     taus.push_back(f.tau);
@@ -161,7 +162,8 @@ TEST(HaffExponentFit, StandardErrorOfPMatchesTheScatterOverRealisations) {
     std::vector<double> t, T;
     for (int i = 0; i <= 120; ++i) {
       t.push_back(0.5 * i);
-      T.push_back(0.5 / std::pow(1.0 + t.back() / 10.0, 1.85) * std::exp(0.01 * testing::gaussian(rng)));
+      T.push_back(0.5 / std::pow(1.0 + t.back() / 10.0, 1.85) *
+                  std::exp(0.01 * testing::gaussian(rng)));
     }
     const HaffExponentFit f = haff_exponent_fit(t, T, 0.0, 60.0);
     ASSERT_TRUE(f.ok) << f.reason;
@@ -186,7 +188,8 @@ TEST(HaffExponentFit, AWindowFarBelowTauCannotSeparatePAndTau) {
   EXPECT_FALSE(f.ok);
   EXPECT_NE(f.reason.find("not separately determined"), std::string::npos) << f.reason;
   const std::vector<double> t3 = {0, 1, 2}, T3 = {1, 0.5, 0.3};
-  EXPECT_NE(haff_exponent_fit(t3, T3, 0.0, 3.0).reason.find("expected at least 4"), std::string::npos);
+  EXPECT_NE(haff_exponent_fit(t3, T3, 0.0, 3.0).reason.find("expected at least 4"),
+            std::string::npos);
 }
 
 TEST(PorodFit, RecoversTheTailExponent) {

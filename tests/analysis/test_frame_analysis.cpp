@@ -55,14 +55,14 @@ TEST(FrameAnalysis, TablesAndSummaryAreWritable) {
   const std::vector<Table> tables = frame_tables(r, "t=150/");
   std::vector<std::string> names;
   for (const auto& t : tables) names.push_back(t.name);
-  for (const char* want : {"t=150/frame", "t=150/psi/correlation", "t=150/psi/structure_factor",
-                           "t=150/u/correlation", "t=150/u/structure_factor",
-                           "t=150/velocity/histogram", "t=150/velocity/stats", "t=150/vortices",
-                           "t=150/clusters"})
+  for (const char* want :
+       {"t=150/frame", "t=150/psi/correlation", "t=150/psi/structure_factor", "t=150/u/correlation",
+        "t=150/u/structure_factor", "t=150/velocity/histogram", "t=150/velocity/stats",
+        "t=150/vortices", "t=150/clusters"})
     EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
   EXPECT_EQ(tables[1].find_scalar("L_0.25")->value, r.psi.lengths.quarter.length);
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("granmd_frame_test_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("granmd_frame_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   write_hdf5(dir / "frame.h5", tables, {{"source", "test"}});
   for (const auto& t : tables) write_csv(dir / "table.csv", t);

@@ -69,11 +69,15 @@ void expect_near_curve(const std::vector<double>& a, const std::vector<double>& 
   for (std::size_t i = 0; i < a.size(); ++i)
     EXPECT_NEAR(a[i], b[i], tol * std::max(1.0, std::abs(b[i]))) << what << "[" << i << "]";
 }
-void expect_lengths_near(const CorrelationLengths& a, const CorrelationLengths& b, const std::string& what) {
-  for (const auto& [la, lb] : {std::pair{a.quarter, b.quarter}, {a.half, b.half}, {a.zero, b.zero}}) {
+void expect_lengths_near(const CorrelationLengths& a, const CorrelationLengths& b,
+                         const std::string& what) {
+  for (const auto& [la, lb] :
+       {std::pair{a.quarter, b.quarter}, {a.half, b.half}, {a.zero, b.zero}}) {
     EXPECT_EQ(la.crossed, lb.crossed) << what;
-    if (lb.crossed) EXPECT_NEAR(la.length, lb.length, 1e-10 * lb.length) << what;
-    else EXPECT_TRUE(std::isnan(la.length)) << what;
+    if (lb.crossed)
+      EXPECT_NEAR(la.length, lb.length, 1e-10 * lb.length) << what;
+    else
+      EXPECT_TRUE(std::isnan(la.length)) << what;
   }
 }
 
@@ -147,7 +151,8 @@ std::vector<std::int32_t> brute_force_labels(const Gas3& g, double L, double cut
   auto image = [L](double d) { return d - L * std::round(d / L); };
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < i; ++j) {
-      const double dx = image(g.x[i] - g.x[j]), dy = image(g.y[i] - g.y[j]), dz = image(g.z[i] - g.z[j]);
+      const double dx = image(g.x[i] - g.x[j]), dy = image(g.y[i] - g.y[j]),
+                   dz = image(g.z[i] - g.z[j]);
       if (dx * dx + dy * dy + dz * dz < cut * cut) parent[root(i)] = root(j);
     }
   std::vector<std::int32_t> label(n, -1), of_root(n, -1);
@@ -189,7 +194,12 @@ TEST(Clusters3, EqualAUnionFindOverAllPairs) {
   // L = 12: 10^3 cells of the 27-cell search; L = 200: the cell count capped at 8N + 1024
   // (17^3 cells of side 11.8); L = 3: nc = 2 < 3, the all-pairs fallback. At L = 12 a sphere
   // has 500/1728 * (4/3) pi 1.1^3 = 1.6 friends on average: many clusters of many sizes.
-  struct Case { std::size_t n; double L; double cut; std::uint64_t seed; };
+  struct Case {
+    std::size_t n;
+    double L;
+    double cut;
+    std::uint64_t seed;
+  };
   for (const Case c : {Case{500, 12.0, 1.1, 1}, Case{500, 12.0, 1.6, 2}, Case{500, 200.0, 1.1, 3},
                        Case{60, 3.0, 1.1, 4}}) {
     Gas3 g = uniform_gas(c.n, c.L, c.seed);
@@ -224,8 +234,11 @@ TEST(Clusters3, PeriodicInZAndStrictAtTheCut) {
   EXPECT_EQ(find_clusters<3>({x, y, zc}, L, {1.0}).clusters, 3u);
   EXPECT_EQ(find_clusters<3>({x, y, zc}, L, {1.0000001}).clusters, 2u);
   expect_input_error([&] { find_clusters<3>({x, y, std::vector<double>{1.0}}, L); }, {"z has 1"});
-  expect_input_error([&] { find_clusters<3>({x, y, std::vector<double>{1.0, 10.0, 2.0}}, L); },
-                     {"z[1] = 10"});
+  expect_input_error(
+      [&] {
+        find_clusters<3>({x, y, std::vector<double>{1.0, 10.0, 2.0}}, L);
+      },
+      {"z[1] = 10"});
 }
 
 TEST(FrameAnalysis3, ClustersAreTheAllPairsComponents) {
@@ -237,7 +250,8 @@ TEST(FrameAnalysis3, ClustersAreTheAllPairsComponents) {
   const std::vector<std::int32_t> want = brute_force_labels(g, L, p.cluster_cut);
   const std::vector<std::size_t> sizes = sizes_of(want);
   EXPECT_EQ(r.clusters.size_count, sizes);
-  EXPECT_EQ(r.clusters.clusters, static_cast<std::size_t>(*std::max_element(want.begin(), want.end()) + 1));
+  EXPECT_EQ(r.clusters.clusters,
+            static_cast<std::size_t>(*std::max_element(want.begin(), want.end()) + 1));
   EXPECT_EQ(r.clusters.largest, sizes.size() - 1);
   double s2 = 0;
   for (std::size_t s = 0; s < sizes.size(); ++s) s2 += static_cast<double>(s * s * sizes[s]);
@@ -252,7 +266,8 @@ TEST(FrameAnalysis3, VelocityStatisticsEqualDirectSums) {
   const FrameResult3 r = analyse(g, L, 10, 0.0);
   const std::size_t n = g.size();
   double v2 = 0;
-  for (std::size_t i = 0; i < n; ++i) v2 += g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i];
+  for (std::size_t i = 0; i < n; ++i)
+    v2 += g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i];
   const double T = v2 / (3.0 * n);  // eps/k_B: <|v|^2>/d, m = 1
   EXPECT_NEAR(r.velocity.temperature, T, 1e-12 * T);
   double c2 = 0, c4 = 0;
@@ -289,7 +304,8 @@ TEST(FrameAnalysis3, VorticesAreMarkedNotMeasured) {
   const FrameResult3 r = analyse(g, L, 10, 1.0);
   EXPECT_EQ(r.timings.vortices, 0.0);
   const std::vector<Table> tables = frame_tables(r);
-  const auto vt = std::find_if(tables.begin(), tables.end(), [](const Table& t) { return t.name == "vortices"; });
+  const auto vt = std::find_if(tables.begin(), tables.end(),
+                               [](const Table& t) { return t.name == "vortices"; });
   ASSERT_NE(vt, tables.end());
   EXPECT_TRUE(vt->scalars.empty());
   EXPECT_TRUE(vt->columns.empty());
@@ -317,7 +333,8 @@ TEST(FrameAnalysis3, TablesNameTheThirdDimensionAnd2DTablesDoNot) {
   };
   ASSERT_NE(table(t3, "frame").find_scalar("dimension"), nullptr);
   EXPECT_EQ(table(t3, "frame").find_scalar("dimension")->value, 3.0);
-  EXPECT_NE(table(t3, "frame").find_scalar("mean_count")->definition.find("N/M^3"), std::string::npos);
+  EXPECT_NE(table(t3, "frame").find_scalar("mean_count")->definition.find("N/M^3"),
+            std::string::npos);
   EXPECT_NE(table(t3, "u/correlation").find_scalar("mean_z"), nullptr);
   EXPECT_NE(table(t3, "velocity/stats").find_scalar("kurtosis_z"), nullptr);
   EXPECT_NE(table(t3, "psi/structure_factor").definition.find("M^3"), std::string::npos);
@@ -373,11 +390,13 @@ TEST(FrameFile3, RoundTripsAndIsToldApartFrom2D) {
             vt->attributes.end());
 
   // Each reader refuses the other dimension, naming the file.
-  expect_input_error([&] { (void)read_frame_file(file); }, {file.filename().string(), "3D frame file", "2D"});
+  expect_input_error([&] { (void)read_frame_file(file); },
+                     {file.filename().string(), "3D frame file", "2D"});
   const auto file2 = frame_file_path(tmp.path(), 100);
   write_frame_file(file2, FrameAnalysis()(g.x, g.y, g.vx, g.vy, L, 10, 1.0), 100);
   EXPECT_EQ(frame_file_dimension(file2), 2);
-  expect_input_error([&] { (void)read_frame_file3(file2); }, {file2.filename().string(), "2D frame file"});
+  expect_input_error([&] { (void)read_frame_file3(file2); },
+                     {file2.filename().string(), "2D frame file"});
 }
 
 TEST(FrameAnalysis3, RejectsBadInputNamingTheArray) {

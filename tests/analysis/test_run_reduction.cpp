@@ -51,9 +51,9 @@ struct SyntheticRun {
   double mu = 0.1;
   double duration = 100.0;
   double T0 = 0.5, tau = 20.0;
-  double T_scale = 1.0;          // T(t) = T_scale * T0 / (1 + t/tau)^2
-  int M = 64;                    // lattice (analysis.lattice)
-  double box = 128.0;            // L, a = L / M
+  double T_scale = 1.0;  // T(t) = T_scale * T0 / (1 + t/tau)^2
+  int M = 64;            // lattice (analysis.lattice)
+  double box = 128.0;    // L, a = L / M
   std::size_t particles = 1500;
   int times_per_decade = 10;
   // manufactured correlations: C/C(0) = 1 - n / (2 ell), ell = ell0 t^theta lattice units
@@ -132,9 +132,7 @@ void manufacture(CorrelationResult& c, double ell, double C0, double p) {
 Config write_run(const fs::path& dir, const SyntheticRun& s) {
   fs::create_directories(dir / "analysis");
   const Config c = synthetic_config(s);
-  {
-    std::ofstream(dir / "config.toml") << to_toml(c);
-  }
+  { std::ofstream(dir / "config.toml") << to_toml(c); }
   write_thermo(dir, s, c);
   const FrameAnalysis fa(frame_analysis_params(c));
   const std::vector<std::int64_t> steps = steps_of(c);
@@ -142,7 +140,8 @@ Config write_run(const fs::path& dir, const SyntheticRun& s) {
     const double t = static_cast<double>(steps[i]) * c.integrator.dt;
     const auto g = testing::random_gas(s.particles, s.box, s.seed * 1000 + i, haff(s, t));
     FrameResult r = fa(g.x, g.y, g.vx, g.vy, s.box, c.analysis.lattice, t);
-    if (s.psi_ell0 > 0 && t > 0) manufacture(r.psi, s.psi_ell0 * std::pow(t, s.psi_theta), s.C0, 3.0);
+    if (s.psi_ell0 > 0 && t > 0)
+      manufacture(r.psi, s.psi_ell0 * std::pow(t, s.psi_theta), s.C0, 3.0);
     if (s.u_ell0 > 0 && t > 0) manufacture(r.u, s.u_ell0 * std::pow(t, s.u_theta), s.C0, 4.0);
     write_frame_file(frame_file_path(dir / "analysis", steps[i]), r, steps[i]);
   }
@@ -154,7 +153,8 @@ const Json& member(const Json& j, const std::string& path) {
   std::size_t start = 0;
   while (true) {
     const auto dot = path.find('/', start);
-    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const std::string key =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (!p->is_object() || !p->contains(key)) throw std::runtime_error("summary has no " + path);
     p = &p->at(key);
     if (dot == std::string::npos) return *p;
@@ -198,7 +198,8 @@ TEST(ReadHdf5, ReadsBackWhatWriteHdf5Wrote) {
   EXPECT_EQ(f.scalar("psi/correlation", "L_0.25"), 2.75);
   EXPECT_EQ(f.scalar("frame", "time"), 50.0);
   expect_input_error([&] { (void)f.column("frame", "nope"); }, {"x.h5", "frame/nope"});
-  expect_input_error([&] { (void)read_hdf5(tmp.path() / "missing.h5"); }, {"missing.h5", "not found"});
+  expect_input_error([&] { (void)read_hdf5(tmp.path() / "missing.h5"); },
+                     {"missing.h5", "not found"});
   // a truncated file
   const auto size = fs::file_size(file);
   fs::resize_file(file, size / 2);
@@ -251,7 +252,8 @@ TEST(ThermoLog, ReadsColumnsAndNamesBadLines) {
   EXPECT_EQ(log.rows(), 3u);
   EXPECT_EQ(log.column("time")[2], 1.0);
   EXPECT_TRUE(std::isnan(log.column("temperature")[2]));
-  expect_input_error([&] { (void)log.column("pressure"); }, {"thermo.csv", "pressure", "temperature"});
+  expect_input_error([&] { (void)log.column("pressure"); },
+                     {"thermo.csv", "pressure", "temperature"});
   std::ofstream(file) << "step,time,temperature\n0,0,0.5\n2,1";
   expect_input_error([&] { (void)read_thermo_csv(file); }, {"thermo.csv:3", "truncated"});
   std::ofstream(file) << "step,time,temperature\n0,0,abc\n";
@@ -280,8 +282,8 @@ TEST(RunReduction, RecoversTauThetaAndPorodOfManufacturedRun) {
   EXPECT_NE(r.crossover.reason.find("does not fall back"), std::string::npos) << r.crossover.reason;
   // the late exponent is Haff's 2t/(t+tau) at the end of the alpha grid
   ASSERT_TRUE(std::isfinite(r.crossover.t_alpha_end));
-  EXPECT_NEAR(r.crossover.alpha_end,
-              2 * r.crossover.t_alpha_end / (r.crossover.t_alpha_end + 20.0), 2e-3);
+  EXPECT_NEAR(r.crossover.alpha_end, 2 * r.crossover.t_alpha_end / (r.crossover.t_alpha_end + 20.0),
+              2e-3);
   // growth window: t0 not found -> [t_last / 10, t_last]
   EXPECT_EQ(r.growth_start, 10.0);
   EXPECT_EQ(r.growth_end, 100.0);
@@ -304,15 +306,14 @@ TEST(RunReduction, RecoversTauThetaAndPorodOfManufacturedRun) {
 
   // the files
   for (const std::string& f : reduction_outputs())
-    if (f != "analysis_posthoc") {
-      EXPECT_TRUE(fs::exists(tmp.path() / f)) << f;
-    }
-  for (const char* f : {"curves/psi_correlation_000000200000.csv",
-                        "curves/u_structure_factor_000000000000.csv",
-                        "curves/velocity_000000100000.csv", "curves/velocity_000000000000.csv",
-                        "curves/velocity_000000200000.csv"})
+    if (f != "analysis_posthoc") { EXPECT_TRUE(fs::exists(tmp.path() / f)) << f; }
+  for (const char* f :
+       {"curves/psi_correlation_000000200000.csv", "curves/u_structure_factor_000000000000.csv",
+        "curves/velocity_000000100000.csv", "curves/velocity_000000000000.csv",
+        "curves/velocity_000000200000.csv"})
     EXPECT_TRUE(fs::exists(tmp.path() / f)) << f;
-  EXPECT_FALSE(fs::exists(tmp.path() / "curves/velocity_000000002000.csv"));  // not a distribution time
+  EXPECT_FALSE(
+      fs::exists(tmp.path() / "curves/velocity_000000002000.csv"));  // not a distribution time
   const AnalysisFileContent h5 = read_hdf5(tmp.path() / "analysis.h5");
   EXPECT_EQ(*h5.attribute("kind"), "run");
   const auto& T = h5.column("temperature", "T");
@@ -338,12 +339,8 @@ TEST(RunReduction, RecoversTauThetaAndPorodOfManufacturedRun) {
     if (lt[i] == 50.0) {
       EXPECT_EQ(lg[i], 0.0);  // a distribution time, not log-spaced
     }
-    if (lt[i] == 10.0) {
-      EXPECT_EQ(gf[i], 1.0);
-    }
-    if (lt[i] < 10.0) {
-      EXPECT_EQ(gf[i], 0.0);
-    }
+    if (lt[i] == 10.0) { EXPECT_EQ(gf[i], 1.0); }
+    if (lt[i] < 10.0) { EXPECT_EQ(gf[i], 0.0); }
   }
   const Table& curve = h5.table("frames/000000200000/psi/structure_factor");
   EXPECT_NE(curve.find_column("kL"), nullptr);
@@ -361,8 +358,12 @@ TEST(RunReduction, RecoversTauThetaAndPorodOfManufacturedRun) {
   std::ifstream csv(tmp.path() / "lengths.csv");
   std::string line, header;
   while (std::getline(csv, line))
-    if (!line.empty() && line[0] != '#') { header = line; break; }
-  EXPECT_EQ(header.rfind("step,t,log_grid,growth_fit,L_psi_0.25,L_psi_0.25_stderr,", 0), 0u) << header;
+    if (!line.empty() && line[0] != '#') {
+      header = line;
+      break;
+    }
+  EXPECT_EQ(header.rfind("step,t,log_grid,growth_fit,L_psi_0.25,L_psi_0.25_stderr,", 0), 0u)
+      << header;
 }
 
 TEST(RunReduction, WindowsFromConfigAndOverrides) {
@@ -488,16 +489,15 @@ TEST(EnsembleReduction, MeansAndStandardErrorsOfKnownInputs) {
   // the averaged C at the last time, and its run-to-run standard error
   const auto& C = h5.column("frames/000000200000/psi/correlation", "C");
   const auto& Cse = h5.column("frames/000000200000/psi/correlation", "C_stderr");
-  const double ell_last[3] = {ells[0] * std::pow(100.0, 1.0 / 3), ells[1] * std::pow(100.0, 1.0 / 3),
+  const double ell_last[3] = {ells[0] * std::pow(100.0, 1.0 / 3),
+                              ells[1] * std::pow(100.0, 1.0 / 3),
                               ells[2] * std::pow(100.0, 1.0 / 3)};
   for (std::size_t n = 0; n < 6; ++n) {
     std::vector<double> g;
     for (double e : ell_last) g.push_back(1 - n / (2 * e));
     const ScalarStats gs = ensemble_scalar(g);
     EXPECT_NEAR(C[n], gs.mean, 1e-14);
-    if (n > 0) {
-      EXPECT_NEAR(Cse[n], gs.standard_error, 1e-14);
-    }
+    if (n > 0) { EXPECT_NEAR(Cse[n], gs.standard_error, 1e-14); }
   }
   // vortex density: mean and standard error of the runs' frame values
   std::vector<double> vd;
@@ -530,19 +530,30 @@ TEST(EnsembleReduction, RefusesMixedConfigurationsTimesAndEmptyLists) {
   write_run(tmp.path() / "b", b);
   write_run(tmp.path() / "c", c);
   const fs::path out = tmp.path() / "out";
-  expect_input_error([&] { reduce_ensemble({tmp.path() / "a", tmp.path() / "b"}, out); },
-                     {"friction.mu", "0.1", "0.2", (tmp.path() / "a").string(),
-                      (tmp.path() / "b").string()});
+  expect_input_error(
+      [&] {
+        reduce_ensemble({tmp.path() / "a", tmp.path() / "b"}, out);
+      },
+      {"friction.mu", "0.1", "0.2", (tmp.path() / "a").string(), (tmp.path() / "b").string()});
   EXPECT_NO_THROW(reduce_ensemble({tmp.path() / "a", tmp.path() / "c"}, out));
-  expect_input_error([&] { reduce_ensemble({tmp.path() / "a", tmp.path() / "a"}, out); },
-                     {"initial.seed = 1", "not independent"});
+  expect_input_error(
+      [&] {
+        reduce_ensemble({tmp.path() / "a", tmp.path() / "a"}, out);
+      },
+      {"initial.seed = 1", "not independent"});
   expect_input_error([&] { reduce_ensemble({}, out); }, {"empty run list"});
-  expect_input_error([&] { reduce_ensemble({tmp.path() / "a", tmp.path() / "c"}, tmp.path() / "c"); },
-                     {"is one of the runs"});
+  expect_input_error(
+      [&] {
+        reduce_ensemble({tmp.path() / "a", tmp.path() / "c"}, tmp.path() / "c");
+      },
+      {"is one of the runs"});
   // the same configuration but a missing analysis time
   fs::remove(frame_file_path(tmp.path() / "c" / "analysis", 2000));
-  expect_input_error([&] { reduce_ensemble({tmp.path() / "a", tmp.path() / "c"}, out); },
-                     {"analysis times", (tmp.path() / "c" / "analysis").string()});
+  expect_input_error(
+      [&] {
+        reduce_ensemble({tmp.path() / "a", tmp.path() / "c"}, out);
+      },
+      {"analysis times", (tmp.path() / "c" / "analysis").string()});
 }
 
 TEST(RunReduction, ErrorsNameTheFile) {
@@ -558,7 +569,8 @@ TEST(RunReduction, ErrorsNameTheFile) {
   fs::rename(run / "thermo.csv", run / "thermo.csv.partial");
   expect_input_error([&] { reduce_run_directory(run); }, {"thermo.csv", "did not finish"});
   fs::remove(run / "thermo.csv.partial");
-  expect_input_error([&] { reduce_run_directory(run); }, {(run / "thermo.csv").string(), "not found"});
+  expect_input_error([&] { reduce_run_directory(run); },
+                     {(run / "thermo.csv").string(), "not found"});
   write_run(run, s);
   // a truncated frame file
   const fs::path frame = frame_file_path(run / "analysis", 2000);
@@ -591,7 +603,8 @@ TEST(RunReduction, PostHocFromTrajectory) {
   std::vector<ParticleState> states;
   {
     H5mdTrajectoryWriter w;
-    w.open(run / "trajectory.h5", s.particles, s.box, {to_toml(c), "test", "none", "", s.seed, 1.0});
+    w.open(run / "trajectory.h5", s.particles, s.box,
+           {to_toml(c), "test", "none", "", s.seed, 1.0});
     for (std::int64_t step : steps) {
       const auto g = testing::random_gas(s.particles, s.box, 77 + step, 0.3);
       ParticleState st;
@@ -599,7 +612,10 @@ TEST(RunReduction, PostHocFromTrajectory) {
       st.step = step;
       st.time = static_cast<double>(step) * c.integrator.dt;
       st.resize(s.particles);
-      st.x = g.x; st.y = g.y; st.vx = g.vx; st.vy = g.vy;
+      st.x = g.x;
+      st.y = g.y;
+      st.vx = g.vx;
+      st.vy = g.vy;
       for (std::size_t i = 0; i < s.particles; ++i) st.id[i] = static_cast<std::int64_t>(i);
       w.append(st);
       states.push_back(st);

@@ -94,7 +94,8 @@ TEST(LocalExponent, BadDataGiveAReasonBadParametersThrow) {
   };
   EXPECT_NE(reason(local_exponent(bad_t, y)).find("t[2] = 2 does not increase"), std::string::npos);
   EXPECT_NE(reason(local_exponent(t, bad_y)).find("y[1]"), std::string::npos);
-  EXPECT_NE(reason(local_exponent(t, y, {.window = 1.0, .step = 0.02})).find("the window needs"), std::string::npos);
+  EXPECT_NE(reason(local_exponent(t, y, {.window = 1.0, .step = 0.02})).find("the window needs"),
+            std::string::npos);
   EXPECT_TRUE(local_exponent(t, y, {.window = 0.1, .step = 0.02}).ok);
   expect_input_error([&] { local_exponent(t, short_y); }, {"y has 2", "t has 4"});
   expect_input_error([&] { local_exponent(t, y, {.window = 0.1, .step = 0.0}); }, {"step"});

@@ -24,8 +24,8 @@
 #include "granmd/analysis/analysis_file.hpp"
 #include "granmd/analysis/analysis_reader.hpp"
 #include "granmd/analysis/run_reduction.hpp"
-#include "granmd/core/units.hpp"
 #include "granmd/config/config_io.hpp"
+#include "granmd/core/units.hpp"
 #include "helpers.hpp"
 
 namespace granmd::analysis {
@@ -41,11 +41,11 @@ bool is_unit(const std::string& u) {
 // frame files of random gases at the analysis times 0, 1, 3.16, 5 (a distribution time) and 10.
 Config write_small_run(const fs::path& dir) {
   fs::create_directories(dir / "analysis");
-  const Config c = parse_config("", "units-test",
-                                {"system.n_particles=1500", "system.box_length=128",
-                                 "initial.relax_time=1.0", "run.duration=10",
-                                 "analysis.lattice=32", "analysis.times_per_decade=2",
-                                 "analysis.first_time=1.0", "analysis.distribution_times=[5.0]"});
+  const Config c =
+      parse_config("", "units-test",
+                   {"system.n_particles=1500", "system.box_length=128", "initial.relax_time=1.0",
+                    "run.duration=10", "analysis.lattice=32", "analysis.times_per_decade=2",
+                    "analysis.first_time=1.0", "analysis.distribution_times=[5.0]"});
   std::ofstream(dir / "config.toml") << to_toml(c);
   std::ofstream thermo(dir / "thermo.csv");
   thermo << "step,time,temperature,kinetic_energy,potential_energy,total_energy,dissipated_energy,"
@@ -63,7 +63,8 @@ Config write_small_run(const fs::path& dir) {
     const std::int64_t step = std::llround(times[i] / c.integrator.dt);
     const double t = static_cast<double>(step) * c.integrator.dt;
     const auto g = testing::random_gas(1500, 128.0, 40 + i, T_of(t));
-    write_frame_file(frame_file_path(dir / "analysis", step), fa(g.x, g.y, g.vx, g.vy, 128.0, 32, t), step);
+    write_frame_file(frame_file_path(dir / "analysis", step),
+                     fa(g.x, g.y, g.vx, g.vy, 128.0, 32, t), step);
   }
   return c;
 }
@@ -71,7 +72,8 @@ Config write_small_run(const fs::path& dir) {
 class TempDir {
  public:
   explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() / fmt::format("granmd_units_{}_{}", name, static_cast<long>(::getpid()))) {
+      : path_(fs::temp_directory_path() /
+              fmt::format("granmd_units_{}_{}", name, static_cast<long>(::getpid()))) {
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -103,7 +105,8 @@ std::map<std::string, std::string> csv_units(const fs::path& file) {
   if (!in) return out;
   const auto meta = nlohmann::json::parse(in);
   for (const char* part : {"columns", "scalars"})
-    for (const auto& e : meta.at(part)) out[e.at("name").get<std::string>()] = e.at("units").get<std::string>();
+    for (const auto& e : meta.at(part))
+      out[e.at("name").get<std::string>()] = e.at("units").get<std::string>();
   return out;
 }
 
@@ -125,13 +128,19 @@ TEST(Units, EveryUnitOfAReductionIsAGranmdUnit) {
   // the quantities with a dimension have the right one (a mix-up of allowed strings would pass
   // the loop above)
   const std::map<std::string, const char*> expected = {
-      {"temperature/t", units::kTime},          {"temperature/T", units::kTemperature},
-      {"temperature/T0", units::kTemperature},  {"temperature/tau", units::kTime},
-      {"fits/haff/tau", units::kTime},          {"fits/haff/T0", units::kTemperature},
-      {"fits/haff/t_min", units::kTime},        {"fits/crossover/t_alpha_max", units::kTime},
-      {"lengths/t", units::kTime},              {"lengths/L_psi_0.25", units::kLength},
+      {"temperature/t", units::kTime},
+      {"temperature/T", units::kTemperature},
+      {"temperature/T0", units::kTemperature},
+      {"temperature/tau", units::kTime},
+      {"fits/haff/tau", units::kTime},
+      {"fits/haff/T0", units::kTemperature},
+      {"fits/haff/t_min", units::kTime},
+      {"fits/crossover/t_alpha_max", units::kTime},
+      {"lengths/t", units::kTime},
+      {"lengths/L_psi_0.25", units::kLength},
       {"lengths/vortex_density", units::kAreaDensity},
-      {"velocity_stats/T", units::kTemperature}, {"porod/k_min_psi", units::kWavenumber},
+      {"velocity_stats/T", units::kTemperature},
+      {"porod/k_min_psi", units::kWavenumber},
       {"cluster_sizes/size", units::kParticles}};
   for (const auto& [name, u] : expected) {
     ASSERT_TRUE(h5_units.contains(name)) << name;
@@ -144,19 +153,15 @@ TEST(Units, EveryUnitOfAReductionIsAGranmdUnit) {
       ++velocity_tables;
       EXPECT_EQ(u, units::kVelocity) << name;
     }
-    if (name.ends_with("/velocity/f_v")) {
-      EXPECT_EQ(u, units::kInverseVelocity) << name;
-    }
-    if (name.ends_with("/velocity/time")) {
-      EXPECT_EQ(u, units::kTime) << name;
-    }
+    if (name.ends_with("/velocity/f_v")) { EXPECT_EQ(u, units::kInverseVelocity) << name; }
+    if (name.ends_with("/velocity/time")) { EXPECT_EQ(u, units::kTime) << name; }
   }
   EXPECT_GE(velocity_tables, 2);
   // every kind of quantity appeared, so the checks above covered them all
-  for (const char* u : {units::kLength, units::kAreaDensity, units::kWavenumber, units::kTime,
-                        units::kTemperature, units::kVelocity, units::kInverseVelocity,
-                        units::kDimensionless, units::kParticles, units::kLatticeLength,
-                        units::kLatticeSites})
+  for (const char* u :
+       {units::kLength, units::kAreaDensity, units::kWavenumber, units::kTime, units::kTemperature,
+        units::kVelocity, units::kInverseVelocity, units::kDimensionless, units::kParticles,
+        units::kLatticeLength, units::kLatticeSites})
     EXPECT_TRUE(seen.contains(u)) << "no dataset in " << u;
 
   // every CSV the reduction wrote, curves/ included, against its HDF5 table
@@ -166,7 +171,8 @@ TEST(Units, EveryUnitOfAReductionIsAGranmdUnit) {
     ++files;
     const auto u = csv_units(e.path());
     EXPECT_FALSE(u.empty()) << e.path() << " has no [unit]";
-    for (const auto& [name, unit] : u) EXPECT_TRUE(is_unit(unit)) << e.path() << " " << name << " [" << unit << "]";
+    for (const auto& [name, unit] : u)
+      EXPECT_TRUE(is_unit(unit)) << e.path() << " " << name << " [" << unit << "]";
   }
   EXPECT_GE(files, 9);
   const auto tcsv = csv_units(tmp.path() / "temperature.csv");
@@ -182,7 +188,8 @@ TEST(Units, EveryUnitOfAReductionIsAGranmdUnit) {
     ASSERT_NE(f.attribute("units"), nullptr) << e.path();
     EXPECT_EQ(*f.attribute("units"), units::kStatement);
     const auto fu = units_of(f);
-    for (const auto& [name, u] : fu) EXPECT_TRUE(is_unit(u)) << e.path() << " " << name << " has '" << u << "'";
+    for (const auto& [name, u] : fu)
+      EXPECT_TRUE(is_unit(u)) << e.path() << " " << name << " has '" << u << "'";
     EXPECT_EQ(fu.at("frame/time"), units::kTime);
     EXPECT_EQ(fu.at("velocity/stats/T"), units::kTemperature);
     EXPECT_EQ(fu.at("velocity/histogram/v"), units::kVelocity);
@@ -201,10 +208,12 @@ std::map<std::string, std::string> python_strings(const std::string& text) {
   std::map<std::string, std::string> out;
   const std::regex assignment(R"re((?:^|\n)([A-Z_]+) = (\((?:\s*"[^"\n]*")+\s*\)|"[^"\n]*"))re");
   const std::regex piece(R"re("([^"\n]*)")re");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), assignment); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), assignment);
+       it != std::sregex_iterator(); ++it) {
     const std::string value = (*it)[2];
     std::string s;
-    for (auto p = std::sregex_iterator(value.begin(), value.end(), piece); p != std::sregex_iterator(); ++p)
+    for (auto p = std::sregex_iterator(value.begin(), value.end(), piece);
+         p != std::sregex_iterator(); ++p)
       s += (*p)[1];
     out[(*it)[1]] = s;
   }
@@ -214,15 +223,22 @@ std::map<std::string, std::string> python_strings(const std::string& text) {
 TEST(Units, TheFiguresUseTheSameStrings) {
   // The figures label axes with python/granmd/figures/units.py where a file carries no unit; a
   // string changed on one side only would make the figures and the files disagree.
-  const auto py = python_strings(read_text(fs::path(GRANMD_SOURCE_DIR) / "python" / "granmd" / "figures" / "units.py"));
-  const std::map<std::string, const char*> names = {
-      {"STATEMENT", units::kStatement},       {"LENGTH", units::kLength},
-      {"AREA", units::kArea},                 {"AREA_DENSITY", units::kAreaDensity},
-      {"WAVENUMBER", units::kWavenumber},     {"TIME", units::kTime},
-      {"ENERGY", units::kEnergy},             {"TEMPERATURE", units::kTemperature},
-      {"VELOCITY", units::kVelocity},         {"INVERSE_VELOCITY", units::kInverseVelocity},
-      {"DIMENSIONLESS", units::kDimensionless}, {"PARTICLES", units::kParticles},
-      {"LATTICE_LENGTH", units::kLatticeLength}, {"LATTICE_SITES", units::kLatticeSites}};
+  const auto py = python_strings(
+      read_text(fs::path(GRANMD_SOURCE_DIR) / "python" / "granmd" / "figures" / "units.py"));
+  const std::map<std::string, const char*> names = {{"STATEMENT", units::kStatement},
+                                                    {"LENGTH", units::kLength},
+                                                    {"AREA", units::kArea},
+                                                    {"AREA_DENSITY", units::kAreaDensity},
+                                                    {"WAVENUMBER", units::kWavenumber},
+                                                    {"TIME", units::kTime},
+                                                    {"ENERGY", units::kEnergy},
+                                                    {"TEMPERATURE", units::kTemperature},
+                                                    {"VELOCITY", units::kVelocity},
+                                                    {"INVERSE_VELOCITY", units::kInverseVelocity},
+                                                    {"DIMENSIONLESS", units::kDimensionless},
+                                                    {"PARTICLES", units::kParticles},
+                                                    {"LATTICE_LENGTH", units::kLatticeLength},
+                                                    {"LATTICE_SITES", units::kLatticeSites}};
   EXPECT_EQ(names.size(), units::kAll.size() + 1) << "a constant of units.hpp is not compared";
   for (const auto& [name, value] : names) {
     ASSERT_TRUE(py.contains(name)) << "units.py has no " << name;

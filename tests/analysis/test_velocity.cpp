@@ -44,7 +44,8 @@ TEST(VelocityDistribution, GaussianSamplesAreMaxwellBoltzmann) {
   EXPECT_LT(per_bin, 1.5);
   // the MB curves are the unit Gaussian (scaled) and the Gaussian of variance T (raw)
   for (std::size_t b = 0; b < s.c.size(); ++b) {
-    EXPECT_NEAR(s.f_mb[b], std::exp(-0.5 * s.c[b] * s.c[b]) / std::sqrt(2 * std::numbers::pi), 1e-15);
+    EXPECT_NEAR(s.f_mb[b], std::exp(-0.5 * s.c[b] * s.c[b]) / std::sqrt(2 * std::numbers::pi),
+                1e-15);
     EXPECT_NEAR(s.f_mb_raw[b] * std::sqrt(s.temperature), s.f_mb[b], 1e-12);
   }
 }
@@ -61,7 +62,7 @@ TEST(VelocityDistribution, EqualSpeedsInRandomDirections) {
   const VelocityStats s = velocity_distribution(vx, vy);
   EXPECT_NEAR(s.temperature, 0.5, 1e-12);  // v0 = 1: T = v0^2 / 2
   EXPECT_NEAR(s.kurtosis, 1.5, 0.01);
-  EXPECT_EQ(s.tail_weight, 0.0);           // |v_i| <= v0 = sqrt(2 T) < 3 sqrt(T)
+  EXPECT_EQ(s.tail_weight, 0.0);  // |v_i| <= v0 = sqrt(2 T) < 3 sqrt(T)
   EXPECT_NEAR(integral(s.f, s.bin_width), 1.0, 1e-12);
 }
 

@@ -65,9 +65,8 @@ TEST(Vortices, PlantedVortexAndAntivortex) {
 TEST(Vortices, PairIsCountedExactly) {
   const Lattice lat(M * 7.0, M);
   std::vector<double> ux, uy;
-  field([](int ix, int iy) {
-          return std::atan2(iy - 7.5, ix - 5.5) - std::atan2(iy - 7.5, ix - 9.5);
-        },
+  field([](int ix,
+           int iy) { return std::atan2(iy - 7.5, ix - 5.5) - std::atan2(iy - 7.5, ix - 9.5); },
         ux, uy);
   const VortexCount v = count_vortices(ux, uy, lat);
   EXPECT_EQ(v.plus, 1u);

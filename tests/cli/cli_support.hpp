@@ -37,8 +37,9 @@ inline CommandResult granmd(const std::string& args) {
 }
 
 // `granmd run CONFIG --out OUT EXTRA`, with `env` ("NAME=value ...") in its environment.
-inline CommandResult granmd_run(const std::filesystem::path& config, const std::filesystem::path& out,
-                                const std::string& extra = "", const std::string& env = "") {
+inline CommandResult granmd_run(const std::filesystem::path& config,
+                                const std::filesystem::path& out, const std::string& extra = "",
+                                const std::string& env = "") {
   return run_command((env.empty() ? std::string() : "env " + env + " ") + GRANMD_BINARY + " run '" +
                      config.string() + "' --out '" + out.string() + "' " + extra);
 }
@@ -56,7 +57,9 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
 class ScratchDirTest : public ::testing::Test {
  protected:
   ScratchDirTest(std::string prefix, std::string config_name, std::string config_text)
-      : prefix_(std::move(prefix)), config_name_(std::move(config_name)), config_text_(std::move(config_text)) {}
+      : prefix_(std::move(prefix)),
+        config_name_(std::move(config_name)),
+        config_text_(std::move(config_text)) {}
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = std::filesystem::temp_directory_path() / "granmd-tests" /

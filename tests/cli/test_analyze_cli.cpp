@@ -16,9 +16,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "cli_support.hpp"
 #include "granmd/analysis/analysis_reader.hpp"
 #include "granmd/analysis/run_reduction.hpp"
-#include "cli_support.hpp"
 #include "tiny_run.hpp"
 
 namespace granmd {
@@ -45,12 +45,12 @@ Result run(const std::string& args) {
   return r;
 }
 
-
 // One tiny run shared by the tests of this file (about a second at one thread).
 class AnalyzeCli : public ::testing::Test {
  protected:
   static fs::path root() {
-    return fs::temp_directory_path() / fmt::format("granmd_analyze_cli_{}", static_cast<long>(::getpid()));
+    return fs::temp_directory_path() /
+           fmt::format("granmd_analyze_cli_{}", static_cast<long>(::getpid()));
   }
   static fs::path run_dir() { return root() / "run"; }
 
@@ -72,7 +72,8 @@ bool same_double(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b));
 }
 
-void expect_same_tables(const analysis::AnalysisFileContent& a, const analysis::AnalysisFileContent& b) {
+void expect_same_tables(const analysis::AnalysisFileContent& a,
+                        const analysis::AnalysisFileContent& b) {
   ASSERT_EQ(a.tables.size(), b.tables.size()) << a.file << " vs " << b.file;
   EXPECT_EQ(a.attributes, b.attributes);
   for (const analysis::Table& ta : a.tables) {
@@ -88,7 +89,8 @@ void expect_same_tables(const analysis::AnalysisFileContent& a, const analysis::
       ASSERT_EQ(c.values.size(), cb->values.size()) << ta.name << "/" << c.name;
       for (std::size_t i = 0; i < c.values.size(); ++i)
         EXPECT_TRUE(same_double(c.values[i], cb->values[i]))
-            << ta.name << "/" << c.name << "[" << i << "]: " << c.values[i] << " vs " << cb->values[i];
+            << ta.name << "/" << c.name << "[" << i << "]: " << c.values[i] << " vs "
+            << cb->values[i];
     }
     for (const auto& s : ta.scalars) {
       const analysis::Scalar* sb = tb->find_scalar(s.name);
@@ -198,7 +200,8 @@ TEST_F(AnalyzeCli, EnsembleErrors) {
     std::ofstream(other / "config.toml") << s;
   }
   const fs::path out = root() / "ensemble";
-  Result r = run(fmt::format("analyze {} {} --out {}", quoted(run_dir()), quoted(other), quoted(out)));
+  Result r =
+      run(fmt::format("analyze {} {} --out {}", quoted(run_dir()), quoted(other), quoted(out)));
   EXPECT_EQ(r.rc, 2) << r.output;
   EXPECT_NE(r.output.find("friction.mu"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find((other / "config.toml").string()), std::string::npos) << r.output;

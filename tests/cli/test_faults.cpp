@@ -59,8 +59,8 @@ times_per_decade = 4
 
 struct Status {
   bool exited = false;
-  int code = -1;    // exit code when exited
-  int signal = 0;   // terminating signal otherwise
+  int code = -1;   // exit code when exited
+  int signal = 0;  // terminating signal otherwise
   std::string output;
 };
 
@@ -80,10 +80,10 @@ Status run_shell(const std::string& command) {
 }
 
 Status granmd_env(const std::string& env, const std::string& args) {
-  return run_shell((env.empty() ? "" : "env " + env + " ") + std::string(GRANMD_BINARY) + " " + args);
+  return run_shell((env.empty() ? "" : "env " + env + " ") + std::string(GRANMD_BINARY) + " " +
+                   args);
 }
 Status granmd(const std::string& args) { return granmd_env("", args); }
-
 
 // Starts `command` through /bin/sh without waiting; returns its pid (the shell execs it).
 pid_t spawn(const std::string& command) {
@@ -237,7 +237,8 @@ TEST_F(Faults, ExtendedRunKilledAfterNewFramesKeepsThemAll) {
   ASSERT_EQ(s.code, 0) << s.output;
   // Extend to t = 4 (step 8000) and kill it at 6600: frames at 4000 and 6000 and the checkpoint
   // at 6500 are written, trajectory.h5 still holds the first leg's frames only.
-  s = granmd_env("GRANMD_FAULT_AT_STEP=6600", "run --restart " + quoted(run) + " --set run.duration=4.0");
+  s = granmd_env("GRANMD_FAULT_AT_STEP=6600",
+                 "run --restart " + quoted(run) + " --set run.duration=4.0");
   ASSERT_EQ(s.signal, SIGKILL) << s.output;
   ASSERT_TRUE(fs::exists(run / "trajectory.h5"));
   ASSERT_TRUE(fs::exists(run / "trajectory.h5.partial"));
@@ -307,7 +308,8 @@ TEST_F(Faults, EditedOrCorruptedCheckpointsAreRefusedNamingTheDataset) {
   };
   const std::vector<std::pair<std::string, std::function<void(hid_t)>>> cases = {
       {"scalars/pair_virial", [](hid_t f) { H5Ldelete(f, "scalars/pair_virial", H5P_DEFAULT); }},
-      {"state/x", [](hid_t f) {  // a NaN position (it used to index the cell list out of range)
+      {"state/x",
+       [](hid_t f) {  // a NaN position (it used to index the cell list out of range)
          const hid_t d = H5Dopen2(f, "state/x", H5P_DEFAULT);
          const hid_t space = H5Dget_space(d);
          const hsize_t one = 1, at = 7;
@@ -319,7 +321,8 @@ TEST_F(Faults, EditedOrCorruptedCheckpointsAreRefusedNamingTheDataset) {
          H5Sclose(space);
          H5Dclose(d);
        }},
-      {"arrays/thermo_time", [](hid_t f) {  // a short thermo column (it used to be read past its end)
+      {"arrays/thermo_time",
+       [](hid_t f) {  // a short thermo column (it used to be read past its end)
          H5Ldelete(f, "arrays/thermo_time", H5P_DEFAULT);
          const hsize_t n = 3;
          const double t[3] = {0, 1, 2};
@@ -357,8 +360,8 @@ TEST_F(Faults, EditedOrCorruptedCheckpointsAreRefusedNamingTheDataset) {
 struct StoppedRun {
   pid_t pid = -1;
   StoppedRun(const fs::path& config, const fs::path& out, const fs::path& log) {
-    pid = spawn(fmt::format("env GRANMD_FAULT_AT_STEP=600:{} {} run {} --out {} > {} 2>&1",
-                            SIGSTOP, GRANMD_BINARY, quoted(config), quoted(out), quoted(log)));
+    pid = spawn(fmt::format("env GRANMD_FAULT_AT_STEP=600:{} {} run {} --out {} > {} 2>&1", SIGSTOP,
+                            GRANMD_BINARY, quoted(config), quoted(out), quoted(log)));
     int status = 0;
     waitpid(pid, &status, WUNTRACED);
     stopped = WIFSTOPPED(status);
@@ -385,7 +388,8 @@ TEST_F(Faults, ASecondProcessOnARunDirectoryIsRefused) {
     const Status s = granmd(args);
     EXPECT_EQ(s.code, 2) << args << "\n" << s.output;
     EXPECT_NE(s.output.find("in use by pid " + std::to_string(holder.pid)), std::string::npos)
-        << args << "\n" << s.output;
+        << args << "\n"
+        << s.output;
   }
   EXPECT_EQ(holder.resume_and_wait(), 0) << read_file(dir_ / "holder.log");
   // The holder's run is whole and is the run it would have been.
@@ -443,7 +447,8 @@ TEST_F(Faults, ForceValidatesTheWholeNewRunBeforeRemovingTheOld) {
       {"--set initial.file=" + quoted(overlapping), "initial.file"},
   };
   for (const auto& [set, named] : cases) {
-    const Status s = granmd(fmt::format("run {} --out {} --force {}", quoted(config()), quoted(run), set));
+    const Status s =
+        granmd(fmt::format("run {} --out {} --force {}", quoted(config()), quoted(run), set));
     EXPECT_EQ(s.code, 2) << set << "\n" << s.output;
     EXPECT_NE(s.output.find(named), std::string::npos) << s.output;
     EXPECT_TRUE(read_file(run / "thermo.csv") == before) << "--force removed the old run: " << set;
@@ -467,8 +472,8 @@ TEST_F(Faults, AnalyzeNeverWritesIntoARunOutsideItsList) {
   const fs::path b = dir_ / "b";
   const fs::path c = dir_ / "c";
   for (const auto& [dir, seed] : {std::pair{b, 2}, std::pair{c, 3}}) {
-    const Status s = granmd(fmt::format("run {} --out {} --set initial.seed={}", quoted(config()),
-                                        quoted(dir), seed));
+    const Status s = granmd(
+        fmt::format("run {} --out {} --set initial.seed={}", quoted(config()), quoted(dir), seed));
     ASSERT_EQ(s.code, 0) << s.output;
   }
   const std::string summary_c = read_file(c / "summary.json");
@@ -486,14 +491,19 @@ TEST_F(Faults, ExitCodesFollowTheTable) {
   EXPECT_EQ(granmd("--help").code, 0);
   // A bad key: 2.
   EXPECT_EQ(granmd(fmt::format("run {} --out {} --set run.duration=-1", quoted(config()),
-                               quoted(dir_ / "x"))).code, 2);
+                               quoted(dir_ / "x")))
+                .code,
+            2);
   // A physical breakdown during the run: 3 (a time step far too large for the impact speed).
-  const Status s = granmd(fmt::format("run {} --out {} --set integrator.dt=0.05 --set "
-                                      "initial.speed=30", quoted(config()), quoted(dir_ / "broken")));
+  const Status s =
+      granmd(fmt::format("run {} --out {} --set integrator.dt=0.05 --set "
+                         "initial.speed=30",
+                         quoted(config()), quoted(dir_ / "broken")));
   EXPECT_EQ(s.code, 3) << s.output;
 }
 
-// ---- a full disk ---------------------------------------------------------------------------------
+// ---- a full disk
+// ---------------------------------------------------------------------------------
 
 // A directory where writes fail: a tmpfs of `tmpfs_kib` KiB when the tests may mount one (root),
 // else RLIMIT_FSIZE for the command (every file it writes limited to `file_kib` KiB; SIGXFSZ
@@ -553,14 +563,16 @@ TEST_F(Faults, AnalyzeOnAFullDiskLeavesTheOldReductionUntouched) {
   EXPECT_TRUE(s.output.find("No space left on device") != std::string::npos ||
               s.output.find("File too large") != std::string::npos)
       << s.output;
-  for (const auto& [f, text] : before) EXPECT_TRUE(read_file(run / f) == text) << f << " was changed";
+  for (const auto& [f, text] : before)
+    EXPECT_TRUE(read_file(run / f) == text) << f << " was changed";
   EXPECT_TRUE(temporaries(run).empty());
 }
 
 TEST_F(Faults, ARunOnAFullDiskStopsCleanlyAndKeepsItsLastCheckpoint) {
   SmallDisk disk(dir_ / "disk", 700, 100);  // the checkpoint is ~130 KiB
   const fs::path run = dir_ / "disk" / "run";
-  const Status s = run_shell(disk.wrap(fmt::format("run {} --out {}", quoted(config()), quoted(run))));
+  const Status s =
+      run_shell(disk.wrap(fmt::format("run {} --out {}", quoted(config()), quoted(run))));
   ASSERT_TRUE(s.exited) << "crashed (signal " << s.signal << ")\n" << s.output;
   EXPECT_EQ(s.code, 1) << s.output;
   EXPECT_NE(s.output.find(run.string()), std::string::npos) << "the message names the file\n"

@@ -17,16 +17,16 @@
 #include <fmt/format.h>
 
 #include "cli_support.hpp"
-#include "granmd/core/particle_state.hpp"
 #include "granmd/analysis/analysis_file.hpp"
+#include "granmd/core/particle_state.hpp"
 #include "granmd/io/h5md_reader.hpp"
 
 namespace granmd {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::quoted;
 using testing::CommandResult;
+using testing::quoted;
 
 const fs::path kDir = fs::path(GRANMD_SOURCE_DIR) / "tests/io/data/lammps3d";
 const fs::path kData = kDir / "gas3d.data";
@@ -37,7 +37,6 @@ const fs::path kData2d = fs::path(GRANMD_SOURCE_DIR) / "tests/data/lammps/gas2d.
 constexpr double kL = 12.0;
 constexpr std::array<double, 3> kLo{-5.0, -6.0, -2.0};
 constexpr std::size_t kAtoms = 27;
-
 
 CommandResult granmd_cmd(const std::string& args) {
   return testing::run_command(fmt::format("OMP_NUM_THREADS=1 {} {}", GRANMD_BINARY, args));
@@ -59,7 +58,8 @@ progress = "never"
 checkpoint_every = 0.0
 [analysis]
 enabled = false
-)", dimension, file.string(), initial);
+)",
+                     dimension, file.string(), initial);
 }
 
 // One particle as the file has it: x y z, vx vy vz, ix iy iz (0 where the file has none).
@@ -155,7 +155,8 @@ TEST_F(Foreign3dInput, ALammps3dDataFileStartsA3dRun) {
   const fs::path cfg = write_config("data3d.toml", config_from(kData, 3));
   const CommandResult r = granmd_cmd(fmt::format("run {} --out {}", quoted(cfg), quoted(out)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::vector<ParticleState> frames = read_h5md_written_frames(out / "trajectory.h5", 1 << 30);
+  const std::vector<ParticleState> frames =
+      read_h5md_written_frames(out / "trajectory.h5", 1 << 30);
   ASSERT_EQ(frames.size(), 2u);
   expect_started_from(frames.front(), data_rows(kData));
   // The run moved the spheres in z too (the 3D engine ran).
@@ -173,7 +174,8 @@ TEST_F(Foreign3dInput, ALammps3dDumpFrameChosenByTimeStartsA3dRun) {
   const fs::path cfg = write_config("dump3d.toml", config_from(kDump, 3, "time = 5.0"));
   const CommandResult r = granmd_cmd(fmt::format("run {} --out {}", quoted(cfg), quoted(out)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::vector<ParticleState> frames = read_h5md_written_frames(out / "trajectory.h5", 1 << 30);
+  const std::vector<ParticleState> frames =
+      read_h5md_written_frames(out / "trajectory.h5", 1 << 30);
   ASSERT_FALSE(frames.empty());
   expect_started_from(frames.front(), dump_rows(kDump, 1));  // t = 5: step 1000, the second frame
 }
@@ -187,10 +189,12 @@ TEST_F(Foreign3dInput, AFileOfTheOtherDimensionIsRefusedNamingBothKeys) {
   for (const Case& c : {Case{kData, 2, "holds a 3D state"}, Case{kData2d, 3, "holds a 2D state"}}) {
     SCOPED_TRACE(c.file.string());
     const fs::path out = dir_ / fmt::format("run{}", c.dimension);
-    const fs::path cfg = write_config(fmt::format("d{}.toml", c.dimension), config_from(c.file, c.dimension));
+    const fs::path cfg =
+        write_config(fmt::format("d{}.toml", c.dimension), config_from(c.file, c.dimension));
     const CommandResult r = granmd_cmd(fmt::format("run {} --out {}", quoted(cfg), quoted(out)));
     EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_NE(r.output.find(fmt::format("initial.file = \"{}\"", c.file.string())), std::string::npos)
+    EXPECT_NE(r.output.find(fmt::format("initial.file = \"{}\"", c.file.string())),
+              std::string::npos)
         << r.output;
     EXPECT_NE(r.output.find(c.holds), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(fmt::format("system.dimension = {}", c.dimension)), std::string::npos)
@@ -203,8 +207,8 @@ TEST_F(Foreign3dInput, AFileOfTheOtherDimensionIsRefusedNamingBothKeys) {
 // M^3 lattice and reduced; T at each frame = <v^2>/3 of the dump's velocities (summed here).
 TEST_F(Foreign3dInput, AnalyzeReadsTheLammps3dDumpAsA3dTrajectory) {
   const fs::path out = dir_ / "bare";
-  const CommandResult r = granmd_cmd(fmt::format("analyze {} --out {} --set analysis.cell_side=3",
-                                                 quoted(kDump), quoted(out)));
+  const CommandResult r = granmd_cmd(
+      fmt::format("analyze {} --out {} --set analysis.cell_side=3", quoted(kDump), quoted(out)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const analysis::Json s = analysis::Json::parse(testing::read_file(out / "summary.json"));
   EXPECT_EQ(s["kind"], "trajectory");

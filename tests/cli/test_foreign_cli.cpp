@@ -29,12 +29,11 @@ namespace granmd {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::quoted;
 using testing::CommandResult;
+using testing::quoted;
 
 const fs::path kData = fs::path(GRANMD_SOURCE_DIR) / "tests/data/lammps/gas2d.data";
 const fs::path kDump = fs::path(GRANMD_SOURCE_DIR) / "tests/data/lammps/gas2d.dump";
-
 
 CommandResult granmd_cmd(const std::string& args) {
   return testing::run_command(fmt::format("OMP_NUM_THREADS=1 {} {}", GRANMD_BINARY, args));
@@ -56,7 +55,8 @@ progress = "never"
 checkpoint_every = 0.0
 [analysis]
 enabled = false
-)", file.string(), extra);
+)",
+                     file.string(), extra);
 }
 
 void expect_same_state(const ParticleState& a, const ParticleState& b) {
@@ -88,7 +88,8 @@ void expect_same_frame_files(const fs::path& a, const fs::path& b) {
       ASSERT_NE(cb, nullptr) << ta.name << "/" << c.name;
       ASSERT_EQ(c.values.size(), cb->values.size()) << ta.name << "/" << c.name;
       for (std::size_t i = 0; i < c.values.size(); ++i)
-        EXPECT_TRUE(same_double(c.values[i], cb->values[i])) << ta.name << "/" << c.name << "[" << i << "]";
+        EXPECT_TRUE(same_double(c.values[i], cb->values[i]))
+            << ta.name << "/" << c.name << "[" << i << "]";
     }
     for (const auto& s : ta.scalars) {
       const analysis::Scalar* sb = tb->find_scalar(s.name);
@@ -101,7 +102,8 @@ void expect_same_frame_files(const fs::path& a, const fs::path& b) {
 class ForeignCli : public ::testing::Test {
  protected:
   static fs::path root() {
-    return fs::temp_directory_path() / fmt::format("granmd_foreign_cli_{}", static_cast<long>(::getpid()));
+    return fs::temp_directory_path() /
+           fmt::format("granmd_foreign_cli_{}", static_cast<long>(::getpid()));
   }
   static void SetUpTestSuite() {
     fs::remove_all(root());
@@ -142,15 +144,17 @@ TEST_F(ForeignCli, SpecialFilesAreRefusedAtOnce) {
       const fs::path cfg = write_config("special.toml", config_from(special, format));
       const fs::path out = root() / "from_special";
       const CommandResult r =
-          testing::run_command(fmt::format("OMP_NUM_THREADS=1 timeout 20 {} run {} --out {}", GRANMD_BINARY,
-                                           quoted(cfg), quoted(out)));
+          testing::run_command(fmt::format("OMP_NUM_THREADS=1 timeout 20 {} run {} --out {}",
+                                           GRANMD_BINARY, quoted(cfg), quoted(out)));
       EXPECT_EQ(r.exit_code, 2) << special << " " << format << r.output;  // not 124: no hang
-      EXPECT_NE(r.output.find(special.string() + ": not a regular file"), std::string::npos) << r.output;
-      EXPECT_FALSE(fs::exists(out / "config.toml")) << "nothing is written before the input is read";
+      EXPECT_NE(r.output.find(special.string() + ": not a regular file"), std::string::npos)
+          << r.output;
+      EXPECT_FALSE(fs::exists(out / "config.toml"))
+          << "nothing is written before the input is read";
     }
     const CommandResult a = testing::run_command(
-        fmt::format("OMP_NUM_THREADS=1 timeout 20 {} analyze {} --out {}", GRANMD_BINARY, quoted(special),
-                    quoted(root() / "analyze_special")));
+        fmt::format("OMP_NUM_THREADS=1 timeout 20 {} analyze {} --out {}", GRANMD_BINARY,
+                    quoted(special), quoted(root() / "analyze_special")));
     EXPECT_EQ(a.exit_code, 2) << a.output;
   }
 }
@@ -158,27 +162,37 @@ TEST_F(ForeignCli, SpecialFilesAreRefusedAtOnce) {
 TEST_F(ForeignCli, LammpsDumpFrameChosenByTimeOrIndexStartsARun) {
   const auto index = index_lammps_dump(kDump);
   const fs::path by_time = write_config("dump_time.toml", config_from(kDump, "time = 3.0"));
-  CommandResult r = granmd_cmd(fmt::format("run {} --out {}", quoted(by_time), quoted(root() / "dump_t")));
+  CommandResult r =
+      granmd_cmd(fmt::format("run {} --out {}", quoted(by_time), quoted(root() / "dump_t")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   expect_same_state(read_h5md_frame(root() / "dump_t" / "trajectory.h5", 0),
                     read_lammps_dump_frame(kDump, index[3]));
-  const fs::path by_index = write_config("dump_frame.toml", config_from(kDump, "frame = 1\nformat = \"lammps-dump\""));
+  const fs::path by_index =
+      write_config("dump_frame.toml", config_from(kDump, "frame = 1\nformat = \"lammps-dump\""));
   r = granmd_cmd(fmt::format("run {} --out {}", quoted(by_index), quoted(root() / "dump_f")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   expect_same_state(read_h5md_frame(root() / "dump_f" / "trajectory.h5", 0),
                     read_lammps_dump_frame(kDump, index[1]));
   // Both keys, a frame that is not there, a time that is not there: exit 2, naming them.
-  r = granmd_cmd(fmt::format("run {} --out {} --set initial.frame=2", quoted(by_time), quoted(root() / "bad")));
+  r = granmd_cmd(fmt::format("run {} --out {} --set initial.frame=2", quoted(by_time),
+                             quoted(root() / "bad")));
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("initial.frame = 2 and initial.time = 3.0 are both set"), std::string::npos) << r.output;
-  r = granmd_cmd(fmt::format("run {} --out {} --set initial.frame=7", quoted(by_index), quoted(root() / "bad")));
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("frame 7 requested (initial.frame = 7), but the file has 5 frame(s)"), std::string::npos)
+  EXPECT_NE(r.output.find("initial.frame = 2 and initial.time = 3.0 are both set"),
+            std::string::npos)
       << r.output;
-  r = granmd_cmd(fmt::format("run {} --out {} --set initial.time=3.5", quoted(by_time), quoted(root() / "bad")));
+  r = granmd_cmd(fmt::format("run {} --out {} --set initial.frame=7", quoted(by_index),
+                             quoted(root() / "bad")));
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(kDump.string() + ": no frame at time 3.5"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(root() / "bad" / "config.toml")) << "a run that cannot start wrote its directory";
+  EXPECT_NE(r.output.find("frame 7 requested (initial.frame = 7), but the file has 5 frame(s)"),
+            std::string::npos)
+      << r.output;
+  r = granmd_cmd(fmt::format("run {} --out {} --set initial.time=3.5", quoted(by_time),
+                             quoted(root() / "bad")));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(kDump.string() + ": no frame at time 3.5"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(root() / "bad" / "config.toml"))
+      << "a run that cannot start wrote its directory";
 }
 
 TEST_F(ForeignCli, GsdWrittenByHoomdsLibraryStartsARun) {
@@ -207,10 +221,12 @@ with gsd.hoomd.open(name={}, mode="wb") as f:
         vel[:, 0] = np.linspace(-1, 1, n) * (1 + step / 500)  # each frame its own (gsd omits a chunk equal to frame 0's)
         s.particles.velocity = vel
         f.append(s)
-)", quoted(gsd_file)));
+)",
+                                          quoted(gsd_file)));
   ASSERT_EQ(testing::run_command(fmt::format("{} {}", GRANMD_PYTHON, quoted(script))).exit_code, 0);
   const fs::path cfg = write_config("gsd.toml", config_from(gsd_file, "frame = 1"));
-  CommandResult r = granmd_cmd(fmt::format("run {} --out {}", quoted(cfg), quoted(root() / "from_gsd")));
+  CommandResult r =
+      granmd_cmd(fmt::format("run {} --out {}", quoted(cfg), quoted(root() / "from_gsd")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const ParticleState first = read_h5md_frame(root() / "from_gsd" / "trajectory.h5", 0);
   ASSERT_EQ(first.size(), 100u);
@@ -219,13 +235,15 @@ with gsd.hoomd.open(name={}, mode="wb") as f:
   EXPECT_NEAR(first.x[0], 0.31, 2e-6);  // -L/2 + 0.31 as float32, shifted by L/2 into [0, L)
   EXPECT_FLOAT_EQ(first.vx[99], 2.0f);
   // the file records steps only: a time cannot pick a frame, and the message says why
-  r = granmd_cmd(fmt::format("run {} --out {} --set initial.time=1", quoted(write_config("gsd_t.toml", config_from(gsd_file))),
+  r = granmd_cmd(fmt::format("run {} --out {} --set initial.time=1",
+                             quoted(write_config("gsd_t.toml", config_from(gsd_file))),
                              quoted(root() / "bad_gsd")));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("records no times"), std::string::npos) << r.output;
   // granmd analyze on the same file: its frames' times are their steps (it refused the file:
   // "frame 1 is step 500 at t = 0, after step 0 at t = 0", issue 23)
-  r = granmd_cmd(fmt::format("analyze {} --out {}", quoted(gsd_file), quoted(root() / "gsd_analysis")));
+  r = granmd_cmd(
+      fmt::format("analyze {} --out {}", quoted(gsd_file), quoted(root() / "gsd_analysis")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json summary = read_json(root() / "gsd_analysis" / "summary.json");
   EXPECT_EQ(summary["end"]["time"].get<double>(), 500.0) << summary.dump(1);
@@ -248,19 +266,23 @@ TEST_F(ForeignCli, AnalyzeOwnTrajectoryFileEqualsTheRunsFrames) {
     expect_same_frame_files(run / "analysis" / f.filename(), f);
   }
   // What needs thermo.csv is skipped, in the log and in summary.json; T(t) is the frames'.
-  EXPECT_NE(r.output.find("note: skipped (no thermo.csv: bare trajectory)"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("R1 = 1 length unit of the file (assumed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("note: skipped (no thermo.csv: bare trajectory)"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("R1 = 1 length unit of the file (assumed"), std::string::npos)
+      << r.output;
   const nlohmann::json s = read_json(bare / "summary.json");
   EXPECT_EQ(s["kind"], "trajectory");
   EXPECT_EQ(s["source"]["format"], "h5md");
-  EXPECT_EQ(s["skipped"]["haff"], "no thermo.csv: bare trajectory (Haff's fit is made on the thermo series)");
+  EXPECT_EQ(s["skipped"]["haff"],
+            "no thermo.csv: bare trajectory (Haff's fit is made on the thermo series)");
   EXPECT_TRUE(s["skipped"].contains("crossover"));
   EXPECT_FALSE(s["haff"]["ok"].get<bool>());
   EXPECT_EQ(s["system"]["N"], 3000);
   const analysis::AnalysisFileContent h5 = analysis::read_hdf5(bare / "analysis.h5");
   EXPECT_EQ(h5.column("temperature", "t"), (std::vector<double>{0.0, 1.0, 10.0, 12.0}));
   EXPECT_EQ(h5.column("temperature", "T").front(),
-            analysis::read_hdf5(run / "analysis" / files.front().filename()).scalar("velocity/stats", "T"));
+            analysis::read_hdf5(run / "analysis" / files.front().filename())
+                .scalar("velocity/stats", "T"));
   EXPECT_EQ(h5.column("lengths", "growth_fit").size(), 4u);
   EXPECT_NE(h5.find("temperature")->definition.find("no thermo.csv"), std::string::npos);
 }
@@ -286,16 +308,20 @@ TEST_F(ForeignCli, AnalyzeLammpsDump) {
   EXPECT_EQ(s["system"]["lattice_M"], 4);
   EXPECT_NE(s["source"]["length_unit"].get<std::string>().find("R1 = 2 length units of the file"),
             std::string::npos);
-  // Keys of a simulation mean nothing for a file; a file needs --out; an ensemble takes directories.
-  r = granmd_cmd(fmt::format("analyze {} --out {} --set friction.mu=0.2", quoted(kDump), quoted(out)));
+  // Keys of a simulation mean nothing for a file; a file needs --out; an ensemble takes
+  // directories.
+  r = granmd_cmd(
+      fmt::format("analyze {} --out {} --set friction.mu=0.2", quoted(kDump), quoted(out)));
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("--set friction.mu=0.2: a trajectory file takes only"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--set friction.mu=0.2: a trajectory file takes only"), std::string::npos)
+      << r.output;
   r = granmd_cmd(fmt::format("analyze {}", quoted(kDump)));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("give --out DIR"), std::string::npos) << r.output;
   r = granmd_cmd(fmt::format("analyze {} {} --out {}", quoted(kDump), quoted(kData), quoted(out)));
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("is a file; an ensemble is made of run directories"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("is a file; an ensemble is made of run directories"), std::string::npos)
+      << r.output;
 }
 
 }  // namespace

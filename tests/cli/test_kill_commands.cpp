@@ -52,33 +52,40 @@ std::string checkpointed_config() {
 }
 
 // The run's final outputs (its own and its reduction's) that a complete run has.
-const std::vector<std::string> kRunOutputs = {"thermo.csv", "trajectory.h5", "summary.json",
-                                              "temperature.csv", "lengths.csv", "velocity_stats.csv"};
+const std::vector<std::string> kRunOutputs = {"thermo.csv",   "trajectory.h5",
+                                              "summary.json", "temperature.csv",
+                                              "lengths.csv",  "velocity_stats.csv"};
 
 // Every final output of `dir` is absent or whole: equal to the straight run's (text files
 // compared; trajectory.h5 only present). A kill must never leave a final file half-written or
 // the reduction of another moment.
-void expect_absent_or_whole(const fs::path& dir, const fs::path& straight, const std::string& what) {
+void expect_absent_or_whole(const fs::path& dir, const fs::path& straight,
+                            const std::string& what) {
   for (const std::string& name : kRunOutputs) {
     if (!fs::exists(dir / name) || name == "trajectory.h5") continue;
-    EXPECT_EQ(comparable(dir / name, dir), comparable(straight / name, straight)) << what << ": " << name;
+    EXPECT_EQ(comparable(dir / name, dir), comparable(straight / name, straight))
+        << what << ": " << name;
   }
-  if (fs::exists(dir / "summary.json"))
+  if (fs::exists(dir / "summary.json")) {
     for (const std::string& name : kRunOutputs)
       EXPECT_TRUE(fs::exists(dir / name)) << what << ": summary.json without " << name;
+  }
 }
 
 // What a user does next: continue from the checkpoint if there is one, else start again.
 CommandResult next_command(const fs::path& config, const fs::path& dir) {
-  if (fs::exists(dir / "checkpoint.h5")) return granmd(fmt::format("run --restart {}", quoted(dir)));
+  if (fs::exists(dir / "checkpoint.h5"))
+    return granmd(fmt::format("run --restart {}", quoted(dir)));
   return granmd_run(config, dir, "--force");
 }
 
 void expect_same_run(const fs::path& dir, const fs::path& straight, const std::string& what) {
   for (const std::string& name : kRunOutputs) {
     ASSERT_TRUE(fs::exists(dir / name)) << what << ": no " << name;
-    if (name != "trajectory.h5")
-      EXPECT_EQ(comparable(dir / name, dir), comparable(straight / name, straight)) << what << ": " << name;
+    if (name != "trajectory.h5") {
+      EXPECT_EQ(comparable(dir / name, dir), comparable(straight / name, straight))
+          << what << ": " << name;
+    }
   }
 }
 
@@ -93,15 +100,17 @@ TEST(KillCommands, RunAndRestartKilledAtRandomContinueToTheStraightRun) {
   for (int trial = 0; trial < 6; ++trial) {
     const fs::path t = root / fmt::format("run{}", trial);
     const std::string sig = trial % 3 == 2 ? "TERM" : "KILL";
-    const CommandResult r = killed(sig, when(rng), fmt::format("{} run {} --out {}", GRANMD_BINARY,
-                                                              quoted(config), quoted(t)));
+    const CommandResult r =
+        killed(sig, when(rng),
+               fmt::format("{} run {} --out {}", GRANMD_BINARY, quoted(config), quoted(t)));
     const std::string what = fmt::format("run, trial {} ({}, rc {})", trial, sig, r.exit_code);
     expect_absent_or_whole(t, root / "straight", what);
     // `run --restart` killed in turn, where there is a checkpoint to continue from
     if (fs::exists(t / "checkpoint.h5")) {
       const CommandResult k = killed(sig == "KILL" ? "TERM" : "KILL", when(rng),
                                      fmt::format("{} run --restart {}", GRANMD_BINARY, quoted(t)));
-      expect_absent_or_whole(t, root / "straight", what + ", then restart (rc " + std::to_string(k.exit_code) + ")");
+      expect_absent_or_whole(t, root / "straight",
+                             what + ", then restart (rc " + std::to_string(k.exit_code) + ")");
     }
     const CommandResult next = next_command(config, t);
     ASSERT_EQ(next.exit_code, 0) << what << ": the next command failed: " << next.output;
@@ -116,10 +125,12 @@ TEST(KillCommands, ExportKilledAtRandomLeavesNoOutputOrAWholeOne) {
   // 41 frames of 10000 disks: the XYZ export takes ~1 s, so that the kills fall inside it
   std::string times;
   for (int k = 0; k <= 40; ++k) times += fmt::format("{}{}", k ? ", " : "", 0.05 * k);
-  write_file(config, fmt::format("[system]\nn_particles = 10000\n[initial]\nrelax_time = 0.0\nseed = 3\n"
-                                 "[run]\nduration = 2.0\n[output]\nthermo_every = 0.5\ntrajectory_times = [{}]\n"
-                                 "checkpoint_every = 0.0\nprogress = \"never\"\n[analysis]\nenabled = false\n",
-                                 times));
+  write_file(
+      config,
+      fmt::format("[system]\nn_particles = 10000\n[initial]\nrelax_time = 0.0\nseed = 3\n"
+                  "[run]\nduration = 2.0\n[output]\nthermo_every = 0.5\ntrajectory_times = [{}]\n"
+                  "checkpoint_every = 0.0\nprogress = \"never\"\n[analysis]\nenabled = false\n",
+                  times));
   ASSERT_EQ(granmd_run(config, root / "run").exit_code, 0);
   const fs::path run = root / "run";
   const std::string cmd = fmt::format("{} export {} --format xyz", GRANMD_BINARY, quoted(run));
@@ -135,7 +146,8 @@ TEST(KillCommands, ExportKilledAtRandomLeavesNoOutputOrAWholeOne) {
     const CommandResult r = killed(sig, when(rng), cmd);
     const std::string what = fmt::format("trial {} ({}, rc {})", trial, sig, r.exit_code);
     if (fs::exists(run / "trajectory.xyz")) {
-      EXPECT_TRUE(read_file(run / "trajectory.xyz") == whole) << what << ": a partial trajectory.xyz";
+      EXPECT_TRUE(read_file(run / "trajectory.xyz") == whole)
+          << what << ": a partial trajectory.xyz";
     } else {
       ++interrupted;
     }
@@ -171,14 +183,14 @@ seeds = [1]
 )",
                                  GRANMD_SOURCE_DIR));
   const auto reproduce = [&](const fs::path& runs) {
-    return fmt::format("{} reproduce {} --runs-dir {} --no-figures --progress-every 0", GRANMD_BINARY,
-                       quoted(preset), quoted(runs));
+    return fmt::format("{} reproduce {} --runs-dir {} --no-figures --progress-every 0",
+                       GRANMD_BINARY, quoted(preset), quoted(runs));
   };
   double seconds = 0;
   seconds = seconds_of([&] { ASSERT_EQ(run_command(reproduce(root / "straight")).exit_code, 0); });
   const fs::path straight = root / "straight" / "tiny";
-  const std::vector<fs::path> results = {"s/seed1/thermo.csv", "s/seed1/summary.json", "s/ensemble/summary.json",
-                                         "s/ensemble/temperature.csv"};
+  const std::vector<fs::path> results = {"s/seed1/thermo.csv", "s/seed1/summary.json",
+                                         "s/ensemble/summary.json", "s/ensemble/temperature.csv"};
   std::mt19937 rng(2026122303);
   std::uniform_real_distribution<double> when(0.2, 1.1 * seconds);
   for (int trial = 0; trial < 4; ++trial) {
@@ -187,9 +199,10 @@ seeds = [1]
     const CommandResult r = killed(sig, when(rng), reproduce(runs));
     const std::string what = fmt::format("trial {} ({}, rc {})", trial, sig, r.exit_code);
     for (const fs::path& f : results)
-      if (fs::exists(runs / "tiny" / f))
+      if (fs::exists(runs / "tiny" / f)) {
         EXPECT_EQ(comparable(runs / "tiny" / f, runs), comparable(straight / f, root / "straight"))
             << what << ": " << f << " is not the straight one";
+      }
     const CommandResult next = run_command(reproduce(runs));
     ASSERT_EQ(next.exit_code, 0) << what << ": the next reproduce failed: " << next.output;
     for (const fs::path& f : results)

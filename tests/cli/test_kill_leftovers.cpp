@@ -43,7 +43,8 @@ long dead_pid() {
 // so a directory without write permission is read-only only for another user).
 std::string as_unprivileged(const std::string& command) {
   if (::geteuid() != 0) return command;
-  return "setpriv --reuid=65534 --regid=65534 --clear-groups env HOME=/tmp MPLCONFIGDIR=/tmp " + command;
+  return "setpriv --reuid=65534 --regid=65534 --clear-groups env HOME=/tmp MPLCONFIGDIR=/tmp " +
+         command;
 }
 
 TEST(Leftovers, ARefusedAnalyzeOfARunningRunLeavesNoOutputDirectory) {
@@ -52,7 +53,8 @@ TEST(Leftovers, ARefusedAnalyzeOfARunningRunLeavesNoOutputDirectory) {
   const fs::path run = root / "running";
   fs::remove_all(run);
   run_command(fmt::format("cp -r {} {}", quoted(finished_run()), quoted(run)));
-  for (const char* name : {"thermo.csv", "trajectory.h5"}) fs::rename(run / name, run / (std::string(name) + ".partial"));
+  for (const char* name : {"thermo.csv", "trajectory.h5"})
+    fs::rename(run / name, run / (std::string(name) + ".partial"));
   const fs::path out = root / "new_out";
   fs::remove_all(out);
   const DirectoryLock running(run, "test");
@@ -60,7 +62,8 @@ TEST(Leftovers, ARefusedAnalyzeOfARunningRunLeavesNoOutputDirectory) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("thermo.csv"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out)) << "the refusal left " << out;
-  const CommandResult p = granmd(fmt::format("analyze --from-trajectory {} --out {}", quoted(run), quoted(out)));
+  const CommandResult p =
+      granmd(fmt::format("analyze --from-trajectory {} --out {}", quoted(run), quoted(out)));
   EXPECT_EQ(p.exit_code, 2) << p.output;
   EXPECT_FALSE(fs::exists(out)) << "the refusal left " << out;
   // an output directory that existed is left as it was
@@ -91,7 +94,8 @@ TEST(Leftovers, TheNextCommandRemovesWhatAKilledExportLeft) {
   const fs::path live = out / fmt::format("x.gsd.partial.tmp.{}", ::getpid());
   write_file(orphan, "GSD half");
   write_file(live, "being written");
-  const CommandResult e = granmd(fmt::format("export {} --format gsd --out {}", quoted(run), quoted(out / "x.gsd")));
+  const CommandResult e =
+      granmd(fmt::format("export {} --format gsd --out {}", quoted(run), quoted(out / "x.gsd")));
   ASSERT_EQ(e.exit_code, 0) << e.output;
   EXPECT_TRUE(fs::exists(out / "x.gsd"));
   EXPECT_FALSE(fs::exists(orphan));
@@ -106,10 +110,11 @@ TEST(Leftovers, AReadOnlyRunIsExportedElsewhereAndPlotSaysWhyItCannotWrite) {
   fs::remove_all(root);
   fs::create_directories(root / "out");
   const fs::path run = root / "run";
-  run_command(fmt::format("cp -r {} {} && chmod -R a-w {} && chmod 777 {} {}", quoted(source), quoted(run),
-                          quoted(run), quoted(root), quoted(root / "out")));
-  const CommandResult e = run_command(as_unprivileged(
-      fmt::format("{} export {} --format gsd --out {}", GRANMD_BINARY, quoted(run), quoted(root / "out/x.gsd"))));
+  run_command(fmt::format("cp -r {} {} && chmod -R a-w {} && chmod 777 {} {}", quoted(source),
+                          quoted(run), quoted(run), quoted(root), quoted(root / "out")));
+  const CommandResult e =
+      run_command(as_unprivileged(fmt::format("{} export {} --format gsd --out {}", GRANMD_BINARY,
+                                              quoted(run), quoted(root / "out/x.gsd"))));
   EXPECT_EQ(e.exit_code, 0) << e.output;
   EXPECT_GT(fs::file_size(root / "out/x.gsd"), 1000u);
   // without --out the export would go into the run: refused, naming what to do
@@ -118,11 +123,12 @@ TEST(Leftovers, AReadOnlyRunIsExportedElsewhereAndPlotSaysWhyItCannotWrite) {
   EXPECT_EQ(d.exit_code, 2) << d.output;
   EXPECT_NE(d.output.find("--out"), std::string::npos) << d.output;
   // granmd plot: one line naming the directory, exit 2, no traceback
-  const CommandResult p = run_command(
-      as_unprivileged(fmt::format("{} plot {} --no-pdf", GRANMD_BINARY, quoted(run))));
+  const CommandResult p =
+      run_command(as_unprivileged(fmt::format("{} plot {} --no-pdf", GRANMD_BINARY, quoted(run))));
   EXPECT_EQ(p.exit_code, 2) << p.output;
   EXPECT_EQ(p.output.find("Traceback"), std::string::npos) << p.output;
-  EXPECT_NE(p.output.find("cannot write the figures to " + (run / "figures").string()), std::string::npos)
+  EXPECT_NE(p.output.find("cannot write the figures to " + (run / "figures").string()),
+            std::string::npos)
       << p.output;
   EXPECT_FALSE(fs::exists(run / "figures"));
   run_command(fmt::format("chmod -R u+w {} && rm -rf {}", quoted(run), quoted(root)));

@@ -31,9 +31,10 @@ namespace fs = std::filesystem;
 std::vector<std::string> reduction_texts(const fs::path& dir) {
   const std::regex out_dir(dir.parent_path().string() + "/[^/\"]+/");
   std::vector<std::string> out;
-  for (const char* name : {"summary.json", "temperature.csv", "lengths.csv", "porod.csv",
-                           "velocity_stats.csv"}) {
-    const std::string text = fs::exists(dir / name) ? read_file(dir / name) : std::string("(missing)");
+  for (const char* name :
+       {"summary.json", "temperature.csv", "lengths.csv", "porod.csv", "velocity_stats.csv"}) {
+    const std::string text =
+        fs::exists(dir / name) ? read_file(dir / name) : std::string("(missing)");
     out.push_back(std::regex_replace(text, out_dir, "OUT/"));
   }
   return out;
@@ -57,7 +58,8 @@ TEST(KillPosthoc, FromTrajectoryKilledAtRandomLeavesTheOldOrTheNewFramesAndReduc
   const auto start = std::chrono::steady_clock::now();
   const CommandResult b = granmd(b_cmd + " --out " + quoted(root / "B"));
   ASSERT_EQ(b.exit_code, 0) << b.output;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const auto frames_a = frames_of(root / "A"), frames_b = frames_of(root / "B");
   ASSERT_EQ(frames_a.size(), 4u);  // the trajectory's t = 0, 1, 10, 12
   ASSERT_EQ(frames_b.size(), 4u);
@@ -72,8 +74,9 @@ TEST(KillPosthoc, FromTrajectoryKilledAtRandomLeavesTheOldOrTheNewFramesAndReduc
     const fs::path t = root / fmt::format("t{}", trial);
     run_command(fmt::format("rm -rf {} && cp -r {} {}", quoted(t), quoted(root / "A"), quoted(t)));
     const char* sig = trial % 3 == 2 ? "TERM" : "KILL";
-    const CommandResult r = run_command(fmt::format("timeout --preserve-status -s {} {:.3f} {} {} --out {}", sig,
-                                                    when(rng), GRANMD_BINARY, b_cmd, quoted(t)));
+    const CommandResult r =
+        run_command(fmt::format("timeout --preserve-status -s {} {:.3f} {} {} --out {}", sig,
+                                when(rng), GRANMD_BINARY, b_cmd, quoted(t)));
     {
       DirectoryLock lock(t, "test");
       for (const char* sub : {"", "curves"}) remove_stale_temporaries(t / sub);
@@ -83,12 +86,16 @@ TEST(KillPosthoc, FromTrajectoryKilledAtRandomLeavesTheOldOrTheNewFramesAndReduc
     const auto texts = reduction_texts(t);
     const bool old_set = frames == frames_a && texts == texts_a;
     const bool new_set = frames == frames_b && texts == texts_b;
-    ASSERT_TRUE(old_set || new_set) << "trial " << trial << " (" << sig << ", rc " << r.exit_code << "): "
-                                    << frames.size() << " frames, the first of lattice "
-                                    << (frames.empty() ? -1 : frames.front().second)
-                                    << "; summary " << (texts[0] == texts_a[0] ? "A's" : texts[0] == texts_b[0] ? "B's" : "neither");
+    ASSERT_TRUE(old_set || new_set) << "trial " << trial << " (" << sig << ", rc " << r.exit_code
+                                    << "): " << frames.size() << " frames, the first of lattice "
+                                    << (frames.empty() ? -1 : frames.front().second) << "; summary "
+                                    << (texts[0] == texts_a[0]   ? "A's"
+                                        : texts[0] == texts_b[0] ? "B's"
+                                                                 : "neither");
     (new_set ? saw_new : saw_old) += 1;
-    if (std::string(sig) == "TERM") EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 143) << r.output;
+    if (std::string(sig) == "TERM") {
+      EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 143) << r.output;
+    }
   }
   EXPECT_GT(saw_old, 0);
   EXPECT_GT(saw_new, 0);

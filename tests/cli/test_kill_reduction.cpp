@@ -32,7 +32,8 @@ std::vector<fs::path> reduction_files(const fs::path& dir) {
   for (const char* name : {"summary.json", "temperature.csv", "local_exponent.csv", "lengths.csv",
                            "porod.csv", "velocity_stats.csv", "runs.csv"})
     if (fs::exists(dir / name)) out.emplace_back(name);
-  for (const auto& e : fs::directory_iterator(dir / "curves")) out.push_back(fs::path("curves") / e.path().filename());
+  for (const auto& e : fs::directory_iterator(dir / "curves"))
+    out.push_back(fs::path("curves") / e.path().filename());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -42,7 +43,8 @@ std::vector<fs::path> reduction_files(const fs::path& dir) {
 std::string content(const fs::path& dir, const fs::path& rel) {
   std::string text = read_file(dir / rel);
   for (const std::string& path : {dir.string(), (dir.parent_path() / "a").string()})
-    for (std::size_t at; (at = text.find(path + "\"")) != std::string::npos || (at = text.find(path + "/")) != std::string::npos;)
+    for (std::size_t at; (at = text.find(path + "\"")) != std::string::npos ||
+                         (at = text.find(path + "/")) != std::string::npos;)
       text.replace(at, path.size(), "RUN");
   return text;
 }
@@ -55,7 +57,8 @@ TEST(KillReduction, AnalyzeKilledAtRandomLeavesTheOldOrTheNewReductionWhole) {
   const std::string new_settings = "--set analysis.growth_start=3";
   const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(granmd(fmt::format("analyze {} {}", quoted(root / "b"), new_settings)).exit_code, 0);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::vector<fs::path> files = reduction_files(root / "a");
   ASSERT_EQ(files, reduction_files(root / "b"));
   int differ = 0;
@@ -69,8 +72,9 @@ TEST(KillReduction, AnalyzeKilledAtRandomLeavesTheOldOrTheNewReductionWhole) {
     const fs::path t = root / fmt::format("t{}", trial);
     run_command(fmt::format("rm -rf {} && cp -r {} {}", quoted(t), quoted(root / "a"), quoted(t)));
     const char* sig = trial % 4 == 3 ? "TERM" : "KILL";
-    const CommandResult r = run_command(fmt::format("timeout --preserve-status -s {} {:.3f} {} analyze {} {}", sig, when(rng),
-                                                    GRANMD_BINARY, quoted(t), new_settings));
+    const CommandResult r =
+        run_command(fmt::format("timeout --preserve-status -s {} {:.3f} {} analyze {} {}", sig,
+                                when(rng), GRANMD_BINARY, quoted(t), new_settings));
     // what the next start in the directory does first (under its lock)
     {
       DirectoryLock lock(t, "test");
@@ -78,7 +82,8 @@ TEST(KillReduction, AnalyzeKilledAtRandomLeavesTheOldOrTheNewReductionWhole) {
       for (const char* sub : {"", "curves"}) remove_stale_temporaries(t / sub);
     }
     ASSERT_FALSE(fs::exists(t / kCommitJournal));
-    ASSERT_EQ(reduction_files(t), files) << "trial " << trial << " (" << sig << ", rc " << r.exit_code << ")";
+    ASSERT_EQ(reduction_files(t), files)
+        << "trial " << trial << " (" << sig << ", rc " << r.exit_code << ")";
     int as_a = 0, as_b = 0;
     for (const fs::path& f : files) {
       const std::string c = content(t, f);
@@ -87,9 +92,9 @@ TEST(KillReduction, AnalyzeKilledAtRandomLeavesTheOldOrTheNewReductionWhole) {
       as_a += a && !b;
       as_b += b && !a;
     }
-    ASSERT_TRUE(as_a == 0 || as_b == 0) << "trial " << trial << " (" << sig << ", rc " << r.exit_code
-                                        << "): " << as_a << " files of the old reduction beside " << as_b
-                                        << " of the new";
+    ASSERT_TRUE(as_a == 0 || as_b == 0)
+        << "trial " << trial << " (" << sig << ", rc " << r.exit_code << "): " << as_a
+        << " files of the old reduction beside " << as_b << " of the new";
     if (as_b > 0) {
       ++saw_new;
     } else {

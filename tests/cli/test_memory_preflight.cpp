@@ -3,8 +3,8 @@
 // in 2D and 3D. The full table is bench/memory_preflight.sh (docs/benchmarks.md); here a few
 // cases of a few seconds, among them the dilute 3D gas, whose cell grid grew with the
 // volume (5000 spheres at n = 1e-6: planned 0.013 GB, 10 GB and growing after 30 s).
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>

@@ -25,8 +25,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
-#include "tiny_run.hpp"
 #include "granmd/analysis/analysis_reader.hpp"
+#include "tiny_run.hpp"
 
 namespace granmd {
 namespace {
@@ -90,10 +90,12 @@ class Normaliser {
       for (const analysis::Column& c : t.columns) {
         ordered_json values = ordered_json::array();
         for (double v : c.values) values.push_back(number(v));
-        tj["columns"][c.name] = {{"units", c.units}, {"definition", text(c.definition)}, {"values", values}};
+        tj["columns"][c.name] = {
+            {"units", c.units}, {"definition", text(c.definition)}, {"values", values}};
       }
       for (const analysis::Scalar& s : t.scalars)
-        tj["scalars"][s.name] = {{"units", s.units}, {"definition", text(s.definition)}, {"value", number(s.value)}};
+        tj["scalars"][s.name] = {
+            {"units", s.units}, {"definition", text(s.definition)}, {"value", number(s.value)}};
       out["tables"][t.name] = tj;
     }
     return out;
@@ -150,7 +152,8 @@ void compare(const ordered_json& want, const ordered_json& got, const std::strin
       compare(it.value(), got.at(it.key()), where + "/" + it.key(), diffs);
     }
     for (auto it = got.begin(); it != got.end(); ++it)
-      if (!want.contains(it.key())) diffs.push_back(fmt::format("{}/{}: new, not recorded", where, it.key()));
+      if (!want.contains(it.key()))
+        diffs.push_back(fmt::format("{}/{}: new, not recorded", where, it.key()));
     // key order is part of the output (summary.json, table order)
     std::vector<std::string> a, b;
     for (auto it = want.begin(); it != want.end(); ++it) a.push_back(it.key());
@@ -160,10 +163,12 @@ void compare(const ordered_json& want, const ordered_json& got, const std::strin
   }
   if (want.is_array()) {
     if (want.size() != got.size()) {
-      diffs.push_back(fmt::format("{}: {} entries recorded, {} now", where, want.size(), got.size()));
+      diffs.push_back(
+          fmt::format("{}: {} entries recorded, {} now", where, want.size(), got.size()));
       return;
     }
-    for (std::size_t i = 0; i < want.size(); ++i) compare(want[i], got[i], fmt::format("{}[{}]", where, i), diffs);
+    for (std::size_t i = 0; i < want.size(); ++i)
+      compare(want[i], got[i], fmt::format("{}[{}]", where, i), diffs);
     return;
   }
   if (want != got)
@@ -219,7 +224,8 @@ ordered_json outputs_of(const fs::path& dir, const Normaliser& n) {
 class OutputsUnchanged : public ::testing::Test {
  protected:
   static fs::path root() {
-    return fs::temp_directory_path() / fmt::format("granmd_golden_{}", static_cast<long>(::getpid()));
+    return fs::temp_directory_path() /
+           fmt::format("granmd_golden_{}", static_cast<long>(::getpid()));
   }
   static void granmd(const std::string& args) {
     const auto r = run_command(fmt::format("OMP_NUM_THREADS=1 {} {}", GRANMD_BINARY, args));
@@ -231,7 +237,8 @@ class OutputsUnchanged : public ::testing::Test {
     std::ofstream(root() / "tiny.toml") << testing::kTinyRunConfig;
     for (int seed : {7, 8})
       granmd(fmt::format("run '{}' --out '{}' --threads 1 --set initial.seed={}",
-                         (root() / "tiny.toml").string(), (root() / fmt::format("seed{}", seed)).string(), seed));
+                         (root() / "tiny.toml").string(),
+                         (root() / fmt::format("seed{}", seed)).string(), seed));
     granmd(fmt::format("analyze '{}' '{}' --out '{}'", (root() / "seed7").string(),
                        (root() / "seed8").string(), (root() / "ensemble").string()));
     granmd(fmt::format("analyze --from-trajectory '{}' --set analysis.cell_side=2.5",
@@ -263,7 +270,9 @@ class OutputsUnchanged : public ::testing::Test {
 
 TEST_F(OutputsUnchanged, OneRun) { check("run", root() / "seed7"); }
 TEST_F(OutputsUnchanged, Ensemble) { check("ensemble", root() / "ensemble"); }
-TEST_F(OutputsUnchanged, PostHocOnAnotherLattice) { check("posthoc", root() / "seed7" / "analysis_posthoc"); }
+TEST_F(OutputsUnchanged, PostHocOnAnotherLattice) {
+  check("posthoc", root() / "seed7" / "analysis_posthoc");
+}
 
 }  // namespace
 }  // namespace granmd

@@ -46,9 +46,10 @@ TEST(Readme, RunningCommandsRunAsWrittenInOrder) {
     ASSERT_EQ(r.exit_code, 0) << "README line failed: " << line << "\n" << r.output;
   }
   // what the lines say they make
-  for (const char* f : {"runs/mu03/timing.json", "runs/mu03/summary.json", "runs/seed3/trajectory.h5",
-                        "runs/ensemble/summary.json", "runs/ensemble/figures/report.md",
-                        "runs/ensemble/figures/fig3_temperature.png"})
+  for (const char* f :
+       {"runs/mu03/timing.json", "runs/mu03/summary.json", "runs/seed3/trajectory.h5",
+        "runs/ensemble/summary.json", "runs/ensemble/figures/report.md",
+        "runs/ensemble/figures/fig3_temperature.png"})
     EXPECT_TRUE(fs::exists(root / f)) << f;
   // the restart extended the run to the new duration
   const std::string thermo = read_file(root / "runs/mu03/thermo.csv");

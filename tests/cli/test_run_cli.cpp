@@ -76,13 +76,22 @@ void expect_same_frames(const fs::path& a, const fs::path& b) {
 // particles on 1, whatever the setting.
 TEST(RunCli, TimingSaysHowManyThreadsTheStepsRanOn) {
   const fs::path dir = fresh_dir("run-timing");
-  struct Case { int n; int threads; const char* adapt; int used; double on_one; bool governed; };
-  for (const Case c : {Case{6000, 2, "false", 2, 0.0, false}, Case{2000, 2, "false", 1, 1.0, false},
-                       Case{6000, 1, "true", 1, 1.0, false}, Case{2000, 2, "true", 1, 1.0, false}}) {
+  struct Case {
+    int n;
+    int threads;
+    const char* adapt;
+    int used;
+    double on_one;
+    bool governed;
+  };
+  for (const Case c :
+       {Case{6000, 2, "false", 2, 0.0, false}, Case{2000, 2, "false", 1, 1.0, false},
+        Case{6000, 1, "true", 1, 1.0, false}, Case{2000, 2, "true", 1, 1.0, false}}) {
     const fs::path out = dir / fmt::format("n{}-t{}-{}", c.n, c.threads, c.adapt);
-    const auto r = granmd(fmt::format("run {} --out {} --threads {} --set system.n_particles={} "
-                                      "--set run.adapt_threads={} --set run.duration=0.2 --set analysis.enabled=false",
-                                      small_config(dir).string(), out.string(), c.threads, c.n, c.adapt));
+    const auto r = granmd(fmt::format(
+        "run {} --out {} --threads {} --set system.n_particles={} "
+        "--set run.adapt_threads={} --set run.duration=0.2 --set analysis.enabled=false",
+        small_config(dir).string(), out.string(), c.threads, c.n, c.adapt));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const auto j = nlohmann::json::parse(read_file(out / "timing.json"));
     SCOPED_TRACE(out.string());
@@ -98,7 +107,8 @@ TEST(RunCli, TimingSaysHowManyThreadsTheStepsRanOn) {
 TEST(RunCli, ThreadsFlagIsValidatedAsRunThreads) {
   const fs::path dir = fresh_dir("run-threads-flag");
   for (const char* how : {"--threads -1", "--set run.threads=-1"}) {
-    const auto r = granmd(fmt::format("run {} --out {} {}", small_config(dir).string(), (dir / "out").string(), how));
+    const auto r = granmd(
+        fmt::format("run {} --out {} {}", small_config(dir).string(), (dir / "out").string(), how));
     EXPECT_EQ(r.exit_code, 2) << how << r.output;
     EXPECT_NE(r.output.find("run.threads"), std::string::npos) << how << r.output;
     EXPECT_FALSE(fs::exists(dir / "out" / "config.toml")) << how;
@@ -110,11 +120,13 @@ TEST(RunCli, ThreadsFlagIsValidatedAsRunThreads) {
 TEST(RunCli, ADirectoryNameThatIsNotUtf8IsNoError) {
   const fs::path dir = fresh_dir("run-utf8");
   const fs::path out = dir / std::string("r\xff");
-  const auto r = granmd(fmt::format("run {} --out '{}' --set run.duration=0.1 --set analysis.enabled=false",
-                                    small_config(dir).string(), out.string()));
+  const auto r =
+      granmd(fmt::format("run {} --out '{}' --set run.duration=0.1 --set analysis.enabled=false",
+                         small_config(dir).string(), out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(read_file(out / "run.json"));
-  EXPECT_NE(j["command_line"].get<std::string>().find("r\xef\xbf\xbd"), std::string::npos) << j.dump();
+  EXPECT_NE(j["command_line"].get<std::string>().find("r\xef\xbf\xbd"), std::string::npos)
+      << j.dump();
   EXPECT_TRUE(fs::exists(out / "timing.json"));
 }
 
@@ -122,8 +134,8 @@ TEST(RunCli, WritesTheRunDirectory) {
   const fs::path dir = fresh_dir("run-layout");
   const auto r = granmd("run " + small_config(dir).string() + " --out " + (dir / "out").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* f : {"config.toml", "run.json", "thermo.csv", "trajectory.h5", "checkpoint.h5",
-                        "timing.json"}) {
+  for (const char* f :
+       {"config.toml", "run.json", "thermo.csv", "trajectory.h5", "checkpoint.h5", "timing.json"}) {
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   }
   EXPECT_NE(r.output.find("Timing breakdown"), std::string::npos);
@@ -194,7 +206,8 @@ with h5py.File(sys.argv[1], "r+") as f:
     a.move("thermo_energy_budget", "thermo_total_energy")
     del a["thermo_etotal"]
 )");
-  r = testing::run_command(std::string(GRANMD_PYTHON) + " " + script.string() + " " + (dir / "split" / "checkpoint.h5").string());
+  r = testing::run_command(std::string(GRANMD_PYTHON) + " " + script.string() + " " +
+                           (dir / "split" / "checkpoint.h5").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = granmd("run --restart " + (dir / "split").string() + " --set run.duration=1.0");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -215,15 +228,16 @@ TEST(RunCli, RestartRefusesAChangedPhysicsKey) {
   EXPECT_NE(r.output.find("differs from the checkpoint"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("friction.mu (0.2 there, 0.5 now)"), std::string::npos) << r.output;
   // a key the table lets a restart change (how chatty, how often to checkpoint) is accepted
-  r = granmd("run --restart " + (dir / "a").string() +
-             " --set output.progress=never --set output.checkpoint_every=0.1 --set run.duration=0.3");
+  r = granmd(
+      "run --restart " + (dir / "a").string() +
+      " --set output.progress=never --set output.checkpoint_every=0.1 --set run.duration=0.3");
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
 struct BadInput {
   const char* name;
-  const char* set;        // an override that breaks the config
-  const char* expected;   // must appear in the message
+  const char* set;       // an override that breaks the config
+  const char* expected;  // must appear in the message
 };
 
 class RunCliBadInput : public ::testing::TestWithParam<BadInput> {};
@@ -248,7 +262,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"dt", "integrator.dt=0", "integrator.dt"},
                       BadInput{"mu", "friction.mu=-0.1", "friction.mu"},
                       BadInput{"density", "system.number_density=0.6", "system.number_density"},
-                      BadInput{"law", "friction.regularization=sometimes", "friction.regularization"}),
+                      BadInput{"law", "friction.regularization=sometimes",
+                               "friction.regularization"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(RunCli, MissingConfigFileIsNamed) {
@@ -271,8 +286,9 @@ TEST(RunCli, ExistingRunDirectoryIsNotOverwritten) {
 
 TEST(RunCli, MissingInitialStateFileIsNamed) {
   const fs::path dir = fresh_dir("run-initial-missing");
-  const auto r = granmd("run " + small_config(dir).string() +
-                        " --set initial.file=/nonexistent/state.h5 --out " + (dir / "out").string());
+  const auto r =
+      granmd("run " + small_config(dir).string() +
+             " --set initial.file=/nonexistent/state.h5 --out " + (dir / "out").string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("/nonexistent/state.h5"), std::string::npos) << r.output;
 }
@@ -289,7 +305,9 @@ TEST(RunCli, StartsFromAnH5mdFileWrittenByH5py) {
       "pos = np.stack([X.ravel(), Y.ravel()], axis=1)\n"
       "rng = np.random.default_rng(1)\n"
       "vel = rng.normal(0, 0.7, pos.shape); vel -= vel.mean(axis=0)\n"
-      "with h5py.File('" + state.string() + "', 'w') as f:\n"
+      "with h5py.File('" +
+      state.string() +
+      "', 'w') as f:\n"
       "    b = f.create_group('particles/all/box')\n"
       "    b.attrs['dimension'] = 2\n"
       "    b.attrs['boundary'] = ['periodic', 'periodic']\n"
@@ -297,10 +315,12 @@ TEST(RunCli, StartsFromAnH5mdFileWrittenByH5py) {
       "    f.create_dataset('particles/all/position/value', data=pos)\n"
       "    f.create_dataset('particles/all/velocity/value', data=vel)\n";
   write_file(dir / "make_state.py", script);
-  ASSERT_EQ(std::system((std::string(GRANMD_PYTHON) + " " + (dir / "make_state.py").string()).c_str()), 0);
-  const auto r = granmd("run " + small_config(dir).string() + " --set initial.file=" +
-                        state.string() + " --set initial.relax_time=0 --out " +
-                        (dir / "out").string());
+  ASSERT_EQ(
+      std::system((std::string(GRANMD_PYTHON) + " " + (dir / "make_state.py").string()).c_str()),
+      0);
+  const auto r =
+      granmd("run " + small_config(dir).string() + " --set initial.file=" + state.string() +
+             " --set initial.relax_time=0 --out " + (dir / "out").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string toml = read_file(dir / "out" / "config.toml");
   EXPECT_NE(toml.find("n_particles = 1600"), std::string::npos) << toml;

@@ -59,7 +59,6 @@ times_per_decade = 5
 distribution_times = [1.0]
 )";
 
-
 class ThreeDimensionalAnalysis : public testing::ScratchDirTest {
  protected:
   ThreeDimensionalAnalysis() : ScratchDirTest("analysis3d", "spheres.toml", kConfig) {}
@@ -149,7 +148,9 @@ TEST_F(ThreeDimensionalAnalysis, TheRunReducesItsFramesAndAgreesWithDirectSums) 
     SCOPED_TRACE(fmt::format("t = {}", state.time));
     ASSERT_EQ(state.dimension, 3);
     const auto at = static_cast<std::size_t>(
-        std::find_if(t.begin(), t.end(), [&](double x) { return std::abs(x - state.time) < 1e-9; }) - t.begin());
+        std::find_if(t.begin(), t.end(),
+                     [&](double x) { return std::abs(x - state.time) < 1e-9; }) -
+        t.begin());
     ASSERT_LT(at, t.size());
     const Moments m = moments(state);
     EXPECT_NEAR(T[at], m.T, 1e-12 * m.T);
@@ -159,8 +160,9 @@ TEST_F(ThreeDimensionalAnalysis, TheRunReducesItsFramesAndAgreesWithDirectSums) 
     const analysis::Lattice3 lattice(state.box.length, 12);
     const analysis::CorrelationResult3 ref =
         analysis::reference_correlation(lattice, hardened_density(state, 12));
-    const fs::path curve = out / "curves" /
-                           fmt::format("psi_correlation_{:012d}.csv", static_cast<long long>(steps[at]));
+    const fs::path curve =
+        out / "curves" /
+        fmt::format("psi_correlation_{:012d}.csv", static_cast<long long>(steps[at]));
     const std::vector<double> C = csv_column(curve, "C");
     ASSERT_EQ(C.size(), ref.c.size());
     for (std::size_t n = 0; n < C.size(); ++n) EXPECT_NEAR(C[n], ref.c[n], 1e-12) << "shell " << n;
@@ -201,7 +203,8 @@ TEST_F(ThreeDimensionalAnalysis, AnEnsembleOfSphereRunsAveragesThem) {
   const fs::path a = dir_ / "a", b = dir_ / "b", ens = dir_ / "ensemble";
   ASSERT_EQ(run(a).exit_code, 0);
   ASSERT_EQ(run(b, "--set initial.seed=5").exit_code, 0);
-  auto r = testing::granmd(fmt::format("analyze {} {} --out {}", quoted(a), quoted(b), quoted(ens)));
+  auto r =
+      testing::granmd(fmt::format("analyze {} {} --out {}", quoted(a), quoted(b), quoted(ens)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::vector<double> Ta = csv_column(a / "velocity_stats.csv", "T"),
                             Tb = csv_column(b / "velocity_stats.csv", "T"),
@@ -216,7 +219,8 @@ TEST_F(ThreeDimensionalAnalysis, AnEnsembleOfSphereRunsAveragesThem) {
 
   const fs::path flat = dir_ / "flat";
   ASSERT_EQ(run(flat, "--set system.dimension=2 --set initial.seed=6").exit_code, 0);
-  r = testing::granmd(fmt::format("analyze {} {} --out {}", quoted(a), quoted(flat), quoted(dir_ / "mixed")));
+  r = testing::granmd(
+      fmt::format("analyze {} {} --out {}", quoted(a), quoted(flat), quoted(dir_ / "mixed")));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("system.dimension"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "mixed" / "summary.json"));

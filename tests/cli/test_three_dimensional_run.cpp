@@ -22,8 +22,8 @@ namespace granmd {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::quoted;
 using testing::granmd;
+using testing::quoted;
 using testing::read_file;
 using testing::run_command;
 
@@ -51,21 +51,21 @@ formats = ["h5md", "gsd", "xyz"]
 enabled = false
 )";
 
-
 class ThreeDimensionalRun : public testing::ScratchDirTest {
  protected:
   ThreeDimensionalRun() : ScratchDirTest("run3d", "three.toml", kConfig) {}
-  testing::CommandResult run(const fs::path& out, const std::string& extra = "", const std::string& env = "") {
+  testing::CommandResult run(const fs::path& out, const std::string& extra = "",
+                             const std::string& env = "") {
     return testing::granmd_run(config(), out, extra, env);
   }
 };
-
 
 TEST_F(ThreeDimensionalRun, RunsSpheresInACubeAndWritesTheThreeDimensionalTrajectory) {
   const fs::path out = dir_ / "run";
   const auto r = run(out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::vector<ParticleState> frames = read_h5md_written_frames(out / "trajectory.h5", 1 << 30);
+  const std::vector<ParticleState> frames =
+      read_h5md_written_frames(out / "trajectory.h5", 1 << 30);
   ASSERT_EQ(frames.size(), 3u);
   const double L = std::cbrt(3000 / 0.1);
   for (const ParticleState& f : frames) {
@@ -96,7 +96,8 @@ TEST_F(ThreeDimensionalRun, RunsSpheresInACubeAndWritesTheThreeDimensionalTrajec
   ASSERT_EQ(g.frames(), 3u);
   EXPECT_EQ(g.read<std::uint8_t>(*g.find(2, "configuration/dimensions")).front(), 3);
   const float lf = static_cast<float>(L);
-  EXPECT_EQ(g.read<float>(*g.find(2, "configuration/box")), (std::vector<float>{lf, lf, lf, 0, 0, 0}));
+  EXPECT_EQ(g.read<float>(*g.find(2, "configuration/box")),
+            (std::vector<float>{lf, lf, lf, 0, 0, 0}));
   const std::vector<float> p = g.read<float>(*g.find(2, "particles/position"));
   const std::vector<std::int32_t> im = g.read<std::int32_t>(*g.find(2, "particles/image"));
   for (std::size_t k = 0; k < last.size(); ++k) {
@@ -106,7 +107,8 @@ TEST_F(ThreeDimensionalRun, RunsSpheresInACubeAndWritesTheThreeDimensionalTrajec
   // Extended XYZ: the cube, periodic in z, the third components.
   const std::string xyz = read_file(out / "trajectory.xyz");
   const double side = last.box.length;
-  EXPECT_NE(xyz.find(fmt::format("Lattice=\"{} 0 0 0 {} 0 0 0 {}\"", side, side, side)), std::string::npos);
+  EXPECT_NE(xyz.find(fmt::format("Lattice=\"{} 0 0 0 {} 0 0 0 {}\"", side, side, side)),
+            std::string::npos);
   EXPECT_NE(xyz.find("pbc=\"T T T\""), std::string::npos);
 }
 
@@ -143,7 +145,8 @@ TEST_F(ThreeDimensionalRun, StartsFromAThreeDimensionalTrajectory) {
   const fs::path first = dir_ / "first", second = dir_ / "second", flat = dir_ / "flat";
   ASSERT_EQ(run(first).exit_code, 0);
   const fs::path file = first / "trajectory.h5";
-  auto r = run(second, fmt::format("--set initial.file={} --set initial.relax_time=0", quoted(file)));
+  auto r =
+      run(second, fmt::format("--set initial.file={} --set initial.relax_time=0", quoted(file)));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto before = read_h5md_written_frames(file, 1 << 30).back();
   const auto after = read_h5md_written_frames(second / "trajectory.h5", 1 << 30).front();
@@ -151,8 +154,9 @@ TEST_F(ThreeDimensionalRun, StartsFromAThreeDimensionalTrajectory) {
   EXPECT_EQ(after.z, before.z);
   EXPECT_EQ(after.vz, before.vz);
   EXPECT_EQ(after.image_z, before.image_z);
-  r = run(flat, fmt::format("--set initial.file={} --set initial.relax_time=0 --set system.dimension=2",
-                            quoted(file)));
+  r = run(flat,
+          fmt::format("--set initial.file={} --set initial.relax_time=0 --set system.dimension=2",
+                      quoted(file)));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   for (const char* part : {"initial.file", "3D state", "system.dimension = 2"})
     EXPECT_NE(r.output.find(part), std::string::npos) << part << "\n" << r.output;
@@ -172,7 +176,8 @@ TEST_F(ThreeDimensionalRun, BadThreeDimensionalSettingsAreRefusedNamingTheKey) {
     const fs::path out = dir_ / "refused";
     const auto r = run(out, c.set);
     EXPECT_EQ(r.exit_code, 2) << r.output;
-    for (const std::string& part : c.message) EXPECT_NE(r.output.find(part), std::string::npos) << part << "\n" << r.output;
+    for (const std::string& part : c.message)
+      EXPECT_NE(r.output.find(part), std::string::npos) << part << "\n" << r.output;
     EXPECT_FALSE(fs::exists(out / "thermo.csv"));
   }
 }

@@ -4,8 +4,8 @@
 // writes the run's own files again, atomically, and refuses bad input with exit code 2.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <unistd.h>
+#include <algorithm>
 
 #include <cstdlib>
 #include <fstream>
@@ -23,9 +23,9 @@ namespace granmd {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::quoted;
 using testing::CommandResult;
 using testing::granmd;
+using testing::quoted;
 using testing::read_file;
 using testing::run_command;
 using testing::write_file;
@@ -53,11 +53,11 @@ author = "Format Tester"
 enabled = false
 )";
 
-
 class TrajectoryFormats : public testing::ScratchDirTest {
  protected:
   TrajectoryFormats() : ScratchDirTest("formats", "formats.toml", kConfig) {}
-  CommandResult run(const fs::path& out, const std::string& extra = "", const std::string& env = "") {
+  CommandResult run(const fs::path& out, const std::string& extra = "",
+                    const std::string& env = "") {
     return testing::granmd_run(config(), out, extra, env);
   }
 };
@@ -93,7 +93,8 @@ std::vector<XyzFrame> read_xyz(const fs::path& path) {
 
 // The three files of a run hold the same frames: XYZ bit for bit, GSD to float32.
 void expect_same_frames(const fs::path& run) {
-  const fs::path h5 = run / "trajectory.h5", gsd = run / "trajectory.gsd", xyz = run / "trajectory.xyz";
+  const fs::path h5 = run / "trajectory.h5", gsd = run / "trajectory.gsd",
+                 xyz = run / "trajectory.xyz";
   ASSERT_TRUE(fs::exists(h5) && fs::exists(gsd) && fs::exists(xyz)) << run;
   const int frames = h5md_frame_count(h5);
   ASSERT_EQ(gsd_frame_count(gsd), frames);
@@ -157,18 +158,23 @@ TEST_F(TrajectoryFormats, KilledAndRestartedRunsKeepTheSameFramesInEveryFormat) 
     r = granmd(fmt::format("run --restart {}", quoted(out)));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     for (const char* name : {"trajectory.gsd", "trajectory.xyz"})
-      EXPECT_TRUE(read_file(out / name) == read_file(ref1 / name)) << step << ": " << name << " differs";
+      EXPECT_TRUE(read_file(out / name) == read_file(ref1 / name))
+          << step << ": " << name << " differs";
     EXPECT_EQ(steps_of(out / "trajectory.h5"), steps_of(ref1 / "trajectory.h5"));
     expect_same_frames(out);
     // Extended, killed once more on the way, restarted.
-    r = run_command(fmt::format("env GRANMD_FAULT_AT_STEP=3300 {} run --restart {} --set run.duration=2.0",
-                                GRANMD_BINARY, quoted(out)));
+    r = run_command(
+        fmt::format("env GRANMD_FAULT_AT_STEP=3300 {} run --restart {} --set run.duration=2.0",
+                    GRANMD_BINARY, quoted(out)));
     ASSERT_NE(r.exit_code, 0) << r.output;
-    r = granmd(fmt::format("run --restart {} --set run.duration=2.0 --set 'output.author=\"Someone Else\"'", quoted(out)));
+    r = granmd(fmt::format(
+        "run --restart {} --set run.duration=2.0 --set 'output.author=\"Someone Else\"'",
+        quoted(out)));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(read_file(out / "trajectory.gsd") == read_file(ref2 / "trajectory.gsd")) << step;
     EXPECT_TRUE(read_file(out / "trajectory.xyz") == read_file(ref2 / "trajectory.xyz")) << step;
-    EXPECT_EQ(steps_of(out / "trajectory.h5"), (std::vector<std::int64_t>{0, 500, 1000, 2000, 3000, 4000}));
+    EXPECT_EQ(steps_of(out / "trajectory.h5"),
+              (std::vector<std::int64_t>{0, 500, 1000, 2000, 3000, 4000}));
     expect_same_frames(out);
     EXPECT_NE(read_file(out / "trajectory.h5").find("Someone Else"), std::string::npos)
         << "output.author may change on a restart";
@@ -180,19 +186,23 @@ TEST_F(TrajectoryFormats, ExportWritesTheRunsOwnFilesAgain) {
   ASSERT_EQ(run(out).exit_code, 0);
   for (const char* format : {"gsd", "xyz"}) {
     const fs::path target = dir_ / fmt::format("exported.{}", format);
-    const CommandResult r = granmd(fmt::format("export {} --format {} --out {}", quoted(out), format, quoted(target)));
+    const CommandResult r =
+        granmd(fmt::format("export {} --format {} --out {}", quoted(out), format, quoted(target)));
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_TRUE(read_file(target) == read_file(out / fmt::format("trajectory.{}", format))) << format;
+    EXPECT_TRUE(read_file(target) == read_file(out / fmt::format("trajectory.{}", format)))
+        << format;
   }
   // A file as input: the output defaults to its name with the format's extension.
   fs::copy_file(out / "trajectory.h5", dir_ / "copy.h5");
-  CommandResult r = granmd(fmt::format("export {} --format gsd --frames 0,-1", quoted(dir_ / "copy.h5")));
+  CommandResult r =
+      granmd(fmt::format("export {} --format gsd --frames 0,-1", quoted(dir_ / "copy.h5")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_EQ(gsd_frame_count(dir_ / "copy.gsd"), 2);
   EXPECT_EQ(read_gsd_frame(dir_ / "copy.gsd", 0).step, 0);
   EXPECT_EQ(read_gsd_frame(dir_ / "copy.gsd", 1).step, 2000);
   // An existing output is replaced whole.
-  r = granmd(fmt::format("export {} --format gsd --frames 2 --out {}", quoted(out), quoted(dir_ / "copy.gsd")));
+  r = granmd(fmt::format("export {} --format gsd --frames 2 --out {}", quoted(out),
+                         quoted(dir_ / "copy.gsd")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(gsd_frame_count(dir_ / "copy.gsd"), 1);
   EXPECT_EQ(read_gsd_frame(dir_ / "copy.gsd", 0).step, 1000);
@@ -205,23 +215,29 @@ TEST_F(TrajectoryFormats, ExportErrorsAreClearAndLeaveNothingHalfWritten) {
   const auto expect_error = [&](const std::string& args, const std::vector<std::string>& parts) {
     const CommandResult r = granmd(fmt::format("export {}", args));
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
-    for (const std::string& p : parts) EXPECT_NE(r.output.find(p), std::string::npos) << p << " not in\n" << r.output;
+    for (const std::string& p : parts)
+      EXPECT_NE(r.output.find(p), std::string::npos) << p << " not in\n" << r.output;
   };
-  expect_error(fmt::format("{} --format gsd", quoted(dir_ / "nothing")), {"nothing", "no such run directory or file"});
+  expect_error(fmt::format("{} --format gsd", quoted(dir_ / "nothing")),
+               {"nothing", "no such run directory or file"});
   expect_error(fmt::format("{} --format pdb", quoted(out)), {"pdb", "gsd", "xyz"});
   write_file(dir_ / "garbage.h5", "not hdf5 at all");
-  expect_error(fmt::format("{} --format xyz --out {}", quoted(dir_ / "garbage.h5"), quoted(dir_ / "keep.gsd")),
+  expect_error(fmt::format("{} --format xyz --out {}", quoted(dir_ / "garbage.h5"),
+                           quoted(dir_ / "keep.gsd")),
                {"garbage.h5", "not an HDF5 file"});
-  expect_error(fmt::format("{} --format gsd --frames 0,9 --out {}", quoted(out), quoted(dir_ / "keep.gsd")),
-               {"--frames", "frame 9", "4 frame(s)"});
-  expect_error(fmt::format("{} --format gsd --frames 1,x --out {}", quoted(out), quoted(dir_ / "keep.gsd")),
-               {"'x' is not a frame index"});
+  expect_error(
+      fmt::format("{} --format gsd --frames 0,9 --out {}", quoted(out), quoted(dir_ / "keep.gsd")),
+      {"--frames", "frame 9", "4 frame(s)"});
+  expect_error(
+      fmt::format("{} --format gsd --frames 1,x --out {}", quoted(out), quoted(dir_ / "keep.gsd")),
+      {"'x' is not a frame index"});
   expect_error(fmt::format("{} --format gsd", quoted(dir_)), {"no trajectory.h5"});
   EXPECT_EQ(read_file(dir_ / "keep.gsd"), "an older output");
   EXPECT_FALSE(fs::exists(dir_ / "keep.gsd.partial"));
   // An unfinished run names its .partial.
   fs::rename(out / "trajectory.h5", out / "trajectory.h5.partial");
-  expect_error(fmt::format("{} --format gsd", quoted(out)), {"has not finished", "trajectory.h5.partial"});
+  expect_error(fmt::format("{} --format gsd", quoted(out)),
+               {"has not finished", "trajectory.h5.partial"});
   // A frame with a negative step (an elastic-stage frame of another H5MD writer) cannot go into
   // GSD, whose step is unsigned, and the message says so; XYZ takes it.
   const fs::path negative = dir_ / "negative.h5";
@@ -232,9 +248,11 @@ with h5py.File('{}', 'w') as f:
     f['particles/all/position/value'] = np.full((2, 3, 2), 1.0)
     f['particles/all/position/step'] = np.array([-10, 20])
     f['particles/all/velocity/value'] = np.zeros((2, 3, 2))
-")", GRANMD_PYTHON, negative.string()));
+")",
+                                                   GRANMD_PYTHON, negative.string()));
   ASSERT_EQ(py.exit_code, 0) << py.output;
-  expect_error(fmt::format("{} --format gsd", quoted(negative)), {"negative.h5", "frame 0 has step -10", "unsigned"});
+  expect_error(fmt::format("{} --format gsd", quoted(negative)),
+               {"negative.h5", "frame 0 has step -10", "unsigned"});
   EXPECT_FALSE(fs::exists(dir_ / "negative.gsd"));
   EXPECT_FALSE(fs::exists(dir_ / "negative.gsd.partial"));
   const CommandResult xyz = granmd(fmt::format("export {} --format xyz", quoted(negative)));

@@ -21,8 +21,7 @@ template <class F>
     const std::string message = e.what();
     for (const auto part : parts) {
       if (message.find(part) == std::string::npos) {
-        return ::testing::AssertionFailure()
-               << "message lacks \"" << part << "\": " << message;
+        return ::testing::AssertionFailure() << "message lacks \"" << part << "\": " << message;
       }
     }
     return ::testing::AssertionSuccess() << message;

@@ -212,7 +212,8 @@ inline ParticleState shuffled_state(std::size_t n, double length, unsigned seed)
     s.fy[i] = normal(rng);
     // Image counts of both signs, a few large ones (a long run's fast particles).
     s.image_x[i] = static_cast<std::int32_t>(i % 7) - 3;
-    s.image_y[i] = i % 11 == 0 ? -2000000000 + static_cast<std::int32_t>(i) : static_cast<std::int32_t>(i % 5);
+    s.image_y[i] =
+        i % 11 == 0 ? -2000000000 + static_cast<std::int32_t>(i) : static_cast<std::int32_t>(i % 5);
   }
   std::shuffle(s.id.begin(), s.id.end(), rng);
   return s;

@@ -60,7 +60,11 @@ double haff_slope(Sim& sim, double slope_theory, double& final_ratio) {
     if (k > 0) sim.advance(every);
     const double t = static_cast<double>(k * every) * dt;
     const double y = 1.0 / std::sqrt(sim.thermo().temperature);
-    st += t; sy += y; stt += t * t; sty += t * y; ++m;
+    st += t;
+    sy += y;
+    stt += t * t;
+    sty += t * y;
+    ++m;
   }
   final_ratio = sim.thermo().temperature / T0;
   return (m * sty - st * sy) / (m * stt - st * st);

@@ -56,11 +56,13 @@ void expect_stable_sort_by_cell(const Points& p, const CellList& cells) {
   auto cell = [&](std::int32_t i) {
     return three ? cells.cell_of(p.x[i], p.y[i], p.z[i]) : cells.cell_of(p.x[i], p.y[i]);
   };
-  std::stable_sort(ref.begin(), ref.end(), [&](std::int32_t a, std::int32_t b) { return cell(a) < cell(b); });
+  std::stable_sort(ref.begin(), ref.end(),
+                   [&](std::int32_t a, std::int32_t b) { return cell(a) < cell(b); });
   ASSERT_EQ(cells.order(), ref);
   const std::vector<std::int32_t>& start = cells.starts();
   for (std::size_t c = 0; c + 1 < start.size(); ++c)
-    for (std::int32_t k = start[c]; k < start[c + 1]; ++k) ASSERT_EQ(cell(cells.order()[k]), static_cast<int>(c));
+    for (std::int32_t k = start[c]; k < start[c + 1]; ++k)
+      ASSERT_EQ(cell(cells.order()[k]), static_cast<int>(c));
   ASSERT_EQ(start.back(), static_cast<std::int32_t>(p.x.size()));
 }
 
@@ -69,7 +71,8 @@ TEST(CellList, ParallelBuildIsTheSerialStableOrder) {
     for (const bool clustered : {false, true}) {
       const double length = three ? 40.0 : 300.0;
       const Box box(length);
-      const Points p = points(three ? 20000 : 30000, length, three, clustered, three * 2 + clustered);
+      const Points p =
+          points(three ? 20000 : 30000, length, three, clustered, three * 2 + clustered);
       const CellList one = built(p, box, 1.4, 1);
       expect_stable_sort_by_cell(p, one);
       for (const int threads : {2, 3, 5, 8}) {

@@ -89,7 +89,8 @@ double reference_loss(double relative_speed, double impact, double mu) {
   bool inside = false;
   for (long k = 0; k < 100000000; ++k) {
     auto add = [](const std::array<double, 4>& a, const std::array<double, 4>& b, double c) {
-      return std::array<double, 4>{a[0] + c * b[0], a[1] + c * b[1], a[2] + c * b[2], a[3] + c * b[3]};
+      return std::array<double, 4>{a[0] + c * b[0], a[1] + c * b[1], a[2] + c * b[2],
+                                   a[3] + c * b[3]};
     };
     const auto k1 = accel(y), k2 = accel(add(y, k1, h / 2)), k3 = accel(add(y, k2, h / 2)),
                k4 = accel(add(y, k3, h));
@@ -114,8 +115,10 @@ TEST(Collision, ObliqueLossMatchesAnIndependentIntegrationAndBarelyDependsOnSpee
       const ParticleState s = collide(speed, impact, mu, 1e-5 / speed);
       const double gx = s.vx[0] - s.vx[1], gy = s.vy[0] - s.vy[1];
       const double loss = 1.0 - (gx * gx + gy * gy) / (speed * speed);
-      EXPECT_NEAR(loss, reference_loss(speed, impact, mu), 5e-4) << "b " << impact << " g " << speed;
-      EXPECT_GT(loss, 0.12) << "b " << impact;  // friction along g: most of the head-on 0.18 even when grazing
+      EXPECT_NEAR(loss, reference_loss(speed, impact, mu), 5e-4)
+          << "b " << impact << " g " << speed;
+      EXPECT_GT(loss, 0.12)
+          << "b " << impact;  // friction along g: most of the head-on 0.18 even when grazing
       loss_at[k++] = loss;
     }
     // within 3 % (grazing impacts vary most; averaged over collisions the loss moves by 0.7 %

@@ -72,7 +72,8 @@ TEST(Energy, DissipatedPowerNeverNegativeAndBudgetClosesBetterAtSmallerDt) {
       Simulation sim(gas(2000, 0.3, 23, 1.0), setup_with(0.3, dt, law));
       errors[k++] = worst_budget_drift(sim, 2.0);
       ASSERT_FALSE(::testing::Test::HasFailure()) << law;
-      EXPECT_GT(sim.state().dissipated / sim.state().size(), 1e-3) << "friction must actually dissipate";
+      EXPECT_GT(sim.state().dissipated / sim.state().size(), 1e-3)
+          << "friction must actually dissipate";
     }
     EXPECT_LT(errors[1], 0.75 * errors[0]) << law;
     EXPECT_LT(errors[2], 0.75 * errors[1]) << law;
@@ -104,9 +105,7 @@ TEST(FrictionLaw, CoolingDoesNotDependOnTheRegularisation) {
     temperature[k++] = sim.thermo().temperature;
   }
   EXPECT_LT(temperature[0], 0.6 * 0.5) << "the gas must have cooled";
-  for (int m = 1; m < 3; ++m) {
-    EXPECT_NEAR(temperature[m] / temperature[0], 1.0, 0.03) << m;
-  }
+  for (int m = 1; m < 3; ++m) { EXPECT_NEAR(temperature[m] / temperature[0], 1.0, 0.03) << m; }
 }
 
 }  // namespace

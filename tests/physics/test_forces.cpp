@@ -63,7 +63,8 @@ TEST(Forces, EqualMinusFiniteDifferenceGradientOfEnergy) {
       ParticleState plus = s, minus = s;
       (axis == 0 ? plus.x : plus.y)[i] += h;
       (axis == 0 ? minus.x : minus.y)[i] -= h;
-      const double grad = (potential_energy(plus, l, ff) - potential_energy(minus, l, ff)) / (2 * h);
+      const double grad =
+          (potential_energy(plus, l, ff) - potential_energy(minus, l, ff)) / (2 * h);
       const double f = axis == 0 ? with_forces.fx[i] : with_forces.fy[i];
       EXPECT_NEAR(f, -grad, 1e-5 * std::max(1.0, std::abs(f))) << "particle " << i;
     }

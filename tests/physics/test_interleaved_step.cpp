@@ -35,8 +35,12 @@ Outcome run(const char* law, bool interleave, int threads, std::int64_t chunks) 
   Simulation sim(gas(12000, 0.3, 41, 2.0), setup);
   for (std::int64_t c = 0; c < chunks; ++c) sim.advance(250);  // kicks fused within a chunk
   omp_set_num_threads(before);
-  return {sim.state(), sim.pair_totals(), sim.interleaved_steps(), sim.interleaved_rebuilds(),
-          sim.contact_list().builds, sim.neighbor_list().builds};
+  return {sim.state(),
+          sim.pair_totals(),
+          sim.interleaved_steps(),
+          sim.interleaved_rebuilds(),
+          sim.contact_list().builds,
+          sim.neighbor_list().builds};
 }
 
 void expect_same_bits(const Outcome& a, const Outcome& b) {

@@ -78,16 +78,12 @@ TEST(LawRegistry, ValidateAcceptsExactlyThePairsTheEngineDefines) {
       bool valid = true;
       try {
         (void)parse_config("", "laws.toml", set);
-      } catch (const InputError&) {
-        valid = false;
-      }
+      } catch (const InputError&) { valid = false; }
       ForceField ff;
       bool defined = true;
       try {
         ff.select_laws(normal, dissipation);
-      } catch (const InputError&) {
-        defined = false;
-      }
+      } catch (const InputError&) { defined = false; }
       EXPECT_EQ(valid, defined) << normal << " + " << dissipation;
       accepted += valid ? 1 : 0;
     }
@@ -141,7 +137,8 @@ TEST(SoftLaws, ForcesAreMinusTheFiniteDifferenceGradientOfTheEnergy) {
         (axis == 0 ? plus.x : plus.y)[i] += h;
         (axis == 0 ? minus.x : minus.y)[i] -= h;
         const double grad =
-            (forces_of(plus, ff).potential_energy - forces_of(minus, ff).potential_energy) / (2 * h);
+            (forces_of(plus, ff).potential_energy - forces_of(minus, ff).potential_energy) /
+            (2 * h);
         const double f = axis == 0 ? with_forces.fx[i] : with_forces.fy[i];
         EXPECT_NEAR(f, -grad, 1e-5 * std::max(1.0, std::abs(f))) << normal << " particle " << i;
       }
@@ -152,8 +149,8 @@ TEST(SoftLaws, ForcesAreMinusTheFiniteDifferenceGradientOfTheEnergy) {
 }
 
 TEST(SoftLaws, DampingConservesMomentumAndDissipates) {
-  for (const auto& [normal, dissipation] : {std::pair{"spring", "dashpot"},
-                                            std::pair{"hertz", "kuwabara-kono"}}) {
+  for (const auto& [normal, dissipation] :
+       {std::pair{"spring", "dashpot"}, std::pair{"hertz", "kuwabara-kono"}}) {
     ParticleState s = overlapping_state(2000, 0.6, 7);
     ForceField ff;
     ff.select_laws(normal, dissipation);
@@ -247,8 +244,10 @@ TEST(SpringDashpot, RestitutionErrorGrowsAsEFalls) {
   for (double e : {0.8, 0.5}) {
     const double coarse = largest_error(e, 5e-4), fine = largest_error(e, 5e-5),
                  finest = largest_error(e, 1e-5);
-    std::printf("dashpot e = %.1f: largest relative error of e %.3g at dt = 5e-4, %.3g at 5e-5, %.3g at 1e-5\n",
-                e, coarse, fine, finest);
+    std::printf(
+        "dashpot e = %.1f: largest relative error of e %.3g at dt = 5e-4, %.3g at 5e-5, %.3g at "
+        "1e-5\n",
+        e, coarse, fine, finest);
     EXPECT_LT(fine, coarse / 5.0) << e;
     EXPECT_LT(finest, fine) << e;
     EXPECT_GT(coarse, previous) << "the error grows as e falls";
@@ -341,7 +340,8 @@ TEST(SoftLaws, OverlapBeyondARadiusStopsTheRun) {
   }
 }
 
-// ---- Energy budgets ------------------------------------------------------------------------------
+// ---- Energy budgets
+// ------------------------------------------------------------------------------
 
 // The rms fluctuation of E = KE + PE + W about its mean over `time`, sampled every 0.01, over
 // E(0): for a conservative velocity Verlet the integrator's O(dt^2) error (the shadow energy
@@ -380,8 +380,8 @@ TEST(SoftLaws, ElasticGasesConserveEnergyToTheIntegratorsOrder) {
 // W is the damping's work in each half kick (force/pair_force.hpp), so KE + PE + W is conserved
 // to the conservative integrator's error while the gas loses a good part of its energy.
 TEST(SoftLaws, DampedGasesCloseTheEnergyBudget) {
-  for (const auto& [normal, dissipation] : {std::pair{"spring", "dashpot"},
-                                            std::pair{"hertz", "kuwabara-kono"}}) {
+  for (const auto& [normal, dissipation] :
+       {std::pair{"spring", "dashpot"}, std::pair{"hertz", "kuwabara-kono"}}) {
     double errors[2];
     int k = 0;
     for (double dt : {5e-4, 2.5e-4}) {
@@ -455,7 +455,6 @@ TEST(SpringDashpot, HomogeneousCoolingFollowsHaffsLawWithTheEnskogRate) {
       << "measured " << slope << " Enskog " << slope_theory;
 }
 
-
 // Viscoelastic (Kuwabara-Kono) cooling is not Haff's law. For Hertz contacts with KK damping
 // the restitution rises towards 1 as impacts slow down: 1 - e ~ v^(1/5) (Brilliantov and
 // Poschel, "Kinetic theory of granular gases", ch. 6; Schwager and Poschel, Phys. Rev. E 57, 650
@@ -491,12 +490,15 @@ TEST(HertzKuwabaraKono, CoolingMakesTMinusThreeFifthsLinearNotHaffs) {
     const double m = static_cast<double>(to - from);
     for (std::size_t k = from; k < to; ++k) {
       const double y = std::pow(T[k], -p);
-      st += t[k]; sy += y; stt += t[k] * t[k]; sty += t[k] * y;
+      st += t[k];
+      sy += y;
+      stt += t[k] * t[k];
+      sty += t[k] * y;
     }
     return (m * sty - st * sy) / (m * stt - st * st);
   };
   EXPECT_LT(T.back(), 0.25) << "the gas must have cooled";
-  const double kk = slope(0.6, 7, 16) / slope(0.6, 0, 8);      // [80, 160] over [10, 80]
+  const double kk = slope(0.6, 7, 16) / slope(0.6, 0, 8);  // [80, 160] over [10, 80]
   const double haff = slope(0.5, 7, 16) / slope(0.5, 0, 8);
   EXPECT_NEAR(kk, 1.0, 0.04) << "T^(-3/5) must grow linearly";
   EXPECT_LT(haff, 0.95) << "T^(-1/2) must not (Haff's law is for a constant restitution): " << haff;

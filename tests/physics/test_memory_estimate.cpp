@@ -7,9 +7,9 @@
 
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 #include <cstdlib>
 #include <fstream>
+#include <numbers>
 #include <optional>
 #include <string>
 
@@ -30,8 +30,10 @@ class ScopedEnv {
     ::setenv(name, value, 1);
   }
   ~ScopedEnv() {
-    if (old_) ::setenv(name_, old_->c_str(), 1);
-    else ::unsetenv(name_);
+    if (old_)
+      ::setenv(name_, old_->c_str(), 1);
+    else
+      ::unsetenv(name_);
   }
 
  private:
@@ -105,7 +107,8 @@ TEST(MemoryEstimate, MatchesTheResidentMemoryOfAnEngine) {
   const std::int64_t n = 200000;
   const Config c = engine_config(n);
   // The growth is the heap's: the estimate less the program's own resident memory.
-  const std::uint64_t estimate = estimate_run_bytes(c, n) - static_cast<std::uint64_t>(kProgramBytes);
+  const std::uint64_t estimate =
+      estimate_run_bytes(c, n) - static_cast<std::uint64_t>(kProgramBytes);
   malloc_trim(0);  // free heap pages of earlier tests go back, so they are not reused unseen
   const double before = resident_bytes();
   double grown = 0;
@@ -161,14 +164,16 @@ TEST(MemoryEstimate, ThreeDimensionalListsScaleWithTheNumberDensity) {
   const double per_pair = 4 * (1.75 + 1.5) + 8;  // outer list entry (with growth) + contact entry
   const double shell = 4.0 / 3.0 * std::numbers::pi * (std::pow(1.4, 3) - std::pow(1.1, 3));
   const double pairs_low = 100000 * 1.6 * 0.15 * shell;
-  const double lists_low = static_cast<double>(term(low, "outer neighbour list") + term(low, "contact list"));
+  const double lists_low =
+      static_cast<double>(term(low, "outer neighbour list") + term(low, "contact list"));
   const double lists_high =
       static_cast<double>(term(high, "outer neighbour list") + term(high, "contact list"));
   EXPECT_NEAR(lists_high - lists_low, pairs_low * per_pair, 16.0);
   const Config big = engine_config_3d(400000, 0.3);
-  const double ratio = static_cast<double>(estimate_run_bytes(big, 400000) - kProgramBytes) /
-                       static_cast<double>(estimate_run_bytes(engine_config_3d(100000, 0.3), 100000) -
-                                           kProgramBytes);
+  const double ratio =
+      static_cast<double>(estimate_run_bytes(big, 400000) - kProgramBytes) /
+      static_cast<double>(estimate_run_bytes(engine_config_3d(100000, 0.3), 100000) -
+                          kProgramBytes);
   EXPECT_NEAR(ratio, 4.0, 0.05);
 }
 
@@ -210,9 +215,11 @@ TEST(CellGrid, TheCapBindsOnlyInADiluteGas) {
   // The paper's 2D gas (N = 250000 at sigma = 0.3: L = 912.9, 652 cells a side, 1.7 a disk) and a
   // 3D gas at n = 0.3 keep the grid of their cell side; the cap binds below ~1 / (64 x 1.4^d).
   const double L2 = std::sqrt(250000 / 0.3);
-  EXPECT_EQ(CellList::cells_per_side_for(L2, 1.4, 250000, 2), static_cast<int>(std::floor(L2 / 1.4)));
+  EXPECT_EQ(CellList::cells_per_side_for(L2, 1.4, 250000, 2),
+            static_cast<int>(std::floor(L2 / 1.4)));
   const double L3 = std::cbrt(250000 / 0.3);
-  EXPECT_EQ(CellList::cells_per_side_for(L3, 1.4, 250000, 3), static_cast<int>(std::floor(L3 / 1.4)));
+  EXPECT_EQ(CellList::cells_per_side_for(L3, 1.4, 250000, 3),
+            static_cast<int>(std::floor(L3 / 1.4)));
   // 1e5 disks at sigma = 1e-4: L / 1.4 = 22588 a side, capped at 64 N = 6.4e6 cells: 2529^2.
   const int side = CellList::cells_per_side_for(std::sqrt(1e5 / 1e-4), 1.4, 100000, 2);
   EXPECT_EQ(side, 2529);

@@ -67,8 +67,8 @@ TEST_P(Placement, EqualsTheAllPairsReferenceBitForBit) {
 // (1e-5: the grid was 1e10 cells of side r2 before), and a grid narrower than 3 cells.
 INSTANTIATE_TEST_SUITE_P(Densities, Placement,
                          ::testing::Values(PlacementCase{400, 0.45, 2}, PlacementCase{2000, 0.3, 7},
-                                           PlacementCase{1000, 1e-5, 3},
-                                           PlacementCase{3, 0.01, 5}, PlacementCase{5, 0.3, 9}));
+                                           PlacementCase{1000, 1e-5, 3}, PlacementCase{3, 0.01, 5},
+                                           PlacementCase{5, 0.3, 9}));
 
 TEST(PlacementGrid, HasOrderNCellsAtLeastMinDistanceWide) {
   for (const double density : {1e-5, 1e-2, 0.1, 0.3, 0.47}) {

@@ -53,7 +53,8 @@ TEST(ThreadGovernor, ContentionMovesToOneThreadAndBackWhenTheLoadEnds) {
   {
     ThreadGovernor early(2);
     std::vector<int> first;
-    drive(early, 10, [](int threads, int) { return threads == 2 ? 1.8e7 : 1.2e8; }, &first);
+    drive(
+        early, 10, [](int threads, int) { return threads == 2 ? 1.8e7 : 1.2e8; }, &first);
     EXPECT_EQ(first[1], 1);
     EXPECT_EQ(first[9], 1);
   }

@@ -38,7 +38,9 @@ TEST(ThreeDimensions, InitialStateIsSeparatedWithZeroMomentumAndEqualSpeeds) {
   ASSERT_EQ(s.z.size(), s.size());
   double px = 0, py = 0, pz = 0, zmin = 1e300, zmax = -1e300;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    px += s.vx[i]; py += s.vy[i]; pz += s.vz[i];
+    px += s.vx[i];
+    py += s.vy[i];
+    pz += s.vz[i];
     EXPECT_NEAR(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i], 2.25, 1e-12);
     zmin = std::min(zmin, s.z[i]);
     zmax = std::max(zmax, s.z[i]);
@@ -49,7 +51,7 @@ TEST(ThreeDimensions, InitialStateIsSeparatedWithZeroMomentumAndEqualSpeeds) {
   EXPECT_GE(zmin, 0.0);
   EXPECT_LT(zmax, s.box.length);
   EXPECT_GT(zmax - zmin, 0.8 * s.box.length);  // spread through the cube, not a plane
-  double closest2 = 1e300;  // brute force over all pairs
+  double closest2 = 1e300;                     // brute force over all pairs
   for (std::size_t i = 0; i < s.size(); ++i)
     for (std::size_t j = i + 1; j < s.size(); ++j) {
       const double dx = s.box.minimum_image(s.x[i] - s.x[j]);
@@ -140,7 +142,11 @@ TEST(ThreeDimensions, MomentumAndEnergyBudgetAreConservedWithFriction) {
   EXPECT_LT(drift, 2e-4) << "KE + PE + W";
   const ParticleState& s = sim.state();
   double px = 0, py = 0, pz = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) { px += s.vx[i]; py += s.vy[i]; pz += s.vz[i]; }
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    px += s.vx[i];
+    py += s.vy[i];
+    pz += s.vz[i];
+  }
   EXPECT_NEAR(px, 0.0, 1e-10);
   EXPECT_NEAR(py, 0.0, 1e-10);
   EXPECT_NEAR(pz, 0.0, 1e-10);

@@ -200,11 +200,11 @@ def test_the_u_field_needs_velocities_and_psi_does_not(run_dir):
     np.testing.assert_array_equal(lengths.psi_correlation, cli["psi/correlation/C"])
     assert lengths.psi_L_quarter == cli["psi/correlation/L_0.25"]
     with pytest.raises(AttributeError, match="needs velocities"):
-        lengths.u_L_quarter
+        _ = lengths.u_L_quarter
     with pytest.raises(ValueError, match="no velocities"):
         granmd.VelocityDistribution().compute((L, x))
     with pytest.raises(AttributeError, match="call compute"):
-        granmd.Lengths().psi_L_quarter
+        _ = granmd.Lengths().psi_L_quarter
 
 
 @pytest.mark.parametrize("make, message", [

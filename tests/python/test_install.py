@@ -73,7 +73,7 @@ def test_program_plot_and_reproduce_outside_the_source_tree(prefix, tmp_path):
 
 def test_import_and_analysis_from_the_installed_package(prefix, tmp_path):
     env = clean_env(prefix, site_dir(prefix))
-    code = ("import granmd, numpy as np\n"
+    code = ("import granmd, numpy as np\n"  # noqa: UP031 (a %r in a code template)
             "assert granmd.__file__.startswith(%r), granmd.__file__\n"
             "rng = np.random.default_rng(1)\n"
             "x = rng.uniform(0, 50, (1000, 2)); v = rng.normal(size=(1000, 2))\n"

@@ -62,7 +62,8 @@ Result python(const fs::path& script, const std::string& args) {
 
 // python3 -m granmd.<module> ARGS with the source tree's package
 Result python(const char* module, const std::string& args) {
-  return shell(fmt::format("PYTHONPATH={} {} -m {} {}", q(kSource / "python"), GRANMD_PYTHON, module, args));
+  return shell(
+      fmt::format("PYTHONPATH={} {} -m {} {}", q(kSource / "python"), GRANMD_PYTHON, module, args));
 }
 
 std::string read(const fs::path& p) {
@@ -77,10 +78,12 @@ const char* const kRunOverrides =
     "--set 'output.trajectory_times=[3,10,20,30]' --set 'analysis.distribution_times=[3,10,20,30]' "
     "--set output.checkpoint_every=10 --set output.progress=never";
 
-const std::vector<std::string> kFigures = {
-    "fig1_density", "fig2_velocity_field", "fig3_temperature", "fig4_velocity_distribution",
-    "fig5_L_psi",   "fig6_psi_scaling",    "fig7_L_u",         "fig8_u_scaling",
-    "energy_budget", "vortices",           "clusters"};
+const std::vector<std::string> kFigures = {"fig1_density",     "fig2_velocity_field",
+                                           "fig3_temperature", "fig4_velocity_distribution",
+                                           "fig5_L_psi",       "fig6_psi_scaling",
+                                           "fig7_L_u",         "fig8_u_scaling",
+                                           "energy_budget",    "vortices",
+                                           "clusters"};
 
 class Report : public ::testing::Test {
  protected:
@@ -96,13 +99,16 @@ class Report : public ::testing::Test {
     run_dir = root / "run";
   }
   void TearDown() override {
-    if (!HasFailure()) fs::remove_all(root);
-    else std::fprintf(stderr, "test files kept in %s\n", root.string().c_str());
+    if (!HasFailure())
+      fs::remove_all(root);
+    else
+      std::fprintf(stderr, "test files kept in %s\n", root.string().c_str());
   }
 
   void make_run() {
-    const Result r = shell(fmt::format("{} run {} --out {} --threads 1 {}", GRANMD_BINARY,
-                                       q(kSource / "configs" / "demo.toml"), q(run_dir), kRunOverrides));
+    const Result r =
+        shell(fmt::format("{} run {} --out {} --threads 1 {}", GRANMD_BINARY,
+                          q(kSource / "configs" / "demo.toml"), q(run_dir), kRunOverrides));
     ASSERT_EQ(r.rc, 0) << r.output;
     const Result a = shell(fmt::format("{} analyze {}", GRANMD_BINARY, q(run_dir)));
     ASSERT_EQ(a.rc, 0) << a.output;
@@ -115,7 +121,9 @@ class Report : public ::testing::Test {
     std::ofstream(script) << "import json, sys\n"
                              "p = sys.argv[1]\n"
                              "s = json.load(open(p))\n"
-                             "for path, v in " << assignments << ".items():\n"
+                             "for path, v in "
+                          << assignments
+                          << ".items():\n"
                              "    o = s\n"
                              "    keys = path.split('/')\n"
                              "    for k in keys[:-1]:\n"
@@ -135,7 +143,8 @@ bool is_png(const std::string& bytes) {
 TEST_F(Report, PlotWritesEveryFigureAsPngAndPdf) {
   make_run();
   const fs::path figs = root / "figs";
-  const Result r = python(kPlot, fmt::format("{} --out {} --times 3,10,20,30", q(run_dir), q(figs)));
+  const Result r =
+      python(kPlot, fmt::format("{} --out {} --times 3,10,20,30", q(run_dir), q(figs)));
   ASSERT_EQ(r.rc, 0) << r.output;
   for (const std::string& f : kFigures) {
     const std::string png = read(figs / (f + ".png"));
@@ -152,7 +161,8 @@ TEST_F(Report, PlotWritesEveryFigureAsPngAndPdf) {
   const std::string html = read(figs / "report.html");
   for (const std::string& f : kFigures) {
     EXPECT_NE(md.find("](" + f + ".png)"), std::string::npos) << "report.md does not embed " << f;
-    EXPECT_NE(html.find("src=\"" + f + ".png\""), std::string::npos) << "report.html does not embed " << f;
+    EXPECT_NE(html.find("src=\"" + f + ".png\""), std::string::npos)
+        << "report.html does not embed " << f;
   }
   EXPECT_NE(r.output.find("report: "), std::string::npos) << r.output;
 }
@@ -173,13 +183,15 @@ TEST_F(Report, ReportOfAReductionMissingAColumnNamesTheFile) {
   const fs::path broken = root / "broken";
   fs::copy(run_dir, broken, fs::copy_options::recursive);
   fs::remove(broken / "analysis.h5");
-  const Result drop = shell(fmt::format(
-      "{} -c \"import csv,sys; p=sys.argv[1]; rows=list(csv.DictReader(open(p))); "
-      "cols=[c for c in rows[0] if c != 'kurtosis']; w=csv.DictWriter(open(p,'w',newline=''), cols, extrasaction='ignore'); "
-      "w.writeheader(); w.writerows(rows)\" {}",
-      GRANMD_PYTHON, q(broken / "velocity_stats.csv")));
+  const Result drop = shell(
+      fmt::format("{} -c \"import csv,sys; p=sys.argv[1]; rows=list(csv.DictReader(open(p))); "
+                  "cols=[c for c in rows[0] if c != 'kurtosis']; "
+                  "w=csv.DictWriter(open(p,'w',newline=''), cols, extrasaction='ignore'); "
+                  "w.writeheader(); w.writerows(rows)\" {}",
+                  GRANMD_PYTHON, q(broken / "velocity_stats.csv")));
   ASSERT_EQ(drop.rc, 0) << drop.output;
-  const Result r = python(kPlot, fmt::format("{} --out {} --report-only", q(broken), q(root / "broken-report")));
+  const Result r =
+      python(kPlot, fmt::format("{} --out {} --report-only", q(broken), q(root / "broken-report")));
   EXPECT_EQ(r.rc, 2) << r.output;
   EXPECT_NE(r.output.find("velocity_stats"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("'kurtosis'"), std::string::npos) << r.output;
@@ -197,8 +209,8 @@ TEST_F(Report, ReportNumbersEqualTheSummary) {
   EXPECT_EQ(c.rc, 0) << c.output;
   // and every claim of the paper has a verdict row
   const std::string md = read(out / "report.md");
-  for (const char* claim : {"alpha = 3/2", "alpha = 1", "L_psi ~ t^1/3", "L_u ~ t^1/3", "k^-3", "k^-4",
-                            "Maxwell-Boltzmann", "deviations from MB"})
+  for (const char* claim : {"alpha = 3/2", "alpha = 1", "L_psi ~ t^1/3", "L_u ~ t^1/3", "k^-3",
+                            "k^-4", "Maxwell-Boltzmann", "deviations from MB"})
     EXPECT_NE(md.find(claim), std::string::npos) << "no row for " << claim;
   EXPECT_NE(md.find("Haff is t^-2"), std::string::npos) << "the t^-1 slip is not pointed out";
 }
@@ -208,20 +220,22 @@ TEST_F(Report, ReportFollowsAPerturbedSummary) {
   // a copy of the reduced run with made-up numbers in summary.json only
   const fs::path copy = root / "copy";
   fs::copy(run_dir, copy, fs::copy_options::recursive);
-  edit_summary(copy,
-               "{'growth/psi_0.25/theta': 0.123456, 'growth/psi_0.25/theta_stderr': 0.0101, "
-               "'growth/psi_0.25/ok': True, 'growth/psi_0.25/points': 12, 'growth/window': [2.0, 30.0], "
-               "'growth/psi_0.25/warning': '', 'haff/tau': 77.7777, 'velocity/at/0/kurtosis': 4.5, "
-               "'velocity/at/0/kurtosis_stderr': 0.01, 'porod/u/p': 4.04321, 'porod/u/p_stderr': 0.05, "
-               "'porod/u/ok': True, 'porod/u/points': 9, 'porod/u/k_window': [0.1, 0.5], "
-               "'run_count': 3}");  // errors from 3 runs decide verdicts (one run's do not)
+  edit_summary(
+      copy,
+      "{'growth/psi_0.25/theta': 0.123456, 'growth/psi_0.25/theta_stderr': 0.0101, "
+      "'growth/psi_0.25/ok': True, 'growth/psi_0.25/points': 12, 'growth/window': [2.0, 30.0], "
+      "'growth/psi_0.25/warning': '', 'haff/tau': 77.7777, 'velocity/at/0/kurtosis': 4.5, "
+      "'velocity/at/0/kurtosis_stderr': 0.01, 'porod/u/p': 4.04321, 'porod/u/p_stderr': 0.05, "
+      "'porod/u/ok': True, 'porod/u/points': 9, 'porod/u/k_window': [0.1, 0.5], "
+      "'run_count': 3}");  // errors from 3 runs decide verdicts (one run's do not)
   const fs::path out = root / "report";
   const Result r = python(kPlot, fmt::format("{} --out {} --report-only", q(copy), q(out)));
   ASSERT_EQ(r.rc, 0) << r.output;
   const std::string md = read(out / "report.md");
   EXPECT_NE(md.find("0.1235 ± 0.01"), std::string::npos) << md;
   EXPECT_NE(md.find("77.7777"), std::string::npos);  // Haff's tau, in the sources table
-  EXPECT_NE(md.find("4.043 ± 0.05: **agrees**"), std::string::npos) << "the perturbed Porod p should agree";
+  EXPECT_NE(md.find("4.043 ± 0.05: **agrees**"), std::string::npos)
+      << "the perturbed Porod p should agree";
   // theta = 0.12 +- 0.01 is far from 1/3, but this tiny run never reaches t0: the growth claim
   // is not resolved, whatever the number (the resolution rules come first)
   EXPECT_NE(md.find("0.1235 ± 0.01: **inconclusive**"), std::string::npos);
@@ -263,9 +277,10 @@ TEST_F(Report, PlottingCodeFitsNothing) {
   std::vector<fs::path> files;
   for (const auto& e : fs::recursive_directory_iterator(kPackage))
     if (e.path().extension() == ".py") files.push_back(e.path());
-  const char* forbidden[] = {"polyfit", "curve_fit", "lstsq", "linregress", "scipy", "np.fft",
-                             "numpy.fft", "least_squares", "optimize", "correlate(", "convolve(",
-                             "np.polynomial", "statsmodels"};
+  const char* forbidden[] = {"polyfit",    "curve_fit",  "lstsq",     "linregress",
+                             "scipy",      "np.fft",     "numpy.fft", "least_squares",
+                             "optimize",   "correlate(", "convolve(", "np.polynomial",
+                             "statsmodels"};
   int scanned = 0;
   for (const fs::path& f : files) {
     if (!fs::exists(f)) continue;
@@ -284,29 +299,31 @@ TEST(Units, NoFileStatesThePapersLiteralUnits) {
   // with kQuote and ends at the next blank line; it is skipped, and there must be exactly one.
   // Whitespace is ignored, so "sqrt(m R1^2 / V0)" and a phrase broken over two lines are found.
   const char* const kQuote = "Quoting the paper:";
-  const char* const forbidden[] = {"V0/k_B",           "V_0/k_B",          "sqrt(mR1^2/V0)",
-                                   "sqrt(m/V0)",       "sqrt(V0/m)",       "sqrt{mR_1^2/V_0}",
-                                   "sqrt{m/V_0}",      "sqrt{V_0/m}",      "[$V_0$]",
-                                   "unitsofV0",        "unitofV0"};
-  const std::vector<std::string> text_ext = {".cpp", ".hpp", ".h", ".py", ".md", ".toml", ".txt",
-                                             ".sh", ".html", ".json"};
+  const char* const forbidden[] = {"V0/k_B",      "V_0/k_B",     "sqrt(mR1^2/V0)",
+                                   "sqrt(m/V0)",  "sqrt(V0/m)",  "sqrt{mR_1^2/V_0}",
+                                   "sqrt{m/V_0}", "sqrt{V_0/m}", "[$V_0$]",
+                                   "unitsofV0",   "unitofV0"};
+  const std::vector<std::string> text_ext = {".cpp",  ".hpp", ".h",  ".py",   ".md",
+                                             ".toml", ".txt", ".sh", ".html", ".json"};
   std::vector<fs::path> files = {kSource / "README.md", kSource / "ARCHITECTURE.md"};
   for (const char* dir : {"src", "apps", "python", "docs", "configs"})
     for (const auto& e : fs::recursive_directory_iterator(kSource / dir))
-      if (e.is_regular_file() && std::find(text_ext.begin(), text_ext.end(), e.path().extension()) != text_ext.end())
+      if (e.is_regular_file() &&
+          std::find(text_ext.begin(), text_ext.end(), e.path().extension()) != text_ext.end())
         files.push_back(e.path());
   std::vector<std::string> quotes;
   for (const fs::path& f : files) {
     std::istringstream in(read(f));
-    std::string compact;          // the file without whitespace and without the quote
-    std::vector<int> line_of;     // the line of each character of compact
+    std::string compact;       // the file without whitespace and without the quote
+    std::vector<int> line_of;  // the line of each character of compact
     std::string line;
     bool quoting = false;
     for (int n = 1; std::getline(in, line); ++n) {
       if (line.find(kQuote) != std::string::npos) {
         quoting = true;
         quotes.push_back(fmt::format("{}:{}", fs::relative(f, kSource).string(), n));
-        EXPECT_NE(line.find("V0/k_B"), std::string::npos) << "the quote lost its subject: " << quotes.back();
+        EXPECT_NE(line.find("V0/k_B"), std::string::npos)
+            << "the quote lost its subject: " << quotes.back();
       }
       if (line.find_first_not_of(" \t\r") == std::string::npos) quoting = false;
       if (quoting) continue;
@@ -318,8 +335,9 @@ TEST(Units, NoFileStatesThePapersLiteralUnits) {
     }
     for (const char* word : forbidden)
       for (auto at = compact.find(word); at != std::string::npos; at = compact.find(word, at + 1))
-        ADD_FAILURE() << fs::relative(f, kSource).string() << ":" << line_of[at] << " states the units as "
-                      << word << " (granmd's are eps/k_B, tau = R1 sqrt(m/eps): docs/analysis.md, \"Units\")";
+        ADD_FAILURE()
+            << fs::relative(f, kSource).string() << ":" << line_of[at] << " states the units as "
+            << word << " (granmd's are eps/k_B, tau = R1 sqrt(m/eps): docs/analysis.md, \"Units\")";
   }
   EXPECT_GE(files.size(), 100u);  // the scan found the tree
   ASSERT_EQ(quotes.size(), 1u) << "the paper's units are quoted once, in docs/analysis.md";
@@ -330,7 +348,8 @@ TEST_F(Report, GranmdPlotAndReproduceForwardToTheScripts) {
   make_run();
   // granmd plot ARGS = python3 -m granmd.plot ARGS
   const fs::path out = root / "via_cli";
-  const Result p = shell(fmt::format("{} plot {} --out {} --report-only", GRANMD_BINARY, q(run_dir), q(out)));
+  const Result p =
+      shell(fmt::format("{} plot {} --out {} --report-only", GRANMD_BINARY, q(run_dir), q(out)));
   EXPECT_EQ(p.rc, 0) << p.output;
   EXPECT_TRUE(fs::exists(out / "report.md")) << p.output;
   // granmd reproduce ARGS = granmd reproduce --granmd <granmd> ARGS
@@ -340,7 +359,8 @@ TEST_F(Report, GranmdPlotAndReproduceForwardToTheScripts) {
                                      GRANMD_BINARY, q(root / "runs")));
   EXPECT_EQ(r.rc, 0) << r.output;
   EXPECT_NE(r.output.find("[missing] s030-mu020/seed1"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find(fs::path(GRANMD_BINARY).filename().string() + " run "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(fs::path(GRANMD_BINARY).filename().string() + " run "), std::string::npos)
+      << r.output;
   EXPECT_FALSE(fs::exists(root / "runs")) << "a dry run wrote files";
 }
 
@@ -380,29 +400,34 @@ times = [4, 8]
 name = "n045"
 config = "{}"
 seeds = [1]
-)", config.string());
+)",
+                                       config.string());
   const fs::path runs = root / "runs";
-  const Result r = python(kReproduce, fmt::format("{} --runs-dir {} --threads 1 --granmd {} --progress-every 0",
-                                                  q(preset), q(runs), GRANMD_BINARY));
+  const Result r =
+      python(kReproduce, fmt::format("{} --runs-dir {} --threads 1 --granmd {} --progress-every 0",
+                                     q(preset), q(runs), GRANMD_BINARY));
   ASSERT_EQ(r.rc, 0) << r.output;
   const fs::path out = runs / "tiny3d" / "report";
   EXPECT_EQ(r.output.find("skipped"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("S_over_L2"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("vortices: not drawn: not measured in 3D: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("vortices: not drawn: not measured in 3D: "), std::string::npos)
+      << r.output;
   for (const std::string& f : kFigures) {
     const bool drawn = f != "vortices";
     EXPECT_EQ(is_png(read(out / (f + ".png"))), drawn) << f << ".png";
     EXPECT_EQ(fs::exists(out / (f + ".pdf")), drawn) << f << ".pdf";
   }
   const std::string md = read(out / "report.md");
-  for (const char* text : {"n = 0.45 R1^-3, μ = 0.10 (3D, N = 3000, 1 run)", "lattice 9^3 (box side",
-                           "rows marked (2D claim)", "| Porod tail S_psi ~ k^-(d+1) = k^-4 in 3D | 4 |",
-                           "| generalised Porod tail S_u ~ k^-(d+n) = k^-6 in 3D (n = 3) | 6 |",
-                           "S_psi(kL)/L^3 collapses", "L_psi ~ t^1/3 (2D claim)",
-                           "not measured in 3D: vortices are", "not drawn, not measured in 3D",
-                           "a point per sphere", "](fig6_psi_scaling.png)", "](fig8_u_scaling.png)"})
+  for (const char* text :
+       {"n = 0.45 R1^-3, μ = 0.10 (3D, N = 3000, 1 run)", "lattice 9^3 (box side",
+        "rows marked (2D claim)", "| Porod tail S_psi ~ k^-(d+1) = k^-4 in 3D | 4 |",
+        "| generalised Porod tail S_u ~ k^-(d+n) = k^-6 in 3D (n = 3) | 6 |",
+        "S_psi(kL)/L^3 collapses", "L_psi ~ t^1/3 (2D claim)", "not measured in 3D: vortices are",
+        "not drawn, not measured in 3D", "a point per sphere", "](fig6_psi_scaling.png)",
+        "](fig8_u_scaling.png)"})
     EXPECT_NE(md.find(text), std::string::npos) << "report.md lacks: " << text;
-  for (const char* text : {"σ =", "lattice 9^2", "no vortex counts", "of inelastic disks", "](vortices.png)"})
+  for (const char* text :
+       {"σ =", "lattice 9^2", "no vortex counts", "of inelastic disks", "](vortices.png)"})
     EXPECT_EQ(md.find(text), std::string::npos) << "report.md says: " << text;
   const std::string js = read(out / "report.json");
   EXPECT_NE(js.find("\"dimension\": 3"), std::string::npos) << js.substr(0, 400);
@@ -427,18 +452,21 @@ times = [5, 10]
 name = "s"
 config = "{}"
 seeds = [1, 2, 3]
-)", (kSource / "configs" / "demo.toml").string());
+)",
+                                       (kSource / "configs" / "demo.toml").string());
   const fs::path runs = root / "runs";
-  const std::string args = fmt::format("{} --runs-dir {} --threads 1 --granmd {} --no-figures", q(preset),
-                                       q(runs), GRANMD_BINARY);
+  const std::string args = fmt::format("{} --runs-dir {} --threads 1 --granmd {} --no-figures",
+                                       q(preset), q(runs), GRANMD_BINARY);
   const Result first = python(kReproduce, args + " --progress-every 0.1");
   ASSERT_EQ(first.rc, 0) << first.output;
   // the progress of each run in progress, with its fraction and time (and an ETA once it moved)
-  EXPECT_NE(first.output.find("granmd reproduce: [running] s/seed"), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("granmd reproduce: [running] s/seed"), std::string::npos)
+      << first.output;
   EXPECT_NE(first.output.find("% (t = "), std::string::npos) << first.output;
   EXPECT_NE(first.output.find(" of 10"), std::string::npos) << first.output;
   const fs::path base = runs / "tiny" / "s";
-  for (int s = 1; s <= 3; ++s) ASSERT_TRUE(fs::exists(base / fmt::format("seed{}", s) / "timing.json"));
+  for (int s = 1; s <= 3; ++s)
+    ASSERT_TRUE(fs::exists(base / fmt::format("seed{}", s) / "timing.json"));
   const std::string report_path = (runs / "tiny" / "report" / "report.md").string();
   EXPECT_NE(first.output.find(report_path + "\n"), std::string::npos) << first.output;
   EXPECT_EQ(first.output.substr(first.output.size() - report_path.size() - 1), report_path + "\n");
@@ -450,12 +478,14 @@ seeds = [1, 2, 3]
   // seed 2: killed at t = 5 (a checkpoint there, growing files still .partial, no timing.json)
   const fs::path d2 = base / "seed2";
   {
-    const Result r = shell(fmt::format(
-        "{} run {} --out {} --force --threads 1 --set system.n_particles=1500 --set initial.relax_time=2 "
-        "--set run.duration=5 --set 'output.trajectory_times=[5,10]' --set "
-        "'analysis.distribution_times=[5,10]' --set output.checkpoint_every=2.5 --set output.progress=never "
-        "--set initial.seed=2",
-        GRANMD_BINARY, q(kSource / "configs" / "demo.toml"), q(d2)));
+    const Result r =
+        shell(fmt::format("{} run {} --out {} --force --threads 1 --set system.n_particles=1500 "
+                          "--set initial.relax_time=2 "
+                          "--set run.duration=5 --set 'output.trajectory_times=[5,10]' --set "
+                          "'analysis.distribution_times=[5,10]' --set output.checkpoint_every=2.5 "
+                          "--set output.progress=never "
+                          "--set initial.seed=2",
+                          GRANMD_BINARY, q(kSource / "configs" / "demo.toml"), q(d2)));
     ASSERT_EQ(r.rc, 0) << r.output;
     fs::remove(d2 / "timing.json");
     fs::rename(d2 / "thermo.csv", d2 / "thermo.csv.partial");
@@ -480,7 +510,8 @@ seeds = [1, 2, 3]
   EXPECT_TRUE(fs::exists(d2 / "timing.json"));
   EXPECT_EQ(read(d3 / "thermo.csv"), thermo3);
   EXPECT_TRUE(fs::exists(runs / "tiny" / "s" / "ensemble" / "summary.json"));
-  EXPECT_EQ(second.output.substr(second.output.size() - report_path.size() - 1), report_path + "\n");
+  EXPECT_EQ(second.output.substr(second.output.size() - report_path.size() - 1),
+            report_path + "\n");
 
   // a third time: everything is finished and nothing runs
   const Result third = python(kReproduce, args);

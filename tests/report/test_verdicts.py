@@ -329,7 +329,7 @@ def check_cross_set():
         if got != want:
             failures.append(f"t0 ordering {t0s} +- {err}: should {want}, got {got}")
     # a t0 not reached by the end of a run (t_end = 530) is a lower bound
-    for found_lo, t0s, want in ((False, (170, 60, 430), V.AGREES), ):
+    for _found_lo, t0s, want in ((False, (170, 60, 430), V.AGREES), ):
         ss = sets(t0s, 3.0)
         ss[2].s["crossover"].update(found=False, t0=math.nan)   # (0.20, 0.10): t0 > 530 > 170 + 2 s
         ss[2].claims = ss[2]._claims()

@@ -18,7 +18,6 @@ import numpy as np
 
 from .tables import DataError, Table, Tables, frame_name, read_csv  # noqa: F401 (re-exported)
 
-
 # ------------------------------------------------------------------------------ tables --
 # Every table (the reduction's, thermo.csv) is read by tables.py: analysis.h5, else the CSV files.
 

@@ -11,13 +11,14 @@ files do not keep the coarse-grained grid.
 """
 from __future__ import annotations
 
-from pathlib import Path
 import math
-from typing import Callable, NamedTuple
+from collections.abc import Callable
+from pathlib import Path
+from typing import NamedTuple
 
-import numpy as np
 import matplotlib
 import matplotlib.ticker
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -25,9 +26,9 @@ from matplotlib import colors as mcolors  # noqa: E402
 from matplotlib.gridspec import GridSpec  # noqa: E402
 
 from . import units  # noqa: E402
+from . import verdicts as V  # noqa: E402
 from .data import DataError, Trajectory, num, read_thermo, trajectory_path, vortices_not_measured  # noqa: E402
 from .units import latex  # noqa: E402
-from . import verdicts as V  # noqa: E402
 
 # Units come from the table where a figure reads one (Table.unit: the `units` attribute in
 # analysis.h5, the "[unit]" of the CSV header), from units.py where the file has none (thermo.csv,

@@ -727,7 +727,7 @@ def temperature_collapse(sets):
     tests = []
     for x in COLLAPSE_X:
         vals, errs = [], []
-        for s, xs, ys, es in curves:
+        for _s, xs, ys, es in curves:
             y = _interp(x, xs, ys)
             e = _interp(x, xs, es)
             vals.append(math.log(y) if y > 0 else math.nan)

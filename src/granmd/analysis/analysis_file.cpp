@@ -18,8 +18,7 @@ Table& Table::column(std::string n, std::string u, std::string d, std::vector<do
   return *this;
 }
 
-Table& Table::column(std::string n, std::string u, std::string d,
-                     std::span<const std::size_t> v) {
+Table& Table::column(std::string n, std::string u, std::string d, std::span<const std::size_t> v) {
   std::vector<double> values(v.begin(), v.end());
   return column(std::move(n), std::move(u), std::move(d), std::move(values));
 }
@@ -65,14 +64,14 @@ void validate_table(const Table& t) {
     if (n.empty())
       throw InputError(fmt::format("analysis table '{}': a {} has an empty name", t.name, what));
     if (n.find('/') != std::string::npos)
-      throw InputError(fmt::format("analysis table '{}': {} name '{}' contains '/'", t.name, what, n));
+      throw InputError(
+          fmt::format("analysis table '{}': {} name '{}' contains '/'", t.name, what, n));
     if (!seen.insert(n).second)
       throw InputError(fmt::format("analysis table '{}': duplicate name '{}'", t.name, n));
   };
   for (const auto& c : t.columns) check(c.name, "column");
   for (const auto& s : t.scalars) check(s.name, "scalar");
 }
-
 
 // ------------------------------------------------------------------------------------ HDF5 --
 
@@ -112,8 +111,10 @@ void check_layout(const std::filesystem::path& file, std::span<const Table> tabl
     for (const auto& s : t.scalars) claim(s.name);
     auto claim_attribute = [&](const std::string& key) {
       if (key.empty())
-        throw InputError(fmt::format("write_hdf5 {}: table '{}' has an attribute with an empty "
-                                     "name", file.string(), t.name));
+        throw InputError(
+            fmt::format("write_hdf5 {}: table '{}' has an attribute with an empty "
+                        "name",
+                        file.string(), t.name));
       if (!attributes.emplace(t.name, key).second)
         throw InputError(fmt::format("write_hdf5 {}: attribute '{}' of table '{}' is written twice",
                                      file.string(), key, t.name));
@@ -195,7 +196,9 @@ void write_csv(const std::filesystem::path& file, const Table& t) {
   for (const auto& [k, v] : t.attributes) meta["attributes"][k] = v;
   meta["scalars"] = Json::array();
   for (const auto& sc : t.scalars)
-    meta["scalars"].push_back({{"name", sc.name}, {"value", sc.value}, {"units", sc.units},
+    meta["scalars"].push_back({{"name", sc.name},
+                               {"value", sc.value},
+                               {"units", sc.units},
                                {"definition", sc.definition}});
   meta["columns"] = Json::array();
   for (const auto& c : t.columns)

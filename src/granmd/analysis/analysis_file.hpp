@@ -76,5 +76,4 @@ using Json = nlohmann::ordered_json;
 // Pretty-printed (indent 2) through a temporary; NaN and infinities become null.
 void write_json(const std::filesystem::path& file, const Json& value);
 
-
 }  // namespace granmd::analysis

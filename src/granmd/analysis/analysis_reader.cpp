@@ -57,32 +57,41 @@ AnalysisFileContent read_hdf5(const std::filesystem::path& file, bool descriptio
         table = Table(group.path);
         in_table = !group.path.empty();
         for (auto& [key, value] : reader.string_attributes(group)) {
-          if (!in_table) out.attributes.emplace_back(std::move(key), std::move(value));
-          else if (key == "definition") table.definition = std::move(value);
-          else table.attributes.emplace_back(std::move(key), std::move(value));
+          if (!in_table)
+            out.attributes.emplace_back(std::move(key), std::move(value));
+          else if (key == "definition")
+            table.definition = std::move(value);
+          else
+            table.attributes.emplace_back(std::move(key), std::move(value));
         }
       },
       [&](const h5::Group&, const h5::Dataset& ds) {
         if (!ds.floating())
-          reader.fail(fmt::format("dataset '{}' is not floating point; an analysis file holds "
-                                  "float64 columns and scalars", ds.path));
+          reader.fail(
+              fmt::format("dataset '{}' is not floating point; an analysis file holds "
+                          "float64 columns and scalars",
+                          ds.path));
         if (ds.rank() > 1)
-          reader.fail(fmt::format("dataset '{}' has rank {}; an analysis file holds scalars and "
-                                  "1-D columns", ds.path, ds.rank()));
+          reader.fail(
+              fmt::format("dataset '{}' has rank {}; an analysis file holds scalars and "
+                          "1-D columns",
+                          ds.path, ds.rank()));
         std::vector<double> values = reader.read<double>(ds);
         std::string units, definition;
         if (descriptions)
           for (auto& [key, value] : reader.string_attributes(ds)) {
-            if (key == "units") units = std::move(value);
-            else if (key == "definition") definition = std::move(value);
+            if (key == "units")
+              units = std::move(value);
+            else if (key == "definition")
+              definition = std::move(value);
           }
         std::string name = ds.path.substr(ds.path.rfind('/') + 1);  // npos + 1 = 0 at the root
         if (ds.rank() == 0)
-          table.scalars.push_back({std::move(name), std::move(units), std::move(definition),
-                                   values.front()});
+          table.scalars.push_back(
+              {std::move(name), std::move(units), std::move(definition), values.front()});
         else
-          table.columns.push_back({std::move(name), std::move(units), std::move(definition),
-                                   std::move(values)});
+          table.columns.push_back(
+              {std::move(name), std::move(units), std::move(definition), std::move(values)});
       });
   finish_table();
   reader.close();

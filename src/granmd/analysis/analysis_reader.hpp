@@ -21,7 +21,7 @@ namespace granmd::analysis {
 
 struct AnalysisFileContent {
   std::filesystem::path file;
-  Attributes attributes;     // string attributes of the root group (granmd_analysis_format, ...)
+  Attributes attributes;  // string attributes of the root group (granmd_analysis_format, ...)
   std::vector<Table> tables;
 
   const Table* find(std::string_view name) const;

@@ -26,8 +26,8 @@ void require_positions(std::string_view where, std::string_view name, std::span<
   for (std::size_t i = 0; i < v.size(); ++i)
     if (!(v[i] >= 0.0 && v[i] < box_length))
       throw InputError(fmt::format(
-          "{}: {}[{}] = {} is outside [0, L) with L = {}; wrap positions into the box first",
-          where, name, i, v[i], box_length));
+          "{}: {}[{}] = {} is outside [0, L) with L = {}; wrap positions into the box first", where,
+          name, i, v[i], box_length));
 }
 
 void require_field(std::string_view where, std::string_view name, std::span<const double> v,

@@ -41,14 +41,16 @@ void validate(std::string_view where, const std::array<std::span<const double>, 
   detail::require_positive(where, "box_length", L);
   detail::require_positive(where, "cut", p.cut);
   if (!(p.cut < 0.5 * L))
-    throw InputError(fmt::format("{}: cut = {} must be < L/2 = {} (minimum image)", where, p.cut,
-                                 0.5 * L));
+    throw InputError(
+        fmt::format("{}: cut = {} must be < L/2 = {} (minimum image)", where, p.cut, 0.5 * L));
   for (int d = 1; d < D; ++d)
     detail::require_same_length(where, detail::kPositionNames[0], pos[0].size(),
                                 detail::kPositionNames[d], pos[d].size());
   if (pos[0].size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-    throw InputError(fmt::format("{}: {} particles; at most 2^31 - 1 supported", where, pos[0].size()));
-  for (int d = 0; d < D; ++d) detail::require_positions(where, detail::kPositionNames[d], pos[d], L);
+    throw InputError(
+        fmt::format("{}: {} particles; at most 2^31 - 1 supported", where, pos[0].size()));
+  for (int d = 0; d < D; ++d)
+    detail::require_positions(where, detail::kPositionNames[d], pos[d], L);
 }
 
 // The cells (a, a + o) with o in {-1, 0, 1}^D whose last non-zero component is +1: of every pair
@@ -127,7 +129,8 @@ ClusterResult find_clusters_brute_force(const std::array<std::span<const double>
       if (r2 < cut2) uf.unite(static_cast<std::int32_t>(i), static_cast<std::int32_t>(j));
     }
   for (std::size_t i = 0; i < n; ++i) uf.find(static_cast<std::int32_t>(i));
-  return summarise(n, p, [&](std::size_t i) { return uf.find(static_cast<std::int32_t>(i)); }, uf);
+  return summarise(
+      n, p, [&](std::size_t i) { return uf.find(static_cast<std::int32_t>(i)); }, uf);
 }
 
 template <int D>
@@ -176,7 +179,10 @@ ClusterResult find_clusters(const std::array<std::span<const double>, D>& pos, d
     double r2 = 0;
     for (int d = 0; d < D; ++d) {
       double dd = sorted[d][i] - sorted[d][j];
-      if (dd > half) dd -= L; else if (dd < -half) dd += L;
+      if (dd > half)
+        dd -= L;
+      else if (dd < -half)
+        dd += L;
       r2 += dd * dd;
     }
     return r2 < cut2;
@@ -200,13 +206,18 @@ ClusterResult find_clusters(const std::array<std::span<const double>, D>& pos, d
           if (close(i, j)) uf.unite(i, j);
     }
   }
-  return summarise(n, p, [&](std::size_t i) { return uf.find(sorted_pos[i]); }, uf);
+  return summarise(
+      n, p, [&](std::size_t i) { return uf.find(sorted_pos[i]); }, uf);
 }
 
-template ClusterResult find_clusters<2>(const std::array<std::span<const double>, 2>&, double, ClusterParams);
-template ClusterResult find_clusters<3>(const std::array<std::span<const double>, 3>&, double, ClusterParams);
-template ClusterResult find_clusters_brute_force<2>(const std::array<std::span<const double>, 2>&, double, ClusterParams);
-template ClusterResult find_clusters_brute_force<3>(const std::array<std::span<const double>, 3>&, double, ClusterParams);
+template ClusterResult find_clusters<2>(const std::array<std::span<const double>, 2>&, double,
+                                        ClusterParams);
+template ClusterResult find_clusters<3>(const std::array<std::span<const double>, 3>&, double,
+                                        ClusterParams);
+template ClusterResult find_clusters_brute_force<2>(const std::array<std::span<const double>, 2>&,
+                                                    double, ClusterParams);
+template ClusterResult find_clusters_brute_force<3>(const std::array<std::span<const double>, 3>&,
+                                                    double, ClusterParams);
 
 ClusterResult find_clusters(std::span<const double> x, std::span<const double> y, double L,
                             ClusterParams p) {

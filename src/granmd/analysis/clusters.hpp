@@ -14,7 +14,8 @@
 // to all pairs. The partition is independent of the particle order and of nc.
 //   size_count[s]    = number of clusters with s particles (s = 1..largest; [0] = 0)
 //   mean_size        = N / clusters                       (number average)
-//   weight_mean_size = sum_s s^2 size_count[s] / N        (size of the cluster of a random particle)
+//   weight_mean_size = sum_s s^2 size_count[s] / N        (size of the cluster of a random
+//   particle)
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -49,8 +50,8 @@ struct ClusterResult {
 template <int D>
 ClusterResult find_clusters(const std::array<std::span<const double>, D>& positions,
                             double box_length, ClusterParams params = {});
-ClusterResult find_clusters(std::span<const double> x, std::span<const double> y,
-                            double box_length, ClusterParams params = {});
+ClusterResult find_clusters(std::span<const double> x, std::span<const double> y, double box_length,
+                            ClusterParams params = {});
 
 // O(N^2) reference: every pair, same predicate; for tests.
 template <int D>
@@ -59,9 +60,13 @@ ClusterResult find_clusters_brute_force(const std::array<std::span<const double>
 ClusterResult find_clusters_brute_force(std::span<const double> x, std::span<const double> y,
                                         double box_length, ClusterParams params = {});
 
-extern template ClusterResult find_clusters<2>(const std::array<std::span<const double>, 2>&, double, ClusterParams);
-extern template ClusterResult find_clusters<3>(const std::array<std::span<const double>, 3>&, double, ClusterParams);
-extern template ClusterResult find_clusters_brute_force<2>(const std::array<std::span<const double>, 2>&, double, ClusterParams);
-extern template ClusterResult find_clusters_brute_force<3>(const std::array<std::span<const double>, 3>&, double, ClusterParams);
+extern template ClusterResult find_clusters<2>(const std::array<std::span<const double>, 2>&,
+                                               double, ClusterParams);
+extern template ClusterResult find_clusters<3>(const std::array<std::span<const double>, 3>&,
+                                               double, ClusterParams);
+extern template ClusterResult find_clusters_brute_force<2>(
+    const std::array<std::span<const double>, 2>&, double, ClusterParams);
+extern template ClusterResult find_clusters_brute_force<3>(
+    const std::array<std::span<const double>, 3>&, double, ClusterParams);
 
 }  // namespace granmd::analysis

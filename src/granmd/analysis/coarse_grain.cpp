@@ -66,8 +66,10 @@ CoarseGridD<D> coarse_grain(const std::array<std::span<const double>, D>& positi
     }
     for (int d = 0; d < D; ++d) g.v[d][b] /= n;
     const double speed = [&] {
-      if constexpr (D == 2) return norm(g.v[0][b], g.v[1][b]);
-      else return norm(g.v[0][b], g.v[1][b], g.v[2][b]);
+      if constexpr (D == 2)
+        return norm(g.v[0][b], g.v[1][b]);
+      else
+        return norm(g.v[0][b], g.v[1][b], g.v[2][b]);
     }();
     if (speed == 0.0) {
       ++g.zero_velocity_boxes;

@@ -24,14 +24,14 @@ namespace granmd::analysis {
 // The 2D result with named components (what FrameAnalysis, the vortices and the bindings read).
 struct CoarseGrid {
   Lattice lattice;
-  std::size_t particles = 0;       // N
-  double mean_count = 0.0;         // N / M^2
-  std::size_t empty_boxes = 0;     // boxes with n_b = 0 (u = 0 there)
+  std::size_t particles = 0;            // N
+  double mean_count = 0.0;              // N / M^2
+  std::size_t empty_boxes = 0;          // boxes with n_b = 0 (u = 0 there)
   std::size_t zero_velocity_boxes = 0;  // occupied boxes with |V_b| = 0 exactly (u = 0 there)
-  std::vector<std::int32_t> count;  // n_b
-  std::vector<double> vx, vy;       // V_b
-  std::vector<double> psi;          // +-1
-  std::vector<double> ux, uy;       // unit vector or 0
+  std::vector<std::int32_t> count;      // n_b
+  std::vector<double> vx, vy;           // V_b
+  std::vector<double> psi;              // +-1
+  std::vector<double> ux, uy;           // unit vector or 0
 };
 
 // The D-dimensional result: the same fields, components indexed d = 0 (x), 1 (y), 2 (z).

@@ -76,8 +76,7 @@ CorrelationResultD<D> FieldCorrelationD<D>::scalar(std::span<const double> a) co
 template <int D>
 CorrelationResultD<D> FieldCorrelationD<D>::vector(std::span<const double> ax,
                                                    std::span<const double> ay) const
-  requires(D == 2)
-{
+    requires(D == 2) {
   const std::span<const double> comps[2] = {ax, ay};
   return compute(comps);
 }
@@ -86,8 +85,7 @@ template <int D>
 CorrelationResultD<D> FieldCorrelationD<D>::vector(std::span<const double> ax,
                                                    std::span<const double> ay,
                                                    std::span<const double> az) const
-  requires(D == 3)
-{
+    requires(D == 3) {
   const std::span<const double> comps[3] = {ax, ay, az};
   return compute(comps);
 }

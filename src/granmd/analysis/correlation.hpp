@@ -59,17 +59,17 @@ template <int D>
 struct CorrelationResultD {
   LatticeD<D> lattice;
   int components = 0;
-  std::vector<double> mean;          // <a_c>, one per component
+  std::vector<double> mean;                              // <a_c>, one per component
   double c0 = std::numeric_limits<double>::quiet_NaN();  // un-normalised C(0)
-  std::vector<double> r_lattice;     // n = 0..n_max
-  std::vector<double> r;             // n a
-  std::vector<std::size_t> r_count;  // lattice vectors in shell n
-  std::vector<double> c_raw;         // shell-averaged C(r), un-normalised
-  std::vector<double> c;             // c_raw / c0
-  std::vector<double> k;             // 2 pi n / L, n = 1..n_max
-  std::vector<std::size_t> k_count;  // wavevectors in shell n
-  std::vector<double> s;             // shell-averaged S(k)
-  CorrelationLengths lengths;        // from c
+  std::vector<double> r_lattice;                         // n = 0..n_max
+  std::vector<double> r;                                 // n a
+  std::vector<std::size_t> r_count;                      // lattice vectors in shell n
+  std::vector<double> c_raw;                             // shell-averaged C(r), un-normalised
+  std::vector<double> c;                                 // c_raw / c0
+  std::vector<double> k;                                 // 2 pi n / L, n = 1..n_max
+  std::vector<std::size_t> k_count;                      // wavevectors in shell n
+  std::vector<double> s;                                 // shell-averaged S(k)
+  CorrelationLengths lengths;                            // from c
   // Full maps (only with CorrelationOptions::keep_maps): un-normalised C at displacement
   // (dx, dy[, dz]) and S at wavevector (qx, qy[, qz]), both at the site index of that integer
   // vector (2D [dy*M + dx], 3D [(dz*M + dy)*M + dx]), components 0..M-1 (periodic: M-1 is -1).
@@ -96,10 +96,9 @@ class FieldCorrelationD {
   CorrelationResultD<D> scalar(std::span<const double> a) const;
   // D components (u): C = <u.u'> - <u>.<u>, S summed over components.
   CorrelationResultD<D> vector(std::span<const double> ax, std::span<const double> ay) const
-    requires(D == 2);
+      requires(D == 2);
   CorrelationResultD<D> vector(std::span<const double> ax, std::span<const double> ay,
-                               std::span<const double> az) const
-    requires(D == 3);
+                               std::span<const double> az) const requires(D == 3);
   // Any number of components (>= 1), each M^D finite values; throws InputError otherwise.
   CorrelationResultD<D> compute(std::span<const std::span<const double>> components) const;
 

@@ -11,19 +11,19 @@ namespace granmd::analysis {
 
 namespace {
 void require_runs(std::string_view where, std::size_t k) {
-  if (k < 1)
-    throw InputError(fmt::format("{}: empty run list; expected K >= 1 runs", where));
+  if (k < 1) throw InputError(fmt::format("{}: empty run list; expected K >= 1 runs", where));
 }
 void require_lengths(std::string_view where, const std::vector<std::vector<double>>& runs) {
   for (std::size_t k = 1; k < runs.size(); ++k)
     if (runs[k].size() != runs[0].size())
-      throw InputError(fmt::format(
-          "{}: run {} has {} points but run 0 has {}; expected curves of equal length", where, k,
-          runs[k].size(), runs[0].size()));
+      throw InputError(
+          fmt::format("{}: run {} has {} points but run 0 has {}; expected curves of equal length",
+                      where, k, runs[k].size(), runs[0].size()));
 }
 }  // namespace
 
-std::vector<double> mean_curve_without(const std::vector<std::vector<double>>& runs, std::size_t skip) {
+std::vector<double> mean_curve_without(const std::vector<std::vector<double>>& runs,
+                                       std::size_t skip) {
   std::vector<double> m(runs[0].size(), 0.0);
   std::size_t used = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -110,8 +110,7 @@ void CorrelationEnsembleD<D>::accumulate(const CorrelationResultD<D>& run) {
     lattice_ = run.lattice;
     components_ = run.components;
   } else if (run.lattice.size() != lattice_.size() ||
-             run.lattice.box_length() != lattice_.box_length() ||
-             run.components != components_) {
+             run.lattice.box_length() != lattice_.box_length() || run.components != components_) {
     throw InputError(fmt::format(
         "CorrelationEnsemble::accumulate: run has M = {}, L = {}, {} components but the first "
         "run had M = {}, L = {}, {}; expected the same lattice and field",
@@ -153,9 +152,11 @@ CorrelationEnsembleResult CorrelationEnsembleD<D>::reduce() const {
   out.s_stderr = s.standard_error;
   out.lengths = correlation_lengths(out.c, a);
   auto length_at = [&](double thr) {
-    return jackknife(c_raw_, [&](std::span<const double> raw) {
-             return crossing_length(normalise(raw), thr, a).length;
-           }).standard_error;
+    return jackknife(c_raw_,
+                     [&](std::span<const double> raw) {
+                       return crossing_length(normalise(raw), thr, a).length;
+                     })
+        .standard_error;
   };
   out.quarter_stderr = length_at(0.25);
   out.half_stderr = length_at(0.5);

@@ -87,14 +87,14 @@ std::vector<double> jackknife_curve_stderr(
 
 struct CorrelationEnsembleResult {
   std::size_t runs = 0;
-  std::vector<double> r_lattice, r;     // shells, as in CorrelationResult
-  std::vector<double> c;                // mean C_raw / mean C(0)
-  std::vector<double> c_stderr;         // run-to-run standard error of the per-run C/C(0)
-  std::vector<double> c_raw;            // mean C_raw
-  ScalarStats c0;                       // C(0) over runs
+  std::vector<double> r_lattice, r;  // shells, as in CorrelationResult
+  std::vector<double> c;             // mean C_raw / mean C(0)
+  std::vector<double> c_stderr;      // run-to-run standard error of the per-run C/C(0)
+  std::vector<double> c_raw;         // mean C_raw
+  ScalarStats c0;                    // C(0) over runs
   std::vector<double> k;
-  std::vector<double> s, s_stderr;      // mean S(k) and its standard error
-  CorrelationLengths lengths;           // read from `c`
+  std::vector<double> s, s_stderr;  // mean S(k) and its standard error
+  CorrelationLengths lengths;       // read from `c`
   double quarter_stderr = std::numeric_limits<double>::quiet_NaN();  // jackknife, length units
   double half_stderr = std::numeric_limits<double>::quiet_NaN();
   double zero_stderr = std::numeric_limits<double>::quiet_NaN();

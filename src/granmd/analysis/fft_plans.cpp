@@ -57,8 +57,10 @@ long min_image(int i, int M) { return 2 * i > M ? static_cast<long>(i) - M : i; 
 // Shell of the integer vector whose minimum-image components are m[0..D).
 template <int D>
 int shell_of(const std::array<long, D>& m) {
-  if constexpr (D == 2) return lattice_shell(m[0], m[1]);
-  else return lattice_shell(m[0], m[1], m[2]);
+  if constexpr (D == 2)
+    return lattice_shell(m[0], m[1]);
+  else
+    return lattice_shell(m[0], m[1], m[2]);
 }
 
 template <int D>

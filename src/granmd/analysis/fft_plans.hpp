@@ -34,10 +34,10 @@ ComplexBuffer make_complex_buffer(std::size_t n);
 template <int D>
 struct SpectralPlanD {
   int M = 0;
-  int nkx = 0;         // M/2 + 1 qx values of the r2c half spectrum
-  int max_shell = 0;   // floor((M-1)/2)
-  std::size_t sites = 0;  // M^D
-  std::size_t half = 0;   // M^(D-1) nkx
+  int nkx = 0;              // M/2 + 1 qx values of the r2c half spectrum
+  int max_shell = 0;        // floor((M-1)/2)
+  std::size_t sites = 0;    // M^D
+  std::size_t half = 0;     // M^(D-1) nkx
   fftw_plan r2c = nullptr;  // M^D real -> half complex
   fftw_plan c2r = nullptr;  // inverse (unnormalised), destroys its input
   // Real space: shell of the displacement (dx, dy[, dz]) stored at its site index (minimum

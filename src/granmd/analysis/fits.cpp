@@ -21,7 +21,10 @@ struct LineFit {
 LineFit fit_line(const std::vector<double>& X, const std::vector<double>& Y) {
   const double n = static_cast<double>(X.size());
   double mx = 0, my = 0;
-  for (std::size_t i = 0; i < X.size(); ++i) { mx += X[i]; my += Y[i]; }
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    mx += X[i];
+    my += Y[i];
+  }
   mx /= n;
   my /= n;
   double sxx = 0, sxy = 0;
@@ -73,9 +76,9 @@ PowerLawFit power_law_fit(std::span<const double> x, std::span<const double> y, 
     Y.push_back(std::log(y[i]));
   }
   if (X.size() < 3) {
-    out.reason = fmt::format(
-        "power_law_fit: window [{}, {}] holds {} usable samples; expected at least 3", x_min,
-        x_max, X.size());
+    out.reason =
+        fmt::format("power_law_fit: window [{}, {}] holds {} usable samples; expected at least 3",
+                    x_min, x_max, X.size());
     return out;
   }
   const LineFit f = fit_line(X, Y);
@@ -93,9 +96,9 @@ PowerLawFit power_law_fit(std::span<const double> x, std::span<const double> y, 
 // The samples of a Haff fit: (t, ln T) inside [t_min, t_max]; the reason they cannot be
 // fitted (a bad window, t < 0, T not finite and > 0, fewer than min_points), or empty.
 static std::string haff_samples(std::string_view where, std::span<const double> t,
-                         std::span<const double> T, double t_min, double t_max,
-                         std::size_t min_points, std::vector<double>& ts,
-                         std::vector<double>& ys) {
+                                std::span<const double> T, double t_min, double t_max,
+                                std::size_t min_points, std::vector<double>& ts,
+                                std::vector<double>& ys) {
   std::string reason = window_problem(where, t_min, t_max);
   if (!reason.empty()) return reason;
   for (std::size_t i = 0; i < t.size(); ++i) {
@@ -108,8 +111,8 @@ static std::string haff_samples(std::string_view where, std::span<const double> 
     ys.push_back(std::log(T[i]));
   }
   if (ts.size() < min_points)
-    return fmt::format("{}: window [{}, {}] holds {} samples; expected at least {}", where,
-                       t_min, t_max, ts.size(), min_points);
+    return fmt::format("{}: window [{}, {}] holds {} samples; expected at least {}", where, t_min,
+                       t_max, ts.size(), min_points);
   return {};
 }
 
@@ -128,8 +131,7 @@ Fit haff_fit_start(std::string_view where, std::span<const double> t, std::span<
   return out;
 }
 
-HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_min,
-                 double t_max) {
+HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_min, double t_max) {
   std::vector<double> ts, ys;
   HaffFit out = haff_fit_start<HaffFit>("haff_fit", t, T, t_min, t_max, 3, ts, ys);
   if (!out.reason.empty()) return out;
@@ -162,7 +164,10 @@ HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_
   for (int i = 0; i <= 120; ++i) {
     const double bb = b_lo + (b_hi - b_lo) * i / 120.0;
     const double s = ssr_of(profile_a(bb), bb);
-    if (s < best) { best = s; b = bb; }
+    if (s < best) {
+      best = s;
+      b = bb;
+    }
   }
   double a = profile_a(b);
   double ssr = ssr_of(a, b);
@@ -174,8 +179,11 @@ HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_
       const double x = ts[i] * std::exp(-bb);
       const double r = ys[i] - aa + 2.0 * std::log1p(x);
       const double j1 = 1.0, j2 = 2.0 * x / (1.0 + x);  // d model / d(a, b)
-      h11 += j1 * j1; h12 += j1 * j2; h22 += j2 * j2;
-      g1 += j1 * r; g2 += j2 * r;
+      h11 += j1 * j1;
+      h12 += j1 * j2;
+      h22 += j2 * j2;
+      g1 += j1 * r;
+      g2 += j2 * r;
     }
   };
   int it = 0;
@@ -186,7 +194,10 @@ HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_
     for (int tries = 0; tries < 60 && !accepted; ++tries) {
       const double d11 = h11 * (1 + lambda), d22 = h22 * (1 + lambda);
       const double det = d11 * d22 - h12 * h12;
-      if (!(det > 0)) { lambda *= 10; continue; }
+      if (!(det > 0)) {
+        lambda *= 10;
+        continue;
+      }
       const double da = (d22 * g1 - h12 * g2) / det;
       const double db = (d11 * g2 - h12 * g1) / det;
       const double s_new = ssr_of(a + da, b + db);
@@ -202,7 +213,10 @@ HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_
         lambda *= 10;
       }
     }
-    if (!accepted) { out.converged = true; break; }  // no downhill step left: at the minimum
+    if (!accepted) {
+      out.converged = true;
+      break;
+    }  // no downhill step left: at the minimum
     if (out.converged) break;
   }
   out.iterations = it + 1;
@@ -230,7 +244,9 @@ HaffExponentFit haff_exponent_fit(std::span<const double> t, std::span<const dou
   if (!out.reason.empty()) return out;
   const std::size_t n = ts.size();
   // For b = ln tau: x_i = ln(1 + t_i e^-b), ln T_i = a - p x_i, (a, p) by linear least squares.
-  struct Linear { double a = 0, p = 0, ssr = std::numeric_limits<double>::infinity(); };
+  struct Linear {
+    double a = 0, p = 0, ssr = std::numeric_limits<double>::infinity();
+  };
   auto solve = [&](double b) {
     Linear L;
     double mx = 0, my = 0;
@@ -275,7 +291,10 @@ HaffExponentFit haff_exponent_fit(std::span<const double> t, std::span<const dou
   double best_ssr = std::numeric_limits<double>::infinity();
   for (int i = 0; i <= kScan; ++i) {
     const double s = solve(b_lo + db * i).ssr;
-    if (s < best_ssr) { best_ssr = s; best = i; }
+    if (s < best_ssr) {
+      best_ssr = s;
+      best = i;
+    }
   }
   if (best == 0 || best == kScan) {
     out.reason = fmt::format(
@@ -289,8 +308,19 @@ HaffExponentFit haff_exponent_fit(std::span<const double> t, std::span<const dou
   double c = hi - g * (hi - lo), d = lo + g * (hi - lo);
   double fc = solve(c).ssr, fd = solve(d).ssr;
   for (int it = 0; it < 200 && hi - lo > 1e-13; ++it) {
-    if (fc < fd) { hi = d; d = c; fd = fc; c = hi - g * (hi - lo); fc = solve(c).ssr; }
-    else { lo = c; c = d; fc = fd; d = lo + g * (hi - lo); fd = solve(d).ssr; }
+    if (fc < fd) {
+      hi = d;
+      d = c;
+      fd = fc;
+      c = hi - g * (hi - lo);
+      fc = solve(c).ssr;
+    } else {
+      lo = c;
+      c = d;
+      fc = fd;
+      d = lo + g * (hi - lo);
+      fd = solve(d).ssr;
+    }
   }
   const double b = 0.5 * (lo + hi);
   const Linear L = solve(b);
@@ -332,7 +362,8 @@ PorodFit porod_fit(std::span<const double> k, std::span<const double> S, double 
   PorodFit out;
   if (k.empty()) return out;
   double k_last = 0;
-  for (double v : k) if (std::isfinite(v)) k_last = std::max(k_last, v);
+  for (double v : k)
+    if (std::isfinite(v)) k_last = std::max(k_last, v);
   out.k_min = kl_min / domain_length;
   out.k_max = kmax_fraction * k_last;
   std::vector<double> X, Y;

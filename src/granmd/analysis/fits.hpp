@@ -33,16 +33,16 @@ namespace granmd::analysis {
 
 struct PowerLawFit {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  double exponent = nan;            // theta
+  double exponent = nan;  // theta
   double exponent_stderr = nan;
-  double amplitude = nan;           // A
+  double amplitude = nan;             // A
   double log_amplitude_stderr = nan;  // se(ln A)
-  double x_min = nan, x_max = nan;  // the window
-  std::size_t points = 0;           // samples used
-  std::size_t skipped = 0;          // samples in the window with x <= 0, y <= 0 or not finite
-  double residual_rms = nan;        // sqrt(SSR / n) in ln y
+  double x_min = nan, x_max = nan;    // the window
+  std::size_t points = 0;             // samples used
+  std::size_t skipped = 0;            // samples in the window with x <= 0, y <= 0 or not finite
+  double residual_rms = nan;          // sqrt(SSR / n) in ln y
   bool ok = false;
-  std::string reason;               // why not, when !ok
+  std::string reason;  // why not, when !ok
 };
 
 // What the data decide is a result: a window that is empty or not finite, or fewer than 3 usable
@@ -61,14 +61,13 @@ struct HaffFit {
   double residual_rms = nan;  // sqrt(SSR / n) in ln T
   int iterations = 0;
   bool converged = false;
-  bool ok = false;            // a fit was made (see converged for the iteration)
-  std::string reason;         // why not, when !ok
+  bool ok = false;     // a fit was made (see converged for the iteration)
+  std::string reason;  // why not, when !ok
 };
 
 // ok = false with the reason: a bad window, t < 0 or T <= 0 (or not finite) in the window, fewer
 // than 3 samples in it. Mismatched lengths throw InputError.
-HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_min,
-                 double t_max);
+HaffFit haff_fit(std::span<const double> t, std::span<const double> T, double t_min, double t_max);
 
 struct HaffExponentFit {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -78,7 +77,7 @@ struct HaffExponentFit {
   std::size_t points = 0;
   double residual_rms = nan;  // sqrt(SSR / n) in ln T
   bool ok = false;
-  std::string reason;         // why not, when !ok
+  std::string reason;  // why not, when !ok
 };
 
 // ok = false with the reason: as haff_fit, or fewer than 4 samples, or the optimum at the edge

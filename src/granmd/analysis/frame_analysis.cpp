@@ -129,20 +129,23 @@ void add_lengths(Table& t, const CorrelationLengths& l) {
   const std::pair<const LengthScale*, std::string> ls[3] = {
       {&l.quarter, "0.25"}, {&l.half, "0.5"}, {&l.zero, "zero"}};
   for (const auto& [p, tag] : ls) {
-    const std::string what = tag == "zero" ? "the first zero of C/C(0)"
-                                           : "where C/C(0) first falls to " + tag;
-    t.scalar("L_" + tag, units::kLength, "correlation length: " + what +
-                                            ", linear interpolation between unit shells; NaN if not crossed",
+    const std::string what =
+        tag == "zero" ? "the first zero of C/C(0)" : "where C/C(0) first falls to " + tag;
+    t.scalar("L_" + tag, units::kLength,
+             "correlation length: " + what +
+                 ", linear interpolation between unit shells; NaN if not crossed",
              p->length);
-    t.scalar("L_" + tag + "_lattice", units::kLatticeLength, "the same length in units of the box side a = L/M",
-             p->lattice);
+    t.scalar("L_" + tag + "_lattice", units::kLatticeLength,
+             "the same length in units of the box side a = L/M", p->lattice);
   }
 }
 
 // "M x M" / "M x M x M", "^2" / "^3": the words of a definition that name the dimension (the 2D
 // definitions are those written before 3D, character for character).
 template <int D>
-std::string lattice_words() { return D == 2 ? "M x M" : "M x M x M"; }
+std::string lattice_words() {
+  return D == 2 ? "M x M" : "M x M x M";
+}
 
 template <int D>
 void add_field(std::vector<Table>& out, const std::string& prefix, const std::string& field,
@@ -150,31 +153,43 @@ void add_field(std::vector<Table>& out, const std::string& prefix, const std::st
   const std::string sym = field == "psi" ? "psi" : "u";
   Table tc(prefix + field + "/correlation",
            "spherically averaged equal-time correlation C(r) = <a(R).a(R+r)> - <a>.<a> of the "
-           "hardened field " + sym + ", by FFT on the periodic " + lattice_words<D>() + " lattice; shell n collects "
-           "n - 1/2 <= |r|/a < n + 1/2");
+           "hardened field " +
+               sym + ", by FFT on the periodic " + lattice_words<D>() +
+               " lattice; shell n collects "
+               "n - 1/2 <= |r|/a < n + 1/2");
   tc.column("r_lattice", units::kLatticeLength, "shell centre n", c.r_lattice)
       .column("r", units::kLength, "shell centre n a, a = L/M", c.r)
       .column("C", units::kDimensionless, "C(r)/C(0)", c.c)
       .column("C_raw", units::kDimensionless, "C(r), un-normalised", c.c_raw)
-      .column("shell_count", units::kDimensionless, "lattice vectors in the shell", std::span<const std::size_t>(c.r_count))
-      .scalar("C0", units::kDimensionless, "un-normalised C(0) = variance of the field (summed over components)", c.c0);
+      .column("shell_count", units::kDimensionless, "lattice vectors in the shell",
+              std::span<const std::size_t>(c.r_count))
+      .scalar("C0", units::kDimensionless,
+              "un-normalised C(0) = variance of the field (summed over components)", c.c0);
   for (std::size_t i = 0; i < c.mean.size(); ++i)
-    tc.scalar(c.mean.size() == 1 ? "mean" : "mean_" + std::string(detail::kPositionNames[i]), units::kDimensionless,
-              "lattice average <a> of the component", c.mean[i]);
+    tc.scalar(c.mean.size() == 1 ? "mean" : "mean_" + std::string(detail::kPositionNames[i]),
+              units::kDimensionless, "lattice average <a> of the component", c.mean[i]);
   add_lengths(tc, c.lengths);
   out.push_back(std::move(tc));
 
-  Table ts(prefix + field + "/structure_factor",
-           fmt::format("structure factor S(k) = sum_c |FFT(a_c - <a_c>)|^2 / M^{} (per lattice site), averaged "
-                       "over shells of width 2 pi / L centred on k = 2 pi n / L, k = 0 excluded", D));
+  Table ts(
+      prefix + field + "/structure_factor",
+      fmt::format(
+          "structure factor S(k) = sum_c |FFT(a_c - <a_c>)|^2 / M^{} (per lattice site), averaged "
+          "over shells of width 2 pi / L centred on k = 2 pi n / L, k = 0 excluded",
+          D));
   ts.column("k", units::kWavenumber, "shell centre 2 pi n / L", c.k)
-      .column("S", units::kLatticeSites, fmt::format("shell-averaged S(k); multiply by a^{0} for R1^{0}", D), c.s)
-      .column("shell_count", units::kDimensionless, "wavevectors in the shell", std::span<const std::size_t>(c.k_count))
-      .scalar("porod_p", units::kDimensionless, "Porod exponent p of S ~ k^-p, least squares in log-log over [k_min, k_max]", porod.p)
+      .column("S", units::kLatticeSites,
+              fmt::format("shell-averaged S(k); multiply by a^{0} for R1^{0}", D), c.s)
+      .column("shell_count", units::kDimensionless, "wavevectors in the shell",
+              std::span<const std::size_t>(c.k_count))
+      .scalar("porod_p", units::kDimensionless,
+              "Porod exponent p of S ~ k^-p, least squares in log-log over [k_min, k_max]", porod.p)
       .scalar("porod_p_stderr", units::kDimensionless, "standard error of porod_p", porod.p_stderr)
       .scalar("porod_k_min", units::kWavenumber, "Porod window start: kl_min / L_0.25", porod.k_min)
-      .scalar("porod_k_max", units::kWavenumber, "Porod window end: kmax_fraction * largest k", porod.k_max)
-      .scalar("porod_points", units::kDimensionless, "shells in the Porod window", static_cast<double>(porod.points));
+      .scalar("porod_k_max", units::kWavenumber, "Porod window end: kmax_fraction * largest k",
+              porod.k_max)
+      .scalar("porod_points", units::kDimensionless, "shells in the Porod window",
+              static_cast<double>(porod.points));
   out.push_back(std::move(ts));
 }
 
@@ -189,13 +204,15 @@ std::vector<Table> tables_of(const FrameResultD<D>& f, const std::string& prefix
 
   const VelocityStats& v = f.velocity;
   Table vh(prefix + "velocity/histogram",
-           std::string("distribution of the velocity components ") + (D == 2 ? "vx and vy" : "vx, vy and vz") +
+           std::string("distribution of the velocity components ") +
+               (D == 2 ? "vx and vy" : "vx, vy and vz") +
                " pooled, as densities: scaled bins "
-           "in c = v_i / sqrt(T) (columns c, f_c, f_MB_c) and raw bins in v (columns v, f_v, "
-           "f_MB_v); sum f dc = 1 - outside_fraction");
+               "in c = v_i / sqrt(T) (columns c, f_c, f_MB_c) and raw bins in v (columns v, f_v, "
+               "f_MB_v); sum f dc = 1 - outside_fraction");
   vh.column("c", units::kDimensionless, "bin centre in units of sqrt(T)", v.c)
       .column("f_c", units::kDimensionless, "density of c", v.f)
-      .column("f_MB_c", units::kDimensionless, "Maxwell-Boltzmann density exp(-c^2/2)/sqrt(2 pi)", v.f_mb)
+      .column("f_MB_c", units::kDimensionless, "Maxwell-Boltzmann density exp(-c^2/2)/sqrt(2 pi)",
+              v.f_mb)
       .column("v", units::kVelocity, "raw bin centre", v.v)
       .column("f_v", units::kInverseVelocity, "density of v_i", v.f_raw)
       .column("f_MB_v", units::kInverseVelocity, "Maxwell-Boltzmann density at T", v.f_mb_raw);
@@ -280,8 +297,12 @@ Json summary_of(const FrameResultD<D>& f) {
 
 }  // namespace
 
-std::vector<Table> frame_tables(const FrameResult& f, const std::string& prefix) { return tables_of(f, prefix); }
-std::vector<Table> frame_tables(const FrameResult3& f, const std::string& prefix) { return tables_of(f, prefix); }
+std::vector<Table> frame_tables(const FrameResult& f, const std::string& prefix) {
+  return tables_of(f, prefix);
+}
+std::vector<Table> frame_tables(const FrameResult3& f, const std::string& prefix) {
+  return tables_of(f, prefix);
+}
 Json frame_summary(const FrameResult& f) { return summary_of(f); }
 Json frame_summary(const FrameResult3& f) { return summary_of(f); }
 

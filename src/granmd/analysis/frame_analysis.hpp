@@ -31,14 +31,14 @@
 namespace granmd::analysis {
 
 struct FrameAnalysisParams {
-  double cell_side = kPaperCellSide;   // used when M = 0: M = round(L / cell_side)
+  double cell_side = kPaperCellSide;  // used when M = 0: M = round(L / cell_side)
   VelocityHistogramParams velocity{};
-  bool clusters = true;                // friends-of-friends (the most expensive part, O(N))
+  bool clusters = true;  // friends-of-friends (the most expensive part, O(N))
   double cluster_cut = kContactDistance;
-  bool keep_grid = false;              // keep the CoarseGrid (fields) in the result
-  bool keep_maps = false;              // keep the full C and S maps
-  bool keep_vortex_charges = false;    // keep the per-plaquette charges
-  double porod_kl_min = 3.0;           // Porod window, see fits.hpp
+  bool keep_grid = false;            // keep the CoarseGrid (fields) in the result
+  bool keep_maps = false;            // keep the full C and S maps
+  bool keep_vortex_charges = false;  // keep the per-plaquette charges
+  double porod_kl_min = 3.0;         // Porod window, see fits.hpp
   double porod_kmax_fraction = 0.5;
 };
 
@@ -71,7 +71,7 @@ struct FrameResultD {
   PorodFit psi_porod, u_porod;  // window from each field's own L_0.25
   VelocityStats velocity;       // D components pooled; kurtosis_z NaN in 2D
   std::conditional_t<D == 2, VortexCount, VorticesNotMeasured> vortices;
-  ClusterResult clusters;       // empty (particles = 0) when params.clusters is false
+  ClusterResult clusters;  // empty (particles = 0) when params.clusters is false
   // only with keep_grid: the named 2D grid (ux, uy, ...) or the 3D one (u[0..2], ...)
   std::conditional_t<D == 2, CoarseGrid, CoarseGridD<3>> grid;
   FrameTimings timings;
@@ -96,8 +96,8 @@ class FrameAnalysis {
   // Either dimension, the components of positions and velocities as arrays (x, y[, z]).
   template <int D>
   FrameResultD<D> compute(const std::array<std::span<const double>, D>& positions,
-                          const std::array<std::span<const double>, D>& velocities, double L,
-                          int M, double time) const;
+                          const std::array<std::span<const double>, D>& velocities, double L, int M,
+                          double time) const;
 
   const FrameAnalysisParams& params() const { return params_; }
 
@@ -126,11 +126,11 @@ std::vector<Table> frame_tables(const FrameResult3& frame, const std::string& pr
 Json frame_summary(const FrameResult& frame);
 Json frame_summary(const FrameResult3& frame);
 
-extern template FrameResultD<2> FrameAnalysis::compute<2>(const std::array<std::span<const double>, 2>&,
-                                                          const std::array<std::span<const double>, 2>&,
-                                                          double, int, double) const;
-extern template FrameResultD<3> FrameAnalysis::compute<3>(const std::array<std::span<const double>, 3>&,
-                                                          const std::array<std::span<const double>, 3>&,
-                                                          double, int, double) const;
+extern template FrameResultD<2> FrameAnalysis::compute<2>(
+    const std::array<std::span<const double>, 2>&, const std::array<std::span<const double>, 2>&,
+    double, int, double) const;
+extern template FrameResultD<3> FrameAnalysis::compute<3>(
+    const std::array<std::span<const double>, 3>&, const std::array<std::span<const double>, 3>&,
+    double, int, double) const;
 
 }  // namespace granmd::analysis

@@ -14,9 +14,9 @@
 #include "granmd/analysis/frame_files.hpp"
 #include "granmd/analysis/frame_schema.hpp"
 #include "granmd/analysis/run_reduction.hpp"
-#include "granmd/core/units.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
+#include "granmd/core/units.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/h5md.hpp"
 #include "granmd/io/run_layout.hpp"
@@ -41,7 +41,8 @@ fs::path frame_file_path(const fs::path& dir, std::int64_t step) {
 namespace {
 template <int D>
 void write_frame(const fs::path& file, const FrameResultD<D>& frame, std::int64_t step) {
-  write_hdf5(file, frame_tables(frame), {{"step", std::to_string(step)}, {"units", units::kStatement}});
+  write_hdf5(file, frame_tables(frame),
+             {{"step", std::to_string(step)}, {"units", units::kStatement}});
 }
 }  // namespace
 
@@ -60,8 +61,8 @@ std::vector<std::size_t> counts_of(const std::vector<double>& v) {
   return out;
 }
 
-LengthScale length_of(const AnalysisFileContent& f, const std::string& table, const std::string& tag,
-                      double threshold) {
+LengthScale length_of(const AnalysisFileContent& f, const std::string& table,
+                      const std::string& tag, double threshold) {
   LengthScale l;
   l.threshold = threshold;
   l.length = f.scalar(table, "L_" + tag);
@@ -86,7 +87,8 @@ CorrelationResultD<D> read_field(const AnalysisFileContent& f, const std::string
   if (c.components == 1) {
     c.mean = {f.scalar(tc, "mean")};
   } else {
-    for (int d = 0; d < D; ++d) c.mean.push_back(f.scalar(tc, "mean_" + std::string(detail::kPositionNames[d])));
+    for (int d = 0; d < D; ++d)
+      c.mean.push_back(f.scalar(tc, "mean_" + std::string(detail::kPositionNames[d])));
   }
   c.lengths.quarter = length_of(f, tc, "0.25", 0.25);
   c.lengths.half = length_of(f, tc, "0.5", 0.5);
@@ -118,8 +120,9 @@ int dimension_of(const AnalysisFileContent& f) {
   const analysis::Scalar* d = frame ? frame->find_scalar("dimension") : nullptr;
   if (!d) return 2;
   if (d->value != 3.0)
-    throw InputError(fmt::format("{}: frame/dimension = {}; a frame file is 2D (no dimension) or 3D",
-                                 f.file.string(), d->value));
+    throw InputError(
+        fmt::format("{}: frame/dimension = {}; a frame file is 2D (no dimension) or 3D",
+                    f.file.string(), d->value));
   return 3;
 }
 
@@ -127,17 +130,21 @@ template <int D>
 void read_frame(const AnalysisFileContent& f, const fs::path& file, std::int64_t& step_out,
                 FrameResultD<D>& r) {
   const std::string* step = f.attribute("step");
-  if (!step) throw InputError(fmt::format("{}: missing file attribute 'step' (not a granmd frame file?)", file.string()));
+  if (!step)
+    throw InputError(
+        fmt::format("{}: missing file attribute 'step' (not a granmd frame file?)", file.string()));
   try {
     step_out = std::stoll(*step);
   } catch (const std::exception&) {
-    throw InputError(fmt::format("{}: file attribute step = '{}' is not an integer", file.string(), *step));
+    throw InputError(
+        fmt::format("{}: file attribute step = '{}' is not an integer", file.string(), *step));
   }
   if (const int d = dimension_of(f); d != D)
-    throw InputError(fmt::format("{}: a {}D frame file where a {}D frame is expected (the frames "
-                                 "of a run, or of the runs of an ensemble, all have the run's "
-                                 "system.dimension)",
-                                 file.string(), d, D));
+    throw InputError(
+        fmt::format("{}: a {}D frame file where a {}D frame is expected (the frames "
+                    "of a run, or of the runs of an ensemble, all have the run's "
+                    "system.dimension)",
+                    file.string(), d, D));
   const bool clusters = f.find("clusters") != nullptr;
   for (const frame_schema::ScalarD<D>& s : frame_schema::kScalarsD<D>)
     if (s.set && (s.table != "clusters" || clusters)) s.set(r, f.scalar(s.table, s.name));
@@ -168,7 +175,8 @@ void read_frame(const AnalysisFileContent& f, const fs::path& file, std::int64_t
     const auto& sizes = f.column("clusters", "size");
     const auto& counts = f.column("clusters", "count");
     if (sizes.size() != counts.size())
-      throw InputError(fmt::format("{}: clusters/size and clusters/count differ in length", file.string()));
+      throw InputError(
+          fmt::format("{}: clusters/size and clusters/count differ in length", file.string()));
     c.size_count.assign(c.largest + 1, 0);
     for (std::size_t i = 0; i < sizes.size(); ++i) {
       const auto s = static_cast<std::size_t>(std::llround(sizes[i]));
@@ -206,11 +214,15 @@ void write_analysed_frame(const fs::path& file, const FrameAnalysis& analyse, in
 FrameFile read_frame_file(const fs::path& file) { return read_frame_file_as<FrameFile>(file); }
 FrameFile3 read_frame_file3(const fs::path& file) { return read_frame_file_as<FrameFile3>(file); }
 template <int D>
-FrameFileD<D> read_frame_file_d(const fs::path& file) { return read_frame_file_as<FrameFileD<D>>(file); }
+FrameFileD<D> read_frame_file_d(const fs::path& file) {
+  return read_frame_file_as<FrameFileD<D>>(file);
+}
 template FrameFileD<2> read_frame_file_d<2>(const fs::path&);
 template FrameFileD<3> read_frame_file_d<3>(const fs::path&);
 
-int frame_file_dimension(const fs::path& file) { return dimension_of(read_hdf5(file, /*descriptions=*/false)); }
+int frame_file_dimension(const fs::path& file) {
+  return dimension_of(read_hdf5(file, /*descriptions=*/false));
+}
 
 std::vector<fs::path> list_frame_files(const fs::path& dir) {
   std::vector<std::pair<long long, fs::path>> found;
@@ -242,26 +254,27 @@ void prepare_frames_dir(const fs::path& frames_dir) {
 // staging directory (run_reduction.cpp), are dropped: the previous frames and reduction stay.
 void stop_if_interrupted(const fs::path& frames_dir) {
   if (const int sig = interrupt_signal())
-    throw Interrupted(fmt::format("{} received: the post-hoc analysis into {} stopped between frames; "
-                                  "no reduction was written (the previous one is unchanged); run the "
-                                  "same command again to redo it",
-                                  signal_name(sig), frames_dir.string()),
-                      sig);
+    throw Interrupted(
+        fmt::format("{} received: the post-hoc analysis into {} stopped between frames; "
+                    "no reduction was written (the previous one is unchanged); run the "
+                    "same command again to redo it",
+                    signal_name(sig), frames_dir.string()),
+        sig);
 }
 
-fs::path analyse_and_write(const FrameAnalysis& analyse, const ParticleState& s, const Config& config,
-                           const std::string& file, std::size_t k, const std::string& lattice_from,
-                           const fs::path& frames_dir) {
+fs::path analyse_and_write(const FrameAnalysis& analyse, const ParticleState& s,
+                           const Config& config, const std::string& file, std::size_t k,
+                           const std::string& lattice_from, const fs::path& frames_dir) {
   const fs::path out = frame_file_path(frames_dir, s.step);
   try {
     write_analysed_frame(out, analyse, s.dimension, s.x, s.y, s.z, s.vx, s.vy, s.vz, s.box.length,
                          config.analysis.lattice, s.time, s.step);
   } catch (const InputError& e) {
-    throw InputError(fmt::format(
-        "{}: frame {} (t = {}): {} (coarse-graining lattice{}: analysis.lattice = {}, "
-        "analysis.cell_side = {}, box L = {} R1)",
-        file, k, s.time, e.what(), lattice_from, config.analysis.lattice, config.analysis.cell_side,
-        s.box.length));
+    throw InputError(
+        fmt::format("{}: frame {} (t = {}): {} (coarse-graining lattice{}: analysis.lattice = {}, "
+                    "analysis.cell_side = {}, box L = {} R1)",
+                    file, k, s.time, e.what(), lattice_from, config.analysis.lattice,
+                    config.analysis.cell_side, s.box.length));
   }
   return out;
 }
@@ -272,9 +285,10 @@ std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path
                                          const std::vector<std::string>& overrides) {
   const fs::path config_file = run_dir / run_layout::kConfig;
   if (!fs::exists(config_file))
-    throw InputError(fmt::format("{}: not found; the post-hoc analysis needs the run's "
-                                 "configuration (is {} a granmd run directory?)",
-                                 config_file.string(), run_dir.string()));
+    throw InputError(
+        fmt::format("{}: not found; the post-hoc analysis needs the run's "
+                    "configuration (is {} a granmd run directory?)",
+                    config_file.string(), run_dir.string()));
   const Config config = load_config(config_file, overrides);
   const fs::path traj = run_dir / run_layout::kTrajectory;
   if (!fs::exists(traj)) {
@@ -283,9 +297,10 @@ std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path
           "{}: not found, but {} is: the run did not finish (continue it with granmd run "
           "--restart {})",
           traj.string(), partial_path(traj).filename().string(), run_dir.string()));
-    throw InputError(fmt::format("{}: not found; nothing to analyse post hoc (set "
-                                 "output.trajectory_times, or keep analysis.enabled = true)",
-                                 traj.string()));
+    throw InputError(
+        fmt::format("{}: not found; nothing to analyse post hoc (set "
+                    "output.trajectory_times, or keep analysis.enabled = true)",
+                    traj.string()));
   }
   const int frames = h5md_frame_count(traj);
   const FrameAnalysis analyse(frame_analysis_params(config));
@@ -296,22 +311,24 @@ std::vector<fs::path> analyse_trajectory(const fs::path& run_dir, const fs::path
     const ParticleState s = read_h5md_frame(traj, k);
     if (s.step < 0) continue;
     if (static_cast<std::int64_t>(s.size()) != config.system.n_particles)
-      throw InputError(fmt::format("{}: frame {} has {} particles but {} says system.n_particles "
-                                   "= {}",
-                                   traj.string(), k, s.size(), config_file.string(),
-                                   config.system.n_particles));
+      throw InputError(
+          fmt::format("{}: frame {} has {} particles but {} says system.n_particles "
+                      "= {}",
+                      traj.string(), k, s.size(), config_file.string(), config.system.n_particles));
     if (s.dimension != config.system.dimension)
       throw InputError(fmt::format("{}: frame {} is {}D but {} says system.dimension = {}",
                                    traj.string(), k, s.dimension, config_file.string(),
                                    config.system.dimension));
-    written.push_back(analyse_and_write(analyse, s, config, traj.string(), static_cast<std::size_t>(k),
+    written.push_back(analyse_and_write(analyse, s, config, traj.string(),
+                                        static_cast<std::size_t>(k),
                                         " from " + config_file.string(), frames_dir));
   }
   return written;
 }
 
-std::vector<fs::path> analyse_trajectory_file(const TrajectorySource& source, const fs::path& frames_dir,
-                                              const Config& config, double length_unit,
+std::vector<fs::path> analyse_trajectory_file(const TrajectorySource& source,
+                                              const fs::path& frames_dir, const Config& config,
+                                              double length_unit,
                                               std::optional<double> time_per_step) {
   const std::string file = source.path().string();
   const FrameAnalysis analyse(frame_analysis_params(config));
@@ -342,17 +359,19 @@ std::vector<fs::path> analyse_trajectory_file(const TrajectorySource& source, co
       first_dimension = s.dimension;
     }
     if (s.size() != first_n || s.dimension != first_dimension)
-      throw InputError(fmt::format("{}: frame {} has {} particles in {}D but the first frame has {} "
-                                   "in {}D; one system is expected",
-                                   file, k, s.size(), s.dimension, first_n, first_dimension));
+      throw InputError(
+          fmt::format("{}: frame {} has {} particles in {}D but the first frame has {} "
+                      "in {}D; one system is expected",
+                      file, k, s.size(), s.dimension, first_n, first_dimension));
     written.push_back(analyse_and_write(analyse, s, config, file, k, "", frames_dir));
     last_step = s.step;
     last_time = s.time;
   }
   if (written.empty())
-    throw InputError(fmt::format("{}: no frame with step >= 0 among its {} frame(s); nothing to "
-                                 "analyse",
-                                 file, source.frames()));
+    throw InputError(
+        fmt::format("{}: no frame with step >= 0 among its {} frame(s); nothing to "
+                    "analyse",
+                    file, source.frames()));
   return written;
 }
 

@@ -11,11 +11,11 @@ namespace granmd::analysis {
 
 int default_lattice(double box_length, double cell_side) {
   if (!std::isfinite(box_length) || box_length <= 0.0)
-    throw InputError(fmt::format(
-        "default_lattice: box_length L = {} must be finite and > 0", box_length));
+    throw InputError(
+        fmt::format("default_lattice: box_length L = {} must be finite and > 0", box_length));
   if (!std::isfinite(cell_side) || cell_side <= 0.0)
-    throw InputError(fmt::format(
-        "default_lattice: cell_side = {} must be finite and > 0", cell_side));
+    throw InputError(
+        fmt::format("default_lattice: cell_side = {} must be finite and > 0", cell_side));
   const double m = std::round(box_length / cell_side);
   if (m < 2.0)
     throw InputError(fmt::format(
@@ -32,14 +32,13 @@ int default_lattice(double box_length, double cell_side) {
 template <int D>
 LatticeD<D>::LatticeD(double box_length, int boxes_per_side) : m_(boxes_per_side), l_(box_length) {
   if (boxes_per_side < 2)
-    throw InputError(fmt::format(
-        "lattice size M = {}: expected M >= 2 boxes per side", boxes_per_side));
+    throw InputError(
+        fmt::format("lattice size M = {}: expected M >= 2 boxes per side", boxes_per_side));
   if (boxes_per_side > kMaxLatticeSizeIn<D>)
     throw InputError(fmt::format("lattice size M = {}: expected M <= {} boxes per side",
                                  boxes_per_side, kMaxLatticeSizeIn<D>));
   if (!std::isfinite(box_length) || box_length <= 0.0)
-    throw InputError(fmt::format(
-        "box_length L = {}: expected a finite box side > 0", box_length));
+    throw InputError(fmt::format("box_length L = {}: expected a finite box side > 0", box_length));
   if (box_length / boxes_per_side < kMinCellSide)
     throw InputError(fmt::format(
         "lattice size M = {} does not fit box side L = {}: cell side L/M = {} is below the "
@@ -49,7 +48,9 @@ LatticeD<D>::LatticeD(double box_length, int boxes_per_side) : m_(boxes_per_side
 }
 
 template <int D>
-double LatticeD<D>::dk() const { return 2.0 * std::numbers::pi / l_; }
+double LatticeD<D>::dk() const {
+  return 2.0 * std::numbers::pi / l_;
+}
 
 template class LatticeD<2>;
 template class LatticeD<3>;

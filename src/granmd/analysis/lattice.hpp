@@ -43,10 +43,10 @@ class LatticeD {
   LatticeD() = default;
   LatticeD(double box_length, int boxes_per_side);
 
-  int size() const { return m_; }                 // M
-  double box_length() const { return l_; }        // L
-  double cell_side() const { return l_ / m_; }    // a = L/M
-  std::size_t sites() const {                     // M^D
+  int size() const { return m_; }               // M
+  double box_length() const { return l_; }      // L
+  double cell_side() const { return l_ / m_; }  // a = L/M
+  std::size_t sites() const {                   // M^D
     std::size_t n = 1;
     for (int d = 0; d < D; ++d) n *= static_cast<std::size_t>(m_);
     return n;

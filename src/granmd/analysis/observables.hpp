@@ -35,9 +35,9 @@ constexpr double porod_exponent(int d, int n) { return static_cast<double>(d + n
 
 template <int D>
 struct FieldDescriptionD {
-  std::string_view name;      // "psi", "u": table paths, CSV names, column suffixes
-  int components;             // n: 1 for psi, D for u
-  double expected_porod;      // porod_exponent(D, components)
+  std::string_view name;  // "psi", "u": table paths, CSV names, column suffixes
+  int components;         // n: 1 for psi, D for u
+  double expected_porod;  // porod_exponent(D, components)
   CorrelationResultD<D> FrameResultD<D>::*correlation;
   PorodFit FrameResultD<D>::*porod;
 };
@@ -54,16 +54,16 @@ inline constexpr std::size_t kPsi = 0, kU = 1;  // indices into kFields
 
 // ---- lengths -----------------------------------------------------------------------------------
 struct LengthDescription {
-  std::string_view tag;        // "0.25", "0.5", "zero": column and fit names (L_psi_0.25, psi_0.25)
-  double threshold;            // the C/C(0) level that defines it
-  std::string_view crossing;   // "C/C(0) = 0.25", "first zero of C/C(0)"
-  std::string_view summary;    // how summary.json names it
+  std::string_view tag;       // "0.25", "0.5", "zero": column and fit names (L_psi_0.25, psi_0.25)
+  double threshold;           // the C/C(0) level that defines it
+  std::string_view crossing;  // "C/C(0) = 0.25", "first zero of C/C(0)"
+  std::string_view summary;   // how summary.json names it
   LengthScale CorrelationLengths::*scale;
   double CorrelationEnsembleResult::*stderr_;  // jackknife standard error over runs
 };
 inline constexpr std::array<LengthDescription, 3> kLengths = {{
-    {"0.25", 0.25, "C/C(0) = 0.25", "L at C/C(0) = 0.25 (the paper's L)", &CorrelationLengths::quarter,
-     &CorrelationEnsembleResult::quarter_stderr},
+    {"0.25", 0.25, "C/C(0) = 0.25", "L at C/C(0) = 0.25 (the paper's L)",
+     &CorrelationLengths::quarter, &CorrelationEnsembleResult::quarter_stderr},
     {"0.5", 0.5, "C/C(0) = 0.5", "L at C/C(0) = 0.5", &CorrelationLengths::half,
      &CorrelationEnsembleResult::half_stderr},
     {"zero", 0.0, "first zero of C/C(0)", "first zero of C/C(0)", &CorrelationLengths::zero,
@@ -78,8 +78,9 @@ template <int D>
 struct FrameScalarD {
   std::string_view name, units, definition;  // the column of the per-time table
   double (*get)(const FrameResultD<D>&);
-  bool table_stderr;     // the table also has name_stderr (run-to-run standard error)
-  InSummary summary;     // what summary.json shows (velocity: at the distribution times; others: at the end)
+  bool table_stderr;  // the table also has name_stderr (run-to-run standard error)
+  InSummary
+      summary;  // what summary.json shows (velocity: at the distribution times; others: at the end)
   std::string_view summary_definition = {};  // written after it in summary.json, if not empty
 };
 using FrameScalar = FrameScalarD<2>;
@@ -97,7 +98,8 @@ inline constexpr auto kVelocityScalarsD = [] {
       {"T", units::kTemperature, two ? "<v^2>/2" : "<v^2>/3",
        [](const F& f) { return f.velocity.temperature; }, true, InSummary::value_and_stderr},
       {"kurtosis", units::kDimensionless,
-       two ? "<c^4>/<c^2>^2, x and y pooled (3 for MB)" : "<c^4>/<c^2>^2, x, y and z pooled (3 for MB)",
+       two ? "<c^4>/<c^2>^2, x and y pooled (3 for MB)"
+           : "<c^4>/<c^2>^2, x, y and z pooled (3 for MB)",
        [](const F& f) { return f.velocity.kurtosis; }, true, InSummary::value_and_stderr},
       {"kurtosis_x", units::kDimensionless, "<vx^4>/<vx^2>^2",
        [](const F& f) { return f.velocity.kurtosis_x; }, false, InSummary::value},
@@ -111,16 +113,22 @@ inline constexpr auto kVelocityScalarsD = [] {
        InSummary::value_and_stderr},
       {"tail_weight", units::kDimensionless, "P(|v_i| > 3 sqrt(T)) (0.0027 for MB)",
        [](const F& f) { return f.velocity.tail_weight; }, true, InSummary::value_and_stderr},
-      {"chi2_per_bin", units::kDimensionless, "Pearson chi^2 against MB per bin (bins with >= 10 expected)",
+      {"chi2_per_bin", units::kDimensionless,
+       "Pearson chi^2 against MB per bin (bins with >= 10 expected)",
        [](const F& f) {
-         return f.velocity.chi2_bins > 0 ? f.velocity.chi2 / static_cast<double>(f.velocity.chi2_bins)
-                                         : std::numeric_limits<double>::quiet_NaN();
+         return f.velocity.chi2_bins > 0
+                    ? f.velocity.chi2 / static_cast<double>(f.velocity.chi2_bins)
+                    : std::numeric_limits<double>::quiet_NaN();
        },
        true, InSummary::value},
   }};
   if constexpr (!two)
-    list[7] = {"kurtosis_z", units::kDimensionless, "<vz^4>/<vz^2>^2",
-               [](const F& f) { return f.velocity.kurtosis_z; }, false, InSummary::value};
+    list[7] = {"kurtosis_z",
+               units::kDimensionless,
+               "<vz^4>/<vz^2>^2",
+               [](const F& f) { return f.velocity.kurtosis_z; },
+               false,
+               InSummary::value};
   return list;
 }();
 
@@ -133,11 +141,15 @@ inline constexpr auto kVortexScalarsD<2> = std::array<FrameScalarD<2>, 4>{{
      [](const FrameResult& f) { return f.vortices.density_plus + f.vortices.density_minus; }, true,
      InSummary::value_and_stderr, "(plus + minus) / L^2, winding +-1 plaquettes of u per R1^2"},
     {"vortices_plus", units::kDimensionless, "plaquettes with winding +1, mean over runs",
-     [](const FrameResult& f) { return static_cast<double>(f.vortices.plus); }, false, InSummary::value},
+     [](const FrameResult& f) { return static_cast<double>(f.vortices.plus); }, false,
+     InSummary::value},
     {"vortices_minus", units::kDimensionless, "plaquettes with winding -1, mean over runs",
-     [](const FrameResult& f) { return static_cast<double>(f.vortices.minus); }, false, InSummary::value},
-    {"plaquettes_skipped", units::kDimensionless, "plaquettes touching an empty box, mean over runs",
-     [](const FrameResult& f) { return static_cast<double>(f.vortices.skipped); }, false, InSummary::value},
+     [](const FrameResult& f) { return static_cast<double>(f.vortices.minus); }, false,
+     InSummary::value},
+    {"plaquettes_skipped", units::kDimensionless,
+     "plaquettes touching an empty box, mean over runs",
+     [](const FrameResult& f) { return static_cast<double>(f.vortices.skipped); }, false,
+     InSummary::value},
 }};
 
 template <int D>
@@ -149,9 +161,11 @@ inline constexpr std::array<FrameScalarD<D>, 4> kClusterScalarsD = {{
      [](const FrameResultD<D>& f) { return static_cast<double>(f.clusters.largest); }, true,
      InSummary::value_and_stderr},
     {"mean_size", units::kParticles, "N / clusters",
-     [](const FrameResultD<D>& f) { return f.clusters.mean_size; }, true, InSummary::value_and_stderr},
+     [](const FrameResultD<D>& f) { return f.clusters.mean_size; }, true,
+     InSummary::value_and_stderr},
     {"weight_mean_size", units::kParticles, "sum s^2 n_s / N",
-     [](const FrameResultD<D>& f) { return f.clusters.weight_mean_size; }, true, InSummary::value_and_stderr},
+     [](const FrameResultD<D>& f) { return f.clusters.weight_mean_size; }, true,
+     InSummary::value_and_stderr},
 }};
 
 // The 2D lists, as they were before 3D.

@@ -71,8 +71,9 @@ FrameScalarStats<N> scalar_stats(const ReductionD<D>& r, std::size_t i,
 }
 
 template <int D>
-TimePointD<D> reduce_time(const ReductionD<D>& r, std::size_t i, const std::set<std::int64_t>& log_steps,
-                      const std::set<std::int64_t>& dist_steps) {
+TimePointD<D> reduce_time(const ReductionD<D>& r, std::size_t i,
+                          const std::set<std::int64_t>& log_steps,
+                          const std::set<std::int64_t>& dist_steps) {
   const std::size_t n = r.runs[0].frames.size();
   const FrameFileD<D>& first = r.runs[0].frames[i];
   TimePointD<D> p;
@@ -88,8 +89,9 @@ TimePointD<D> reduce_time(const ReductionD<D>& r, std::size_t i, const std::set<
   }
   p.velocity = scalar_stats(r, i, kVelocityScalarsD<D>);
   p.vortices = scalar_stats(r, i, kVortexScalarsD<D>);
-  p.clusters = std::all_of(r.runs.begin(), r.runs.end(),
-                           [&](const RunInputD<D>& run) { return run.frames[i].frame.clusters.particles > 0; });
+  p.clusters = std::all_of(r.runs.begin(), r.runs.end(), [&](const RunInputD<D>& run) {
+    return run.frames[i].frame.clusters.particles > 0;
+  });
   if (p.clusters) p.cluster = scalar_stats(r, i, kClusterScalarsD<D>);
   if (p.histogram) {
     std::vector<std::vector<double>> hist;
@@ -126,7 +128,8 @@ void growth_window(ReductionD<D>& r) {
     start_rule = fmt::format("analysis.growth_start = {} (set)", set.growth_start);
   } else if (cs.found) {
     r.result.growth_start = std::max(cs.crossover.t0, t_last / 10);
-    start_rule = fmt::format("auto: max(t0, t_last/10) = max({:.4g}, {:.4g})", cs.crossover.t0, t_last / 10);
+    start_rule =
+        fmt::format("auto: max(t0, t_last/10) = max({:.4g}, {:.4g})", cs.crossover.t0, t_last / 10);
   } else {
     r.result.growth_start = t_last / 10;
     start_rule = fmt::format("auto: t_last/10 = {:.4g} (no t0)", t_last / 10);
@@ -138,10 +141,11 @@ void growth_window(ReductionD<D>& r) {
     r.result.growth_end = t_last;
     end_rule = fmt::format("auto: the last analysis time t_last = {:.4g}", t_last);
   }
-  r.result.growth_rule = "start " + start_rule + "; end " + end_rule +
-                         (r.runs[0].bare ? "; every frame of the trajectory inside the window"
-                                         : "; only the log-spaced analysis times (analysis.first_time, "
-                                           "analysis.times_per_decade) inside the window");
+  r.result.growth_rule =
+      "start " + start_rule + "; end " + end_rule +
+      (r.runs[0].bare ? "; every frame of the trajectory inside the window"
+                      : "; only the log-spaced analysis times (analysis.first_time, "
+                        "analysis.times_per_decade) inside the window");
 }
 
 // theta of one field and length on the analysis times `used` (K > 1: jackknife over the runs,
@@ -161,7 +165,8 @@ GrowthSummary fit_one(const ReductionD<D>& r, std::size_t field, std::size_t len
   g.fit = power_law_fit(times, L, a, b);
   g.ok = g.fit.ok;
   if (!g.ok) {
-    g.reason = fmt::format("{} ({} log-spaced analysis times in the window)", g.fit.reason, used.size());
+    g.reason =
+        fmt::format("{} ({} log-spaced analysis times in the window)", g.fit.reason, used.size());
     return g;
   }
   const std::size_t below = static_cast<std::size_t>(
@@ -199,7 +204,8 @@ GrowthSummary fit_one(const ReductionD<D>& r, std::size_t field, std::size_t len
 std::string porod_reason(const CorrelationEnsembleResult& c, const Settings& set) {
   const double k_min = set.porod_kl_min / c.lengths.quarter.length;
   const double k_max = set.porod_kmax_fraction * (c.k.empty() ? nan : c.k.back());
-  if (!c.lengths.quarter.crossed) return "C/C(0) never falls to 0.25 at the last time (no L for the window)";
+  if (!c.lengths.quarter.crossed)
+    return "C/C(0) never falls to 0.25 at the last time (no L for the window)";
   if (!(k_min < k_max))
     return fmt::format(
         "empty window: kl_min / L_0.25 = {:.4g} exceeds kmax_fraction * k_max = {:.4g} 1/R1 (the "
@@ -229,7 +235,8 @@ void reduce_frames(ReductionD<D>& r) {
   r.cell = r.box / r.M;
   for (std::size_t i = 0; i < r.runs[0].frames.size(); ++i)
     r.points.push_back(reduce_time(r, i, log_steps, dist_steps));
-  r.clusters = std::all_of(r.points.begin(), r.points.end(), [](const TimePointD<D>& p) { return p.clusters; });
+  r.clusters = std::all_of(r.points.begin(), r.points.end(),
+                           [](const TimePointD<D>& p) { return p.clusters; });
   for (const auto& p : r.points) {
     r.result.times.push_back(p.t);
     r.result.L_psi.push_back(p.field[kPsi].c.lengths.quarter.length);

@@ -35,21 +35,24 @@ void check_overrides(const ReductionOptions& options, bool posthoc) {
     const bool ok = o.find('=') != std::string::npos &&
                     (listed(reduction_keys, key) || (posthoc && listed(frame_keys, key)));
     if (!ok)
-      throw InputError(fmt::format("granmd analyze --set {}: only the reduction keys can be "
-                                   "changed after a run ({}), and with --from-trajectory also {}; "
-                                   "expected section.key=value",
-                                   o, listed_keys(kReductionOnly), listed_keys(kFrameAnalysis)));
+      throw InputError(
+          fmt::format("granmd analyze --set {}: only the reduction keys can be "
+                      "changed after a run ({}), and with --from-trajectory also {}; "
+                      "expected section.key=value",
+                      o, listed_keys(kReductionOnly), listed_keys(kFrameAnalysis)));
   }
 }
 
 void require_run_dir(const fs::path& dir) {
   std::error_code ec;
   if (!fs::exists(dir, ec))
-    throw InputError(fmt::format("{}: no such file or directory (granmd analyze takes run "
-                                 "directories or one trajectory file: H5MD, GSD, LAMMPS dump or data file)",
-                                 dir.string()));
+    throw InputError(
+        fmt::format("{}: no such file or directory (granmd analyze takes run "
+                    "directories or one trajectory file: H5MD, GSD, LAMMPS dump or data file)",
+                    dir.string()));
   if (!fs::is_directory(dir, ec))
-    throw InputError(fmt::format("{}: not a directory (expected a granmd run directory)", dir.string()));
+    throw InputError(
+        fmt::format("{}: not a directory (expected a granmd run directory)", dir.string()));
 }
 
 namespace {
@@ -57,8 +60,8 @@ namespace {
 Config load_run_config(const fs::path& dir, const ReductionOptions& options) {
   const fs::path file = dir / run_layout::kConfig;
   if (!fs::exists(file))
-    throw InputError(fmt::format("{}: not found (is {} a granmd run directory?)", file.string(),
-                                 dir.string()));
+    throw InputError(
+        fmt::format("{}: not found (is {} a granmd run directory?)", file.string(), dir.string()));
   return load_config(file, options.overrides);
 }
 
@@ -70,8 +73,8 @@ void load_thermo(RunBase& run) {
           "{}: not found, but {} is: the run did not finish (continue it with granmd run "
           "--restart {})",
           file.string(), partial_path(file).filename().string(), run.dir.string()));
-    throw InputError(fmt::format("{}: not found (the run's thermo log is needed for T(t))",
-                                 file.string()));
+    throw InputError(
+        fmt::format("{}: not found (the run's thermo log is needed for T(t))", file.string()));
   }
   const ThermoLog log = read_thermo_csv(file);
   const auto& time = log.column("time");
@@ -115,7 +118,8 @@ void load_frames(RunInputD<D>& run, const fs::path& frames_dir, bool allow_posth
     }
   }
   if (files.empty())
-    throw InputError(fmt::format("{}: no frame_*.h5 files (no frames to reduce)", frames_dir.string()));
+    throw InputError(
+        fmt::format("{}: no frame_*.h5 files (no frames to reduce)", frames_dir.string()));
   for (const fs::path& f : files) {
     FrameFileD<D> ff = read_frame_file_d<D>(f);
     if (ff.step < 0) continue;
@@ -172,9 +176,10 @@ double length_unit_of(const std::string& assignment) {
   char* end = nullptr;
   const double d = std::strtod(value.c_str(), &end);
   if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(d) || !(d > 0))
-    throw InputError(fmt::format("granmd analyze --set {}: expected potential.r1=D, D > 0 the disk "
-                                 "diameter in the file's length unit (lengths are divided by it)",
-                                 assignment));
+    throw InputError(
+        fmt::format("granmd analyze --set {}: expected potential.r1=D, D > 0 the disk "
+                    "diameter in the file's length unit (lengths are divided by it)",
+                    assignment));
   return d;
 }
 
@@ -194,21 +199,25 @@ BareTrajectory analyse_bare_trajectory(const fs::path& file, const fs::path& fra
       continue;
     }
     if (key == "integrator.dt" && o.find('=') != std::string::npos) {
-      dt = positive_value_of(o, "integrator.dt=DT, DT > 0 the time of one step in the file's time unit "
-                                "(t = step x DT for a file that records no times)");
+      dt =
+          positive_value_of(o,
+                            "integrator.dt=DT, DT > 0 the time of one step in the file's time unit "
+                            "(t = step x DT for a file that records no times)");
       continue;
     }
     const auto frame_keys = keys_with(kFrameAnalysis), reduction_keys = keys_with(kReductionOnly);
-    const bool ok = o.find('=') != std::string::npos &&
-                    (std::find(frame_keys.begin(), frame_keys.end(), key) != frame_keys.end() ||
-                     std::find(reduction_keys.begin(), reduction_keys.end(), key) != reduction_keys.end());
+    const bool ok =
+        o.find('=') != std::string::npos &&
+        (std::find(frame_keys.begin(), frame_keys.end(), key) != frame_keys.end() ||
+         std::find(reduction_keys.begin(), reduction_keys.end(), key) != reduction_keys.end());
     if (!ok)
-      throw InputError(fmt::format("granmd analyze {} --set {}: a trajectory file takes only the "
-                                   "frame analysis keys ({}), the reduction keys ({}), "
-                                   "potential.r1 (the file's length of R1) and integrator.dt (the time of a step, for a file without times); expected "
-                                   "section.key=value",
-                                   file.string(), o, listed_keys(kFrameAnalysis),
-                                   listed_keys(kReductionOnly)));
+      throw InputError(
+          fmt::format("granmd analyze {} --set {}: a trajectory file takes only the "
+                      "frame analysis keys ({}), the reduction keys ({}), "
+                      "potential.r1 (the file's length of R1) and integrator.dt (the time of a "
+                      "step, for a file without times); expected "
+                      "section.key=value",
+                      file.string(), o, listed_keys(kFrameAnalysis), listed_keys(kReductionOnly)));
     overrides.push_back(o);
   }
   BareTrajectory out;
@@ -220,11 +229,13 @@ BareTrajectory analyse_bare_trajectory(const fs::path& file, const fs::path& fra
   run.bare = true;
   const TrajectorySource source(file);
   if (dt && source.has_times())
-    throw InputError(fmt::format("granmd analyze {} --set integrator.dt: the file records its frames' "
-                                 "times, which are used as they are; integrator.dt is for a file that "
-                                 "records only steps (HOOMD-blue's GSD, a LAMMPS dump without ITEM: TIME)",
-                                 file.string()));
-  const std::vector<fs::path> written = analyse_trajectory_file(source, frames_dir, run.config, unit, dt);
+    throw InputError(
+        fmt::format("granmd analyze {} --set integrator.dt: the file records its frames' "
+                    "times, which are used as they are; integrator.dt is for a file that "
+                    "records only steps (HOOMD-blue's GSD, a LAMMPS dump without ITEM: TIME)",
+                    file.string()));
+  const std::vector<fs::path> written =
+      analyse_trajectory_file(source, frames_dir, run.config, unit, dt);
   out.dimension = frame_file_dimension(written.front());
   const std::string format(format_name(source.format()));
   run.source = Json::object();
@@ -232,23 +243,27 @@ BareTrajectory analyse_bare_trajectory(const fs::path& file, const fs::path& fra
   run.source["format"] = format;
   run.source["frames"] = source.frames();
   run.source["length_unit"] =
-      unit == 1.0 ? std::string("R1 = 1 length unit of the file (assumed; granmd analyze --set "
-                                "potential.r1=D for disks of diameter D in the file's units)")
-                  : fmt::format("R1 = {} length units of the file (--set potential.r1 = {}): "
-                                "positions, box and velocities were divided by it",
-                                unit, unit);
+      unit == 1.0 ? std::string(
+                        "R1 = 1 length unit of the file (assumed; granmd analyze --set "
+                        "potential.r1=D for disks of diameter D in the file's units)")
+                  : fmt::format(
+                        "R1 = {} length units of the file (--set potential.r1 = {}): "
+                        "positions, box and velocities were divided by it",
+                        unit, unit);
   run.source["time_unit"] =
-      source.has_times()
-          ? std::string("tau = the file's time unit, times as the file gives them")
-          : dt ? fmt::format("the file records no times: t = step x {} (--set integrator.dt = {}), in "
-                             "the time unit of that dt",
-                             *dt, *dt)
-               : std::string("the file records no times (HOOMD-blue's GSD; a LAMMPS dump without "
-                             "ITEM: TIME, dump_modify ID time yes writes them): t is the step "
-                             "(--set integrator.dt=DT gives t = step x DT)");
-  run.source["mass"] = out.dimension == 3
-                          ? "m = 1 (granmd's spheres have unit mass): T = <v^2>/3 from the velocities"
-                          : "m = 1 (granmd's disks have unit mass): T = <v^2>/2 from the velocities";
+      source.has_times() ? std::string("tau = the file's time unit, times as the file gives them")
+      : dt               ? fmt::format(
+                               "the file records no times: t = step x {} (--set integrator.dt = {}), in "
+                                             "the time unit of that dt",
+                               *dt, *dt)
+           : std::string(
+                 "the file records no times (HOOMD-blue's GSD; a LAMMPS dump without "
+                 "ITEM: TIME, dump_modify ID time yes writes them): t is the step "
+                 "(--set integrator.dt=DT gives t = step x DT)");
+  run.source["mass"] =
+      out.dimension == 3
+          ? "m = 1 (granmd's spheres have unit mass): T = <v^2>/3 from the velocities"
+          : "m = 1 (granmd's disks have unit mass): T = <v^2>/2 from the velocities";
   return out;
 }
 
@@ -303,8 +318,8 @@ void check_same_times(const std::vector<RunInputD<D>>& runs) {
           throw InputError(fmt::format(
               "{} has {} analysis times but {} has {} (first unmatched: t = {}); an ensemble "
               "needs the same analysis times in every run",
-              (a.dir / run_layout::kFrames).string(), a.frames.size(), (b.dir / run_layout::kFrames).string(),
-              b.frames.size(),
+              (a.dir / run_layout::kFrames).string(), a.frames.size(),
+              (b.dir / run_layout::kFrames).string(), b.frames.size(),
               a.frames.size() > n ? a.frames[n].frame.time : b.frames[n].frame.time));
         break;
       }
@@ -316,10 +331,11 @@ void check_same_times(const std::vector<RunInputD<D>>& runs) {
             b.frames[i].frame.time, b.frames[i].step, (b.dir / run_layout::kFrames).string()));
     }
     if (a.t.size() != b.t.size())
-      throw InputError(fmt::format("{} has {} rows with t >= 0 but {} has {}; an ensemble needs "
-                                   "the same thermo times",
-                                   (a.dir / run_layout::kThermo).string(), a.t.size(),
-                                   (b.dir / run_layout::kThermo).string(), b.t.size()));
+      throw InputError(
+          fmt::format("{} has {} rows with t >= 0 but {} has {}; an ensemble needs "
+                      "the same thermo times",
+                      (a.dir / run_layout::kThermo).string(), a.t.size(),
+                      (b.dir / run_layout::kThermo).string(), b.t.size()));
     for (std::size_t i = 0; i < a.t.size(); ++i)
       if (std::abs(a.t[i] - b.t[i]) > 1e-9 * std::max(1.0, std::abs(a.t[i])))
         throw InputError(fmt::format("thermo row {} (t >= 0) is t = {} in {} but t = {} in {}", i,
@@ -328,9 +344,9 @@ void check_same_times(const std::vector<RunInputD<D>>& runs) {
   }
 }
 
-#define GRANMD_REDUCTION_INPUTS(D)                                                              \
-  template RunInputD<D> load_run<D>(RunBase, const fs::path&, bool);                              \
-  template RunInputD<D> load_bare_trajectory<D>(BareTrajectory);                                  \
+#define GRANMD_REDUCTION_INPUTS(D)                                   \
+  template RunInputD<D> load_run<D>(RunBase, const fs::path&, bool); \
+  template RunInputD<D> load_bare_trajectory<D>(BareTrajectory);     \
   template void check_same_times<D>(const std::vector<RunInputD<D>>&);
 GRANMD_REDUCTION_INPUTS(2)
 GRANMD_REDUCTION_INPUTS(3)

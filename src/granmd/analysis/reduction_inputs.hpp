@@ -18,7 +18,7 @@ struct RunBase {
   Config config;
   std::vector<double> t, T, kurtosis_vx;  // thermo rows with t >= 0
   std::filesystem::path frames_dir;
-  bool frames_from_trajectory = false;    // analysed post hoc by this reduction
+  bool frames_from_trajectory = false;  // analysed post hoc by this reduction
   // A bare trajectory (granmd analyze FILE): no config.toml and no thermo.csv. t, T and
   // kurtosis_vx are those of the frames (their velocities); every frame is a growth-fit time;
   // what needs the thermo series (alpha, t0, Haff) is skipped. `source` describes the file and

@@ -2,12 +2,13 @@
 // Internal to the run and ensemble reduction (run_reduction.hpp): what the stages compute and
 // hand on. One reduction runs the stages in order on one Reduction:
 //
-//   reduce_temperature  T(t) over the runs, T/T(0), alpha(t), t0, Haff's tau     (reduction_temperature.cpp)
-//   reduce_frames       every analysis time: C, S, lengths, Porod, frame scalars (reduction_frames.cpp)
-//   fit_growth          L(t) = A t^theta for each field and length               (reduction_frames.cpp)
-//   summarise_porod     the Porod exponent at the end and over the late window   (reduction_frames.cpp)
-//   reduction_summary   summary.json                                              (reduction_summary.cpp)
-//   reduction_tables    analysis.h5's tables and the CSV files                    (reduction_tables.cpp)
+//   reduce_temperature  T(t) over the runs, T/T(0), alpha(t), t0, Haff's tau
+//   (reduction_temperature.cpp) reduce_frames       every analysis time: C, S, lengths, Porod,
+//   frame scalars (reduction_frames.cpp) fit_growth          L(t) = A t^theta for each field and
+//   length               (reduction_frames.cpp) summarise_porod     the Porod exponent at the end
+//   and over the late window   (reduction_frames.cpp) reduction_summary   summary.json
+//   (reduction_summary.cpp) reduction_tables    analysis.h5's tables and the CSV files
+//   (reduction_tables.cpp)
 //
 // Each is a template on the dimension D of the runs (ReductionD<D>), compiled for D = 2 and 3.
 //
@@ -29,7 +30,7 @@
 namespace granmd::analysis::reduction {
 
 inline constexpr double nan = kNaN;
-inline constexpr double kCrossoverLevel = 1.25;  // t0: alpha = 1.25 on the way down
+inline constexpr double kCrossoverLevel = 1.25;       // t0: alpha = 1.25 on the way down
 inline constexpr LocalExponentParams kAlphaParams{};  // w = 0.1, h = 0.02
 // Haff's window moved to measure its systematic error: (start + f_s (end - start),
 // end - f_e (end - start)) for each (f_s, f_e).
@@ -48,10 +49,10 @@ struct Temperature {
   std::vector<double> t;                                   // thermo times, t >= 0
   std::vector<std::vector<double>> T_runs, kurtosis_runs;  // per run
   std::vector<double> T_mean, T_stderr, kurtosis_mean, kurtosis_stderr;
-  std::vector<double> T_ratio, T_ratio_stderr;             // T(t)/T(0) of the mean, jackknife
+  std::vector<double> T_ratio, T_ratio_stderr;  // T(t)/T(0) of the mean, jackknife
   double T0_stderr = nan;
-  LocalExponent alpha;                                     // of the mean T (alpha.ok, alpha.reason)
-  std::vector<double> alpha_stderr;                        // jackknife, on alpha's grid
+  LocalExponent alpha;               // of the mean T (alpha.ok, alpha.reason)
+  std::vector<double> alpha_stderr;  // jackknife, on alpha's grid
 };
 
 // One coarse-grained field at one analysis time.
@@ -72,14 +73,16 @@ struct TimePointD {
   FrameScalarStats<kVortexScalarsD<D>.size()> vortices;
   bool clusters = false;  // every run has clusters at this time
   FrameScalarStats<kClusterScalarsD<D>.size()> cluster;
-  CurveStats f_c;                   // the velocity histogram (histogram times only)
+  CurveStats f_c;  // the velocity histogram (histogram times only)
   std::vector<double> c, f_mb_c;
 };
 
 struct GrowthEntry {
   std::size_t field = 0, length = 0;  // indices into kFields, kLengths
   GrowthSummary g;
-  std::string name() const { return std::string(kFields[field].name) + "_" + std::string(kLengths[length].tag); }
+  std::string name() const {
+    return std::string(kFields[field].name) + "_" + std::string(kLengths[length].tag);
+  }
 };
 
 // The reduction of K runs of dimension D (2 or 3). The stages below are templates on D, compiled
@@ -110,8 +113,8 @@ struct ReductionD {
 
   // How the errors were made, as the tables and summary.json say it.
   std::string stderr_method() const;
-  std::string run_to_run() const;   // definition of a run-to-run standard error column
-  std::string jackknifed() const;   // definition of a jackknife standard error column
+  std::string run_to_run() const;        // definition of a run-to-run standard error column
+  std::string jackknifed() const;        // definition of a jackknife standard error column
   std::string fit_or_jackknife() const;  // a fitted number's error: jackknife (K > 1) or the fit's
   double t0() const { return result.crossover.found ? result.crossover.crossover.t0 : nan; }
 };
@@ -137,8 +140,8 @@ template <int D>
 Json reduction_summary(const ReductionD<D>& r);
 
 struct Outputs {
-  std::vector<Table> tables;                              // analysis.h5
-  std::vector<std::pair<Table, std::string>> csv_files;   // table, file relative to the output dir
+  std::vector<Table> tables;                             // analysis.h5
+  std::vector<std::pair<Table, std::string>> csv_files;  // table, file relative to the output dir
 };
 template <int D>
 Outputs reduction_tables(const ReductionD<D>& r);

@@ -17,7 +17,8 @@ Json window(double a, double b) { return Json(std::vector<double>{a, b}); }
 
 // The scalars of `list` that summary.json shows, from their statistics at one time.
 template <int D, std::size_t N>
-void put_scalars(Json& o, const std::array<FrameScalarD<D>, N>& list, const FrameScalarStats<N>& stats) {
+void put_scalars(Json& o, const std::array<FrameScalarD<D>, N>& list,
+                 const FrameScalarStats<N>& stats) {
   for (std::size_t s = 0; s < N; ++s) {
     const FrameScalarD<D>& d = list[s];
     if (d.summary == InSummary::no) continue;
@@ -42,8 +43,10 @@ Json runs_and_system(const ReductionD<D>& r, Json j) {
   }
   j["run_count"] = r.K;
   j["runs"] = runs;
-  j["errors"] = r.K > 1 ? fmt::format("standard errors over the K = {} runs: run-to-run for averaged "
-                                      "quantities, jackknife for derived ones (L, tau, t0, theta, p)", r.K)
+  j["errors"] = r.K > 1 ? fmt::format(
+                              "standard errors over the K = {} runs: run-to-run for averaged "
+                              "quantities, jackknife for derived ones (L, tau, t0, theta, p)",
+                              r.K)
                         : "one run: run-to-run errors are null; fitted numbers carry the fit's "
                           "standard error";
   Json sys = Json::object();
@@ -91,7 +94,8 @@ Json haff_exponent_json(const HaffSummary& h) {
       "largest |change| of p (and of the p = 2 fit's tau) over the windows whose start moves by "
       "10 % and 20 % of the window's length and whose end moves back by 20 %";
   Json shifted = Json::array();
-  for (const auto& w : h.shifted) shifted.push_back({{"window", {w.start, w.end}}, {"p", w.p}, {"tau_p2", w.tau}});
+  for (const auto& w : h.shifted)
+    shifted.push_back({{"window", {w.start, w.end}}, {"p", w.p}, {"tau_p2", w.tau}});
   e["shifted_windows"] = shifted;
   return e;
 }
@@ -127,9 +131,10 @@ Json crossover_json(const ReductionD<D>& r) {
   co["t0"] = r.t0();
   co["t0_stderr"] = cs.t0_error;
   co["level"] = kCrossoverLevel;
-  co["rule"] = "t0: first time after the global maximum of alpha(t) = -dlnT/dlnt where alpha falls "
-               "through 1.25 (the crossing on the way down), alpha from the run-averaged T(t), "
-               "least-squares slope over +-0.1 in ln t on a 0.02 grid, t0 interpolated in ln t";
+  co["rule"] =
+      "t0: first time after the global maximum of alpha(t) = -dlnT/dlnt where alpha falls "
+      "through 1.25 (the crossing on the way down), alpha from the run-averaged T(t), "
+      "least-squares slope over +-0.1 in ln t on a 0.02 grid, t0 interpolated in ln t";
   co["alpha_max"] = cs.crossover.alpha_max;
   co["alpha_max_stderr"] = cs.alpha_max_error;
   co["t_alpha_max"] = cs.crossover.t_max;
@@ -148,8 +153,9 @@ Json growth_json(const ReductionD<D>& r) {
   gr["window"] = window(r.result.growth_start, r.result.growth_end);
   gr["window_rule"] = r.result.growth_rule;
   gr["stderr_method"] = r.stderr_method();
-  gr["note"] = "fit errors treat the times as independent; the L(t) of one run are correlated, so "
-               "the fit error understates the uncertainty; the jackknife over runs does not";
+  gr["note"] =
+      "fit errors treat the times as independent; the L(t) of one run are correlated, so "
+      "the fit error understates the uncertainty; the jackknife over runs does not";
   for (const auto& e : r.growth) {
     Json o = Json::object();
     o["ok"] = e.g.ok;
@@ -170,9 +176,10 @@ Json growth_json(const ReductionD<D>& r) {
 template <int D>
 Json porod_json(const ReductionD<D>& r) {
   Json po = Json::object();
-  po["law"] = fmt::format("S(k) ~ k^-p, least squares of ln S on ln k (expected p = {} for psi, {} for u{})",
-                          kFieldsD<D>[kPsi].expected_porod, kFieldsD<D>[kU].expected_porod,
-                          D == 3 ? ": d + n in d = 3" : "");
+  po["law"] = fmt::format(
+      "S(k) ~ k^-p, least squares of ln S on ln k (expected p = {} for psi, {} for u{})",
+      kFieldsD<D>[kPsi].expected_porod, kFieldsD<D>[kU].expected_porod,
+      D == 3 ? ": d + n in d = 3" : "");
   po["rule"] = fmt::format(
       "p is fitted at the last analysis time on the (run-averaged) S(k), k in [kl_min / L_0.25, "
       "kmax_fraction * k_max] with analysis.porod_kl_min = {}, analysis.porod_kmax_fraction = "
@@ -214,9 +221,10 @@ Json velocity_json(const ReductionD<D>& r) {
     at.push_back(o);
   }
   Json vd = Json::object();
-  vd["definition"] = fmt::format("velocity components {} pooled; kurtosis <c^4>/<c^2>^2 (3 for MB), "
-                                 "tail_weight P(|v_i| > 3 sqrt(T)) (0.0027 for MB); mean over runs",
-                                 DimensionWords<D>::components);
+  vd["definition"] = fmt::format(
+      "velocity components {} pooled; kurtosis <c^4>/<c^2>^2 (3 for MB), "
+      "tail_weight P(|v_i| > 3 sqrt(T)) (0.0027 for MB); mean over runs",
+      DimensionWords<D>::components);
   vd["distribution_times"] = times;
   vd["at"] = at;
   return vd;
@@ -257,8 +265,9 @@ Json files_json(const ReductionD<D>& r) {
   if (r.clusters)
     for (const char* f : run_layout::kClusterTableFiles) csv.push_back(f);
   files["csv"] = csv;
-  files["curves"] = "curves/{psi,u}_{correlation,structure_factor}_<step>.csv at every analysis "
-                    "time, curves/velocity_<step>.csv at t = 0, the distribution times and the end";
+  files["curves"] =
+      "curves/{psi,u}_{correlation,structure_factor}_<step>.csv at every analysis "
+      "time, curves/velocity_<step>.csv at t = 0, the distribution times and the end";
   return files;
 }
 
@@ -278,15 +287,17 @@ Json reduction_summary(const ReductionD<D>& r) {
   temp["T0_definition"] =
       r.runs[0].bare ? fmt::format("T = {} from the velocities of the first frame (t = {})",
                                    DimensionWords<D>::temperature, r.temperature.t.front())
-                     : fmt::format("T = {} from thermo.csv at t = 0 (first row with t >= 0), averaged "
-                                   "over runs",
-                                   DimensionWords<D>::temperature);
+                     : fmt::format(
+                           "T = {} from thermo.csv at t = 0 (first row with t >= 0), averaged "
+                           "over runs",
+                           DimensionWords<D>::temperature);
   j["temperature"] = temp;
   if (r.runs[0].bare) {
     // What a bare trajectory (granmd analyze FILE) cannot give, and the file it came from.
     j["source"] = r.runs[0].source;
     Json skipped = Json::object();
-    skipped["local_exponent"] = "no thermo.csv: bare trajectory (alpha(t) = -dlnT/dlnt needs the thermo series)";
+    skipped["local_exponent"] =
+        "no thermo.csv: bare trajectory (alpha(t) = -dlnT/dlnt needs the thermo series)";
     skipped["crossover"] = "no thermo.csv: bare trajectory (t0 is read off alpha(t))";
     skipped["haff"] = "no thermo.csv: bare trajectory (Haff's fit is made on the thermo series)";
     j["skipped"] = skipped;

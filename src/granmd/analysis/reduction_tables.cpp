@@ -20,7 +20,8 @@ double interpolate_log(const LocalExponent& a, double t) {
   const double s0 = std::log(a.t.front()), s1 = std::log(a.t.back());
   if (s < s0 - 1e-12 || s > s1 + 1e-12) return nan;
   const double x = (s - s0) / a.step;
-  auto j = static_cast<std::size_t>(std::clamp(std::floor(x), 0.0, static_cast<double>(a.t.size() - 2)));
+  auto j =
+      static_cast<std::size_t>(std::clamp(std::floor(x), 0.0, static_cast<double>(a.t.size() - 2)));
   const double w = std::clamp(x - static_cast<double>(j), 0.0, 1.0);
   return a.alpha[j] * (1 - w) + a.alpha[j + 1] * w;
 }
@@ -45,7 +46,8 @@ std::vector<double> times(const ReductionD<D>& r) {
 // The columns of a list of frame scalars (mean over runs, and its run-to-run error where the
 // description asks for one); `stats` picks the list's statistics from a time point.
 template <int D, std::size_t N, class Stats>
-void scalar_columns(Table& t, const ReductionD<D>& r, const std::array<FrameScalarD<D>, N>& list, Stats&& stats) {
+void scalar_columns(Table& t, const ReductionD<D>& r, const std::array<FrameScalarD<D>, N>& list,
+                    Stats&& stats) {
   for (std::size_t s = 0; s < N; ++s) {
     const FrameScalarD<D>& d = list[s];
     t.column(std::string(d.name), std::string(d.units), std::string(d.definition),
@@ -80,16 +82,22 @@ Table temperature_table(const ReductionD<D>& r) {
       .column("t_over_t0", units::kDimensionless, "t / t0 (NaN if t0 was not found)", tt0)
       .column("T", units::kTemperature, "mean over runs of T(t)", T.T_mean)
       .column("T_stderr", units::kTemperature, r.run_to_run(), T.T_stderr)
-      .column("T_over_T0", units::kDimensionless, "T(t) / T(0), the paper's reduced temperature (ratio of the run means)", T.T_ratio)
+      .column("T_over_T0", units::kDimensionless,
+              "T(t) / T(0), the paper's reduced temperature (ratio of the run means)", T.T_ratio)
       .column("T_over_T0_stderr", units::kDimensionless, r.jackknifed(), T.T_ratio_stderr)
-      .column("alpha", units::kDimensionless, "local exponent -dlnT/dlnt (local_exponent.csv) interpolated linearly in ln t; NaN outside its grid", alpha_i)
+      .column("alpha", units::kDimensionless,
+              "local exponent -dlnT/dlnt (local_exponent.csv) interpolated linearly in ln t; NaN "
+              "outside its grid",
+              alpha_i)
       .column("alpha_stderr", units::kDimensionless, r.jackknifed() + ", interpolated", alpha_se_i)
       .column("kurtosis_vx", units::kDimensionless,
-              bare ? "<vx^4>/<vx^2>^2 of the frame's velocities" : "<vx^4>/<vx^2>^2 from thermo.csv, mean over runs",
+              bare ? "<vx^4>/<vx^2>^2 of the frame's velocities"
+                   : "<vx^4>/<vx^2>^2 from thermo.csv, mean over runs",
               T.kurtosis_mean)
       .column("kurtosis_vx_stderr", units::kDimensionless, r.run_to_run(), T.kurtosis_stderr)
       .scalar("T0", units::kTemperature, "T at t = 0", r.result.T0)
-      .scalar("t0", units::kTime, "crossover time (alpha = 1.25 on the way down); NaN if not found", r.t0())
+      .scalar("t0", units::kTime, "crossover time (alpha = 1.25 on the way down); NaN if not found",
+              r.t0())
       .scalar("tau", units::kTime, "Haff time of the fit T0/(1+t/tau)^2", r.result.haff.fit.tau);
   return tt;
 }
@@ -104,8 +112,10 @@ Table local_exponent_table(const ReductionD<D>& r) {
   const std::vector<double> none;
   ta.column("t", units::kTime, "grid time", T.alpha.ok ? T.alpha.t : none)
       .column("alpha", units::kDimensionless, "local exponent", T.alpha.ok ? T.alpha.alpha : none)
-      .column("alpha_stderr", units::kDimensionless, r.jackknifed(), T.alpha.ok ? T.alpha_stderr : none)
-      .scalar("window", units::kDimensionless, "half width of the window in ln t", kAlphaParams.window)
+      .column("alpha_stderr", units::kDimensionless, r.jackknifed(),
+              T.alpha.ok ? T.alpha_stderr : none)
+      .scalar("window", units::kDimensionless, "half width of the window in ln t",
+              kAlphaParams.window)
       .scalar("step", units::kDimensionless, "grid step in ln t", kAlphaParams.step)
       .scalar("alpha_max", units::kDimensionless, "global maximum of alpha", cs.crossover.alpha_max)
       .scalar("t_alpha_max", units::kTime, "where alpha is largest", cs.crossover.t_max)
@@ -133,17 +143,20 @@ Table lengths_table(const ReductionD<D>& r) {
     const std::string name(kFieldsD<D>[f].name);
     for (const LengthDescription& ld : kLengths) {
       const std::string column = "L_" + name + "_" + std::string(ld.tag);
-      tl.column(column, units::kLength, "length of " + name + " at " + std::string(ld.crossing) + "; NaN if not crossed",
+      tl.column(column, units::kLength,
+                "length of " + name + " at " + std::string(ld.crossing) + "; NaN if not crossed",
                 per_time(r, [&](const auto& p) { return (p.field[f].c.lengths.*ld.scale).length; }))
           .column(column + "_stderr", units::kLength, r.jackknifed(),
                   per_time(r, [&](const auto& p) { return p.field[f].c.*ld.stderr_; }));
     }
-    tl.column("C0_" + name, units::kDimensionless, "C(0) of " + name + " (variance), mean over runs",
+    tl.column("C0_" + name, units::kDimensionless,
+              "C(0) of " + name + " (variance), mean over runs",
               per_time(r, [&](const auto& p) { return p.field[f].c.c0.mean; }))
         .column("C0_" + name + "_stderr", units::kDimensionless, r.run_to_run(),
                 per_time(r, [&](const auto& p) { return p.field[f].c.c0.standard_error; }));
   }
-  scalar_columns(tl, r, kVortexScalarsD<D>, [](const auto& p) -> const auto& { return p.vortices; });
+  scalar_columns(
+      tl, r, kVortexScalarsD<D>, [](const auto& p) -> const auto& { return p.vortices; });
   tl.scalar("M", units::kDimensionless, "boxes per side of the coarse-graining lattice", r.M)
       .scalar("cell_side", units::kLength, "box side a = L/M", r.cell)
       .scalar("box_length", units::kLength, "box side L", r.box);
@@ -156,19 +169,24 @@ Table porod_table(const ReductionD<D>& r) {
            fmt::format("Porod exponent p of S(k) ~ k^-p at every analysis time, fitted on the "
                        "run-averaged S over k in [kl_min / L_0.25, kmax_fraction * k_max], "
                        "kl_min = {}, kmax_fraction = {}; NaN where fewer than 3 shells are in "
-                       "the window", r.settings.porod_kl_min, r.settings.porod_kmax_fraction));
-  tp.column("step", units::kDimensionless, "step", steps(r)).column("t", units::kTime, "analysis time", times(r));
+                       "the window",
+                       r.settings.porod_kl_min, r.settings.porod_kmax_fraction));
+  tp.column("step", units::kDimensionless, "step", steps(r))
+      .column("t", units::kTime, "analysis time", times(r));
   for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
     const std::string name(kFieldsD<D>[f].name);
     auto fit = [f](const auto& p) -> const PorodFit& { return p.field[f].porod; };
-    tp.column("p_" + name, units::kDimensionless,
-              fmt::format("Porod exponent of {} (expected {})", name, kFieldsD<D>[f].expected_porod),
-              per_time(r, [&](const auto& p) { return fit(p).p; }))
+    tp.column(
+          "p_" + name, units::kDimensionless,
+          fmt::format("Porod exponent of {} (expected {})", name, kFieldsD<D>[f].expected_porod),
+          per_time(r, [&](const auto& p) { return fit(p).p; }))
         .column("p_" + name + "_stderr", units::kDimensionless,
                 r.K > 1 ? r.jackknifed() : "fit standard error (one run)",
                 per_time(r, [&](const auto& p) { return p.field[f].porod_error; }))
-        .column("k_min_" + name, units::kWavenumber, "window start", per_time(r, [&](const auto& p) { return fit(p).k_min; }))
-        .column("k_max_" + name, units::kWavenumber, "window end", per_time(r, [&](const auto& p) { return fit(p).k_max; }))
+        .column("k_min_" + name, units::kWavenumber, "window start",
+                per_time(r, [&](const auto& p) { return fit(p).k_min; }))
+        .column("k_max_" + name, units::kWavenumber, "window end",
+                per_time(r, [&](const auto& p) { return fit(p).k_max; }))
         .column("points_" + name, units::kDimensionless, "k shells in the window",
                 per_time(r, [&](const auto& p) { return static_cast<double>(fit(p).points); }));
   }
@@ -177,21 +195,29 @@ Table porod_table(const ReductionD<D>& r) {
 
 template <int D>
 Table velocity_stats_table(const ReductionD<D>& r) {
-  Table tv("velocity_stats", "velocity distribution statistics at every analysis time (components pooled), mean over runs");
+  Table tv("velocity_stats",
+           "velocity distribution statistics at every analysis time (components pooled), mean over "
+           "runs");
   tv.column("step", units::kDimensionless, "step", steps(r))
       .column("t", units::kTime, "analysis time", times(r))
-      .column("distribution_time", units::kDimensionless, "1 if t is one of analysis.distribution_times",
+      .column("distribution_time", units::kDimensionless,
+              "1 if t is one of analysis.distribution_times",
               per_time(r, [](const auto& p) { return p.distribution ? 1.0 : 0.0; }));
-  scalar_columns(tv, r, kVelocityScalarsD<D>, [](const auto& p) -> const auto& { return p.velocity; });
+  scalar_columns(
+      tv, r, kVelocityScalarsD<D>, [](const auto& p) -> const auto& { return p.velocity; });
   return tv;
 }
 
 template <int D>
 Table clusters_table(const ReductionD<D>& r) {
-  Table tc("clusters", fmt::format("friends-of-friends clusters (cut = {} R1) at every analysis time, mean over runs",
-                                   r.runs[0].frames[0].frame.clusters.cut));
-  tc.column("step", units::kDimensionless, "step", steps(r)).column("t", units::kTime, "analysis time", times(r));
-  scalar_columns(tc, r, kClusterScalarsD<D>, [](const auto& p) -> const auto& { return p.cluster; });
+  Table tc("clusters",
+           fmt::format(
+               "friends-of-friends clusters (cut = {} R1) at every analysis time, mean over runs",
+               r.runs[0].frames[0].frame.clusters.cut));
+  tc.column("step", units::kDimensionless, "step", steps(r))
+      .column("t", units::kTime, "analysis time", times(r));
+  scalar_columns(
+      tc, r, kClusterScalarsD<D>, [](const auto& p) -> const auto& { return p.cluster; });
   return tc;
 }
 
@@ -199,7 +225,8 @@ Table clusters_table(const ReductionD<D>& r) {
 template <int D>
 Table cluster_sizes_table(const ReductionD<D>& r) {
   std::size_t smax = 0;
-  for (const auto& run : r.runs) smax = std::max(smax, run.frames.back().frame.clusters.size_count.size());
+  for (const auto& run : r.runs)
+    smax = std::max(smax, run.frames.back().frame.clusters.size_count.size());
   std::vector<std::vector<double>> counts;
   for (const auto& run : r.runs) {
     std::vector<double> v(smax, 0.0);
@@ -215,7 +242,9 @@ Table cluster_sizes_table(const ReductionD<D>& r) {
       mean.push_back(cs.mean[s]);
       se.push_back(cs.standard_error[s]);
     }
-  Table ts("cluster_sizes", "cluster size distribution at the last analysis time: number of clusters of each size, mean over runs (sizes present in some run)");
+  Table ts("cluster_sizes",
+           "cluster size distribution at the last analysis time: number of clusters of each size, "
+           "mean over runs (sizes present in some run)");
   ts.column("size", units::kParticles, "cluster size s", size)
       .column("count", units::kDimensionless, "clusters of size s, mean over runs", mean)
       .column("count_stderr", units::kDimensionless, r.run_to_run(), se)
@@ -235,15 +264,18 @@ Table runs_table(const ReductionD<D>& r) {
     tr.attribute(fmt::format("seed_{}", k), std::to_string(r.runs[k].config.initial.seed));
   }
   tr.column("run", units::kDimensionless, "run index k (attribute dir_k is its directory)", idx)
-      .column("seed", units::kDimensionless, "initial.seed of the run (exact value in attribute seed_k)", seed)
-      .column("frames_from_trajectory", units::kDimensionless, "1 if the frames were analysed post hoc from trajectory.h5", posthoc);
+      .column("seed", units::kDimensionless,
+              "initial.seed of the run (exact value in attribute seed_k)", seed)
+      .column("frames_from_trajectory", units::kDimensionless,
+              "1 if the frames were analysed post hoc from trajectory.h5", posthoc);
   return tr;
 }
 
 template <int D>
 void fit_tables(const ReductionD<D>& r, std::vector<Table>& tables) {
   const HaffSummary& h = r.result.haff;
-  Table th("fits/haff", "Haff fit T(t) = T0/(1+t/tau)^2 of the run-averaged T(t), least squares on ln T");
+  Table th("fits/haff",
+           "Haff fit T(t) = T0/(1+t/tau)^2 of the run-averaged T(t), least squares on ln T");
   th.scalar("tau", units::kTime, "Haff time", h.fit.tau)
       .scalar("tau_stderr", units::kTime, r.fit_or_jackknife(), h.tau_error)
       .scalar("tau_fit_stderr", units::kTime, "fit standard error", h.fit.tau_stderr)
@@ -251,14 +283,16 @@ void fit_tables(const ReductionD<D>& r, std::vector<Table>& tables) {
       .scalar("T0_stderr", units::kTemperature, r.fit_or_jackknife(), h.T0_error)
       .scalar("t_min", units::kTime, "window start", h.window_start)
       .scalar("t_max", units::kTime, "window end", h.window_end)
-      .scalar("points", units::kDimensionless, "thermo rows in the window", static_cast<double>(h.fit.points))
+      .scalar("points", units::kDimensionless, "thermo rows in the window",
+              static_cast<double>(h.fit.points))
       .scalar("residual_rms", units::kDimensionless, "rms residual in ln T", h.fit.residual_rms)
       .scalar("ok", units::kDimensionless, "1 if the fit succeeded", h.ok ? 1.0 : 0.0)
       .attribute("window_rule", h.window_rule);
   if (!h.reason.empty()) th.attribute("reason", h.reason);
   tables.push_back(th);
   const CrossoverSummary& cs = r.result.crossover;
-  Table tc("fits/crossover", "crossover time t0: alpha = 1.25 on the way down, after the maximum of alpha");
+  Table tc("fits/crossover",
+           "crossover time t0: alpha = 1.25 on the way down, after the maximum of alpha");
   tc.scalar("t0", units::kTime, "crossover time; NaN if not found", r.t0())
       .scalar("t0_stderr", units::kTime, r.jackknifed(), cs.t0_error)
       .scalar("level", units::kDimensionless, "alpha level", kCrossoverLevel)
@@ -268,10 +302,13 @@ void fit_tables(const ReductionD<D>& r, std::vector<Table>& tables) {
   if (!cs.reason.empty()) tc.attribute("reason", cs.reason);
   tables.push_back(tc);
   for (const auto& e : r.growth) {
-    Table tg("fits/growth/" + e.name(), "growth exponent: L(t) = A t^theta, least squares of ln L on ln t over the log-spaced analysis times in the window");
+    Table tg("fits/growth/" + e.name(),
+             "growth exponent: L(t) = A t^theta, least squares of ln L on ln t over the log-spaced "
+             "analysis times in the window");
     tg.scalar("theta", units::kDimensionless, "growth exponent", e.g.fit.exponent)
         .scalar("theta_stderr", units::kDimensionless, r.fit_or_jackknife(), e.g.theta_error)
-        .scalar("theta_fit_stderr", units::kDimensionless, "fit standard error", e.g.fit.exponent_stderr)
+        .scalar("theta_fit_stderr", units::kDimensionless, "fit standard error",
+                e.g.fit.exponent_stderr)
         .scalar("amplitude", units::kLength, "A", e.g.fit.amplitude)
         .scalar("t_min", units::kTime, "window start", r.result.growth_start)
         .scalar("t_max", units::kTime, "window end", r.result.growth_end)
@@ -293,9 +330,12 @@ void fit_tables(const ReductionD<D>& r, std::vector<Table>& tables) {
         .scalar("k_min", units::kWavenumber, "window start kl_min / L_0.25", s.fit.k_min)
         .scalar("k_max", units::kWavenumber, "window end kmax_fraction * k_max", s.fit.k_max)
         .scalar("points", units::kDimensionless, "k shells used", static_cast<double>(s.fit.points))
-        .scalar("late_window_mean", units::kDimensionless, "mean of the per-time p over the growth window", s.late_mean)
-        .scalar("late_window_stderr", units::kDimensionless, "standard deviation / sqrt(count) of those", s.late_error)
-        .scalar("late_window_points", units::kDimensionless, "times with a Porod fit in the growth window", static_cast<double>(s.late_points))
+        .scalar("late_window_mean", units::kDimensionless,
+                "mean of the per-time p over the growth window", s.late_mean)
+        .scalar("late_window_stderr", units::kDimensionless,
+                "standard deviation / sqrt(count) of those", s.late_error)
+        .scalar("late_window_points", units::kDimensionless,
+                "times with a Porod fit in the growth window", static_cast<double>(s.late_points))
         .scalar("ok", units::kDimensionless, "1 if the fit succeeded", s.ok ? 1.0 : 0.0);
     if (!s.reason.empty()) tp.attribute("reason", s.reason);
     tables.push_back(tp);
@@ -317,11 +357,15 @@ void curve_tables(const ReductionD<D>& r, const TimePointD<D>& p, Outputs& out) 
     const double Ld = D == 2 ? Llat * Llat : Llat * Llat * Llat;  // (L / a)^d
     for (double s : c.s) SL.push_back(s / Ld);
     Table tc(prefix + name + "/correlation",
-             "C(r)/C(0) of " + name + ", C_raw averaged over the runs and divided by its r = 0 value; unit shells");
+             "C(r)/C(0) of " + name +
+                 ", C_raw averaged over the runs and divided by its r = 0 value; unit shells");
     tc.column("r_lattice", units::kLatticeLength, "shell centre n", c.r_lattice)
         .column("r", units::kLength, "shell centre n a", c.r)
         .column("C", units::kDimensionless, "C(r)/C(0)", c.c)
-        .column("C_stderr", units::kDimensionless, "run-to-run standard error of the per-run C/C(0)" + std::string(r.K > 1 ? "" : " (NaN: one run)"), c.c_stderr)
+        .column("C_stderr", units::kDimensionless,
+                "run-to-run standard error of the per-run C/C(0)" +
+                    std::string(r.K > 1 ? "" : " (NaN: one run)"),
+                c.c_stderr)
         .column("C_raw", units::kDimensionless, "un-normalised C(r), mean over runs", c.c_raw)
         .column("r_over_L", units::kDimensionless, "r / L_0.25 (scaling variable)", rL)
         .scalar("time", units::kTime, "analysis time", p.t)
@@ -336,19 +380,24 @@ void curve_tables(const ReductionD<D>& r, const TimePointD<D>& p, Outputs& out) 
                 fmt::format("S(k), mean over runs (multiply by a^{0} for R1^{0})", D), c.s)
         .column("S_stderr", units::kLatticeSites, r.run_to_run(), c.s_stderr)
         .column("kL", units::kDimensionless, "k L_0.25 (scaling variable)", kL)
-        .column(fmt::format("S_over_L{}", D), units::kDimensionless,
-                fmt::format("S / (L_0.25 / a)^{}: the scaling form S/L^d with L in lattice units", D), SL)
+        .column(
+            fmt::format("S_over_L{}", D), units::kDimensionless,
+            fmt::format("S / (L_0.25 / a)^{}: the scaling form S/L^d with L in lattice units", D),
+            SL)
         .scalar("time", units::kTime, "analysis time", p.t)
         .scalar("L_0.25", units::kLength, "C/C(0) = 0.25", L)
         .scalar("porod_p", units::kDimensionless, "Porod exponent", p.field[f].porod.p)
-        .scalar("porod_p_stderr", units::kDimensionless, r.fit_or_jackknife(), p.field[f].porod_error);
+        .scalar("porod_p_stderr", units::kDimensionless, r.fit_or_jackknife(),
+                p.field[f].porod_error);
     out.tables.push_back(ts);
     out.csv_files.emplace_back(ts, "curves/" + name + "_structure_factor_" + step + ".csv");
   }
   if (!p.histogram) return;
-  constexpr std::size_t kT = index_of(kVelocityScalarsD<D>, "T"), kKurtosis = index_of(kVelocityScalarsD<D>, "kurtosis"),
+  constexpr std::size_t kT = index_of(kVelocityScalarsD<D>, "T"),
+                        kKurtosis = index_of(kVelocityScalarsD<D>, "kurtosis"),
                         kTail = index_of(kVelocityScalarsD<D>, "tail_weight");
-  static_assert(kT < kVelocityScalarsD<D>.size() && kKurtosis < kVelocityScalarsD<D>.size() && kTail < kVelocityScalarsD<D>.size());
+  static_assert(kT < kVelocityScalarsD<D>.size() && kKurtosis < kVelocityScalarsD<D>.size() &&
+                kTail < kVelocityScalarsD<D>.size());
   const double sT = std::sqrt(p.velocity[kT].mean);
   std::vector<double> v, fv, fvse, fmbv;
   for (std::size_t b = 0; b < p.c.size(); ++b) {
@@ -373,10 +422,14 @@ void curve_tables(const ReductionD<D>& r, const TimePointD<D>& p, Outputs& out) 
       .scalar("time", units::kTime, "analysis time", p.t)
       .scalar("T", units::kTemperature, "mean over runs", p.velocity[kT].mean)
       .scalar("kurtosis", units::kDimensionless, "mean over runs", p.velocity[kKurtosis].mean)
-      .scalar("kurtosis_stderr", units::kDimensionless, r.run_to_run(), p.velocity[kKurtosis].standard_error)
-      .scalar("tail_weight", units::kDimensionless, "P(|v_i| > 3 sqrt(T)), mean over runs", p.velocity[kTail].mean)
-      .scalar("tail_weight_stderr", units::kDimensionless, r.run_to_run(), p.velocity[kTail].standard_error)
-      .scalar("distribution_time", units::kDimensionless, "1 if one of analysis.distribution_times", p.distribution ? 1.0 : 0.0);
+      .scalar("kurtosis_stderr", units::kDimensionless, r.run_to_run(),
+              p.velocity[kKurtosis].standard_error)
+      .scalar("tail_weight", units::kDimensionless, "P(|v_i| > 3 sqrt(T)), mean over runs",
+              p.velocity[kTail].mean)
+      .scalar("tail_weight_stderr", units::kDimensionless, r.run_to_run(),
+              p.velocity[kTail].standard_error)
+      .scalar("distribution_time", units::kDimensionless, "1 if one of analysis.distribution_times",
+              p.distribution ? 1.0 : 0.0);
   out.tables.push_back(th);
   out.csv_files.emplace_back(th, "curves/velocity_" + step + ".csv");
 }

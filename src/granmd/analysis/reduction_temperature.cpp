@@ -37,7 +37,9 @@ void crossover(ReductionD<D>& r) {
     cs.reason = "no local exponent: " + T.alpha.reason;
     return;
   }
-  auto alpha_of = [&](std::span<const double> mean) { return local_exponent(T.t, mean, kAlphaParams); };
+  auto alpha_of = [&](std::span<const double> mean) {
+    return local_exponent(T.t, mean, kAlphaParams);
+  };
   T.alpha_stderr = jackknife_curve_stderr(
       T.T_runs, [&](std::span<const double> m) { return alpha_of(m).alpha; }, T.alpha.alpha.size());
   cs.crossover = crossover_time(T.alpha, kCrossoverLevel);
@@ -68,10 +70,13 @@ void haff_exponent(ReductionD<D>& r, double a, double b) {
   HaffSummary& h = r.result.haff;
   h.exponent = haff_exponent_fit(T.t, T.T_mean, a, b);
   if (!h.exponent.ok) return;
-  h.p_error = r.K > 1 ? jackknife_stderr(T.T_runs, [&](std::span<const double> mean) {
-    const HaffExponentFit f = haff_exponent_fit(T.t, mean, a, b);
-    return f.ok ? f.p : nan;
-  }) : h.exponent.p_stderr;
+  h.p_error = r.K > 1
+                  ? jackknife_stderr(T.T_runs,
+                                     [&](std::span<const double> mean) {
+                                       const HaffExponentFit f = haff_exponent_fit(T.t, mean, a, b);
+                                       return f.ok ? f.p : nan;
+                                     })
+                  : h.exponent.p_stderr;
   double p_sys = 0.0, tau_sys = 0.0;
   bool every_window_fitted = true;
   for (const auto& [start_shift, end_shift] : kHaffWindowShifts) {
@@ -109,14 +114,18 @@ void haff(ReductionD<D>& r) {
         set.haff_start, cs.crossover.alpha_max, cs.crossover.t_max);
   } else {
     h.window_end = T.t.back();
-    h.window_rule = fmt::format("auto: alpha not available, from analysis.haff_start = {} to "
-                                "the end of the run", set.haff_start);
+    h.window_rule = fmt::format(
+        "auto: alpha not available, from analysis.haff_start = {} to "
+        "the end of the run",
+        set.haff_start);
   }
   const double a = h.window_start, b = h.window_end;
   h.fit = haff_fit(T.t, T.T_mean, a, b);
   h.ok = h.fit.ok;
-  if (!h.ok) h.reason = h.fit.reason;
-  else if (!h.fit.converged) h.reason = "the Levenberg-Marquardt iteration did not converge";
+  if (!h.ok)
+    h.reason = h.fit.reason;
+  else if (!h.fit.converged)
+    h.reason = "the Levenberg-Marquardt iteration did not converge";
   if (!h.ok) return;
   auto fitted = [&](double HaffFit::*member) {
     return [&, member](std::span<const double> mean) {

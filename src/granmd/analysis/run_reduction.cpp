@@ -11,10 +11,10 @@
 #include <fmt/format.h>
 
 #include "granmd/analysis/reduction_state.hpp"
-#include "granmd/core/units.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/core/interrupt.hpp"
+#include "granmd/core/units.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/run_layout.hpp"
 #include "granmd/version.hpp"
@@ -29,7 +29,8 @@ template <int D>
 ReductionD<D>::ReductionD(const std::vector<Run>& inputs, fs::path out_dir, std::string kind_name)
     : runs(inputs), out(std::move(out_dir)), kind(std::move(kind_name)), K(inputs.size()) {
   const AnalysisConfig& a = inputs[0].config.analysis;
-  settings = {a.haff_start, a.haff_end, a.growth_start, a.growth_end, a.porod_kl_min, a.porod_kmax_fraction};
+  settings = {a.haff_start, a.haff_end,     a.growth_start,
+              a.growth_end, a.porod_kl_min, a.porod_kmax_fraction};
 }
 
 template <int D>
@@ -47,7 +48,9 @@ std::string ReductionD<D>::jackknifed() const {
                : "jackknife standard error (NaN: one run)";
 }
 template <int D>
-std::string ReductionD<D>::fit_or_jackknife() const { return K > 1 ? jackknifed() : "fit standard error"; }
+std::string ReductionD<D>::fit_or_jackknife() const {
+  return K > 1 ? jackknifed() : "fit standard error";
+}
 
 template struct ReductionD<2>;
 template struct ReductionD<3>;
@@ -57,7 +60,9 @@ template struct ReductionD<3>;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 std::string joined(const std::vector<std::string>& v, const char* sep) {
   std::string s;
@@ -96,10 +101,12 @@ void stage_frames(CommitGroup& group, const std::vector<fs::path>& staged,
     if (std::find(finals.begin(), finals.end(), old) == finals.end()) group.remove_on_commit(old);
 }
 
-// After the switch: the empty staging directory goes (a failure to remove it loses nothing).
+// After the switch the staging directory goes with whatever is still in it: its frames were
+// renamed out by the commit, so what is left is a killed earlier attempt's (a temporary, a frame
+// of another step). A failure to remove it loses nothing.
 void remove_staging(const fs::path& staging) {
   std::error_code ignored;
-  fs::remove(staging, ignored);
+  fs::remove_all(staging, ignored);
 }
 
 // Every output is written before any is replaced (CommitGroup): a failure (a full disk) leaves
@@ -126,7 +133,8 @@ void write_outputs(const reduction::ReductionD<D>& r, const reduction::Outputs& 
   }
   attrs.emplace_back("run_dirs", joined(dirs, "\n"));
   if (r.runs[0].bare)
-    attrs.emplace_back("source", r.runs[0].source.dump(-1, ' ', false, Json::error_handler_t::replace));
+    attrs.emplace_back("source",
+                       r.runs[0].source.dump(-1, ' ', false, Json::error_handler_t::replace));
   attrs.emplace_back("seeds", joined(seeds, ","));
   write_hdf5(r.out / run_layout::kAnalysisFile, outputs.tables, attrs);
   write_json(r.out / run_layout::kSummary, r.result.summary);
@@ -259,9 +267,10 @@ RunReduction reduce_ensemble(const std::vector<fs::path>& run_dirs, const fs::pa
   for (const fs::path& d : run_dirs) {
     std::error_code ec;
     if (fs::exists(out_dir, ec) && fs::exists(d, ec) && fs::equivalent(out_dir, d, ec))
-      throw InputError(fmt::format("--out {} is one of the runs; the ensemble's outputs would "
-                                   "overwrite that run's own reduction (choose another directory)",
-                                   out_dir.string()));
+      throw InputError(
+          fmt::format("--out {} is one of the runs; the ensemble's outputs would "
+                      "overwrite that run's own reduction (choose another directory)",
+                      out_dir.string()));
   }
   // One configuration (so one dimension) and distinct seeds, before any frame is read.
   std::vector<reduction::RunBase> opened;

@@ -20,8 +20,8 @@
 // Every problem with the inputs is an InputError naming the directory, file or key.
 #include <cstdint>
 #include <filesystem>
-#include <optional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,9 +63,9 @@ std::vector<std::filesystem::path> list_frame_files(const std::filesystem::path&
 // the run's config.toml (with `overrides`, "analysis.key=value") and writes
 // <frames_dir>/frame_<step>.h5 (stale frame files there are removed first). Returns the files
 // written.
-std::vector<std::filesystem::path> analyse_trajectory(const std::filesystem::path& run_dir,
-                                                      const std::filesystem::path& frames_dir,
-                                                      const std::vector<std::string>& overrides = {});
+std::vector<std::filesystem::path> analyse_trajectory(
+    const std::filesystem::path& run_dir, const std::filesystem::path& frames_dir,
+    const std::vector<std::string>& overrides = {});
 
 // Post hoc, on a trajectory file of any writer (an H5MD file, a LAMMPS dump or data file, read
 // through io/trajectory_source.hpp): every frame with step >= 0 analysed with the FrameAnalysis
@@ -74,10 +74,9 @@ std::vector<std::filesystem::path> analyse_trajectory(const std::filesystem::pat
 // and times must increase and N and L stay the same. A file that records no times (HOOMD-blue's
 // GSD, a LAMMPS dump without ITEM: TIME) has t = step, or t = step x time_per_step when given
 // (`granmd analyze FILE --set integrator.dt=DT`). Returns the files written.
-std::vector<std::filesystem::path> analyse_trajectory_file(const TrajectorySource& source,
-                                                           const std::filesystem::path& frames_dir,
-                                                           const Config& config, double length_unit,
-                                                           std::optional<double> time_per_step = {});
+std::vector<std::filesystem::path> analyse_trajectory_file(
+    const TrajectorySource& source, const std::filesystem::path& frames_dir, const Config& config,
+    double length_unit, std::optional<double> time_per_step = {});
 
 struct ReductionOptions {
   // "analysis.key=value" overrides of the reduction keys (haff_start, haff_end, growth_start,
@@ -91,29 +90,32 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct HaffSummary {
   bool ok = false;
-  std::string reason;           // why not, if !ok
-  HaffFit fit;                  // on the (run-averaged) T(t)
-  double tau_error = kNaN;      // jackknife over runs (K > 1), else fit.tau_stderr
+  std::string reason;       // why not, if !ok
+  HaffFit fit;              // on the (run-averaged) T(t)
+  double tau_error = kNaN;  // jackknife over runs (K > 1), else fit.tau_stderr
   double T0_error = kNaN;
   double window_start = kNaN, window_end = kNaN;
   std::string window_rule;
   // Haff's law tested by its exponent: T0 / (1 + t/tau)^p with p free, on the same window.
   HaffExponentFit exponent;
-  double p_error = kNaN;        // jackknife over runs (K > 1), else exponent.p_stderr
+  double p_error = kNaN;  // jackknife over runs (K > 1), else exponent.p_stderr
   // The window's systematic error: the largest change of p (and of the p = 2 fit's tau) when
-  // the window's start moves by 10 % and 20 % of its length and its end by -20 % (kHaffWindowShifts).
+  // the window's start moves by 10 % and 20 % of its length and its end by -20 %
+  // (kHaffWindowShifts).
   double p_systematic = kNaN, tau_systematic = kNaN;
-  struct Shifted { double start, end, p, tau; };
+  struct Shifted {
+    double start, end, p, tau;
+  };
   std::vector<Shifted> shifted;
 };
 
 struct CrossoverSummary {
   bool found = false;
   std::string reason;
-  Crossover crossover;          // t0, alpha_max, t_max (level 1.25)
-  double t0_error = kNaN;       // jackknife over runs (K > 1)
+  Crossover crossover;            // t0, alpha_max, t_max (level 1.25)
+  double t0_error = kNaN;         // jackknife over runs (K > 1)
   double alpha_max_error = kNaN;  // jackknife over runs (K > 1)
-  double alpha_end = kNaN;      // alpha at the last point of its grid (the late-time exponent)
+  double alpha_end = kNaN;        // alpha at the last point of its grid (the late-time exponent)
   double t_alpha_end = kNaN;
   double alpha_end_error = kNaN;  // jackknife over runs (K > 1)
 };
@@ -121,27 +123,27 @@ struct CrossoverSummary {
 struct GrowthSummary {
   bool ok = false;
   std::string reason;
-  std::string warning;          // e.g. lengths below one box side in the window
-  PowerLawFit fit;              // L = A t^theta on the log-spaced analysis times in the window
-  double theta_error = kNaN;    // jackknife over runs (K > 1), else fit.exponent_stderr
+  std::string warning;        // e.g. lengths below one box side in the window
+  PowerLawFit fit;            // L = A t^theta on the log-spaced analysis times in the window
+  double theta_error = kNaN;  // jackknife over runs (K > 1), else fit.exponent_stderr
 };
 
 struct PorodSummary {
   bool ok = false;
   std::string reason;
-  PorodFit fit;                 // on the (run-averaged) S(k) at the last analysis time
+  PorodFit fit;  // on the (run-averaged) S(k) at the last analysis time
   double time = kNaN;
-  double p_error = kNaN;        // jackknife over runs (K > 1), else fit.p_stderr
-  double late_mean = kNaN;      // mean of the per-time p over the growth window
-  double late_error = kNaN;     // standard deviation / sqrt(points) of those
+  double p_error = kNaN;     // jackknife over runs (K > 1), else fit.p_stderr
+  double late_mean = kNaN;   // mean of the per-time p over the growth window
+  double late_error = kNaN;  // standard deviation / sqrt(points) of those
   std::size_t late_points = 0;
 };
 
 struct RunReduction {
   std::size_t runs = 0;
   std::filesystem::path out_dir;
-  std::vector<double> times;         // analysis times (frames)
-  std::vector<double> L_psi, L_u;    // L at C/C(0) = 0.25 per analysis time (run-averaged C)
+  std::vector<double> times;       // analysis times (frames)
+  std::vector<double> L_psi, L_u;  // L at C/C(0) = 0.25 per analysis time (run-averaged C)
   double T0 = kNaN;
   HaffSummary haff;
   CrossoverSummary crossover;
@@ -149,8 +151,8 @@ struct RunReduction {
   std::string growth_rule;
   GrowthSummary theta_psi, theta_u;  // from L_0.25
   PorodSummary porod_psi, porod_u;
-  Json summary;                      // what summary.json holds
-  std::vector<std::string> notes;    // what the log should say (a bare trajectory: what was skipped)
+  Json summary;                    // what summary.json holds
+  std::vector<std::string> notes;  // what the log should say (a bare trajectory: what was skipped)
   // wall time: reading the inputs (and any post-hoc frame analysis), reducing, writing
   double read_seconds = 0, reduce_seconds = 0, write_seconds = 0;
 };

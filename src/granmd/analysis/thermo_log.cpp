@@ -17,8 +17,8 @@ std::vector<std::string_view> split(std::string_view line) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    cells.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos
-                                                                       : comma - start));
+    cells.push_back(line.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -27,7 +27,8 @@ std::vector<std::string_view> split(std::string_view line) {
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -70,9 +71,11 @@ ThermoLog read_thermo_csv(const std::filesystem::path& file) {
       for (auto c : cells) {
         const std::string name(trim(c));
         if (name.empty())
-          throw InputError(fmt::format("{}:{}: empty column name in the header", file.string(), line_no));
+          throw InputError(
+              fmt::format("{}:{}: empty column name in the header", file.string(), line_no));
         if (log.has(name))
-          throw InputError(fmt::format("{}:{}: duplicate column '{}'", file.string(), line_no, name));
+          throw InputError(
+              fmt::format("{}:{}: duplicate column '{}'", file.string(), line_no, name));
         log.names.push_back(name);
       }
       log.columns.resize(log.names.size());

@@ -15,8 +15,8 @@ LocalExponent local_exponent(std::span<const double> t, std::span<const double> 
   constexpr std::string_view where = "local_exponent";
   detail::require_same_length(where, "t", t.size(), "y", y.size());
   if (!std::isfinite(params.window) || params.window < 0.0)
-    throw InputError(fmt::format("local_exponent: window = {}; expected a finite w >= 0 (ln t)",
-                                 params.window));
+    throw InputError(
+        fmt::format("local_exponent: window = {}; expected a finite w >= 0 (ln t)", params.window));
   detail::require_positive(where, "step", params.step);
   LocalExponent out;
   std::vector<double> s, f;
@@ -40,12 +40,14 @@ LocalExponent local_exponent(std::span<const double> t, std::span<const double> 
     f.push_back(std::log(y[i]));
   }
   if (s.size() < 2) {
-    out.reason = fmt::format("local_exponent: {} samples with t > 0; expected at least 2", s.size());
+    out.reason =
+        fmt::format("local_exponent: {} samples with t > 0; expected at least 2", s.size());
     return out;
   }
   const double h = params.step;
   const int K = std::max(1, static_cast<int>(std::lround(params.window / h)));
-  const auto n = static_cast<std::size_t>(std::floor((s.back() - s.front()) / h * (1.0 + 1e-12))) + 1;
+  const auto n =
+      static_cast<std::size_t>(std::floor((s.back() - s.front()) / h * (1.0 + 1e-12))) + 1;
   if (n < static_cast<std::size_t>(2 * K + 1)) {
     out.reason = fmt::format(
         "local_exponent: ln t spans {} but the window needs 2 K h = {} (window = {}, step = {})",

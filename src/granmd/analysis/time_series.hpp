@@ -38,7 +38,7 @@ struct LocalExponent {
   double step = 0.0;          // h
   int half_points = 0;        // K
   bool ok = false;
-  std::string reason;         // why there is no exponent, when !ok
+  std::string reason;  // why there is no exponent, when !ok
 };
 
 // What the data decide is a result (ok = false, the reason naming the sample): fewer than 2

@@ -16,8 +16,10 @@ namespace {
 double gauss(double c) { return std::exp(-0.5 * c * c) / std::sqrt(2.0 * std::numbers::pi); }
 // P(a <= c < b) for a standard normal, accurate in both tails.
 double gauss_prob(double a, double b) {
-  if (a >= 0.0) return 0.5 * (std::erfc(a / std::numbers::sqrt2) - std::erfc(b / std::numbers::sqrt2));
-  if (b <= 0.0) return 0.5 * (std::erfc(-b / std::numbers::sqrt2) - std::erfc(-a / std::numbers::sqrt2));
+  if (a >= 0.0)
+    return 0.5 * (std::erfc(a / std::numbers::sqrt2) - std::erfc(b / std::numbers::sqrt2));
+  if (b <= 0.0)
+    return 0.5 * (std::erfc(-b / std::numbers::sqrt2) - std::erfc(-a / std::numbers::sqrt2));
   return 0.5 * (std::erf(b / std::numbers::sqrt2) - std::erf(a / std::numbers::sqrt2));
 }
 }  // namespace
@@ -77,9 +79,15 @@ void VelocityDistributionD<D>::accumulate(const std::array<std::span<const doubl
     s4 += c2 * c2;
     if (std::abs(c) > 3.0) ++tail_;
     const int b = bin_of(c, scale, range);
-    if (b < 0) ++outside_; else ++counts_[b];
+    if (b < 0)
+      ++outside_;
+    else
+      ++counts_[b];
     const int rb = bin_of(vi, raw_scale, raw_half_width_);
-    if (rb < 0) ++raw_outside_; else ++raw_counts_[rb];
+    if (rb < 0)
+      ++raw_outside_;
+    else
+      ++raw_counts_[rb];
   };
   // Frame sums per component, then pooled: sum_d (frame sum of component d).
   std::array<double, D> f2{}, f4{};

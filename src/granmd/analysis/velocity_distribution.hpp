@@ -31,28 +31,28 @@
 namespace granmd::analysis {
 
 struct VelocityHistogramParams {
-  int bins = 120;       // number of bins on [-range, range] (>= 2)
-  double range = 6.0;   // half width in units of sqrt(T) (> 0)
+  int bins = 120;      // number of bins on [-range, range] (>= 2)
+  double range = 6.0;  // half width in units of sqrt(T) (> 0)
 };
 
 struct VelocityStats {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   std::size_t frames = 0;
-  std::size_t samples = 0;     // pooled components, dN per frame
-  double temperature = nan;    // mean over frames of T = <v^2>/d
+  std::size_t samples = 0;   // pooled components, dN per frame
+  double temperature = nan;  // mean over frames of T = <v^2>/d
   double kurtosis = nan, kurtosis_x = nan, kurtosis_y = nan;
-  double kurtosis_z = nan;     // 3D only (NaN in 2D)
+  double kurtosis_z = nan;  // 3D only (NaN in 2D)
   double tail_weight = nan;
   double outside_fraction = nan;
   double chi2 = nan;
   std::size_t chi2_bins = 0;
-  double bin_width = nan;      // dc
-  double raw_bin_width = nan;  // dv
-  std::vector<double> c;       // scaled bin centres
-  std::vector<double> f;       // density in c
-  std::vector<double> f_mb;    // MB density at the centres (scaled)
-  std::vector<double> v;       // raw bin centres
-  std::vector<double> f_raw;   // density in v (1/velocity)
+  double bin_width = nan;        // dc
+  double raw_bin_width = nan;    // dv
+  std::vector<double> c;         // scaled bin centres
+  std::vector<double> f;         // density in c
+  std::vector<double> f_mb;      // MB density at the centres (scaled)
+  std::vector<double> v;         // raw bin centres
+  std::vector<double> f_raw;     // density in v (1/velocity)
   std::vector<double> f_mb_raw;  // MB density at T (raw)
 };
 
@@ -69,18 +69,14 @@ class VelocityDistributionD {
   void accumulate(const std::array<std::span<const double>, D>& components);
   // (The components are assigned one by one, not braced: clang 14 instantiates a constrained
   // member's body in an explicit instantiation even when its constraint fails.)
-  void accumulate(std::span<const double> vx, std::span<const double> vy)
-    requires(D == 2)
-  {
+  void accumulate(std::span<const double> vx, std::span<const double> vy) requires(D == 2) {
     std::array<std::span<const double>, D> c;
     c[0] = vx;
     c[1] = vy;
     accumulate(c);
   }
   void accumulate(std::span<const double> vx, std::span<const double> vy,
-                  std::span<const double> vz)
-    requires(D == 3)
-  {
+                  std::span<const double> vz) requires(D == 3) {
     std::array<std::span<const double>, D> c;
     c[0] = vx;
     c[1] = vy;
@@ -98,8 +94,8 @@ class VelocityDistributionD {
   std::size_t samples_per_axis_ = 0;  // N summed over frames: the samples of each component
   double t_sum_ = 0.0;
   std::size_t t_frames_ = 0;
-  double c2_ = 0.0, c4_ = 0.0;                  // pooled sum c^2, c^4
-  std::array<double, D> axis2_{}, axis4_{};     // the same per component
+  double c2_ = 0.0, c4_ = 0.0;               // pooled sum c^2, c^4
+  std::array<double, D> axis2_{}, axis4_{};  // the same per component
   std::size_t tail_ = 0, outside_ = 0, raw_outside_ = 0;
   double raw_half_width_ = 0.0;
   std::vector<std::size_t> counts_, raw_counts_;

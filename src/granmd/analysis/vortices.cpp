@@ -37,9 +37,12 @@ VortexCount count_vortices(std::span<const double> ux, std::span<const double> u
       const double sum = turn(c0, c1) + turn(c1, c2) + turn(c2, c3) + turn(c3, c0);
       const long q = std::lround(sum / (2.0 * std::numbers::pi));
       out.charge[c0] = static_cast<std::int8_t>(q);
-      if (q == 1) ++out.plus;
-      else if (q == -1) ++out.minus;
-      else if (q != 0) ++out.other;
+      if (q == 1)
+        ++out.plus;
+      else if (q == -1)
+        ++out.minus;
+      else if (q != 0)
+        ++out.other;
     }
   const double area = lattice.box_length() * lattice.box_length();
   out.density_plus = static_cast<double>(out.plus) / area;

@@ -24,14 +24,14 @@
 namespace granmd::analysis {
 
 struct VortexCount {
-  std::size_t plus = 0;        // q = +1
-  std::size_t minus = 0;       // q = -1
-  std::size_t other = 0;       // |q| >= 2
-  std::size_t skipped = 0;     // plaquettes touching a u = 0 box
-  std::size_t plaquettes = 0;  // M^2
-  double density_plus = 0.0;   // plus / L^2
-  double density_minus = 0.0;  // minus / L^2
-  double valid_area = 0.0;     // (plaquettes - skipped) a^2
+  std::size_t plus = 0;             // q = +1
+  std::size_t minus = 0;            // q = -1
+  std::size_t other = 0;            // |q| >= 2
+  std::size_t skipped = 0;          // plaquettes touching a u = 0 box
+  std::size_t plaquettes = 0;       // M^2
+  double density_plus = 0.0;        // plus / L^2
+  double density_minus = 0.0;       // minus / L^2
+  double valid_area = 0.0;          // (plaquettes - skipped) a^2
   std::vector<std::int8_t> charge;  // q per plaquette [iy*M + ix], 0 where skipped
 };
 

@@ -33,7 +33,8 @@ using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
 // caller's reference keeps it alive for the call).
 std::span<const double> column(const Doubles& a, const char* name, py::ssize_t n) {
   if (a.ndim() != 1 || a.shape(0) != n)
-    throw InputError(std::string(name) + ": expected a 1D array of " + std::to_string(n) + " values");
+    throw InputError(std::string(name) + ": expected a 1D array of " + std::to_string(n) +
+                     " values");
   return {a.data(), static_cast<std::size_t>(n)};
 }
 
@@ -82,8 +83,10 @@ py::dict dict_of(const analysis::Table& t) {
 analysis::FrameAnalysisParams frame_params(int lattice, double cell_side, double cluster_cut,
                                            bool clusters, bool fields) {
   if (lattice < 0)
-    throw InputError(fmt::format("lattice = {}: expected M >= 2 boxes per side, or 0 for "
-                                 "round(L / cell_side)", lattice));
+    throw InputError(
+        fmt::format("lattice = {}: expected M >= 2 boxes per side, or 0 for "
+                    "round(L / cell_side)",
+                    lattice));
   if (!(std::isfinite(cell_side) && cell_side > 0))
     throw InputError(fmt::format("cell_side = {}: expected a finite length > 0", cell_side));
   if (!(std::isfinite(cluster_cut) && cluster_cut > 0))
@@ -147,7 +150,8 @@ py::dict analyze_frame(const Doubles& x, const Doubles& y, const Doubles& vx, co
   if (n < 0) throw InputError("x: expected a 1D array");
   const std::span<const double> xs = column(x, "x", n), ys = column(y, "y", n);
   const std::span<const double> vxs = column(vx, "vx", n), vys = column(vy, "vy", n);
-  const analysis::FrameAnalysis analyse(frame_params(lattice, cell_side, cluster_cut, clusters, fields));
+  const analysis::FrameAnalysis analyse(
+      frame_params(lattice, cell_side, cluster_cut, clusters, fields));
   analysis::FrameResult r;
   {
     py::gil_scoped_release unlocked;  // the analysis touches no Python object
@@ -164,10 +168,12 @@ py::dict analyze_frame3(const Doubles& x, const Doubles& y, const Doubles& z, co
   check_frame(box_length, time);
   const py::ssize_t n = x.ndim() == 1 ? x.shape(0) : -1;
   if (n < 0) throw InputError("x: expected a 1D array");
-  const std::span<const double> xs = column(x, "x", n), ys = column(y, "y", n), zs = column(z, "z", n);
+  const std::span<const double> xs = column(x, "x", n), ys = column(y, "y", n),
+                                zs = column(z, "z", n);
   const std::span<const double> vxs = column(vx, "vx", n), vys = column(vy, "vy", n),
                                 vzs = column(vz, "vz", n);
-  const analysis::FrameAnalysis analyse(frame_params(lattice, cell_side, cluster_cut, clusters, fields));
+  const analysis::FrameAnalysis analyse(
+      frame_params(lattice, cell_side, cluster_cut, clusters, fields));
   analysis::FrameResult3 r;
   {
     py::gil_scoped_release unlocked;
@@ -181,9 +187,9 @@ py::dict analyze_frame3(const Doubles& x, const Doubles& y, const Doubles& z, co
 // off as images. A value that is not finite or lies more than foreign::kFarFactor (1e6) box
 // lengths away is refused naming `name` and the row: 1e300 mod L keeps no digit of the position.
 std::pair<py::array_t<double>, py::array_t<std::int64_t>> wrap_into_box(const Doubles& c,
-                                                                       double box_length,
-                                                                       double origin,
-                                                                       const std::string& name) {
+                                                                        double box_length,
+                                                                        double origin,
+                                                                        const std::string& name) {
   if (!(std::isfinite(box_length) && box_length > 0))
     throw InputError(fmt::format("box: the side must be finite and > 0, got {}", box_length));
   finite(origin, "origin");
@@ -198,10 +204,11 @@ std::pair<py::array_t<double>, py::array_t<std::int64_t>> wrap_into_box(const Do
   for (py::ssize_t i = 0; i < n; ++i) {
     k[i] = 0;
     if (!foreign::into_box(in[i], origin, box, u[i], k[i]))
-      throw InputError(fmt::format("{}: row {} is {}, {} box lengths (L = {}) from the box [{}, {}); "
-                                   "positions must be finite and within {:g} box lengths",
-                                   name, i, in[i], (in[i] - origin) / box_length, box_length, origin,
-                                   origin + box_length, foreign::kFarFactor));
+      throw InputError(
+          fmt::format("{}: row {} is {}, {} box lengths (L = {}) from the box [{}, {}); "
+                      "positions must be finite and within {:g} box lengths",
+                      name, i, in[i], (in[i] - origin) / box_length, box_length, origin,
+                      origin + box_length, foreign::kFarFactor));
   }
   return {out, images};
 }
@@ -212,8 +219,9 @@ void register_frame_analysis(py::module_& m) {
   const Config d = default_config();
   m.def("analyze_frame", &analyze_frame, py::arg("x"), py::arg("y"), py::arg("vx"), py::arg("vy"),
         py::arg("box_length"), py::arg("time") = 0.0, py::arg("lattice") = d.analysis.lattice,
-        py::arg("cell_side") = d.analysis.cell_side, py::arg("cluster_cut") = d.analysis.cluster_cut,
-        py::arg("clusters") = true, py::arg("fields") = false,
+        py::arg("cell_side") = d.analysis.cell_side,
+        py::arg("cluster_cut") = d.analysis.cluster_cut, py::arg("clusters") = true,
+        py::arg("fields") = false,
         "FrameAnalysis of one 2D frame, as `granmd analyze` runs it.\n\n"
         "x, y: positions in [0, L) (R1), vx, vy: velocities (R1/tau), 1D float64 arrays in id\n"
         "order; box_length: L (R1); time: the frame's t (tau, finite); lattice: M boxes per side\n"

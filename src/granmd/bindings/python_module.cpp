@@ -24,8 +24,8 @@ namespace py = pybind11;
 namespace granmd::python {
 
 void raise_file_not_found(const std::string& what, const std::string& path) {
-  PyObject* e = PyObject_CallFunction(PyExc_FileNotFoundError, "iss", ENOENT, what.c_str(),
-                                      path.c_str());
+  PyObject* e =
+      PyObject_CallFunction(PyExc_FileNotFoundError, "iss", ENOENT, what.c_str(), path.c_str());
   if (e) {
     PyErr_SetObject(PyExc_FileNotFoundError, e);
     Py_DECREF(e);
@@ -35,7 +35,8 @@ void raise_file_not_found(const std::string& what, const std::string& path) {
 
 double finite(double value, const char* name) {
   if (!std::isfinite(value))
-    throw InputError(std::string(name) + " = " + std::to_string(value) + ": expected a finite number");
+    throw InputError(std::string(name) + " = " + std::to_string(value) +
+                     ": expected a finite number");
   return value;
 }
 
@@ -44,7 +45,8 @@ double finite(double value, const char* name) {
 PYBIND11_MODULE(_granmd, m) {
   using namespace granmd;
   using namespace granmd::python;
-  m.doc() = "granmd's C++ core: the per-frame analysis and the engine (the granmd package wraps it)";
+  m.doc() =
+      "granmd's C++ core: the per-frame analysis and the engine (the granmd package wraps it)";
   m.attr("__version__") = std::string(kVersion);
   m.attr("units") = std::string(units::kStatement);
 
@@ -55,9 +57,7 @@ PYBIND11_MODULE(_granmd, m) {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const PhysicsError& e) {
-      physics_error(e.what());
-    }
+    } catch (const PhysicsError& e) { physics_error(e.what()); }
   });
 
   register_frame_analysis(m);

@@ -1,7 +1,7 @@
-// The engine for Python: a Simulation started as `granmd run` starts one (run/simulation_start.hpp),
-// whose positions and velocities can be set, stepped in chunks that let Ctrl-C through, and the
-// run's trajectory writers (H5MD, GSD, extended XYZ; io/) attached to it. The physics is the
-// engine's; this file sequences it for an interpreter.
+// The engine for Python: a Simulation started as `granmd run` starts one
+// (run/simulation_start.hpp), whose positions and velocities can be set, stepped in chunks that let
+// Ctrl-C through, and the run's trajectory writers (H5MD, GSD, extended XYZ; io/) attached to it.
+// The physics is the engine's; this file sequences it for an interpreter.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -58,10 +58,15 @@ class TrajectoryWriter {
       : path_(path), every_(every), times_(std::move(times)), format_(std::move(format)) {
     if (format_.empty()) {
       const std::string ext = path_.extension().string();
-      format_ = ext == ".h5" || ext == ".h5md" ? "h5md" : ext == ".gsd" ? "gsd" : ext == ".xyz" ? "xyz" : "";
+      format_ = ext == ".h5" || ext == ".h5md" ? "h5md"
+                : ext == ".gsd"                ? "gsd"
+                : ext == ".xyz"                ? "xyz"
+                                               : "";
       if (format_.empty())
-        throw InputError(fmt::format("path = '{}': give format='h5md', 'gsd' or 'xyz' (the "
-                                     "extension '{}' names none)", path, ext));
+        throw InputError(
+            fmt::format("path = '{}': give format='h5md', 'gsd' or 'xyz' (the "
+                        "extension '{}' names none)",
+                        path, ext));
     }
     if (format_ != "h5md" && format_ != "gsd" && format_ != "xyz")
       throw InputError(fmt::format("format = '{}': expected 'h5md', 'gsd' or 'xyz'", format_));
@@ -70,26 +75,31 @@ class TrajectoryWriter {
     if (every_ < 0) throw InputError(fmt::format("every = {}: expected steps > 0", every_));
     for (double t : times_)
       if (!(std::isfinite(t) && t >= 0))
-        throw InputError(fmt::format("times: {} is not a time >= 0 (frames are written in the "
-                                     "friction stage, t >= 0, as output.trajectory_times)", t));
+        throw InputError(
+            fmt::format("times: {} is not a time >= 0 (frames are written in the "
+                        "friction stage, t >= 0, as output.trajectory_times)",
+                        t));
     const fs::path dir = path_.parent_path().empty() ? fs::path(".") : path_.parent_path();
-    if (!fs::is_directory(dir)) raise_file_not_found("TrajectoryWriter: no such directory", dir.string());
+    if (!fs::is_directory(dir))
+      raise_file_not_found("TrajectoryWriter: no such directory", dir.string());
     if (!overwrite && fs::exists(path_))
       raise(PyExc_FileExistsError, fmt::format("TrajectoryWriter: '{}' exists (pass overwrite=True "
-                                               "to replace it when the writer is closed)", path));
+                                               "to replace it when the writer is closed)",
+                                               path));
   }
 
   // Opens the file for a simulation's configuration (N, box, provenance): the trigger's times
   // become steps with its dt, as the run driver does (Trigger::at_times).
   void open(const Config& c, double dt) {
-    if (is_open()) throw InputError(fmt::format("TrajectoryWriter '{}' is already attached", path_.string()));
+    if (is_open())
+      throw InputError(fmt::format("TrajectoryWriter '{}' is already attached", path_.string()));
     if (closed_) throw InputError(fmt::format("TrajectoryWriter '{}' is closed", path_.string()));
     trigger_ = every_ > 0 ? Trigger::every(every_) : Trigger::at_times(times_, dt);
     const auto n = static_cast<std::size_t>(c.system.n_particles);
     if (format_ == "h5md")
       h5md_.open(path_, n, c.box_length(),
-                 {to_toml(c), kVersion, kGitRevision, c.output.author, c.initial.seed, c.potential.r1,
-                  c.system.dimension});
+                 {to_toml(c), kVersion, kGitRevision, c.output.author, c.initial.seed,
+                  c.potential.r1, c.system.dimension});
     else if (format_ == "gsd")
       gsd_.open(path_, n, c.box_length(), {fmt::format("granmd {}", kVersion), c.potential.r1});
     else
@@ -138,11 +148,13 @@ class TrajectoryWriter {
 // friction from t = 0 on. Arrays come out, and go in, in id order.
 class PySimulation {
  public:
-  static PySimulation from_file(const std::string& config_file, const std::vector<std::string>& overrides) {
+  static PySimulation from_file(const std::string& config_file,
+                                const std::vector<std::string>& overrides) {
     if (!fs::exists(config_file)) raise_file_not_found("no such configuration file", config_file);
     return PySimulation(load_config(config_file, overrides));
   }
-  static PySimulation from_toml(const std::string& text, const std::vector<std::string>& overrides) {
+  static PySimulation from_toml(const std::string& text,
+                                const std::vector<std::string>& overrides) {
     return PySimulation(parse_config(text, "<toml text>", overrides));
   }
 
@@ -156,7 +168,8 @@ class PySimulation {
     const std::int64_t start = state().step;
     if (start > 0 && steps > kMaxStep - start)  // (for start <= 0 the sum cannot overflow)
       raise(PyExc_OverflowError, fmt::format("steps = {}: step {} + steps exceeds the largest step "
-                                             "{} (int64)", steps, start, kMaxStep));
+                                             "{} (int64)",
+                                             steps, start, kMaxStep));
     const std::int64_t end = start + steps;
     std::int64_t chunk = 16;
     while (state().step < end) {
@@ -169,9 +182,12 @@ class PySimulation {
         py::gil_scoped_release unlocked;  // the engine touches no Python object
         advance_through_stages(*start_.simulation, n);
       }
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (seconds < 0.02 && chunk < (std::int64_t{1} << 30)) chunk *= 2;
-      else if (seconds > 0.2 && chunk > 1) chunk /= 2;
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (seconds < 0.02 && chunk < (std::int64_t{1} << 30))
+        chunk *= 2;
+      else if (seconds > 0.2 && chunk > 1)
+        chunk /= 2;
       write_due_frames();
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
     }
@@ -181,11 +197,14 @@ class PySimulation {
   void run_until(double t) {
     finite(t, "t");
     const double dt = start_.simulation->dt();
-    if (!(std::abs(t / dt) < 9e18)) throw InputError(fmt::format("t = {}: {} steps of dt = {} is beyond int64", t, t / dt, dt));
+    if (!(std::abs(t / dt) < 9e18))
+      throw InputError(fmt::format("t = {}: {} steps of dt = {} is beyond int64", t, t / dt, dt));
     const std::int64_t target = std::llround(t / dt);
     if (target < state().step)
-      throw InputError(fmt::format("t = {} is before the simulation's time {} (step {}); a "
-                                   "simulation only runs forward", t, state().time, state().step));
+      throw InputError(
+          fmt::format("t = {} is before the simulation's time {} (step {}); a "
+                      "simulation only runs forward",
+                      t, state().time, state().step));
     advance(target - state().step);
   }
 
@@ -231,9 +250,10 @@ class PySimulation {
         const double x = in[d * k + a];
         if (!foreign::into_box(x, 0.0, s.box, (*c[a])[i], image) ||
             !foreign::set_image(image, (*im[a])[i]))
-          throw InputError(fmt::format("positions: row {} column {} is {}; positions must be finite "
-                                       "and within {:g} box lengths (L = {}) of the box [0, L)",
-                                       k, a, x, foreign::kFarFactor, s.box.length));
+          throw InputError(
+              fmt::format("positions: row {} column {} is {}; positions must be finite "
+                          "and within {:g} box lengths (L = {}) of the box [0, L)",
+                          k, a, x, foreign::kFarFactor, s.box.length));
       }
     }
     restart_from(std::move(s), "positions");
@@ -251,9 +271,10 @@ class PySimulation {
       for (std::size_t a = 0; a < d; ++a) {
         const double x = in[d * k + a];
         if (!(std::isfinite(x) && std::abs(x) * dt < s.box.length))
-          throw InputError(fmt::format("velocities: row {} column {} is {}; velocities must be "
-                                       "finite and |v| dt below the box side L = {} (dt = {})",
-                                       k, a, x, s.box.length, dt));
+          throw InputError(
+              fmt::format("velocities: row {} column {} is {}; velocities must be "
+                          "finite and |v| dt below the box side L = {} (dt = {})",
+                          k, a, x, s.box.length, dt));
         (*c[a])[i] = x;
       }
     }
@@ -359,7 +380,8 @@ class PySimulation {
 }  // namespace
 
 void register_simulation(py::module_& m) {
-  py::class_<TrajectoryWriter, std::shared_ptr<TrajectoryWriter>>(m, "TrajectoryWriter",
+  py::class_<TrajectoryWriter, std::shared_ptr<TrajectoryWriter>>(
+      m, "TrajectoryWriter",
       "A trajectory file written by granmd run's own writers while a Simulation steps.\n\n"
       "path: the file (.h5/.h5md: H5MD 1.1, .gsd: GSD in HOOMD's schema, .xyz: extended XYZ;\n"
       "or format=...). every: a frame every that many steps (at multiples of it), or times: a\n"
@@ -377,7 +399,8 @@ void register_simulation(py::module_& m) {
       .def("close", &TrajectoryWriter::close,
            "Publishes the file: <path>.partial renamed to path (after fsync). Idempotent.");
 
-  py::class_<PySimulation>(m, "Simulation",
+  py::class_<PySimulation>(
+      m, "Simulation",
       "The engine, started as `granmd run` starts it (the granmd.Simulation class wraps it).")
       .def(py::init(&PySimulation::from_file), py::arg("config_file"),
            py::arg("overrides") = std::vector<std::string>{},
@@ -406,7 +429,8 @@ void register_simulation(py::module_& m) {
                              "(N, d) int32 box crossings since the initial state.")
       .def_property_readonly("unwrapped_positions", &PySimulation::unwrapped_positions,
                              "(N, d) positions + images * L (R1): for displacements, the MSD.")
-      .def_property_readonly("time", &PySimulation::time, "t = step * dt (tau); < 0 in the elastic stage.")
+      .def_property_readonly("time", &PySimulation::time,
+                             "t = step * dt (tau); < 0 in the elastic stage.")
       .def_property_readonly("step", &PySimulation::step, "Steps since t = 0 (int; < 0 before).")
       .def_property_readonly("box_length", &PySimulation::box_length, "The box side L (R1).")
       .def_property_readonly("dimension", &PySimulation::dimension, "2 (disks) or 3 (spheres).")
@@ -414,8 +438,9 @@ void register_simulation(py::module_& m) {
       .def_property_readonly("dt", &PySimulation::dt, "The time step (tau).")
       .def_property_readonly("dissipated_energy", &PySimulation::dissipated_energy,
                              "W: the energy removed by friction since the start, total (eps).")
-      .def_property_readonly("config_toml", &PySimulation::config_toml,
-                             "The resolved configuration as TOML (N and box as the state has them).")
+      .def_property_readonly(
+          "config_toml", &PySimulation::config_toml,
+          "The resolved configuration as TOML (N and box as the state has them).")
       .def("thermo", &PySimulation::thermo,
            "thermo.csv's columns for the current state as {name: float} (docs/file-formats.md).");
 }

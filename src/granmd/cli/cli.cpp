@@ -1,8 +1,8 @@
 #include "granmd/cli/cli.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -14,8 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/cli/export_command.hpp"
@@ -50,15 +50,17 @@ void print_reduction(const analysis::RunReduction& r) {
   fmt::print("granmd: {} analysed ({} run{}, {} analysis times) -> {}\n",
              r.runs > 1 ? "ensemble" : "run", r.runs, r.runs > 1 ? "s" : "", r.times.size(),
              r.out_dir.string());
-  fmt::print("  tau (Haff)   {}\n", r.haff.ok ? estimate(r.haff.fit.tau, r.haff.tau_error)
-                                              : "n/a: " + r.haff.reason);
+  fmt::print("  tau (Haff)   {}\n",
+             r.haff.ok ? estimate(r.haff.fit.tau, r.haff.tau_error) : "n/a: " + r.haff.reason);
   fmt::print("  t0           {}\n", r.crossover.found
                                         ? estimate(r.crossover.crossover.t0, r.crossover.t0_error)
                                         : "n/a: " + r.crossover.reason);
-  fmt::print("  theta_psi    {}\n", r.theta_psi.ok ? estimate(r.theta_psi.fit.exponent, r.theta_psi.theta_error)
-                                                   : "n/a: " + r.theta_psi.reason);
-  fmt::print("  theta_u      {}\n", r.theta_u.ok ? estimate(r.theta_u.fit.exponent, r.theta_u.theta_error)
-                                                 : "n/a: " + r.theta_u.reason);
+  fmt::print("  theta_psi    {}\n",
+             r.theta_psi.ok ? estimate(r.theta_psi.fit.exponent, r.theta_psi.theta_error)
+                            : "n/a: " + r.theta_psi.reason);
+  fmt::print("  theta_u      {}\n", r.theta_u.ok
+                                        ? estimate(r.theta_u.fit.exponent, r.theta_u.theta_error)
+                                        : "n/a: " + r.theta_u.reason);
   for (const std::string& note : r.notes) fmt::print("  note: {}\n", note);  // a bare trajectory
   fmt::print("  summary: {}\n", (r.out_dir / "summary.json").string());
 }
@@ -82,7 +84,8 @@ std::string python_package_root(const std::filesystem::path& self) {
   for (const auto& e : fs::directory_iterator(lib, ec)) {
     if (e.path().filename().string().rfind("python3", 0) != 0) continue;
     for (const char* sub : {"dist-packages", "site-packages"})
-      if (fs::is_regular_file(e.path() / sub / "granmd" / "__init__.py", ec)) found.push_back(e.path() / sub);
+      if (fs::is_regular_file(e.path() / sub / "granmd" / "__init__.py", ec))
+        found.push_back(e.path() / sub);
   }
   std::sort(found.begin(), found.end());
   return found.empty() ? GRANMD_PYTHON_DIR_DEFAULT : found.back().string();
@@ -106,9 +109,11 @@ int run_python(const std::string& module, const std::vector<std::string>& args, 
   for (std::string& w : words) c_args.push_back(w.data());
   c_args.push_back(nullptr);
   execvp(python.c_str(), c_args.data());
-  throw InputError(fmt::format("could not start {} -m granmd.{} (package folder {}): {} (install python3 "
-                               "with scripts/install_deps.sh, or set GRANMD_PYTHON to a python3 that has "
-                               "numpy, matplotlib and h5py)", python, module, root, std::strerror(errno)));
+  throw InputError(
+      fmt::format("could not start {} -m granmd.{} (package folder {}): {} (install python3 "
+                  "with scripts/install_deps.sh, or set GRANMD_PYTHON to a python3 that has "
+                  "numpy, matplotlib and h5py)",
+                  python, module, root, std::strerror(errno)));
 }
 
 // A directory written by `granmd run` (its reduction belongs to that run).
@@ -155,44 +160,51 @@ analysis::RunReduction analyze(const std::vector<std::string>& runs, const std::
   const bool into_itself = runs.size() == 1 && out.empty() && !from_trajectory;
   if (!out.empty() && is_run_directory(out) &&
       !(runs.size() == 1 && !from_trajectory && same_directory(out, runs[0])))
-    throw InputError(fmt::format("granmd analyze --out {}: that is the directory of another run, "
-                                 "whose own reduction would be overwritten; choose a new directory",
-                                 out));
+    throw InputError(
+        fmt::format("granmd analyze --out {}: that is the directory of another run, "
+                    "whose own reduction would be overwritten; choose a new directory",
+                    out));
   // A trajectory file (H5MD of any writer, a LAMMPS dump or data file) rather than a run
   // directory: its frames are analysed and reduced into --out (analysis::reduce_bare_trajectory).
   std::error_code ec;
   for (const std::string& r : runs)
     if (fs::is_regular_file(r, ec) && runs.size() > 1)
-      throw InputError(fmt::format("granmd analyze: {} is a file; an ensemble is made of run "
-                                   "directories (a trajectory file is analysed alone, with --out)",
-                                   r));
+      throw InputError(
+          fmt::format("granmd analyze: {} is a file; an ensemble is made of run "
+                      "directories (a trajectory file is analysed alone, with --out)",
+                      r));
   if (runs.size() == 1 && fs::is_regular_file(runs[0], ec)) {
     if (out.empty())
-      throw InputError(fmt::format("granmd analyze {}: a trajectory file is analysed into a "
-                                   "directory of its own; give --out DIR",
-                                   runs[0]));
+      throw InputError(
+          fmt::format("granmd analyze {}: a trajectory file is analysed into a "
+                      "directory of its own; give --out DIR",
+                      runs[0]));
     (void)detect_trajectory_format(runs[0]);  // unreadable input is refused before --out is made
-    return removing_new_output_on_failure(out, [&] {
-      return analysis::reduce_bare_trajectory(runs[0], out, options);
-    });
+    return removing_new_output_on_failure(
+        out, [&] { return analysis::reduce_bare_trajectory(runs[0], out, options); });
   }
   fs::path out_dir;
   if (from_trajectory) {
-    if (runs.size() != 1) throw InputError("granmd analyze --from-trajectory: give one run directory");
+    if (runs.size() != 1)
+      throw InputError("granmd analyze --from-trajectory: give one run directory");
     out_dir = out.empty() ? fs::path(runs[0]) / run_layout::kPosthoc : fs::path(out);
   } else if (into_itself) {
     out_dir = runs[0];
   } else {
-    if (out.empty()) throw InputError("granmd analyze: several runs form an ensemble; give --out DIR");
+    if (out.empty())
+      throw InputError("granmd analyze: several runs form an ensemble; give --out DIR");
     out_dir = out;
   }
   // Without every run directory, no lock: the reduction names the missing run.
-  if (!std::all_of(runs.begin(), runs.end(), [](const std::string& d) { return fs::is_directory(d); }))
-    return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir, options);
+  if (!std::all_of(runs.begin(), runs.end(),
+                   [](const std::string& d) { return fs::is_directory(d); }))
+    return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir,
+                                     options);
   return removing_new_output_on_failure(out_dir, [&] {
     if (from_trajectory) return analysis::reduce_run_from_trajectory(runs[0], out_dir, options);
     if (into_itself) return analysis::reduce_run_directory(runs[0], options);
-    return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir, options);
+    return analysis::reduce_ensemble(std::vector<fs::path>(runs.begin(), runs.end()), out_dir,
+                                     options);
   });
 }
 
@@ -202,7 +214,8 @@ void print_keys(bool json) {
   if (json) {
     nlohmann::ordered_json out = nlohmann::ordered_json::array();
     for (const KeyInfo& k : keys)
-      out.push_back({{"key", k.name}, {"default", k.default_value}, {"facts", fact_names(k.facts)}});
+      out.push_back(
+          {{"key", k.name}, {"default", k.default_value}, {"facts", fact_names(k.facts)}});
     fmt::print("{}\n", out.dump(1, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
@@ -211,19 +224,21 @@ void print_keys(bool json) {
   for (const KeyInfo& k : keys) {
     std::string facts;
     for (const std::string& f : fact_names(k.facts)) facts += (facts.empty() ? "  [" : ", ") + f;
-    fmt::print("{:<{}}  = {}{}\n", k.name, width, k.default_value, facts.empty() ? "" : facts + "]");
+    fmt::print("{:<{}}  = {}{}\n", k.name, width, k.default_value,
+               facts.empty() ? "" : facts + "]");
   }
 }
 
 // Exit codes (README.md, "Exit codes"): one table, used by every subcommand.
-constexpr int kExitIoFailure = 1;   // a file could not be written or read by the system
-constexpr int kExitBadInput = 2;    // the command line, a config key, an input file
-constexpr int kExitBreakdown = 3;   // a physically broken state during the run
+constexpr int kExitIoFailure = 1;  // a file could not be written or read by the system
+constexpr int kExitBadInput = 2;   // the command line, a config key, an input file
+constexpr int kExitBreakdown = 3;  // a physically broken state during the run
 
 }  // namespace
 
 int cli_main(int argc, char** argv) {
-  CLI::App app{"granmd: molecular dynamics and analysis of granular gases cooling by solid friction"};
+  CLI::App app{
+      "granmd: molecular dynamics and analysis of granular gases cooling by solid friction"};
   app.require_subcommand(1);
   app.set_version_flag("--version", fmt::format("granmd {} ({})", kVersion, kGitRevision));
 
@@ -231,11 +246,13 @@ int cli_main(int argc, char** argv) {
   std::string restart_dir;
   std::string config_file;
   int threads = 0;
-  CLI::App* run_cmd = app.add_subcommand("run", "run a simulation (or continue one with --restart)");
+  CLI::App* run_cmd =
+      app.add_subcommand("run", "run a simulation (or continue one with --restart)");
   run_cmd->add_option("config", config_file, "TOML configuration file (docs/config.md)");
   run_cmd->add_option("--set", run.overrides, "override a key: section.key=value (repeatable)");
   run_cmd->add_option("--out", run.out_dir, "run directory to create")->default_val("runs/run");
-  run_cmd->add_option("--restart", restart_dir, "continue the run in this directory from its checkpoint");
+  run_cmd->add_option("--restart", restart_dir,
+                      "continue the run in this directory from its checkpoint");
   CLI::Option* threads_option =
       run_cmd->add_option("--threads", threads, "OpenMP threads (same as --set run.threads=N)");
   run_cmd->add_flag("--force", run.force, "replace an existing run directory");
@@ -245,27 +262,34 @@ int cli_main(int argc, char** argv) {
   bool from_trajectory = false;
   analysis::ReductionOptions reduction;
   CLI::App* analyze_cmd =
-      app.add_subcommand("analyze", "analyse run directories: one run, or several as an ensemble "
-                                    "(docs/analysis.md, \"Run and ensemble reduction\")");
-  analyze_cmd->add_option("runs", analyze_dirs,
-                          "run directories, or one trajectory file (H5MD of any writer, GSD "
-                          "(HOOMD-blue), a LAMMPS dump or data file; with --out)")->required();
-  analyze_cmd->add_option("--out", analyze_out,
-                          "output directory: required for an ensemble; with --from-trajectory "
-                          "default RUN/analysis_posthoc; one run without it is reduced into itself");
+      app.add_subcommand("analyze",
+                         "analyse run directories: one run, or several as an ensemble "
+                         "(docs/analysis.md, \"Run and ensemble reduction\")");
+  analyze_cmd
+      ->add_option("runs", analyze_dirs,
+                   "run directories, or one trajectory file (H5MD of any writer, GSD "
+                   "(HOOMD-blue), a LAMMPS dump or data file; with --out)")
+      ->required();
+  analyze_cmd->add_option(
+      "--out", analyze_out,
+      "output directory: required for an ensemble; with --from-trajectory "
+      "default RUN/analysis_posthoc; one run without it is reduced into itself");
   analyze_cmd->add_flag("--from-trajectory", from_trajectory,
                         "analyse the frames of RUN/trajectory.h5 post hoc (ignoring in-situ frame "
                         "files) into RUN/analysis_posthoc (or --out)");
-  analyze_cmd->add_option("--set", reduction.overrides,
-                          "change a fit window, e.g. analysis.growth_start=100 (only analysis.haff_*, "
-                          "analysis.growth_*, analysis.porod_*; with --from-trajectory or a "
-                          "trajectory file also analysis.cell_side, analysis.lattice, "
-                          "analysis.cluster_cut; with a file potential.r1, its length of R1, and integrator.dt, the time of a step when the file records only steps)");
+  analyze_cmd->add_option(
+      "--set", reduction.overrides,
+      "change a fit window, e.g. analysis.growth_start=100 (only analysis.haff_*, "
+      "analysis.growth_*, analysis.porod_*; with --from-trajectory or a "
+      "trajectory file also analysis.cell_side, analysis.lattice, "
+      "analysis.cluster_cut; with a file potential.r1, its length of R1, and integrator.dt, the "
+      "time of a step when the file records only steps)");
 
   bool keys_json = false;
   CLI::App* keys_cmd = app.add_subcommand(
-      "keys", "list every configuration key with its default and what else may be done with it "
-              "(change on --restart, differ within an ensemble, change in analyze; docs/config.md)");
+      "keys",
+      "list every configuration key with its default and what else may be done with it "
+      "(change on --restart, differ within an ensemble, change in analyze; docs/config.md)");
   keys_cmd->add_flag("--json", keys_json, "as JSON: [{key, default, facts}]");
 
   ExportRequest export_request;
@@ -288,7 +312,8 @@ int cli_main(int argc, char** argv) {
 
   // plot and reproduce are Python (matplotlib) programs in python/: forwarded with their arguments.
   CLI::App* plot_cmd = app.add_subcommand(
-      "plot", "figures and report of a run or ensemble directory (python3 -m granmd.plot; --help there)");
+      "plot",
+      "figures and report of a run or ensemble directory (python3 -m granmd.plot; --help there)");
   CLI::App* reproduce_cmd = app.add_subcommand(
       "reproduce", "run, analyse and plot a preset: paper, paper-small, demo (docs/reproduce.md)");
   for (CLI::App* cmd : {plot_cmd, reproduce_cmd}) {
@@ -308,7 +333,8 @@ int cli_main(int argc, char** argv) {
         names += (names.empty() ? "" : ", ") + sub->get_name();
       }
       if (!known) {
-        std::fprintf(stderr, "granmd: error: unknown command '%s'; the commands are %s (granmd --help)\n",
+        std::fprintf(stderr,
+                     "granmd: error: unknown command '%s'; the commands are %s (granmd --help)\n",
                      argv[1], names.c_str());
         return kExitBadInput;
       }
@@ -325,7 +351,8 @@ int cli_main(int argc, char** argv) {
       run.command_line = joined(argc, argv);
       // every given value goes through run.threads' validation (--threads -1 ran on all cores
       // while --set run.threads=-1 was refused); 0 is "all cores" for both
-      if (threads_option->count() > 0) run.overrides.push_back(fmt::format("run.threads={}", threads));
+      if (threads_option->count() > 0)
+        run.overrides.push_back(fmt::format("run.threads={}", threads));
       if (!restart_dir.empty()) {
         // A restart continues the run in its directory from its own config.toml; a CONFIG or an
         // --out would be silently ignored, so they are refused.
@@ -342,21 +369,23 @@ int cli_main(int argc, char** argv) {
         run.restart = true;
         run.out_dir = restart_dir;
       } else if (config_file.empty()) {
-        throw InputError("granmd run: give a configuration file (e.g. configs/demo.toml) or "
-                         "--restart RUN_DIR");
+        throw InputError(
+            "granmd run: give a configuration file (e.g. configs/demo.toml) or "
+            "--restart RUN_DIR");
       }
       run.config_file = config_file;
       const RunSummary s = run_simulation(run);
       fmt::print("granmd: run finished: {}\n", s.out_dir.string());
     } else if (*plot_cmd || *reproduce_cmd) {
-      return run_python(*plot_cmd ? "plot" : "reproduce", (*plot_cmd ? plot_cmd : reproduce_cmd)->remaining(),
-                        argv[0]);
+      return run_python(*plot_cmd ? "plot" : "reproduce",
+                        (*plot_cmd ? plot_cmd : reproduce_cmd)->remaining(), argv[0]);
     } else if (*keys_cmd) {
       print_keys(keys_json);
     } else if (*export_cmd) {
       export_trajectory(export_request);
     } else if (*analyze_cmd) {
-      const InterruptGuard polite_stop;  // SIGTERM/SIGINT/SIGHUP: stop between frames or before the commit
+      const InterruptGuard
+          polite_stop;  // SIGTERM/SIGINT/SIGHUP: stop between frames or before the commit
       print_reduction(analyze(analyze_dirs, analyze_out, from_trajectory, reduction));
     }
   } catch (const Interrupted& e) {
@@ -369,8 +398,9 @@ int cli_main(int argc, char** argv) {
     std::fprintf(stderr, "\ngranmd: the run stopped: %s\n", e.what());
     return kExitBreakdown;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "granmd: error: out of memory (a larger system than this machine's "
-                         "memory holds?)\n");
+    std::fprintf(stderr,
+                 "granmd: error: out of memory (a larger system than this machine's "
+                 "memory holds?)\n");
     return kExitIoFailure;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granmd: error: %s\n", e.what());

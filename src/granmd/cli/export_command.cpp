@@ -152,9 +152,10 @@ void export_trajectory(const ExportRequest& request) {
     // could not hold one; its export goes elsewhere (--out).
     const bool read_only = ::access(input.c_str(), W_OK) != 0;
     if (read_only && request.out.empty())
-      throw InputError(fmt::format("granmd export {}: the run directory is not writable ({}); give "
-                                   "--out FILE in a writable directory",
-                                   input, std::strerror(errno)));
+      throw InputError(
+          fmt::format("granmd export {}: the run directory is not writable ({}); give "
+                      "--out FILE in a writable directory",
+                      input, std::strerror(errno)));
     if (!read_only) lock = DirectoryLock(input, "granmd export");
   }
   std::string out = request.out.empty() ? default_out(request, run_directory) : request.out;

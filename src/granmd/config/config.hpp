@@ -99,8 +99,8 @@ struct IntegratorConfig {
 };
 
 struct NeighborConfig {
-  double skin = 0.3;            // Verlet skin; rebuild when a particle moved more than skin/2
-  double contact_skin = 0.05;   // skin of the inner contact list (rebuilt from the outer one)
+  double skin = 0.3;               // Verlet skin; rebuild when a particle moved more than skin/2
+  double contact_skin = 0.05;      // skin of the inner contact list (rebuilt from the outer one)
   std::int64_t sort_every = 2000;  // steps between spatial re-sorts of particle memory (0 = never)
 
   bool operator==(const NeighborConfig&) const = default;
@@ -131,34 +131,36 @@ struct RunConfig {
 };
 
 struct OutputConfig {
-  double thermo_every = 0.5;               // time between thermo log rows, > 0
-  std::vector<double> trajectory_times;    // H5MD frames at these times (within [0, duration])
-  double checkpoint_every = 50.0;          // time between checkpoints (0 = only at the end)
-  std::string progress = "auto";           // "auto" (only on a terminal), "always", "never"
+  double thermo_every = 0.5;             // time between thermo log rows, > 0
+  std::vector<double> trajectory_times;  // H5MD frames at these times (within [0, duration])
+  double checkpoint_every = 50.0;        // time between checkpoints (0 = only at the end)
+  std::string progress = "auto";         // "auto" (only on a terminal), "always", "never"
   // Trajectory files written at trajectory_times: "h5md" (trajectory.h5, always: restarts and
   // analyze --from-trajectory read it), "gsd" (trajectory.gsd, HOOMD schema), "xyz"
   // (trajectory.xyz, extended XYZ); the same frames in each.
   std::vector<std::string> formats = {"h5md"};
-  std::string author;                      // h5md/author@name of trajectory.h5 ("" -> "unknown")
+  std::string author;  // h5md/author@name of trajectory.h5 ("" -> "unknown")
 
   bool operator==(const OutputConfig&) const = default;
 };
 
 struct AnalysisConfig {
-  bool enabled = true;                     // in-situ analysis during the run
-  double cell_side = 7.125;                // coarse-graining box side; M = round(L / cell_side)
-  int lattice = 0;                         // M x M lattice; 0 = derived from cell_side
+  bool enabled = true;       // in-situ analysis during the run
+  double cell_side = 7.125;  // coarse-graining box side; M = round(L / cell_side)
+  int lattice = 0;           // M x M lattice; 0 = derived from cell_side
   std::vector<double> distribution_times = {50.0, 150.0, 300.0, 500.0};
-  int times_per_decade = 20;               // log-spaced analysis times for L(t)
-  double first_time = 1.0;                 // first log-spaced analysis time
-  double cluster_cut = 1.1;                // friends-of-friends distance for clusters
+  int times_per_decade = 20;  // log-spaced analysis times for L(t)
+  double first_time = 1.0;    // first log-spaced analysis time
+  double cluster_cut = 1.1;   // friends-of-friends distance for clusters
   // Fit windows of the run / ensemble reduction (docs/analysis.md, "Run and ensemble reduction").
   // Times in tau; 0 means the automatic rule.
-  double haff_start = 0.0;     // Haff fit T0/(1+t/tau)^2 on [haff_start, haff_end]
-  double haff_end = 0.0;       // 0 = auto: half the time of the maximum of alpha(t)
-  double growth_start = 0.0;   // L ~ t^theta on [growth_start, growth_end]; 0 = auto: max(t0, t_last/10)
-  double growth_end = 0.0;     // 0 = auto: the last analysis time
-  double porod_kl_min = 3.0;   // Porod fit of the run's S(k) on k in [kl_min / L, kmax_fraction k_max]
+  double haff_start = 0.0;  // Haff fit T0/(1+t/tau)^2 on [haff_start, haff_end]
+  double haff_end = 0.0;    // 0 = auto: half the time of the maximum of alpha(t)
+  double growth_start =
+      0.0;  // L ~ t^theta on [growth_start, growth_end]; 0 = auto: max(t0, t_last/10)
+  double growth_end = 0.0;  // 0 = auto: the last analysis time
+  double porod_kl_min =
+      3.0;  // Porod fit of the run's S(k) on k in [kl_min / L, kmax_fraction k_max]
   double porod_kmax_fraction = 0.5;
 
   bool operator==(const AnalysisConfig&) const = default;

@@ -159,8 +159,7 @@ void read_value(const toml::node& n, const Where& w, std::optional<double>& out)
 
 // Integers only: a float for a count (n_particles = 1.5) is a mistake, not something to round.
 template <std::integral T>
-  requires(!std::same_as<T, bool>)
-void read_value(const toml::node& n, const Where& w, T& out) {
+requires(!std::same_as<T, bool>) void read_value(const toml::node& n, const Where& w, T& out) {
   const auto expected = [] {
     if constexpr (std::is_unsigned_v<T>) {
       return std::string("a non-negative integer");
@@ -325,8 +324,7 @@ toml::table parse_override_value(std::string_view value) {
   try {
     toml::table t = toml::parse("v = " + std::string(value));
     if (t.size() == 1) return t;  // more entries: a newline smuggled in a second key
-  } catch (const toml::parse_error&) {
-  }
+  } catch (const toml::parse_error&) {}
   toml::table t;
   t.insert("v", std::string(value));
   return t;
@@ -358,9 +356,7 @@ template <class F>
 void with_origin(std::string_view origin, F&& f) {
   try {
     f();
-  } catch (const InputError& e) {
-    throw InputError(fmt::format("{}: {}", origin, e.what()));
-  }
+  } catch (const InputError& e) { throw InputError(fmt::format("{}: {}", origin, e.what())); }
 }
 
 // ---- Writing ------------------------------------------------------------------------------------
@@ -413,8 +409,8 @@ Config load_config(const std::filesystem::path& file, const std::vector<std::str
   std::ostringstream text;
   if (in) text << in.rdbuf();
   if (!in || in.bad()) {
-    throw InputError(fmt::format("{}: cannot read configuration file: {}", file.string(),
-                                 std::strerror(errno)));
+    throw InputError(
+        fmt::format("{}: cannot read configuration file: {}", file.string(), std::strerror(errno)));
   }
   return parse_config(text.str(), file.string(), overrides);
 }
@@ -426,13 +422,14 @@ std::string to_toml(const Config& config) {
       "# granmd configuration: every key, resolved (docs/config.md). Box side L = {}.\n",
       toml_value(c.box_length()));
   std::string_view section;
-  for_each_key(std::as_const(c), [&](std::string_view s, std::string_view key, const auto& value, unsigned) {
-    if (s != section) {
-      out += fmt::format("\n[{}]\n", s);
-      section = s;
-    }
-    append_key(out, key, value);
-  });
+  for_each_key(std::as_const(c),
+               [&](std::string_view s, std::string_view key, const auto& value, unsigned) {
+                 if (s != section) {
+                   out += fmt::format("\n[{}]\n", s);
+                   section = s;
+                 }
+                 append_key(out, key, value);
+               });
   return out;
 }
 
@@ -449,32 +446,38 @@ struct KeyValue {
   unsigned facts;
 };
 template <class T>
-std::string value_text(const T& value) { return toml_value(value); }
-std::string value_text(const std::optional<double>& value) { return value ? toml_value(*value) : "(unset)"; }
+std::string value_text(const T& value) {
+  return toml_value(value);
+}
+std::string value_text(const std::optional<double>& value) {
+  return value ? toml_value(*value) : "(unset)";
+}
 
 std::vector<KeyValue> key_values(const Config& config) {
   Config c = config;
   resolve_box_spec(c);
   std::vector<KeyValue> out;
-  for_each_key(std::as_const(c), [&](std::string_view s, std::string_view key, const auto& value, unsigned f) {
-    out.push_back({dotted(s, key), value_text(value), f});
-  });
+  for_each_key(std::as_const(c),
+               [&](std::string_view s, std::string_view key, const auto& value, unsigned f) {
+                 out.push_back({dotted(s, key), value_text(value), f});
+               });
   return out;
 }
 }  // namespace
 
 std::vector<KeyInfo> configuration_keys() {
   std::vector<KeyInfo> out;
-  for (KeyValue& kv : key_values(default_config())) out.push_back({std::move(kv.key), std::move(kv.value), kv.facts});
+  for (KeyValue& kv : key_values(default_config()))
+    out.push_back({std::move(kv.key), std::move(kv.value), kv.facts});
   return out;
 }
 
 std::vector<std::string> fact_names(unsigned facts) {
   std::vector<std::string> out;
-  for (const auto& [bit, name] : {std::pair{kMayChangeOnRestart, "may_change_on_restart"},
-                                  std::pair{kMayDifferInEnsemble, "may_differ_in_ensemble"},
-                                  std::pair{kReductionOnly, "reduction_only"},
-                                  std::pair{kFrameAnalysis, "frame_analysis"}})
+  for (const auto& [bit, name] :
+       {std::pair{kMayChangeOnRestart, "may_change_on_restart"},
+        std::pair{kMayDifferInEnsemble, "may_differ_in_ensemble"},
+        std::pair{kReductionOnly, "reduction_only"}, std::pair{kFrameAnalysis, "frame_analysis"}})
     if (facts & bit) out.emplace_back(name);
   return out;
 }

@@ -23,7 +23,7 @@ namespace granmd::config_detail {
 // it on a restart, let it differ between the runs of an ensemble, change it after a run (the
 // reduction's windows) or on a post-hoc analysis of the trajectory (the frame analysis).
 template <class C, class Visit>
-  requires std::same_as<std::remove_const_t<C>, Config>
+requires std::same_as<std::remove_const_t<C>, Config>
 void for_each_key(C& c, Visit&& visit) {
   visit("system", "dimension", c.system.dimension, kNoFacts);
   visit("system", "n_particles", c.system.n_particles, kNoFacts);
@@ -64,7 +64,8 @@ void for_each_key(C& c, Visit&& visit) {
 
   visit("output", "thermo_every", c.output.thermo_every, kNoFacts);
   visit("output", "trajectory_times", c.output.trajectory_times, kMayDifferInEnsemble);
-  visit("output", "checkpoint_every", c.output.checkpoint_every, kMayChangeOnRestart | kMayDifferInEnsemble);
+  visit("output", "checkpoint_every", c.output.checkpoint_every,
+        kMayChangeOnRestart | kMayDifferInEnsemble);
   visit("output", "progress", c.output.progress, kMayChangeOnRestart | kMayDifferInEnsemble);
   visit("output", "formats", c.output.formats, kMayDifferInEnsemble);
   visit("output", "author", c.output.author, kMayChangeOnRestart | kMayDifferInEnsemble);
@@ -100,10 +101,7 @@ std::string toml_value(const std::vector<double>& v);
 std::string toml_value(const std::vector<std::string>& v);
 inline std::string toml_value(bool b) { return b ? "true" : "false"; }
 template <std::integral T>
-  requires(!std::same_as<T, bool>)
-std::string toml_value(T v) {
-  return std::to_string(v);
-}
+requires(!std::same_as<T, bool>) std::string toml_value(T v) { return std::to_string(v); }
 
 // The box is specified by at most one of number_density and box_length (both -> InputError);
 // shared by the file reader, which rejects a file setting both, and by validate().

@@ -76,8 +76,7 @@ void check_steps(std::string_view key, double t, double dt) {
 // An interval between two actions (a thermo row, a checkpoint): at least one step, since a
 // shorter one would silently mean every step, and at most kMaxSteps steps. `off` (if given) is
 // the value that switches the action off, and its meaning.
-void check_interval(std::string_view key, double every, double dt,
-                    std::string_view off = {}) {
+void check_interval(std::string_view key, double every, double dt, std::string_view off = {}) {
   if (!off.empty() && every == 0) return;
   const std::string alternative = off.empty() ? std::string() : fmt::format("{} or ", off);
   require(every >= dt, key, every,
@@ -130,16 +129,14 @@ void check_dissipation(const DissipationConfig& d, const PotentialConfig& p) {
   require(d.damping >= 0, "dissipation.damping", d.damping, ">= 0 (0 = elastic)");
   auto needs = [&](const char* normal, const char* why) {
     if (p.law == normal) return;
-    throw InputError(fmt::format(
-        "dissipation.law = {} needs potential.law = {} ({}), got potential.law = {}",
-        toml_value(d.law), toml_value(std::string(normal)), why, toml_value(p.law)));
+    throw InputError(
+        fmt::format("dissipation.law = {} needs potential.law = {} ({}), got potential.law = {}",
+                    toml_value(d.law), toml_value(std::string(normal)), why, toml_value(p.law)));
   };
   if (d.law == "dashpot") {
     needs("spring", "its gamma_n is set from dissipation.restitution for the linear spring");
   }
-  if (d.law == "kuwabara-kono") {
-    needs("hertz", "the viscoelastic damping of Hertz contact");
-  }
+  if (d.law == "kuwabara-kono") { needs("hertz", "the viscoelastic damping of Hertz contact"); }
 }
 
 // The distance below which pairs interact: the shell's outer edge, the contact distance r1 of
@@ -161,7 +158,8 @@ void check_stepping(const IntegratorConfig& i, const NeighborConfig& n) {
   require(n.contact_skin > 0 && n.contact_skin <= 0.5 * n.skin, "neighbor.contact_skin",
           n.contact_skin, "> 0 and <= skin / 2");
   require(n.sort_every >= 0 && static_cast<double>(n.sort_every) <= kMaxSteps,
-          "neighbor.sort_every", n.sort_every, fmt::format(">= 0 (0 = never) and <= {:g}", kMaxSteps));
+          "neighbor.sort_every", n.sort_every,
+          fmt::format(">= 0 (0 = never) and <= {:g}", kMaxSteps));
 }
 
 void check_initial(const InitialConfig& i, double dt) {
@@ -175,17 +173,21 @@ void check_initial(const InitialConfig& i, double dt) {
   require_one_of("initial.format", i.format, {"auto", "h5md", "gsd", "lammps-data", "lammps-dump"});
   // The frame is chosen by index or by time, not both; without a file the keys would be ignored.
   if (i.time && i.frame != -1)
-    throw InputError(fmt::format("initial.frame = {} and initial.time = {} are both set; choose the "
-                                 "frame by one of them (initial.frame = -1, the default, with "
-                                 "initial.time)",
-                                 i.frame, toml_value(*i.time)));
+    throw InputError(
+        fmt::format("initial.frame = {} and initial.time = {} are both set; choose the "
+                    "frame by one of them (initial.frame = -1, the default, with "
+                    "initial.time)",
+                    i.frame, toml_value(*i.time)));
   if (i.file.empty()) {
-    const char* orphan = i.time ? "initial.time" : i.frame != -1 ? "initial.frame"
-                         : i.format != "auto" ? "initial.format" : nullptr;
+    const char* orphan = i.time               ? "initial.time"
+                         : i.frame != -1      ? "initial.frame"
+                         : i.format != "auto" ? "initial.format"
+                                              : nullptr;
     if (orphan)
-      throw InputError(fmt::format("{} is set but initial.file is empty; it says how to read "
-                                   "initial.file (set the file, or drop {})",
-                                   orphan, orphan));
+      throw InputError(
+          fmt::format("{} is set but initial.file is empty; it says how to read "
+                      "initial.file (set the file, or drop {})",
+                      orphan, orphan));
   }
 }
 
@@ -230,20 +232,23 @@ void check_output(const OutputConfig& o, double dt) {
   // (a longer one fails when the first trajectory frame is written, after the run started).
   constexpr std::size_t kMaxAuthor = 4096;
   if (o.author.size() > kMaxAuthor)
-    throw InputError(fmt::format("output.author must be at most {} bytes (it is written into every "
-                                 "H5MD file's h5md/author attribute), got {} bytes",
-                                 kMaxAuthor, o.author.size()));
+    throw InputError(
+        fmt::format("output.author must be at most {} bytes (it is written into every "
+                    "H5MD file's h5md/author attribute), got {} bytes",
+                    kMaxAuthor, o.author.size()));
   for (std::size_t i = 0; i < o.formats.size(); ++i) {
     const std::string item = fmt::format("output.formats[{}]", i);
     require_one_of(item, o.formats[i], {"h5md", "gsd", "xyz"});
     for (std::size_t j = 0; j < i; ++j)
-      require(o.formats[j] != o.formats[i], "output.formats", o.formats,
-              fmt::format("a list without repeats ({} repeats {})", item, toml_value(o.formats[i])));
+      require(
+          o.formats[j] != o.formats[i], "output.formats", o.formats,
+          fmt::format("a list without repeats ({} repeats {})", item, toml_value(o.formats[i])));
   }
   // trajectory.h5 is what a restart rebuilds the other trajectory files from, and what
   // analyze --from-trajectory reads.
-  require(std::find(o.formats.begin(), o.formats.end(), "h5md") != o.formats.end(), "output.formats",
-          o.formats, "a list that includes \"h5md\" (restarts and analyze --from-trajectory read "
+  require(std::find(o.formats.begin(), o.formats.end(), "h5md") != o.formats.end(),
+          "output.formats", o.formats,
+          "a list that includes \"h5md\" (restarts and analyze --from-trajectory read "
           "trajectory.h5; \"gsd\" and \"xyz\" are written beside it)");
 }
 
@@ -268,9 +273,9 @@ void check_analysis(const AnalysisConfig& a, double dt) {
   require(a.growth_start >= 0, "analysis.growth_start", a.growth_start, ">= 0 (0 = automatic)");
   require(a.growth_end >= 0, "analysis.growth_end", a.growth_end, ">= 0 (0 = automatic)");
   if (a.growth_end > 0 && a.growth_start > 0) {
-    require(a.growth_end > a.growth_start, "analysis.growth_end", a.growth_end,
-            fmt::format("0 (automatic) or > analysis.growth_start = {}",
-                        toml_value(a.growth_start)));
+    require(
+        a.growth_end > a.growth_start, "analysis.growth_end", a.growth_end,
+        fmt::format("0 (automatic) or > analysis.growth_start = {}", toml_value(a.growth_start)));
   }
   require(a.porod_kl_min > 0, "analysis.porod_kl_min", a.porod_kl_min, "> 0");
   require(a.porod_kmax_fraction > 0 && a.porod_kmax_fraction <= 1, "analysis.porod_kmax_fraction",
@@ -318,10 +323,10 @@ void check_placement(const Config& c, double L) {
       toml_value(r2), fraction, kMaxPlacementFraction, toml_value(r2),
       round_limit(max_density, true));
   if (c.system.box_length) {
-    throw InputError(fmt::format(
-        "{} is too small to place system.n_particles = {} disks: {} (box_length >= {})",
-        box_spec(c.system), c.system.n_particles, why,
-        round_limit(std::sqrt(n / max_density), false)));
+    throw InputError(
+        fmt::format("{} is too small to place system.n_particles = {} disks: {} (box_length >= {})",
+                    box_spec(c.system), c.system.n_particles, why,
+                    round_limit(std::sqrt(n / max_density), false)));
   }
   throw InputError(fmt::format("{} is too high to place the disks: {}", box_spec(c.system), why));
 }
@@ -369,7 +374,8 @@ void check_lattice(const Config& c, double L) {
           fmt::format("< L/2 = {:.6g} (the minimum image; L is the box side)", 0.5 * L));
   require(a.cluster_cut >= 0.1 * r1, "analysis.cluster_cut", a.cluster_cut,
           fmt::format(">= potential.r1 / 10 = {:.6g} (pairs closer than the cut are in contact; "
-                      "the default is potential.r2)", 0.1 * r1));
+                      "the default is potential.r2)",
+                      0.1 * r1));
   const bool three = c.system.dimension == 3;
   if (a.lattice > 0) {
     require(a.lattice >= 2, "analysis.lattice", a.lattice, "0 (derived) or >= 2");

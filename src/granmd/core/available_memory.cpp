@@ -94,8 +94,7 @@ std::uint64_t available_memory_bytes() {
     return to_bytes(v);
   }
   const double available = std::min(meminfo_available(), cgroup_available());
-  return std::isfinite(available) ? to_bytes(available)
-                                  : std::numeric_limits<std::uint64_t>::max();
+  return std::isfinite(available) ? to_bytes(available) : std::numeric_limits<std::uint64_t>::max();
 }
 
 }  // namespace granmd

@@ -26,14 +26,14 @@ struct ParticleState {
   // dimension (templates on D); the state says which one runs.
   int dimension = 2;
   Box box;
-  std::int64_t step = 0;  // steps since t = 0 (the end of the elastic stage); negative during it
-  double time = 0.0;      // t, in tau = R1 sqrt(m/eps) (docs/analysis.md, "Units")
+  std::int64_t step = 0;    // steps since t = 0 (the end of the elastic stage); negative during it
+  double time = 0.0;        // t, in tau = R1 sqrt(m/eps) (docs/analysis.md, "Units")
   double dissipated = 0.0;  // W: cumulative energy removed by friction, total (not per particle)
 
-  std::vector<double> x, y, z;    // positions, wrapped into [0, L)
+  std::vector<double> x, y, z;     // positions, wrapped into [0, L)
   std::vector<double> vx, vy, vz;  // velocities
   std::vector<double> fx, fy, fz;  // forces at the current positions (acceleration, m = 1)
-  std::vector<std::int64_t> id;  // identity 0..N-1
+  std::vector<std::int64_t> id;    // identity 0..N-1
   // Periodic images: how many times each particle has crossed the box, counted from the initial
   // state (or as the input file gave them). The unwrapped position, for displacements and the
   // MSD, is (x + image_x L, y + image_y L). Empty means all zero (states built by hand); the
@@ -47,10 +47,20 @@ struct ParticleState {
   }
 
   void resize(std::size_t n) {
-    x.resize(n); y.resize(n); vx.resize(n); vy.resize(n); fx.resize(n); fy.resize(n);
-    id.resize(n); image_x.resize(n); image_y.resize(n);
+    x.resize(n);
+    y.resize(n);
+    vx.resize(n);
+    vy.resize(n);
+    fx.resize(n);
+    fy.resize(n);
+    id.resize(n);
+    image_x.resize(n);
+    image_y.resize(n);
     const std::size_t nz = dimension == 3 ? n : 0;
-    z.resize(nz); vz.resize(nz); fz.resize(nz); image_z.resize(nz);
+    z.resize(nz);
+    vz.resize(nz);
+    fz.resize(nz);
+    image_z.resize(nz);
   }
 };
 

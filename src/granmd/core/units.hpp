@@ -28,16 +28,16 @@ inline constexpr const char* kTime = "tau";
 inline constexpr const char* kEnergy = "eps";
 inline constexpr const char* kTemperature = "eps/k_B";
 inline constexpr const char* kVelocity = "R1/tau";
-inline constexpr const char* kInverseVelocity = "tau/R1";  // densities of a velocity component
-inline constexpr const char* kDimensionless = "1";          // ratios, exponents, counts, flags
-inline constexpr const char* kParticles = "particles";      // cluster sizes
+inline constexpr const char* kInverseVelocity = "tau/R1";       // densities of a velocity component
+inline constexpr const char* kDimensionless = "1";              // ratios, exponents, counts, flags
+inline constexpr const char* kParticles = "particles";          // cluster sizes
 inline constexpr const char* kLatticeLength = "lattice units";  // lengths in units of a = L/M
 inline constexpr const char* kLatticeSites = "lattice sites";   // S(k) per lattice site
 
 // Every unit string above (not the statement): what a written `units` may be.
 inline constexpr std::array<std::string_view, 13> kAll = {
-    kLength,      kArea,          kAreaDensity,     kWavenumber,   kTime,
-    kEnergy,      kTemperature,   kVelocity,        kInverseVelocity, kDimensionless,
-    kParticles,   kLatticeLength, kLatticeSites};
+    kLength,    kArea,          kAreaDensity, kWavenumber,      kTime,
+    kEnergy,    kTemperature,   kVelocity,    kInverseVelocity, kDimensionless,
+    kParticles, kLatticeLength, kLatticeSites};
 
 }  // namespace granmd::units

@@ -24,22 +24,28 @@ struct Vec<3> {
 // s v
 template <int D>
 [[gnu::always_inline]] inline Vec<D> scaled(double s, const Vec<D>& v) {
-  if constexpr (D == 2) return {s * v.x, s * v.y};
-  else return {s * v.x, s * v.y, s * v.z};
+  if constexpr (D == 2)
+    return {s * v.x, s * v.y};
+  else
+    return {s * v.x, s * v.y, s * v.z};
 }
 
 // -v
 template <int D>
 [[gnu::always_inline]] inline Vec<D> negated(const Vec<D>& v) {
-  if constexpr (D == 2) return {-v.x, -v.y};
-  else return {-v.x, -v.y, -v.z};
+  if constexpr (D == 2)
+    return {-v.x, -v.y};
+  else
+    return {-v.x, -v.y, -v.z};
 }
 
 // a + b, a - b
 template <int D>
 [[gnu::always_inline]] inline Vec<D> operator+(const Vec<D>& a, const Vec<D>& b) {
-  if constexpr (D == 2) return {a.x + b.x, a.y + b.y};
-  else return {a.x + b.x, a.y + b.y, a.z + b.z};
+  if constexpr (D == 2)
+    return {a.x + b.x, a.y + b.y};
+  else
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
 template <int D>
 [[gnu::always_inline]] inline Vec<D>& operator+=(Vec<D>& a, const Vec<D>& b) {
@@ -50,15 +56,19 @@ template <int D>
 // a . b = a_x b_x + a_y b_y (+ a_z b_z), summed left to right.
 template <int D>
 [[gnu::always_inline]] inline double dot(const Vec<D>& a, const Vec<D>& b) {
-  if constexpr (D == 2) return a.x * b.x + a.y * b.y;
-  else return a.x * b.x + a.y * b.y + a.z * b.z;
+  if constexpr (D == 2)
+    return a.x * b.x + a.y * b.y;
+  else
+    return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 
 // Whether any component is non-zero (v != 0).
 template <int D>
 [[gnu::always_inline]] inline bool nonzero(const Vec<D>& v) {
-  if constexpr (D == 2) return v.x != 0.0 || v.y != 0.0;
-  else return v.x != 0.0 || v.y != 0.0 || v.z != 0.0;
+  if constexpr (D == 2)
+    return v.x != 0.0 || v.y != 0.0;
+  else
+    return v.x != 0.0 || v.y != 0.0 || v.z != 0.0;
 }
 
 }  // namespace granmd

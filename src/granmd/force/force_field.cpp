@@ -38,14 +38,14 @@ void ForceField::select_laws(std::string_view normal, std::string_view dissipati
   const std::size_t d = find_law<DissipationLaws>("dissipation.law", dissipation);
   const bool paired = NormalLaws::visit(n, [&](auto normal_type) {
     using Normal = typename decltype(normal_type)::type;
-    return DissipationLaws::visit(d, [&](auto law_type) {
-      return decltype(law_type)::type::template pairs_with<Normal>;
-    });
+    return DissipationLaws::visit(
+        d, [&](auto law_type) { return decltype(law_type)::type::template pairs_with<Normal>; });
   });
   if (!paired) {
-    throw InputError(fmt::format("dissipation.law = \"{}\" is not defined with potential.law = "
-                                 "\"{}\" (docs/laws.md, \"Combinations\")",
-                                 dissipation, normal));
+    throw InputError(
+        fmt::format("dissipation.law = \"{}\" is not defined with potential.law = "
+                    "\"{}\" (docs/laws.md, \"Combinations\")",
+                    dissipation, normal));
   }
   normal_law = n;
   dissipation_law = d;

@@ -25,7 +25,7 @@ struct ForceField {
   double k_n = 2000.0;       // "spring", "hertz": stiffness
   // The dissipation law (an index into DissipationLaws) and its parameters.
   std::size_t dissipation_law = DissipationLaws::find("friction");
-  double mu = 0.0;           // "friction"
+  double mu = 0.0;  // "friction"
   FrictionLaw law = FrictionLaw::capped;
   double epsilon = 1e-3;
   double restitution = 1.0;  // "dashpot": e

@@ -57,7 +57,7 @@ namespace granmd {
 // the memory system keeps streaming during the arithmetic: the interleaved step asks for the
 // block it drifts next (run/interleaved_step.hpp). Prefetches change no value.
 struct PrefetchStream {
-  static constexpr std::size_t kLine = 8;  // doubles per 64-byte line
+  static constexpr std::size_t kLine = 8;         // doubles per 64-byte line
   const double* written[2] = {nullptr, nullptr};  // arrays the next pass writes ...
   const double* read[2] = {nullptr, nullptr};     // ... and only reads
   std::size_t next = 0, end = 0;                  // the range still to ask for, in elements
@@ -82,7 +82,7 @@ struct PairTotals {
   double opening_work = 0.0;      // dissipated work of the next opening half kick
   double virial = 0.0;            // sum over pairs of r F_n (for the pressure)
   std::int64_t contacts = 0;      // pairs within the normal law's cutoff (R2 for the shell)
-  double max_force2 = 0.0;         // largest |F_i|^2: bounds the next drift's speed (simulation.cpp)
+  double max_force2 = 0.0;        // largest |F_i|^2: bounds the next drift's speed (simulation.cpp)
   // First broken pair, if any (bad_i < 0: none).
   std::int64_t bad_i = -1, bad_j = -1;
   double bad_r = 0.0;
@@ -179,15 +179,19 @@ PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const Contac
   std::size_t q = 0;
   while (q < n_within) {  // one group of pairs per particle i
     const std::int32_t i = pi[within[q]];
-    Vec<D> fi;                      // the force on i
-    bool touched = false;           // a pair outside the core
-    [[maybe_unused]] Vec<D> ff;     // its dissipative part
+    Vec<D> fi;                   // the force on i
+    bool touched = false;        // a pair outside the core
+    [[maybe_unused]] Vec<D> ff;  // its dissipative part
     for (; q < n_within && pi[within[q]] == i; ++q) {
       const std::int32_t j = pj[within[q]];
       PairGeometry<D> pair;
       pair.r = std::sqrt(separation(i, j, pair.d));
       if (!(pair.r > core)) {
-        if (t.bad_i < 0) { t.bad_i = i; t.bad_j = j; t.bad_r = pair.r; }
+        if (t.bad_i < 0) {
+          t.bad_i = i;
+          t.bad_j = j;
+          t.bad_r = pair.r;
+        }
         continue;
       }
       touched = true;
@@ -226,7 +230,7 @@ PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const Contac
   for (const auto& f : frictional) {
     const double ux = detail::kicked<false>(vx[f.i], f.total.x, h);  // v_full
     const double uy = detail::kicked<false>(vy[f.i], f.total.y, h);
-    const double wx = detail::kicked<false>(ux, f.total.x, h);       // v_half'
+    const double wx = detail::kicked<false>(ux, f.total.x, h);  // v_half'
     const double wy = detail::kicked<false>(uy, f.total.y, h);
     double closing = f.f.x * (vx[f.i] + ux) + f.f.y * (vy[f.i] + uy);
     double opening = f.f.x * (ux + wx) + f.f.y * (uy + wy);
@@ -255,7 +259,9 @@ inline PairTotals sum_block_totals(const std::vector<PairTotals>& blocks) {
     total.contacts += t.contacts;
     total.max_force2 = std::max(total.max_force2, t.max_force2);
     if (total.bad_i < 0 && t.bad_i >= 0) {
-      total.bad_i = t.bad_i; total.bad_j = t.bad_j; total.bad_r = t.bad_r;
+      total.bad_i = t.bad_i;
+      total.bad_j = t.bad_j;
+      total.bad_r = t.bad_r;
     }
   }
   total.contacts /= 2;  // each pair was seen from both sides
@@ -296,15 +302,14 @@ inline void store_dense_block(std::size_t b, ParticleState& s,
 
 // Forces on every particle, into the lists and the dense arrays: all blocks, in parallel.
 template <int D, class Normal, class Dissipation>
-PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts,
-                               const Normal& normal, const Dissipation& dissipation,
-                               double dt, PairWorkspace<D>& ws) {
+PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts, const Normal& normal,
+                               const Dissipation& dissipation, double dt, PairWorkspace<D>& ws) {
   const std::size_t n_blocks = contacts.blocks();
   ws.prepare(n_blocks);
 #pragma omp parallel for schedule(static) if (s.size() > kParallelMin)
   for (std::size_t b = 0; b < n_blocks; ++b) {
-    ws.blocks[b] = pair_forces_block<D>(b, s, contacts, normal, dissipation, dt,
-                                        ws.frictional[b], ws.forced[b]);
+    ws.blocks[b] = pair_forces_block<D>(b, s, contacts, normal, dissipation, dt, ws.frictional[b],
+                                        ws.forced[b]);
     store_dense_block(b, s, ws.forced[b], ws.dense_set[b], !ws.forced_valid);
   }
   ws.forced_valid = true;
@@ -332,10 +337,10 @@ inline void materialize_forces(ParticleState& s, PairWorkspace<D>& ws) {
 // call (+13 % instructions in the paper's pair loop, measured with callgrind,
 // docs/benchmarks.md, "Law evaluators (issue 13)"). The other laws' loops are instantiated
 // where they are used.
-#define GRANMD_PAIR_LOOP(Normal, Dissipation)                                                \
-  PairTotals pair_forces_block<2, Normal, Dissipation>(                                      \
+#define GRANMD_PAIR_LOOP(Normal, Dissipation)                                                   \
+  PairTotals pair_forces_block<2, Normal, Dissipation>(                                         \
       std::size_t, const ParticleState&, const ContactList&, const Normal&, const Dissipation&, \
-      double, std::vector<PairWorkspace<2>::Frictional>&, std::vector<SparseForce<2>>&,       \
+      double, std::vector<PairWorkspace<2>::Frictional>&, std::vector<SparseForce<2>>&,         \
       PrefetchStream*)
 extern template GRANMD_PAIR_LOOP(ShellPotential, NoDissipation);
 extern template GRANMD_PAIR_LOOP(ShellPotential, CappedFriction);

@@ -5,9 +5,9 @@
 
 #include <fmt/format.h>
 
-#include "granmd/core/error.hpp"
 #include <algorithm>
 #include <vector>
+#include "granmd/core/error.hpp"
 
 namespace granmd {
 
@@ -69,7 +69,10 @@ void place_randomly(ParticleState& s, double min_distance, Rng& rng) {
                 const double ddz = box.minimum_image(z - s.z[j]);
                 d2 += ddz * ddz;
               }
-              if (d2 < min2) { clash = true; break; }
+              if (d2 < min2) {
+                clash = true;
+                break;
+              }
             }
           }
         }
@@ -99,9 +102,12 @@ void assign_equal_speeds(ParticleState& s, double speed, Rng& rng) {
     // Three velocities at 120 degrees: x components s - s/2 - s/2 = 0 exactly, y components
     // +-s sqrt(3)/2 cancel exactly.
     const double h = 0.5 * speed * std::numbers::sqrt3;
-    s.vx[0] = speed;       s.vy[0] = 0.0;
-    s.vx[1] = -0.5 * speed; s.vy[1] = h;
-    s.vx[2] = -0.5 * speed; s.vy[2] = -h;
+    s.vx[0] = speed;
+    s.vy[0] = 0.0;
+    s.vx[1] = -0.5 * speed;
+    s.vy[1] = h;
+    s.vx[2] = -0.5 * speed;
+    s.vy[2] = -h;
     i = 3;
   }
   // (3D: the triple lies in the xy plane, vz = 0.)

@@ -130,11 +130,10 @@ DriftStats kick_drift_range(ParticleState& s, double dt, const SparseForce<D>* k
 // `half_kicks` (1 or 2) half kicks, then the drift, for particles [begin, end); returns what
 // the neighbour list and the broken-state check need.
 template <int D>
-inline DriftStats kick_drift_range(ParticleState& s, double dt, int half_kicks,
-                                   std::size_t begin, std::size_t end) {
-  return half_kicks == 2
-             ? detail::kick_drift_range<D, true, true>(s, dt, nullptr, 0, begin, end)
-             : detail::kick_drift_range<D, false, true>(s, dt, nullptr, 0, begin, end);
+inline DriftStats kick_drift_range(ParticleState& s, double dt, int half_kicks, std::size_t begin,
+                                   std::size_t end) {
+  return half_kicks == 2 ? detail::kick_drift_range<D, true, true>(s, dt, nullptr, 0, begin, end)
+                         : detail::kick_drift_range<D, false, true>(s, dt, nullptr, 0, begin, end);
 }
 
 // The same, kicking only `kicked` (see detail::kick_drift_range).

@@ -3,13 +3,13 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
-#include <cstdlib>
-#include <algorithm>
 #include <cstdio>
-#include <stdexcept>
+#include <cstdlib>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 
@@ -62,7 +62,8 @@ void commit_file(const std::filesystem::path& from, const std::filesystem::path&
 namespace {
 thread_local CommitGroup* g_group = nullptr;
 }
-void commit_with_journal(const std::vector<std::pair<std::filesystem::path, std::filesystem::path>>& pending);
+void commit_with_journal(
+    const std::vector<std::pair<std::filesystem::path, std::filesystem::path>>& pending);
 
 CommitGroup::CommitGroup() : outer_(g_group) { g_group = this; }
 
@@ -106,7 +107,8 @@ void CommitGroup::commit() {
 // leaves the old files and temporaries that the next start removes; killed after it, the next
 // start finishes the renames from the journal (finish_interrupted_commit), so no reader under the
 // directory lock ever sees old and new files mixed.
-void commit_with_journal(const std::vector<std::pair<std::filesystem::path, std::filesystem::path>>& pending) {
+void commit_with_journal(
+    const std::vector<std::pair<std::filesystem::path, std::filesystem::path>>& pending) {
   namespace fs = std::filesystem;
   // The journal lives in the deepest directory holding every target (a reduction's directory).
   fs::path root = pending.front().second.parent_path();
@@ -125,7 +127,8 @@ void commit_with_journal(const std::vector<std::pair<std::filesystem::path, std:
     if (!tmp.empty()) fsync_path(tmp, false);
     text += (tmp.empty() ? std::string() : tmp.lexically_relative(root).string()) + "\t" +
             target.lexically_relative(root).string() + "\n";
-    if (std::find(dirs.begin(), dirs.end(), target.parent_path()) == dirs.end()) dirs.push_back(target.parent_path());
+    if (std::find(dirs.begin(), dirs.end(), target.parent_path()) == dirs.end())
+      dirs.push_back(target.parent_path());
   }
   text += "end\n";
   const fs::path journal = root / kCommitJournal;
@@ -172,7 +175,8 @@ int finish_interrupted_commit(const std::filesystem::path& dir) {
   const bool known = text.rfind("granmd commit journal 1\n", 0) == 0 ||
                      text.rfind("granmd commit journal 2\n", 0) == 0;
   if (!known || text.size() < 4 || text.compare(text.size() - 4, 4, "end\n") != 0)
-    throw std::runtime_error(journal.string() + ": not a complete granmd commit journal; remove it by hand "
+    throw std::runtime_error(journal.string() +
+                             ": not a complete granmd commit journal; remove it by hand "
                              "after checking the directory");
   int renamed = 0;
   std::size_t at = text.find('\n') + 1;
@@ -188,7 +192,8 @@ int finish_interrupted_commit(const std::filesystem::path& dir) {
     if (tab == 0) {  // a removal (version 2)
       if (std::remove(target.c_str()) != 0 && errno != ENOENT)
         throw_errno("cannot remove " + target.string());
-      if (std::find(dirs.begin(), dirs.end(), target.parent_path()) == dirs.end()) dirs.push_back(target.parent_path());
+      if (std::find(dirs.begin(), dirs.end(), target.parent_path()) == dirs.end())
+        dirs.push_back(target.parent_path());
       continue;
     }
     const fs::path tmp = dir / line.substr(0, tab);
@@ -196,7 +201,8 @@ int finish_interrupted_commit(const std::filesystem::path& dir) {
       if (std::rename(tmp.c_str(), target.c_str()) != 0)
         throw_errno("cannot rename " + tmp.string() + " to " + target.string());
       ++renamed;
-      if (std::find(dirs.begin(), dirs.end(), target.parent_path()) == dirs.end()) dirs.push_back(target.parent_path());
+      if (std::find(dirs.begin(), dirs.end(), target.parent_path()) == dirs.end())
+        dirs.push_back(target.parent_path());
     }
   }
   for (const fs::path& d : dirs) fsync_path(d, true);

@@ -32,7 +32,8 @@ constexpr DoubleArray kStateArrays3[] = {
     {"z", &ParticleState::z}, {"vz", &ParticleState::vz}, {"fz", &ParticleState::fz}};
 
 // The image-count arrays of a state of dimension d, in the order written.
-std::vector<std::pair<const char*, std::vector<std::int32_t> ParticleState::*>> image_arrays(int d) {
+std::vector<std::pair<const char*, std::vector<std::int32_t> ParticleState::*>> image_arrays(
+    int d) {
   std::vector<std::pair<const char*, std::vector<std::int32_t> ParticleState::*>> a = {
       {"state/image_x", &ParticleState::image_x}, {"state/image_y", &ParticleState::image_y}};
   if (d == 3) a.push_back({"state/image_z", &ParticleState::image_z});
@@ -92,7 +93,8 @@ void write_checkpoint(const std::filesystem::path& path, const ParticleState& st
   if (state.dimension != 2 && state.dimension != 3)
     throw std::invalid_argument(fmt::format("write_checkpoint: dimension {}", state.dimension));
   std::vector<DoubleArray> arrays(std::begin(kStateArrays), std::end(kStateArrays));
-  if (state.dimension == 3) arrays.insert(arrays.end(), std::begin(kStateArrays3), std::end(kStateArrays3));
+  if (state.dimension == 3)
+    arrays.insert(arrays.end(), std::begin(kStateArrays3), std::end(kStateArrays3));
   for (const DoubleArray& a : arrays)
     if ((state.*a.member).size() != n)
       throw std::invalid_argument(fmt::format("write_checkpoint: state.{} has {} entries, x has {}",
@@ -101,7 +103,8 @@ void write_checkpoint(const std::filesystem::path& path, const ParticleState& st
     throw std::invalid_argument("write_checkpoint: state.id and state.x differ in length");
   if (!state.image_x.empty() || !state.image_y.empty())
     if (!state.has_images())
-      throw std::invalid_argument("write_checkpoint: the image counts and state.x differ in length");
+      throw std::invalid_argument(
+          "write_checkpoint: the image counts and state.x differ in length");
   for (const auto& [key, value] : extra.scalars) check_key(key, "scalars");
   for (const auto& [key, value] : extra.arrays) check_key(key, "arrays");
 
@@ -155,8 +158,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   s.dissipated = read_finite_scalar(reader, "state/dissipated");
   const double length = reader.read_scalar<double>("state/box_length", kExpected);
   if (!std::isfinite(length) || length <= 0)
-    reader.fail(fmt::format("dataset 'state/box_length' is {}; a positive box length is expected",
-                            length));
+    reader.fail(
+        fmt::format("dataset 'state/box_length' is {}; a positive box length is expected", length));
   s.box = Box(length);
   if (reader.has_dataset("state/dimension")) {
     const auto d = reader.read_scalar<std::int64_t>("state/dimension", kExpected);
@@ -177,7 +180,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
     seen[i] = 1;
   }
   std::vector<DoubleArray> arrays(std::begin(kStateArrays), std::end(kStateArrays));
-  if (s.dimension == 3) arrays.insert(arrays.end(), std::begin(kStateArrays3), std::end(kStateArrays3));
+  if (s.dimension == 3)
+    arrays.insert(arrays.end(), std::begin(kStateArrays3), std::end(kStateArrays3));
   for (const DoubleArray& a : arrays) {
     const std::string name = std::string("state/") + a.name;
     s.*a.member = read_vector(reader, name, n);
@@ -222,32 +226,33 @@ void check_checkpoint_for_run(const Checkpoint& c, const Config& config,
   const ParticleState& s = c.state;
   const auto n = static_cast<std::int64_t>(s.size());
   if (n != config.system.n_particles)
-    fail(fmt::format("dataset 'state/x' holds {} particles; system.n_particles = {} is expected",
-                     n, config.system.n_particles));
+    fail(fmt::format("dataset 'state/x' holds {} particles; system.n_particles = {} is expected", n,
+                     config.system.n_particles));
   if (s.dimension != config.system.dimension)
     fail(fmt::format("the checkpoint holds a {}D state; system.dimension = {} is expected",
                      s.dimension, config.system.dimension));
   const double L = config.box_length();
   if (!(std::abs(s.box.length - L) <= 1e-12 * L))
-    fail(fmt::format("dataset 'state/box_length' is {}; the configuration's box length {} is "
-                     "expected (relative 1e-12)",
-                     s.box.length, L));
+    fail(
+        fmt::format("dataset 'state/box_length' is {}; the configuration's box length {} is "
+                    "expected (relative 1e-12)",
+                    s.box.length, L));
   // t = step * dt exactly as the run computes it; the tolerance only forgives a dt written with
   // fewer digits. Near t = 0 a relative test is meaningless: 1e-9 dt absolute there.
   const double dt = config.integrator.dt;
   const double expected_time = static_cast<double>(s.step) * dt;
   if (!(std::abs(s.time - expected_time) <= 1e-9 * std::max(std::abs(expected_time), dt)))
-    fail(fmt::format("dataset 'state/time' is {} at state/step = {}; step * integrator.dt = {} "
-                     "is expected (relative 1e-9)",
-                     s.time, s.step, expected_time));
+    fail(
+        fmt::format("dataset 'state/time' is {} at state/step = {}; step * integrator.dt = {} "
+                    "is expected (relative 1e-9)",
+                    s.time, s.step, expected_time));
 
   for (const std::string& key : scalar_keys) {
     const auto it = c.extra.scalars.find(key);
     if (it == c.extra.scalars.end())
       fail(fmt::format("missing dataset 'scalars/{}'; a granmd run's checkpoint is expected", key));
     if (!std::isfinite(it->second))
-      fail(fmt::format("dataset 'scalars/{}' is {}; a finite number is expected", key,
-                       it->second));
+      fail(fmt::format("dataset 'scalars/{}' is {}; a finite number is expected", key, it->second));
   }
 
   std::optional<std::size_t> rows;
@@ -256,9 +261,10 @@ void check_checkpoint_for_run(const Checkpoint& c, const Config& config,
     const std::string key = "thermo_" + column;
     const auto it = c.extra.arrays.find(key);
     if (it == c.extra.arrays.end())
-      fail(fmt::format("missing dataset 'arrays/{}' (thermo column '{}'); a granmd run's "
-                       "checkpoint is expected",
-                       key, column));
+      fail(
+          fmt::format("missing dataset 'arrays/{}' (thermo column '{}'); a granmd run's "
+                      "checkpoint is expected",
+                      key, column));
     const std::vector<double>& v = it->second;
     if (!rows) {
       rows = v.size();
@@ -273,15 +279,17 @@ void check_checkpoint_for_run(const Checkpoint& c, const Config& config,
         fail(fmt::format("dataset 'arrays/{}': row {} is {}; a finite step is expected", key, r,
                          v[r]));
       if (r > 0 && v[r] < v[r - 1])
-        fail(fmt::format("dataset 'arrays/{}': row {} (step {}) comes after step {}; steps in "
-                         "non-decreasing order are expected",
-                         key, r, v[r], v[r - 1]));
+        fail(
+            fmt::format("dataset 'arrays/{}': row {} (step {}) comes after step {}; steps in "
+                        "non-decreasing order are expected",
+                        key, r, v[r], v[r - 1]));
     }
     // The log ends at or before the checkpoint's step: its rows were written by the run so far.
     if (!v.empty() && v.back() > static_cast<double>(s.step))
-      fail(fmt::format("dataset 'arrays/{}': the last row is step {}, after the checkpoint's "
-                       "state/step = {}; rows up to that step are expected",
-                       key, v.back(), s.step));
+      fail(
+          fmt::format("dataset 'arrays/{}': the last row is step {}, after the checkpoint's "
+                      "state/step = {}; rows up to that step are expected",
+                      key, v.back(), s.step));
   }
 }
 

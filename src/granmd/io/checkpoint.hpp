@@ -25,7 +25,7 @@ namespace granmd {
 
 // What a checkpoint carries besides the particle state.
 struct CheckpointExtra {
-  std::string config_toml;              // the resolved configuration of the run
+  std::string config_toml;  // the resolved configuration of the run
   // Observer state, e.g. "thermo.next_time" -> 12.5. Keys: non-empty, no '/', not "." or "..".
   std::map<std::string, double> scalars;
   std::map<std::string, std::vector<double>> arrays;

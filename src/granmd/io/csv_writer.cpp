@@ -101,9 +101,9 @@ void write_csv_atomically(const std::filesystem::path& path, const std::vector<s
   const std::size_t rows = columns.empty() ? 0 : columns.front().size();
   for (std::size_t c = 0; c < columns.size(); ++c)
     if (columns[c].size() != rows)
-      throw std::invalid_argument(fmt::format(
-          "write_csv_atomically: column '{}' has {} rows, '{}' has {}", header[c],
-          columns[c].size(), header.front(), rows));
+      throw std::invalid_argument(
+          fmt::format("write_csv_atomically: column '{}' has {} rows, '{}' has {}", header[c],
+                      columns[c].size(), header.front(), rows));
   std::string text = header_line(header);
   std::vector<CsvCell> cells;
   for (std::size_t r = 0; r < rows; ++r) {

@@ -102,9 +102,7 @@ int remove_interrupted_exports(const fs::path& dir) {
   std::vector<std::string> formats;
   try {
     formats = load_config(dir / run_layout::kConfig).output.formats;
-  } catch (const std::exception&) {
-    return 0;
-  }
+  } catch (const std::exception&) { return 0; }
   int removed = 0;
   for (const auto& [format, name] : {std::pair{"gsd", run_layout::kTrajectoryGsd},
                                      std::pair{"xyz", run_layout::kTrajectoryXyz}}) {

@@ -39,8 +39,9 @@ class DirectoryLock {
 // (not in its subdirectories: call it for each one the caller owns) by a
 // process that died while writing, after finishing an interrupted group commit there
 // (atomic_file.hpp), and the trajectory.{gsd,xyz}.partial of an interrupted `granmd export` into
-// a finished run directory (directory_lock.cpp, remove_interrupted_exports). Call only while holding the directory's lock: then no other
-// granmd is writing there and every temporary is stale. Returns how many were removed.
+// a finished run directory (directory_lock.cpp, remove_interrupted_exports). Call only while
+// holding the directory's lock: then no other granmd is writing there and every temporary is stale.
+// Returns how many were removed.
 int remove_stale_temporaries(const std::filesystem::path& dir);
 
 // Removes "<file>.tmp.<pid>" and "<file>.partial.tmp.<pid>" beside `file` whose process is gone

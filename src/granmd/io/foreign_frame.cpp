@@ -19,9 +19,10 @@ double square_side(double lx, double ly, const std::string& where) {
     throw InputError(fmt::format("{}: the box is {} x {}; positive finite box sides are expected",
                                  where, lx, ly));
   if (std::abs(lx - ly) > kSquareTolerance * std::max(lx, ly))
-    throw InputError(fmt::format("{}: the box is {} x {}, not square; granmd simulates a square "
-                                 "periodic box L x L (in 3D a cube [L, L, L])",
-                                 where, lx, ly));
+    throw InputError(
+        fmt::format("{}: the box is {} x {}, not square; granmd simulates a square "
+                    "periodic box L x L (in 3D a cube [L, L, L])",
+                    where, lx, ly));
   return lx;
 }
 
@@ -77,13 +78,15 @@ int frame_dimension(const ThirdDimension& third, std::span<const double> vx,
                       third.boundary);
   if (!box.empty()) throw InputError(fmt::format("{}, and {}; {}", *breach, box, kRule));
   if (third.z.empty())
-    throw InputError(fmt::format("{}, but the file has no z; a 3D system needs every particle's "
-                                 "x, y and z",
-                                 *breach));
+    throw InputError(
+        fmt::format("{}, but the file has no z; a 3D system needs every particle's "
+                    "x, y and z",
+                    *breach));
   if (third.vz.empty())
-    throw InputError(fmt::format("{}, but the file has no vz; a 3D system needs the velocities "
-                                 "vx, vy and vz",
-                                 *breach));
+    throw InputError(
+        fmt::format("{}, but the file has no vz; a 3D system needs the velocities "
+                    "vx, vy and vz",
+                    *breach));
   return 3;
 }
 
@@ -107,9 +110,10 @@ bool set_image(std::int64_t image, std::int32_t& kept) {
 std::size_t IdSlots::take(std::int64_t id, const LineReader& at) {
   const auto n = static_cast<std::int64_t>(line_.size());
   if (id < 1 || id > n)
-    at.fail(fmt::format("atom id {} is outside 1..{}; the ids of the {} atoms must be 1..{} in any "
-                        "order, without gaps (granmd numbers them 0..N-1)",
-                        id, n, n, n));
+    at.fail(
+        fmt::format("atom id {} is outside 1..{}; the ids of the {} atoms must be 1..{} in any "
+                    "order, without gaps (granmd numbers them 0..N-1)",
+                    id, n, n, n));
   std::size_t& seen = line_[static_cast<std::size_t>(id - 1)];
   if (seen != 0) at.fail(fmt::format("atom id {} appears twice (first at line {})", id, seen));
   seen = at.number();
@@ -122,9 +126,10 @@ void require_atoms_fit(const LineReader& at, std::int64_t atoms, std::string_vie
   if (ec) return;  // not a sized file: the reader's own checks apply
   const auto most = static_cast<std::int64_t>(size / kMinAtomLineBytes);
   if (atoms > most)
-    at.fail(fmt::format("'{}' says {} atoms, but the file has {} bytes: at most {} atom lines of "
-                        "{} bytes or more fit in it (a damaged or truncated file)",
-                        what, atoms, size, most, kMinAtomLineBytes));
+    at.fail(
+        fmt::format("'{}' says {} atoms, but the file has {} bytes: at most {} atom lines of "
+                    "{} bytes or more fit in it (a damaged or truncated file)",
+                    what, atoms, size, most, kMinAtomLineBytes));
 }
 
 }  // namespace granmd::foreign

@@ -92,7 +92,6 @@ class IdSlots {
   std::vector<std::size_t> line_;  // line where each slot's id was seen, 0 = not yet
 };
 
-
 // A text file's atom count bounded by its size before anything is allocated for it: an atom's
 // line holds at least an id, a type and two coordinates ("1 1 0 0\n", kMinAtomLineBytes), so a
 // count above file size / kMinAtomLineBytes is a damaged header. Fails at the reader's current

@@ -28,8 +28,8 @@ static_assert(std::endian::native == std::endian::little,
 constexpr std::uint64_t kMagic = 0x65DF65DF65DF65DFULL;
 constexpr std::size_t kHeaderSize = 256;
 constexpr std::size_t kEntrySize = 32;
-constexpr std::size_t kNameUnit = 64;  // the namelist is allocated in 64-byte units
-constexpr std::size_t kNameFieldSize = 64;  // application and schema names, NUL-padded
+constexpr std::size_t kNameUnit = 64;                // the namelist is allocated in 64-byte units
+constexpr std::size_t kNameFieldSize = 64;           // application and schema names, NUL-padded
 constexpr std::uint32_t kVersion = (2u << 16) | 0u;  // file layer 2.0
 // First allocation; both blocks grow by doubling (a copy at the end of the file).
 constexpr std::uint64_t kInitialIndexEntries = 128;
@@ -69,18 +69,25 @@ std::string fixed_string(const unsigned char* field, std::size_t size) {
 
 std::size_t size_of(std::uint8_t type_code) {
   switch (type_code) {
-    case 1: case 5: case 11: return 1;
-    case 2: case 6: return 2;
-    case 3: case 7: case 9: return 4;
-    case 4: case 8: case 10: return 8;
+    case 1:
+    case 5:
+    case 11: return 1;
+    case 2:
+    case 6: return 2;
+    case 3:
+    case 7:
+    case 9: return 4;
+    case 4:
+    case 8:
+    case 10: return 8;
     default: return 0;
   }
 }
 
 std::string type_name(std::uint8_t type_code) {
-  static constexpr const char* kNames[] = {"",      "uint8",   "uint16",  "uint32",
-                                           "uint64", "int8",   "int16",   "int32",
-                                           "int64", "float32", "float64", "character"};
+  static constexpr const char* kNames[] = {"",       "uint8",   "uint16",  "uint32",
+                                           "uint64", "int8",    "int16",   "int32",
+                                           "int64",  "float32", "float64", "character"};
   if (type_code >= 1 && type_code <= 11) return kNames[type_code];
   return fmt::format("type {}", type_code);
 }
@@ -91,7 +98,8 @@ GsdFileWriter::GsdFileWriter(const std::filesystem::path& path, std::string_view
                              const Schema& schema)
     : path_(path), application_(application), schema_(schema) {
   if (application_.size() >= kNameFieldSize || schema_.name.size() >= kNameFieldSize)
-    throw std::invalid_argument("GsdFileWriter: application and schema names are limited to 63 bytes");
+    throw std::invalid_argument(
+        "GsdFileWriter: application and schema names are limited to 63 bytes");
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw_errno(path, "cannot create");
   index_location_ = kHeaderSize;
@@ -175,14 +183,17 @@ void GsdFileWriter::write_raw(std::string_view name, Type type, const void* data
   if (!is_open()) throw std::logic_error("GsdFileWriter::write_chunk: not open");
   if (name.empty() || name.find('\0') != std::string_view::npos)
     throw std::invalid_argument("GsdFileWriter::write_chunk: a chunk name must be non-empty text");
-  if (m == 0) throw std::invalid_argument("GsdFileWriter::write_chunk: " + std::string(name) + ": M = 0");
+  if (m == 0)
+    throw std::invalid_argument("GsdFileWriter::write_chunk: " + std::string(name) + ": M = 0");
   const std::uint16_t id = name_id(name);
   for (const Entry& e : pending_)
     if (e.id == id)
       throw std::logic_error("GsdFileWriter::write_chunk: " + std::string(name) +
                              " written twice in one frame");
-  const std::size_t bytes = static_cast<std::size_t>(n) * m * size_of(static_cast<std::uint8_t>(type));
-  pending_.push_back({frame_, n, static_cast<std::int64_t>(end_), m, id, static_cast<std::uint8_t>(type)});
+  const std::size_t bytes =
+      static_cast<std::size_t>(n) * m * size_of(static_cast<std::uint8_t>(type));
+  pending_.push_back(
+      {frame_, n, static_cast<std::int64_t>(end_), m, id, static_cast<std::uint8_t>(type)});
   pwrite_all(data, bytes, end_);
   end_ += bytes;
 }
@@ -229,13 +240,15 @@ void GsdFileWriter::end_frame() {
   if (!is_open()) throw std::logic_error("GsdFileWriter::end_frame: not open");
   if (pending_.empty()) throw std::logic_error("GsdFileWriter::end_frame: a frame needs a chunk");
   // The specification's order within a frame: by name id.
-  std::sort(pending_.begin(), pending_.end(), [](const Entry& a, const Entry& b) { return a.id < b.id; });
+  std::sort(pending_.begin(), pending_.end(),
+            [](const Entry& a, const Entry& b) { return a.id < b.id; });
 
   // New names first, so that no index entry ever refers to a name that is not on disk. One NUL
   // byte always stays free at the end: the empty name that ends the list.
   if (names_on_disk_ < names_.size()) {
     std::string added;
-    for (std::size_t i = names_on_disk_; i < names_.size(); ++i) added.append(names_[i]).push_back('\0');
+    for (std::size_t i = names_on_disk_; i < names_.size(); ++i)
+      added.append(names_[i]).push_back('\0');
     const std::uint64_t used = namelist_bytes_ + added.size();
     names_on_disk_ = names_.size();
     if (used + 1 > namelist_capacity_ * kNameUnit) {
@@ -307,7 +320,7 @@ GsdFileReader::GsdFileReader(const std::filesystem::path& path) : path_(path) {
 }
 
 void GsdFileReader::read_layout() {
-  struct stat st{};
+  struct stat st {};
   if (::fstat(fd_, &st) != 0) fail(fmt::format("cannot read: {}", std::strerror(errno)));
   if (!S_ISREG(st.st_mode)) fail("not a regular file");
   size_ = static_cast<std::uint64_t>(st.st_size);
@@ -321,9 +334,10 @@ void GsdFileReader::read_layout() {
   version_major_ = static_cast<std::uint16_t>(version >> 16);
   version_minor_ = static_cast<std::uint16_t>(version & 0xFFFF);
   if (version_major_ != 2)
-    fail(fmt::format("GSD file layer version {}.{}; version 2.x is expected (gsd >= 2.0 writes "
-                     "it; HOOMD-blue 3 and later use it)",
-                     version_major_, version_minor_));
+    fail(
+        fmt::format("GSD file layer version {}.{}; version 2.x is expected (gsd >= 2.0 writes "
+                    "it; HOOMD-blue 3 and later use it)",
+                    version_major_, version_minor_));
   const std::uint32_t schema_version = get<std::uint32_t>(h, header_at::schema_version);
   schema_.name = fixed_string(h + header_at::schema, kNameFieldSize);
   schema_.major = static_cast<std::uint16_t>(schema_version >> 16);
@@ -336,19 +350,22 @@ void GsdFileReader::read_layout() {
   const std::uint64_t namelist_location = get<std::uint64_t>(h, header_at::namelist_location);
   const std::uint64_t name_units = get<std::uint64_t>(h, header_at::namelist_units);
   if (index_location > size_ || index_entries > (size_ - index_location) / kEntrySize)
-    fail(fmt::format("the index ({} entries at byte {}) lies beyond the end of the file ({} "
-                     "bytes): truncated or not a GSD file",
-                     index_entries, index_location, size_));
+    fail(
+        fmt::format("the index ({} entries at byte {}) lies beyond the end of the file ({} "
+                    "bytes): truncated or not a GSD file",
+                    index_entries, index_location, size_));
   if (namelist_location > size_ || name_units > (size_ - namelist_location) / kNameUnit)
-    fail(fmt::format("the namelist ({} bytes at byte {}) lies beyond the end of the file ({} "
-                     "bytes): truncated or not a GSD file",
-                     name_units * kNameUnit, namelist_location, size_));
+    fail(
+        fmt::format("the namelist ({} bytes at byte {}) lies beyond the end of the file ({} "
+                    "bytes): truncated or not a GSD file",
+                    name_units * kNameUnit, namelist_location, size_));
 
   std::vector<unsigned char> names(name_units * kNameUnit);
   read_at(names.data(), names.size(), namelist_location, "the namelist");
   for (std::size_t at = 0; at < names.size() && names[at] != 0;) {
     const auto end = std::find(names.begin() + static_cast<std::ptrdiff_t>(at), names.end(), 0);
-    if (end == names.end()) fail("the namelist's last name is not NUL-terminated: corrupt GSD file");
+    if (end == names.end())
+      fail("the namelist's last name is not NUL-terminated: corrupt GSD file");
     names_.emplace_back(reinterpret_cast<const char*>(names.data() + at),
                         static_cast<std::size_t>(end - names.begin()) - at);
     at = static_cast<std::size_t>(end - names.begin()) + 1;
@@ -358,13 +375,13 @@ void GsdFileReader::read_layout() {
   read_at(index.data(), index.size(), index_location, "the index");
   for (std::uint64_t i = 0; i < index_entries; ++i) {
     const unsigned char* e = index.data() + i * kEntrySize;
-    Entry entry{get<std::uint64_t>(e, entry_at::frame), get<std::uint64_t>(e, entry_at::n),
+    Entry entry{get<std::uint64_t>(e, entry_at::frame),   get<std::uint64_t>(e, entry_at::n),
                 get<std::int64_t>(e, entry_at::location), get<std::uint32_t>(e, entry_at::m),
-                get<std::uint16_t>(e, entry_at::id), get<std::uint8_t>(e, entry_at::type)};
+                get<std::uint16_t>(e, entry_at::id),      get<std::uint8_t>(e, entry_at::type)};
     if (entry.location == 0) break;  // the end of the list
-    const std::string where = entry.id < names_.size()
-                                  ? fmt::format("chunk '{}' of frame {}", names_[entry.id], entry.frame)
-                                  : fmt::format("index entry {}", i);
+    const std::string where = entry.id < names_.size() ? fmt::format("chunk '{}' of frame {}",
+                                                                     names_[entry.id], entry.frame)
+                                                       : fmt::format("index entry {}", i);
     if (entry.id >= names_.size())
       fail(fmt::format("{} names chunk {} but the namelist has {} names: corrupt GSD file", where,
                        entry.id, names_.size()));
@@ -375,16 +392,18 @@ void GsdFileReader::read_layout() {
       fail(fmt::format("{} has flags {} (0 expected): corrupt GSD file", where,
                        get<std::uint8_t>(e, entry_at::flags)));
     if (!index_.empty() && entry.frame < index_.back().frame)
-      fail(fmt::format("{} follows an entry of frame {}: the index is not in frame order (corrupt "
-                       "GSD file)",
-                       where, index_.back().frame));
+      fail(
+          fmt::format("{} follows an entry of frame {}: the index is not in frame order (corrupt "
+                      "GSD file)",
+                      where, index_.back().frame));
     const std::uint64_t location = static_cast<std::uint64_t>(entry.location);
     const bool inside = entry.location > 0 && location <= size_ &&
                         entry.n <= (size_ - location) / element / entry.m;
     if (!inside)
-      fail(fmt::format("{} ({} x {} {} at byte {}) lies beyond the end of the file ({} bytes): "
-                       "truncated?",
-                       where, entry.n, entry.m, type_name(entry.type), entry.location, size_));
+      fail(
+          fmt::format("{} ({} x {} {} at byte {}) lies beyond the end of the file ({} bytes): "
+                      "truncated?",
+                      where, entry.n, entry.m, type_name(entry.type), entry.location, size_));
     index_.push_back(entry);
   }
   frames_ = index_.empty() ? 0 : index_.back().frame + 1;
@@ -409,7 +428,8 @@ void GsdFileReader::read_at(void* out, std::size_t bytes, std::uint64_t offset,
     const ssize_t got = ::pread(fd_, p, bytes, static_cast<off_t>(offset));
     if (got < 0 && errno == EINTR) continue;
     if (got <= 0)
-      fail(fmt::format("cannot read {}: {}", what, got < 0 ? std::strerror(errno) : "unexpected end of file"));
+      fail(fmt::format("cannot read {}: {}", what,
+                       got < 0 ? std::strerror(errno) : "unexpected end of file"));
     p += got;
     bytes -= static_cast<std::size_t>(got);
     offset += static_cast<std::uint64_t>(got);
@@ -429,7 +449,8 @@ std::optional<ChunkInfo> GsdFileReader::find(std::uint64_t frame, std::string_vi
 
 void GsdFileReader::check_type(const ChunkInfo& chunk, std::uint8_t type) const {
   if (chunk.type != type)
-    fail(chunk, fmt::format("holds {} values; {} is expected", type_name(chunk.type), type_name(type)));
+    fail(chunk,
+         fmt::format("holds {} values; {} is expected", type_name(chunk.type), type_name(type)));
 }
 
 void GsdFileReader::read_raw(const ChunkInfo& chunk, void* out, std::size_t bytes) const {
@@ -440,7 +461,8 @@ void GsdFileReader::read_raw(const ChunkInfo& chunk, void* out, std::size_t byte
 std::vector<double> GsdFileReader::read_real(const ChunkInfo& chunk) const {
   if (chunk.type == static_cast<std::uint8_t>(Type::float64)) return read<double>(chunk);
   if (chunk.type != static_cast<std::uint8_t>(Type::float32))
-    fail(chunk, fmt::format("holds {} values; float32 or float64 is expected", type_name(chunk.type)));
+    fail(chunk,
+         fmt::format("holds {} values; float32 or float64 is expected", type_name(chunk.type)));
   const std::vector<float> f = read<float>(chunk);
   return std::vector<double>(f.begin(), f.end());
 }
@@ -449,7 +471,8 @@ std::vector<std::string> GsdFileReader::read_strings(const ChunkInfo& chunk) con
   const std::uint8_t t = chunk.type;
   if (t != static_cast<std::uint8_t>(Type::int8) && t != static_cast<std::uint8_t>(Type::uint8) &&
       t != static_cast<std::uint8_t>(Type::character))
-    fail(chunk, fmt::format("holds {} values; text (int8, uint8 or character) is expected", type_name(t)));
+    fail(chunk,
+         fmt::format("holds {} values; text (int8, uint8 or character) is expected", type_name(t)));
   std::vector<char> bytes(static_cast<std::size_t>(chunk.n * chunk.m));
   read_raw(chunk, bytes.data(), bytes.size());
   std::vector<std::string> rows;

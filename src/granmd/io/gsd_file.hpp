@@ -36,9 +36,16 @@ namespace granmd::gsd {
 
 // Chunk element types and their codes in the index (the specification's gsd_type).
 enum class Type : std::uint8_t {
-  uint8 = 1, uint16 = 2, uint32 = 3, uint64 = 4,
-  int8 = 5, int16 = 6, int32 = 7, int64 = 8,
-  float32 = 9, float64 = 10,
+  uint8 = 1,
+  uint16 = 2,
+  uint32 = 3,
+  uint64 = 4,
+  int8 = 5,
+  int16 = 6,
+  int32 = 7,
+  int64 = 8,
+  float32 = 9,
+  float64 = 10,
   character = 11,  // UTF-8 text (GSD 2.1)
 };
 
@@ -49,17 +56,28 @@ std::string type_name(std::uint8_t type_code);
 
 template <class T>
 constexpr Type type_of() {
-  if constexpr (std::is_same_v<T, std::uint8_t>) return Type::uint8;
-  else if constexpr (std::is_same_v<T, std::uint16_t>) return Type::uint16;
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return Type::uint32;
-  else if constexpr (std::is_same_v<T, std::uint64_t>) return Type::uint64;
-  else if constexpr (std::is_same_v<T, std::int8_t>) return Type::int8;
-  else if constexpr (std::is_same_v<T, std::int16_t>) return Type::int16;
-  else if constexpr (std::is_same_v<T, std::int32_t>) return Type::int32;
-  else if constexpr (std::is_same_v<T, std::int64_t>) return Type::int64;
-  else if constexpr (std::is_same_v<T, float>) return Type::float32;
-  else if constexpr (std::is_same_v<T, double>) return Type::float64;
-  else static_assert(sizeof(T) == 0, "not a GSD element type");
+  if constexpr (std::is_same_v<T, std::uint8_t>)
+    return Type::uint8;
+  else if constexpr (std::is_same_v<T, std::uint16_t>)
+    return Type::uint16;
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return Type::uint32;
+  else if constexpr (std::is_same_v<T, std::uint64_t>)
+    return Type::uint64;
+  else if constexpr (std::is_same_v<T, std::int8_t>)
+    return Type::int8;
+  else if constexpr (std::is_same_v<T, std::int16_t>)
+    return Type::int16;
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    return Type::int32;
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return Type::int64;
+  else if constexpr (std::is_same_v<T, float>)
+    return Type::float32;
+  else if constexpr (std::is_same_v<T, double>)
+    return Type::float64;
+  else
+    static_assert(sizeof(T) == 0, "not a GSD element type");
 }
 
 // One index entry as the writer and the reader hold it (the 32 bytes on disk less the flags).
@@ -84,7 +102,8 @@ class GsdFileWriter {
  public:
   GsdFileWriter() = default;
   // Creates (or truncates) `path` with an empty index and namelist.
-  GsdFileWriter(const std::filesystem::path& path, std::string_view application, const Schema& schema);
+  GsdFileWriter(const std::filesystem::path& path, std::string_view application,
+                const Schema& schema);
   // Closes the descriptor without fsync (a writer destroyed on an error path).
   ~GsdFileWriter();
   GsdFileWriter(GsdFileWriter&&) noexcept;
@@ -94,13 +113,15 @@ class GsdFileWriter {
 
   // One chunk of the current frame: n rows of m elements (m the fast index), n * m values.
   template <class T>
-  void write_chunk(std::string_view name, std::span<const T> values, std::uint64_t n, std::uint32_t m) {
+  void write_chunk(std::string_view name, std::span<const T> values, std::uint64_t n,
+                   std::uint32_t m) {
     if (values.size() != n * m)
       throw std::invalid_argument("GsdFileWriter::write_chunk: " + std::string(name) +
                                   ": the values are not N x M");
     write_raw(name, type_of<T>(), values.data(), n, m);
   }
-  void write_raw(std::string_view name, Type type, const void* data, std::uint64_t n, std::uint32_t m);
+  void write_raw(std::string_view name, Type type, const void* data, std::uint64_t n,
+                 std::uint32_t m);
   // Ends the current frame: its chunks become visible to readers (see above).
   void end_frame();
   // fsyncs and closes. Does nothing when not open. A frame not ended is dropped.
@@ -122,15 +143,15 @@ class GsdFileWriter {
   int fd_ = -1;
   std::string application_;
   Schema schema_;
-  std::uint64_t end_ = 0;  // bytes in the file
+  std::uint64_t end_ = 0;                                        // bytes in the file
   std::uint64_t index_location_ = 0, index_capacity_ = 0;        // capacity in entries
   std::uint64_t namelist_location_ = 0, namelist_capacity_ = 0;  // capacity in 64-byte units
-  std::vector<std::string> names_;   // id -> name
-  std::size_t names_on_disk_ = 0;    // names already in the namelist block
-  std::uint64_t namelist_bytes_ = 0; // bytes used by those names
-  std::vector<Entry> index_;         // every entry of the ended frames, in index order
-  std::vector<Entry> pending_;       // the current frame's chunks
-  std::uint64_t frame_ = 0;          // frames ended
+  std::vector<std::string> names_;                               // id -> name
+  std::size_t names_on_disk_ = 0;     // names already in the namelist block
+  std::uint64_t namelist_bytes_ = 0;  // bytes used by those names
+  std::vector<Entry> index_;          // every entry of the ended frames, in index order
+  std::vector<Entry> pending_;        // the current frame's chunks
+  std::uint64_t frame_ = 0;           // frames ended
 };
 
 // One chunk as the index describes it.

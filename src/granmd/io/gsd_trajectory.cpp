@@ -101,9 +101,9 @@ void GsdTrajectoryWriter::append(const ParticleState& state) {
     throw std::invalid_argument(fmt::format(
         "GsdTrajectoryWriter::append: the state has {} particles, the trajectory {}", n, w.n));
   if (state.box.length != w.box_length)
-    throw std::invalid_argument(fmt::format(
-        "GsdTrajectoryWriter::append: box length {} differs from the trajectory's {}",
-        state.box.length, w.box_length));
+    throw std::invalid_argument(
+        fmt::format("GsdTrajectoryWriter::append: box length {} differs from the trajectory's {}",
+                    state.box.length, w.box_length));
   if (state.step < 0)
     throw std::invalid_argument(fmt::format(
         "GsdTrajectoryWriter::append: step {} is negative; GSD's configuration/step is unsigned",
@@ -118,7 +118,7 @@ void GsdTrajectoryWriter::append(const ParticleState& state) {
   const auto centred = [&](double x, std::int32_t& image) {
     double c = x - half;
     const double fold = std::floor(c / w.box_length + 0.5);  // 0, or 1 for c = L/2
-    c -= w.box_length * fold;  // into [-L/2, L/2) for x near [0, L]
+    c -= w.box_length * fold;                                // into [-L/2, L/2) for x near [0, L]
     image += static_cast<std::int32_t>(fold);
     const float f = static_cast<float>(c);
     if (f >= half_f) {
@@ -133,7 +133,8 @@ void GsdTrajectoryWriter::append(const ParticleState& state) {
     const std::int64_t id = state.id[i];
     if (id < 0 || static_cast<std::size_t>(id) >= n || w.seen[id])
       throw std::invalid_argument(fmt::format(
-          "GsdTrajectoryWriter::append: ids are not a permutation of 0..{} (id {} at {})", n - 1, id, i));
+          "GsdTrajectoryWriter::append: ids are not a permutation of 0..{} (id {} at {})", n - 1,
+          id, i));
     w.seen[id] = 1;
     const std::size_t k = 3 * static_cast<std::size_t>(id);
     w.image[k] = images ? state.image_x[i] : 0;
@@ -167,7 +168,8 @@ void GsdTrajectoryWriter::append(const ParticleState& state) {
     types.push_back(0);
     f.write_chunk<std::int8_t>(kTypes, types, 1, static_cast<std::uint32_t>(types.size()));
     f.write_chunk<std::uint32_t>(kTypeid, std::vector<std::uint32_t>(n, 0), n, 1);
-    f.write_chunk<float>(kDiameter, std::vector<float>(n, static_cast<float>(w.metadata.diameter)), n, 1);
+    f.write_chunk<float>(kDiameter, std::vector<float>(n, static_cast<float>(w.metadata.diameter)),
+                         n, 1);
   }
   f.write_chunk<float>(kPosition, w.position, n, 3);
   f.write_chunk<float>(kVelocity, w.velocity, n, 3);
@@ -240,8 +242,9 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
   if (frames == 0) r.fail("holds no frames");
   const long long index = frame < 0 ? frames + frame : frame;
   if (index < 0 || index >= frames)
-    r.fail(fmt::format("frame {} requested, but the file has {} frame(s) (0..{}, or -1 for the last)",
-                       frame, frames, frames - 1));
+    r.fail(
+        fmt::format("frame {} requested, but the file has {} frame(s) (0..{}, or -1 for the last)",
+                    frame, frames, frames - 1));
   const auto f = static_cast<std::uint64_t>(index);
 
   // The box: square, untilted; 2D by configuration/dimensions = 2 or, without it, Lz = 0; 3D
@@ -262,7 +265,8 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
                        f, dimensions));
   for (double v : b)
     if (!std::isfinite(v)) r.fail(*box, "holds a value that is not finite");
-  if (!(b[0] > 0 && b[1] > 0)) r.fail(*box, fmt::format("has Lx = {}, Ly = {}; positive lengths are expected", b[0], b[1]));
+  if (!(b[0] > 0 && b[1] > 0))
+    r.fail(*box, fmt::format("has Lx = {}, Ly = {}; positive lengths are expected", b[0], b[1]));
   if (b[0] != b[1])
     r.fail(*box, fmt::format("has Lx = {}, Ly = {}, not square; granmd simulates a square box (in "
                              "3D a cube Lx = Ly = Lz)",
@@ -274,7 +278,9 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
   const double length = b[0];
 
   const auto n_chunk = chunk_at(r, f, kN);
-  if (!n_chunk) r.fail(fmt::format("no chunk '{}' in frame {} or frame 0: the frame holds no particles", kN, f));
+  if (!n_chunk)
+    r.fail(
+        fmt::format("no chunk '{}' in frame {} or frame 0: the frame holds no particles", kN, f));
   expect_shape(r, *n_chunk, 1, 1, "one value");
   const std::uint32_t n = r.read<std::uint32_t>(*n_chunk).front();
   if (n == 0) r.fail(*n_chunk, "is 0: the frame holds no particles");
@@ -284,7 +290,8 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
     if (auto c = r.find(f, name)) return c;
     if (f == 0) return std::nullopt;
     const auto n0 = r.find(0, kN);
-    if (!n0 || n0->n != 1 || n0->m != 1 || r.read<std::uint32_t>(*n0).front() != n) return std::nullopt;
+    if (!n0 || n0->n != 1 || n0->m != 1 || r.read<std::uint32_t>(*n0).front() != n)
+      return std::nullopt;
     return r.find(0, name);
   };
   const auto pos = per_particle(kPosition);
@@ -297,12 +304,13 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
   // static data is stored, but velocities change every step: frame 0's are not this frame's.
   // HOOMD-blue's write.GSD stores them only in frame 0 unless asked (dynamic 'momentum').
   if (vel && vel->frame != f)
-    r.fail(fmt::format("frame {} has no chunk '{}' of its own; by the GSD rule it would take frame "
-                       "0's velocities, which are not this frame's (HOOMD-blue's write.GSD stores "
-                       "velocities in frame 0 only unless dynamic=['property', 'momentum']); "
-                       "granmd needs each frame's velocities: write them in every frame, or "
-                       "analyse frame 0 alone",
-                       f, kVelocity));
+    r.fail(
+        fmt::format("frame {} has no chunk '{}' of its own; by the GSD rule it would take frame "
+                    "0's velocities, which are not this frame's (HOOMD-blue's write.GSD stores "
+                    "velocities in frame 0 only unless dynamic=['property', 'momentum']); "
+                    "granmd needs each frame's velocities: write them in every frame, or "
+                    "analyse frame 0 alone",
+                    f, kVelocity));
   if (vel) {
     expect_shape(r, *vel, n, 3, fmt::format("particles/N = {} rows of vx, vy, vz", n));
     v = r.read_real(*vel);
@@ -332,7 +340,8 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
   for (std::size_t k = 0; k < n; ++k) {
     const double x = p[3 * k], y = p[3 * k + 1], z = p[3 * k + 2];
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
-      r.fail(*pos, fmt::format("the position of particle {} is not finite ({}, {}, {})", k, x, y, z));
+      r.fail(*pos,
+             fmt::format("the position of particle {} is not finite ({}, {}, {})", k, x, y, z));
     if (dimensions == 2 && z != 0)
       r.fail(*pos, fmt::format("particle {} has z = {}; a 2D frame has z = 0", k, z));
     if (vel && (!std::isfinite(v[3 * k]) || !std::isfinite(v[3 * k + 1]) ||

@@ -120,7 +120,8 @@ void H5mdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n
     h5::write_dataset<int>(f, "particles/all/species", std::vector<int>(n_particles, 0));
     // The hard-core diameter (potential.r1: the contact distance of two cores), for viewers that
     // draw disks; a fixed element in R1.
-    h5::write_dataset(f, "particles/all/diameter", std::vector<double>(n_particles, metadata.diameter));
+    h5::write_dataset(f, "particles/all/diameter",
+                      std::vector<double>(n_particles, metadata.diameter));
     h5::write_string_attribute(f, "particles/all/diameter", "unit", units::kLength);
 
     // Position, image, velocity and W are sampled together, so they share one step and one time
@@ -192,9 +193,9 @@ void H5mdTrajectoryWriter::append(const ParticleState& state) {
         fmt::format("H5mdTrajectoryWriter::append: a {}D state for a {}D trajectory",
                     state.dimension, w.state_dimension));
   if (state.box.length != w.box_length)
-    throw std::invalid_argument(fmt::format(
-        "H5mdTrajectoryWriter::append: box length {} differs from the trajectory's {}",
-        state.box.length, w.box_length));
+    throw std::invalid_argument(
+        fmt::format("H5mdTrajectoryWriter::append: box length {} differs from the trajectory's {}",
+                    state.box.length, w.box_length));
 
   // A state without image counts (built by hand) has crossed nothing.
   const bool images = state.has_images();

@@ -43,9 +43,10 @@ Layout find_layout(const h5::Reader& reader) {
   if (groups.size() == 1) return {groups.front()};
   std::string listed;
   for (const std::string& g : groups) listed += (listed.empty() ? "'" : ", '") + g + "'";
-  reader.fail(fmt::format("no 'particles/all' group, and {} other particles groups ({}); one "
-                          "particles group (particles/all) is expected",
-                          groups.size(), groups.empty() ? std::string("none") : listed));
+  reader.fail(
+      fmt::format("no 'particles/all' group, and {} other particles groups ({}); one "
+                  "particles group (particles/all) is expected",
+                  groups.size(), groups.empty() ? std::string("none") : listed));
 }
 
 // A particles/<group>/<name> element: value is [N, d] (fixed in time) or [frames, N, d], d = 2 or
@@ -72,15 +73,17 @@ Element open_element(const h5::Reader& reader, const std::string& group) {
     e.frames = d[0];
     e.n = d[1];
   } else {
-    reader.fail(fmt::format("dataset '{}' has shape {}; [N, d] or [frames, N, d] with d = 2 or 3 "
-                            "is expected",
-                            e.value.path, h5::format_dims(d)));
+    reader.fail(
+        fmt::format("dataset '{}' has shape {}; [N, d] or [frames, N, d] with d = 2 or 3 "
+                    "is expected",
+                    e.value.path, h5::format_dims(d)));
   }
   e.dim = d.back();
   if (e.value.type_class != H5T_FLOAT)
-    reader.fail(fmt::format("dataset '{}' does not hold floating-point values; float32 or "
-                            "float64 is expected",
-                            e.value.path));
+    reader.fail(
+        fmt::format("dataset '{}' does not hold floating-point values; float32 or "
+                    "float64 is expected",
+                    e.value.path));
   if (e.n == 0) reader.fail(fmt::format("dataset '{}' holds no particles", e.value.path));
   return e;
 }
@@ -98,7 +101,8 @@ std::vector<double> read_frame(const h5::Reader& reader, const Element& e, hsize
 // -> zeros.
 template <class T>
 std::vector<T> frame_series(const h5::Reader& reader, const std::string& group, bool time_dependent,
-                            hsize_t frames, const std::string& value_path, const std::string& name) {
+                            hsize_t frames, const std::string& value_path,
+                            const std::string& name) {
   const std::string path = join(group, name);
   std::vector<T> values(frames, T{0});
   if (!time_dependent || !reader.has_dataset(path)) return values;
@@ -115,9 +119,10 @@ std::vector<T> frame_series(const h5::Reader& reader, const std::string& group, 
     return values;
   }
   if (ds.rank() != 1 || ds.dims[0] != frames)
-    reader.fail(fmt::format("dataset '{}' has shape {}; [{}] is expected (one entry per frame of "
-                            "'{}')",
-                            path, h5::format_dims(ds.dims), frames, value_path));
+    reader.fail(
+        fmt::format("dataset '{}' has shape {}; [{}] is expected (one entry per frame of "
+                    "'{}')",
+                    path, h5::format_dims(ds.dims), frames, value_path));
   return reader.read<T>(ds);
 }
 
@@ -131,9 +136,10 @@ hsize_t resolve_frame(const h5::Reader& reader, const Element& e, int frame) {
   if (frames == 0) reader.fail(fmt::format("dataset '{}' holds no frames", e.value.path));
   const long long index = frame < 0 ? frames + frame : frame;
   if (index < 0 || index >= frames)
-    reader.fail(fmt::format("frame {} requested, but dataset '{}' has {} frame(s) (0..{}, or -1 "
-                            "for the last)",
-                            frame, e.value.path, frames, frames - 1));
+    reader.fail(
+        fmt::format("frame {} requested, but dataset '{}' has {} frame(s) (0..{}, or -1 "
+                    "for the last)",
+                    frame, e.value.path, frames, frames - 1));
   return static_cast<hsize_t>(index);
 }
 
@@ -151,11 +157,12 @@ hsize_t matching_frame(const h5::Reader& reader, const Element& position, hsize_
     const auto steps = frame_series<std::int64_t>(reader, group, true, frames, value_path, "step");
     const auto it = std::find(steps.begin(), steps.end(), wanted);
     if (it == steps.end())
-      reader.fail(fmt::format("frame {} of '{}' is step {}, and '{}' has no frame of that step "
-                              "({} frame(s), steps {} to {}); every element must be sampled at "
-                              "the frame that is read",
-                              f, position.value.path, wanted, value_path, steps.size(),
-                              steps.empty() ? 0 : steps.front(), steps.empty() ? 0 : steps.back()));
+      reader.fail(
+          fmt::format("frame {} of '{}' is step {}, and '{}' has no frame of that step "
+                      "({} frame(s), steps {} to {}); every element must be sampled at "
+                      "the frame that is read",
+                      f, position.value.path, wanted, value_path, steps.size(),
+                      steps.empty() ? 0 : steps.front(), steps.empty() ? 0 : steps.back()));
     return static_cast<hsize_t>(it - steps.begin());
   }
   if (frames != position.frames)
@@ -164,7 +171,8 @@ hsize_t matching_frame(const h5::Reader& reader, const Element& position, hsize_
   return f;
 }
 
-Element open_velocity_like(const h5::Reader& reader, const Layout& layout, const Element& position) {
+Element open_velocity_like(const h5::Reader& reader, const Layout& layout,
+                           const Element& position) {
   Element velocity = open_element(reader, layout.velocity());
   if (velocity.n != position.n)
     reader.fail(fmt::format("dataset '{}' has {} particles but '{}' has {}", position.value.path,
@@ -183,10 +191,10 @@ Element open_velocity_like(const h5::Reader& reader, const Layout& layout, const
 // what foreign::frame_dimension needs of the third side.
 struct BoxEdges {
   double length = 0;
-  std::optional<double> lz;      // the third edge (3D positions)
-  bool periodic_z = true;        // box@boundary[2] is "periodic" (or there is no boundary)
-  std::string boundary_z;        // box@boundary[2] as written, for messages
-  std::string shown;             // the dataset of the edges, for messages
+  std::optional<double> lz;  // the third edge (3D positions)
+  bool periodic_z = true;    // box@boundary[2] is "periodic" (or there is no boundary)
+  std::string boundary_z;    // box@boundary[2] as written, for messages
+  std::string shown;         // the dataset of the edges, for messages
 };
 
 // The edges are a dataset [d] (fixed in time), or a time-dependent element
@@ -208,12 +216,14 @@ BoxEdges read_box(const h5::Reader& reader, const Layout& layout, const Element&
     for (hsize_t i = 0; i < d; ++i)
       for (hsize_t j = 0; j < d; ++j) {
         const double v = m[i * d + j];
-        if (i == j) diag[i] = v;
+        if (i == j)
+          diag[i] = v;
         else if (v != 0)
-          reader.fail(fmt::format("dataset '{}' is a triclinic box (edge matrix element [{}][{}] = "
-                                  "{}); granmd needs a rectangular box: a matrix with zeros off its "
-                                  "diagonal, or the edges as a vector",
-                                  where, i, j, v));
+          reader.fail(
+              fmt::format("dataset '{}' is a triclinic box (edge matrix element [{}][{}] = "
+                          "{}); granmd needs a rectangular box: a matrix with zeros off its "
+                          "diagonal, or the edges as a vector",
+                          where, i, j, v));
       }
     return diag;
   };
@@ -222,13 +232,14 @@ BoxEdges read_box(const h5::Reader& reader, const Layout& layout, const Element&
     shown = value.path;
     const bool matrix = value.rank() == 3 && value.dims[1] == value.dims[2];
     if ((value.rank() != 2 && !matrix) || value.dims[0] == 0)
-      reader.fail(fmt::format("dataset '{}' has shape {}; a time-dependent box [frames, {}] (or "
-                              "[frames, {}, {}], an edge matrix) is expected",
-                              value.path, h5::format_dims(value.dims), position.dim, position.dim,
-                              position.dim));
+      reader.fail(fmt::format(
+          "dataset '{}' has shape {}; a time-dependent box [frames, {}] (or "
+          "[frames, {}, {}], an edge matrix) is expected",
+          value.path, h5::format_dims(value.dims), position.dim, position.dim, position.dim));
     length = value.dims[1];
     if (length == position.dim) {
-      const hsize_t b = matching_frame(reader, position, f, edges_path, true, value.dims[0], value.path);
+      const hsize_t b =
+          matching_frame(reader, position, f, edges_path, true, value.dims[0], value.path);
       if (matrix) {
         const std::array<hsize_t, 3> start{b, 0, 0}, count{1, length, length};
         e = diagonal(reader.read<double>(value, start, count), length, value.path);
@@ -241,45 +252,48 @@ BoxEdges read_box(const h5::Reader& reader, const Layout& layout, const Element&
     const h5::Dataset edges = reader.dataset(edges_path, kExpected);
     const bool matrix = edges.rank() == 2 && edges.dims[0] == edges.dims[1];
     if (edges.rank() != 1 && !matrix)
-      reader.fail(fmt::format("dataset '{}' has shape {}; a {} box {} (or an edge matrix) is expected",
-                              edges_path, h5::format_dims(edges.dims),
-                              position.dim == 3 ? "three-dimensional" : "two-dimensional",
-                              expected));
+      reader.fail(
+          fmt::format("dataset '{}' has shape {}; a {} box {} (or an edge matrix) is expected",
+                      edges_path, h5::format_dims(edges.dims),
+                      position.dim == 3 ? "three-dimensional" : "two-dimensional", expected));
     length = edges.dims[0];
     if (length == position.dim)
-      e = matrix ? diagonal(reader.read<double>(edges), length, edges_path) : reader.read<double>(edges);
+      e = matrix ? diagonal(reader.read<double>(edges), length, edges_path)
+                 : reader.read<double>(edges);
   }
   if (length != position.dim) {
     if (position.dim == 2)
-      reader.fail(fmt::format("dataset '{}' has shape [{}]; a two-dimensional box [L, L] is "
-                              "expected, as the positions '{}' are two-dimensional",
-                              shown, length, position.value.path));
-    reader.fail(fmt::format("dataset '{}' has shape {} (three-dimensional) but the box '{}' has "
-                            "{} edge(s); a box of the positions' dimension is expected",
-                            position.value.path, h5::format_dims(position.value.dims), shown,
-                            length));
+      reader.fail(
+          fmt::format("dataset '{}' has shape [{}]; a two-dimensional box [L, L] is "
+                      "expected, as the positions '{}' are two-dimensional",
+                      shown, length, position.value.path));
+    reader.fail(
+        fmt::format("dataset '{}' has shape {} (three-dimensional) but the box '{}' has "
+                    "{} edge(s); a box of the positions' dimension is expected",
+                    position.value.path, h5::format_dims(position.value.dims), shown, length));
   }
   if (reader.has_attribute(box, "dimension")) {
     const auto d = reader.read_attribute<std::int64_t>(box, "dimension");
     if (d.size() != 1 || d[0] != static_cast<std::int64_t>(position.dim))
-      reader.fail(fmt::format("attribute 'dimension' of '{}' is {}, but the positions '{}' have {} "
-                              "components; the positions' dimension (2 or 3) is expected",
-                              box, d.empty() ? std::string("empty") : fmt::format("{}", d[0]),
-                              position.value.path, position.dim));
+      reader.fail(
+          fmt::format("attribute 'dimension' of '{}' is {}, but the positions '{}' have {} "
+                      "components; the positions' dimension (2 or 3) is expected",
+                      box, d.empty() ? std::string("empty") : fmt::format("{}", d[0]),
+                      position.value.path, position.dim));
   }
   BoxEdges out;
   if (reader.has_attribute(box, "boundary")) {
     const auto b = reader.read_string_attribute(box, "boundary");
     // x and y must be periodic; the third boundary matters for a 3D state only
     // (foreign::frame_dimension: a 2D system stored in 3D may have any).
-    const bool periodic =
-        b.size() == position.dim && b[0] == "periodic" && b[1] == "periodic";
+    const bool periodic = b.size() == position.dim && b[0] == "periodic" && b[1] == "periodic";
     if (!periodic) {
       std::string listed;
       for (const std::string& s : b) listed += (listed.empty() ? "\"" : ", \"") + s + "\"";
-      reader.fail(fmt::format("attribute 'boundary' of '{}' is [{}]; granmd needs periodic "
-                              "boundaries in x and y [\"periodic\", \"periodic\"{}]",
-                              box, listed, position.dim == 3 ? ", ..." : ""));
+      reader.fail(
+          fmt::format("attribute 'boundary' of '{}' is [{}]; granmd needs periodic "
+                      "boundaries in x and y [\"periodic\", \"periodic\"{}]",
+                      box, listed, position.dim == 3 ? ", ..." : ""));
     }
     if (position.dim == 3) {
       out.periodic_z = b[2] == "periodic";
@@ -290,10 +304,10 @@ BoxEdges read_box(const h5::Reader& reader, const Layout& layout, const Element&
     reader.fail(fmt::format("dataset '{}' is [{}, {}{}]; positive finite box lengths are expected",
                             shown, e[0], e[1], position.dim == 3 ? ", ..." : ""));
   if (std::abs(e[0] - e[1]) > foreign::kSquareTolerance * std::max(e[0], e[1]))
-    reader.fail(fmt::format("dataset '{}' is [{}, {}{}], not square; granmd simulates a square box "
-                            "[L, L] (in 3D a cube [L, L, L])",
-                            shown, e[0], e[1],
-                            position.dim == 3 ? fmt::format(", {}", e[2]) : std::string()));
+    reader.fail(fmt::format(
+        "dataset '{}' is [{}, {}{}], not square; granmd simulates a square box "
+        "[L, L] (in 3D a cube [L, L, L])",
+        shown, e[0], e[1], position.dim == 3 ? fmt::format(", {}", e[2]) : std::string()));
   out.length = e[0];
   if (position.dim == 3) out.lz = e[2];
   out.shown = shown;
@@ -324,14 +338,14 @@ std::vector<std::int64_t> read_images(const h5::Reader& reader, const Layout& la
   if (!reader.has_dataset(path)) return {};
   const h5::Dataset ds = reader.dataset(path);
   if (ds.type_class != H5T_INTEGER)
-    reader.fail(fmt::format("dataset '{}' does not hold integers; image counts are integers",
-                            path));
+    reader.fail(
+        fmt::format("dataset '{}' does not hold integers; image counts are integers", path));
   const h5::Dims& d = ds.dims;
   const bool fixed = d.size() == 2 && d[0] == position.n && d[1] == position.dim;
   const bool series = d.size() == 3 && d[1] == position.n && d[2] == position.dim;
   if (!fixed && !series)
-    reader.fail(fmt::format("dataset '{}' has shape {}; the shape of '{}' ({}) is expected",
-                            path, h5::format_dims(d), position.value.path,
+    reader.fail(fmt::format("dataset '{}' has shape {}; the shape of '{}' ({}) is expected", path,
+                            h5::format_dims(d), position.value.path,
                             h5::format_dims(position.value.dims)));
   if (fixed) return reader.read<std::int64_t>(ds);
   if (same_index && f >= d[0])
@@ -356,15 +370,17 @@ ParticleState frame_state(const h5::Reader& reader, const Layout& layout, const 
   for (std::size_t k = 0; k < n; ++k) {
     const double z = d == 3 ? r[d * k + 2] : 0.0, vz = d == 3 ? v[d * k + 2] : 0.0;
     if (!std::isfinite(r[d * k]) || !std::isfinite(r[d * k + 1]) || !std::isfinite(z))
-      reader.fail(fmt::format("dataset '{}', frame {}: the position of particle {} is not finite "
-                              "({}, {}{})",
-                              position.value.path, f, k, r[d * k], r[d * k + 1],
-                              d == 3 ? fmt::format(", {}", z) : std::string()));
+      reader.fail(
+          fmt::format("dataset '{}', frame {}: the position of particle {} is not finite "
+                      "({}, {}{})",
+                      position.value.path, f, k, r[d * k], r[d * k + 1],
+                      d == 3 ? fmt::format(", {}", z) : std::string()));
     if (!std::isfinite(v[d * k]) || !std::isfinite(v[d * k + 1]) || !std::isfinite(vz))
-      reader.fail(fmt::format("dataset '{}', frame {}: the velocity of particle {} is not finite "
-                              "({}, {}{})",
-                              velocity.value.path, fv, k, v[d * k], v[d * k + 1],
-                              d == 3 ? fmt::format(", {}", vz) : std::string()));
+      reader.fail(
+          fmt::format("dataset '{}', frame {}: the velocity of particle {} is not finite "
+                      "({}, {}{})",
+                      velocity.value.path, fv, k, v[d * k], v[d * k + 1],
+                      d == 3 ? fmt::format(", {}", vz) : std::string()));
   }
   bool three = false;
   if (d == 3) {
@@ -407,11 +423,12 @@ ParticleState frame_state(const h5::Reader& reader, const Layout& layout, const 
     if (!foreign::into_box(x, 0.0, state.box, state.x[k], image_x) ||
         !foreign::into_box(y, 0.0, state.box, state.y[k], image_y) ||
         (three && !foreign::into_box(r[d * k + 2], 0.0, state.box, state.z[k], image_z)))
-      reader.fail(fmt::format("dataset '{}', frame {}: particle {} is at ({}, {}{}), more than 1e6 "
-                              "box lengths (L = {}) from the box; positions in or near [0, L) are "
-                              "expected",
-                              position.value.path, f, k, x, y,
-                              three ? fmt::format(", {}", r[d * k + 2]) : std::string(), length));
+      reader.fail(
+          fmt::format("dataset '{}', frame {}: particle {} is at ({}, {}{}), more than 1e6 "
+                      "box lengths (L = {}) from the box; positions in or near [0, L) are "
+                      "expected",
+                      position.value.path, f, k, x, y,
+                      three ? fmt::format(", {}", r[d * k + 2]) : std::string(), length));
     state.vx[k] = v[d * k];
     state.vy[k] = v[d * k + 1];
     if (three) state.vz[k] = v[d * k + 2];
@@ -419,10 +436,11 @@ ParticleState frame_state(const h5::Reader& reader, const Layout& layout, const 
     if (!foreign::set_image(image_x, state.image_x[k]) ||
         !foreign::set_image(image_y, state.image_y[k]) ||
         (three && !foreign::set_image(image_z, state.image_z[k])))
-      reader.fail(fmt::format("dataset '{}', frame {}: particle {} has image counts ({}, {}{}) "
-                              "beyond the 32-bit range granmd keeps",
-                              join(layout.image(), "value"), f, k, image_x, image_y,
-                              three ? fmt::format(", {}", image_z) : std::string()));
+      reader.fail(
+          fmt::format("dataset '{}', frame {}: particle {} has image counts ({}, {}{}) "
+                      "beyond the 32-bit range granmd keeps",
+                      join(layout.image(), "value"), f, k, image_x, image_y,
+                      three ? fmt::format(", {}", image_z) : std::string()));
   }
   return state;
 }

@@ -81,8 +81,8 @@ Handle string_type(std::size_t width) {
 
 // Strings packed into fixed-width NUL-padded cells, as string_type(width) expects.
 std::vector<char> pack_strings(const std::vector<std::string>& values, std::size_t width) {
-  std::vector<char> packed(std::max<std::size_t>(width, 1) * std::max<std::size_t>(values.size(), 1),
-                           '\0');
+  std::vector<char> packed(
+      std::max<std::size_t>(width, 1) * std::max<std::size_t>(values.size(), 1), '\0');
   for (std::size_t i = 0; i < values.size(); ++i)
     std::memcpy(packed.data() + i * width, values[i].data(), values[i].size());
   return packed;
@@ -136,8 +136,8 @@ std::string last_error() {
   const std::size_t at = message.find(key);
   if (at != std::string::npos) {
     const std::size_t end = message.find('\'', at + key.size());
-    message = message.substr(at + key.size(), end == std::string::npos ? std::string::npos
-                                                                       : end - at - key.size());
+    message = message.substr(at + key.size(),
+                             end == std::string::npos ? std::string::npos : end - at - key.size());
   }
   return message;
 }
@@ -248,9 +248,9 @@ void write_raw(hid_t loc, const std::string& path, hid_t file_type, hid_t memory
                const void* data, std::span<const hsize_t> dims) {
   Handle lcpl = link_creation(path);
   Handle space = make_space(dims);
-  Handle dataset(H5Dcreate2(loc, path.c_str(), file_type, space.get(), lcpl.get(), H5P_DEFAULT,
-                            H5P_DEFAULT),
-                 H5Dclose);
+  Handle dataset(
+      H5Dcreate2(loc, path.c_str(), file_type, space.get(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
+      H5Dclose);
   if (!dataset) write_failure(loc, "create dataset", path);
   // A zero-length dataset (an empty array) is valid and has nothing to write.
   if (product(dims) > 0 &&
@@ -322,9 +322,9 @@ Handle create_series(hid_t loc, const std::string& path, hid_t file_type,
   if (!space || !dcpl || H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) < 0)
     write_failure(loc, "set up dataset", path);
   Handle lcpl = link_creation(path);
-  Handle dataset(H5Dcreate2(loc, path.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(),
-                            H5P_DEFAULT),
-                 H5Dclose);
+  Handle dataset(
+      H5Dcreate2(loc, path.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
+      H5Dclose);
   if (!dataset) write_failure(loc, "create dataset", path);
   close_written(loc, path, space, dcpl, lcpl);
   return dataset;

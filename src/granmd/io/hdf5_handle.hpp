@@ -195,8 +195,8 @@ void hard_link(hid_t loc, const std::string& target, const std::string& link);
 
 struct Dataset {
   Handle handle;
-  std::string path;    // as asked for, for messages
-  Dims dims;           // empty for a scalar
+  std::string path;  // as asked for, for messages
+  Dims dims;         // empty for a scalar
   H5T_class_t type_class = H5T_NO_CLASS;
 
   std::size_t rank() const { return dims.size(); }
@@ -302,9 +302,8 @@ class Reader {
   Handle open_attribute(const std::string& object, const std::string& name, H5T_class_t wanted,
                         std::size_t& count) const;
   // Reads the attribute and closes it.
-  void read_attribute_raw(Handle& attribute, const std::string& object,
-                          const std::string& name, hid_t memory_type, void* out,
-                          std::size_t count) const;
+  void read_attribute_raw(Handle& attribute, const std::string& object, const std::string& name,
+                          hid_t memory_type, void* out, std::size_t count) const;
 
   std::string file_;
   Handle handle_;

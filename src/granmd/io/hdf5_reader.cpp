@@ -29,8 +29,8 @@ std::vector<std::string> read_strings(const Reader& reader, hid_t object, bool i
   const auto n = static_cast<std::size_t>(count);
   auto read_into = [&](hid_t memory_type, void* buffer) {
     const herr_t status = is_attribute
-        ? H5Aread(object, memory_type, buffer)
-        : H5Dread(object, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
+                              ? H5Aread(object, memory_type, buffer)
+                              : H5Dread(object, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
     if (status < 0) reader.fail("cannot read " + what + detail());
   };
 
@@ -76,8 +76,8 @@ std::vector<std::string> read_strings(const Reader& reader, hid_t object, bool i
   Handle space(is_attribute ? H5Aget_space(object) : H5Dget_space(object), H5Sclose);
   if (!type || !space) reader.fail("cannot read " + what + detail());
   if (H5Tget_class(type.get()) != H5T_STRING) reader.fail(what + " is not a string");
-  std::vector<std::string> out = read_strings(reader, object, is_attribute, type.get(),
-                                              space.get(), what);
+  std::vector<std::string> out =
+      read_strings(reader, object, is_attribute, type.get(), space.get(), what);
   if (std::string why; !close_all(why, type, space)) reader.fail("cannot close " + what + why);
   return out;
 }
@@ -116,10 +116,10 @@ double element_count(std::span<const hsize_t> dims) {
 }
 
 std::string bytes_text(double bytes) {
-  return bytes >= 1e9 ? fmt::format("{:.3g} GB", bytes / 1e9)
-       : bytes >= 1e6 ? fmt::format("{:.3g} MB", bytes / 1e6)
-       : bytes >= 1e3 ? fmt::format("{:.3g} kB", bytes / 1e3)
-                      : fmt::format("{:.0f} bytes", bytes);
+  return bytes >= 1e9   ? fmt::format("{:.3g} GB", bytes / 1e9)
+         : bytes >= 1e6 ? fmt::format("{:.3g} MB", bytes / 1e6)
+         : bytes >= 1e3 ? fmt::format("{:.3g} kB", bytes / 1e3)
+                        : fmt::format("{:.0f} bytes", bytes);
 }
 
 // A dataset's shape is only a promise of its header: a chunked dataset may be declared with
@@ -144,8 +144,8 @@ void check_fits_in_file(const Reader& reader, const Dataset& ds, double element_
     chunk.resize(static_cast<std::size_t>(rank));
     chunk_bytes = element_count(chunk) * element_bytes;
   }
-  const double capacity = (filtered ? kMaxFilterRatio : 1.0) * static_cast<double>(file_bytes) +
-                          chunk_bytes;
+  const double capacity =
+      (filtered ? kMaxFilterRatio : 1.0) * static_cast<double>(file_bytes) + chunk_bytes;
   if (values <= capacity) return;
   reader.fail(fmt::format(
       "dataset '{}' has shape {}: {} of values, more than the {}-byte file can hold {}; a "
@@ -174,7 +174,8 @@ Reader::Reader(const std::filesystem::path& path) : file_(path.string()) {
   if (is_hdf5 < 0) fail("cannot read the file" + detail());
   if (is_hdf5 == 0) fail("not an HDF5 file");
   handle_ = Handle(H5Fopen(file_.c_str(), H5F_ACC_RDONLY, file_access()), H5Fclose);
-  if (!handle_) fail("cannot open the HDF5 file: truncated, corrupt, or locked by a writer" + detail());
+  if (!handle_)
+    fail("cannot open the HDF5 file: truncated, corrupt, or locked by a writer" + detail());
 }
 
 void Reader::fail(const std::string& message) const {
@@ -375,12 +376,13 @@ std::size_t Reader::selection_size(const Dataset& ds, std::span<const hsize_t> c
   const double n = count.empty() ? element_count(ds.dims) : element_count(count);
   const double available = static_cast<double>(available_memory_bytes());
   if (8.0 * n > kMaxReadFraction * available)
-    fail(fmt::format("reading {} of dataset '{}' (shape {}) needs {} of memory, but {} is "
-                     "available{}",
-                     count.empty() ? std::string("all") : "the selection " + format_dims(count),
-                     ds.path, format_dims(ds.dims), bytes_text(8.0 * n), bytes_text(available),
-                     std::getenv("GRANMD_MEMORY_LIMIT_BYTES") ? " (GRANMD_MEMORY_LIMIT_BYTES)"
-                                                              : " (MemAvailable / cgroup limit)"));
+    fail(
+        fmt::format("reading {} of dataset '{}' (shape {}) needs {} of memory, but {} is "
+                    "available{}",
+                    count.empty() ? std::string("all") : "the selection " + format_dims(count),
+                    ds.path, format_dims(ds.dims), bytes_text(8.0 * n), bytes_text(available),
+                    std::getenv("GRANMD_MEMORY_LIMIT_BYTES") ? " (GRANMD_MEMORY_LIMIT_BYTES)"
+                                                             : " (MemAvailable / cgroup limit)"));
   return static_cast<std::size_t>(n);
 }
 
@@ -406,8 +408,8 @@ void Reader::read_raw(const Dataset& ds, hid_t memory_type, void* out,
       if (std::string why; !close_all(why, file_space, memory_space))
         fail("cannot close the dataspaces of dataset '" + ds.path + "'" + why);
   }
-  if (status < 0) fail("cannot read dataset '" + ds.path + "', the file is truncated or corrupt" +
-                       detail());
+  if (status < 0)
+    fail("cannot read dataset '" + ds.path + "', the file is truncated or corrupt" + detail());
 }
 
 Handle Reader::open_attribute(const std::string& object, const std::string& name,
@@ -453,8 +455,9 @@ std::string Reader::read_string_dataset(const std::string& path) const {
   Dataset ds = dataset(path);
   std::vector<std::string> values =
       read_strings(*this, ds.handle.get(), false, "dataset '" + path + "'");
-  if (values.size() != 1) fail("dataset '" + path + "' holds " + std::to_string(values.size()) +
-                               " strings; one is expected");
+  if (values.size() != 1)
+    fail("dataset '" + path + "' holds " + std::to_string(values.size()) +
+         " strings; one is expected");
   if (std::string why; !close_all(why, ds.handle))
     fail("cannot close dataset '" + path + "'" + why);
   return std::move(values.front());

@@ -22,7 +22,9 @@ constexpr std::string_view kItems =
     "ITEM: TIMESTEP, TIME, UNITS, NUMBER OF ATOMS, BOX BOUNDS or ATOMS (a LAMMPS text dump, "
     "dump custom)";
 
-bool starts_with(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
+bool starts_with(std::string_view s, std::string_view prefix) {
+  return s.substr(0, prefix.size()) == prefix;
+}
 
 // What the ITEM lines of one frame say.
 struct Header {
@@ -48,26 +50,29 @@ void box_bounds(LineReader& in, std::string_view flags_text, Header& h) {
   flags.erase(flags.begin(), flags.begin() + 3);  // ITEM: BOX BOUNDS
   for (std::string_view f : flags)
     if (f == "xy" || f == "xz" || f == "yz" || f == "abc" || f == "origin")
-      in.fail(fmt::format("a triclinic box ('{}'); granmd simulates an orthogonal square box, "
-                          "or cube (ITEM: BOX BOUNDS pp pp pp)",
-                          flags_text));
+      in.fail(
+          fmt::format("a triclinic box ('{}'); granmd simulates an orthogonal square box, "
+                      "or cube (ITEM: BOX BOUNDS pp pp pp)",
+                      flags_text));
   // Old dumps write no flags; where they are, x and y must be periodic ("pp"); z must be for a 3D
   // system (foreign::frame_dimension, once the atoms are read).
   if (!flags.empty() && (flags.size() != 3 || flags[0] != "pp" || flags[1] != "pp"))
-    in.fail(fmt::format("box boundaries '{}'; granmd needs a box periodic in x and y (ITEM: BOX "
-                        "BOUNDS pp pp <z>), and in z for a 3D system (pp pp pp)",
-                        flags_text));
+    in.fail(
+        fmt::format("box boundaries '{}'; granmd needs a box periodic in x and y (ITEM: BOX "
+                    "BOUNDS pp pp <z>), and in z for a 3D system (pp pp pp)",
+                    flags_text));
   if (!flags.empty()) h.boundary_z = std::string(flags[2]);
   constexpr std::string_view kAxis[3] = {"x", "y", "z"};
   for (int d = 0; d < 3; ++d) {
     if (!in.next())
-      in.fail_at_end(fmt::format("expected the {} bounds '<{}lo> <{}hi>' after ITEM: BOX BOUNDS "
-                                 "(line {})",
-                                 kAxis[d], kAxis[d], kAxis[d], h.box_line));
+      in.fail_at_end(
+          fmt::format("expected the {} bounds '<{}lo> <{}hi>' after ITEM: BOX BOUNDS "
+                      "(line {})",
+                      kAxis[d], kAxis[d], kAxis[d], h.box_line));
     const Words w = in.words();
     if (w.size() != 2)
-      in.fail(fmt::format("expected the {} bounds '<{}lo> <{}hi>' (two numbers), got '{}'", kAxis[d],
-                          kAxis[d], kAxis[d], in.line()));
+      in.fail(fmt::format("expected the {} bounds '<{}lo> <{}hi>' (two numbers), got '{}'",
+                          kAxis[d], kAxis[d], kAxis[d], in.line()));
     h.lo[d] = in.real(w[0], fmt::format("{}lo", kAxis[d]));
     h.hi[d] = in.real(w[1], fmt::format("{}hi", kAxis[d]));
     if (!(h.hi[d] > h.lo[d]))
@@ -88,8 +93,7 @@ bool read_header(LineReader& in, Header& h, LammpsDumpFrame& start) {
       start.line = in.number() - 1;
       first = false;
     }
-    if (!starts_with(line, "ITEM:"))
-      in.fail(fmt::format("expected {}, got '{}'", kItems, line));
+    if (!starts_with(line, "ITEM:")) in.fail(fmt::format("expected {}, got '{}'", kItems, line));
     const std::string_view item = std::string_view(line).substr(5);
     const std::string_view name = item.substr(item.find_first_not_of(' ') == std::string_view::npos
                                                   ? item.size()
@@ -97,12 +101,14 @@ bool read_header(LineReader& in, Header& h, LammpsDumpFrame& start) {
     if (name == "TIMESTEP") {
       value_line(in, "ITEM: TIMESTEP");
       const Words w = in.words();
-      if (w.size() != 1) in.fail(fmt::format("expected the step (one integer), got '{}'", in.line()));
+      if (w.size() != 1)
+        in.fail(fmt::format("expected the step (one integer), got '{}'", in.line()));
       h.step = in.integer(w[0], "the step");
     } else if (name == "TIME") {
       value_line(in, "ITEM: TIME");
       const Words w = in.words();
-      if (w.size() != 1) in.fail(fmt::format("expected the time (one number), got '{}'", in.line()));
+      if (w.size() != 1)
+        in.fail(fmt::format("expected the time (one number), got '{}'", in.line()));
       h.time = in.real(w[0], "the time");
     } else if (name == "UNITS") {
       value_line(in, "ITEM: UNITS");
@@ -111,11 +117,12 @@ bool read_header(LineReader& in, Header& h, LammpsDumpFrame& start) {
       // in g/mol or kg and velocities in A/fs or m/s, which no rescaling of lengths fixes.
       const Words w = in.words();
       if (w.size() != 1 || w[0] != "lj")
-        in.fail(fmt::format("the dump is in LAMMPS units '{}'; granmd's particles have unit mass and it "
-                            "reads LAMMPS files in lj units only (units lj, every mass 1), as it does "
-                            "data files: rerun with units lj, or convert the positions and velocities to "
-                            "reduced units first",
-                            in.line()));
+        in.fail(fmt::format(
+            "the dump is in LAMMPS units '{}'; granmd's particles have unit mass and it "
+            "reads LAMMPS files in lj units only (units lj, every mass 1), as it does "
+            "data files: rerun with units lj, or convert the positions and velocities to "
+            "reduced units first",
+            in.line()));
     } else if (name == "NUMBER OF ATOMS") {
       value_line(in, "ITEM: NUMBER OF ATOMS");
       const Words w = in.words();
@@ -131,8 +138,10 @@ bool read_header(LineReader& in, Header& h, LammpsDumpFrame& start) {
       h.atoms_line = in.number();
       const Words w = in.words();
       for (std::size_t i = 2; i < w.size(); ++i) h.columns.emplace_back(w[i]);
-      const char* missing = !h.step ? "ITEM: TIMESTEP" : !h.atoms ? "ITEM: NUMBER OF ATOMS"
-                            : !h.box ? "ITEM: BOX BOUNDS" : nullptr;
+      const char* missing = !h.step    ? "ITEM: TIMESTEP"
+                            : !h.atoms ? "ITEM: NUMBER OF ATOMS"
+                            : !h.box   ? "ITEM: BOX BOUNDS"
+                                       : nullptr;
       if (missing) in.fail(fmt::format("ITEM: ATOMS before {}; every frame needs it", missing));
       return true;
     } else {
@@ -166,9 +175,10 @@ std::string columns_text(const Header& h) {
 void skip_atoms(LineReader& in, const Header& h) {
   for (std::size_t k = 0; k < *h.atoms; ++k)
     if (!in.next())
-      in.fail_at_end(fmt::format("the frame of step {} has {} of the {} atom lines expected after "
-                                 "ITEM: ATOMS (line {})",
-                                 *h.step, k, *h.atoms, h.atoms_line));
+      in.fail_at_end(
+          fmt::format("the frame of step {} has {} of the {} atom lines expected after "
+                      "ITEM: ATOMS (line {})",
+                      *h.step, k, *h.atoms, h.atoms_line));
 }
 
 }  // namespace
@@ -187,9 +197,10 @@ std::vector<LammpsDumpFrame> index_lammps_dump(const std::filesystem::path& path
     frames.push_back(f);
   }
   if (frames.empty())
-    throw InputError(fmt::format("{}: no frames; a LAMMPS text dump (ITEM: TIMESTEP, ..., ITEM: "
-                                 "ATOMS id x y vx vy ...) is expected",
-                                 in.file()));
+    throw InputError(
+        fmt::format("{}: no frames; a LAMMPS text dump (ITEM: TIMESTEP, ..., ITEM: "
+                    "ATOMS id x y vx vy ...) is expected",
+                    in.file()));
   return frames;
 }
 
@@ -223,19 +234,23 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
   const std::size_t type = column(h, {"type"}), mass = column(h, {"mass"});
   const std::string have = columns_text(h);
   if (id == npos)
-    in.fail(fmt::format("no 'id' column in 'ITEM: ATOMS {}'; expected the atom ids (dump custom "
-                        "... id x y vx vy)",
-                        have));
+    in.fail(
+        fmt::format("no 'id' column in 'ITEM: ATOMS {}'; expected the atom ids (dump custom "
+                    "... id x y vx vy)",
+                    have));
   if (pos[0] == npos || pos[1] == npos)
-    in.fail(fmt::format("no x and y columns in 'ITEM: ATOMS {}'; expected x y (or xu yu, xs ys, "
-                        "xsu ysu)",
-                        have));
+    in.fail(
+        fmt::format("no x and y columns in 'ITEM: ATOMS {}'; expected x y (or xu yu, xs ys, "
+                    "xsu ysu)",
+                    have));
   if (vel[0] == npos || vel[1] == npos)
-    in.fail(fmt::format("no vx and vy columns in 'ITEM: ATOMS {}'; granmd needs the velocities "
-                        "(dump custom ... id x y vx vy)",
-                        have));
+    in.fail(
+        fmt::format("no vx and vy columns in 'ITEM: ATOMS {}'; granmd needs the velocities "
+                    "(dump custom ... id x y vx vy)",
+                    have));
 
-  std::vector<double> x(n), y(n), z(pos[2] != npos ? n : 0), vx(n), vy(n), vz(vel[2] != npos ? n : 0);
+  std::vector<double> x(n), y(n), z(pos[2] != npos ? n : 0), vx(n), vy(n),
+      vz(vel[2] != npos ? n : 0);
   std::vector<std::int64_t> image_x(n, 0), image_y(n, 0), image_z(n, 0);
   std::vector<std::size_t> line(n);
   foreign::IdSlots ids(n);
@@ -243,9 +258,10 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
   std::size_t first_type_line = 0;
   for (std::size_t a = 0; a < n; ++a) {
     if (!in.next())
-      in.fail_at_end(fmt::format("the frame of step {} has {} of the {} atom lines expected after "
-                                 "ITEM: ATOMS (line {})",
-                                 *h.step, a, n, h.atoms_line));
+      in.fail_at_end(
+          fmt::format("the frame of step {} has {} of the {} atom lines expected after "
+                      "ITEM: ATOMS (line {})",
+                      *h.step, a, n, h.atoms_line));
     const Words w = in.words();
     if (w.size() != h.columns.size())
       in.fail(fmt::format("{} values; expected {}, one per column of 'ITEM: ATOMS {}' (line {})",
@@ -271,9 +287,10 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
         first_type = t;
         first_type_line = in.number();
       } else if (t != first_type) {
-        in.fail(fmt::format("type {} here, but type {} at line {}; granmd simulates one kind of "
-                            "disk (unit mass), so one atom type is expected",
-                            t, first_type, first_type_line));
+        in.fail(
+            fmt::format("type {} here, but type {} at line {}; granmd simulates one kind of "
+                        "disk (unit mass), so one atom type is expected",
+                        t, first_type, first_type_line));
       }
     }
     if (mass != npos) {
@@ -308,14 +325,15 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
     if (!foreign::into_box(x[k], h.lo[0], s.box, s.x[k], image_x[k]) ||
         !foreign::into_box(y[k], h.lo[1], s.box, s.y[k], image_y[k]) ||
         (three && !foreign::into_box(z[k], h.lo[2], s.box, s.z[k], image_z[k])) ||
-        !foreign::set_image(image_x[k], s.image_x[k]) || !foreign::set_image(image_y[k], s.image_y[k]) ||
+        !foreign::set_image(image_x[k], s.image_x[k]) ||
+        !foreign::set_image(image_y[k], s.image_y[k]) ||
         (three && !foreign::set_image(image_z[k], s.image_z[k])))
-      throw InputError(fmt::format("{}:{}: atom id {} is at ({}, {}{}), more than {:g} box lengths "
-                                   "(L = {}) from the box; positions in or near the box are "
-                                   "expected",
-                                   file, line[k], k + 1, x[k], y[k],
-                                   three ? fmt::format(", {}", z[k]) : "", foreign::kFarFactor,
-                                   s.box.length));
+      throw InputError(
+          fmt::format("{}:{}: atom id {} is at ({}, {}{}), more than {:g} box lengths "
+                      "(L = {}) from the box; positions in or near the box are "
+                      "expected",
+                      file, line[k], k + 1, x[k], y[k], three ? fmt::format(", {}", z[k]) : "",
+                      foreign::kFarFactor, s.box.length));
     s.vx[k] = vx[k];
     s.vy[k] = vy[k];
     s.fx[k] = s.fy[k] = 0.0;

@@ -31,8 +31,8 @@ struct LammpsDumpFrame {
   std::int64_t step = 0;
   std::optional<double> time;  // ITEM: TIME, if the dump writes it
   std::size_t atoms = 0;
-  std::streamoff offset = 0;   // where the frame's first line starts
-  std::size_t line = 0;        // the number of the line before it
+  std::streamoff offset = 0;  // where the frame's first line starts
+  std::size_t line = 0;       // the number of the line before it
 };
 
 // Every frame of the dump, in file order, read once through (the atom lines are counted, not

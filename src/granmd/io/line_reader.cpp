@@ -72,9 +72,15 @@ std::string printable(const std::string& message) {
   std::string out;
   for (std::size_t i = 0; i < message.size() && out.size() < kMax; ++i) {
     const auto c = static_cast<unsigned char>(message[i]);
-    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
-    bool ok = len > 0 && i + len <= message.size() && (len > 1 || c == '\t' || (c >= 0x20 && c != 0x7f));
-    for (std::size_t k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(message[i + k]) >> 6) == 0x2;
+    std::size_t len = c < 0x80           ? 1
+                      : (c >> 5) == 0x6  ? 2
+                      : (c >> 4) == 0xe  ? 3
+                      : (c >> 3) == 0x1e ? 4
+                                         : 0;
+    bool ok =
+        len > 0 && i + len <= message.size() && (len > 1 || c == '\t' || (c >= 0x20 && c != 0x7f));
+    for (std::size_t k = 1; ok && k < len; ++k)
+      ok = (static_cast<unsigned char>(message[i + k]) >> 6) == 0x2;
     if (ok) {
       out.append(message, i, len);
       i += len - 1;

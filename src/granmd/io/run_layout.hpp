@@ -9,9 +9,9 @@
 //   DIR/trajectory.gsd       the same frames as GSD (HOOMD schema), if output.formats has "gsd"
 //   DIR/trajectory.xyz       the same frames as extended XYZ, if output.formats has "xyz"
 //   DIR/checkpoint.h5        the last checkpoint (restart)
-//   DIR/progress.json        where the run stands (state, step, rate, ETA; observe/progress_file.hpp)
-//   DIR/analysis/frame_<step, 12 digits>.h5   one frame's analysis (in situ or post hoc)
-//   DIR/.granmd.lock         the one-writer lock (io/directory_lock.hpp)
+//   DIR/progress.json        where the run stands (state, step, rate, ETA;
+//   observe/progress_file.hpp) DIR/analysis/frame_<step, 12 digits>.h5   one frame's analysis (in
+//   situ or post hoc) DIR/.granmd.lock         the one-writer lock (io/directory_lock.hpp)
 // and the reduction's outputs, in the run directory or an ensemble's directory:
 //   analysis.h5, summary.json, the tables' CSVs, curves/ (per-time C, S, f(v)), and
 //   analysis_posthoc/ (granmd analyze --from-trajectory's default output, a reduction directory
@@ -46,28 +46,57 @@ inline constexpr const char* kPosthoc = "analysis_posthoc";
 // The reduction's tables written as CSV files (name.csv), in the order summary.json lists them;
 // the clusters tables exist only when the frames were analysed with clusters.
 inline constexpr std::array<const char*, 6> kTableFiles = {
-    "temperature.csv", "local_exponent.csv", "lengths.csv", "porod.csv", "velocity_stats.csv", "runs.csv"};
-inline constexpr std::array<const char*, 2> kClusterTableFiles = {"clusters.csv", "cluster_sizes.csv"};
+    "temperature.csv", "local_exponent.csv", "lengths.csv",
+    "porod.csv",       "velocity_stats.csv", "runs.csv"};
+inline constexpr std::array<const char*, 2> kClusterTableFiles = {"clusters.csv",
+                                                                  "cluster_sizes.csv"};
 
 // What a fresh run in an old directory removes: the run's own files (a ".partial" of a file
 // lives beside it) and everything a reduction writes.
-inline constexpr std::array<const char*, 14> kRunFiles = {
-    "config.toml", "run.json", "timing.json", "thermo.csv", "thermo.csv.partial", "trajectory.h5",
-    "trajectory.h5.partial", "trajectory.gsd", "trajectory.gsd.partial", "trajectory.xyz",
-    "trajectory.xyz.partial", "checkpoint.h5", "progress.json", "analysis"};
+inline constexpr std::array<const char*, 14> kRunFiles = {"config.toml",
+                                                          "run.json",
+                                                          "timing.json",
+                                                          "thermo.csv",
+                                                          "thermo.csv.partial",
+                                                          "trajectory.h5",
+                                                          "trajectory.h5.partial",
+                                                          "trajectory.gsd",
+                                                          "trajectory.gsd.partial",
+                                                          "trajectory.xyz",
+                                                          "trajectory.xyz.partial",
+                                                          "checkpoint.h5",
+                                                          "progress.json",
+                                                          "analysis"};
 // (each CSV with its <name>.csv-metadata.json, analysis_file.hpp)
 inline constexpr std::array<const char*, 20> kReductionOutputs = {
-    "analysis.h5", "summary.json", "temperature.csv", "local_exponent.csv", "lengths.csv",
-    "porod.csv", "velocity_stats.csv", "clusters.csv", "cluster_sizes.csv", "runs.csv",
-    "temperature.csv-metadata.json", "local_exponent.csv-metadata.json", "lengths.csv-metadata.json",
-    "porod.csv-metadata.json", "velocity_stats.csv-metadata.json", "clusters.csv-metadata.json",
-    "cluster_sizes.csv-metadata.json", "runs.csv-metadata.json", "curves", "analysis_posthoc"};
+    "analysis.h5",
+    "summary.json",
+    "temperature.csv",
+    "local_exponent.csv",
+    "lengths.csv",
+    "porod.csv",
+    "velocity_stats.csv",
+    "clusters.csv",
+    "cluster_sizes.csv",
+    "runs.csv",
+    "temperature.csv-metadata.json",
+    "local_exponent.csv-metadata.json",
+    "lengths.csv-metadata.json",
+    "porod.csv-metadata.json",
+    "velocity_stats.csv-metadata.json",
+    "clusters.csv-metadata.json",
+    "cluster_sizes.csv-metadata.json",
+    "runs.csv-metadata.json",
+    "curves",
+    "analysis_posthoc"};
 // Files only `granmd run` writes: one of them beside config.toml marks a run directory.
-inline constexpr std::array<const char*, 4> kRunMarkers = {"run.json", "thermo.csv", "thermo.csv.partial",
-                                                           "checkpoint.h5"};
+inline constexpr std::array<const char*, 4> kRunMarkers = {"run.json", "thermo.csv",
+                                                           "thermo.csv.partial", "checkpoint.h5"};
 
 // frame_<step>.h5, the step with 12 digits (a '-' and 11 for the elastic stage).
-inline std::string frame_file_name(std::int64_t step) { return fmt::format("frame_{:012d}.h5", step); }
+inline std::string frame_file_name(std::int64_t step) {
+  return fmt::format("frame_{:012d}.h5", step);
+}
 
 // The step of a frame file's name; nothing for any other name (temporaries included).
 inline std::optional<std::int64_t> frame_file_step(std::string_view name) {
@@ -75,12 +104,14 @@ inline std::optional<std::int64_t> frame_file_step(std::string_view name) {
   if (name.size() <= prefix.size() + suffix.size() || name.substr(0, prefix.size()) != prefix ||
       name.substr(name.size() - suffix.size()) != suffix)
     return std::nullopt;
-  const std::string_view digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+  const std::string_view digits =
+      name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
   std::int64_t value = 0;
   const bool negative = digits.front() == '-';
   if (negative && digits.size() == 1) return std::nullopt;
   for (std::size_t i = negative ? 1 : 0; i < digits.size(); ++i) {
-    if (!std::isdigit(static_cast<unsigned char>(digits[i])) || value > 99'999'999'999'999'999LL / 10)
+    if (!std::isdigit(static_cast<unsigned char>(digits[i])) ||
+        value > 99'999'999'999'999'999LL / 10)
       return std::nullopt;
     value = value * 10 + (digits[i] - '0');
   }

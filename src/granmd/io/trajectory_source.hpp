@@ -1,11 +1,12 @@
 #pragma once
 // Any file granmd reads frames from, whoever wrote it: an H5MD file (granmd's trajectory.h5,
-// LAMMPS's dump h5md, h5py), a GSD file (HOOMD-blue, granmd's trajectory.gsd), a LAMMPS data file (one state) or a LAMMPS text dump. The format is
-// told from the content unless given; a frame is picked by index or by time. Used for the initial
-// state (initial.file, initial.format, initial.frame, initial.time) and by `granmd analyze FILE`.
-// The readers are h5md_reader.hpp, gsd_trajectory.hpp, lammps_data.hpp and lammps_dump.hpp; a
-// frame is a 2D or a 3D state by the rule of foreign_frame.hpp; what each accepts is in
-// docs/file-formats.md, "Files from other programs".
+// LAMMPS's dump h5md, h5py), a GSD file (HOOMD-blue, granmd's trajectory.gsd), a LAMMPS data file
+// (one state) or a LAMMPS text dump. The format is told from the content unless given; a frame is
+// picked by index or by time. Used for the initial state (initial.file, initial.format,
+// initial.frame, initial.time) and by `granmd analyze FILE`. The readers are h5md_reader.hpp,
+// gsd_trajectory.hpp, lammps_data.hpp and lammps_dump.hpp; a frame is a 2D or a 3D state by the
+// rule of foreign_frame.hpp; what each accepts is in docs/file-formats.md, "Files from other
+// programs".
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -22,8 +23,8 @@ namespace granmd {
 
 enum class TrajectoryFormat { automatic, h5md, gsd, lammps_data, lammps_dump };
 
-// "auto", "h5md", "gsd", "lammps-data", "lammps-dump" (the values of initial.format); other -> InputError
-// naming `key`.
+// "auto", "h5md", "gsd", "lammps-data", "lammps-dump" (the values of initial.format); other ->
+// InputError naming `key`.
 TrajectoryFormat parse_trajectory_format(std::string_view name, std::string_view key);
 std::string_view format_name(TrajectoryFormat format);
 

@@ -61,15 +61,16 @@ void XyzTrajectoryWriter::append(const ParticleState& state) {
     throw std::invalid_argument(fmt::format(
         "XyzTrajectoryWriter::append: the state has {} particles, the trajectory {}", n, n_));
   if (state.box.length != box_length_)
-    throw std::invalid_argument(fmt::format(
-        "XyzTrajectoryWriter::append: box length {} differs from the trajectory's {}",
-        state.box.length, box_length_));
+    throw std::invalid_argument(
+        fmt::format("XyzTrajectoryWriter::append: box length {} differs from the trajectory's {}",
+                    state.box.length, box_length_));
   std::fill(slot_.begin(), slot_.end(), kUnset);
   for (std::size_t i = 0; i < n; ++i) {
     const std::int64_t id = state.id[i];
     if (id < 0 || static_cast<std::size_t>(id) >= n || slot_[id] != kUnset)
       throw std::invalid_argument(fmt::format(
-          "XyzTrajectoryWriter::append: ids are not a permutation of 0..{} (id {} at {})", n - 1, id, i));
+          "XyzTrajectoryWriter::append: ids are not a permutation of 0..{} (id {} at {})", n - 1,
+          id, i));
     slot_[id] = i;
   }
 
@@ -80,7 +81,8 @@ void XyzTrajectoryWriter::append(const ParticleState& state) {
   const bool three = state.dimension == 3;
   const std::string c = fmt::format("{}", three ? box_length_ : 1.0);
   fmt::format_to(put,
-                 "{}\nLattice=\"{} 0 0 0 {} 0 0 0 {}\" Properties=species:S:1:pos:R:3:velo:R:3:momenta:R:3:id:I:1 "
+                 "{}\nLattice=\"{} 0 0 0 {} 0 0 0 {}\" "
+                 "Properties=species:S:1:pos:R:3:velo:R:3:momenta:R:3:id:I:1 "
                  "Time={} Step={} dissipated_energy={} pbc=\"T T {}\"\n",
                  n, box_length_, box_length_, c, state.time, state.step, state.dissipated,
                  three ? "T" : "F");
@@ -89,13 +91,15 @@ void XyzTrajectoryWriter::append(const ParticleState& state) {
     // momenta = m v with m = 1 (ASE's column: atoms.get_velocities() and the kinetic energy come
     // from it; species X has mass 1 there); velo for OVITO, which reads velocities by that name
     if (three)
-      fmt::format_to(put, "X {} {} {} {} {} {} {} {} {} {}\n", state.x[i], state.y[i], state.z[i], state.vx[i],
-                     state.vy[i], state.vz[i], state.vx[i], state.vy[i], state.vz[i], k);
+      fmt::format_to(put, "X {} {} {} {} {} {} {} {} {} {}\n", state.x[i], state.y[i], state.z[i],
+                     state.vx[i], state.vy[i], state.vz[i], state.vx[i], state.vy[i], state.vz[i],
+                     k);
     else
-      fmt::format_to(put, "X {} {} 0 {} {} 0 {} {} 0 {}\n", state.x[i], state.y[i], state.vx[i], state.vy[i],
-                     state.vx[i], state.vy[i], k);
+      fmt::format_to(put, "X {} {} 0 {} {} 0 {} {} 0 {}\n", state.x[i], state.y[i], state.vx[i],
+                     state.vy[i], state.vx[i], state.vy[i], k);
   }
-  if (std::fwrite(out.data(), 1, out.size(), file_.get()) != out.size() || std::fflush(file_.get()) != 0)
+  if (std::fwrite(out.data(), 1, out.size(), file_.get()) != out.size() ||
+      std::fflush(file_.get()) != 0)
     throw_errno(writing_, "cannot write");
   ++frames_;
 }

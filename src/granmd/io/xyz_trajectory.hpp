@@ -3,8 +3,9 @@
 // first four columns). Text; each frame, in id order (line k + 2 of a frame is particle id k):
 //
 //   N
-//   Lattice="L 0 0 0 L 0 0 0 1" Properties=species:S:1:pos:R:3:velo:R:3:momenta:R:3:id:I:1 Time=t Step=s dissipated_energy=W pbc="T T F"
-//   X x y 0 vx vy 0 vx vy 0 id              (N lines; momenta = m v with m = 1, for ASE)
+//   Lattice="L 0 0 0 L 0 0 0 1" Properties=species:S:1:pos:R:3:velo:R:3:momenta:R:3:id:I:1 Time=t
+//   Step=s dissipated_energy=W pbc="T T F" X x y 0 vx vy 0 vx vy 0 id              (N lines;
+//   momenta = m v with m = 1, for ASE)
 //
 // 2D convention: the disks lie in the plane z = 0 of a cell whose third vector is (0, 0, 1) and
 // not periodic (pbc "T T F"): extended XYZ has no 2D cell, and a zero third vector would make

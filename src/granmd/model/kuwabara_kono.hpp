@@ -40,9 +40,9 @@ struct KuwabaraKono {
   template <int D>
   [[gnu::always_inline]] DissipativeForce<D> force(const PairGeometry<D>& p,
                                                    const NormalForce<D>&) const {
-    const double gn = p.normal_speed();                           // g.n
+    const double gn = p.normal_speed();                                   // g.n
     const double c = gamma_n * std::sqrt(std::max(diameter - p.r, 0.0));  // gamma_n sqrt(delta)
-    const double s = -c * gn / p.r;                               // F_i = s d
+    const double s = -c * gn / p.r;                                       // F_i = s d
     return {scaled(s, p.d), c * gn * gn};
   }
 };

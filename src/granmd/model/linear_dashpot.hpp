@@ -63,8 +63,8 @@ struct LinearDashpot {
   template <int D>
   [[gnu::always_inline]] DissipativeForce<D> force(const PairGeometry<D>& p,
                                                    const NormalForce<D>&) const {
-    const double gn = p.normal_speed();      // g.n
-    const double s = -gamma_n * gn / p.r;    // F_i = s d = -gamma_n (g.n) n
+    const double gn = p.normal_speed();    // g.n
+    const double s = -gamma_n * gn / p.r;  // F_i = s d = -gamma_n (g.n) n
     return {scaled(s, p.d), gamma_n * gn * gn};
   }
 };

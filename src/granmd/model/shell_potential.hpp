@@ -38,8 +38,8 @@ struct ShellPotential {
 
   // Valid for r1 < r < r2; the caller treats r <= r1 as a broken state, never evaluates it.
   [[gnu::always_inline]] Result evaluate(double r) const {
-    const double a = r - r1;   // distance from the core
-    const double b = r2 - r;   // depth into the shell
+    const double a = r - r1;  // distance from the core
+    const double b = r2 - r;  // depth into the shell
     const double inv_a = 1.0 / a;
     const double ratio = b * inv_a;
     return {v0 * ratio * ratio, 2.0 * v0 * (r2 - r1) * ratio * inv_a * inv_a};

@@ -10,8 +10,7 @@
 
 namespace granmd {
 
-int CellList::cells_per_side_for(double box_length, double min_side, std::size_t n,
-                                 int dimension) {
+int CellList::cells_per_side_for(double box_length, double min_side, std::size_t n, int dimension) {
   const double by_side = std::floor(box_length / min_side);
   const double cap = std::max(kMaxCellsPerParticle * static_cast<double>(n), kMinCellCap);
   // The largest side whose side^d cells fit under the cap (pow rounding corrected both ways).
@@ -122,7 +121,8 @@ void CellList::build_parallel(std::span<const double> x, std::span<const double>
     for (std::size_t r = 0; r < rows; ++r) {
       std::fill(col.begin(), col.end(), 0);
       const std::int32_t b = row_start[r], e = row_start[r + 1];
-      for (std::int32_t k = b; k < e; ++k) ++col[static_cast<std::size_t>(cell_[scratch_[k]]) % side + 1];
+      for (std::int32_t k = b; k < e; ++k)
+        ++col[static_cast<std::size_t>(cell_[scratch_[k]]) % side + 1];
       for (std::size_t c = 0; c < side; ++c) {
         start_[r * side + c] = b + col[c];
         col[c + 1] += col[c];

@@ -63,8 +63,8 @@ class CellList {
       double sz = 0.0;
       const int plane = periodic(cz + c, last, box_length, sz);
       Run rows[6];
-      const int k = plane_runs(in_plane % n_side_, in_plane / n_side_, plane * plane_cells,
-                               box_length, rows);
+      const int k =
+          plane_runs(in_plane % n_side_, in_plane / n_side_, plane * plane_cells, box_length, rows);
       for (int r = 0; r < k; ++r) out[runs++] = {rows[r], sz};
     }
     return runs;
@@ -77,15 +77,21 @@ class CellList {
   // reference, and T threads (build() takes it above kParallelMin particles with T > 1).
   void build_serial(std::span<const double> x, std::span<const double> y, std::span<const double> z,
                     std::size_t n_cells);
-  void build_parallel(std::span<const double> x, std::span<const double> y, std::span<const double> z,
-                      std::size_t n_cells, int threads);
+  void build_parallel(std::span<const double> x, std::span<const double> y,
+                      std::span<const double> z, std::size_t n_cells, int threads);
 
  private:
   // Cell index c in -1..last+1 folded into 0..last, with the shift that brings the folded
   // cell's particles next to the unfolded one (-L below, +L above, 0 inside).
   static int periodic(int c, int last, double box_length, double& shift) {
-    if (c < 0) { shift = -box_length; return last; }
-    if (c > last) { shift = box_length; return 0; }
+    if (c < 0) {
+      shift = -box_length;
+      return last;
+    }
+    if (c > last) {
+      shift = box_length;
+      return 0;
+    }
     return c;
   }
   // The runs of the cells around (cx, cy) in the plane of cells starting at `plane_base`.
@@ -116,7 +122,7 @@ class CellList {
   double side_ = 0.0, inv_side_ = 0.0;
   std::vector<std::int32_t> start_;  // size n_side^D + 1
   std::vector<std::int32_t> order_;
-  std::vector<std::int32_t> cell_;   // cell of each particle (scratch)
+  std::vector<std::int32_t> cell_;              // cell of each particle (scratch)
   std::vector<std::int32_t> counts_, scratch_;  // the parallel build's row counters and buffer
 };
 

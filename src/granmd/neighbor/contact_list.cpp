@@ -86,8 +86,10 @@ void build_block(std::size_t b, const ParticleState& s, const NeighborList& oute
 
 void build_contact_block(std::size_t b, const ParticleState& s, const NeighborList& outer,
                          ContactList& inner) {
-  if (s.dimension == 3) build_block<3>(b, s, outer, inner);
-  else build_block<2>(b, s, outer, inner);
+  if (s.dimension == 3)
+    build_block<3>(b, s, outer, inner);
+  else
+    build_block<2>(b, s, outer, inner);
 }
 
 void mark_contacts_built(ContactList& inner) {

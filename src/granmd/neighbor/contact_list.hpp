@@ -22,7 +22,7 @@ struct ContactList {
   static constexpr std::size_t kBlock = 2048;  // particles per block
   double range = 0.0;                          // cutoff + contact_skin
   double contact_skin = 0.0;
-  std::vector<std::vector<std::int32_t>> i, j; // per block: pairs (i, j)
+  std::vector<std::vector<std::int32_t>> i, j;  // per block: pairs (i, j)
   // Per block: the lowest and highest particle index the block's force reads (its own
   // particles and its partners): what must have drifted before the block's forces can be
   // computed in the interleaved step (run/interleave_schedule.hpp).

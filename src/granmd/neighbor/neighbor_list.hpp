@@ -17,8 +17,8 @@
 namespace granmd {
 
 struct NeighborList {
-  double cutoff = 0.0;  // interaction cutoff (R2)
-  double skin = 0.0;    // extra range
+  double cutoff = 0.0;               // interaction cutoff (R2)
+  double skin = 0.0;                 // extra range
   std::vector<std::int64_t> offset;  // size N + 1
   std::vector<std::int32_t> neighbors;
   double moved_bound = 0.0;  // bound on any particle's displacement since the build

@@ -21,7 +21,10 @@ inline void sort_small(std::int32_t* a, std::int64_t n) {
   for (std::int64_t k = 1; k < n; ++k) {
     const std::int32_t v = a[k];
     std::int64_t m = k - 1;
-    while (m >= 0 && a[m] > v) { a[m + 1] = a[m]; --m; }
+    while (m >= 0 && a[m] > v) {
+      a[m + 1] = a[m];
+      --m;
+    }
     a[m + 1] = v;
   }
 }
@@ -65,8 +68,10 @@ template <int D>
 void build_from_cells(const ParticleState& s, CellList& cells, NeighborList& list) {
   const double range = list.list_range();
   const double range2 = range * range;
-  if constexpr (D == 3) cells.build(s.x, s.y, s.z, s.box, range);
-  else cells.build(s.x, s.y, s.box, range);
+  if constexpr (D == 3)
+    cells.build(s.x, s.y, s.z, s.box, range);
+  else
+    cells.build(s.x, s.y, s.box, range);
   const double* __restrict x = s.x.data();
   const double* __restrict y = s.y.data();
   [[maybe_unused]] const double* __restrict z = s.z.data();
@@ -84,13 +89,16 @@ void build_from_cells(const ParticleState& s, CellList& cells, NeighborList& lis
       n_runs = cells.stencil(cells.cell_of(xi, yi), s.box.length, runs);
     }
     auto run = [&](int r) -> const CellList::Run& {
-      if constexpr (D == 3) return runs3[r].run;
-      else return runs[r];
+      if constexpr (D == 3)
+        return runs3[r].run;
+      else
+        return runs[r];
     };
     // Room for every candidate; each is written and kept only if within range (and not i):
     // a select, not a branch (about 1 candidate in 5 is kept, too irregular to predict).
     std::size_t candidates = 0;
-    for (int r = 0; r < n_runs; ++r) candidates += static_cast<std::size_t>(run(r).end - run(r).begin);
+    for (int r = 0; r < n_runs; ++r)
+      candidates += static_cast<std::size_t>(run(r).end - run(r).begin);
     const std::size_t first = buf.size();
     buf.resize(first + candidates);
     std::int32_t* __restrict out = buf.data() + first;
@@ -118,8 +126,10 @@ void build_from_cells(const ParticleState& s, CellList& cells, NeighborList& lis
 }  // namespace
 
 void build_verlet_list(const ParticleState& s, CellList& cells, NeighborList& list) {
-  if (s.dimension == 3) build_from_cells<3>(s, cells, list);
-  else build_from_cells<2>(s, cells, list);
+  if (s.dimension == 3)
+    build_from_cells<3>(s, cells, list);
+  else
+    build_from_cells<2>(s, cells, list);
 }
 
 void build_all_pairs_list(const ParticleState& s, NeighborList& list) {

@@ -16,7 +16,9 @@ namespace granmd {
 namespace fs = std::filesystem;
 
 InSituAnalysis::InSituAnalysis(const Config& config, fs::path dir)
-    : config_(config), dir_(std::move(dir)), trigger_(Trigger::at_steps(analysis::analysis_steps(config))) {
+    : config_(config),
+      dir_(std::move(dir)),
+      trigger_(Trigger::at_steps(analysis::analysis_steps(config))) {
   fs::create_directories(dir_);
 }
 
@@ -30,12 +32,18 @@ void InSituAnalysis::analyze(const ParticleState& s) {
   std::vector<double> x(n), y(n), z(three ? n : 0), vx(n), vy(n), vz(three ? n : 0);
   for (std::size_t i = 0; i < n; ++i) {  // id order
     const auto k = static_cast<std::size_t>(s.id[i]);
-    x[k] = s.x[i]; y[k] = s.y[i]; vx[k] = s.vx[i]; vy[k] = s.vy[i];
-    if (three) { z[k] = s.z[i]; vz[k] = s.vz[i]; }
+    x[k] = s.x[i];
+    y[k] = s.y[i];
+    vx[k] = s.vx[i];
+    vy[k] = s.vy[i];
+    if (three) {
+      z[k] = s.z[i];
+      vz[k] = s.vz[i];
+    }
   }
   const analysis::FrameAnalysis analyse(analysis::frame_analysis_params(config_));
-  analysis::write_analysed_frame(frame_file(dir_, s.step), analyse, s.dimension, x, y, z, vx, vy, vz,
-                                 s.box.length, config_.analysis.lattice, s.time, s.step);
+  analysis::write_analysed_frame(frame_file(dir_, s.step), analyse, s.dimension, x, y, z, vx, vy,
+                                 vz, s.box.length, config_.analysis.lattice, s.time, s.step);
 }
 
 void InSituAnalysis::forget_after(std::int64_t step) {
@@ -51,8 +59,10 @@ void InSituAnalysis::finish() {
   try {
     analysis::reduce_run_directory(dir_.parent_path());
   } catch (const InputError& e) {
-    std::fprintf(stderr, "granmd: warning: the run finished but its analysis failed: %s\n"
-                 "  (rerun it with: granmd analyze %s)\n", e.what(), dir_.parent_path().c_str());
+    std::fprintf(stderr,
+                 "granmd: warning: the run finished but its analysis failed: %s\n"
+                 "  (rerun it with: granmd analyze %s)\n",
+                 e.what(), dir_.parent_path().c_str());
   }
 }
 

@@ -35,8 +35,8 @@ void ProgressLine::update(std::int64_t step) {
   while (window_.size() > 2 && wall - window_.front().first > 30.0) window_.pop_front();
   const auto& [w0, s0] = window_.front();
   const double steps_per_s = wall > w0 ? static_cast<double>(step - s0) / (wall - w0) : 0.0;
-  const double frac =
-      static_cast<double>(step - first_) / static_cast<double>(std::max<std::int64_t>(1, last_ - first_));
+  const double frac = static_cast<double>(step - first_) /
+                      static_cast<double>(std::max<std::int64_t>(1, last_ - first_));
   const double eta = steps_per_s > 0 ? static_cast<double>(last_ - step) / steps_per_s : -1.0;
   const std::string line = fmt::format(
       "[{:5.1f}%] t = {:.2f} / {:.2f}  {:.3g} particle-steps/s  elapsed {}  ETA {}", 100.0 * frac,

@@ -21,9 +21,13 @@ std::string host_name() {
 }
 }  // namespace
 
-ProgressFile::ProgressFile(std::filesystem::path path, std::int64_t last_step, std::size_t particles,
-                           double dt, double interval_seconds)
-    : path_(std::move(path)), last_(last_step), particles_(particles), dt_(dt), interval_(interval_seconds) {
+ProgressFile::ProgressFile(std::filesystem::path path, std::int64_t last_step,
+                           std::size_t particles, double dt, double interval_seconds)
+    : path_(std::move(path)),
+      last_(last_step),
+      particles_(particles),
+      dt_(dt),
+      interval_(interval_seconds) {
   start_ = last_write_ = std::chrono::steady_clock::now();
 }
 
@@ -31,13 +35,15 @@ void ProgressFile::update(std::int64_t step) {
   const auto now = std::chrono::steady_clock::now();
   const double wall = std::chrono::duration<double>(now - start_).count();
   if (window_.empty() || wall - window_.back().first >= 1.0) window_.emplace_back(wall, step);
-  while (window_.size() > 2 && wall - window_.front().first > kRateWindowSeconds) window_.pop_front();
+  while (window_.size() > 2 && wall - window_.front().first > kRateWindowSeconds)
+    window_.pop_front();
   if (written_ && std::chrono::duration<double>(now - last_write_).count() < interval_) return;
   write(step, "running", wall);
 }
 
 void ProgressFile::finish(std::int64_t step, const char* state) {
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   window_.emplace_back(wall, step);
   write(step, state, wall);
 }
@@ -73,8 +79,7 @@ void ProgressFile::write(std::int64_t step, const char* state, double wall) {
   // the run's real outputs, which fail loudly.
   try {
     write_text_atomically(path_, j.dump(1) + "\n");
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   written_ = true;
   last_write_ = std::chrono::steady_clock::now();
 }

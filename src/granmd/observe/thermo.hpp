@@ -1,6 +1,7 @@
 #pragma once
 // Thermodynamic observables of the gas at the end of a step. Energies are PER PARTICLE
-// (divide totals by N); m = 1, so in 2D T = <|v|^2>/2 = kinetic energy per particle, in 3D T = (2/3) KE.
+// (divide totals by N); m = 1, so in 2D T = <|v|^2>/2 = kinetic energy per particle, in 3D T =
+// (2/3) KE.
 //   pressure P = (N T + (1/d) sum_pairs r |F_n|) / L^d   (virial theorem in d dimensions,
 //   normal forces); T = <v^2>/d (d = 3: vz included; the thermo columns are those of 2D)
 //   kurtosis_vx = <vx^4> / <vx^2>^2   (3 for Maxwell-Boltzmann, 1.5 for equal speeds)
@@ -20,16 +21,16 @@ struct Thermo {
   std::int64_t step = 0;
   double time = 0.0;
   double temperature = 0.0;
-  double kinetic_energy = 0.0;    // per particle
-  double potential_energy = 0.0;  // per particle
-  double dissipated_energy = 0.0; // W per particle, cumulative since the start of the run
-  double etotal = 0.0;            // KE + PE per particle (LAMMPS's etotal; falls as W grows)
-  double total_energy = 0.0;      // KE + PE + W per particle, the budget: constant up to the
-                                  // integrator's error (thermo.csv column energy_budget)
-  double dissipated_power = 0.0;  // per particle
+  double kinetic_energy = 0.0;     // per particle
+  double potential_energy = 0.0;   // per particle
+  double dissipated_energy = 0.0;  // W per particle, cumulative since the start of the run
+  double etotal = 0.0;             // KE + PE per particle (LAMMPS's etotal; falls as W grows)
+  double total_energy = 0.0;       // KE + PE + W per particle, the budget: constant up to the
+                                   // integrator's error (thermo.csv column energy_budget)
+  double dissipated_power = 0.0;   // per particle
   double pressure = 0.0;
   double momentum_x = 0.0, momentum_y = 0.0;  // totals
-  std::int64_t contacts = 0;      // pairs with r < R2
+  std::int64_t contacts = 0;                  // pairs with r < R2
   double kurtosis_vx = 0.0;
 };
 
@@ -43,6 +44,7 @@ std::vector<double> thermo_row(const Thermo& t);
 // Thermo columns as an older granmd named them, renamed in place (a checkpoint's arrays
 // "<prefix><column>"): "total_energy" (the budget) -> "energy_budget", and "etotal" = KE + PE
 // added. Nothing happens to arrays already in the current names.
-void upgrade_thermo_arrays(std::map<std::string, std::vector<double>>& arrays, const std::string& prefix);
+void upgrade_thermo_arrays(std::map<std::string, std::vector<double>>& arrays,
+                           const std::string& prefix);
 
 }  // namespace granmd

@@ -14,16 +14,16 @@ void build_interleave_schedule(const std::vector<std::int32_t>& j_min,
   schedule.builds = list_builds;
   schedule.first_block.assign(threads + 1, 0);
   for (int t = 0; t <= threads; ++t) {
-    schedule.first_block[t] = static_cast<std::int32_t>(
-        static_cast<std::int64_t>(n_blocks) * t / threads);  // static, like omp for
+    schedule.first_block[t] = static_cast<std::int32_t>(static_cast<std::int64_t>(n_blocks) * t /
+                                                        threads);  // static, like omp for
   }
   schedule.local.assign(threads, {});
   schedule.deferred.assign(threads, {});
   for (int t = 0; t < threads; ++t) {
     const std::int32_t b0 = schedule.first_block[t], b1 = schedule.first_block[t + 1];
     const std::int64_t p0 = static_cast<std::int64_t>(b0) * block;
-    const std::int64_t p1 = std::min<std::int64_t>(static_cast<std::int64_t>(b1) * block,
-                                                   static_cast<std::int64_t>(n));
+    const std::int64_t p1 =
+        std::min<std::int64_t>(static_cast<std::int64_t>(b1) * block, static_cast<std::int64_t>(n));
     auto& local = schedule.local[t];
     for (std::int32_t b = b0; b < b1; ++b) {
       const std::int32_t lo = j_min[b], hi = j_max[b];

@@ -30,9 +30,9 @@ struct InterleaveSchedule {
   };
   int threads = 0;
   std::size_t particles = 0;
-  std::int64_t builds = -1;  // the build of the list it was made for
-  std::vector<std::int32_t> first_block;        // per thread, + 1: drift blocks [first, next)
-  std::vector<std::vector<Ready>> local;        // per thread, ascending after_drift
+  std::int64_t builds = -1;                         // the build of the list it was made for
+  std::vector<std::int32_t> first_block;            // per thread, + 1: drift blocks [first, next)
+  std::vector<std::vector<Ready>> local;            // per thread, ascending after_drift
   std::vector<std::vector<std::int32_t>> deferred;  // per thread, after the barrier
 
   bool matches(std::int64_t list_builds, std::size_t n, int t) const {
@@ -49,8 +49,7 @@ void build_interleave_schedule(const std::vector<std::int32_t>& j_min,
 // The schedule of the force pass over `contacts`.
 inline void build_interleave_schedule(const ContactList& contacts, std::size_t n, int threads,
                                       InterleaveSchedule& schedule) {
-  build_interleave_schedule(contacts.j_min, contacts.j_max, contacts.builds, n, threads,
-                            schedule);
+  build_interleave_schedule(contacts.j_min, contacts.j_max, contacts.builds, n, threads, schedule);
 }
 
 }  // namespace granmd

@@ -115,8 +115,8 @@ MemoryEstimate estimate_run_memory(const Config& c, std::int64_t n_particles) {
                              : std::numbers::pi * (range * range - r2 * r2);
   const double outer_pairs = n * kListMargin * sigma * shell;
   // The engine's own grid rule (capped in a dilute gas: neighbor/cell_list.hpp).
-  const double cells_per_side = CellList::cells_per_side_for(
-      L, range, static_cast<std::size_t>(n), d);
+  const double cells_per_side =
+      CellList::cells_per_side_for(L, range, static_cast<std::size_t>(n), d);
   const double blocks = std::ceil(n / static_cast<double>(ContactList::kBlock));
 
   MemoryEstimate e;
@@ -138,15 +138,18 @@ MemoryEstimate estimate_run_memory(const Config& c, std::int64_t n_particles) {
   std::string lattice_key = "analysis.cell_side";
   if (c.analysis.enabled) {
     double m = static_cast<double>(c.analysis.lattice);
-    if (m <= 0) m = std::round(L / c.analysis.cell_side);
-    else lattice_key = "analysis.lattice";
+    if (m <= 0)
+      m = std::round(L / c.analysis.cell_side);
+    else
+      lattice_key = "analysis.lattice";
     lattice = std::pow(m, d) * (three ? kAnalysisPerSite3 : kAnalysisPerSite);
     per_frame = n * (three ? kAnalysisPerParticle3 : kAnalysisPerParticle) +
                 cluster_cells(L, c.analysis.cluster_cut, n, d) * kClusterPerCell;
   } else if (!c.output.trajectory_times.empty()) {
     per_frame = n * 8.0 * 2 * d;  // positions and velocities in id order
   }
-  const double rows = std::floor((c.initial.relax_time + c.run.duration) / c.output.thermo_every) + 2;
+  const double rows =
+      std::floor((c.initial.relax_time + c.run.duration) / c.output.thermo_every) + 2;
   const double thermo = rows * kThermoPerRow;
 
   e.terms = {{"particle state", to_bytes(state), n_key},
@@ -187,19 +190,21 @@ void check_memory(const Config& c, std::int64_t n_particles) {
   if (main.key == "system.n_particles")
     hint = fmt::format("reduce system.n_particles (now {})", n_particles);
   else if (main.key == "analysis.cell_side")
-    hint = fmt::format("increase analysis.cell_side (now {}: the lattice of M^{} boxes dominates) or set "
-                       "analysis.enabled = false",
-                       c.analysis.cell_side, c.system.dimension);
+    hint = fmt::format(
+        "increase analysis.cell_side (now {}: the lattice of M^{} boxes dominates) or set "
+        "analysis.enabled = false",
+        c.analysis.cell_side, c.system.dimension);
   else if (main.key == "analysis.lattice")
     hint = fmt::format("reduce analysis.lattice (now {})", c.analysis.lattice);
   else
     hint = fmt::format("increase {}", main.key);
-  throw InputError(fmt::format(
-      "the run needs about {:.3g} GB of memory but {:.3g} GB is available{} (at most {:.0f} % of it "
-      "may be planned); main terms: {}; {}",
-      gb(e.total), gb(available),
-      from_env ? " (GRANMD_MEMORY_LIMIT_BYTES)" : " (MemAvailable / cgroup limit)",
-      100 * kMaxMemoryFraction, terms, hint));
+  throw InputError(
+      fmt::format("the run needs about {:.3g} GB of memory but {:.3g} GB is available{} (at most "
+                  "{:.0f} % of it "
+                  "may be planned); main terms: {}; {}",
+                  gb(e.total), gb(available),
+                  from_env ? " (GRANMD_MEMORY_LIMIT_BYTES)" : " (MemAvailable / cgroup limit)",
+                  100 * kMaxMemoryFraction, terms, hint));
 }
 
 }  // namespace granmd

@@ -27,9 +27,9 @@ namespace granmd {
 inline constexpr double kProgramBytes = 20e6;
 
 struct MemoryTerm {
-  std::string name;    // "particle state", "neighbour cells", ...
+  std::string name;  // "particle state", "neighbour cells", ...
   std::uint64_t bytes = 0;
-  std::string key;     // the configuration key that sets its size ("system.n_particles", ...)
+  std::string key;  // the configuration key that sets its size ("system.n_particles", ...)
 };
 
 struct MemoryEstimate {
@@ -41,7 +41,6 @@ struct MemoryEstimate {
 // box of `c` (c.box_length(), side L in c.system.dimension = 2 or 3 dimensions; c validated).
 MemoryEstimate estimate_run_memory(const Config& c, std::int64_t n_particles);
 std::uint64_t estimate_run_bytes(const Config& c, std::int64_t n_particles);
-
 
 // Largest fraction of the available memory a run may plan to use: the rest is for the
 // program, the libraries (HDF5, FFTW), the page cache of the files it writes and the estimate's

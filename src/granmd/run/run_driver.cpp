@@ -4,23 +4,24 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <ctime>
 #include <fstream>
-#include <set>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include <fmt/format.h>
 
 #include "granmd/analysis/analysis_file.hpp"
 #include "granmd/analysis/run_reduction.hpp"
-#include "granmd/core/units.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
+#include "granmd/core/interrupt.hpp"
 #include "granmd/core/reduce.hpp"
+#include "granmd/core/units.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/checkpoint.hpp"
 #include "granmd/io/csv_writer.hpp"
@@ -33,11 +34,10 @@
 #include "granmd/observe/progress.hpp"
 #include "granmd/observe/progress_file.hpp"
 #include "granmd/observe/trigger.hpp"
-#include "granmd/core/interrupt.hpp"
 #include "granmd/run/memory_estimate.hpp"
-#include "granmd/run/thread_governor.hpp"
 #include "granmd/run/simulation.hpp"
 #include "granmd/run/simulation_start.hpp"
+#include "granmd/run/thread_governor.hpp"
 #include "granmd/version.hpp"
 
 namespace granmd {
@@ -100,14 +100,17 @@ class RunDriver {
       throw InputError(fmt::format("--restart {}: no such directory", dir_.string()));
     }
     lock_ = DirectoryLock(dir_, "--restart");
-    for (const char* sub : {"", run_layout::kFrames, run_layout::kCurves}) remove_stale_temporaries(dir_ / sub);
+    for (const char* sub : {"", run_layout::kFrames, run_layout::kCurves})
+      remove_stale_temporaries(dir_ / sub);
     if (!fs::exists(dir_ / run_layout::kConfig)) {
-      throw InputError(fmt::format("--restart {}: no config.toml in this directory (not a granmd "
-                                   "run directory?)", dir_.string()));
+      throw InputError(
+          fmt::format("--restart {}: no config.toml in this directory (not a granmd "
+                      "run directory?)",
+                      dir_.string()));
     }
     if (!fs::exists(ckpt_path)) {
-      throw InputError(fmt::format("--restart {}: no checkpoint.h5 to continue from",
-                                   dir_.string()));
+      throw InputError(
+          fmt::format("--restart {}: no checkpoint.h5 to continue from", dir_.string()));
     }
     config_ = load_config(dir_ / run_layout::kConfig, request_.overrides);
     check_memory(config_, config_.system.n_particles);
@@ -152,7 +155,8 @@ class RunDriver {
       if (!request_.force) {
         throw InputError(fmt::format(
             "--out {}: the directory exists and is not empty; use --restart {} to continue that "
-            "run, or --force to replace it", dir_.string(), dir_.string()));
+            "run, or --force to replace it",
+            dir_.string(), dir_.string()));
       }
       for (const char* name : run_layout::kRunFiles) fs::remove_all(dir_ / name);
       for (const char* name : run_layout::kReductionOutputs) fs::remove_all(dir_ / name);
@@ -186,21 +190,29 @@ class RunDriver {
   void make_observers(bool restarting, std::int64_t current_step) {
     const double dt = config_.integrator.dt;
     last_step_ = steps_of(config_.run.duration, dt);
-    thermo_every_ = Trigger::every(std::max<std::int64_t>(1, steps_of(config_.output.thermo_every, dt)));
+    thermo_every_ =
+        Trigger::every(std::max<std::int64_t>(1, steps_of(config_.output.thermo_every, dt)));
     frames_at_ = Trigger::at_times(config_.output.trajectory_times, dt);
-    checkpoint_every_ = Trigger::every(config_.output.checkpoint_every > 0
-                                           ? std::max<std::int64_t>(1, steps_of(config_.output.checkpoint_every, dt))
-                                           : last_step_ + 1);
-    metadata_ = {to_toml(config_), kVersion, kGitRevision, config_.output.author, config_.initial.seed,
-                 config_.potential.r1, config_.system.dimension};
+    checkpoint_every_ = Trigger::every(
+        config_.output.checkpoint_every > 0
+            ? std::max<std::int64_t>(1, steps_of(config_.output.checkpoint_every, dt))
+            : last_step_ + 1);
+    metadata_ = {to_toml(config_),
+                 kVersion,
+                 kGitRevision,
+                 config_.output.author,
+                 config_.initial.seed,
+                 config_.potential.r1,
+                 config_.system.dimension};
 
     std::vector<ParticleState> kept_frames;
     if (restarting) kept_frames = frames_up_to(current_step);
     thermo_csv_.open(dir_ / run_layout::kThermo, thermo_columns());
     for (const auto& row : thermo_rows_) write_thermo_row(row);
     if (!frames_at_.steps().empty()) {
-      trajectory_.open(dir_ / run_layout::kTrajectory, static_cast<std::size_t>(config_.system.n_particles),
-                       config_.box_length(), metadata_, kept_frames);
+      trajectory_.open(dir_ / run_layout::kTrajectory,
+                       static_cast<std::size_t>(config_.system.n_particles), config_.box_length(),
+                       metadata_, kept_frames);
       // The other formats hold the same frames: on a restart they are rebuilt from the frames
       // kept in trajectory.h5, so no format gains or loses one against the others.
       const auto& formats = config_.output.formats;
@@ -221,21 +233,26 @@ class RunDriver {
   // and trajectory.h5.partial together (read_frames_of_legs). A file that cannot be read (killed
   // inside an HDF5 write) costs only the frames found nowhere else, and the user is told which.
   std::vector<ParticleState> frames_up_to(std::int64_t step) const {
-    const fs::path legs[] = {partial_path(dir_ / run_layout::kTrajectory), dir_ / run_layout::kTrajectory};
+    const fs::path legs[] = {partial_path(dir_ / run_layout::kTrajectory),
+                             dir_ / run_layout::kTrajectory};
     std::vector<std::string> unreadable;
     std::vector<ParticleState> frames = read_frames_of_legs(legs, step, &unreadable);
     for (const std::string& why : unreadable)
-      std::fprintf(stderr, "granmd: warning: --restart: %s; its frames are taken from the other "
-                   "trajectory file where it has them\n", why.c_str());
+      std::fprintf(stderr,
+                   "granmd: warning: --restart: %s; its frames are taken from the other "
+                   "trajectory file where it has them\n",
+                   why.c_str());
     std::set<std::int64_t> have;
     for (const ParticleState& f : frames) have.insert(f.step);
     std::string missing;
     for (std::int64_t s : frames_at_.steps())
       if (s <= step && !have.count(s)) missing += (missing.empty() ? "" : ", ") + std::to_string(s);
     if (!missing.empty()) {
-      std::fprintf(stderr, "granmd: warning: --restart: the trajectory frames at step(s) %s are "
+      std::fprintf(stderr,
+                   "granmd: warning: --restart: the trajectory frames at step(s) %s are "
                    "in no readable trajectory file and are before the checkpoint, so they "
-                   "cannot be recomputed; trajectory.h5 will lack them\n", missing.c_str());
+                   "cannot be recomputed; trajectory.h5 will lack them\n",
+                   missing.c_str());
     }
     return frames;
   }
@@ -252,8 +269,8 @@ class RunDriver {
     max_threads_ = omp_get_max_threads();
     // Below kParallelMin particles the engine runs on one thread whatever the setting: nothing
     // to govern.
-    const bool govern = config_.run.adapt_threads && max_threads_ > 1 &&
-                        sim_->state().size() > kParallelMin;
+    const bool govern =
+        config_.run.adapt_threads && max_threads_ > 1 && sim_->state().size() > kParallelMin;
     ThreadGovernor governor(govern ? max_threads_ : 1);
     const double particles = static_cast<double>(sim_->state().size());
     while (sim_->state().step < last_step_) {
@@ -264,8 +281,9 @@ class RunDriver {
       if (govern) omp_set_num_threads(governor.threads());  // any count gives the same bits
       const auto chunk_start = std::chrono::steady_clock::now();
       sim_->advance(until - step);
-      governor.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - chunk_start).count(),
-                      static_cast<double>(until - step) * particles);
+      governor.record(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - chunk_start).count(),
+          static_cast<double>(until - step) * particles);
       report_thread_switch(governor);
       observe();
       progress.update(sim_->state().step);
@@ -280,7 +298,8 @@ class RunDriver {
     governed_ = govern;
     thread_switches_ = governor.switches();
     threads_used_ = sim_->state().size() > kParallelMin ? max_threads_ : 1;
-    steps_on_one_fraction_ = govern ? governor.steps_on_one_fraction() : (threads_used_ == 1 ? 1.0 : 0.0);
+    steps_on_one_fraction_ =
+        govern ? governor.steps_on_one_fraction() : (threads_used_ == 1 ? 1.0 : 0.0);
     thread_note_ = governor.switches() > 0
                        ? fmt::format(" ({:.0f} % of the steps on 1 thread: the cores were shared)",
                                      100.0 * governor.steps_on_one_fraction())
@@ -297,13 +316,16 @@ class RunDriver {
       ScopedTimer timer(sim_->timers(), Activity::analysis);
       analysis_->finish();
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     RunSummary summary;
     summary.out_dir = dir_;
     summary.steps = sim_->state().step - first;
     summary.wall_seconds = wall;
     summary.particle_steps_per_second =
-        wall > 0 ? static_cast<double>(summary.steps) * static_cast<double>(sim_->state().size()) / wall : 0.0;
+        wall > 0
+            ? static_cast<double>(summary.steps) * static_cast<double>(sim_->state().size()) / wall
+            : 0.0;
     report_timing(summary);
     progress_file_->finish(sim_->state().step, "finished");
     return summary;
@@ -313,10 +335,11 @@ class RunDriver {
   void report_thread_switch(const ThreadGovernor& governor) {
     if (governor.switches() == 0 || thread_switch_reported_) return;
     thread_switch_reported_ = true;
-    std::fprintf(stderr, "\ngranmd: %d threads ran slower than 1 (other processes share the "
+    std::fprintf(stderr,
+                 "\ngranmd: %d threads ran slower than 1 (other processes share the "
                  "cores): continuing on %d, trying %d again from time to time (same results "
-                 "either way)\n", max_threads_, governor.threads(),
-                 governor.threads() == 1 ? max_threads_ : 1);
+                 "either way)\n",
+                 max_threads_, governor.threads(), governor.threads() == 1 ? max_threads_ : 1);
   }
 
   // A requested stop: the steps of this chunk are done and observed; write a checkpoint here
@@ -329,11 +352,12 @@ class RunDriver {
       if (!checkpoint_every_(s.step)) write_checkpoint_now();
     }
     if (progress_file_) progress_file_->finish(s.step, "stopped");
-    throw Interrupted(fmt::format("{} received: stopped at step {} (t = {:.6g}) with a checkpoint in "
-                                  "{}; continue with: granmd run --restart {}",
-                                  signal_name(sig), s.step, s.time,
-                                  (dir_ / run_layout::kCheckpoint).string(), dir_.string()),
-                      sig);
+    throw Interrupted(
+        fmt::format("{} received: stopped at step {} (t = {:.6g}) with a checkpoint in "
+                    "{}; continue with: granmd run --restart {}",
+                    signal_name(sig), s.step, s.time, (dir_ / run_layout::kCheckpoint).string(),
+                    dir_.string()),
+        sig);
   }
 
   // Steps run in one advance() until an observer, the end, t = 0 or a progress update is due.
@@ -355,9 +379,10 @@ class RunDriver {
     if (thermo_every_(step) || step == last_step_) {
       const Thermo t = sim_->thermo();
       if (!std::isfinite(t.total_energy)) {
-        throw PhysicsError(fmt::format("the energy is not finite at step {} (t = {}). Hint: "
-                                       "reduce integrator.dt (now {})",
-                                       step, s.time, config_.integrator.dt));
+        throw PhysicsError(
+            fmt::format("the energy is not finite at step {} (t = {}). Hint: "
+                        "reduce integrator.dt (now {})",
+                        step, s.time, config_.integrator.dt));
       }
       thermo_rows_.push_back(thermo_row(t));
       write_thermo_row(thermo_rows_.back());
@@ -425,7 +450,8 @@ class RunDriver {
                            summary.wall_seconds > 0 ? 100.0 * sec / summary.wall_seconds : 0.0);
       j[std::string(Timers::name(act)) + "_seconds"] = sec;
     }
-    const double steps_per_s = summary.wall_seconds > 0 ? summary.steps / summary.wall_seconds : 0.0;
+    const double steps_per_s =
+        summary.wall_seconds > 0 ? summary.steps / summary.wall_seconds : 0.0;
     table += fmt::format("  {:<12} {:>10.3f}\n", "total", summary.wall_seconds);
     table += fmt::format("Performance: {:.4g} particle-steps/s, {:.4g} steps/s{}\n",
                          summary.particle_steps_per_second, steps_per_s, thread_note_);
@@ -433,7 +459,8 @@ class RunDriver {
     j["steps"] = static_cast<long long>(summary.steps);
     j["particles"] = static_cast<unsigned long>(sim_->state().size());
     j["threads"] = max_threads_;
-    j["threads_used"] = threads_used_;  // the most threads a step ran on (1 below kParallelMin particles)
+    j["threads_used"] =
+        threads_used_;  // the most threads a step ran on (1 below kParallelMin particles)
     // The OpenMP wait policy in force ("passive" unless the user set another: apps/granmd.cpp).
     const char* wait_policy = std::getenv("OMP_WAIT_POLICY");
     j["omp_wait_policy"] = wait_policy ? wait_policy : "";

@@ -23,7 +23,7 @@ struct RunRequest {
   std::vector<std::string> overrides;  // --set section.key=value, in order
   std::filesystem::path out_dir;
   bool restart = false;
-  bool force = false;                  // overwrite an existing run directory
+  bool force = false;  // overwrite an existing run directory
   std::string command_line;
 };
 

@@ -17,16 +17,16 @@
 namespace granmd {
 
 template <int D>
-BasicSimulation<D>::BasicSimulation(ParticleState state, SimulationSetup setup,
-                                    bool forces_valid, const PairTotals& totals)
+BasicSimulation<D>::BasicSimulation(ParticleState state, SimulationSetup setup, bool forces_valid,
+                                    const PairTotals& totals)
     : state_(std::move(state)), setup_(setup), totals_(totals) {
   list_.cutoff = setup_.forces.cutoff();
   list_.skin = setup_.skin;
   contacts_.contact_skin = std::min(setup_.contact_skin, 0.5 * setup_.skin);
   contacts_.range = list_.cutoff + contacts_.contact_skin;
   if (state_.dimension != D)
-    throw std::invalid_argument(fmt::format("Simulation in {}D given a state of dimension {}", D,
-                                            state_.dimension));
+    throw std::invalid_argument(
+        fmt::format("Simulation in {}D given a state of dimension {}", D, state_.dimension));
   if (D == 3 && (state_.z.size() != state_.size() || state_.vz.size() != state_.size() ||
                  state_.fz.size() != state_.size()))
     throw std::invalid_argument("Simulation in 3D: z, vz, fz must have one entry per particle");
@@ -128,14 +128,15 @@ double BasicSimulation<D>::interleaved_step(bool closing_kick_pending, bool rebu
     build_interleave_schedule(contacts_, n, threads, schedule);
   }
   const double opening_work = totals_.opening_work;  // before the step replaces the totals
-  const InterleavedResult r = setup_.forces.with_laws([&](const auto& normal,
-                                                           const auto& dissipation) {
-    auto build_block = [&](std::int32_t b) {
-      if (rebuild_contacts) build_contact_block(static_cast<std::size_t>(b), state_, list_, contacts_);
-    };
-    return granmd::interleaved_step<D>(state_, contacts_, schedule, normal, dissipation, dt,
-                                       closing_kick_pending ? 2 : 1, workspace_, build_block);
-  });
+  const InterleavedResult r =
+      setup_.forces.with_laws([&](const auto& normal, const auto& dissipation) {
+        auto build_block = [&](std::int32_t b) {
+          if (rebuild_contacts)
+            build_contact_block(static_cast<std::size_t>(b), state_, list_, contacts_);
+        };
+        return granmd::interleaved_step<D>(state_, contacts_, schedule, normal, dissipation, dt,
+                                           closing_kick_pending ? 2 : 1, workspace_, build_block);
+      });
   totals_ = r.totals;
   ++interleaved_steps_;
   account_drift(r.drift, opening_work);
@@ -245,28 +246,31 @@ void BasicSimulation<D>::check_pair_totals() const {
   const auto j = static_cast<std::size_t>(totals_.bad_j);
   if (std::isnan(totals_.bad_r)) fail_non_finite();
   if (setup_.forces.normal_law != NormalLaws::find("shell")) {  // a soft contact law
-    throw PhysicsError(fmt::format(
-        "core overlap at step {} (t = {}): particles {} and {} are at r = {:.6f} <= "
-        "potential.r1 / 2 = {}: the overlap reached a disk radius, far beyond the small "
-        "overlaps the contact law models; the impact was too fast for the stiffness or the "
-        "time step. Hint: reduce integrator.dt (now {}) or the initial speed, or raise "
-        "potential.k_n.",
-        state_.step, state_.time, state_.id[i], state_.id[j], totals_.bad_r,
-        setup_.forces.core(), setup_.forces.dt), state_.id[i], state_.id[j], totals_.bad_r);
+    throw PhysicsError(
+        fmt::format(
+            "core overlap at step {} (t = {}): particles {} and {} are at r = {:.6f} <= "
+            "potential.r1 / 2 = {}: the overlap reached a disk radius, far beyond the small "
+            "overlaps the contact law models; the impact was too fast for the stiffness or the "
+            "time step. Hint: reduce integrator.dt (now {}) or the initial speed, or raise "
+            "potential.k_n.",
+            state_.step, state_.time, state_.id[i], state_.id[j], totals_.bad_r,
+            setup_.forces.core(), setup_.forces.dt),
+        state_.id[i], state_.id[j], totals_.bad_r);
   }
-  throw PhysicsError(fmt::format(
-      "core overlap at step {} (t = {}): particles {} and {} are at r = {:.6f} <= R1 = {}. "
-      "The hard core was crossed, which the potential forbids: the impact was too fast for "
-      "the time step. Hint: reduce integrator.dt (now {}) or the initial speed.",
-      state_.step, state_.time, state_.id[i], state_.id[j], totals_.bad_r,
-      setup_.forces.potential.r1, setup_.forces.dt), state_.id[i], state_.id[j], totals_.bad_r);
+  throw PhysicsError(
+      fmt::format(
+          "core overlap at step {} (t = {}): particles {} and {} are at r = {:.6f} <= R1 = {}. "
+          "The hard core was crossed, which the potential forbids: the impact was too fast for "
+          "the time step. Hint: reduce integrator.dt (now {}) or the initial speed.",
+          state_.step, state_.time, state_.id[i], state_.id[j], totals_.bad_r,
+          setup_.forces.potential.r1, setup_.forces.dt),
+      state_.id[i], state_.id[j], totals_.bad_r);
 }
 
 template <int D>
 void BasicSimulation<D>::fail_non_finite() const {
   for (std::size_t i = 0; i < state_.size(); ++i) {
-    const bool z_finite =
-        D == 2 || (std::isfinite(state_.z[i]) && std::isfinite(state_.vz[i]));
+    const bool z_finite = D == 2 || (std::isfinite(state_.z[i]) && std::isfinite(state_.vz[i]));
     if (!std::isfinite(state_.x[i]) || !std::isfinite(state_.y[i]) ||
         !std::isfinite(state_.vx[i]) || !std::isfinite(state_.vy[i]) || !z_finite) {
       const std::string z = D == 3 ? fmt::format(", {}", state_.z[i]) : "";
@@ -291,15 +295,23 @@ void BasicSimulation<D>::sort_particles() {
     for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
     v.swap(out);
   };
-  permute(state_.x); permute(state_.y);
-  permute(state_.vx); permute(state_.vy);
-  permute(state_.fx); permute(state_.fy);
+  permute(state_.x);
+  permute(state_.y);
+  permute(state_.vx);
+  permute(state_.vy);
+  permute(state_.fx);
+  permute(state_.fy);
   permute(state_.id);
-  permute(state_.image_x); permute(state_.image_y);
-  permute(crossing_ref_x_); permute(crossing_ref_y_);
+  permute(state_.image_x);
+  permute(state_.image_y);
+  permute(crossing_ref_x_);
+  permute(crossing_ref_y_);
   if constexpr (D == 3) {
-    permute(state_.z); permute(state_.vz); permute(state_.fz);
-    permute(state_.image_z); permute(crossing_ref_z_);
+    permute(state_.z);
+    permute(state_.vz);
+    permute(state_.fz);
+    permute(state_.image_z);
+    permute(crossing_ref_z_);
   }
   workspace_.forced_valid = false;  // the forced lists name particles by their old index
 }

@@ -21,8 +21,8 @@ namespace granmd {
 
 struct SimulationSetup {
   ForceField forces;
-  double skin = 0.3;          // outer Verlet skin (cell-list build)
-  double contact_skin = 0.05; // inner skin (contact list, rebuilt from the outer list)
+  double skin = 0.3;               // outer Verlet skin (cell-list build)
+  double contact_skin = 0.05;      // inner skin (contact list, rebuilt from the outer list)
   std::int64_t sort_every = 2000;  // steps between spatial sorts of particle memory (0 = never)
   // Interleave the drift and the force pass block by block when the lists stay valid through
   // the step (run/interleave_schedule.hpp): same bits, less memory traffic. Off: the separate
@@ -78,7 +78,7 @@ class BasicSimulation final : public Engine {
   void recompute_forces() override;
 
  private:
-  double one_step(bool closing_kick_pending);          // returns the drift's max |v|^2
+  double one_step(bool closing_kick_pending);  // returns the drift's max |v|^2
   // The same, interleaved; `rebuild_contacts`: the contact list is rebuilt in the pass.
   double interleaved_step(bool closing_kick_pending, bool rebuild_contacts);
   void account_drift(const DriftStats& drift, double opening_work);

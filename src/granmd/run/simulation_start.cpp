@@ -39,10 +39,10 @@ ParticleState initial_state(Config& c) {
   if (!c.initial.file.empty()) {
     s = read_initial_file(c.initial);  // H5MD, LAMMPS data or dump (trajectory_source.hpp)
     if (s.dimension != c.system.dimension)
-      throw InputError(fmt::format("initial.file = \"{}\" holds a {}D state; system.dimension = {} "
-                                   "(a {}D run) needs a {}D one",
-                                   c.initial.file, s.dimension, c.system.dimension,
-                                   c.system.dimension, c.system.dimension));
+      throw InputError(fmt::format(
+          "initial.file = \"{}\" holds a {}D state; system.dimension = {} "
+          "(a {}D run) needs a {}D one",
+          c.initial.file, s.dimension, c.system.dimension, c.system.dimension, c.system.dimension));
     // The file defines N and the box; the resolved config says so.
     c.system.n_particles = static_cast<std::int64_t>(s.size());
     c.system.box_length = s.box.length;
@@ -67,7 +67,8 @@ StartedSimulation start_simulation(Config c) {
   try {
     started.simulation = make_engine(std::move(state), simulation_setup(config));
     started.simulation->set_friction(started.simulation->state().step >= 0);
-    if (started.simulation->state().step < 0) started.simulation->recompute_forces();  // elastic stage
+    if (started.simulation->state().step < 0)
+      started.simulation->recompute_forces();  // elastic stage
   } catch (const PhysicsError& e) {
     if (config.initial.file.empty()) throw;
     // A state that is broken before the first step is bad input, not a breakdown of the run:
@@ -75,23 +76,28 @@ StartedSimulation start_simulation(Config c) {
     std::string what = e.what();
     what = what.substr(0, what.find(" Hint:"));
     if (e.id_a >= 0) {
-      const TrajectoryFormat format = parse_trajectory_format(config.initial.format, "initial.format");
-      const TrajectoryFormat read_as =
-          format == TrajectoryFormat::automatic ? detect_trajectory_format(config.initial.file) : format;
-      const bool lammps = read_as == TrajectoryFormat::lammps_data || read_as == TrajectoryFormat::lammps_dump;
+      const TrajectoryFormat format =
+          parse_trajectory_format(config.initial.format, "initial.format");
+      const TrajectoryFormat read_as = format == TrajectoryFormat::automatic
+                                           ? detect_trajectory_format(config.initial.file)
+                                           : format;
+      const bool lammps =
+          read_as == TrajectoryFormat::lammps_data || read_as == TrajectoryFormat::lammps_dump;
       // LAMMPS ids are 1..N (the readers require it) and granmd's are the id - 1; other files'
       // particles are numbered 0..N-1 in the file's (id) order.
-      what = lammps ? fmt::format("the atoms with LAMMPS ids {} and {} overlap: r = {:.6f}", e.id_a + 1,
-                                  e.id_b + 1, e.distance)
-                    : fmt::format("particles {} and {} (0-based, in the file's order) overlap: r = {:.6f}",
-                                  e.id_a, e.id_b, e.distance);
+      what = lammps ? fmt::format("the atoms with LAMMPS ids {} and {} overlap: r = {:.6f}",
+                                  e.id_a + 1, e.id_b + 1, e.distance)
+                    : fmt::format(
+                          "particles {} and {} (0-based, in the file's order) overlap: r = {:.6f}",
+                          e.id_a, e.id_b, e.distance);
     }
     const std::string closest =
         config.potential.law == "shell"
             ? fmt::format("potential.r1 = {}", config.potential.r1)
-            : fmt::format("potential.r1 / 2 = {} (half the contact distance of potential.law = "
-                          "\"{}\")",
-                          0.5 * config.potential.r1, config.potential.law);
+            : fmt::format(
+                  "potential.r1 / 2 = {} (half the contact distance of potential.law = "
+                  "\"{}\")",
+                  0.5 * config.potential.r1, config.potential.law);
     throw InputError(fmt::format(
         "initial.file {}: the state read from it cannot start a run: {} (every pair of disks "
         "must be farther apart than {}; check the file's units and box)",

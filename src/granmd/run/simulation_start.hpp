@@ -21,7 +21,7 @@ SimulationSetup simulation_setup(const Config& c);
 ParticleState initial_state(Config& c);
 
 struct StartedSimulation {
-  Config config;  // resolved: N and the box as the state has them
+  Config config;                       // resolved: N and the box as the state has them
   std::unique_ptr<Engine> simulation;  // of the configuration's dimension
 };
 

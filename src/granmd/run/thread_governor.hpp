@@ -44,9 +44,9 @@ class ThreadGovernor {
   int choice_;
   bool probing_ = false;
   bool first_ = true;
-  double last_rate_ = 0.0;      // of the last chunk on choice_
-  std::int64_t chunks_ = 0;     // on choice_ since the last probe
-  std::int64_t interval_ = 0;   // chunks between periodic probes
+  double last_rate_ = 0.0;     // of the last chunk on choice_
+  std::int64_t chunks_ = 0;    // on choice_ since the last probe
+  std::int64_t interval_ = 0;  // chunks between periodic probes
   int switches_ = 0, probes_ = 0;
   double work_total_ = 0.0, work_on_one_ = 0.0;
 };

@@ -19,8 +19,8 @@ class Timers {
     return t;
   }
   static const char* name(Activity a) {
-    static const char* names[] = {"forces", "neighbor", "integration", "analysis", "output",
-                                  "other"};
+    static const char* names[] = {"forces",   "neighbor", "integration",
+                                  "analysis", "output",   "other"};
     return names[static_cast<int>(a)];
   }
 

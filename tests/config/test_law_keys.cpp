@@ -29,8 +29,9 @@ TEST(LawKeys, EachLawReadsAndWritesBack) {
     const Config c = parse_config(toml, "laws.toml");
     EXPECT_EQ(parse_config(to_toml(c), "resolved.toml"), c) << toml;
   }
-  const Config c = parse_config("", "empty.toml", {"potential.law=spring", "dissipation.law=dashpot",
-                                                    "dissipation.restitution=0.5"});
+  const Config c = parse_config(
+      "", "empty.toml",
+      {"potential.law=spring", "dissipation.law=dashpot", "dissipation.restitution=0.5"});
   EXPECT_EQ(c.potential.law, "spring");
   EXPECT_EQ(c.dissipation.law, "dashpot");
   EXPECT_EQ(c.dissipation.restitution, 0.5);
@@ -50,21 +51,26 @@ TEST(LawKeys, BadValuesAreRefusedNamingTheKey) {
   EXPECT_INPUT_ERROR(parse_config("[dissipation]\ndamping = -1", "bad.toml"),
                      {"dissipation.damping", ">= 0"});
   // e = 1 (elastic) and zero damping are allowed.
-  EXPECT_NO_THROW(parse_config("[potential]\nlaw = \"spring\"\n[dissipation]\nlaw = \"dashpot\"\n"
-                               "restitution = 1.0\n", "ok.toml"));
-  EXPECT_NO_THROW(parse_config("[potential]\nlaw = \"hertz\"\n[dissipation]\n"
-                               "law = \"kuwabara-kono\"\ndamping = 0\n", "ok.toml"));
+  EXPECT_NO_THROW(
+      parse_config("[potential]\nlaw = \"spring\"\n[dissipation]\nlaw = \"dashpot\"\n"
+                   "restitution = 1.0\n",
+                   "ok.toml"));
+  EXPECT_NO_THROW(
+      parse_config("[potential]\nlaw = \"hertz\"\n[dissipation]\n"
+                   "law = \"kuwabara-kono\"\ndamping = 0\n",
+                   "ok.toml"));
 }
 
 TEST(LawKeys, UndefinedPairsOfLawsAreRefusedNamingBothKeys) {
   EXPECT_INPUT_ERROR(parse_config("[dissipation]\nlaw = \"dashpot\"", "bad.toml"),
                      {"dissipation.law = \"dashpot\"", "needs potential.law = \"spring\"",
                       "got potential.law = \"shell\""});
-  EXPECT_INPUT_ERROR(parse_config("[potential]\nlaw = \"hertz\"\n[dissipation]\nlaw = \"dashpot\"",
-                                  "bad.toml"),
-                     {"needs potential.law = \"spring\"", "got potential.law = \"hertz\""});
+  EXPECT_INPUT_ERROR(
+      parse_config("[potential]\nlaw = \"hertz\"\n[dissipation]\nlaw = \"dashpot\"", "bad.toml"),
+      {"needs potential.law = \"spring\"", "got potential.law = \"hertz\""});
   EXPECT_INPUT_ERROR(parse_config("[potential]\nlaw = \"spring\"\n[dissipation]\n"
-                                  "law = \"kuwabara-kono\"", "bad.toml"),
+                                  "law = \"kuwabara-kono\"",
+                                  "bad.toml"),
                      {"dissipation.law = \"kuwabara-kono\"", "needs potential.law = \"hertz\""});
   EXPECT_INPUT_ERROR(parse_config("[dissipation]\nlaw = \"kuwabara-kono\"", "bad.toml"),
                      {"needs potential.law = \"hertz\"", "got potential.law = \"shell\""});
@@ -78,9 +84,9 @@ TEST(LawKeys, UndefinedPairsOfLawsAreRefusedNamingBothKeys) {
 // The soft laws interact below r1, so the neighbour cells are r1 + skin, and the limit on the
 // box names r1.
 TEST(LawKeys, NeighbourCellsOfTheSoftLawsUseTheContactDistance) {
-  EXPECT_INPUT_ERROR(parse_config("[system]\nn_particles = 2\n[potential]\nlaw = \"spring\"",
-                                  "bad.toml"),
-                     {"potential.r1 + neighbor.skin = 1.3", "L >= 3.9"});
+  EXPECT_INPUT_ERROR(
+      parse_config("[system]\nn_particles = 2\n[potential]\nlaw = \"spring\"", "bad.toml"),
+      {"potential.r1 + neighbor.skin = 1.3", "L >= 3.9"});
   EXPECT_INPUT_ERROR(parse_config("[system]\nn_particles = 2", "bad.toml"),
                      {"potential.r2 + neighbor.skin = 1.4", "L >= 4.2"});
 }

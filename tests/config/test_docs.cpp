@@ -59,7 +59,8 @@ TEST(ConfigDocs, EveryKeyIsDocumented) {
 // naming its keys in table order.
 TEST(ConfigDocs, KeyFactsAreDocumentedAsTheTableHasThem) {
   const std::string docs = read_docs();
-  for (unsigned fact : {kMayChangeOnRestart, kMayDifferInEnsemble, kReductionOnly, kFrameAnalysis}) {
+  for (unsigned fact :
+       {kMayChangeOnRestart, kMayDifferInEnsemble, kReductionOnly, kFrameAnalysis}) {
     const std::vector<std::string> keys = keys_with(fact);
     ASSERT_FALSE(keys.empty());
     std::string line = "- `" + fact_names(fact).at(0) + "`: ";

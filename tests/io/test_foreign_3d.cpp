@@ -103,7 +103,7 @@ TEST_F(Foreign3dTest, TheLammpsWritten3dDataFileIsReadAsA3dState) {
   const ParticleState s = read_lammps_data(kData);
   expect_3d(s, kAtoms, kL);
   const std::vector<std::string> lines = lines_of(kData);
-  const auto atoms = section_rows(lines, "Atoms");       // type x y z ix iy iz
+  const auto atoms = section_rows(lines, "Atoms");            // type x y z ix iy iz
   const auto velocities = section_rows(lines, "Velocities");  // vx vy vz
   ASSERT_EQ(atoms.size(), kAtoms);
   ASSERT_EQ(velocities.size(), kAtoms);
@@ -153,9 +153,9 @@ TEST_F(Foreign3dTest, A3dDataFileNeedsACubeBox) {
   expect_input_error([&] { read_lammps_data(tall); },
                      {tall.string() + ":", "12 x 12 x 12.5, not a cube", "periodic in x, y and z"});
   const fs::path none = edited("none.data", {{zlo, ""}});
-  expect_input_error([&] { read_lammps_data(none); },
-                     {none.string() + ":", "a three-dimensional system", "no 'zlo zhi' line",
-                      "has no z side"});
+  expect_input_error(
+      [&] { read_lammps_data(none); },
+      {none.string() + ":", "a three-dimensional system", "no 'zlo zhi' line", "has no z side"});
   // x and y not square: the square check, as in 2D.
   const fs::path wide = edited("wide.data", {{xlo, "-5 8 xlo xhi"}});
   expect_input_error([&] { read_lammps_data(wide); }, {wide.string(), "13 x 12, not square"});
@@ -177,7 +177,8 @@ TEST_F(Foreign3dTest, DataFileFoldsEveryAxisAndAFlatSystemStays2d) {
   // id 1 (particle 0): inside; id 2: x -0.5 -> 9.5 (-1), y 5 - (-5) = 10 -> 0 (+1), z 22.25 - 2
   // = 20.25 -> 0.25 (+2); id 3: x 12.5 -> 2.5 (+1), y -7.5 + 5 = -2.5 -> 7.5 (-1), z 1.5 - 2 =
   // -0.5 -> 9.5 (-1).
-  const std::vector<std::array<double, 3>> raw = {{2.5, 3.5, 4.5}, {-0.5, 5.0, 22.25}, {12.5, -7.5, 1.5}};
+  const std::vector<std::array<double, 3>> raw = {
+      {2.5, 3.5, 4.5}, {-0.5, 5.0, 22.25}, {12.5, -7.5, 1.5}};
   const std::vector<std::array<std::int64_t, 3>> flags = {{1, -1, 0}, {0, 3, -1}, {0, 0, 2}};
   const std::array<double, 3> lo{0.0, -5.0, 2.0};
   for (std::size_t k = 0; k < 3; ++k) {
@@ -316,7 +317,8 @@ TEST_F(Foreign3dTest, HandMadeDumpsFoldUnwrappedAndScaledColumns) {
   // zu 14.5 -> 19.5 - 10 = 9.5, one crossing; zu -11 -> -6 + 10 = 4, minus one.
   write_bytes(file("u.dump"), dump3d("id xu yu zu vx vy vz",
                                      "2 4.5 -4.5 -11 0.5 0.25 -1\n1 -1 1 14.5 -0.5 -0.25 2\n"));
-  const ParticleState u = read_lammps_dump_frame(file("u.dump"), index_lammps_dump(file("u.dump"))[0]);
+  const ParticleState u =
+      read_lammps_dump_frame(file("u.dump"), index_lammps_dump(file("u.dump"))[0]);
   expect_3d(u, 2, 10.0);
   EXPECT_EQ(u.x, (std::vector<double>{4, 9.5}));
   EXPECT_EQ(u.y, (std::vector<double>{6, 0.5}));
@@ -328,21 +330,24 @@ TEST_F(Foreign3dTest, HandMadeDumpsFoldUnwrappedAndScaledColumns) {
   // columns are not added twice.
   write_bytes(file("flags.dump"), dump3d("id x y z vx vy vz ix iy iz",
                                          "1 0 0 6 1 1 1 0 0 -3\n2 1 2 -4 0 0 -1 5 6 7\n"));
-  const ParticleState g = read_lammps_dump_frame(file("flags.dump"), index_lammps_dump(file("flags.dump"))[0]);
+  const ParticleState g =
+      read_lammps_dump_frame(file("flags.dump"), index_lammps_dump(file("flags.dump"))[0]);
   expect_3d(g, 2, 10.0);
   EXPECT_EQ(g.z, (std::vector<double>{1, 1}));
   EXPECT_EQ(g.image_z, (std::vector<std::int32_t>{-2, 7}));
   EXPECT_EQ(g.image_x, (std::vector<std::int32_t>{0, 5}));
   write_bytes(file("both.dump"), dump3d("id x y zu vx vy vz ix iy iz",
                                         "1 0 0 16 1 1 1 0 0 -3\n2 1 2 -4 0 0 -1 5 6 7\n"));
-  const ParticleState b = read_lammps_dump_frame(file("both.dump"), index_lammps_dump(file("both.dump"))[0]);
+  const ParticleState b =
+      read_lammps_dump_frame(file("both.dump"), index_lammps_dump(file("both.dump"))[0]);
   EXPECT_EQ(b.z, (std::vector<double>{1, 1}));
   EXPECT_EQ(b.image_z, (std::vector<std::int32_t>{2, 0}));  // iz ignored beside zu
   EXPECT_EQ(b.image_x, (std::vector<std::int32_t>{0, 5}));  // ix kept beside x
   // Scaled: xs 0.95 -> -5 + 9.5 = 4.5 -> 9.5; zs 0.25 -> 2.5; zsu 1.25 -> 12.5, one crossing.
-  write_bytes(file("s.dump"), dump3d("id xs ys zs vx vy vz",
-                                     "1 0.95 0.05 0.25 1 1 1\n2 0.5 0.75 0.5 0 0 -1\n"));
-  const ParticleState s = read_lammps_dump_frame(file("s.dump"), index_lammps_dump(file("s.dump"))[0]);
+  write_bytes(file("s.dump"),
+              dump3d("id xs ys zs vx vy vz", "1 0.95 0.05 0.25 1 1 1\n2 0.5 0.75 0.5 0 0 -1\n"));
+  const ParticleState s =
+      read_lammps_dump_frame(file("s.dump"), index_lammps_dump(file("s.dump"))[0]);
   expect_3d(s, 2, 10.0);
   EXPECT_DOUBLE_EQ(s.x[0], 9.5);
   EXPECT_DOUBLE_EQ(s.y[0], 0.5);
@@ -350,14 +355,16 @@ TEST_F(Foreign3dTest, HandMadeDumpsFoldUnwrappedAndScaledColumns) {
   EXPECT_DOUBLE_EQ(s.z[1], 5.0);
   write_bytes(file("su.dump"), dump3d("id xsu ysu zsu vx vy vz",
                                       "1 0.95 0.05 1.25 1 1 1\n2 0.5 0.75 -0.5 0 0 -1\n"));
-  const ParticleState su = read_lammps_dump_frame(file("su.dump"), index_lammps_dump(file("su.dump"))[0]);
+  const ParticleState su =
+      read_lammps_dump_frame(file("su.dump"), index_lammps_dump(file("su.dump"))[0]);
   EXPECT_DOUBLE_EQ(su.z[0], 2.5);
   EXPECT_DOUBLE_EQ(su.z[1], 5.0);
   EXPECT_EQ(su.image_z, (std::vector<std::int32_t>{1, -1}));
   // A flat system (every z equal, vz = 0) in the cube: a 2D state, as before.
   write_bytes(file("flat.dump"), dump3d("id x y z vx vy vz",
                                         "2 4.5 -4.5 0.25 0.5 0.25 0\n1 -1 1 0.25 -0.5 -0.25 0\n"));
-  const ParticleState f = read_lammps_dump_frame(file("flat.dump"), index_lammps_dump(file("flat.dump"))[0]);
+  const ParticleState f =
+      read_lammps_dump_frame(file("flat.dump"), index_lammps_dump(file("flat.dump"))[0]);
   EXPECT_EQ(f.dimension, 2);
   EXPECT_TRUE(f.z.empty());
   EXPECT_EQ(f.x, (std::vector<double>{4, 9.5}));
@@ -371,15 +378,19 @@ TEST_F(Foreign3dTest, A3dDumpNeedsAPeriodicCubeAndVz) {
   };
   const std::string atoms = "2 4.5 -4.5 0.25 0.5 0.25 1\n1 -1 1 -3 -0.5 -0.25 0\n";
   const std::vector<Case> cases = {
-      {"walls_z", dump3d("id x y z vx vy vz", atoms, "pp pp ff"),
+      {"walls_z",
+       dump3d("id x y z vx vy vz", atoms, "pp pp ff"),
        {":10: ", "a three-dimensional system", "the box (line 5) is not periodic in z",
         "'ff' in ITEM: BOX BOUNDS", "periodic in x, y and z"}},
-      {"not_cube", dump3d("id x y z vx vy vz", atoms, "pp pp pp", "-5 7"),
+      {"not_cube",
+       dump3d("id x y z vx vy vz", atoms, "pp pp pp", "-5 7"),
        {":10: ", "a three-dimensional system", "the box (line 5) is 10 x 10 x 12, not a cube",
         "a cube [L, L, L]"}},
-      {"no_vz", dump3d("id x y z vx vy", "2 4.5 -4.5 0.25 0.5 0.25\n1 -1 1 -3 -0.5 -0.25\n"),
+      {"no_vz",
+       dump3d("id x y z vx vy", "2 4.5 -4.5 0.25 0.5 0.25\n1 -1 1 -3 -0.5 -0.25\n"),
        {":10: ", "a three-dimensional system: z = 0.25 here", "the file has no vz"}},
-      {"no_z", dump3d("id x y vx vy vz", "2 4.5 -4.5 0.5 0.25 1\n1 -1 1 -0.5 -0.25 0\n"),
+      {"no_z",
+       dump3d("id x y vx vy vz", "2 4.5 -4.5 0.5 0.25 1\n1 -1 1 -0.5 -0.25 0\n"),
        {":10: ", "a three-dimensional system: vz = 1", "the file has no z"}},
   };
   for (const Case& c : cases) {
@@ -392,7 +403,8 @@ TEST_F(Foreign3dTest, A3dDumpNeedsAPeriodicCubeAndVz) {
   }
 }
 
-// ---- H5MD of other writers -----------------------------------------------------------------------
+// ---- H5MD of other writers
+// -----------------------------------------------------------------------
 
 // 3D H5MD files written with h5py: two frames of four particles in the cube [0, 10)^3 (frame k =
 // the values below + k/4 on every coordinate), some outside it, with image counts; variants with
@@ -440,8 +452,10 @@ print('ok')
 )";
 
 // The fixture's values, as the test knows them.
-constexpr double kPos[4][3] = {{0.5, 1.5, 2.5}, {9.75, 0.25, 7.0}, {-0.5, 10.5, 12.25}, {3.0, 4.0, -3.5}};
-constexpr double kVel[4][3] = {{0.1, -0.2, 0.3}, {0.0, 1.0, -1.0}, {-3.5, 2.25, 0.5}, {1e-3, -1e-3, 2.0}};
+constexpr double kPos[4][3] = {
+    {0.5, 1.5, 2.5}, {9.75, 0.25, 7.0}, {-0.5, 10.5, 12.25}, {3.0, 4.0, -3.5}};
+constexpr double kVel[4][3] = {
+    {0.1, -0.2, 0.3}, {0.0, 1.0, -1.0}, {-3.5, 2.25, 0.5}, {1e-3, -1e-3, 2.0}};
 constexpr std::int64_t kImage[4][3] = {{0, 0, 0}, {1, -1, 2}, {3, -4, -1}, {0, 0, 5}};
 
 class Foreign3dH5md : public IoTest {
@@ -469,7 +483,8 @@ TEST_F(Foreign3dH5md, A3dFileOfAnotherWriterIsReadAsA3dState) {
         SCOPED_TRACE(k);
         std::int64_t image[3] = {kImage[k][0], kImage[k][1], kImage[k][2]};
         const double* got[3] = {&s.x[k], &s.y[k], &s.z[k]};
-        for (int d = 0; d < 3; ++d) EXPECT_EQ(*got[d], folded(kPos[k][d] + 0.25 * f, 10.0, image[d])) << d;
+        for (int d = 0; d < 3; ++d)
+          EXPECT_EQ(*got[d], folded(kPos[k][d] + 0.25 * f, 10.0, image[d])) << d;
         EXPECT_EQ(s.image_x[k], image[0]);
         EXPECT_EQ(s.image_y[k], image[1]);
         EXPECT_EQ(s.image_z[k], image[2]);
@@ -491,15 +506,16 @@ TEST_F(Foreign3dH5md, A3dFileOfAnotherWriterIsReadAsA3dState) {
 TEST_F(Foreign3dH5md, A3dSystemNeedsAPeriodicCubeAndAFlatOneStays2d) {
   fixtures({"not_cube", "z_open", "flat"});
   const fs::path not_cube = file("not_cube.h5"), z_open = file("z_open.h5");
-  expect_input_error([&] { read_h5md_frame(not_cube); },
-                     {not_cube.string() + ": dataset 'particles/all/position/value', frame 1, particle",
-                      "a three-dimensional system",
-                      "the box (dataset 'particles/all/box/edges') is 10 x 10 x 8, not a cube",
-                      "a cube [L, L, L]"});
-  expect_input_error([&] { read_h5md_frame(z_open); },
-                     {z_open.string() + ": dataset 'particles/all/position/value'",
-                      "a three-dimensional system", "not periodic in z",
-                      "\"none\" in attribute 'boundary' of 'particles/all/box'"});
+  expect_input_error(
+      [&] { read_h5md_frame(not_cube); },
+      {not_cube.string() + ": dataset 'particles/all/position/value', frame 1, particle",
+       "a three-dimensional system",
+       "the box (dataset 'particles/all/box/edges') is 10 x 10 x 8, not a cube",
+       "a cube [L, L, L]"});
+  expect_input_error(
+      [&] { read_h5md_frame(z_open); },
+      {z_open.string() + ": dataset 'particles/all/position/value'", "a three-dimensional system",
+       "not periodic in z", "\"none\" in attribute 'boundary' of 'particles/all/box'"});
   const ParticleState s = read_h5md_frame(file("flat.h5"), 0);
   EXPECT_EQ(s.dimension, 2);
   EXPECT_TRUE(s.z.empty());
@@ -568,7 +584,8 @@ fs::path write_gsd3d(const fs::path& path, const std::vector<float>& box,
 
 TEST_F(Foreign3dTest, A3dGsdFrameNeedsACubeAndAFlatOneStays2d) {
   const std::vector<float> cube{10, 10, 10, 0, 0, 0};
-  const ParticleState s = read_gsd_frame(write_gsd3d(file("a.gsd"), cube, {-1, 2, 4.5f}, {0, 1, -1}));
+  const ParticleState s =
+      read_gsd_frame(write_gsd3d(file("a.gsd"), cube, {-1, 2, 4.5f}, {0, 1, -1}));
   expect_3d(s, 3, 10.0);
   EXPECT_EQ(s.x, (std::vector<double>{0.5, 6.5, 9.75}));
   EXPECT_EQ(s.z, (std::vector<double>{4, 7, 9.5}));
@@ -580,7 +597,8 @@ TEST_F(Foreign3dTest, A3dGsdFrameNeedsACubeAndAFlatOneStays2d) {
                       "a three-dimensional system",
                       "the box (chunk 'configuration/box' of frame 0) is 10 x 10 x 9, not a cube",
                       "a cube [L, L, L]"});
-  const fs::path c = write_gsd3d(file("c.gsd"), {10, 10, 10, 0, 0.5f, 0}, {-1, 2, 4.5f}, {0, 1, -1});
+  const fs::path c =
+      write_gsd3d(file("c.gsd"), {10, 10, 10, 0, 0.5f, 0}, {-1, 2, 4.5f}, {0, 1, -1});
   expect_input_error([&] { read_gsd_frame(c); }, {c.string(), "configuration/box", "tilts"});
   // vz alone makes a system three-dimensional (every z equal here).
   const fs::path d = write_gsd3d(file("d.gsd"), {10, 10, 0.5f, 0, 0, 0}, {0, 0, 0}, {0, 1, 0});
@@ -588,7 +606,8 @@ TEST_F(Foreign3dTest, A3dGsdFrameNeedsACubeAndAFlatOneStays2d) {
                      {d.string() + ": chunk 'particles/velocity' of frame 0, particle 1",
                       "a three-dimensional system: vz = 1", "10 x 10 x 0.5, not a cube"});
   // Flat (every z equal, vz = 0): a 2D state, whatever the z side.
-  const ParticleState f = read_gsd_frame(write_gsd3d(file("f.gsd"), {10, 10, 0.5f, 0, 0, 0}, {0.25f, 0.25f, 0.25f}, {0, 0, 0}));
+  const ParticleState f = read_gsd_frame(
+      write_gsd3d(file("f.gsd"), {10, 10, 0.5f, 0, 0, 0}, {0.25f, 0.25f, 0.25f}, {0, 0, 0}));
   EXPECT_EQ(f.dimension, 2);
   EXPECT_TRUE(f.z.empty());
   EXPECT_EQ(f.x, (std::vector<double>{0.5, 6.5, 9.75}));

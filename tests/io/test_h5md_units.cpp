@@ -59,9 +59,15 @@ TEST_F(H5mdUnits, AThreeDimensionalStateIsWrittenInTheThreeDimensionalLayout) {
   s.id = {2, 0, 3, 1};
   for (std::size_t i = 0; i < 4; ++i) {
     const double k = static_cast<double>(s.id[i]);
-    s.x[i] = 1 + k; s.y[i] = 2 + k; s.z[i] = 3 + k;
-    s.vx[i] = -k; s.vy[i] = 0.5 * k; s.vz[i] = 0.25 + k;
-    s.image_x[i] = static_cast<std::int32_t>(k); s.image_y[i] = 0; s.image_z[i] = -static_cast<std::int32_t>(k);
+    s.x[i] = 1 + k;
+    s.y[i] = 2 + k;
+    s.z[i] = 3 + k;
+    s.vx[i] = -k;
+    s.vy[i] = 0.5 * k;
+    s.vz[i] = 0.25 + k;
+    s.image_x[i] = static_cast<std::int32_t>(k);
+    s.image_y[i] = 0;
+    s.image_z[i] = -static_cast<std::int32_t>(k);
   }
   H5mdMetadata meta;
   meta.dimension = 3;

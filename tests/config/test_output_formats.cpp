@@ -22,8 +22,9 @@ TEST(OutputFormats, DefaultIsH5mdOnlyAndAuthorEmpty) {
 }
 
 TEST(OutputFormats, ReadFromTomlAndOverridesAndWrittenBack) {
-  Config c = parse_config("[output]\nformats = [\"h5md\", \"xyz\"]\nauthor = \"Jo \\\"Q\\\" Doe\"\n",
-                          "c.toml", {"output.formats=[\"gsd\", \"h5md\", \"xyz\"]"});
+  Config c =
+      parse_config("[output]\nformats = [\"h5md\", \"xyz\"]\nauthor = \"Jo \\\"Q\\\" Doe\"\n",
+                   "c.toml", {"output.formats=[\"gsd\", \"h5md\", \"xyz\"]"});
   EXPECT_EQ(c.output.formats, (std::vector<std::string>{"gsd", "h5md", "xyz"}));
   EXPECT_EQ(c.output.author, "Jo \"Q\" Doe");
   EXPECT_EQ(parse_config(to_toml(c), "written.toml"), c);
@@ -39,7 +40,8 @@ TEST(OutputFormats, RepeatsAndAMissingH5mdAreRefused) {
                      {"output.formats", "repeats", "\"gsd\""});
   EXPECT_INPUT_ERROR(parse_config("[output]\nformats = [\"gsd\"]\n", "c.toml"),
                      {"output.formats", "\"h5md\"", "restart"});
-  EXPECT_INPUT_ERROR(parse_config("[output]\nformats = []\n", "c.toml"), {"output.formats", "\"h5md\""});
+  EXPECT_INPUT_ERROR(parse_config("[output]\nformats = []\n", "c.toml"),
+                     {"output.formats", "\"h5md\""});
 }
 
 TEST(OutputFormats, WrongTypesNameTheKey) {
@@ -47,7 +49,8 @@ TEST(OutputFormats, WrongTypesNameTheKey) {
                      {"'output.formats' must be an array of strings"});
   EXPECT_INPUT_ERROR(parse_config("[output]\nformats = [\"h5md\", 3]\n", "c.toml"),
                      {"'output.formats[1]' must be a string"});
-  EXPECT_INPUT_ERROR(parse_config("[output]\nauthor = 3\n", "c.toml"), {"'output.author' must be a string"});
+  EXPECT_INPUT_ERROR(parse_config("[output]\nauthor = 3\n", "c.toml"),
+                     {"'output.author' must be a string"});
 }
 
 TEST(OutputFormats, AuthorMayChangeOnRestartFormatsMayNot) {

@@ -5,12 +5,12 @@
 // the file is closed) that name the file.
 #include <gtest/gtest.h>
 
-#include "../common/file_size_limit.hpp"
 #include <hdf5.h>
 #include <sys/resource.h>
+#include "../common/file_size_limit.hpp"
 
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <limits>
 
 #include "granmd/io/hdf5_handle.hpp"

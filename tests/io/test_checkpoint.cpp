@@ -146,12 +146,14 @@ with h5py.File(sys.argv[2], 'a') as f:
     del f['state/image_y']
     f['state/image_y'] = np.zeros(5, dtype=np.int32)
 print('ok')
-)PY", {older.string(), bad.string()}));
+)PY",
+                              {older.string(), bad.string()}));
   const Checkpoint c = read_checkpoint(older);
   EXPECT_EQ(c.state.image_x, std::vector<std::int32_t>(6, 0));
   EXPECT_EQ(c.state.image_y, std::vector<std::int32_t>(6, 0));
   EXPECT_EQ(c.state.x, s.x);
-  expect_input_error([&] { read_checkpoint(bad); }, {"bad.h5", "'state/image_y'", "shape [5]", "[6]"});
+  expect_input_error([&] { read_checkpoint(bad); },
+                     {"bad.h5", "'state/image_y'", "shape [5]", "[6]"});
 }
 
 // A 3D state keeps its third components, its z image counts and its dimension; a 2D checkpoint
@@ -359,8 +361,10 @@ TEST_F(CheckpointTest, ACheckpointOfTheRunPassesTheRunChecks) {
   ParticleState s = read_checkpoint(path).state;
   s.step = -7;
   s.time = -7 * c.integrator.dt;
-  write_checkpoint(path, s, {"", {{"pair_potential_energy", 0}, {"pair_virial", 0}},
-                             {{"thermo_step", {}}, {"thermo_time", {}}, {"thermo_temperature", {}}}});
+  write_checkpoint(path, s,
+                   {"",
+                    {{"pair_potential_energy", 0}, {"pair_virial", 0}},
+                    {{"thermo_step", {}}, {"thermo_time", {}}, {"thermo_temperature", {}}}});
   EXPECT_NO_THROW(check_for_run(path, c));
 }
 
@@ -427,9 +431,9 @@ print('ok')
   // The same file against a configuration with another N.
   Config other = c;
   other.system.n_particles = 101;
-  expect_input_error([&] { check_for_run(path, other); },
-                     {path.string() + ": ", "dataset 'state/x'", "100 particles",
-                      "system.n_particles = 101"});
+  expect_input_error(
+      [&] { check_for_run(path, other); },
+      {path.string() + ": ", "dataset 'state/x'", "100 particles", "system.n_particles = 101"});
 }
 
 }  // namespace

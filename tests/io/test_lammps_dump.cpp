@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -18,12 +20,12 @@ namespace {
 const fs::path kData = fs::path(GRANMD_SOURCE_DIR) / "tests/data/lammps";
 const fs::path kDump = kData / "gas2d.dump";
 
-
 // A one-frame dump of two atoms in a 10 x 10 box with its origin at -5.
 std::string small_dump(const std::string& box = "ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n",
                        const std::string& columns = "id type x y vx vy",
                        const std::string& atoms = "2 1 4.5 -4.5 0.5 0.25\n1 1 -1 1 -0.5 -0.25\n") {
-  return "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n2\n" + box + "ITEM: ATOMS " + columns + "\n" + atoms;
+  return "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n2\n" + box + "ITEM: ATOMS " + columns + "\n" +
+         atoms;
 }
 
 using LammpsDumpTest = IoTest;
@@ -58,9 +60,9 @@ TEST_F(LammpsDumpTest, TheLammpsWrittenDumpIsIndexedAndReadExactly) {
 }
 
 TEST_F(LammpsDumpTest, ScaledAndUnwrappedColumnsWithoutTime) {
-  write_bytes(file("scaled.dump"), small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n",
-                                              "id xs ys vx vy z vz",
-                                              "2 0.95 0.05 0.5 0.25 0 0\n1 0.4 0.6 -0.5 -0.25 0 0\n"));
+  write_bytes(file("scaled.dump"),
+              small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id xs ys vx vy z vz",
+                         "2 0.95 0.05 0.5 0.25 0 0\n1 0.4 0.6 -0.5 -0.25 0 0\n"));
   const auto index = index_lammps_dump(file("scaled.dump"));
   ASSERT_EQ(index.size(), 1u);
   EXPECT_FALSE(index[0].time.has_value());
@@ -70,10 +72,11 @@ TEST_F(LammpsDumpTest, ScaledAndUnwrappedColumnsWithoutTime) {
   EXPECT_DOUBLE_EQ(s.y[1], 0.5);
   EXPECT_DOUBLE_EQ(s.x[0], 4.0);
   EXPECT_EQ(s.vx[0], -0.5);
-  write_bytes(file("unwrapped.dump"), small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n",
-                                                 "id xu yu vx vy",
-                                                 "2 14.5 -4.5 0.5 0.25\n1 -1 -11 -0.5 -0.25\n"));
-  const ParticleState u = read_lammps_dump_frame(file("unwrapped.dump"), index_lammps_dump(file("unwrapped.dump"))[0]);
+  write_bytes(file("unwrapped.dump"),
+              small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id xu yu vx vy",
+                         "2 14.5 -4.5 0.5 0.25\n1 -1 -11 -0.5 -0.25\n"));
+  const ParticleState u =
+      read_lammps_dump_frame(file("unwrapped.dump"), index_lammps_dump(file("unwrapped.dump"))[0]);
   EXPECT_EQ(u.x[1], 9.5);  // 14.5 + 5 - 10
   EXPECT_EQ(u.y[0], 4.0);  // -11 + 5 + 10
   // Unwrapped columns keep their box crossings as image counts.
@@ -82,20 +85,23 @@ TEST_F(LammpsDumpTest, ScaledAndUnwrappedColumnsWithoutTime) {
   EXPECT_EQ(u.image_x[0], 0);
   EXPECT_EQ(u.image_y[0], -1);
   // Wrapped columns with image flags: the flags (plus any fold of a coordinate outside the box).
-  write_bytes(file("flags.dump"), small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n",
-                                             "id x y vx vy ix iy",
-                                             "2 4.5 -4.5 0.5 0.25 3 -2\n1 6 1 -0.5 -0.25 0 7\n"));
-  const ParticleState g = read_lammps_dump_frame(file("flags.dump"), index_lammps_dump(file("flags.dump"))[0]);
+  write_bytes(file("flags.dump"),
+              small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id x y vx vy ix iy",
+                         "2 4.5 -4.5 0.5 0.25 3 -2\n1 6 1 -0.5 -0.25 0 7\n"));
+  const ParticleState g =
+      read_lammps_dump_frame(file("flags.dump"), index_lammps_dump(file("flags.dump"))[0]);
   EXPECT_EQ(g.image_x[1], 3);
   EXPECT_EQ(g.image_y[1], -2);
   EXPECT_EQ(g.x[0], 1.0);      // 6 + 5 - 10
   EXPECT_EQ(g.image_x[0], 1);  // flag 0, plus the fold
   EXPECT_EQ(g.image_y[0], 7);
   // Both: the unwrapped column holds the crossings already, the flags are not added twice.
-  write_bytes(file("both.dump"), small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n",
-                                            "id xu yu vx vy ix iy",
-                                            "2 14.5 -4.5 0.5 0.25 1 0\n1 -1 -11 -0.5 -0.25 0 -1\n"));
-  const ParticleState b = read_lammps_dump_frame(file("both.dump"), index_lammps_dump(file("both.dump"))[0]);
+  write_bytes(
+      file("both.dump"),
+      small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id xu yu vx vy ix iy",
+                 "2 14.5 -4.5 0.5 0.25 1 0\n1 -1 -11 -0.5 -0.25 0 -1\n"));
+  const ParticleState b =
+      read_lammps_dump_frame(file("both.dump"), index_lammps_dump(file("both.dump"))[0]);
   EXPECT_EQ(b.image_x, u.image_x);
   EXPECT_EQ(b.image_y, u.image_y);
 }
@@ -106,37 +112,50 @@ TEST_F(LammpsDumpTest, EveryBadDumpNamesFileLineAndExpectation) {
     std::vector<std::string> message;
   };
   const std::vector<Case> cases = {
-      {"triclinic", small_dump("ITEM: BOX BOUNDS xy xz yz pp pp pp\n-5 5 0\n-5 5 0\n-0.5 0.5 0\n"),
+      {"triclinic",
+       small_dump("ITEM: BOX BOUNDS xy xz yz pp pp pp\n-5 5 0\n-5 5 0\n-0.5 0.5 0\n"),
        {":5: ", "a triclinic box", "ITEM: BOX BOUNDS pp pp pp"}},
-      {"walls", small_dump("ITEM: BOX BOUNDS ff pp pp\n-5 5\n-5 5\n-0.5 0.5\n"),
+      {"walls",
+       small_dump("ITEM: BOX BOUNDS ff pp pp\n-5 5\n-5 5\n-0.5 0.5\n"),
        {":5: ", "box boundaries 'BOX BOUNDS ff pp pp'", "periodic in x and y"}},
-      {"no_velocity", small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id type x y"
-                                 , "2 1 4.5 -4.5\n1 1 -1 1\n"),
+      {"no_velocity",
+       small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id type x y",
+                  "2 1 4.5 -4.5\n1 1 -1 1\n"),
        {":9: ", "no vx and vy columns", "dump custom ... id x y vx vy"}},
-      {"duplicate_id", small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id type x y vx vy",
-                                  "2 1 4.5 -4.5 0.5 0.25\n2 1 -1 1 -0.5 -0.25\n"),
+      {"duplicate_id",
+       small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id type x y vx vy",
+                  "2 1 4.5 -4.5 0.5 0.25\n2 1 -1 1 -0.5 -0.25\n"),
        {":11: ", "atom id 2 appears twice (first at line 10)"}},
-      {"two_types", small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id type x y vx vy",
-                               "2 1 4.5 -4.5 0.5 0.25\n1 2 -1 1 -0.5 -0.25\n"),
+      {"two_types",
+       small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id type x y vx vy",
+                  "2 1 4.5 -4.5 0.5 0.25\n1 2 -1 1 -0.5 -0.25\n"),
        {":11: ", "type 2 here, but type 1 at line 10", "one atom type is expected"}},
-      {"three_d", small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id x y z vx vy vz",
-                             "2 4.5 -4.5 0.25 0.5 0.25 0\n1 -1 1 0 -0.5 -0.25 0\n"),
+      {"three_d",
+       small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id x y z vx vy vz",
+                  "2 4.5 -4.5 0.25 0.5 0.25 0\n1 -1 1 0 -0.5 -0.25 0\n"),
        {":10: ", "a three-dimensional system", "z = 0.25 here but z = 0 for the first particle"}},
-      {"not_square", small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 6\n-0.5 0.5\n"),
+      {"not_square",
+       small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 6\n-0.5 0.5\n"),
        {":5: ", "10 x 11, not square"}},
-      {"short", small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id type x y vx vy",
-                           "2 1 4.5 -4.5 0.5 0.25\n"),
+      {"short",
+       small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id type x y vx vy",
+                  "2 1 4.5 -4.5 0.5 0.25\n"),
        {"the file ends after line 10", "1 of the 2 atom lines", "ITEM: ATOMS (line 9)"}},
-      {"columns", small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id type x y vx vy",
-                             "2 1 4.5 -4.5 0.5\n1 1 -1 1 -0.5 -0.25\n"),
+      {"columns",
+       small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id type x y vx vy",
+                  "2 1 4.5 -4.5 0.5\n1 1 -1 1 -0.5 -0.25\n"),
        {":10: ", "5 values; expected 6"}},
       {"not_a_dump", "x y z\n1 2 3\n", {":1: ", "expected ITEM: TIMESTEP", "got 'x y z'"}},
-      {"no_timestep", "ITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ATOMS id x y vx vy\n1 0 0 0 0\n",
+      {"no_timestep",
+       "ITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ATOMS id x y vx "
+       "vy\n1 0 0 0 0\n",
        {":7: ", "ITEM: ATOMS before ITEM: TIMESTEP"}},
       // a header count that cannot fit in the file is refused before anything is allocated for it
       // (it took 10 GB and 51 s, issue 23)
-      {"huge_count", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n100000000\nITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n"
-                     "-0.5 0.5\nITEM: ATOMS id type x y vx vy\n1 1 0 0 0 0\n",
+      {"huge_count",
+       "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n100000000\nITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 "
+       "5\n"
+       "-0.5 0.5\nITEM: ATOMS id type x y vx vy\n1 1 0 0 0 0\n",
        {":4: ", "'ITEM: NUMBER OF ATOMS' says 100000000 atoms", "bytes"}},
   };
   for (const Case& c : cases) {
@@ -145,15 +164,24 @@ TEST_F(LammpsDumpTest, EveryBadDumpNamesFileLineAndExpectation) {
     write_bytes(p, c.text);
     std::vector<std::string> parts = c.message;
     parts.push_back(p.string());
-    expect_input_error([&] {
-      for (const LammpsDumpFrame& f : index_lammps_dump(p)) read_lammps_dump_frame(p, f);
-    }, parts);
+    expect_input_error(
+        [&] {
+          for (const LammpsDumpFrame& f : index_lammps_dump(p)) read_lammps_dump_frame(p, f);
+        },
+        parts);
   }
 }
 
 TEST_F(LammpsDumpTest, TrajectorySourceTellsFormatsApartAndPicksFrames) {
   EXPECT_EQ(detect_trajectory_format(kDump), TrajectoryFormat::lammps_dump);
   EXPECT_EQ(detect_trajectory_format(kData / "gas2d.data"), TrajectoryFormat::lammps_data);
+  {  // an empty file is named as such, whatever its suffix (it was "expected a LAMMPS data file")
+    const fs::path empty = fs::temp_directory_path() / "granmd-empty-input.gsd";
+    std::ofstream(empty).close();
+    expect_input_error([&] { (void)detect_trajectory_format(empty); },
+                       {empty.string(), "the file is empty (0 bytes)"});
+    fs::remove(empty);
+  }
   const TrajectorySource dump(kDump);
   ASSERT_EQ(dump.frames(), 5u);
   EXPECT_TRUE(dump.has_times());
@@ -163,11 +191,22 @@ TEST_F(LammpsDumpTest, TrajectorySourceTellsFormatsApartAndPicksFrames) {
   EXPECT_EQ(dump.select({-1, 2.0}, "initial.time = 2"), 2u);
   EXPECT_EQ(dump.select({-1, 3.0 + 1e-12}, "initial.time = 3"), 3u);  // within 1e-9 relative
   EXPECT_EQ(dump.frame(2).step, 400);
-  expect_input_error([&] { dump.select({-1, 2.5}, "initial.time = 2.5"); },
-                     {kDump.string(), "no frame at time 2.5 (initial.time = 2.5)", "nearest frames are at 2 and 3"});
-  expect_input_error([&] { dump.select({5, std::nullopt}, "initial.frame = 5"); },
-                     {kDump.string(), "frame 5 requested (initial.frame = 5)", "5 frame(s)"});
-  expect_input_error([&] { dump.select({-6, std::nullopt}, "initial.frame = -6"); }, {"frame -6 requested"});
+  expect_input_error(
+      [&] {
+        dump.select({-1, 2.5}, "initial.time = 2.5");
+      },
+      {kDump.string(), "no frame at time 2.5 (initial.time = 2.5)",
+       "nearest frames are at 2 and 3"});
+  expect_input_error(
+      [&] {
+        dump.select({5, std::nullopt}, "initial.frame = 5");
+      },
+      {kDump.string(), "frame 5 requested (initial.frame = 5)", "5 frame(s)"});
+  expect_input_error(
+      [&] {
+        dump.select({-6, std::nullopt}, "initial.frame = -6");
+      },
+      {"frame -6 requested"});
 
   const TrajectorySource data(kData / "gas2d.data");
   EXPECT_EQ(data.frames(), 1u);
@@ -177,8 +216,11 @@ TEST_F(LammpsDumpTest, TrajectorySourceTellsFormatsApartAndPicksFrames) {
   write_bytes(file("untimed.dump"), small_dump());
   const TrajectorySource untimed(file("untimed.dump"));
   EXPECT_FALSE(untimed.has_times());
-  expect_input_error([&] { untimed.select({-1, 100.0}, "initial.time = 100"); },
-                     {"untimed.dump", "records no times", "dump_modify ID time yes"});
+  expect_input_error(
+      [&] {
+        untimed.select({-1, 100.0}, "initial.time = 100");
+      },
+      {"untimed.dump", "records no times", "dump_modify ID time yes"});
   // The format may be named: a dump read as a data file fails at its first line.
   expect_input_error([&] { TrajectorySource(kDump, TrajectoryFormat::lammps_data).frame(0); },
                      {kDump.string() + ":2: ", "expected a header line"});

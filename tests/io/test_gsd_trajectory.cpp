@@ -67,9 +67,11 @@ TEST_F(GsdTrajectory, FramesReadBackInIdOrderToFloat32Precision) {
       // a fold at the box edge moves one box length between the position and the image).
       const auto unwrapped = [](double x, std::int32_t image, double l) { return x + image * l; };
       EXPECT_NEAR(unwrapped(out.x[k], out.image_x[k], lf), unwrapped(ref.x[k], ref.image_x[k], kL),
-                  tolerance * (1 + std::abs(ref.image_x[k]))) << k;
+                  tolerance * (1 + std::abs(ref.image_x[k])))
+          << k;
       EXPECT_NEAR(unwrapped(out.y[k], out.image_y[k], lf), unwrapped(ref.y[k], ref.image_y[k], kL),
-                  tolerance * (1 + std::abs(ref.image_y[k]))) << k;
+                  tolerance * (1 + std::abs(ref.image_y[k])))
+          << k;
       EXPECT_EQ(out.vx[k], f32(ref.vx[k])) << k;
       EXPECT_EQ(out.vy[k], f32(ref.vy[k])) << k;
     }
@@ -103,7 +105,8 @@ TEST_F(GsdTrajectory, ChunksFollowTheHoomdSchemaAndCentringStaysInTheBox) {
   EXPECT_EQ(r.read<std::uint8_t>(*r.find(0, "configuration/dimensions")).front(), 2);
   EXPECT_EQ(r.read<std::uint32_t>(*r.find(0, "particles/N")).front(), 4u);
   EXPECT_EQ(r.read_strings(*r.find(0, "particles/types")), std::vector<std::string>{"disk"});
-  EXPECT_EQ(r.read<std::uint32_t>(*r.find(0, "particles/typeid")), std::vector<std::uint32_t>(4, 0));
+  EXPECT_EQ(r.read<std::uint32_t>(*r.find(0, "particles/typeid")),
+            std::vector<std::uint32_t>(4, 0));
   EXPECT_EQ(r.read<float>(*r.find(0, "particles/diameter")), std::vector<float>(4, 1.25f));
   const std::vector<float> p = r.read<float>(*r.find(0, "particles/position"));
   const float half = 0.5f * float(kL);
@@ -114,10 +117,10 @@ TEST_F(GsdTrajectory, ChunksFollowTheHoomdSchemaAndCentringStaysInTheBox) {
     }
     EXPECT_EQ(p[3 * k + 2], 0.0f);
   }
-  EXPECT_EQ(p[0], -half);          // x = 0
-  EXPECT_EQ(p[3], -half);          // x just below L: rounds to +L/2, written as -L/2
-  EXPECT_EQ(p[6], -half);          // x = L
-  EXPECT_EQ(p[9], 0.0f);           // x = L/2
+  EXPECT_EQ(p[0], -half);  // x = 0
+  EXPECT_EQ(p[3], -half);  // x just below L: rounds to +L/2, written as -L/2
+  EXPECT_EQ(p[6], -half);  // x = L
+  EXPECT_EQ(p[9], 0.0f);   // x = L/2
   // particles/image, int32 N x 3: the state's counts, plus one where the centring folded a
   // position at the upper edge to -L/2 (so that position + image L is unchanged).
   const auto image_chunk = r.find(0, "particles/image");
@@ -187,7 +190,8 @@ void write_expected(const fs::path& path, int frames) {
     const IdOrdered o = id_ordered(s);
     out << fmt::format("{} {} {}\n", s.step, s.time, s.dissipated);
     for (std::size_t k = 0; k < kN; ++k)
-      out << fmt::format("{} {} {} {} {} {}\n", o.x[k], o.y[k], o.vx[k], o.vy[k], o.image_x[k], o.image_y[k]);
+      out << fmt::format("{} {} {} {} {} {}\n", o.x[k], o.y[k], o.vx[k], o.vy[k], o.image_x[k],
+                         o.image_y[k]);
   }
 }
 
@@ -304,7 +308,8 @@ fs::path write_variant(const fs::path& path, const std::string& skip, const std:
   w.write_chunk<std::uint32_t>("particles/N", std::span(&n, 1), 1, 1);
   const std::vector<float> p{0, 0, z, 1, 1, 0};
   if (skip != "position") w.write_chunk<float>("particles/position", p, 2, 3);
-  if (skip == "short") w.write_chunk<float>("particles/velocity", std::vector<float>{0, 0, 0}, 1, 3);
+  if (skip == "short")
+    w.write_chunk<float>("particles/velocity", std::vector<float>{0, 0, 0}, 1, 3);
   w.end_frame();
   w.close();
   return path;
@@ -312,25 +317,40 @@ fs::path write_variant(const fs::path& path, const std::string& skip, const std:
 
 TEST_F(GsdTrajectory, ReadErrorsNameTheFileTheChunkAndTheFrame) {
   const std::vector<float> square{10, 10, 0, 0, 0, 0};
-  expect_input_error([&] { read_gsd_frame(write_variant(file("a.gsd"), "", "other", square, 2, 0)); },
-                     {"a.gsd", "schema 'other'", "hoomd"});
-  expect_input_error([&] { read_gsd_frame(write_variant(file("b.gsd"), "", "hoomd", {10, 10, 12, 0, 0, 0}, 3, 0.5f)); },
-                     {"b.gsd", "a three-dimensional system", "chunk 'configuration/box' of frame 0",
-                      "10 x 10 x 12, not a cube"});
-  expect_input_error([&] { read_gsd_frame(write_variant(file("c.gsd"), "", "hoomd", {10, 12, 0, 0, 0, 0}, 2, 0)); },
-                     {"c.gsd", "chunk 'configuration/box' of frame 0", "not square"});
-  expect_input_error([&] { read_gsd_frame(write_variant(file("d.gsd"), "", "hoomd", {10, 10, 0, 0.5, 0, 0}, 2, 0)); },
-                     {"d.gsd", "configuration/box", "tilts"});
-  expect_input_error([&] { read_gsd_frame(write_variant(file("e.gsd"), "position", "hoomd", square, 2, 0)); },
-                     {"e.gsd", "particles/position", "required"});
-  expect_input_error([&] { read_gsd_frame(write_variant(file("f.gsd"), "", "hoomd", square, 2, 0.5f)); },
-                     {"f.gsd", "chunk 'particles/position' of frame 0", "z = 0.5"});
-  expect_input_error([&] { read_gsd_frame(write_variant(file("g.gsd"), "short", "hoomd", square, 2, 0)); },
-                     {"g.gsd", "chunk 'particles/velocity' of frame 0", "is 1 x 3; 2 x 3 is expected"});
-  expect_input_error([&] { read_gsd_frame(write_variant(file("h.gsd"), "box", "hoomd", square, 2, 0)); },
-                     {"h.gsd", "configuration/box", "required"});
-  expect_input_error([&] { read_gsd_frame(write_variant(file("i.gsd"), "", "hoomd", square, 2, 0), 3); },
-                     {"i.gsd", "frame 3 requested", "1 frame(s)"});
+  expect_input_error(
+      [&] { read_gsd_frame(write_variant(file("a.gsd"), "", "other", square, 2, 0)); },
+      {"a.gsd", "schema 'other'", "hoomd"});
+  expect_input_error(
+      [&] {
+        read_gsd_frame(write_variant(file("b.gsd"), "", "hoomd", {10, 10, 12, 0, 0, 0}, 3, 0.5f));
+      },
+      {"b.gsd", "a three-dimensional system", "chunk 'configuration/box' of frame 0",
+       "10 x 10 x 12, not a cube"});
+  expect_input_error(
+      [&] {
+        read_gsd_frame(write_variant(file("c.gsd"), "", "hoomd", {10, 12, 0, 0, 0, 0}, 2, 0));
+      },
+      {"c.gsd", "chunk 'configuration/box' of frame 0", "not square"});
+  expect_input_error(
+      [&] {
+        read_gsd_frame(write_variant(file("d.gsd"), "", "hoomd", {10, 10, 0, 0.5, 0, 0}, 2, 0));
+      },
+      {"d.gsd", "configuration/box", "tilts"});
+  expect_input_error(
+      [&] { read_gsd_frame(write_variant(file("e.gsd"), "position", "hoomd", square, 2, 0)); },
+      {"e.gsd", "particles/position", "required"});
+  expect_input_error(
+      [&] { read_gsd_frame(write_variant(file("f.gsd"), "", "hoomd", square, 2, 0.5f)); },
+      {"f.gsd", "chunk 'particles/position' of frame 0", "z = 0.5"});
+  expect_input_error(
+      [&] { read_gsd_frame(write_variant(file("g.gsd"), "short", "hoomd", square, 2, 0)); },
+      {"g.gsd", "chunk 'particles/velocity' of frame 0", "is 1 x 3; 2 x 3 is expected"});
+  expect_input_error(
+      [&] { read_gsd_frame(write_variant(file("h.gsd"), "box", "hoomd", square, 2, 0)); },
+      {"h.gsd", "configuration/box", "required"});
+  expect_input_error(
+      [&] { read_gsd_frame(write_variant(file("i.gsd"), "", "hoomd", square, 2, 0), 3); },
+      {"i.gsd", "frame 3 requested", "1 frame(s)"});
   expect_input_error([&] { read_gsd_frame(file("none.gsd")); }, {"none.gsd", "file not found"});
 }
 

@@ -65,10 +65,10 @@ for variant in sys.argv[2:]:
 print('ok')
 )";
 
-const float kPos[5][2] = {{0.5f, 1.5f}, {9.75f, 0.25f}, {-0.5f, 10.5f}, {3.1f, 4.2f},
-                          {20.25f, -10.0f}};
-const float kVel[5][2] = {{0.1f, -0.2f}, {0.0f, 1.0f}, {-3.5f, 2.25f}, {1e-3f, -1e-3f},
-                          {7.0f, 0.3f}};
+const float kPos[5][2] = {
+    {0.5f, 1.5f}, {9.75f, 0.25f}, {-0.5f, 10.5f}, {3.1f, 4.2f}, {20.25f, -10.0f}};
+const float kVel[5][2] = {
+    {0.1f, -0.2f}, {0.0f, 1.0f}, {-3.5f, 2.25f}, {1e-3f, -1e-3f}, {7.0f, 0.3f}};
 
 class H5mdForeignTest : public IoTest {
  protected:
@@ -117,14 +117,16 @@ TEST_F(H5mdForeignTest, FixedInTimeFloat32FileIsAnInitialState) {
 // moves one box length from the position to the image count.
 TEST_F(H5mdForeignTest, ImageCountsAreReadAndKeepTheUnwrappedPosition) {
   const ParticleState s = read_h5md_frame(fixture("with_image"));
-  EXPECT_EQ(s.image_x, (std::vector<std::int32_t>{0, 1, 2, 0, 0}));   // -0.5 -> 9.5: 3 - 1
+  EXPECT_EQ(s.image_x, (std::vector<std::int32_t>{0, 1, 2, 0, 0}));    // -0.5 -> 9.5: 3 - 1
   EXPECT_EQ(s.image_y, (std::vector<std::int32_t>{0, -1, -3, 0, 4}));  // 10.5 -> 0.5: -4 + 1
   for (std::size_t k = 0; k < 5; ++k) {
     const std::int32_t file_x[5] = {0, 1, 3, 0, -2}, file_y[5] = {0, -1, -4, 0, 5};
-    EXPECT_EQ(s.x[k] + s.image_x[k] * 10.0, static_cast<double>(kPos[k][0]) + file_x[k] * 10.0) << k;
-    EXPECT_EQ(s.y[k] + s.image_y[k] * 10.0, static_cast<double>(kPos[k][1]) + file_y[k] * 10.0) << k;
+    EXPECT_EQ(s.x[k] + s.image_x[k] * 10.0, static_cast<double>(kPos[k][0]) + file_x[k] * 10.0)
+        << k;
+    EXPECT_EQ(s.y[k] + s.image_y[k] * 10.0, static_cast<double>(kPos[k][1]) + file_y[k] * 10.0)
+        << k;
   }
-  const ParticleState plain = read_h5md_frame(fixture("plain"));  // no image element
+  const ParticleState plain = read_h5md_frame(fixture("plain"));          // no image element
   EXPECT_EQ(plain.image_x, (std::vector<std::int32_t>{0, 0, -1, 0, 2}));  // the folds alone
 }
 
@@ -164,15 +166,16 @@ TEST_F(H5mdForeignTest, BadFilesNameFileAndDataset) {
       {"non_square", {"'particles/all/box/edges'", "[10, 12]", "not square"}},
       {"box_3d", {"'particles/all/box/edges'", "shape [3]", "two-dimensional box"}},
       {"not_periodic", {"'boundary'", "particles/all/box", "\"none\"", "periodic"}},
-      {"n_mismatch", {"'particles/all/position/value' has 5 particles",
-                      "'particles/all/velocity/value' has 4"}},
+      {"n_mismatch",
+       {"'particles/all/position/value' has 5 particles", "'particles/all/velocity/value' has 4"}},
       {"nan_position", {"'particles/all/position/value'", "particle 3", "not finite"}},
       {"far_position", {"'particles/all/position/value'", "particle 1", "1e6 box lengths"}},
       {"inf_velocity", {"'particles/all/velocity/value'", "particle 2", "not finite"}},
       {"positions_3d", {"'particles/all/position/value'", "shape [5, 3]"}},
       {"integer_positions", {"'particles/all/position/value'", "float32 or float64"}},
       {"float_image", {"'particles/all/image/value'", "does not hold integers"}},
-      {"image_shape", {"'particles/all/image/value'", "shape [4, 2]", "'particles/all/position/value' ([5, 2])"}},
+      {"image_shape",
+       {"'particles/all/image/value'", "shape [4, 2]", "'particles/all/position/value' ([5, 2])"}},
   };
   std::vector<std::string> variants;
   for (const Case& c : cases) variants.push_back(c.variant);

@@ -87,7 +87,6 @@ class H5mdLammpsTest : public IoTest {
   }
 };
 
-
 // H5MD records no box origin, so the positions of the box [-20, 20) are wrapped into [0, 40)
 // (the dump reader, which knows xlo, moves them by -xlo instead: the same periodic configuration
 // translated by L/2).
@@ -113,7 +112,8 @@ TEST_F(H5mdLammpsTest, DumpH5mdLayoutIsReadFrameByFrame) {
     const fs::path p = file(std::string(variant) + ".h5");
     ASSERT_EQ(h5md_frame_count(p), 5);
     EXPECT_EQ(h5md_frame_times(p), (std::vector<double>{0, 1, 2, 3, 4}));
-    for (int k : {0, 2, 4}) expect_lammps_fixture_frame(read_h5md_frame(p, k), static_cast<std::size_t>(k));
+    for (int k : {0, 2, 4})
+      expect_lammps_fixture_frame(read_h5md_frame(p, k), static_cast<std::size_t>(k));
     expect_lammps_fixture_frame(read_h5md_frame(p), 4);
     // initial.time picks the frame of that time.
     const TrajectorySource source(p);
@@ -125,7 +125,8 @@ TEST_F(H5mdLammpsTest, DumpH5mdLayoutIsReadFrameByFrame) {
 TEST_F(H5mdLammpsTest, VelocitySampledLessOftenIsMatchedByStep) {
   const fs::path p = file("vel_every2.h5");
   fixtures({"vel_every2"});
-  expect_lammps_fixture_frame(read_h5md_frame(p, 2), 2);  // position frame 2 = velocity frame 1, step 400
+  expect_lammps_fixture_frame(read_h5md_frame(p, 2),
+                              2);  // position frame 2 = velocity frame 1, step 400
   expect_input_error([&] { read_h5md_frame(p, 1); },
                      {p.string(), "frame 1 of 'particles/all/position/value' is step 200",
                       "'particles/all/velocity/value' has no frame of that step"});
@@ -137,9 +138,9 @@ TEST_F(H5mdLammpsTest, ThreeDimensionsAndNonSquareBoxesAreRefused) {
                      {file("real3d.h5").string(), "dataset 'particles/all/position/value', frame 4",
                       "a three-dimensional system", "the same z and vz = 0"});
   EXPECT_EQ(read_h5md_frame(file("nonsquare.h5"), 2).box.length, 40.0);  // the edges of frame 2
-  expect_input_error([&] { read_h5md_frame(file("nonsquare.h5"), 3); },
-                     {file("nonsquare.h5").string(), "'particles/all/box/edges/value' is [40, 30]",
-                      "not square"});
+  expect_input_error(
+      [&] { read_h5md_frame(file("nonsquare.h5"), 3); },
+      {file("nonsquare.h5").string(), "'particles/all/box/edges/value' is [40, 30]", "not square"});
 }
 
 }  // namespace

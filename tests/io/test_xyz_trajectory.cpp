@@ -56,12 +56,13 @@ TEST_F(XyzTrajectory, FrameTextIsExtendedXyz) {
   w.open(path, 2, 10.0);
   w.append(s);
   w.close();
-  EXPECT_EQ(read_text(path),
-            "2\n"
-            "Lattice=\"10 0 0 0 10 0 0 0 1\" Properties=species:S:1:pos:R:3:velo:R:3:momenta:R:3:id:I:1 "
-            "Time=0.02 Step=40 dissipated_energy=1.5 pbc=\"T T F\"\n"
-            "X 0.1 2 0 3 -1e-300 0 3 -1e-300 0 0\n"
-            "X 9.5 1 0 -0.5 0.25 0 -0.5 0.25 0 1\n");
+  EXPECT_EQ(
+      read_text(path),
+      "2\n"
+      "Lattice=\"10 0 0 0 10 0 0 0 1\" Properties=species:S:1:pos:R:3:velo:R:3:momenta:R:3:id:I:1 "
+      "Time=0.02 Step=40 dissipated_energy=1.5 pbc=\"T T F\"\n"
+      "X 0.1 2 0 3 -1e-300 0 3 -1e-300 0 0\n"
+      "X 9.5 1 0 -0.5 0.25 0 -0.5 0.25 0 1\n");
 }
 
 TEST_F(XyzTrajectory, EveryValueReadsBackExactlyInIdOrder) {
@@ -75,7 +76,8 @@ TEST_F(XyzTrajectory, EveryValueReadsBackExactlyInIdOrder) {
     ASSERT_TRUE(std::getline(in, line));
     EXPECT_EQ(line, std::to_string(kN));
     ASSERT_TRUE(std::getline(in, line));
-    EXPECT_NE(line.find(fmt::format("Time={} Step={} ", s.time, s.step)), std::string::npos) << line;
+    EXPECT_NE(line.find(fmt::format("Time={} Step={} ", s.time, s.step)), std::string::npos)
+        << line;
     for (std::size_t k = 0; k < kN; ++k) {
       ASSERT_TRUE(std::getline(in, line));
       std::istringstream row(line);
@@ -139,7 +141,8 @@ TEST_F(XyzTrajectory, MDAnalysisAndAnExtendedXyzParserReadTheFrames) {
     const ParticleState s = test_frame(f);
     const IdOrdered o = id_ordered(s);
     expected << fmt::format("{} {}\n", s.step, s.time);
-    for (std::size_t k = 0; k < kN; ++k) expected << fmt::format("{} {} {} {}\n", o.x[k], o.y[k], o.vx[k], o.vy[k]);
+    for (std::size_t k = 0; k < kN; ++k)
+      expected << fmt::format("{} {} {} {}\n", o.x[k], o.y[k], o.vx[k], o.vy[k]);
   }
   expected.close();
   const std::string script = fmt::format("L, n = {}, {}\n", kL, kN) + R"PY(

@@ -15,8 +15,8 @@ TEST(InitialFileKeys, DefaultsAndValuesRoundTrip) {
   EXPECT_EQ(d.initial.format, "auto");
   EXPECT_EQ(d.initial.frame, -1);
   EXPECT_FALSE(d.initial.time.has_value());
-  const Config c = parse_config("[initial]\nfile = \"x.dump\"\nformat = \"lammps-dump\"\ntime = 2.5\n",
-                                "in.toml");
+  const Config c = parse_config(
+      "[initial]\nfile = \"x.dump\"\nformat = \"lammps-dump\"\ntime = 2.5\n", "in.toml");
   EXPECT_EQ(c.initial.format, "lammps-dump");
   ASSERT_TRUE(c.initial.time.has_value());
   EXPECT_EQ(*c.initial.time, 2.5);

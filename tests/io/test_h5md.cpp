@@ -162,10 +162,10 @@ print('ok')
     steps += fmt::format("{}{}", steps.empty() ? "" : ",", f.step);
     times += fmt::format("{}{}", times.empty() ? "" : ",", f.time);
   }
-  const PythonResult r = run_python(dir_, script,
-                                    {path.string(), std::to_string(kN), fmt::format("{}", kLength),
-                                     std::to_string(id), fmt::format("{}", frames[1].x[0]),
-                                     fmt::format("{}", frames[1].y[0]), steps, times});
+  const PythonResult r = run_python(
+      dir_, script,
+      {path.string(), std::to_string(kN), fmt::format("{}", kLength), std::to_string(id),
+       fmt::format("{}", frames[1].x[0]), fmt::format("{}", frames[1].y[0]), steps, times});
   EXPECT_PYTHON_OK(r);
 }
 
@@ -188,8 +188,8 @@ with h5py.File(sys.argv[1], 'r') as f:
     assert list(f['particles/all/position/step'][()]) == [-500, 500]
 print('ok')
 )";
-  EXPECT_PYTHON_OK(run_python(dir_, script, {partial_path(path).string()},
-                              "HDF5_USE_FILE_LOCKING=FALSE"));
+  EXPECT_PYTHON_OK(
+      run_python(dir_, script, {partial_path(path).string()}, "HDF5_USE_FILE_LOCKING=FALSE"));
 
   writer.append(frames[2]);
   writer.close();

@@ -8,9 +8,9 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <regex>
 #include <sstream>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -48,22 +48,26 @@ const BadCase kBadCases[] = {
     {"density_zero", "[system]\nnumber_density = 0.0", {"system.number_density", "> 0"}},
     {"density_negative", "[system]\nnumber_density = -0.1", {"system.number_density", "-0.1"}},
     {"box_length_zero", "[system]\nbox_length = 0", {"system.box_length", "> 0"}},
-    {"both_box_specs", "[system]\nnumber_density = 0.3\nbox_length = 200",
+    {"both_box_specs",
+     "[system]\nnumber_density = 0.3\nbox_length = 200",
      {"system.number_density", "system.box_length", "both"}},
-    {"density_too_high", "[system]\nnumber_density = 0.5",
+    {"density_too_high",
+     "[system]\nnumber_density = 0.5",
      {"system.number_density = 0.5", "0.45", "maximum number density is 0.4735"}},
-    {"box_too_small_for_placement", "[system]\nbox_length = 100",
+    {"box_too_small_for_placement",
+     "[system]\nbox_length = 100",
      {"system.box_length = 100.0", "system.n_particles = 10000", "0.4735", "box_length >= 145.4"}},
-    {"box_too_small_for_cells", "[system]\nn_particles = 2",
+    {"box_too_small_for_cells",
+     "[system]\nn_particles = 2",
      {"system.n_particles = 2", "L >= 4.2"}},
     {"r1", "[potential]\nr1 = 0", {"potential.r1", "> 0"}},
-    {"r2_below_r1", "[potential]\nr2 = 0.9",
-     {"potential.r2 must exceed potential.r1", "got 0.9"}},
+    {"r2_below_r1", "[potential]\nr2 = 0.9", {"potential.r2 must exceed potential.r1", "got 0.9"}},
     {"r2_equal_r1", "[potential]\nr2 = 1.0", {"potential.r2 must exceed potential.r1"}},
     {"shell_too_thick", "[potential]\nr2 = 2.0", {"potential.r2", "< 2 * potential.r1", "got 2.0"}},
     {"v0", "[potential]\nv0 = 0", {"potential.v0", "> 0"}},
     {"mu", "[friction]\nmu = -0.1", {"friction.mu", ">= 0", "-0.1"}},
-    {"regularization", "[friction]\nregularization = \"soft\"",
+    {"regularization",
+     "[friction]\nregularization = \"soft\"",
      {"friction.regularization", "\"cap\", \"none\", \"smooth\"", "got \"soft\""}},
     {"epsilon", "[friction]\nepsilon = 0", {"friction.epsilon", "> 0"}},
     {"dt_zero", "[integrator]\ndt = 0", {"integrator.dt", "> 0"}},
@@ -71,63 +75,86 @@ const BadCase kBadCases[] = {
     {"dt_inf", "[integrator]\ndt = inf", {"integrator.dt", "finite"}},
     {"skin", "[neighbor]\nskin = 0", {"neighbor.skin", "> 0"}},
     {"sort_every", "[neighbor]\nsort_every = -1", {"neighbor.sort_every", ">= 0"}},
-    {"contact_skin", "[neighbor]\nskin = 0.3\ncontact_skin = 0.2", {"neighbor.contact_skin", "<= skin / 2"}},
+    {"contact_skin",
+     "[neighbor]\nskin = 0.3\ncontact_skin = 0.2",
+     {"neighbor.contact_skin", "<= skin / 2"}},
     {"seed", "[initial]\nseed = -3", {"initial.seed", "non-negative integer"}},
     {"speed", "[initial]\nspeed = 0", {"initial.speed", "> 0"}},
     {"relax_time", "[initial]\nrelax_time = -1", {"initial.relax_time", ">= 0"}},
     {"duration", "[run]\nduration = 0", {"run.duration", ">= integrator.dt = 0.0005", "got 0.0"}},
     {"threads", "[run]\nthreads = -2", {"run.threads", ">= 0"}},
     {"thermo_every", "[output]\nthermo_every = 0", {"output.thermo_every", ">= integrator.dt"}},
-    {"checkpoint_every", "[output]\ncheckpoint_every = -1",
+    {"checkpoint_every",
+     "[output]\ncheckpoint_every = -1",
      {"output.checkpoint_every", "0 (only at the end) or >= integrator.dt"}},
-    {"progress", "[output]\nprogress = \"sometimes\"",
+    {"progress",
+     "[output]\nprogress = \"sometimes\"",
      {"output.progress", "\"auto\", \"always\", \"never\"", "\"sometimes\""}},
-    {"trajectory_negative", "[output]\ntrajectory_times = [-1]",
+    {"trajectory_negative",
+     "[output]\ntrajectory_times = [-1]",
      {"output.trajectory_times[0]", ">= 0"}},
-    {"trajectory_unsorted", "[output]\ntrajectory_times = [50, 20]",
+    {"trajectory_unsorted",
+     "[output]\ntrajectory_times = [50, 20]",
      {"output.trajectory_times", "sorted ascending"}},
-    {"trajectory_duplicate", "[output]\ntrajectory_times = [50, 50]",
+    {"trajectory_duplicate",
+     "[output]\ntrajectory_times = [50, 50]",
      {"output.trajectory_times", "without duplicates"}},
-    {"trajectory_nan", "[output]\ntrajectory_times = [nan]",
+    {"trajectory_nan",
+     "[output]\ntrajectory_times = [nan]",
      {"output.trajectory_times[0]", "finite"}},
-    {"distribution_negative", "[analysis]\ndistribution_times = [-1]",
+    {"distribution_negative",
+     "[analysis]\ndistribution_times = [-1]",
      {"analysis.distribution_times[0]", ">= 0"}},
-    {"distribution_unsorted", "[analysis]\ndistribution_times = [2, 1]",
+    {"distribution_unsorted",
+     "[analysis]\ndistribution_times = [2, 1]",
      {"analysis.distribution_times", "sorted"}},
-    {"distribution_duplicate", "[analysis]\ndistribution_times = [1, 1]",
+    {"distribution_duplicate",
+     "[analysis]\ndistribution_times = [1, 1]",
      {"analysis.distribution_times", "duplicates"}},
-    {"distribution_inf", "[analysis]\ndistribution_times = [inf]",
+    {"distribution_inf",
+     "[analysis]\ndistribution_times = [inf]",
      {"analysis.distribution_times[0]", "finite"}},
     {"cell_side_zero", "[analysis]\ncell_side = 0", {"analysis.cell_side", "> 0"}},
-    {"cell_side_above_box", "[analysis]\ncell_side = 400",
+    {"cell_side_above_box",
+     "[analysis]\ncell_side = 400",
      {"analysis.cell_side", "at least 2 x 2 cells"}},
     {"cell_side_below_r1", "[analysis]\ncell_side = 0.5", {"analysis.cell_side", "potential.r1"}},
     {"lattice_one", "[analysis]\nlattice = 1", {"analysis.lattice", ">= 2"}},
     {"lattice_negative", "[analysis]\nlattice = -1", {"analysis.lattice", ">= 0"}},
-    {"lattice_cells_below_r1", "[analysis]\nlattice = 183",
+    {"lattice_cells_below_r1",
+     "[analysis]\nlattice = 183",
      {"analysis.lattice", "<= L / potential.r1 = 182"}},
     {"times_per_decade", "[analysis]\ntimes_per_decade = 0", {"analysis.times_per_decade", ">= 1"}},
     // 3D: at most 1024^3 coarse-graining boxes (L = 1062.7 here, 1063 boxes of side 1)
     {"lattice_3d_cell_side",
-     "[system]\ndimension = 3\nn_particles = 120000000\nnumber_density = 0.1\n[analysis]\ncell_side = 1.0",
+     "[system]\ndimension = 3\nn_particles = 120000000\nnumber_density = "
+     "0.1\n[analysis]\ncell_side = 1.0",
      {"analysis.cell_side", "at most 1024^3 boxes", "1063^3"}},
     {"lattice_3d_explicit",
-     "[system]\ndimension = 3\nn_particles = 120000000\nnumber_density = 0.1\n[analysis]\nlattice = 1025",
+     "[system]\ndimension = 3\nn_particles = 120000000\nnumber_density = 0.1\n[analysis]\nlattice "
+     "= 1025",
      {"analysis.lattice", "<= 1024 in 3D"}},
     {"first_time", "[analysis]\nfirst_time = 0", {"analysis.first_time", "> 0"}},
     {"cluster_cut", "[analysis]\ncluster_cut = 0", {"analysis.cluster_cut", "> 0"}},
     // refused here, not after the run has written its files (issue 23)
-    {"cluster_cut_half_box", "[analysis]\ncluster_cut = 100", {"analysis.cluster_cut", "< L/2 = 91.2"}},
-    {"cluster_cut_tiny", "[analysis]\ncluster_cut = 5e-324", {"analysis.cluster_cut", ">= potential.r1 / 10"}},
+    {"cluster_cut_half_box",
+     "[analysis]\ncluster_cut = 100",
+     {"analysis.cluster_cut", "< L/2 = 91.2"}},
+    {"cluster_cut_tiny",
+     "[analysis]\ncluster_cut = 5e-324",
+     {"analysis.cluster_cut", ">= potential.r1 / 10"}},
     {"haff_start", "[analysis]\nhaff_start = -1", {"analysis.haff_start", ">= 0"}},
     {"haff_end_negative", "[analysis]\nhaff_end = -1", {"analysis.haff_end", ">= 0"}},
-    {"haff_end_before_start", "[analysis]\nhaff_start = 10\nhaff_end = 5",
+    {"haff_end_before_start",
+     "[analysis]\nhaff_start = 10\nhaff_end = 5",
      {"analysis.haff_end", "> analysis.haff_start = 10.0"}},
     {"growth_start", "[analysis]\ngrowth_start = -1", {"analysis.growth_start", ">= 0"}},
-    {"growth_end_before_start", "[analysis]\ngrowth_start = 100\ngrowth_end = 50",
+    {"growth_end_before_start",
+     "[analysis]\ngrowth_start = 100\ngrowth_end = 50",
      {"analysis.growth_end", "> analysis.growth_start = 100.0"}},
     {"porod_kl_min", "[analysis]\nporod_kl_min = 0", {"analysis.porod_kl_min", "> 0"}},
-    {"porod_kmax_fraction", "[analysis]\nporod_kmax_fraction = 1.5",
+    {"porod_kmax_fraction",
+     "[analysis]\nporod_kmax_fraction = 1.5",
      {"analysis.porod_kmax_fraction", "in (0, 1]"}},
 };
 
@@ -225,14 +252,15 @@ namespace {
 
 // A run extended by a restart writes the frames that lie beyond its first duration then.
 TEST(Validate, TrajectoryTimesAfterTheDurationAreAccepted) {
-  EXPECT_NO_THROW(parse_config("[run]\nduration = 10\n[output]\ntrajectory_times = [5, 20]\n",
-                               "config.toml"));
+  EXPECT_NO_THROW(
+      parse_config("[run]\nduration = 10\n[output]\ntrajectory_times = [5, 20]\n", "config.toml"));
 }
 
 }  // namespace
 }  // namespace granmd
 
-// ---- Bounds on times and counts (docs/config.md, "Limits") -----------------------------------------
+// ---- Bounds on times and counts (docs/config.md, "Limits")
+// -----------------------------------------
 
 namespace granmd {
 namespace {
@@ -250,8 +278,9 @@ void PrintTo(const AbsurdCase& c, std::ostream* os) { *os << c.name; }
 
 // For a double key: 1e30, 1e16, -1, 0, nan, inf and just below dt, each with the message part
 // it must give (the key, and what is expected where the value is finite).
-std::vector<AbsurdCase> time_cases(const std::string& key, const std::function<double&(Config&)>& field,
-                                   bool zero_allowed, bool below_dt_allowed) {
+std::vector<AbsurdCase> time_cases(const std::string& key,
+                                   const std::function<double&(Config&)>& field, bool zero_allowed,
+                                   bool below_dt_allowed) {
   struct V {
     const char* tag;
     double value;
@@ -279,23 +308,29 @@ std::vector<AbsurdCase> absurd_cases() {
   auto add = [&](std::vector<AbsurdCase> cases) {
     for (auto& c : cases) all.push_back(std::move(c));
   };
-  add(time_cases("run.duration", [](Config& c) -> double& { return c.run.duration; }, false, false));
-  add(time_cases("initial.relax_time", [](Config& c) -> double& { return c.initial.relax_time; },
-                 true, true));
-  add(time_cases("output.thermo_every", [](Config& c) -> double& { return c.output.thermo_every; },
-                 false, false));
-  add(time_cases("output.checkpoint_every",
-                 [](Config& c) -> double& { return c.output.checkpoint_every; }, true, false));
-  add(time_cases("analysis.first_time", [](Config& c) -> double& { return c.analysis.first_time; },
-                 false, true));
-  add(time_cases("output.trajectory_times[1]",
-                 [](Config& c) -> double& {
-                   c.output.trajectory_times = {1.0, 2.0};
-                   return c.output.trajectory_times[1];
-                 },
-                 true, true));
-  add(time_cases("analysis.distribution_times[0]",
-                 [](Config& c) -> double& { return c.analysis.distribution_times[0]; }, true, true));
+  add(time_cases(
+      "run.duration", [](Config& c) -> double& { return c.run.duration; }, false, false));
+  add(time_cases(
+      "initial.relax_time", [](Config& c) -> double& { return c.initial.relax_time; }, true, true));
+  add(time_cases(
+      "output.thermo_every", [](Config& c) -> double& { return c.output.thermo_every; }, false,
+      false));
+  add(time_cases(
+      "output.checkpoint_every", [](Config& c) -> double& { return c.output.checkpoint_every; },
+      true, false));
+  add(time_cases(
+      "analysis.first_time", [](Config& c) -> double& { return c.analysis.first_time; }, false,
+      true));
+  add(time_cases(
+      "output.trajectory_times[1]",
+      [](Config& c) -> double& {
+        c.output.trajectory_times = {1.0, 2.0};
+        return c.output.trajectory_times[1];
+      },
+      true, true));
+  add(time_cases(
+      "analysis.distribution_times[0]",
+      [](Config& c) -> double& { return c.analysis.distribution_times[0]; }, true, true));
   // Each time fits, their sum does not: the step counter runs from -relax_time / dt.
   all.push_back({"relax_plus_duration",
                  [](Config& c) {
@@ -306,8 +341,11 @@ std::vector<AbsurdCase> absurd_cases() {
                  {"initial.relax_time + run.duration", "at most 1e+15 steps"}});
   // Counts.
   auto count = [&](const std::string& name, std::function<void(Config&)> edit,
-                   std::vector<std::string> parts) { all.push_back({name, std::move(edit), parts}); };
-  count("n_particles_zero", [](Config& c) { c.system.n_particles = 0; }, {"system.n_particles", ">= 2"});
+                   std::vector<std::string> parts) {
+    all.push_back({name, std::move(edit), parts});
+  };
+  count("n_particles_zero", [](Config& c) { c.system.n_particles = 0; },
+        {"system.n_particles", ">= 2"});
   count("n_particles_negative", [](Config& c) { c.system.n_particles = -1; },
         {"system.n_particles", ">= 2"});
   count("n_particles_above_int32", [](Config& c) { c.system.n_particles = std::int64_t{1} << 31; },
@@ -326,8 +364,10 @@ std::vector<AbsurdCase> absurd_cases() {
         {"analysis.times_per_decade", ">= 1"});
   count("times_per_decade_huge", [](Config& c) { c.analysis.times_per_decade = 1 << 30; },
         {"analysis.times_per_decade", "<= 10000"});
-  count("lattice_negative", [](Config& c) { c.analysis.lattice = -1; }, {"analysis.lattice", ">= 0"});
-  count("lattice_huge", [](Config& c) { c.analysis.lattice = 1 << 30; }, {"analysis.lattice", "<="});
+  count("lattice_negative", [](Config& c) { c.analysis.lattice = -1; },
+        {"analysis.lattice", ">= 0"});
+  count("lattice_huge", [](Config& c) { c.analysis.lattice = 1 << 30; },
+        {"analysis.lattice", "<="});
   // 1000 disks at density 1e-8: L = 3.2e5, 2.3e5 cells per side, beyond int32 cell numbers.
   count("box_too_large_for_cells",
         [](Config& c) {
@@ -471,7 +511,8 @@ TEST(ConfigBounds, ShippedPresetsGiveValidRuns) {
 namespace granmd {
 namespace {
 
-// output.author goes into an HDF5 attribute (64 KB at most): refused before the run writes anything.
+// output.author goes into an HDF5 attribute (64 KB at most): refused before the run writes
+// anything.
 TEST(Validate, AnOverlongAuthorIsRefusedNamingTheKey) {
   Config c = default_config();
   c.output.author = std::string(4096, 'a');

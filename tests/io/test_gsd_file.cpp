@@ -80,7 +80,8 @@ TEST_F(GsdFile, ChunksOfEveryTypeRoundTrip) {
   EXPECT_EQ(c.n, 3u);
   EXPECT_EQ(c.m, 2u);
   EXPECT_EQ(c.type, static_cast<std::uint8_t>(gsd::Type::int32));
-  EXPECT_EQ(r.read_real(chunk("f32")), (std::vector<double>{1.5, -0.0, static_cast<double>(3.4e38f)}));
+  EXPECT_EQ(r.read_real(chunk("f32")),
+            (std::vector<double>{1.5, -0.0, static_cast<double>(3.4e38f)}));
   // A read as another type names the chunk, its type and the expected one.
   expect_input_error([&] { (void)r.read<double>(chunk("f32")); },
                      {path.string(), "chunk 'f32' of frame 0", "float32", "float64"});
@@ -94,7 +95,9 @@ TEST_F(GsdFile, ChunksOfEveryTypeRoundTrip) {
 TEST_F(GsdFile, ManyFramesAndNamesOutgrowBothBlocks) {
   const auto path = file("many.gsd");
   constexpr int kFrames = 300;
-  const auto long_name = [](int k) { return fmt::format("log/a/rather/long/name/of/quantity/{:03d}", k); };
+  const auto long_name = [](int k) {
+    return fmt::format("log/a/rather/long/name/of/quantity/{:03d}", k);
+  };
   {
     GsdFileWriter w(path, "granmd-test", kTestSchema);
     for (int f = 0; f < kFrames; ++f) {
@@ -118,9 +121,7 @@ TEST_F(GsdFile, ManyFramesAndNamesOutgrowBothBlocks) {
     EXPECT_EQ(r.read<std::uint64_t>(*r.find(f, "step")).front(), 1000u * f) << f;
     const auto named = r.find(f, long_name(f / 10));
     EXPECT_EQ(named.has_value(), f % 10 == 0) << f;
-    if (named) {
-      EXPECT_EQ(r.read<std::int32_t>(*named).front(), f / 10);
-    }
+    if (named) { EXPECT_EQ(r.read<std::int32_t>(*named).front(), f / 10); }
   }
 }
 
@@ -159,15 +160,16 @@ TEST_F(GsdFile, OnDiskLayoutFollowsTheSpecification) {
   const std::uint64_t index = u64(8), namelist = u64(24);
   EXPECT_EQ(std::string(bytes.data() + namelist, 4), std::string("b\0a\0", 4));
   // (frame, id) of the four entries: (0,0) (0,1) (1,0) (1,1), then an empty entry.
-  const std::vector<std::pair<std::uint64_t, std::uint16_t>> expected{{0, 0}, {0, 1}, {1, 0}, {1, 1}};
+  const std::vector<std::pair<std::uint64_t, std::uint16_t>> expected{
+      {0, 0}, {0, 1}, {1, 0}, {1, 1}};
   for (std::size_t e = 0; e < expected.size(); ++e) {
     const std::size_t at = index + 32 * e;
     std::uint16_t id;
     std::memcpy(&id, bytes.data() + at + 28, 2);
     EXPECT_EQ(u64(at), expected[e].first) << e;
     EXPECT_EQ(id, expected[e].second) << e;
-    EXPECT_EQ(u64(at + 8), 1u);                     // N
-    EXPECT_EQ(u32(at + 24), 1u);                    // M
+    EXPECT_EQ(u64(at + 8), 1u);                      // N
+    EXPECT_EQ(u32(at + 24), 1u);                     // M
     EXPECT_EQ(static_cast<int>(bytes[at + 30]), 3);  // uint32
     EXPECT_EQ(static_cast<int>(bytes[at + 31]), 0);  // flags
   }
@@ -185,8 +187,9 @@ TEST_F(GsdFile, Python3GsdReadsTheFileLayer) {
       const std::vector<float> xy{float(f), -float(f), 0.25f, 0.5f};
       w.write_chunk<float>("xy", xy, 2, 2);
       const std::int64_t tag = -f;
-      w.write_chunk<std::int64_t>(fmt::format("tag/with/a/name/long/enough/to/fill/the/list/{}", f % 30),
-                                  std::span(&tag, 1), 1, 1);
+      w.write_chunk<std::int64_t>(
+          fmt::format("tag/with/a/name/long/enough/to/fill/the/list/{}", f % 30),
+          std::span(&tag, 1), 1, 1);
       w.end_frame();
     }
     w.close();
@@ -246,7 +249,8 @@ TEST_F(GsdFile, AKillInsideAFrameLeavesTheEndedFrames) {
 }
 
 TEST_F(GsdFile, ReaderErrorsNameTheFileAndWhatIsWrong) {
-  expect_input_error([&] { GsdFileReader r(file("missing.gsd")); }, {"missing.gsd", "file not found"});
+  expect_input_error([&] { GsdFileReader r(file("missing.gsd")); },
+                     {"missing.gsd", "file not found"});
   write_bytes(file("short.gsd"), "GSD?");
   expect_input_error([&] { GsdFileReader r(file("short.gsd")); }, {"short.gsd", "not a GSD file"});
   write_bytes(file("text.gsd"), std::string(300, 'x'));
@@ -265,8 +269,9 @@ TEST_F(GsdFile, ReaderErrorsNameTheFileAndWhatIsWrong) {
   const std::string bytes = read_text(good);
   // Truncated: the chunk's data lies beyond the end.
   write_bytes(file("cut.gsd"), bytes.substr(0, bytes.size() - 100));
-  expect_input_error([&] { GsdFileReader r(file("cut.gsd")); },
-                     {"cut.gsd", "chunk 'particles/position' of frame 0", "beyond the end", "truncated"});
+  expect_input_error(
+      [&] { GsdFileReader r(file("cut.gsd")); },
+      {"cut.gsd", "chunk 'particles/position' of frame 0", "beyond the end", "truncated"});
   // Version 1.0 of the file layer.
   std::string v1 = bytes;
   const std::uint32_t version1 = 1u << 16;
@@ -286,7 +291,8 @@ TEST_F(GsdFile, ReaderErrorsNameTheFileAndWhatIsWrong) {
   const std::uint64_t far = 1ull << 40;
   std::memcpy(bad_index.data() + 8, &far, 8);
   write_bytes(file("index.gsd"), bad_index);
-  expect_input_error([&] { GsdFileReader r(file("index.gsd")); }, {"index.gsd", "the index", "beyond the end"});
+  expect_input_error([&] { GsdFileReader r(file("index.gsd")); },
+                     {"index.gsd", "the index", "beyond the end"});
 }
 
 TEST_F(GsdFile, WriterMisuseIsRefused) {
@@ -300,7 +306,8 @@ TEST_F(GsdFile, WriterMisuseIsRefused) {
   w.end_frame();
   w.close();
   EXPECT_THROW(w.write_chunk<double>("x", std::span(&x, 1), 1, 1), std::logic_error);
-  EXPECT_THROW(GsdFileWriter(dir_ / "no" / "such" / "dir.gsd", "a", kTestSchema), std::system_error);
+  EXPECT_THROW(GsdFileWriter(dir_ / "no" / "such" / "dir.gsd", "a", kTestSchema),
+               std::system_error);
 }
 
 }  // namespace

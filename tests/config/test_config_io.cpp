@@ -172,7 +172,8 @@ TEST(ConfigIo, FullFileIsReadIntoEveryField) {
 }
 
 TEST(ConfigIo, DimensionRoundTrips) {
-  const Config c = parse_config("[system]\ndimension = 3\n[analysis]\nenabled = false\n", "three.toml");
+  const Config c =
+      parse_config("[system]\ndimension = 3\n[analysis]\nenabled = false\n", "three.toml");
   EXPECT_EQ(c.system.dimension, 3);
   EXPECT_EQ(parse_config(to_toml(c), "again.toml").system.dimension, 3);
   EXPECT_NEAR(c.box_length(), std::cbrt(10000 / 0.3), 1e-12);  // L = (N / sigma)^(1/3)
@@ -211,7 +212,7 @@ TEST(ConfigIo, AwkwardDoublesRoundTripBitForBit) {
   c.potential.v0 = 1e20;        // exponent form
   c.initial.speed = 2.0;        // integral value, written as a float
   c.friction.epsilon = 5e-324;  // smallest subnormal
-  c.run.duration = 1e11;  // within the step limit (validate.cpp), still in exponent form
+  c.run.duration = 1e11;        // within the step limit (validate.cpp), still in exponent form
   c.output.trajectory_times = {1.0 / 7, 2.0 / 7};
   c.initial.file = std::string("ctrl\x01\x7f and unicode \xc3\xa9");
   const Config back = parse_config(to_toml(c), "written.toml");
@@ -260,12 +261,12 @@ TEST(ConfigOverride, AppliedAfterTheFileAndValidated) {
 }
 
 TEST(ConfigOverride, BoxSpecificationReplacesTheFiles) {
-  const Config a = parse_config("[system]\nnumber_density = 0.2\n", "f.toml",
-                                {"system.box_length=300"});
+  const Config a =
+      parse_config("[system]\nnumber_density = 0.2\n", "f.toml", {"system.box_length=300"});
   EXPECT_FALSE(a.system.number_density.has_value());
   EXPECT_EQ(a.system.box_length, 300.0);
-  const Config b = parse_config("[system]\nbox_length = 300\n", "f.toml",
-                                {"system.number_density=0.2"});
+  const Config b =
+      parse_config("[system]\nbox_length = 300\n", "f.toml", {"system.number_density=0.2"});
   EXPECT_EQ(b.system.number_density, 0.2);
   EXPECT_FALSE(b.system.box_length.has_value());
   EXPECT_INPUT_ERROR(
@@ -352,8 +353,8 @@ TEST(ConfigIo, LoadConfigReadsFileAndNamesMissingOne) {
 // ---- Derived quantities ---------------------------------------------------------------------
 
 TEST(ConfigBoxLength, FromDensityOrGiven) {
-  const Config by_density = parse_config("[system]\nn_particles = 250000\nnumber_density = 0.3\n",
-                                         "d.toml");
+  const Config by_density =
+      parse_config("[system]\nn_particles = 250000\nnumber_density = 0.3\n", "d.toml");
   EXPECT_DOUBLE_EQ(by_density.box_length(), std::sqrt(250000 / 0.3));
   const Config by_length =
       parse_config("[system]\nn_particles = 2500\nbox_length = 100\n", "l.toml");

@@ -65,15 +65,30 @@ class H5mdBoundsTest : public IoTest {
 // The process's address space is capped for the reads below, so that a reader that allocates a
 // declared shape before checking it fails here (std::bad_alloc, not an InputError) instead of
 // taking the machine's memory.
+// Not under AddressSanitizer (the sanitizer gate): it reserves terabytes of address space for its
+// shadow memory, so any cap fails its own mappings; the Release build's run of this test keeps it.
+#if defined(__SANITIZE_ADDRESS__)
+#define GRANMD_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define GRANMD_TEST_UNDER_ASAN 1
+#endif
+#endif
 class AddressSpaceCap {
  public:
   explicit AddressSpaceCap(rlim_t bytes) {
+#ifdef GRANMD_TEST_UNDER_ASAN
+    (void)bytes;
+    return;
+#endif
     ::getrlimit(RLIMIT_AS, &old_);
     rlimit capped = old_;
     capped.rlim_cur = std::min<rlim_t>(bytes, old_.rlim_max);
     ::setrlimit(RLIMIT_AS, &capped);
   }
-  ~AddressSpaceCap() { ::setrlimit(RLIMIT_AS, &old_); }
+  ~AddressSpaceCap() {
+    if (old_.rlim_cur != 0 || old_.rlim_max != 0) ::setrlimit(RLIMIT_AS, &old_);
+  }
 
  private:
   rlimit old_{};
@@ -85,7 +100,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 TEST_F(H5mdBoundsTest, SparseChunkedShapesAreRefusedBeforeTheyAreRead) {
   fixtures({"sparse_2e31", "sparse_5e7", "sparse_frames"});
-  for (const std::string& variant : {"sparse_2e31", "sparse_5e7", "sparse_frames"}) {
+  for (const std::string variant : {"sparse_2e31", "sparse_5e7", "sparse_frames"}) {
     const fs::path path = file(variant + ".h5");
     ASSERT_LT(fs::file_size(path), 200000u) << variant;  // a few kB on disk
     const auto start = std::chrono::steady_clock::now();
@@ -128,8 +143,10 @@ TEST_F(H5mdBoundsTest, ASelectionLargerThanTheAvailableMemoryIsRefused) {
                       "GRANMD_MEMORY_LIMIT_BYTES"});
   ::setenv("GRANMD_MEMORY_LIMIT_BYTES", "1e7", 1);
   EXPECT_EQ(read_h5md_frame(path, 0).size(), 20000u);
-  if (saved) ::setenv("GRANMD_MEMORY_LIMIT_BYTES", saved->c_str(), 1);
-  else ::unsetenv("GRANMD_MEMORY_LIMIT_BYTES");
+  if (saved)
+    ::setenv("GRANMD_MEMORY_LIMIT_BYTES", saved->c_str(), 1);
+  else
+    ::unsetenv("GRANMD_MEMORY_LIMIT_BYTES");
 }
 
 }  // namespace
