@@ -23,6 +23,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <span>
 #include <string>
@@ -240,13 +242,18 @@ inline void apply_edits(hid_t file, ByteStream& in) {
   }
 }
 
-// Writes the mutated file: the base picked by the input's first byte, copied to `out`, edited.
+// Writes the mutated file: the base picked by the input's first byte, written to `out` from
+// its bytes in memory (not fs::copy_file, whose copy_file_range libFuzzer's timer signal can
+// interrupt: EINTR), then edited.
 inline void write_mutated(std::span<const std::uint8_t> input,
-                          const std::vector<std::filesystem::path>& bases,
-                          const std::filesystem::path& out) {
+                          const std::vector<std::string>& bases, const std::filesystem::path& out) {
   ByteStream in(input);
-  const auto& base = bases[in.next() % bases.size()];
-  std::filesystem::copy_file(base, out, std::filesystem::copy_options::overwrite_existing);
+  const std::string& base = bases[in.next() % bases.size()];
+  {
+    std::ofstream file(out, std::ios::binary | std::ios::trunc);
+    file.write(base.data(), static_cast<std::streamsize>(base.size()));
+    if (!file) std::abort();  // the fuzzer's own disk: no input can be judged
+  }
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   hid_t file = H5Fopen(out.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (file < 0) std::abort();  // a base file that HDF5 cannot open: the corpus is broken
@@ -254,14 +261,20 @@ inline void write_mutated(std::span<const std::uint8_t> input,
   H5Fclose(file);
 }
 
-// The base files of a target: fuzz/hdf5-bases/<kind>/*.h5 in the source tree.
-inline std::vector<std::filesystem::path> base_files(const char* kind) {
-  std::vector<std::filesystem::path> out;
+// The bytes of a target's base files, fuzz/hdf5-bases/<kind>/*.h5 in the source tree, in name
+// order.
+inline std::vector<std::string> base_files(const char* kind) {
+  std::vector<std::filesystem::path> paths;
   for (const auto& e : std::filesystem::directory_iterator(
            std::filesystem::path(GRANMD_SOURCE_DIR) / "fuzz" / "hdf5-bases" / kind))
-    if (e.path().extension() == ".h5") out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  if (out.empty()) std::abort();
+    if (e.path().extension() == ".h5") paths.push_back(e.path());
+  std::sort(paths.begin(), paths.end());
+  if (paths.empty()) std::abort();
+  std::vector<std::string> out;
+  for (const auto& p : paths) {
+    std::ifstream file(p, std::ios::binary);
+    out.emplace_back(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  }
   return out;
 }
 
