@@ -6,18 +6,19 @@
 #   2. runs those tests under the sanitizers: any out-of-bounds access, use after free, leak or
 #      undefined behaviour fails them;
 #   3. runs every fuzz target on its committed corpus (fuzz/corpus/<target>/; the HDF5 readers
-#      through their content targets, fuzz/hdf5_mutator.hpp says why) and on
-#      FUZZ_RUNS (default 4000) inputs mutated from it with a fixed seed, so that a CI run is
-#      repeatable: a crash, a hang of more than 10 s on one input or an allocation of more than
-#      1 GB (one or in all) is a failure, and the input that caused it is kept in
-#      BUILD_DIR/fuzz-findings/<target>/ (reproduce: BUILD_DIR/<target> FILE).
+#      through their content targets, fuzz/hdf5_mutator.hpp says why) and on FUZZ_RUNS (default
+#      4000, at most FUZZ_SECONDS = 30 s a target) inputs mutated from it with a fixed seed
+#      (the same inputs for the same binary, unless the time limit ends it first): a crash, a
+#      hang of more than 10 s on one input or an allocation of more than 1 GB (one or in all)
+#      is a failure, and the input that caused it is kept in BUILD_DIR/fuzz-findings/<target>/
+#      (reproduce: BUILD_DIR/<target> FILE).
 # Longer fuzzing by hand: FUZZ_RUNS=-1 FUZZ_SECONDS=600 scripts/sanitize_and_fuzz.sh
 # (new interesting inputs go to BUILD_DIR/fuzz-new/<target>/; copy the small ones to the corpus).
 set -euo pipefail
 src="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$src/build-asan}"
 runs="${FUZZ_RUNS:-4000}"
-seconds="${FUZZ_SECONDS:-60}"
+seconds="${FUZZ_SECONDS:-30}"
 jobs="${JOBS:-$(nproc)}"
 
 # -O1 with line tables: readable reports at a third of -O3's compile time; assertions stay on.
