@@ -286,6 +286,13 @@ TEST_F(GsdFile, ReaderErrorsNameTheFileAndWhatIsWrong) {
   write_bytes(file("type.gsd"), bad_type);
   expect_input_error([&] { GsdFileReader r(file("type.gsd")); },
                      {"type.gsd", "chunk 'particles/position' of frame 0", "unknown type code 42"});
+  // An index entry of frame 2^40 in a file of one chunk: refused, not walked frame by frame.
+  std::string far_frame = bytes;
+  const std::uint64_t frame_2_40 = 1ull << 40;
+  std::memcpy(far_frame.data() + index_location, &frame_2_40, 8);
+  write_bytes(file("far_frame.gsd"), far_frame);
+  expect_input_error([&] { GsdFileReader r(file("far_frame.gsd")); },
+                     {"far_frame.gsd", "names frame 1099511627776", "only 1 chunk(s)"});
   // An index that points outside the file.
   std::string bad_index = bytes;
   const std::uint64_t far = 1ull << 40;

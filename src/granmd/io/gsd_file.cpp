@@ -407,6 +407,15 @@ void GsdFileReader::read_layout() {
     index_.push_back(entry);
   }
   frames_ = index_.empty() ? 0 : index_.back().frame + 1;
+  // Every frame that HOOMD-blue, the gsd package and granmd write holds at least its
+  // configuration/step chunk, so there are no more frames than index entries. A frame number far
+  // beyond them (a corrupt index: frame 2^40 in a file of kilobytes) would make every reader that
+  // walks the frames loop 2^40 times (the fuzzer found it: > 10 s on a 2 KB file).
+  if (frames_ > index_.size())
+    fail(
+        fmt::format("the index names frame {} but holds only {} chunk(s): frames without any "
+                    "chunk are not read (corrupt GSD file?)",
+                    frames_ - 1, index_.size()));
 }
 
 GsdFileReader::~GsdFileReader() {
