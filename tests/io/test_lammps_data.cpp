@@ -208,7 +208,8 @@ TEST_F(LammpsDataTest, EveryBadFileNamesFileLineAndExpectation) {
        {{first, atom(first, "2", "1", "0").substr(0, atom(first, "2", "1", "0").size() - 6) +
                     " 3000000000 0 0"}},
        {},
-       {fmt::format(":{}: ", first), "image flag x ('3000000000') does not fit in 32 bits"}},
+       {fmt::format(":{}: ", first), "atom id 2 has image flags (3000000000, 0)",
+        "beyond the 32-bit range"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);

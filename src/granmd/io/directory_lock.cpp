@@ -137,9 +137,10 @@ int remove_orphaned_temporaries(const fs::path& file) {
   const std::string name = file.filename().string();
   int removed = 0;
   std::error_code ec;
-  for (const std::string& stem : {name + ".tmp.", name + ".partial.tmp."}) {
-    for (fs::directory_iterator it(dir, ec), end; it != end && !ec; it.increment(ec)) {
-      const std::string entry = it->path().filename().string();
+  const std::string stems[] = {name + ".tmp.", name + ".partial.tmp."};
+  for (fs::directory_iterator it(dir, ec), end; it != end && !ec; it.increment(ec)) {
+    const std::string entry = it->path().filename().string();
+    for (const std::string& stem : stems) {
       if (entry.size() <= stem.size() || entry.compare(0, stem.size(), stem) != 0) continue;
       const std::string pid = entry.substr(stem.size());
       if (pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;

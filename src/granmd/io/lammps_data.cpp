@@ -4,7 +4,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -239,17 +238,8 @@ void atom_line(const LineReader& in, const Words& w, Atoms& a, foreign::IdSlots&
   a.y[k] = in.real(w[s.x + 1], "the y coordinate");
   a.z[k] = in.real(w[s.x + 2], "the z coordinate");
   std::int64_t flags[3] = {0, 0, 0};
-  for (std::size_t i = s.columns; i < w.size(); ++i) {
+  for (std::size_t i = s.columns; i < w.size(); ++i)
     flags[i - s.columns] = in.integer(w[i], "an image flag");
-    // LAMMPS keeps image flags in 32 bits (imageint; 10 or 21 bits a dimension when packed): a
-    // larger one was not written by LAMMPS, and would read as an atom far from the box.
-    if (flags[i - s.columns] > std::numeric_limits<std::int32_t>::max() ||
-        flags[i - s.columns] < std::numeric_limits<std::int32_t>::min())
-      in.fail(
-          fmt::format("image flag {} ('{}') does not fit in 32 bits; LAMMPS writes image "
-                      "flags of at most 2147483647 in magnitude",
-                      "xyz"[i - s.columns], w[i]));
-  }
   a.image_x[k] = flags[0];
   a.image_y[k] = flags[1];
   a.image_z[k] = flags[2];
@@ -432,15 +422,19 @@ ParticleState read_lammps_data(const std::filesystem::path& path) {
     std::int64_t ix = a.image_x[k], iy = a.image_y[k], iz = a.image_z[k];
     if (!foreign::into_box(a.x[k], h.lo[0], s.box, s.x[k], ix) ||
         !foreign::into_box(a.y[k], h.lo[1], s.box, s.y[k], iy) ||
-        (three && !foreign::into_box(a.z[k], h.lo[2], s.box, s.z[k], iz)) ||
-        !foreign::set_image(ix, s.image_x[k]) || !foreign::set_image(iy, s.image_y[k]) ||
-        (three && !foreign::set_image(iz, s.image_z[k])))
+        (three && !foreign::into_box(a.z[k], h.lo[2], s.box, s.z[k], iz)))
       throw InputError(
           fmt::format("{}:{}: atom id {} is at ({}, {}{}), more than {:g} box lengths "
                       "(L = {}) from the box; positions in or near the box are "
                       "expected",
                       file, a.atom_line[k], k + 1, a.x[k], a.y[k],
                       three ? fmt::format(", {}", a.z[k]) : "", foreign::kFarFactor, L));
+    if (!foreign::set_image(ix, s.image_x[k]) || !foreign::set_image(iy, s.image_y[k]) ||
+        (three && !foreign::set_image(iz, s.image_z[k])))
+      throw InputError(
+          fmt::format("{}:{}: atom id {} has image flags ({}, {}{}) beyond the 32-bit "
+                      "range LAMMPS and granmd keep",
+                      file, a.atom_line[k], k + 1, ix, iy, three ? fmt::format(", {}", iz) : ""));
     s.vx[k] = a.vx[k];
     s.vy[k] = a.vy[k];
     s.fx[k] = s.fy[k] = 0.0;

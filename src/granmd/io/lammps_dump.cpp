@@ -324,16 +324,21 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
   for (std::size_t k = 0; k < n; ++k) {
     if (!foreign::into_box(x[k], h.lo[0], s.box, s.x[k], image_x[k]) ||
         !foreign::into_box(y[k], h.lo[1], s.box, s.y[k], image_y[k]) ||
-        (three && !foreign::into_box(z[k], h.lo[2], s.box, s.z[k], image_z[k])) ||
-        !foreign::set_image(image_x[k], s.image_x[k]) ||
-        !foreign::set_image(image_y[k], s.image_y[k]) ||
-        (three && !foreign::set_image(image_z[k], s.image_z[k])))
+        (three && !foreign::into_box(z[k], h.lo[2], s.box, s.z[k], image_z[k])))
       throw InputError(
           fmt::format("{}:{}: atom id {} is at ({}, {}{}), more than {:g} box lengths "
                       "(L = {}) from the box; positions in or near the box are "
                       "expected",
                       file, line[k], k + 1, x[k], y[k], three ? fmt::format(", {}", z[k]) : "",
                       foreign::kFarFactor, s.box.length));
+    if (!foreign::set_image(image_x[k], s.image_x[k]) ||
+        !foreign::set_image(image_y[k], s.image_y[k]) ||
+        (three && !foreign::set_image(image_z[k], s.image_z[k])))
+      throw InputError(
+          fmt::format("{}:{}: atom id {} has image flags ({}, {}{}) beyond the 32-bit "
+                      "range LAMMPS and granmd keep",
+                      file, line[k], k + 1, image_x[k], image_y[k],
+                      three ? fmt::format(", {}", image_z[k]) : ""));
     s.vx[k] = vx[k];
     s.vy[k] = vy[k];
     s.fx[k] = s.fy[k] = 0.0;
