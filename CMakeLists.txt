@@ -123,11 +123,13 @@ function(granmd_module name)
 endfunction()
 
 granmd_module(core FOLDERS core)
-granmd_module(config FOLDERS config DEPS core)
+# The force laws (header-only): below config, which walks their declarations (ARCHITECTURE.md).
+granmd_module(model FOLDERS model DEPS core)
+granmd_module(config FOLDERS config DEPS core model)
 granmd_module(io FOLDERS io DEPS core config)
 granmd_module(analysis FOLDERS analysis DEPS core io config)
-granmd_module(engine FOLDERS model neighbor force integrate init observe run
-  DEPS core config io analysis)
+granmd_module(engine FOLDERS neighbor force integrate init observe run
+  DEPS core model config io analysis)
 granmd_module(cli FOLDERS cli DEPS engine)
 # Where `granmd plot` / `granmd reproduce` find the granmd Python package: an installed package
 # next to the binary first, else this source tree (GRANMD_PYTHON_DIR overrides both).

@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "engine_steps: N, SIGMA, TIMED_STEPS must be > 0, WARMUP_STEPS >= 0\n");
     return 2;
   }
-  setup.forces.mu = mu;
+  setup.forces.parameters.set("friction.mu", mu);
   setup.forces.dt = 5e-4;
   Simulation sim(random_initial_state(n, std::sqrt(n / sigma), 1.1, speed, 1), setup);
   sim.advance(warmup);

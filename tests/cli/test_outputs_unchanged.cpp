@@ -9,7 +9,8 @@
 // last bits of the FFT). A change that moves a number further, drops or renames a column, or
 // rewords a definition fails here, naming the file and the entry. Regenerate the record only for
 // a deliberate change of results, and say so in the commit. GRANMD_GOLDEN_EXACT=1 asks for equal
-// bits (a refactoring on the recording machine).
+// bits (a refactoring on the recording machine). The resolved configuration text is compared
+// as the configuration it reads as (compare(), "config_toml").
 #include <unistd.h>
 
 #include <cmath>
@@ -26,6 +27,7 @@
 
 #include "cli_support.hpp"
 #include "granmd/analysis/analysis_reader.hpp"
+#include "granmd/config/config_io.hpp"
 #include "tiny_run.hpp"
 
 namespace granmd {
@@ -136,6 +138,18 @@ void compare(const ordered_json& want, const ordered_json& got, const std::strin
     const double a = want.get<double>(), b = got.get<double>();
     if (!(a == b || std::abs(a - b) <= tolerance() * std::max(std::abs(a), std::abs(b))))
       diffs.push_back(fmt::format("{}: {:.17g} recorded, {:.17g} now", where, a, b));
+    return;
+  }
+  // The resolved configuration text (analysis.h5's config_toml) is compared by what it means,
+  // not by its bytes: its layout may change with the keys (issue 24 split dissipation.law into
+  // two slots), while the configuration read from the recorded text must equal the one of this
+  // run, every key and number. Reading the recorded text is also the check that a run
+  // directory's config.toml from before such a change still loads.
+  if (where.ends_with("/config_toml") && want.is_string() && got.is_string()) {
+    if (!(parse_config(want.get<std::string>(), "recorded config_toml") ==
+          parse_config(got.get<std::string>(), "config_toml now")))
+      diffs.push_back(fmt::format("{}: the recorded configuration differs from this run's\n{}",
+                                  where, got.get<std::string>()));
     return;
   }
   if (want.type() != got.type()) {

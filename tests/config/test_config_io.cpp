@@ -112,7 +112,7 @@ TEST(ConfigIo, EmptyFileGivesDefaults) {
   EXPECT_EQ(*c.system.number_density, 0.30);
   EXPECT_FALSE(c.system.box_length.has_value());
   EXPECT_EQ(c.integrator.dt, 5e-4);
-  EXPECT_EQ(c.friction.regularization, "cap");
+  EXPECT_EQ(c.law_word("friction.regularization"), "cap");
   EXPECT_EQ(c.analysis.distribution_times, (std::vector<double>{50, 150, 300, 500}));
   EXPECT_NO_THROW(validate(default_config()));
 }
@@ -120,7 +120,7 @@ TEST(ConfigIo, EmptyFileGivesDefaults) {
 TEST(ConfigIo, MissingKeysKeepDefaults) {
   const Config c = parse_config("[friction]\nmu = 0.2\n", "part.toml");
   Config expected = default_config();
-  expected.friction.mu = 0.2;
+  expected.law_parameters.set("friction.mu", 0.2);
   EXPECT_EQ(c, expected);
 }
 
@@ -131,15 +131,17 @@ TEST(ConfigIo, FullFileIsReadIntoEveryField) {
   EXPECT_EQ(c.system.box_length, 120.5);
   EXPECT_EQ(c.potential.r1, 1.05);
   EXPECT_EQ(c.potential.r2, 1.2);
-  EXPECT_EQ(c.potential.v0, 12.5);
+  EXPECT_EQ(c.law_number("potential.v0"), 12.5);
   EXPECT_EQ(c.potential.law, "hertz");
-  EXPECT_EQ(c.potential.k_n, 3000.0);
-  EXPECT_EQ(c.friction.mu, 0.25);
-  EXPECT_EQ(c.friction.regularization, "smooth");
-  EXPECT_EQ(c.friction.epsilon, 2.5e-3);
-  EXPECT_EQ(c.dissipation.law, "kuwabara-kono");
-  EXPECT_EQ(c.dissipation.restitution, 0.5);
-  EXPECT_EQ(c.dissipation.damping, 7.5);
+  EXPECT_EQ(c.law_number("potential.k_n"), 3000.0);
+  EXPECT_EQ(c.law_number("friction.mu"), 0.25);
+  EXPECT_EQ(c.law_word("friction.regularization"), "smooth");
+  EXPECT_EQ(c.law_number("friction.epsilon"), 2.5e-3);
+  EXPECT_EQ(c.dissipation.normal, "kuwabara-kono");  // dissipation.law, mapped onto the slots
+  EXPECT_EQ(c.dissipation.tangential, "none");
+  EXPECT_FALSE(c.dissipation.law.has_value());
+  EXPECT_EQ(c.law_number("dissipation.restitution"), 0.5);
+  EXPECT_EQ(c.law_number("dissipation.damping"), 7.5);
   EXPECT_EQ(c.integrator.dt, 2.5e-4);
   EXPECT_EQ(c.neighbor.skin, 0.4);
   EXPECT_EQ(c.neighbor.sort_every, 1000);
@@ -183,7 +185,9 @@ TEST(ConfigIo, DimensionRoundTrips) {
 TEST(ConfigIo, EveryKeyDiffersFromDefault) {
   const auto full = key_values(to_toml(parse_config(kFullFile, "full.toml")));
   const auto defaults = key_values(to_toml(default_config()));
-  EXPECT_EQ(defaults.size(), 46u);  // every key but the unset one of number_density/box_length
+  // Every key but the unset one of number_density/box_length and the older dissipation.law,
+  // which a resolved configuration never holds.
+  EXPECT_EQ(defaults.size(), 47u);
   for (const auto& [key, value] : defaults) {
     // system.dimension = 3 excludes keys the full file sets (initial.file, the in-situ
     // analysis): its round trip is DimensionRoundTrips.
@@ -208,11 +212,11 @@ TEST(ConfigIo, DefaultsRoundTrip) {
 TEST(ConfigIo, AwkwardDoublesRoundTripBitForBit) {
   Config c = default_config();
   c.integrator.dt = 1e-3 / 3;
-  c.friction.mu = 0.1 + 0.2;    // 0.30000000000000004
-  c.potential.v0 = 1e20;        // exponent form
-  c.initial.speed = 2.0;        // integral value, written as a float
-  c.friction.epsilon = 5e-324;  // smallest subnormal
-  c.run.duration = 1e11;        // within the step limit (validate.cpp), still in exponent form
+  c.law_parameters.set("friction.mu", 0.1 + 0.2);    // 0.30000000000000004
+  c.law_parameters.set("potential.v0", 1e20);        // exponent form
+  c.initial.speed = 2.0;                             // integral value, written as a float
+  c.law_parameters.set("friction.epsilon", 5e-324);  // smallest subnormal
+  c.run.duration = 1e11;  // within the step limit (validate.cpp), still in exponent form
   c.output.trajectory_times = {1.0 / 7, 2.0 / 7};
   c.initial.file = std::string("ctrl\x01\x7f and unicode \xc3\xa9");
   const Config back = parse_config(to_toml(c), "written.toml");
@@ -235,7 +239,7 @@ TEST(ConfigOverride, EachType) {
   apply_override(c, "integrator.dt=1e-3");
   EXPECT_EQ(c.integrator.dt, 1e-3);
   apply_override(c, "potential.v0=20");  // integer for a double
-  EXPECT_EQ(c.potential.v0, 20.0);
+  EXPECT_EQ(c.law_number("potential.v0"), 20.0);
   apply_override(c, "system.n_particles=500");
   EXPECT_EQ(c.system.n_particles, 500);
   apply_override(c, "initial.seed=42");
@@ -243,7 +247,7 @@ TEST(ConfigOverride, EachType) {
   apply_override(c, "output.progress=\"never\"");
   EXPECT_EQ(c.output.progress, "never");
   apply_override(c, "friction.regularization=none");  // bare word: not TOML, taken as a string
-  EXPECT_EQ(c.friction.regularization, "none");
+  EXPECT_EQ(c.law_word("friction.regularization"), "none");
   apply_override(c, "initial.file=runs/x/state.h5");
   EXPECT_EQ(c.initial.file, "runs/x/state.h5");
   apply_override(c, "output.trajectory_times=[10, 20.5]");
@@ -256,7 +260,7 @@ TEST(ConfigOverride, EachType) {
 
 TEST(ConfigOverride, AppliedAfterTheFileAndValidated) {
   const Config c = parse_config("[friction]\nmu = 0.2\n", "f.toml", {"friction.mu=0.3"});
-  EXPECT_EQ(c.friction.mu, 0.3);
+  EXPECT_EQ(c.law_number("friction.mu"), 0.3);
   EXPECT_INPUT_ERROR(parse_config("", "f.toml", {"friction.mu=-1"}), {"friction.mu", "--set"});
 }
 
@@ -341,7 +345,7 @@ TEST(ConfigIo, LoadConfigReadsFileAndNamesMissingOne) {
   const auto file = dir / "run.toml";
   std::ofstream(file) << "[friction]\nmu = 0.2\n";
   const Config c = load_config(file, {"integrator.dt=1e-4"});
-  EXPECT_EQ(c.friction.mu, 0.2);
+  EXPECT_EQ(c.law_number("friction.mu"), 0.2);
   EXPECT_EQ(c.integrator.dt, 1e-4);
   std::ofstream(file) << "[friction]\nmuu = 0.2\n";
   EXPECT_INPUT_ERROR(load_config(file), {file.string(), "friction.muu"});

@@ -1,9 +1,12 @@
-// The force-law keys (potential.law, potential.k_n, [dissipation]): defaults keep the paper's
-// model, each law and its parameters read and write back, bad values and undefined pairs of
-// laws are refused naming the keys.
+// The force-law keys (potential.law, the laws' own keys, the dissipation slots): defaults keep
+// the paper's model, each law and its parameters read and write back, the two dissipation slots
+// combine, the older single slot dissipation.law still reads (and conflicts with the slots are
+// refused naming both keys), bad values and undefined pairs of laws are refused naming the keys.
 #include <gtest/gtest.h>
 
 #include <string>
+
+#include <fmt/format.h>
 
 #include "expect_input_error.hpp"
 #include "granmd/config/config_io.hpp"
@@ -14,10 +17,13 @@ namespace {
 TEST(LawKeys, DefaultsAreThePapersModel) {
   const Config c = default_config();
   EXPECT_EQ(c.potential.law, "shell");
-  EXPECT_EQ(c.dissipation.law, "friction");
-  EXPECT_EQ(c.potential.k_n, 2000.0);
-  EXPECT_EQ(c.dissipation.restitution, 0.9);
-  EXPECT_EQ(c.dissipation.damping, 5.0);
+  EXPECT_EQ(c.dissipation.normal, "none");
+  EXPECT_EQ(c.dissipation.tangential, "friction");
+  EXPECT_FALSE(c.dissipation.law.has_value());
+  EXPECT_EQ(c.law_number("friction.mu"), 0.10);
+  EXPECT_EQ(c.law_number("potential.k_n"), 2000.0);
+  EXPECT_EQ(c.law_number("dissipation.restitution"), 0.9);
+  EXPECT_EQ(c.law_number("dissipation.damping"), 5.0);
 }
 
 TEST(LawKeys, EachLawReadsAndWritesBack) {
@@ -33,8 +39,75 @@ TEST(LawKeys, EachLawReadsAndWritesBack) {
       "", "empty.toml",
       {"potential.law=spring", "dissipation.law=dashpot", "dissipation.restitution=0.5"});
   EXPECT_EQ(c.potential.law, "spring");
-  EXPECT_EQ(c.dissipation.law, "dashpot");
-  EXPECT_EQ(c.dissipation.restitution, 0.5);
+  EXPECT_EQ(c.dissipation.normal, "dashpot");
+  EXPECT_EQ(c.dissipation.tangential, "none");
+  EXPECT_EQ(c.law_number("dissipation.restitution"), 0.5);
+}
+
+// Normal damping and the friction force are two slots: both at once is a valid law.
+TEST(LawKeys, TheTwoDissipationSlotsCombine) {
+  const Config c = parse_config(
+      "[potential]\nlaw = \"spring\"\n[friction]\nmu = 0.3\n[dissipation]\n"
+      "normal = \"dashpot\"\ntangential = \"friction\"\nrestitution = 0.8\n",
+      "both.toml");
+  EXPECT_EQ(c.dissipation.normal, "dashpot");
+  EXPECT_EQ(c.dissipation.tangential, "friction");
+  EXPECT_EQ(parse_config(to_toml(c), "resolved.toml"), c);
+  // The resolved file names the slots, not the older key.
+  EXPECT_NE(to_toml(c).find("normal = \"dashpot\"\ntangential = \"friction\""), std::string::npos)
+      << to_toml(c);
+  EXPECT_EQ(to_toml(c).find("\nlaw = \"dashpot\""), std::string::npos);
+  EXPECT_INPUT_ERROR(
+      parse_config("[dissipation]\nnormal = \"viscous\"", "bad.toml"),
+      {"dissipation.normal", "\"none\", \"dashpot\", \"kuwabara-kono\"", "\"viscous\""});
+  EXPECT_INPUT_ERROR(parse_config("[dissipation]\ntangential = \"coulomb\"", "bad.toml"),
+                     {"dissipation.tangential", "\"none\", \"friction\"", "\"coulomb\""});
+  EXPECT_INPUT_ERROR(parse_config("[dissipation]\nnormal = \"dashpot\"", "bad.toml"),
+                     {"dissipation.normal = \"dashpot\"", "needs potential.law = \"spring\"",
+                      "got potential.law = \"shell\""});
+}
+
+// Every configuration written before the two slots reads as it did: dissipation.law maps onto
+// them (config/dissipation_slots.hpp), alone or with slot keys that agree; a slot key that
+// disagrees is refused naming both keys.
+TEST(LawKeys, TheOlderSingleSlotMapsOntoTheTwo) {
+  struct Case {
+    const char* law;
+    const char* normal;
+    const char* tangential;
+    const char* potential;
+  };
+  for (const Case& k :
+       {Case{"friction", "none", "friction", "shell"}, Case{"dashpot", "dashpot", "none", "spring"},
+        Case{"kuwabara-kono", "kuwabara-kono", "none", "hertz"}}) {
+    const std::string old =
+        fmt::format("[potential]\nlaw = \"{}\"\n[dissipation]\nlaw = \"{}\"\n", k.potential, k.law);
+    const Config c = parse_config(old, "old.toml");
+    EXPECT_EQ(c.dissipation.normal, k.normal) << k.law;
+    EXPECT_EQ(c.dissipation.tangential, k.tangential) << k.law;
+    EXPECT_FALSE(c.dissipation.law.has_value());
+    const Config written_new = parse_config(
+        fmt::format(
+            "[potential]\nlaw = \"{}\"\n[dissipation]\nnormal = \"{}\"\ntangential = \"{}\"\n",
+            k.potential, k.normal, k.tangential),
+        "new.toml");
+    EXPECT_EQ(c, written_new) << k.law;
+    // The old key with slot keys that agree, from the file or --set.
+    EXPECT_EQ(parse_config(old, "old.toml", {fmt::format("dissipation.normal={}", k.normal)}), c);
+  }
+  EXPECT_INPUT_ERROR(parse_config("[potential]\nlaw = \"spring\"\n[dissipation]\n"
+                                  "law = \"dashpot\"\ntangential = \"friction\"\n",
+                                  "mixed.toml"),
+                     {"mixed.toml", "dissipation.law = \"dashpot\"",
+                      "dissipation.tangential = \"friction\"", "drop dissipation.law"});
+  EXPECT_INPUT_ERROR(parse_config("[dissipation]\nlaw = \"friction\"\n", "old.toml",
+                                  {"dissipation.normal=dashpot"}),
+                     {"dissipation.law = \"friction\"", "dissipation.normal = \"dashpot\""});
+  // A Config built in code with the older key must agree with its slots too.
+  Config c = default_config();
+  c.dissipation.law = "dashpot";
+  EXPECT_INPUT_ERROR(validate(c),
+                     {"dissipation.law = \"dashpot\"", "dissipation.normal = \"none\""});
 }
 
 TEST(LawKeys, BadValuesAreRefusedNamingTheKey) {

@@ -218,7 +218,7 @@ TEST(ConfigValidate, PlacementLimitIsTheAreaFractionAtR2) {
 
 TEST(ConfigValidate, CatchesNonFiniteValuesSetInCode) {
   Config c = default_config();
-  c.friction.mu = std::numeric_limits<double>::quiet_NaN();
+  c.law_parameters.set("friction.mu", std::numeric_limits<double>::quiet_NaN());
   EXPECT_INPUT_ERROR(validate(c), {"friction.mu", "finite", "nan"});
   c = default_config();
   c.system.number_density.reset();

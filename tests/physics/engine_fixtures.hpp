@@ -2,6 +2,7 @@
 // Small systems shared by the physics tests.
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include <gtest/gtest.h>
 
@@ -13,12 +14,20 @@ namespace granmd::testing {
 inline SimulationSetup setup_with(double mu, double dt, const char* law = "cap",
                                   std::int64_t sort_every = 0) {
   SimulationSetup setup;
-  setup.forces.mu = mu;
+  setup.forces.parameters.set("friction.mu", mu);
   setup.forces.dt = dt;
-  setup.forces.law = parse_friction_law(law);
+  setup.forces.parameters.set("friction.regularization", law);
   setup.skin = 0.3;
   setup.sort_every = sort_every;
   return setup;
+}
+
+// Selects laws by the single dissipation name of the tests written before the two slots:
+// "friction" is the tangential slot alone, "dashpot" and "kuwabara-kono" the normal one alone
+// (the mapping of dissipation.law, config/dissipation_slots.hpp).
+inline void select_single(ForceField& ff, const char* normal, const char* dissipation) {
+  const bool friction = std::string_view(dissipation) == "friction";
+  ff.select_laws(normal, friction ? "none" : dissipation, friction ? "friction" : "none");
 }
 
 // N disks at number density sigma, placed at r >= R2, equal speeds.

@@ -50,7 +50,7 @@ double potential_energy(ParticleState s, const NeighborList& l, const ForceField
 TEST(Forces, EqualMinusFiniteDifferenceGradientOfEnergy) {
   ParticleState s = dense_state(400, 0.6, 3);
   ForceField ff;  // mu = 0: conservative forces only
-  ff.mu = 0.0;
+  ff.parameters.set("friction.mu", 0.0);
   const NeighborList l = fresh_list(s, 0.3);
   ParticleState with_forces = s;
   const PairTotals t = compute(with_forces, l, ff);
@@ -77,8 +77,8 @@ TEST(Forces, MomentumConservedToRoundOffWithFriction) {
   for (const char* law : {"cap", "none", "smooth"}) {
     ParticleState s = dense_state(2000, 0.6, 5);
     ForceField ff;
-    ff.mu = 0.3;
-    ff.law = parse_friction_law(law);
+    ff.parameters.set("friction.mu", 0.3);
+    ff.parameters.set("friction.regularization", law);
     const NeighborList l = fresh_list(s, 0.3);
     const PairTotals t = compute(s, l, ff);
     ASSERT_GT(t.contacts, 100);
@@ -114,7 +114,7 @@ TEST(NeighborList, CellListMatchesAllPairs) {
 TEST(NeighborList, ForcesIndependentOfListAndSkin) {
   ParticleState s = dense_state(2000, 0.55, 13);
   ForceField ff;
-  ff.mu = 0.2;
+  ff.parameters.set("friction.mu", 0.2);
   ParticleState a = s, b = s;
   compute(a, fresh_list(s, 0.1), ff);
   NeighborList slow;

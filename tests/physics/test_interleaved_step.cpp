@@ -228,7 +228,7 @@ TEST(ForcedLists, SparseZeroingGivesTheForcesOfAFullZeroing) {
   contacts.contact_skin = 0.05;
   contacts.range = outer.cutoff + contacts.contact_skin;
   ForceField ff;
-  ff.mu = 0.2;
+  ff.parameters.set("friction.mu", 0.2);
   PairWorkspace<2> reused;
   std::int64_t changed = 0;
   for (int round = 0; round < 4; ++round) {
@@ -240,8 +240,11 @@ TEST(ForcedLists, SparseZeroingGivesTheForcesOfAFullZeroing) {
       const std::vector<double> stale = sparse.fx;
       reused.prepare(contacts.blocks());
       for (std::size_t b = 0; b < contacts.blocks(); ++b) {
-        pair_forces_block(b, sparse, contacts, ff.potential, CappedFriction{ff.mu, 0.5 / ff.dt},
-                          ff.dt, reused.frictional[b], reused.forced[b]);
+        pair_forces_block(b, sparse, contacts,
+                          ShellPotential{ff.contact_distance, ff.shell_edge,
+                                         ff.parameters.number(kShellAmplitude)},
+                          CappedFriction{ff.parameters.number(kFrictionMu), 0.5 / ff.dt}, ff.dt,
+                          reused.dissipative[b], reused.forced[b]);
       }
       EXPECT_EQ(sparse.fx, stale);  // untouched
       reused.dense_current = false;

@@ -29,7 +29,7 @@ constexpr double kMeff = 0.5;  // reduced mass of two unit masses
 
 SimulationSetup law_setup(const char* normal, const char* dissipation, double dt) {
   SimulationSetup s = testing::setup_with(0.0, dt);
-  s.forces.select_laws(normal, dissipation);
+  testing::select_single(s.forces, normal, dissipation);
   return s;
 }
 
@@ -69,28 +69,35 @@ Contact collide(const SimulationSetup& setup, double v) {
 
 // ---- The registry and the config name the same laws and pairs --------------------------------
 
-TEST(LawRegistry, ValidateAcceptsExactlyThePairsTheEngineDefines) {
+TEST(LawRegistry, ValidateAcceptsExactlyTheCombinationsTheEngineDefines) {
   int accepted = 0;
   for (const std::string_view normal : NormalLaws::names) {
-    for (const std::string_view dissipation : DissipationLaws::names) {
-      const std::vector<std::string> set = {"potential.law=" + std::string(normal),
-                                            "dissipation.law=" + std::string(dissipation)};
-      bool valid = true;
-      try {
-        (void)parse_config("", "laws.toml", set);
-      } catch (const InputError&) { valid = false; }
-      ForceField ff;
-      bool defined = true;
-      try {
-        ff.select_laws(normal, dissipation);
-      } catch (const InputError&) { defined = false; }
-      EXPECT_EQ(valid, defined) << normal << " + " << dissipation;
-      accepted += valid ? 1 : 0;
+    for (const std::string_view damping : DampingLaws::names) {
+      for (const std::string_view tangential : TangentialLaws::names) {
+        const std::vector<std::string> set = {"potential.law=" + std::string(normal),
+                                              "dissipation.normal=" + std::string(damping),
+                                              "dissipation.tangential=" + std::string(tangential)};
+        bool valid = true;
+        try {
+          (void)parse_config("", "laws.toml", set);
+        } catch (const InputError&) { valid = false; }
+        ForceField ff;
+        bool defined = true;
+        try {
+          ff.select_laws(normal, damping, tangential);
+        } catch (const InputError&) { defined = false; }
+        EXPECT_EQ(valid, defined) << normal << " + " << damping << " + " << tangential;
+        accepted += valid ? 1 : 0;
+      }
     }
   }
-  EXPECT_EQ(accepted, 5);  // friction x 3, spring + dashpot, hertz + kuwabara-kono
+  // tangential none | friction with: shell (no damping), spring (none | dashpot), hertz (none |
+  // kuwabara-kono).
+  EXPECT_EQ(accepted, 2 + 4 + 4);
   ForceField ff;
-  EXPECT_THROW(ff.select_laws("lj", "friction"), InputError);
+  EXPECT_THROW(ff.select_laws("lj", "none", "friction"), InputError);
+  EXPECT_THROW(ff.select_laws("shell", "dashpot", "none"), InputError);
+  EXPECT_THROW(ff.select_laws("shell", "none", "coulomb"), InputError);
 }
 
 // ---- Forces ----------------------------------------------------------------------------------
@@ -124,7 +131,8 @@ TEST(SoftLaws, ForcesAreMinusTheFiniteDifferenceGradientOfTheEnergy) {
   for (const char* normal : {"spring", "hertz"}) {
     const ParticleState s = overlapping_state(600, 0.6, 5);
     ForceField ff;
-    ff.select_laws(normal, "friction");  // mu = 0: conservative
+    ff.select_laws(normal, "none", "friction");
+    ff.parameters.set("friction.mu", 0.0);  // conservative
     ParticleState with_forces = s;
     const PairTotals t = forces_of(with_forces, ff);
     ASSERT_GT(t.contacts, 50) << normal;
@@ -153,9 +161,9 @@ TEST(SoftLaws, DampingConservesMomentumAndDissipates) {
        {std::pair{"spring", "dashpot"}, std::pair{"hertz", "kuwabara-kono"}}) {
     ParticleState s = overlapping_state(2000, 0.6, 7);
     ForceField ff;
-    ff.select_laws(normal, dissipation);
-    ff.restitution = 0.5;
-    ff.damping = 20.0;
+    testing::select_single(ff, normal, dissipation);
+    ff.parameters.set("dissipation.restitution", 0.5);
+    ff.parameters.set("dissipation.damping", 20.0);
     const PairTotals t = forces_of(s, ff);
     ASSERT_GT(t.contacts, 100);
     EXPECT_GT(t.dissipated_power, 0.0) << normal;
@@ -178,7 +186,7 @@ TEST(SpringContact, ElasticHeadOnIsAHalfPeriodOfTheOscillator) {
   const double k = 2000.0;
   for (double v : {0.2, 1.0, 3.0}) {
     SimulationSetup setup = law_setup("spring", "friction", 1e-5);
-    setup.forces.k_n = k;
+    setup.forces.parameters.set("potential.k_n", k);
     const Contact c = collide(setup, v);
     EXPECT_NEAR(c.restitution, 1.0, 1e-6) << v;
     EXPECT_NEAR(c.duration, std::numbers::pi * std::sqrt(kMeff / k), 2e-5) << v;
@@ -195,8 +203,8 @@ TEST(SpringDashpot, HeadOnRestitutionIsTheConfiguredOneAtEverySpeed) {
     double lowest = 1.0, highest = 0.0;
     for (double v : {0.1, 1.0, 4.0}) {
       SimulationSetup setup = law_setup("spring", "dashpot", 1e-5);
-      setup.forces.k_n = 2000.0;
-      setup.forces.restitution = e;
+      setup.forces.parameters.set("potential.k_n", 2000.0);
+      setup.forces.parameters.set("dissipation.restitution", e);
       const double measured = collide(setup, v).restitution;
       EXPECT_NEAR(measured, e, 3e-4) << "e " << e << " v " << v;  // measured: within 1.8e-4
       lowest = std::min(lowest, measured);
@@ -216,7 +224,7 @@ TEST(SpringDashpot, RestitutionErrorShrinksWithDt) {
     double worst = 0.0;
     for (double v : {0.3, 0.7, 1.0, 2.0, 3.7}) {
       SimulationSetup setup = law_setup("spring", "dashpot", dt);
-      setup.forces.restitution = e;
+      setup.forces.parameters.set("dissipation.restitution", e);
       worst = std::max(worst, std::abs(collide(setup, v).restitution - e));
     }
     return worst;
@@ -235,7 +243,7 @@ TEST(SpringDashpot, RestitutionErrorGrowsAsEFalls) {
     double worst = 0.0;
     for (double v : {0.3, 0.7, 1.0, 2.0, 3.7}) {
       SimulationSetup setup = law_setup("spring", "dashpot", dt);
-      setup.forces.restitution = e;
+      setup.forces.parameters.set("dissipation.restitution", e);
       worst = std::max(worst, std::abs(collide(setup, v).restitution - e) / e);
     }
     return worst;
@@ -263,7 +271,7 @@ TEST(HertzContact, ElasticHeadOnHasHertzsDepthAndDuration) {
   const double I = std::sqrt(std::numbers::pi) * std::tgamma(1.4) / std::tgamma(0.9);
   for (double v : {0.2, 1.0, 3.0}) {
     SimulationSetup setup = law_setup("hertz", "friction", 1e-5);
-    setup.forces.k_n = k;
+    setup.forces.parameters.set("potential.k_n", k);
     const Contact c = collide(setup, v);
     const double depth = std::pow(5.0 * kMeff * v * v / (4.0 * k), 0.4);
     EXPECT_NEAR(c.restitution, 1.0, 1e-6) << v;
@@ -302,8 +310,8 @@ TEST(HertzKuwabaraKono, HeadOnRestitutionMatchesTheContactOdeAndFallsWithSpeed) 
   double previous = 1.0;
   for (double v : {0.1, 0.3, 1.0, 3.0}) {
     SimulationSetup setup = law_setup("hertz", "kuwabara-kono", 1e-5);
-    setup.forces.k_n = k;
-    setup.forces.damping = gamma;
+    setup.forces.parameters.set("potential.k_n", k);
+    setup.forces.parameters.set("dissipation.damping", gamma);
     const double measured = collide(setup, v).restitution;
     const double reference = kuwabara_kono_restitution(v, k, gamma);
     EXPECT_NEAR(measured, reference, 1e-5) << "v " << v;  // measured: within 1e-6
@@ -319,7 +327,7 @@ TEST(SoftLaws, FrictionHeadOnRestitutionIsTheCoulombOne) {
   const double mu = 0.3;
   for (const char* normal : {"spring", "hertz"}) {
     SimulationSetup setup = law_setup(normal, "friction", 1e-5);
-    setup.forces.mu = mu;
+    setup.forces.parameters.set("friction.mu", mu);
     EXPECT_NEAR(collide(setup, 1.0).restitution, std::sqrt((1.0 - mu) / (1.0 + mu)), 5e-4)
         << normal;
   }
@@ -327,7 +335,7 @@ TEST(SoftLaws, FrictionHeadOnRestitutionIsTheCoulombOne) {
 
 TEST(SoftLaws, OverlapBeyondARadiusStopsTheRun) {
   SimulationSetup setup = law_setup("spring", "friction", 1e-3);
-  setup.forces.k_n = 10.0;  // too soft for a relative speed of 10
+  setup.forces.parameters.set("potential.k_n", 10.0);  // too soft for a relative speed of 10
   Simulation sim(head_on(10.0), setup);
   try {
     for (int k = 0; k < 2000; ++k) sim.step();
@@ -386,8 +394,8 @@ TEST(SoftLaws, DampedGasesCloseTheEnergyBudget) {
     int k = 0;
     for (double dt : {5e-4, 2.5e-4}) {
       SimulationSetup setup = law_setup(normal, dissipation, dt);
-      setup.forces.restitution = 0.7;
-      setup.forces.damping = 15.0;
+      setup.forces.parameters.set("dissipation.restitution", 0.7);
+      setup.forces.parameters.set("dissipation.damping", 15.0);
       Simulation sim(testing::gas(2000, 0.3, 52), setup);
       const double e0 = sim.thermo().total_energy;
       errors[k++] = testing::worst_budget_drift(sim, 2.0);
@@ -434,14 +442,14 @@ TEST(SpringDashpot, HomogeneousCoolingFollowsHaffsLawWithTheEnskogRate) {
   const double n = 0.1, sigma = 1.0, e = 0.9, dt = 3e-4, d = 2.0;
   const std::int64_t N = 10000;
   SimulationSetup setup = law_setup("spring", "dashpot", dt);
-  setup.forces.k_n = 2e4;
-  setup.forces.restitution = e;
+  setup.forces.parameters.set("potential.k_n", 2e4);
+  setup.forces.parameters.set("dissipation.restitution", e);
   setup.sort_every = 2000;
   Simulation sim(testing::gas(N, n, 61), setup);
-  sim.set_friction(false);  // the elastic stage
+  sim.set_dissipation(false);  // the elastic stage
   sim.advance(std::lround(25.0 / dt));
   EXPECT_NEAR(sim.thermo().kurtosis_vx, 3.0, 0.15) << "relaxed to a Maxwellian";
-  sim.set_friction(true);
+  sim.set_dissipation(true);
   sim.recompute_forces();
 
   const double phi = n * std::numbers::pi * sigma * sigma / 4.0;
@@ -469,13 +477,13 @@ TEST(SpringDashpot, HomogeneousCoolingFollowsHaffsLawWithTheEnskogRate) {
 TEST(HertzKuwabaraKono, CoolingMakesTMinusThreeFifthsLinearNotHaffs) {
   const double dt = 1e-3;
   SimulationSetup setup = law_setup("hertz", "kuwabara-kono", dt);
-  setup.forces.k_n = 2e4;
-  setup.forces.damping = 20.0;
+  setup.forces.parameters.set("potential.k_n", 2e4);
+  setup.forces.parameters.set("dissipation.damping", 20.0);
   setup.sort_every = 2000;
   Simulation sim(testing::gas(10000, 0.1, 61), setup);
-  sim.set_friction(false);
+  sim.set_dissipation(false);
   sim.advance(std::lround(15.0 / dt));
-  sim.set_friction(true);
+  sim.set_dissipation(true);
   sim.recompute_forces();
   const double T0 = sim.thermo().temperature;
   std::vector<double> t, T;

@@ -28,7 +28,7 @@ ParticleState gas3(std::int64_t N, double n, std::uint64_t seed, double speed = 
 
 SimulationSetup law_setup3(const char* normal, const char* dissipation, double dt) {
   SimulationSetup s = setup_with(0.0, dt);
-  s.forces.select_laws(normal, dissipation);
+  testing::select_single(s.forces, normal, dissipation);
   return s;
 }
 
@@ -168,8 +168,8 @@ TEST(ThreeDimensions, MomentumAndEnergyBudgetAreConservedWithFriction) {
 // the contact over that before is the configured restitution (model/linear_dashpot.hpp).
 double oblique_restitution(double e, double v) {
   SimulationSetup setup = law_setup3("spring", "dashpot", 1e-5);
-  setup.forces.k_n = 2000.0;
-  setup.forces.restitution = e;
+  setup.forces.parameters.set("potential.k_n", 2000.0);
+  setup.forces.parameters.set("dissipation.restitution", e);
   ParticleState s;
   s.dimension = 3;
   s.box = Box(20.0);
@@ -214,14 +214,14 @@ TEST(ThreeDimensions, ObliqueHeadOnRestitutionIsTheConfiguredOne) {
 TEST(ThreeDimensions, SpringDashpotGasCoolsByHaffsLawWithTheEnskogRate) {
   const double n = 0.1, sigma = 1.0, e = 0.9, dt = 3e-4;
   SimulationSetup setup = law_setup3("spring", "dashpot", dt);
-  setup.forces.k_n = 2e4;
-  setup.forces.restitution = e;
+  setup.forces.parameters.set("potential.k_n", 2e4);
+  setup.forces.parameters.set("dissipation.restitution", e);
   setup.sort_every = 2000;
   Simulation3 sim(gas3(10000, n, 61), setup);
-  sim.set_friction(false);
+  sim.set_dissipation(false);
   sim.advance(std::lround(15.0 / dt));
   EXPECT_NEAR(sim.thermo().kurtosis_vx, 3.0, 0.15) << "relaxed to a Maxwellian";
-  sim.set_friction(true);
+  sim.set_dissipation(true);
   sim.recompute_forces();
 
   const double phi = n * std::numbers::pi * sigma * sigma * sigma / 6.0;

@@ -57,7 +57,7 @@ Json runs_and_system(const ReductionD<D>& r, Json j) {
   sys["number_density"] = static_cast<double>(r.N) / volume;
   // A bare trajectory's file says nothing of friction, time step or run length.
   const bool bare = r.runs[0].bare;
-  sys["mu"] = bare ? Json(nullptr) : Json(c.friction.mu);
+  sys["mu"] = bare ? Json(nullptr) : Json(c.law_number("friction.mu"));
   sys["dt"] = bare ? Json(nullptr) : Json(c.integrator.dt);
   sys["duration"] = bare ? Json(nullptr) : Json(c.run.duration);
   // the elastic stage before t = 0: the report's second reading of the time origin needs it

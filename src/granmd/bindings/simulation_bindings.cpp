@@ -344,7 +344,7 @@ class PySimulation {
     std::unique_ptr<Engine> engine;
     try {
       engine = make_engine(std::move(s), simulation_setup(start_.config));
-      engine->set_friction(engine->state().step >= 0);
+      engine->set_dissipation(engine->state().step >= 0);
       if (engine->state().step < 0) engine->recompute_forces();
     } catch (const PhysicsError& e) {
       std::string why = e.what();

@@ -12,4 +12,12 @@ double Config::box_length() const {
   return system.dimension == 3 ? std::cbrt(per_volume) : std::sqrt(per_volume);
 }
 
+double Config::law_number(std::string_view dotted_key) const {
+  return law_parameters.number(dotted_key);
+}
+
+const std::string& Config::law_word(std::string_view dotted_key) const {
+  return law_parameters.word(dotted_key);
+}
+
 }  // namespace granmd

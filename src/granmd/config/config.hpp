@@ -7,7 +7,10 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "granmd/model/law_registry.hpp"
 
 namespace granmd {
 
@@ -55,39 +58,32 @@ struct SystemConfig {
   bool operator==(const SystemConfig&) const = default;
 };
 
+// The keys of the force laws that are not any one law's: the normal law and the geometry every
+// law shares. Each law's own keys (potential.v0, potential.k_n, [friction],
+// dissipation.restitution, dissipation.damping, ...) are declared by the law
+// (model/law_registry.hpp) and held in Config::law_parameters.
 struct PotentialConfig {
   // The normal force law (docs/laws.md): "shell" (the paper's, default), "spring" (linear,
   // F = k_n delta for overlap delta = r1 - r > 0), "hertz" (F = k_n delta^(3/2)).
   std::string law = "shell";
-  double r1 = 1.0;   // hard-core diameter (contact distance); the disk diameter of every law
-  double r2 = 1.1;   // outer edge of the shell; 0 < r2 - r1 < r1 (the other laws: placement only)
-  double v0 = 10.0;  // amplitude: V(r) = v0 (r - r2)^2 / (r - r1)^2 on [r1, r2)
-  double k_n = 2000.0;  // stiffness of "spring" (eps/R1^2) and "hertz" (eps/R1^(5/2)), > 0
+  double r1 = 1.0;  // hard-core diameter (contact distance); the disk diameter of every law
+  double r2 = 1.1;  // outer edge of the shell; 0 < r2 - r1 < r1 (the other laws: placement only)
 
   bool operator==(const PotentialConfig&) const = default;
 };
 
-struct FrictionConfig {
-  double mu = 0.10;  // friction coefficient, >= 0
-  // How the direction g/|g| of the relative velocity g = v_i - v_j is evaluated (docs/friction.md):
-  //  "cap":   the paper's law, with the friction impulse of a pair capped so that it cannot
-  //           reverse the pair's relative velocity within one step (removes chatter); default.
-  //  "none":  the paper's law exactly (sign-like, chatters in lasting contacts).
-  //  "smooth": g / sqrt(|g|^2 + epsilon^2).
-  std::string regularization = "cap";
-  double epsilon = 1e-3;  // velocity scale of "smooth", > 0
-
-  bool operator==(const FrictionConfig&) const = default;
-};
-
-// The dissipation law (docs/laws.md): "friction" (the paper's solid friction, set by the
-// [friction] keys; default), "dashpot" (linear normal damping with potential.law = "spring",
-// from a coefficient of restitution), "kuwabara-kono" (viscoelastic damping with
-// potential.law = "hertz"). Dissipation starts at t = 0, after the elastic stage.
+// The two dissipation slots (docs/laws.md, as LAMMPS GRANULAR's damping and tangential):
+// normal damping ("none", "dashpot" with potential.law = "spring", "kuwabara-kono" with
+// "hertz") and the friction force ("friction": the paper's solid friction, default; "none").
+// Both may be set at once; dissipation starts at t = 0, after the elastic stage.
 struct DissipationConfig {
-  std::string law = "friction";
-  double restitution = 0.9;  // "dashpot": e, in (0, 1]; sets gamma_n from potential.k_n
-  double damping = 5.0;      // "kuwabara-kono": gamma_n (eps tau / R1^(5/2)), >= 0
+  std::string normal = "none";
+  std::string tangential = "friction";
+  // The single slot of configurations written before the two (dissipation.law = "friction" |
+  // "dashpot" | "kuwabara-kono"): still read, mapped onto the two slots when a file or --set is
+  // read (config_io.hpp: "friction" -> tangential = "friction", normal = "none"; "dashpot" and
+  // "kuwabara-kono" -> normal = that, tangential = "none"), and then unset.
+  std::optional<std::string> law;
 
   bool operator==(const DissipationConfig&) const = default;
 };
@@ -169,8 +165,8 @@ struct AnalysisConfig {
 struct Config {
   SystemConfig system;
   PotentialConfig potential;
-  FrictionConfig friction;
   DissipationConfig dissipation;
+  LawParameters law_parameters = default_law_parameters();  // every law's keys
   IntegratorConfig integrator;
   NeighborConfig neighbor;
   InitialConfig initial;
@@ -181,6 +177,9 @@ struct Config {
   // Derived quantities (valid after validation).
   // From box_length or sqrt(N / number_density); kDefaultNumberDensity if neither is set.
   double box_length() const;
+  // The value of a law's number key ("friction.mu"); std::invalid_argument if no law declares it.
+  double law_number(std::string_view dotted_key) const;
+  const std::string& law_word(std::string_view dotted_key) const;  // a word key's value
 
   bool operator==(const Config&) const = default;  // every field
 };

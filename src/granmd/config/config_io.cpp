@@ -13,71 +13,10 @@
 #include <utility>
 
 #include "granmd/config/config_keys.hpp"
+#include "granmd/config/dissipation_slots.hpp"
 #include "granmd/core/error.hpp"
 
 namespace granmd {
-
-// ---- Value formatting (shared with validate.cpp through config_keys.hpp) ------------------------
-
-namespace config_detail {
-
-std::string toml_value(double v) {
-  // fmt's "{}" is the shortest representation that reads back to the same double, so to_toml
-  // round-trips exactly. It writes integral values without a point ("1"), which TOML would read
-  // as an integer: still accepted for a double key, but ".0" keeps the file's types honest.
-  std::string s = fmt::format("{}", v);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // 'n': nan, inf
-  return s;
-}
-
-std::string toml_value(const std::string& s) {
-  // A TOML basic string: escape what TOML requires (quote, backslash, control characters).
-  std::string out = "\"";
-  for (const char ch : s) {
-    switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\b': out += "\\b"; break;
-      case '\t': out += "\\t"; break;
-      case '\n': out += "\\n"; break;
-      case '\f': out += "\\f"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
-          out += fmt::format("\\u{:04X}", static_cast<unsigned>(static_cast<unsigned char>(ch)));
-        } else {
-          out += ch;
-        }
-    }
-  }
-  return out + '"';
-}
-
-std::string toml_value(const std::vector<double>& v) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + toml_value(v[i]);
-  return out + ']';
-}
-
-std::string toml_value(const std::vector<std::string>& v) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i) out += ", ";
-    out += toml_value(v[i]);
-  }
-  return out + ']';
-}
-
-void check_box_spec(const SystemConfig& system) {
-  if (system.number_density && system.box_length) {
-    throw InputError(fmt::format(
-        "system.number_density and system.box_length are both set ({} and {}); set only one, "
-        "the other follows from system.n_particles",
-        toml_value(*system.number_density), toml_value(*system.box_length)));
-  }
-}
-
-}  // namespace config_detail
 
 namespace {
 
@@ -187,6 +126,12 @@ void read_value(const toml::node& n, const Where& w, std::string& out) {
   out = s->get();
 }
 
+void read_value(const toml::node& n, const Where& w, std::optional<std::string>& out) {
+  std::string v;
+  read_value(n, w, v);
+  out = std::move(v);
+}
+
 void read_value(const toml::node& n, const Where& w, std::vector<double>& out) {
   const auto* a = n.as_array();
   if (!a) wrong_value(w, "an array of numbers", n);
@@ -255,14 +200,19 @@ void check_section(std::string_view origin, std::string_view section) {
   }
 }
 
+// The dotted keys a file and its overrides named, in order (the legacy dissipation.law is
+// resolved against them: dissipation_slots.hpp).
+using AssignedKeys = std::vector<std::string>;
+
 // The single entry point for setting a key from TOML, used by the file reader and by --set.
 void set_key(Config& c, std::string_view origin, std::string_view section, std::string_view key,
-             const toml::node& value) {
+             const toml::node& value, AssignedKeys& assigned) {
   check_section(origin, section);
   bool found = false;
   for_each_key(c, [&](std::string_view s, std::string_view k, auto& field, unsigned) {
     if (s != section || k != key) return;
     read_value(value, Where{origin, dotted(s, k)}, field);
+    assigned.push_back(dotted(s, k));
     found = true;
   });
   if (!found) {
@@ -282,7 +232,8 @@ toml::table parse_toml(std::string_view text, std::string_view source) {
   }
 }
 
-void read_tables(const toml::table& root, std::string_view source, Config& c) {
+void read_tables(const toml::table& root, std::string_view source, Config& c,
+                 AssignedKeys& assigned) {
   for (const auto& [name, node] : root) {
     const toml::table* section = node.as_table();
     if (!section && !is_section(name.str())) {
@@ -294,7 +245,8 @@ void read_tables(const toml::table& root, std::string_view source, Config& c) {
       throw InputError(fmt::format("{}: '{}' must be a table (a [{}] section), got {}", source,
                                    name.str(), name.str(), describe(node)));
     }
-    for (const auto& [key, value] : *section) set_key(c, source, name.str(), key.str(), value);
+    for (const auto& [key, value] : *section)
+      set_key(c, source, name.str(), key.str(), value, assigned);
   }
 }
 
@@ -370,31 +322,46 @@ void append_key(std::string& out, std::string_view key, const std::optional<doub
   if (value) append_key(out, key, *value);  // the unset one of number_density / box_length
 }
 
-}  // namespace
+void append_key(std::string& out, std::string_view key, const std::optional<std::string>& value) {
+  if (value) append_key(out, key, *value);  // dissipation.law, unset once resolved
+}
 
-void apply_override(Config& config, std::string_view assignment) {
+// apply_override, recording the key it set.
+void override_key(Config& config, std::string_view assignment, AssignedKeys& assigned) {
   const std::string origin = fmt::format("--set {}", assignment);
   const Assignment a = split_assignment(assignment, origin);
   const toml::table value = parse_override_value(a.value);
-  set_key(config, origin, a.section, a.key, *value.get("v"));
+  set_key(config, origin, a.section, a.key, *value.get("v"), assigned);
   // The command line replaces the file's choice of box specification rather than adding to it.
   if (a.section == "system" && a.key == "number_density") config.system.box_length.reset();
   if (a.section == "system" && a.key == "box_length") config.system.number_density.reset();
+}
+
+}  // namespace
+
+void apply_override(Config& config, std::string_view assignment) {
+  AssignedKeys assigned;
+  override_key(config, assignment, assigned);
 }
 
 Config parse_config(std::string_view toml_text, std::string_view source_name,
                     const std::vector<std::string>& overrides) {
   const toml::table root = parse_toml(toml_text, source_name);
   Config c;
-  read_tables(root, source_name, c);
+  AssignedKeys assigned;
+  read_tables(root, source_name, c, assigned);
   with_origin(source_name, [&] { config_detail::check_box_spec(c.system); });
   check_override_box_spec(overrides);
-  for (const auto& o : overrides) apply_override(c, o);
+  for (const auto& o : overrides) override_key(c, o, assigned);
   resolve_box_spec(c);
   const std::string origin = overrides.empty()
                                  ? std::string(source_name)
                                  : fmt::format("{} with --set overrides", source_name);
-  with_origin(origin, [&] { validate(c); });
+  with_origin(origin, [&] {
+    config_detail::resolve_legacy_dissipation_law(c, assigned);
+    validate(c);
+  });
+  c.dissipation.law.reset();  // the slots say it now: to_toml writes them
   return c;
 }
 

@@ -1,10 +1,12 @@
 #pragma once
 // Internal to the config module: the one table of configuration keys.
 //
-// Every TOML key is listed exactly once, here, next to the Config field it maps to. Reading a file,
+// Every TOML key is listed exactly once, here, next to the Config field it maps to; the force
+// laws' own keys come from the laws' declarations (visit_law_keys). Reading a file,
 // applying --set overrides, writing to_toml, listing known keys in error messages and the generic
 // finiteness check of validate() all walk this table, so a new field needs one new line and can
 // not be forgotten by one of them.
+#include <algorithm>
 #include <concepts>
 #include <cstdint>
 #include <optional>
@@ -16,6 +18,32 @@
 #include "granmd/config/config.hpp"
 
 namespace granmd::config_detail {
+
+// The keys the laws declare (model/law_registry.hpp) in `section`, in registry order: a word
+// key's field is a std::string, a number key's a double.
+template <class C, class Visit>
+void visit_law_keys(C& c, std::string_view section, Visit& visit) {
+  for (auto& v : c.law_parameters.values()) {
+    if (v.spec->section != section) continue;
+    if (v.spec->is_word())
+      visit(section, v.spec->key, v.word, kNoFacts);
+    else
+      visit(section, v.spec->key, v.number, kNoFacts);
+  }
+}
+
+// The sections that hold laws' keys only (not "potential" or "dissipation"), in registry order.
+inline const std::vector<std::string_view>& law_only_sections() {
+  static const std::vector<std::string_view> sections = [] {
+    std::vector<std::string_view> out;
+    for (const ParamSpec* p : law_param_specs()) {
+      if (p->section == "potential" || p->section == "dissipation") continue;
+      if (std::find(out.begin(), out.end(), p->section) == out.end()) out.push_back(p->section);
+    }
+    return out;
+  }();
+  return sections;
+}
 
 // Calls visit(section, key, field, facts) for every key, in the order of config.hpp (which is
 // also the order to_toml writes). C is Config or const Config, so the same table serves readers
@@ -33,16 +61,13 @@ void for_each_key(C& c, Visit&& visit) {
   visit("potential", "law", c.potential.law, kNoFacts);
   visit("potential", "r1", c.potential.r1, kNoFacts);
   visit("potential", "r2", c.potential.r2, kNoFacts);
-  visit("potential", "v0", c.potential.v0, kNoFacts);
-  visit("potential", "k_n", c.potential.k_n, kNoFacts);
-
-  visit("friction", "mu", c.friction.mu, kNoFacts);
-  visit("friction", "regularization", c.friction.regularization, kNoFacts);
-  visit("friction", "epsilon", c.friction.epsilon, kNoFacts);
-
+  visit_law_keys(c, "potential", visit);
+  // The sections only laws' keys are in ([friction], and any a new law declares).
+  for (const std::string_view section : law_only_sections()) visit_law_keys(c, section, visit);
+  visit("dissipation", "normal", c.dissipation.normal, kNoFacts);
+  visit("dissipation", "tangential", c.dissipation.tangential, kNoFacts);
   visit("dissipation", "law", c.dissipation.law, kNoFacts);
-  visit("dissipation", "restitution", c.dissipation.restitution, kNoFacts);
-  visit("dissipation", "damping", c.dissipation.damping, kNoFacts);
+  visit_law_keys(c, "dissipation", visit);
 
   visit("integrator", "dt", c.integrator.dt, kNoFacts);
 
@@ -99,9 +124,13 @@ std::string toml_value(double v);
 std::string toml_value(const std::string& s);
 std::string toml_value(const std::vector<double>& v);
 std::string toml_value(const std::vector<std::string>& v);
+std::string toml_value(const std::optional<std::string>& s);  // "(unset)" when unset
 inline std::string toml_value(bool b) { return b ? "true" : "false"; }
 template <std::integral T>
 requires(!std::same_as<T, bool>) std::string toml_value(T v) { return std::to_string(v); }
+
+// A law key's bounds as an expectation: "> 0", ">= 0", "in (0, 1]", with the key's note.
+std::string expected_range(const ParamSpec& p);
 
 // The box is specified by at most one of number_density and box_length (both -> InputError);
 // shared by the file reader, which rejects a file setting both, and by validate().

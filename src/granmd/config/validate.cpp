@@ -9,12 +9,14 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "granmd/config/config_io.hpp"
 #include "granmd/config/config_keys.hpp"
+#include "granmd/config/dissipation_slots.hpp"
 #include "granmd/core/error.hpp"
 
 namespace granmd {
@@ -100,10 +102,79 @@ void check_system(const SystemConfig& s) {
   if (s.box_length) require(*s.box_length > 0, "system.box_length", *s.box_length, "> 0");
 }
 
-// The laws' config names; the engine's list (force/law_registry.hpp) must name the same, which
-// tests/physics/test_laws.cpp checks.
-void check_potential(const PotentialConfig& p) {
-  require_one_of("potential.law", p.law, {"shell", "spring", "hertz"});
+// ---- The force laws: their names, keys and pairing rules are the laws' declarations ----------
+// (model/law_registry.hpp); only the geometry every law shares (r1, r2) is checked by hand.
+
+}  // namespace
+
+// "> 0", ">= 0", "in (0, 1]", with the key's note: the expectation of a number key's bounds
+// (validation's messages and the docs table of law_table.cpp).
+std::string config_detail::expected_range(const ParamSpec& p) {
+  const bool low = p.lower > -kUnbounded, high = p.upper < kUnbounded;
+  std::string range;
+  if (low && high) {
+    range = fmt::format("in {}{}, {}{}", p.lower_inclusive ? "[" : "(", p.lower, p.upper,
+                        p.upper_inclusive ? "]" : ")");
+  } else if (low) {
+    range = fmt::format("{} {}", p.lower_inclusive ? ">=" : ">", p.lower);
+  } else if (high) {
+    range = fmt::format("{} {}", p.upper_inclusive ? "<=" : "<", p.upper);
+  }
+  if (!p.note.empty()) range += fmt::format(" ({})", p.note);
+  return range;
+}
+
+namespace {
+
+void check_law_key(const LawParameters::Value& v) {
+  const ParamSpec& p = *v.spec;
+  const std::string key = p.dotted();
+  if (p.is_word()) {
+    if (p.choice_index(v.word) < p.choices.size()) return;
+    std::string list;
+    for (const auto c : p.choices) list += (list.empty() ? "" : ", ") + toml_value(std::string(c));
+    require(false, key, v.word, "one of " + list);
+  }
+  const bool above = p.lower_inclusive ? v.number >= p.lower : v.number > p.lower;
+  const bool below = p.upper_inclusive ? v.number <= p.upper : v.number < p.upper;
+  require(above && below, key, v.number, config_detail::expected_range(p));
+}
+
+// The law a slot names (one of the slot's laws).
+const LawSpec& slot_law(const LawSlot& slot, const std::string& name) {
+  if (const LawSpec* law = find_law(slot, name)) return *law;
+  std::string list;
+  for (const LawSpec* l : slot.laws)
+    list += (list.empty() ? "" : ", ") + toml_value(std::string(l->name));
+  require(false, slot.key, name, "one of " + list);
+  throw std::logic_error("unreachable");
+}
+
+// The pairs of laws that are defined (docs/laws.md, "Combinations"), as each dissipation law
+// declares them (LawSpec::needs_normal and its reason).
+void check_pairing(std::string_view key, const LawSpec& law, const Config& c) {
+  const std::string& normal = c.potential.law;
+  if (law.pairs_with(normal)) return;
+  // Named as the user wrote it when the older single slot set it.
+  const std::string from = c.dissipation.law ? fmt::format(" (from dissipation.law = {})",
+                                                           toml_value(*c.dissipation.law))
+                                             : "";
+  std::string needed;
+  for (const auto n : law.needs_normal)
+    needed += (needed.empty() ? "" : " or ") + toml_value(std::string(n));
+  throw InputError(fmt::format("{} = {}{} needs potential.law = {} ({}), got potential.law = {}",
+                               key, toml_value(std::string(law.name)), from, needed, law.needs_why,
+                               toml_value(normal)));
+}
+
+const LawSpec& normal_law(const Config& c) { return slot_law(kLawSlots[0], c.potential.law); }
+
+void check_laws(const Config& c) {
+  config_detail::check_legacy_dissipation_law(c.dissipation);
+  const PotentialConfig& p = c.potential;
+  normal_law(c);
+  const LawSpec& damping = slot_law(kLawSlots[1], c.dissipation.normal);
+  const LawSpec& tangential = slot_law(kLawSlots[2], c.dissipation.tangential);
   require(p.r1 > 0, "potential.r1", p.r1, "> 0");
   if (!(p.r2 > p.r1)) {
     throw InputError(fmt::format("potential.r2 must exceed potential.r1 = {}, got {}",
@@ -114,42 +185,17 @@ void check_potential(const PotentialConfig& p) {
   require(p.r2 - p.r1 < p.r1, "potential.r2", p.r2,
           fmt::format("< 2 * potential.r1 = {} (shell width r2 - r1 below the core diameter r1)",
                       toml_value(2 * p.r1)));
-  require(p.v0 > 0, "potential.v0", p.v0, "> 0");
-  require(p.k_n > 0, "potential.k_n", p.k_n, "> 0");
+  // Every law's keys are checked, whether or not its law is chosen: a bound is the key's.
+  for (const LawParameters::Value& v : c.law_parameters.values()) check_law_key(v);
+  check_pairing("dissipation.normal", damping, c);
+  check_pairing("dissipation.tangential", tangential, c);
 }
 
-// The pairs of laws that are defined (docs/laws.md, "Combinations"): solid friction uses only
-// the normal force, so it goes with every normal law; the dashpot's gamma_n is computed from e
-// for the linear spring (its restitution formula holds for that oscillator only), and
-// Kuwabara-Kono damping is the viscoelastic completion of Hertz contact.
-void check_dissipation(const DissipationConfig& d, const PotentialConfig& p) {
-  require_one_of("dissipation.law", d.law, {"friction", "dashpot", "kuwabara-kono"});
-  require(d.restitution > 0 && d.restitution <= 1, "dissipation.restitution", d.restitution,
-          "in (0, 1] (1 = elastic)");
-  require(d.damping >= 0, "dissipation.damping", d.damping, ">= 0 (0 = elastic)");
-  auto needs = [&](const char* normal, const char* why) {
-    if (p.law == normal) return;
-    throw InputError(
-        fmt::format("dissipation.law = {} needs potential.law = {} ({}), got potential.law = {}",
-                    toml_value(d.law), toml_value(std::string(normal)), why, toml_value(p.law)));
-  };
-  if (d.law == "dashpot") {
-    needs("spring", "its gamma_n is set from dissipation.restitution for the linear spring");
-  }
-  if (d.law == "kuwabara-kono") { needs("hertz", "the viscoelastic damping of Hertz contact"); }
-}
-
-// The distance below which pairs interact: the shell's outer edge, the contact distance r1 of
-// the soft laws. The neighbour cells are this plus the skin.
-double pair_cutoff(const PotentialConfig& p) { return p.law == "shell" ? p.r2 : p.r1; }
-const char* pair_cutoff_key(const PotentialConfig& p) {
-  return p.law == "shell" ? "potential.r2" : "potential.r1";
-}
-
-void check_friction(const FrictionConfig& f) {
-  require(f.mu >= 0, "friction.mu", f.mu, ">= 0");
-  require_one_of("friction.regularization", f.regularization, {"cap", "none", "smooth"});
-  require(f.epsilon > 0, "friction.epsilon", f.epsilon, "> 0");
+// The distance below which pairs interact (the normal law's cutoff key: the shell's outer edge,
+// the contact distance r1 of the soft laws). The neighbour cells are this plus the skin.
+std::string_view pair_cutoff_key(const Config& c) { return normal_law(c).cutoff_key; }
+double pair_cutoff(const Config& c) {
+  return pair_cutoff_key(c) == "potential.r2" ? c.potential.r2 : c.potential.r1;
 }
 
 void check_stepping(const IntegratorConfig& i, const NeighborConfig& n) {
@@ -334,8 +380,8 @@ void check_placement(const Config& c, double L) {
 // The cell list needs 3 cells per side for its 3 x 3 stencil to see distinct neighbours, and
 // numbers its cells with int32 (at most kMaxNeighborCellsPerSide per side).
 void check_neighbor_grid(const Config& c, double L) {
-  const double cell = pair_cutoff(c.potential) + c.neighbor.skin;
-  const char* cutoff = pair_cutoff_key(c.potential);
+  const double cell = pair_cutoff(c) + c.neighbor.skin;
+  const std::string_view cutoff = pair_cutoff_key(c);
   const std::int64_t most =
       c.system.dimension == 3 ? kMaxNeighborCellsPerSide3 : kMaxNeighborCellsPerSide;
   if (std::floor(L / cell) > static_cast<double>(most)) {
@@ -406,9 +452,7 @@ void check_lattice(const Config& c, double L) {
 void validate(const Config& c) {
   check_all_finite(c);
   check_system(c.system);
-  check_potential(c.potential);
-  check_friction(c.friction);
-  check_dissipation(c.dissipation, c.potential);
+  check_laws(c);
   check_stepping(c.integrator, c.neighbor);
   // Every time key is checked as a step count, so dt is checked first (check_stepping).
   const double dt = c.integrator.dt;

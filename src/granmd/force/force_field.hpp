@@ -1,41 +1,39 @@
 #pragma once
-// The force law of a run: a normal law (potential.law) and a dissipation law (dissipation.law),
-// with their parameters. Chooses the two evaluators once per pass (runtime -> template,
-// force/law_registry.hpp), so the pair loop is compiled per pair of laws and the elastic stage
-// (dissipation switched off, mu = 0, e = 1) pays nothing for dissipation.
+// The force law of a run: a law in each slot (model/law_registry.hpp: potential.law,
+// dissipation.normal, dissipation.tangential) with the values of every law's keys. Chooses the
+// evaluators once per pass (runtime -> template), so the pair loop is compiled per combination
+// of laws, and the elastic stage (dissipation switched off) pays nothing for dissipation. The
+// two dissipation slots reach the loop as one evaluator (with_sum, model/pair_law.hpp): an
+// inactive slot is compiled out, so the paper's shell + friction runs the loop it always had.
 #include <cstddef>
-#include <string>
 #include <string_view>
 
-#include "granmd/force/law_registry.hpp"
 #include "granmd/force/pair_force.hpp"
+#include "granmd/model/law_registry.hpp"
 
 namespace granmd {
 
-FrictionLaw parse_friction_law(const std::string& name);  // "cap" | "none" | "smooth"
-
-// Thrown (std::logic_error) for a pair of laws that `pairs_with` refuses; validate() refuses
-// them first, naming the keys.
+// Thrown (std::logic_error) for laws that their pairing rules refuse; validate() refuses them
+// first, naming the keys.
 [[noreturn]] void unpaired_laws(std::string_view normal, std::string_view dissipation);
 
 struct ForceField {
-  // The normal law (an index into NormalLaws) and its parameters.
+  // The law of each slot (an index into its list).
   std::size_t normal_law = NormalLaws::find("shell");
-  ShellPotential potential;  // r1, r2, v0 (the shell's); r1 is every law's contact distance
-  double k_n = 2000.0;       // "spring", "hertz": stiffness
-  // The dissipation law (an index into DissipationLaws) and its parameters.
-  std::size_t dissipation_law = DissipationLaws::find("friction");
-  double mu = 0.0;  // "friction"
-  FrictionLaw law = FrictionLaw::capped;
-  double epsilon = 1e-3;
-  double restitution = 1.0;  // "dashpot": e
-  double damping = 0.0;      // "kuwabara-kono": gamma_n
+  std::size_t damping_law = DampingLaws::find("none");
+  std::size_t tangential_law = TangentialLaws::find("friction");
+  // potential.r1: every law's contact distance (the shell's hard core R1, the soft laws'
+  // diameter); potential.r2: the shell's outer edge R2 (lengths in R1).
+  double contact_distance = 1.0;
+  double shell_edge = 1.1;
+  // The values of every law's keys (the configuration's law_parameters).
+  LawParameters parameters = default_law_parameters();
   double dt = 5e-4;
-  bool friction_on = true;  // false: no dissipation law at all (the elastic relaxation stage)
+  bool dissipation_on = true;  // false: no dissipation at all (the elastic relaxation stage)
 
   // Selects the laws by their config names; InputError naming the key for an unknown name or
-  // a pair that is not defined.
-  void select_laws(std::string_view normal, std::string_view dissipation);
+  // laws whose pairing rules refuse each other.
+  void select_laws(std::string_view normal, std::string_view damping, std::string_view tangential);
 
   double cutoff() const;  // the normal law's range: pairs closer than this interact
   double core() const;    // a pair at or below this distance is a broken state
@@ -48,25 +46,40 @@ struct ForceField {
     });
   }
 
-  // Calls f(normal, dissipation) with the evaluators of this run's laws (NoDissipation when
-  // dissipation is off), so a caller's loop is compiled once per pair of laws.
+  // Calls f(normal, dissipation) with the evaluators of this run's laws (the dissipation slots
+  // combined by with_sum; NoDissipation when dissipation is off), so a caller's loop is
+  // compiled once per combination of laws.
   template <class F>
   decltype(auto) with_laws(F&& f) const {
-    return NormalLaws::visit(normal_law, [&](auto normal_law_type) -> decltype(auto) {
-      using Normal = typename decltype(normal_law_type)::type;
-      return Normal::with(*this, [&](const auto& normal) -> decltype(auto) {
-        if (!friction_on) return f(normal, NoDissipation{});
-        return DissipationLaws::visit(dissipation_law, [&](auto law_type) -> decltype(auto) {
-          using Dissipation = typename decltype(law_type)::type;
-          if constexpr (Dissipation::template pairs_with<Normal>) {
-            return Dissipation::with(*this, [&](const auto& dissipation) -> decltype(auto) {
-              return f(normal, dissipation);
+    return NormalLaws::visit(normal_law, [&](auto normal_type) -> decltype(auto) {
+      using Normal = typename decltype(normal_type)::type;
+      return Normal::from_params(*this, [&](const auto& normal) -> decltype(auto) {
+        if (!dissipation_on) return f(normal, NoDissipation{});
+        return with_dissipation<Normal>(
+            [&](const auto& dissipation) -> decltype(auto) { return f(normal, dissipation); });
+      });
+    });
+  }
+
+ private:
+  // f(the evaluator of both dissipation slots) for normal law Normal.
+  template <class Normal, class F>
+  decltype(auto) with_dissipation(F&& f) const {
+    return DampingLaws::visit(damping_law, [&](auto damping_type) -> decltype(auto) {
+      using Damping = typename decltype(damping_type)::type;
+      return TangentialLaws::visit(tangential_law, [&](auto tangential_type) -> decltype(auto) {
+        using Tangential = typename decltype(tangential_type)::type;
+        if constexpr (pairs_with<Damping, Normal> && pairs_with<Tangential, Normal>) {
+          return Damping::from_params(*this, [&](const auto& damping) -> decltype(auto) {
+            return Tangential::from_params(*this, [&](const auto& tangential) -> decltype(auto) {
+              return with_sum(damping, tangential, f);
             });
-          } else {
-            unpaired_laws(Normal::name, Dissipation::name);
-            return f(normal, NoDissipation{});  // not reached; gives the branch its type
-          }
-        });
+          });
+        } else {
+          unpaired_laws(Normal::spec.name,
+                        pairs_with<Damping, Normal> ? Tangential::spec.name : Damping::spec.name);
+          return f(NoDissipation{});  // not reached; gives the branch its type
+        }
       });
     });
   }

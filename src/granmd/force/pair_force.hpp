@@ -89,7 +89,7 @@ struct PairTotals {
 };
 
 // Scratch reused from step to step: per-block totals, the particles that felt a dissipative
-// force (friction or damping: `frictional`), and the particles that felt any force.
+// force (friction or damping: `dissipative`), and the particles that felt any force.
 //
 // Why `forced`: in this dilute gas ~5% of the disks are in contact; all others have F = 0
 // exactly. Keeping the forces of those few per block lets the interleaved step kick only
@@ -99,13 +99,13 @@ struct PairTotals {
 // writes them zeroes only the entries the last dense write set (`dense_set`), not the array.
 template <int D>
 struct PairWorkspace {
-  struct Frictional {
+  struct Dissipative {
     std::int32_t i;
     Vec<D> f;      // dissipative force on i
     Vec<D> total;  // the whole force on i
   };
   std::vector<PairTotals> blocks;
-  std::vector<std::vector<Frictional>> frictional;  // per block: dissipative forces
+  std::vector<std::vector<Dissipative>> dissipative;  // per block: dissipative forces
   // Per block, ascending i: the non-zero forces of the last pass (every other force of the
   // block is exactly 0).
   std::vector<std::vector<SparseForce<D>>> forced;
@@ -120,7 +120,7 @@ struct PairWorkspace {
 
   void prepare(std::size_t n_blocks) {
     blocks.assign(n_blocks, PairTotals{});
-    frictional.resize(n_blocks);
+    dissipative.resize(n_blocks);
     if (forced.size() != n_blocks) {
       forced.assign(n_blocks, {});
       dense_set.assign(n_blocks, {});
@@ -136,7 +136,7 @@ struct PairWorkspace {
 template <int D, class Normal, class Dissipation>
 PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const ContactList& contacts,
                              const Normal& normal, const Dissipation& dissipation, double dt,
-                             std::vector<typename PairWorkspace<D>::Frictional>& frictional,
+                             std::vector<typename PairWorkspace<D>::Dissipative>& dissipative,
                              std::vector<SparseForce<D>>& forced, PrefetchStream* ahead = nullptr) {
   const double core = normal.core();
   const double cut2 = normal.cutoff2();
@@ -149,7 +149,7 @@ PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const Contac
   const Box box = s.box;
 
   PairTotals t;
-  frictional.clear();
+  dissipative.clear();
   forced.clear();
   const std::int32_t* __restrict pi = contacts.i[b].data();
   const std::int32_t* __restrict pj = contacts.j[b].data();
@@ -211,7 +211,7 @@ PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const Contac
     }
     if constexpr (Dissipation::active) {
       fi += ff;
-      if (nonzero(ff)) frictional.push_back({i, ff, fi});
+      if (nonzero(ff)) dissipative.push_back({i, ff, fi});
     }
     if (!touched) continue;  // F_i = 0
     forced.push_back({i, fi});
@@ -227,7 +227,7 @@ PairTotals pair_forces_block(std::size_t b, const ParticleState& s, const Contac
   // The dissipated work of the two half kicks this force will drive (v_full and v_half' by the
   // kicks' own expression, so they are the velocities the kicks will produce).
   const double h = 0.5 * dt;
-  for (const auto& f : frictional) {
+  for (const auto& f : dissipative) {
     const double ux = detail::kicked<false>(vx[f.i], f.total.x, h);  // v_full
     const double uy = detail::kicked<false>(vy[f.i], f.total.y, h);
     const double wx = detail::kicked<false>(ux, f.total.x, h);  // v_half'
@@ -308,7 +308,7 @@ PairTotals compute_pair_forces(ParticleState& s, const ContactList& contacts, co
   ws.prepare(n_blocks);
 #pragma omp parallel for schedule(static) if (s.size() > kParallelMin)
   for (std::size_t b = 0; b < n_blocks; ++b) {
-    ws.blocks[b] = pair_forces_block<D>(b, s, contacts, normal, dissipation, dt, ws.frictional[b],
+    ws.blocks[b] = pair_forces_block<D>(b, s, contacts, normal, dissipation, dt, ws.dissipative[b],
                                         ws.forced[b]);
     store_dense_block(b, s, ws.forced[b], ws.dense_set[b], !ws.forced_valid);
   }
@@ -340,7 +340,7 @@ inline void materialize_forces(ParticleState& s, PairWorkspace<D>& ws) {
 #define GRANMD_PAIR_LOOP(Normal, Dissipation)                                                   \
   PairTotals pair_forces_block<2, Normal, Dissipation>(                                         \
       std::size_t, const ParticleState&, const ContactList&, const Normal&, const Dissipation&, \
-      double, std::vector<PairWorkspace<2>::Frictional>&, std::vector<SparseForce<2>>&,         \
+      double, std::vector<PairWorkspace<2>::Dissipative>&, std::vector<SparseForce<2>>&,        \
       PrefetchStream*)
 extern template GRANMD_PAIR_LOOP(ShellPotential, NoDissipation);
 extern template GRANMD_PAIR_LOOP(ShellPotential, CappedFriction);

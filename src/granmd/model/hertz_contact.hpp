@@ -21,11 +21,15 @@
 namespace granmd {
 
 struct HertzContact : SoftContact {
-  static constexpr std::string_view name = "hertz";
-  // Parameters: D = potential.r1, k_n = potential.k_n.
+  static constexpr LawSpec spec{
+      .name = "hertz",
+      .doc = "Hertz contact F = k_n delta^(3/2) on the overlap delta = r1 - r",
+      .params = kSoftContactParams,
+      .cutoff_key = "potential.r1"};
+  // Parameters: D = potential.r1 (the contact distance), k_n = potential.k_n.
   template <class Params, class F>
-  static decltype(auto) with(const Params& p, F&& f) {
-    return f(HertzContact{{p.potential.r1, p.k_n}});
+  static decltype(auto) from_params(const Params& p, F&& f) {
+    return f(HertzContact{{p.contact_distance, p.parameters.number(kContactStiffness)}});
   }
 
   template <int D>

@@ -1,7 +1,7 @@
 #pragma once
 // Viscoelastic normal damping of Kuwabara and Kono (Jpn. J. Appl. Phys. 26, 1230 (1987);
 // derived by Brilliantov, Spahn, Hertzsch and Poeschel, Phys. Rev. E 53, 5382 (1996)),
-// dissipation.law = "kuwabara-kono", with Hertz contact (potential.law = "hertz"): while the
+// dissipation.normal = "kuwabara-kono", with Hertz contact (potential.law = "hertz"): while the
 // disks overlap by delta = D - r,
 //
 //   F_i = -gamma_n sqrt(delta) (g.n) n,     power  P = gamma_n sqrt(delta) (g.n)^2 >= 0.
@@ -15,22 +15,36 @@
 #include <algorithm>
 #include <cmath>
 #include <string_view>
-#include <type_traits>
 
 #include "granmd/model/hertz_contact.hpp"
 #include "granmd/model/pair_law.hpp"
 
 namespace granmd {
 
+inline constexpr ParamSpec kKuwabaraKonoDamping{
+    .section = "dissipation",
+    .key = "damping",
+    .unit = "eps tau/R1^(5/2)",
+    .doc = "viscoelastic damping gamma_n of Kuwabara-Kono",
+    .default_number = 5.0,
+    .lower = 0.0,
+    .note = "0 = elastic"};
+inline constexpr const ParamSpec* kKuwabaraKonoParams[] = {&kKuwabaraKonoDamping};
+inline constexpr std::string_view kKuwabaraKonoNormals[] = {"hertz"};
+
 struct KuwabaraKono {
-  static constexpr std::string_view name = "kuwabara-kono";
-  template <class Normal>
-  static constexpr bool pairs_with = std::is_same_v<Normal, HertzContact>;
+  static constexpr LawSpec spec{
+      .name = "kuwabara-kono",
+      .doc = "viscoelastic normal damping -gamma_n sqrt(delta) (g.n) n of Hertz contact",
+      .params = kKuwabaraKonoParams,
+      .needs_normal = kKuwabaraKonoNormals,
+      .needs_why = "the viscoelastic damping of Hertz contact"};
   // Parameters: dissipation.damping and D = potential.r1.
   template <class Params, class F>
-  static decltype(auto) with(const Params& p, F&& f) {
-    if (p.damping == 0.0) return f(NoDissipation{});
-    return f(KuwabaraKono{p.damping, p.potential.r1});
+  static decltype(auto) from_params(const Params& p, F&& f) {
+    const double damping = p.parameters.number(kKuwabaraKonoDamping);
+    if (damping == 0.0) return f(NoDissipation{});
+    return f(KuwabaraKono{damping, p.contact_distance});
   }
 
   static constexpr bool active = true;

@@ -1,5 +1,5 @@
 #pragma once
-// Linear normal damping (dashpot), dissipation.law = "dashpot", with the linear spring
+// Linear normal damping (dashpot), dissipation.normal = "dashpot", with the linear spring
 // (potential.law = "spring"): while the disks overlap, the force on i
 //
 //   F_i = -gamma_n (g.n) n,     power  P = -F_i . g = gamma_n (g.n)^2 >= 0,
@@ -27,7 +27,6 @@
 #include <cmath>
 #include <numbers>
 #include <string_view>
-#include <type_traits>
 
 #include "granmd/model/pair_law.hpp"
 #include "granmd/model/spring_contact.hpp"
@@ -45,14 +44,31 @@ inline double dashpot_damping(double restitution, double k_n) {
   return 2.0 * zeta * std::sqrt(kReducedMass * k_n);
 }
 
+inline constexpr ParamSpec kDashpotRestitution{
+    .section = "dissipation",
+    .key = "restitution",
+    .unit = "1",
+    .doc = "normal coefficient of restitution e of the dashpot (sets gamma_n from potential.k_n)",
+    .default_number = 0.9,
+    .lower = 0.0,
+    .lower_inclusive = false,
+    .upper = 1.0,
+    .note = "1 = elastic"};
+inline constexpr const ParamSpec* kDashpotParams[] = {&kDashpotRestitution, &kContactStiffness};
+inline constexpr std::string_view kDashpotNormals[] = {"spring"};
+
 struct LinearDashpot {
-  static constexpr std::string_view name = "dashpot";
-  template <class Normal>
-  static constexpr bool pairs_with = std::is_same_v<Normal, SpringContact>;
+  static constexpr LawSpec spec{
+      .name = "dashpot",
+      .doc = "linear normal damping -gamma_n (g.n) n, gamma_n from a restitution e",
+      .params = kDashpotParams,
+      .needs_normal = kDashpotNormals,
+      .needs_why = "its gamma_n is set from dissipation.restitution for the linear spring"};
   // Parameters: dissipation.restitution and potential.k_n.
   template <class Params, class F>
-  static decltype(auto) with(const Params& p, F&& f) {
-    const double gamma_n = dashpot_damping(p.restitution, p.k_n);
+  static decltype(auto) from_params(const Params& p, F&& f) {
+    const double gamma_n = dashpot_damping(p.parameters.number(kDashpotRestitution),
+                                           p.parameters.number(kContactStiffness));
     if (gamma_n == 0.0) return f(NoDissipation{});
     return f(LinearDashpot{gamma_n});
   }

@@ -10,21 +10,23 @@
 //   velocities, docs/friction.md), g.n < 0 while the disks approach.
 //   For a contact distance D the overlap is delta = D - r > 0.
 //
-// A normal law (potential.law) is a struct with
-//   name                      its config value,
-//   with(params, f)           calls f(evaluator) with the evaluator built from the run's
-//                             parameters (ForceField, force/force_field.hpp),
+// Every law declares itself in a LawSpec (model/law_spec.hpp): `spec` (its config name, the
+// keys it reads with their defaults, units and bounds, the normal laws it pairs with), and has
+//   from_params(params, f)    calls f(evaluator) with the evaluator built from the run's
+//                             parameters (ForceField, force/force_field.hpp: the law's keys in
+//                             ForceField::parameters, the contact distance, dt).
+// A normal law (slot potential.law) has in addition
 //   cutoff(), cutoff2()       the range of the force (r < cutoff: contact) and its square,
 //   core()                    the distance at or below which the state is broken (the run stops),
 //   force(PairGeometry<D>)    NormalForce<D>: the conservative force on i (on j its negative),
 //                             its component along n and the pair's potential energy.
-// A dissipation law (dissipation.law) is a struct with
-//   name, with(params, f)     as above (f may receive one of several evaluators, or
-//                             NoDissipation when the law dissipates nothing),
-//   pairs_with<Normal>        whether it is defined with that normal law.
-// Its evaluators have `active` (false: compiled out of the loop) and
+// A dissipation law (slots dissipation.normal: normal damping, dissipation.tangential: the
+// friction force) passes to f one of several evaluators, or NoDissipation when it dissipates
+// nothing. Its evaluators have `active` (false: compiled out of the loop) and
 //   force(PairGeometry<D>, NormalForce<D>)  DissipativeForce<D>: the force on i and the pair's
 //                             power.
+// The two dissipation slots enter the loop as one evaluator (with_sum below): the sum of both,
+// or the active one alone, so a run with one slot active has the loop of that law only.
 // The force() functions are templates on the dimension D: a law is written once, with the
 // vector operations below (scaled, dot), which spell out the components, so the 2D loop is the
 // arithmetic it always was and the 3D loop adds the z terms at compile time.
@@ -34,7 +36,10 @@
 // The dissipative force enters the energy budget exactly (the work of the half kicks,
 // force/pair_force.hpp): KE + PE + W is conserved to the conservative integrator's error.
 
+#include <string_view>
+
 #include "granmd/core/vec.hpp"
+#include "granmd/model/law_spec.hpp"
 
 namespace granmd {
 
@@ -69,5 +74,43 @@ struct NoDissipation {
     return {{}, 0.0};
   }
 };
+
+// The law "none" of a dissipation slot (dissipation.normal, dissipation.tangential).
+struct NoDissipationLaw {
+  static constexpr LawSpec spec{"none", "nothing in this slot"};
+  template <class Params, class F>
+  static decltype(auto) from_params(const Params&, F&& f) {
+    return f(NoDissipation{});
+  }
+};
+
+// The evaluator of two dissipation slots at once: forces and powers summed (the normal damping
+// first, then the friction, so each sum has one fixed order).
+template <class Damping, class Tangential>
+struct DissipationSum {
+  static constexpr bool active = true;
+  Damping damping;
+  Tangential tangential;
+  template <int D>
+  [[gnu::always_inline]] DissipativeForce<D> force(const PairGeometry<D>& p,
+                                                   const NormalForce<D>& n) const {
+    const DissipativeForce<D> a = damping.force(p, n);
+    const DissipativeForce<D> b = tangential.force(p, n);
+    return {a.f + b.f, a.power + b.power};
+  }
+};
+
+// f(the evaluator of both slots): the sum when both are active, else the active one itself (an
+// inactive slot is compiled out, so e.g. the paper's friction alone runs the loop it always had).
+template <class Damping, class Tangential, class F>
+decltype(auto) with_sum(const Damping& damping, const Tangential& tangential, F&& f) {
+  if constexpr (!Damping::active) {
+    return f(tangential);
+  } else if constexpr (!Tangential::active) {
+    return f(damping);
+  } else {
+    return f(DissipationSum<Damping, Tangential>{damping, tangential});
+  }
+}
 
 }  // namespace granmd

@@ -15,12 +15,27 @@
 
 namespace granmd {
 
+inline constexpr ParamSpec kShellAmplitude{
+    .section = "potential",
+    .key = "v0",
+    .unit = "eps",
+    .doc = "amplitude V0 of the shell: V(r) = V0 (r - r2)^2 / (r - r1)^2 on [r1, r2)",
+    .default_number = 10.0,
+    .lower = 0.0,
+    .lower_inclusive = false};
+inline constexpr const ParamSpec* kShellParams[] = {&kShellAmplitude};
+
 struct ShellPotential {
-  static constexpr std::string_view name = "shell";
-  // Parameters: potential.r1, potential.r2, potential.v0.
+  static constexpr LawSpec spec{
+      .name = "shell",
+      .doc = "the paper's hard core r1 + thin shell to r2 (Eq. 1 of arXiv:1609.01114)",
+      .params = kShellParams,
+      .cutoff_key = "potential.r2"};
+  // Parameters: R1 = potential.r1 (the contact distance), R2 = potential.r2, V0 = potential.v0.
   template <class Params, class F>
-  static decltype(auto) with(const Params& p, F&& f) {
-    return f(p.potential);
+  static decltype(auto) from_params(const Params& p, F&& f) {
+    return f(
+        ShellPotential{p.contact_distance, p.shell_edge, p.parameters.number(kShellAmplitude)});
   }
 
   double r1 = 1.0;

@@ -1,6 +1,6 @@
 #pragma once
 // Solid (Coulomb-like) friction between disks in contact (Eq. 3 of arXiv:1609.01114),
-// dissipation.law = "friction" (the default).
+// dissipation.tangential = "friction" (the default).
 //
 // For a pair with relative velocity g = v_i - v_j and normal force magnitude |F_n|, the friction
 // on j is  +mu |F_n| g/|g|  and on i  -mu |F_n| g/|g|  (third law; it opposes the relative
@@ -30,8 +30,8 @@ namespace granmd {
 
 using NoFriction = NoDissipation;
 
-// friction.regularization: "cap" | "none" | "smooth".
-enum class FrictionLaw { capped, paper, smooth };
+// friction.regularization: "cap" | "none" | "smooth", in the order of kRegularizations.
+enum class FrictionRegularization { capped, paper, smooth };
 
 namespace detail {
 // Force on i  -s g  and power  s |g|^2  (g2 = |g|^2 as the scale was computed from).
@@ -88,21 +88,51 @@ struct SmoothFriction {
   }
 };
 
+inline constexpr ParamSpec kFrictionMu{.section = "friction",
+                                       .key = "mu",
+                                       .unit = "1",
+                                       .doc = "friction coefficient mu (0: no friction)",
+                                       .default_number = 0.10,
+                                       .lower = 0.0};
+inline constexpr std::string_view kRegularizations[] = {"cap", "none", "smooth"};
+inline constexpr ParamSpec kFrictionRegularization{
+    .section = "friction",
+    .key = "regularization",
+    .unit = "",
+    .doc = "the direction g/|g| at g -> 0: capped impulse, exact, or smoothed (docs/friction.md)",
+    .choices = kRegularizations};
+inline constexpr ParamSpec kFrictionEpsilon{
+    .section = "friction",
+    .key = "epsilon",
+    .unit = "R1/tau",
+    .doc = "velocity scale of the \"smooth\" regularization",
+    .default_number = 1e-3,
+    .lower = 0.0,
+    .lower_inclusive = false};
+inline constexpr const ParamSpec* kSolidFrictionParams[] = {&kFrictionMu, &kFrictionRegularization,
+                                                            &kFrictionEpsilon};
+
 // The law as the config names it: one of the evaluators above, from friction.mu,
-// friction.regularization, friction.epsilon and the time step (the cap).
+// friction.regularization, friction.epsilon and the time step (the cap). It uses only |F_n|,
+// so it pairs with every normal law.
 struct SolidFriction {
-  static constexpr std::string_view name = "friction";
-  template <class Normal>
-  static constexpr bool pairs_with = true;  // uses only |F_n|: any normal law
+  static constexpr LawSpec spec{
+      .name = "friction",
+      .doc = "the paper's solid friction -mu |F_n| g/|g| (Eq. 3 of arXiv:1609.01114)",
+      .params = kSolidFrictionParams};
 
   template <class Params, class F>
-  static decltype(auto) with(const Params& p, F&& f) {
-    if (p.mu == 0.0) return f(NoFriction{});
-    switch (p.law) {
-      case FrictionLaw::paper: return f(PaperFriction{p.mu});
-      case FrictionLaw::smooth: return f(SmoothFriction{p.mu, p.epsilon * p.epsilon});
-      case FrictionLaw::capped:
-      default: return f(CappedFriction{p.mu, 0.5 / p.dt});
+  static decltype(auto) from_params(const Params& p, F&& f) {
+    const double mu = p.parameters.number(kFrictionMu);
+    if (mu == 0.0) return f(NoFriction{});
+    switch (static_cast<FrictionRegularization>(p.parameters.choice(kFrictionRegularization))) {
+      case FrictionRegularization::paper: return f(PaperFriction{mu});
+      case FrictionRegularization::smooth: {
+        const double epsilon = p.parameters.number(kFrictionEpsilon);
+        return f(SmoothFriction{mu, epsilon * epsilon});
+      }
+      case FrictionRegularization::capped:
+      default: return f(CappedFriction{mu, 0.5 / p.dt});
     }
   }
 };

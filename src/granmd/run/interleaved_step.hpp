@@ -54,7 +54,7 @@ InterleavedResult interleaved_step(ParticleState& s, const ContactList& contacts
     before_forces(b);
     const double t1 = omp_get_wtime();
     ws.blocks[b] = pair_forces_block<D>(static_cast<std::size_t>(b), s, contacts, normal,
-                                        dissipation, dt, ws.frictional[b], ws.forced[b], ahead);
+                                        dissipation, dt, ws.dissipative[b], ws.forced[b], ahead);
     sec.before += t1 - t0;
     sec.force += omp_get_wtime() - t1;
   };

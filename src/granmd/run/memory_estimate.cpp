@@ -40,11 +40,11 @@ constexpr double kOuterPerPair = 4 * (1.75 + 1.5);
 // pairs out of range are dropped (the capacity stays).
 constexpr double kContactPerOuterPair = 4 + 4;
 // Force workspace (force/pair_force.hpp), per disk that feels a force: the sparse force (i, fx,
-// fy: 24 bytes with padding), its dense_set entry (4) and, with friction, the frictional record
+// fy: 24 bytes with padding), its dense_set entry (4) and, with friction, the dissipative record
 // (40). About 5 % of the disks in the gas; twice that is budgeted for the clusters.
 constexpr double kForcedFraction = 0.1;
 constexpr double kWorkspacePerForced = 24 + 4 + 40;
-// 3D: the sparse force (i, fx, fy, fz: 32 bytes), dense_set (4), the frictional record (56).
+// 3D: the sparse force (i, fx, fy, fz: 32 bytes), dense_set (4), the dissipative record (56).
 constexpr double kWorkspacePerForced3 = 32 + 4 + 56;
 // Listed partners per disk: the shell keeps pairs beyond r2 almost always (V0 = 10 against a
 // kinetic energy ~0.5), so a disk has sigma pi ((r2 + skin)^2 - r2^2) partners in a uniform

@@ -146,7 +146,7 @@ class RunDriver {
     totals.contacts = static_cast<std::int64_t>(scalar("pair_contacts"));
     sim_ = make_engine(std::move(ckpt.state), simulation_setup(config_), /*forces_valid=*/true,
                        totals);
-    sim_->set_friction(sim_->state().step >= 0);
+    sim_->set_dissipation(sim_->state().step >= 0);
   }
 
   // Called with the directory locked (the lock file is the one entry that may be there).
@@ -275,7 +275,7 @@ class RunDriver {
     const double particles = static_cast<double>(sim_->state().size());
     while (sim_->state().step < last_step_) {
       const std::int64_t step = sim_->state().step;
-      sim_->set_friction(step >= 0);  // friction acts from t > 0 on
+      sim_->set_dissipation(step >= 0);  // dissipation acts from t > 0 on
       std::int64_t until = next_event(step);
       if (governor.short_chunk()) until = std::min(until, step + ThreadGovernor::kProbeSteps);
       if (govern) omp_set_num_threads(governor.threads());  // any count gives the same bits

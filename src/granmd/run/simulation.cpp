@@ -263,7 +263,7 @@ void BasicSimulation<D>::check_pair_totals() const {
           "The hard core was crossed, which the potential forbids: the impact was too fast for "
           "the time step. Hint: reduce integrator.dt (now {}) or the initial speed.",
           state_.step, state_.time, state_.id[i], state_.id[j], totals_.bad_r,
-          setup_.forces.potential.r1, setup_.forces.dt),
+          setup_.forces.contact_distance, setup_.forces.dt),
       state_.id[i], state_.id[j], totals_.bad_r);
 }
 

@@ -41,7 +41,7 @@ class Engine {
   virtual Thermo thermo() const = 0;
   virtual Timers& timers() = 0;
   virtual double dt() const = 0;
-  virtual void set_friction(bool on) = 0;
+  virtual void set_dissipation(bool on) = 0;
   virtual void recompute_forces() = 0;
 };
 
@@ -72,7 +72,7 @@ class BasicSimulation final : public Engine {
   // Of those, the steps that rebuilt the contact list inside the pass.
   std::int64_t interleaved_rebuilds() const { return interleaved_rebuilds_; }
   double dt() const override { return setup_.forces.dt; }
-  void set_friction(bool on) override { setup_.forces.friction_on = on; }
+  void set_dissipation(bool on) override { setup_.forces.dissipation_on = on; }
 
   // Recomputes the forces at the current positions and velocities (after a change of law).
   void recompute_forces() override;

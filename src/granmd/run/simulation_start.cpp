@@ -18,14 +18,11 @@ namespace granmd {
 
 SimulationSetup simulation_setup(const Config& c) {
   SimulationSetup s;
-  s.forces.potential = {c.potential.r1, c.potential.r2, c.potential.v0};
-  s.forces.k_n = c.potential.k_n;
-  s.forces.mu = c.friction.mu;
-  s.forces.law = parse_friction_law(c.friction.regularization);
-  s.forces.epsilon = c.friction.epsilon;
-  s.forces.restitution = c.dissipation.restitution;
-  s.forces.damping = c.dissipation.damping;
-  s.forces.select_laws(c.potential.law, c.dissipation.law);
+  // The laws' own keys travel as one block (each law reads its own: model/law_registry.hpp).
+  s.forces.contact_distance = c.potential.r1;
+  s.forces.shell_edge = c.potential.r2;
+  s.forces.parameters = c.law_parameters;
+  s.forces.select_laws(c.potential.law, c.dissipation.normal, c.dissipation.tangential);
   s.forces.dt = c.integrator.dt;
   s.skin = c.neighbor.skin;
   s.contact_skin = c.neighbor.contact_skin;
@@ -66,7 +63,7 @@ StartedSimulation start_simulation(Config c) {
   const Config& config = started.config;
   try {
     started.simulation = make_engine(std::move(state), simulation_setup(config));
-    started.simulation->set_friction(started.simulation->state().step >= 0);
+    started.simulation->set_dissipation(started.simulation->state().step >= 0);
     if (started.simulation->state().step < 0)
       started.simulation->recompute_forces();  // elastic stage
   } catch (const PhysicsError& e) {
@@ -110,7 +107,7 @@ void advance_through_stages(Engine& sim, std::int64_t steps) {
   const std::int64_t end = sim.state().step + steps;
   while (sim.state().step < end) {
     const std::int64_t step = sim.state().step;
-    sim.set_friction(step >= 0);
+    sim.set_dissipation(step >= 0);
     const std::int64_t until = step < 0 ? std::min<std::int64_t>(0, end) : end;
     sim.advance(until - step);
   }
