@@ -71,7 +71,8 @@ SimulationSetup spring_dashpot_friction(double restitution, double mu, double dt
 // Oblique impacts (b = 0.3, 0.6 of a diameter) at two speeds: the engine's outgoing relative
 // velocity equals the RK4 integration of the contact ODE above to the integrator's O(dt) error
 // (the dashpot and the friction read the half-step velocities). Measured at dt = 1e-5: within
-// 5e-4 of v in both components; both slots act (each alone gives a velocity 2e-2 v or more away).
+// 4.6e-5 v in both components (asserted: 2e-4 v); both slots act (each alone ends 0.13-0.24 v
+// away from the combined reference).
 TEST(LawCombinations, ObliqueSpringDashpotFrictionCollisionMatchesTheContactOde) {
   const double k_n = 2000.0, e = 0.8, mu = 0.2, dt = 1e-5;
   const double gamma_n = dashpot_damping(e, k_n);
@@ -92,13 +93,13 @@ TEST(LawCombinations, ObliqueSpringDashpotFrictionCollisionMatchesTheContactOde)
       const double gx = sim.state().vx[0] - sim.state().vx[1];
       const double gy = sim.state().vy[0] - sim.state().vy[1];
       const auto want = reference_collision(v, b, k_n, gamma_n, mu);
-      EXPECT_NEAR(gx, want[0], 5e-4 * v) << "v " << v << " b " << b;
-      EXPECT_NEAR(gy, want[1], 5e-4 * v) << "v " << v << " b " << b;
+      EXPECT_NEAR(gx, want[0], 2e-4 * v) << "v " << v << " b " << b;
+      EXPECT_NEAR(gy, want[1], 2e-4 * v) << "v " << v << " b " << b;
       // Each slot on its own is far from the combined reference: both acted.
       const auto damping_only = reference_collision(v, b, k_n, gamma_n, 0.0);
       const auto friction_only = reference_collision(v, b, k_n, 0.0, mu);
-      EXPECT_GT(std::hypot(want[0] - damping_only[0], want[1] - damping_only[1]), 2e-2 * v);
-      EXPECT_GT(std::hypot(want[0] - friction_only[0], want[1] - friction_only[1]), 2e-2 * v);
+      EXPECT_GT(std::hypot(want[0] - damping_only[0], want[1] - damping_only[1]), 0.1 * v);
+      EXPECT_GT(std::hypot(want[0] - friction_only[0], want[1] - friction_only[1]), 0.1 * v);
     }
   }
 }

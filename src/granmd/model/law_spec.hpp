@@ -59,8 +59,8 @@ struct LawSpec {
   std::span<const ParamSpec* const> params = {};
   std::span<const std::string_view> needs_normal = {};
   std::string_view needs_why = {};  // why it needs those normal laws
-  // Normal laws: the key whose value is the law's range (the neighbour cells are that plus the
-  // skin) and the distance at or below which a pair is a broken state, in words.
+  // Normal laws: the key whose value is the law's range (validation sizes the neighbour cells
+  // as that plus the skin, and names the key).
   std::string_view cutoff_key = {};
 
   constexpr bool pairs_with(std::string_view normal) const {
