@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   const analysis::FrameAnalysis analyse;
   std::vector<double> totals;
   for (int r = 0; r < repeats; ++r) {
-    const analysis::FrameResult f = analyse(s.x, s.y, s.vx, s.vy, L, m, 0.0);
+    const analysis::FrameResult<2> f = analyse.compute<2>({s.x, s.y}, {s.vx, s.vy}, L, m, 0.0);
     const analysis::FrameTimings& t = f.timings;
     std::printf(
         "N %ld M %d: total %.4f s (coarse %.4f, C+S %.4f, velocity %.4f, vortices %.4f, "

@@ -43,22 +43,22 @@ std::array<double, 3> random_direction(Rng& rng) {
 // ---- lattice -------------------------------------------------------------------------------
 
 TEST(Lattice3, ValidatesLikeTheSquareLattice) {
-  expect_input_error([] { Lattice3(100.0, 1); }, {"lattice size M = 1", "M >= 2"});
-  expect_input_error([] { Lattice3(100.0, 200); }, {"M = 200", "does not fit", "L/M"});
-  expect_input_error([] { Lattice3(0.0, 8); }, {"box_length"});
+  expect_input_error([] { Lattice<3>(100.0, 1); }, {"lattice size M = 1", "M >= 2"});
+  expect_input_error([] { Lattice<3>(100.0, 200); }, {"M = 200", "does not fit", "L/M"});
+  expect_input_error([] { Lattice<3>(0.0, 8); }, {"box_length"});
   // the configuration refuses such a lattice before a run, with the same bound
   EXPECT_EQ(kMaxAnalysisLattice3, kMaxLatticeSizeIn<3>);
   constexpr int too_big = kMaxLatticeSizeIn<3> + 1;
-  expect_input_error([] { Lattice3(10.0 * too_big, too_big); },
+  expect_input_error([] { Lattice<3>(10.0 * too_big, too_big); },
                      {fmt::format("M = {}", too_big), "M <="});
-  const Lattice3 l(15.0, 5);
+  const Lattice<3> l(15.0, 5);
   EXPECT_EQ(l.sites(), 125u);
   EXPECT_EQ(l.max_shell(), 2);
   EXPECT_DOUBLE_EQ(l.cell_side(), 3.0);
 }
 
 TEST(Lattice3, SiteIndexIsRowMajorXFastest) {
-  const Lattice3 l(7.0, 7);
+  const Lattice<3> l(7.0, 7);
   for (std::size_t i = 0; i < l.sites(); ++i) {
     const auto c = l.coords(i);
     EXPECT_EQ(static_cast<std::size_t>((c[2] * 7 + c[1]) * 7 + c[0]), i);
@@ -91,10 +91,10 @@ TEST(CoarseGrain3, MatchesBoxByBoxMembership) {
   // a = L/M = 2 exactly, so the interval test below is exact in floating point.
   const int M = 6;
   const double L = 2.0 * M;
-  const Lattice3 lat(L, M);
+  const Lattice<3> lat(L, M);
   const std::size_t N = 700;  // ~3 per box: some boxes empty, some above the mean
   const Gas3 gas = random_gas3(N, L, 42);
-  const CoarseGrid3 g =
+  const CoarseGrid<3> g =
       coarse_grain<3>({gas.x[0], gas.x[1], gas.x[2]}, {gas.v[0], gas.v[1], gas.v[2]}, lat);
   ASSERT_EQ(g.count.size(), cube(M));
   EXPECT_EQ(g.particles, N);
@@ -133,7 +133,7 @@ TEST(CoarseGrain3, MatchesBoxByBoxMembership) {
 }
 
 TEST(CoarseGrain3, StrictMeanCountClampAndZeroVelocity) {
-  const Lattice3 lat(4.0, 2);  // 8 boxes of side 2; N = 8 particles, mean count 1
+  const Lattice<3> lat(4.0, 2);  // 8 boxes of side 2; N = 8 particles, mean count 1
   const double top = std::nextafter(4.0, 0.0);
   // Box 0 holds two, boxes 1..5 one each, box 6 none, box 7 (the far corner, where x just below
   // L may round to x/a = M and is clamped) one at rest.
@@ -143,7 +143,7 @@ TEST(CoarseGrain3, StrictMeanCountClampAndZeroVelocity) {
   const std::vector<double> vx = {1.0, 1.0, 0.0, 1.0, 1.0, 1.0, 0.0, 0.0};
   const std::vector<double> vy = {0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0};
   const std::vector<double> vz = {2.0, 0.0, -3.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  const CoarseGrid3 g = coarse_grain(x, y, z, vx, vy, vz, lat);
+  const CoarseGrid<3> g = coarse_grain<3>({x, y, z}, {vx, vy, vz}, lat);
   EXPECT_EQ(g.count, (std::vector<std::int32_t>{2, 1, 1, 1, 1, 1, 0, 1}));
   EXPECT_EQ(g.psi, (std::vector<double>{1, -1, -1, -1, -1, -1, -1, -1}));  // 1 > 1 is false
   EXPECT_DOUBLE_EQ(g.v[0][0], 1.0);
@@ -157,31 +157,42 @@ TEST(CoarseGrain3, StrictMeanCountClampAndZeroVelocity) {
 }
 
 TEST(CoarseGrain3, RejectsBadInputNamingTheArray) {
-  const Lattice3 lat(10.0, 2);
+  const Lattice<3> lat(10.0, 2);
   const std::vector<double> ok = {1.0, 2.0}, one = {1.0};
   const std::vector<double> out = {1.0, 10.0};
   const std::vector<double> nan = {1.0, std::numeric_limits<double>::quiet_NaN()};
-  expect_input_error([&] { coarse_grain(ok, ok, one, ok, ok, ok, lat); },
-                     {"coarse_grain", "z has 1"});
-  expect_input_error([&] { coarse_grain(ok, ok, ok, ok, ok, one, lat); }, {"vz has 1"});
-  expect_input_error([&] { coarse_grain(ok, ok, out, ok, ok, ok, lat); }, {"z[1] = 10", "[0, L)"});
-  expect_input_error([&] { coarse_grain(ok, ok, ok, ok, ok, nan, lat); }, {"vz[1]", "not finite"});
+  expect_input_error(
+      [&] {
+        coarse_grain<3>({ok, ok, one}, {ok, ok, ok}, lat);
+      },
+      {"coarse_grain", "z has 1"});
+  expect_input_error([&] { coarse_grain<3>({ok, ok, ok}, {ok, ok, one}, lat); }, {"vz has 1"});
+  expect_input_error(
+      [&] {
+        coarse_grain<3>({ok, ok, out}, {ok, ok, ok}, lat);
+      },
+      {"z[1] = 10", "[0, L)"});
+  expect_input_error(
+      [&] {
+        coarse_grain<3>({ok, ok, ok}, {ok, ok, nan}, lat);
+      },
+      {"vz[1]", "not finite"});
 }
 
 // ---- correlation and structure factor --------------------------------------------------------
 
-void expect_same(const CorrelationResult3& fast, const CorrelationResult3& ref) {
+void expect_same(const CorrelationResult<3>& fast, const CorrelationResult<3>& ref) {
   constexpr double tol = 1e-12;
   EXPECT_EQ(fast.components, ref.components);
   EXPECT_NEAR(fast.c0, ref.c0, tol * std::abs(ref.c0));
   EXPECT_EQ(fast.r_count, ref.r_count);
   EXPECT_EQ(fast.k_count, ref.k_count);
-  using Curve = std::vector<double> CorrelationResult3::*;
+  using Curve = std::vector<double> CorrelationResult<3>::*;
   const std::pair<Curve, const char*> curves[] = {
-      {&CorrelationResult3::mean, "mean"},   {&CorrelationResult3::c_map, "c_map"},
-      {&CorrelationResult3::s_map, "s_map"}, {&CorrelationResult3::c_raw, "c_raw"},
-      {&CorrelationResult3::c, "c"},         {&CorrelationResult3::s, "s"},
-      {&CorrelationResult3::r, "r"},         {&CorrelationResult3::k, "k"}};
+      {&CorrelationResult<3>::mean, "mean"},   {&CorrelationResult<3>::c_map, "c_map"},
+      {&CorrelationResult<3>::s_map, "s_map"}, {&CorrelationResult<3>::c_raw, "c_raw"},
+      {&CorrelationResult<3>::c, "c"},         {&CorrelationResult<3>::s, "s"},
+      {&CorrelationResult<3>::r, "r"},         {&CorrelationResult<3>::k, "k"}};
   for (const auto& [curve, name] : curves) expect_all_near(fast.*curve, ref.*curve, tol, name);
   for (auto l :
        {&CorrelationLengths::quarter, &CorrelationLengths::half, &CorrelationLengths::zero}) {
@@ -196,16 +207,17 @@ class Fft3MatchesDirectSum : public ::testing::TestWithParam<int> {};
 
 TEST_P(Fft3MatchesDirectSum, ScalarGaussianField) {
   const int M = GetParam();
-  const Lattice3 lat(M * kPaperCellSide, M);
+  const Lattice<3> lat(M * kPaperCellSide, M);
   const auto a = testing::gaussian_field(cube(M), 500 + M);
-  expect_same(FieldCorrelation3(lat, {.keep_maps = true}).scalar(a), reference_correlation(lat, a));
+  expect_same(FieldCorrelation<3>(lat, {.keep_maps = true}).scalar(a),
+              reference_correlation(lat, a));
 }
 
 TEST_P(Fft3MatchesDirectSum, ScalarSignField) {
   const int M = GetParam();
-  const Lattice3 lat(M * kPaperCellSide, M);
+  const Lattice<3> lat(M * kPaperCellSide, M);
   const auto a = testing::sign_field(cube(M), 600 + M, 0.3);
-  const CorrelationResult3 fast = FieldCorrelation3(lat, {.keep_maps = true}).scalar(a);
+  const CorrelationResult<3> fast = FieldCorrelation<3>(lat, {.keep_maps = true}).scalar(a);
   expect_same(fast, reference_correlation(lat, a));
   // Parseval: sum_q S(q) = M^3 C(0), and C(0) = 1 - <psi>^2 for a +-1 field.
   double total = 0.0;
@@ -216,7 +228,7 @@ TEST_P(Fft3MatchesDirectSum, ScalarSignField) {
 
 TEST_P(Fft3MatchesDirectSum, UnitVectorFieldWithEmptyBoxes) {
   const int M = GetParam();
-  const Lattice3 lat(M * kPaperCellSide, M);
+  const Lattice<3> lat(M * kPaperCellSide, M);
   Rng rng(700 + M);
   std::array<std::vector<double>, 3> u;
   for (auto& c : u) c.assign(cube(M), 0.0);
@@ -225,8 +237,8 @@ TEST_P(Fft3MatchesDirectSum, UnitVectorFieldWithEmptyBoxes) {
     const auto n = random_direction(rng);
     for (int d = 0; d < 3; ++d) u[d][i] = n[d];
   }
-  const CorrelationResult3 fast =
-      FieldCorrelation3(lat, {.keep_maps = true}).vector(u[0], u[1], u[2]);
+  const CorrelationResult<3> fast =
+      FieldCorrelation<3>(lat, {.keep_maps = true}).vector(u[0], u[1], u[2]);
   EXPECT_EQ(fast.components, 3);
   expect_same(fast, reference_correlation(lat, u[0], u[1], u[2]));
   // The lengths are those of the dimension-free rule on the normalised curve.
@@ -242,7 +254,7 @@ TEST(Correlation3, PlaneWaveHasItsStructureFactorAtItsWavevector) {
   // C(r) = cos(2 pi q0.r / M) / 2. q0 = (3, 9, 1) has minimum image (3, -1, 1), |q0| = sqrt(11):
   // shell 3; its mirror -q0 = (7, 1, 9) lies in the half of the zone FFTW does not store.
   const int M = 10;
-  const Lattice3 lat(M * 1.5, M);
+  const Lattice<3> lat(M * 1.5, M);
   const std::array<int, 3> q0 = {3, 9, 1};
   std::vector<double> a(cube(M)), expect_c(cube(M));
   for (std::size_t i = 0; i < cube(M); ++i) {
@@ -251,7 +263,7 @@ TEST(Correlation3, PlaneWaveHasItsStructureFactorAtItsWavevector) {
     a[i] = std::cos(phase);
     expect_c[i] = 0.5 * std::cos(phase);
   }
-  const CorrelationResult3 res = FieldCorrelation3(lat, {.keep_maps = true}).scalar(a);
+  const CorrelationResult<3> res = FieldCorrelation<3>(lat, {.keep_maps = true}).scalar(a);
   const double peak = static_cast<double>(cube(M)) / 4.0;
   const std::size_t plus = lat.index(q0), minus = lat.index({M - q0[0], M - q0[1], M - q0[2]});
   for (std::size_t i = 0; i < cube(M); ++i)
@@ -271,8 +283,8 @@ TEST(Correlation3, FieldConstantInZReproducesItsCrossSection) {
   // a3(x, y, z) = a2(x, y): C3(dx, dy, dz) = C2(dx, dy) for every dz, and B3(q) = M B2(qx, qy)
   // at qz = 0, 0 otherwise, so S3(qx, qy, 0) = M S2(qx, qy) (S per site: |B|^2 / M^D).
   const int M = 9;
-  const Lattice lat2(M * 2.0, M);
-  const Lattice3 lat3(M * 2.0, M);
+  const Lattice<2> lat2(M * 2.0, M);
+  const Lattice<3> lat3(M * 2.0, M);
   const std::size_t sq = static_cast<std::size_t>(M) * M;
   const auto ux2 = testing::gaussian_field(sq, 31), uy2 = testing::gaussian_field(sq, 32, -0.2);
   std::vector<double> ux3(cube(M)), uy3(cube(M)), uz3(cube(M), 0.0);
@@ -280,8 +292,9 @@ TEST(Correlation3, FieldConstantInZReproducesItsCrossSection) {
     ux3[i] = ux2[i % sq];
     uy3[i] = uy2[i % sq];
   }
-  const CorrelationResult c2 = FieldCorrelation(lat2, {.keep_maps = true}).vector(ux2, uy2);
-  const CorrelationResult3 c3 = FieldCorrelation3(lat3, {.keep_maps = true}).vector(ux3, uy3, uz3);
+  const CorrelationResult<2> c2 = FieldCorrelation<2>(lat2, {.keep_maps = true}).vector(ux2, uy2);
+  const CorrelationResult<3> c3 =
+      FieldCorrelation<3>(lat3, {.keep_maps = true}).vector(ux3, uy3, uz3);
   EXPECT_NEAR(c3.c0, c2.c0, 1e-12 * c2.c0);
   EXPECT_NEAR(c3.c_raw[0], c2.c_raw[0], 1e-12 * c2.c0);  // shell 0 is the origin in both
   for (std::size_t i = 0; i < cube(M); ++i) {
@@ -293,9 +306,9 @@ TEST(Correlation3, FieldConstantInZReproducesItsCrossSection) {
 }
 
 TEST(Correlation3, RejectsFieldsOfTheWrongSize) {
-  const Lattice3 lat(8.0, 4);
+  const Lattice<3> lat(8.0, 4);
   const std::vector<double> flat(16, 1.0);
-  expect_input_error([&] { FieldCorrelation3(lat).scalar(flat); }, {"component 0", "M^3 = 64"});
+  expect_input_error([&] { FieldCorrelation<3>(lat).scalar(flat); }, {"component 0", "M^3 = 64"});
   expect_input_error([&] { reference_correlation(lat, flat); }, {"reference_correlation", "M^3"});
 }
 
@@ -367,7 +380,7 @@ TEST(VelocityDistribution3, EqualSpeedsInRandomDirectionsHaveKurtosisNineFifths)
 TEST(VelocityDistribution3, RejectsBadInputNamingTheComponent) {
   const std::vector<double> ok = {1.0, 2.0}, one = {1.0};
   const std::vector<double> nan = {1.0, std::numeric_limits<double>::quiet_NaN()};
-  VelocityDistribution3 d;
+  VelocityDistribution<3> d;
   expect_input_error([&] { d.accumulate(ok, ok, one); }, {"vz has 1"});
   expect_input_error([&] { d.accumulate(ok, ok, nan); }, {"vz[1]", "not finite"});
   EXPECT_EQ(d.frames(), 0u);

@@ -18,14 +18,14 @@ std::vector<double> stripes(int M, int period) {
   return f;
 }
 
-CorrelationResult with_maps(const Lattice& lat, std::span<const double> a) {
-  return FieldCorrelation(lat, {.keep_maps = true}).scalar(a);
+CorrelationResult<2> with_maps(const Lattice<2>& lat, std::span<const double> a) {
+  return FieldCorrelation<2>(lat, {.keep_maps = true}).scalar(a);
 }
 
 TEST(Correlation, StripesGiveTheTriangleWave) {
   const int M = 32, P = 8;
   const auto f = stripes(M, P);
-  const CorrelationResult c = with_maps(Lattice(M * 1.0, M), f);
+  const CorrelationResult<2> c = with_maps(Lattice<2>(M * 1.0, M), f);
   EXPECT_NEAR(c.mean[0], 0.0, 1e-15);
   EXPECT_NEAR(c.c0, 1.0, 1e-12);
   // Along x, C(dx) = 1 - 4 |dx| / P for |dx| <= P/2, periodic in P; along y it stays 1.
@@ -41,10 +41,10 @@ TEST(Correlation, StripesGiveTheTriangleWave) {
 
 TEST(Correlation, StripeLengthIsProportionalToTheStripeWidth) {
   const int M = 128;
-  const Lattice lat(M * kPaperCellSide, M);
+  const Lattice<2> lat(M * kPaperCellSide, M);
   double prev = 0.0;
   for (int P : {8, 16, 32}) {
-    const CorrelationResult c = FieldCorrelation(lat).scalar(stripes(M, P));
+    const CorrelationResult<2> c = FieldCorrelation<2>(lat).scalar(stripes(M, P));
     ASSERT_TRUE(c.lengths.quarter.crossed);
     ASSERT_TRUE(c.lengths.zero.crossed);
     const double L = c.lengths.quarter.lattice;
@@ -61,7 +61,7 @@ TEST(Correlation, CheckerboardAnticorrelatesNearestNeighbours) {
   std::vector<double> f(M * M);
   for (int iy = 0; iy < M; ++iy)
     for (int ix = 0; ix < M; ++ix) f[iy * M + ix] = (ix + iy) % 2 ? -1.0 : 1.0;
-  const CorrelationResult c = with_maps(Lattice(M * 2.0, M), f);
+  const CorrelationResult<2> c = with_maps(Lattice<2>(M * 2.0, M), f);
   EXPECT_NEAR(c.c0, 1.0, 1e-12);
   EXPECT_NEAR(c.c_map[1] / c.c0, -1.0, 1e-12);      // (1, 0)
   EXPECT_NEAR(c.c_map[M] / c.c0, -1.0, 1e-12);      // (0, 1)
@@ -78,7 +78,7 @@ TEST(Correlation, CheckerboardAnticorrelatesNearestNeighbours) {
 TEST(Correlation, RandomSignFieldIsUncorrelated) {
   const int M = 64;
   const auto f = testing::sign_field(M * M, 7);
-  const CorrelationResult c = FieldCorrelation(Lattice(M * kPaperCellSide, M)).scalar(f);
+  const CorrelationResult<2> c = FieldCorrelation<2>(Lattice<2>(M * kPaperCellSide, M)).scalar(f);
   EXPECT_DOUBLE_EQ(c.c[0], 1.0);
   for (std::size_t n = 1; n < c.c.size(); ++n) EXPECT_LT(std::abs(c.c[n]), 3.0 / M) << "n = " << n;
   // white noise: S(k) = C(0) on average (over the wavevectors of the shells)
@@ -103,7 +103,7 @@ TEST(Correlation, SingleDiskDomain) {
         ++area;
       }
   const double a = area / (M * M);
-  const CorrelationResult c = FieldCorrelation(Lattice(M * 1.0, M)).scalar(f);
+  const CorrelationResult<2> c = FieldCorrelation<2>(Lattice<2>(M * 1.0, M)).scalar(f);
   EXPECT_NEAR(c.c0, 4.0 * a * (1.0 - a), 1e-12);  // 1 - <psi>^2
   EXPECT_NEAR(c.mean[0], 2.0 * a - 1.0, 1e-14);
   // beyond the diameter the disk no longer overlaps its translate: g = -a / (1 - a) exactly
@@ -123,7 +123,7 @@ TEST(Correlation, SingleDiskDomain) {
 
 TEST(Correlation, ParsevalHoldsExactly) {
   for (int M : {16, 15}) {
-    const Lattice lat(M * 2.0, M);
+    const Lattice<2> lat(M * 2.0, M);
     const auto a = testing::gaussian_field(M * M, 11 + M);
     const auto b = testing::gaussian_field(M * M, 12 + M, -1.0);
     auto variance = [](const std::vector<double>& f) {
@@ -132,9 +132,9 @@ TEST(Correlation, ParsevalHoldsExactly) {
       for (double x : f) v += (x - m) * (x - m) / f.size();
       return v;
     };
-    const FieldCorrelation fc(lat, {.keep_maps = true});
-    const CorrelationResult cs = fc.scalar(a);
-    const CorrelationResult cv = fc.vector(a, b);
+    const FieldCorrelation<2> fc(lat, {.keep_maps = true});
+    const CorrelationResult<2> cs = fc.scalar(a);
+    const CorrelationResult<2> cv = fc.vector(a, b);
     double sum_s = 0, sum_v = 0;
     for (double s : cs.s_map) sum_s += s;
     for (double s : cv.s_map) sum_v += s;
@@ -147,8 +147,8 @@ TEST(Correlation, ParsevalHoldsExactly) {
 
 TEST(Correlation, ShellsAndWavevectorsAreConsistent) {
   const int M = 20;
-  const Lattice lat(M * kPaperCellSide, M);
-  const CorrelationResult c = FieldCorrelation(lat).scalar(testing::gaussian_field(M * M, 3));
+  const Lattice<2> lat(M * kPaperCellSide, M);
+  const CorrelationResult<2> c = FieldCorrelation<2>(lat).scalar(testing::gaussian_field(M * M, 3));
   ASSERT_EQ(c.r.size(), static_cast<std::size_t>(lat.max_shell() + 1));
   ASSERT_EQ(c.k.size(), static_cast<std::size_t>(lat.max_shell()));
   EXPECT_EQ(c.r_count[0], 1u);
@@ -164,7 +164,7 @@ TEST(Correlation, ShellsAndWavevectorsAreConsistent) {
 TEST(Correlation, ConstantFieldHasNoNormalisation) {
   const int M = 8;
   const std::vector<double> f(M * M, -1.0);
-  const CorrelationResult c = FieldCorrelation(Lattice(8.0, M)).scalar(f);
+  const CorrelationResult<2> c = FieldCorrelation<2>(Lattice<2>(8.0, M)).scalar(f);
   EXPECT_EQ(c.c0, 0.0);
   EXPECT_TRUE(std::isnan(c.c[0]));
   EXPECT_FALSE(c.lengths.quarter.crossed);
@@ -172,13 +172,13 @@ TEST(Correlation, ConstantFieldHasNoNormalisation) {
 }
 
 TEST(Correlation, RejectsBadFields) {
-  const Lattice lat(16.0, 4);
-  const FieldCorrelation fc(lat);
+  const Lattice<2> lat(16.0, 4);
+  const FieldCorrelation<2> fc(lat);
   const std::vector<double> small(15, 1.0), ok(16, 1.0);
   expect_input_error([&] { fc.scalar(small); }, {"15 values", "M^2 = 16"});
   expect_input_error([&] { fc.vector(ok, small); }, {"component 1"});
   expect_input_error([&] { fc.compute({}); }, {"components is empty"});
-  expect_input_error([&] { FieldCorrelation{Lattice{}}; }, {"M = 0"});
+  expect_input_error([&] { FieldCorrelation<2>{Lattice<2>{}}; }, {"M = 0"});
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ TEST(Ensemble, RejectsEmptyAndMismatchedRuns) {
   expect_input_error([] { ensemble_scalar({}); }, {"empty run list"});
   expect_input_error([] { ensemble_curves({}); }, {"empty run list"});
   expect_input_error([] { ensemble_curves({{1, 2}, {1, 2, 3}}); }, {"run 1 has 3", "run 0 has 2"});
-  expect_input_error([] { CorrelationEnsemble().reduce(); }, {"empty run list"});
+  expect_input_error([] { CorrelationEnsemble<2>().reduce(); }, {"empty run list"});
   expect_input_error([] { EnsembleCurve().reduce(); }, {"empty run list"});
 }
 
@@ -56,10 +56,10 @@ TEST(Ensemble, JackknifeOfAMeanIsTheStandardError) {
 
 TEST(Ensemble, CorrelationAveragesFirstThenExtractsLengths) {
   const int M = 32;
-  const Lattice lat(M * kPaperCellSide, M);
-  const FieldCorrelation fc(lat);
-  CorrelationEnsemble ens;
-  std::vector<CorrelationResult> runs;
+  const Lattice<2> lat(M * kPaperCellSide, M);
+  const FieldCorrelation<2> fc(lat);
+  CorrelationEnsemble<2> ens;
+  std::vector<CorrelationResult<2>> runs;
   for (int k = 0; k < 5; ++k) {
     // smooth random fields: sign of a sum of a few long waves
     Rng rng(50 + k);
@@ -94,7 +94,7 @@ TEST(Ensemble, CorrelationAveragesFirstThenExtractsLengths) {
   // another lattice cannot join
   const int M2 = 16;
   const auto other =
-      FieldCorrelation(Lattice(M2 * 7.0, M2)).scalar(testing::sign_field(M2 * M2, 1));
+      FieldCorrelation<2>(Lattice<2>(M2 * 7.0, M2)).scalar(testing::sign_field(M2 * M2, 1));
   expect_input_error([&] { ens.accumulate(other); }, {"M = 16", "same lattice"});
 }
 

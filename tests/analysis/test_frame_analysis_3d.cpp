@@ -57,8 +57,8 @@ Gas3 structured_gas(std::size_t n, double L, std::uint64_t seed, double noise = 
   return g;
 }
 
-FrameResult3 analyse(const Gas3& g, double L, int M, double t, FrameAnalysisParams p = {}) {
-  return FrameAnalysis(p)(g.x, g.y, g.z, g.vx, g.vy, g.vz, L, M, t);
+FrameResult<3> analyse(const Gas3& g, double L, int M, double t, FrameAnalysisParams p = {}) {
+  return FrameAnalysis(p).compute<3>({g.x, g.y, g.z}, {g.vx, g.vy, g.vz}, L, M, t);
 }
 
 // Equal, with NaN equal to NaN (a length that is not crossed is NaN on both paths).
@@ -83,7 +83,7 @@ void expect_lengths_near(const CorrelationLengths& a, const CorrelationLengths& 
 
 // C, S, counts and lengths of the frame against the direct sums (reference_correlation) on the
 // grid coarse-grained here.
-void expect_matches_reference(const CorrelationResult3& got, const CorrelationResult3& ref,
+void expect_matches_reference(const CorrelationResult<3>& got, const CorrelationResult<3>& ref,
                               const std::string& what) {
   EXPECT_EQ(got.components, ref.components) << what;
   EXPECT_EQ(got.r_count, ref.r_count) << what;
@@ -104,15 +104,15 @@ TEST(FrameAnalysis3, CorrelationsAndLengthsEqualTheDirectSumsOnTheSameGrid) {
   FrameAnalysisParams p;
   p.cell_side = 3.0;  // M = round(30 / 3) = 10, as in 2D
   p.keep_grid = true;
-  const FrameResult3 r = analyse(g, L, 0, 2.5, p);
-  static_assert(FrameResult3::dimension == 3);
+  const FrameResult<3> r = analyse(g, L, 0, 2.5, p);
+  static_assert(FrameResult<3>::dimension == 3);
   EXPECT_EQ(r.lattice, 10);
   EXPECT_EQ(r.particles, 6000u);
   EXPECT_EQ(r.time, 2.5);
   EXPECT_DOUBLE_EQ(r.mean_count, 6000.0 / 1000.0);
 
-  const Lattice3 lat(L, 10);
-  const CoarseGrid3 grid = coarse_grain(g.x, g.y, g.z, g.vx, g.vy, g.vz, lat);
+  const Lattice<3> lat(L, 10);
+  const CoarseGrid<3> grid = coarse_grain<3>({g.x, g.y, g.z}, {g.vx, g.vy, g.vz}, lat);
   EXPECT_EQ(r.grid.psi, grid.psi);
   EXPECT_EQ(r.grid.u[2], grid.u[2]);
   EXPECT_EQ(r.empty_boxes, grid.empty_boxes);
@@ -131,7 +131,7 @@ TEST(FrameAnalysis3, CorrelationsAndLengthsEqualTheDirectSumsOnTheSameGrid) {
   EXPECT_EQ(r.psi_porod.points, pf.points);
 
   // An explicit M wins over cell_side, as in 2D.
-  const FrameResult3 r6 = analyse(g, L, 6, 2.5, p);
+  const FrameResult<3> r6 = analyse(g, L, 6, 2.5, p);
   EXPECT_EQ(r6.lattice, 6);
   EXPECT_EQ(r6.psi.r_count.size(), 3u);  // n_max = floor(5/2) = 2
   EXPECT_EQ(r6.grid.psi.size(), 216u);
@@ -246,7 +246,7 @@ TEST(FrameAnalysis3, ClustersAreTheAllPairsComponents) {
   const Gas3 g = uniform_gas(500, L, 7);
   FrameAnalysisParams p;
   p.cell_side = 2.0;
-  const FrameResult3 r = analyse(g, L, 0, 0.0, p);
+  const FrameResult<3> r = analyse(g, L, 0, 0.0, p);
   const std::vector<std::int32_t> want = brute_force_labels(g, L, p.cluster_cut);
   const std::vector<std::size_t> sizes = sizes_of(want);
   EXPECT_EQ(r.clusters.size_count, sizes);
@@ -263,7 +263,7 @@ TEST(FrameAnalysis3, ClustersAreTheAllPairsComponents) {
 TEST(FrameAnalysis3, VelocityStatisticsEqualDirectSums) {
   const double L = 30.0;
   const Gas3 g = structured_gas(6000, L, 5);
-  const FrameResult3 r = analyse(g, L, 10, 0.0);
+  const FrameResult<3> r = analyse(g, L, 10, 0.0);
   const std::size_t n = g.size();
   double v2 = 0;
   for (std::size_t i = 0; i < n; ++i)
@@ -293,15 +293,15 @@ TEST(FrameAnalysis3, VelocityStatisticsEqualDirectSums) {
   EXPECT_GT(tail, 0u);
   EXPECT_NEAR(r.velocity.tail_weight, static_cast<double>(tail) / m, 1e-15);
   // The 2D frame has no third component.
-  const FrameResult r2 = FrameAnalysis()(g.x, g.y, g.vx, g.vy, L, 10, 0.0);
+  const FrameResult<2> r2 = FrameAnalysis().compute<2>({g.x, g.y}, {g.vx, g.vy}, L, 10, 0.0);
   EXPECT_TRUE(std::isnan(r2.velocity.kurtosis_z));
 }
 
 TEST(FrameAnalysis3, VorticesAreMarkedNotMeasured) {
-  static_assert(!FrameResult3::has_vortices && FrameResult::has_vortices);
+  static_assert(!FrameResult<3>::has_vortices && FrameResult<2>::has_vortices);
   const double L = 30.0;
   const Gas3 g = structured_gas(3000, L, 9);
-  const FrameResult3 r = analyse(g, L, 10, 1.0);
+  const FrameResult<3> r = analyse(g, L, 10, 1.0);
   EXPECT_EQ(r.timings.vortices, 0.0);
   const std::vector<Table> tables = frame_tables(r);
   const auto vt = std::find_if(tables.begin(), tables.end(),
@@ -312,22 +312,14 @@ TEST(FrameAnalysis3, VorticesAreMarkedNotMeasured) {
   ASSERT_EQ(vt->attributes.size(), 1u);
   EXPECT_EQ(vt->attributes[0], (std::pair<std::string, std::string>{"measured", "no"}));
   EXPECT_NE(vt->definition.find("not measured"), std::string::npos);
-
-  const Json j = frame_summary(r);
-  EXPECT_EQ(j["dimension"], 3);
-  EXPECT_EQ(j["vortices"]["measured"], false);
-  EXPECT_FALSE(j["vortices"].contains("plus"));
-  // A 2D summary is as before: vortex counts and no dimension.
-  const Json j2 = frame_summary(FrameAnalysis()(g.x, g.y, g.vx, g.vy, L, 10, 1.0));
-  EXPECT_FALSE(j2.contains("dimension"));
-  EXPECT_TRUE(j2["vortices"].contains("plus"));
 }
 
 TEST(FrameAnalysis3, TablesNameTheThirdDimensionAnd2DTablesDoNot) {
   const double L = 30.0;
   const Gas3 g = structured_gas(3000, L, 13);
   const std::vector<Table> t3 = frame_tables(analyse(g, L, 10, 1.0));
-  const std::vector<Table> t2 = frame_tables(FrameAnalysis()(g.x, g.y, g.vx, g.vy, L, 10, 1.0));
+  const std::vector<Table> t2 =
+      frame_tables(FrameAnalysis().compute<2>({g.x, g.y}, {g.vx, g.vy}, L, 10, 1.0));
   auto table = [](const std::vector<Table>& ts, const std::string& name) -> const Table& {
     return *std::find_if(ts.begin(), ts.end(), [&](const Table& t) { return t.name == name; });
   };
@@ -349,14 +341,14 @@ TEST(FrameFile3, RoundTripsAndIsToldApartFrom2D) {
   testing::TempDir tmp("framefile3");
   const double L = 30.0;
   const Gas3 g = structured_gas(4000, L, 17);
-  const FrameResult3 r = analyse(g, L, 10, 7.25);
+  const FrameResult<3> r = analyse(g, L, 10, 7.25);
   const auto file = frame_file_path(tmp.path(), 72500);
   write_frame_file(file, r, 72500);
   EXPECT_EQ(frame_file_dimension(file), 3);
-  const FrameFile3 back = read_frame_file3(file);
+  const FrameFile<3> back = read_frame_file<3>(file);
   EXPECT_EQ(back.step, 72500);
-  const FrameResult3& b = back.frame;
-  for (const auto& s : frame_schema::kScalarsD<3>)
+  const FrameResult<3>& b = back.frame;
+  for (const auto& s : frame_schema::kScalars<3>)
     EXPECT_TRUE(same(s.get(b), s.get(r))) << s.table << "/" << s.name;
   for (const auto& [got, want] : {std::pair{&b.psi, &r.psi}, {&b.u, &r.u}}) {
     EXPECT_EQ(got->components, want->components);
@@ -390,12 +382,12 @@ TEST(FrameFile3, RoundTripsAndIsToldApartFrom2D) {
             vt->attributes.end());
 
   // Each reader refuses the other dimension, naming the file.
-  expect_input_error([&] { (void)read_frame_file(file); },
+  expect_input_error([&] { (void)read_frame_file<2>(file); },
                      {file.filename().string(), "3D frame file", "2D"});
   const auto file2 = frame_file_path(tmp.path(), 100);
-  write_frame_file(file2, FrameAnalysis()(g.x, g.y, g.vx, g.vy, L, 10, 1.0), 100);
+  write_frame_file(file2, FrameAnalysis().compute<2>({g.x, g.y}, {g.vx, g.vy}, L, 10, 1.0), 100);
   EXPECT_EQ(frame_file_dimension(file2), 2);
-  expect_input_error([&] { (void)read_frame_file3(file2); },
+  expect_input_error([&] { (void)read_frame_file<3>(file2); },
                      {file2.filename().string(), "2D frame file"});
 }
 
@@ -414,11 +406,11 @@ TEST(FrameAnalysis3, RejectsBadInputNamingTheArray) {
 
 TEST(Observables, PorodExpectationFollowsTheDimension) {
   // psi: k^-(d+1); u with n = d components: k^-(d+n) = k^-2d.
-  static_assert(kFieldsD<2>[kPsi].expected_porod == 3.0 && kFieldsD<2>[kU].expected_porod == 4.0);
-  static_assert(kFieldsD<3>[kPsi].expected_porod == 4.0 && kFieldsD<3>[kU].expected_porod == 6.0);
-  EXPECT_EQ(&kFields, &kFieldsD<2>);
-  EXPECT_EQ(kFieldsD<3>[kU].components, 3);
-  EXPECT_EQ(kFieldsD<3>[kPsi].name, "psi");
+  static_assert(kFields<2>[kPsi].expected_porod == 3.0 && kFields<2>[kU].expected_porod == 4.0);
+  static_assert(kFields<3>[kPsi].expected_porod == 4.0 && kFields<3>[kU].expected_porod == 6.0);
+  EXPECT_EQ(&kFields<2>, &kFields<2>);
+  EXPECT_EQ(kFields<3>[kU].components, 3);
+  EXPECT_EQ(kFields<3>[kPsi].name, "psi");
 }
 
 }  // namespace

@@ -17,7 +17,7 @@ void expect_close(const std::vector<double>& a, const std::vector<double>& b, do
     EXPECT_NEAR(a[i], b[i], tol * std::max(1.0, std::abs(b[i]))) << what << "[" << i << "]";
 }
 
-void expect_same(const CorrelationResult& fast, const CorrelationResult& ref) {
+void expect_same(const CorrelationResult<2>& fast, const CorrelationResult<2>& ref) {
   constexpr double tol = 1e-12;
   EXPECT_EQ(fast.components, ref.components);
   expect_close(fast.mean, ref.mean, tol, "mean");
@@ -41,21 +41,23 @@ class FftMatchesDirectSum : public ::testing::TestWithParam<int> {};
 
 TEST_P(FftMatchesDirectSum, ScalarGaussianField) {
   const int M = GetParam();
-  const Lattice lat(M * kPaperCellSide, M);
+  const Lattice<2> lat(M * kPaperCellSide, M);
   const auto a = testing::gaussian_field(M * M, 100 + M);
-  expect_same(FieldCorrelation(lat, {.keep_maps = true}).scalar(a), reference_correlation(lat, a));
+  expect_same(FieldCorrelation<2>(lat, {.keep_maps = true}).scalar(a),
+              reference_correlation(lat, a));
 }
 
 TEST_P(FftMatchesDirectSum, ScalarSignField) {
   const int M = GetParam();
-  const Lattice lat(M * kPaperCellSide, M);
+  const Lattice<2> lat(M * kPaperCellSide, M);
   const auto a = testing::sign_field(M * M, 200 + M, 0.3);
-  expect_same(FieldCorrelation(lat, {.keep_maps = true}).scalar(a), reference_correlation(lat, a));
+  expect_same(FieldCorrelation<2>(lat, {.keep_maps = true}).scalar(a),
+              reference_correlation(lat, a));
 }
 
 TEST_P(FftMatchesDirectSum, UnitVectorFieldWithEmptyBoxes) {
   const int M = GetParam();
-  const Lattice lat(M * kPaperCellSide, M);
+  const Lattice<2> lat(M * kPaperCellSide, M);
   Rng rng(300 + M);
   std::vector<double> ux(M * M), uy(M * M);
   for (int i = 0; i < M * M; ++i) {
@@ -64,7 +66,7 @@ TEST_P(FftMatchesDirectSum, UnitVectorFieldWithEmptyBoxes) {
     ux[i] = std::cos(th);
     uy[i] = std::sin(th);
   }
-  const CorrelationResult fast = FieldCorrelation(lat, {.keep_maps = true}).vector(ux, uy);
+  const CorrelationResult<2> fast = FieldCorrelation<2>(lat, {.keep_maps = true}).vector(ux, uy);
   expect_same(fast, reference_correlation(lat, ux, uy));
   EXPECT_EQ(fast.components, 2);
 }

@@ -117,7 +117,7 @@ void write_thermo(const fs::path& dir, const SyntheticRun& s, const Config& c) {
   }
 }
 
-void manufacture(CorrelationResult& c, double ell, double C0, double p) {
+void manufacture(CorrelationResult<2>& c, double ell, double C0, double p) {
   for (std::size_t n = 0; n < c.c_raw.size(); ++n) {
     const double g = 1.0 - static_cast<double>(n) / (2 * ell);  // linear: interpolation exact
     c.c[n] = g;
@@ -139,7 +139,7 @@ Config write_run(const fs::path& dir, const SyntheticRun& s) {
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const double t = static_cast<double>(steps[i]) * c.integrator.dt;
     const auto g = testing::random_gas(s.particles, s.box, s.seed * 1000 + i, haff(s, t));
-    FrameResult r = fa(g.x, g.y, g.vx, g.vy, s.box, c.analysis.lattice, t);
+    FrameResult<2> r = fa.compute<2>({g.x, g.y}, {g.vx, g.vy}, s.box, c.analysis.lattice, t);
     if (s.psi_ell0 > 0 && t > 0)
       manufacture(r.psi, s.psi_ell0 * std::pow(t, s.psi_theta), s.C0, 3.0);
     if (s.u_ell0 > 0 && t > 0) manufacture(r.u, s.u_ell0 * std::pow(t, s.u_theta), s.C0, 4.0);
@@ -209,13 +209,13 @@ TEST(ReadHdf5, ReadsBackWhatWriteHdf5Wrote) {
 TEST(FrameFile, RoundTripsTheFrameResult) {
   TempDir tmp("framefile");
   const auto g = testing::random_gas(3000, 100.0, 3);
-  const FrameResult r = FrameAnalysis()(g.x, g.y, g.vx, g.vy, 100.0, 0, 12.5);
+  const FrameResult<2> r = FrameAnalysis().compute<2>({g.x, g.y}, {g.vx, g.vy}, 100.0, 0, 12.5);
   const fs::path file = frame_file_path(tmp.path(), 25000);
   EXPECT_EQ(file.filename(), "frame_000000025000.h5");
   write_frame_file(file, r, 25000);
-  const FrameFile back = read_frame_file(file);
+  const FrameFile<2> back = read_frame_file<2>(file);
   EXPECT_EQ(back.step, 25000);
-  const FrameResult& b = back.frame;
+  const FrameResult<2>& b = back.frame;
   EXPECT_EQ(b.time, 12.5);
   EXPECT_EQ(b.lattice, r.lattice);
   EXPECT_EQ(b.particles, 3000u);
@@ -406,7 +406,7 @@ TEST(RunReduction, SingleRunCurvesAreTheFrameCurves) {
   const auto& largest = h5.column("clusters", "largest");
   ASSERT_EQ(Lpsi.size(), files.size());
   for (std::size_t i = 0; i < files.size(); ++i) {
-    const FrameFile f = read_frame_file(files[i]);
+    const FrameFile<2> f = read_frame_file<2>(files[i]);
     EXPECT_NEAR(Lpsi[i], f.frame.psi.lengths.quarter.length, 1e-12);
     if (std::isfinite(f.frame.u.lengths.zero.length)) {
       EXPECT_NEAR(Lu[i], f.frame.u.lengths.zero.length, 1e-12);
@@ -502,7 +502,7 @@ TEST(EnsembleReduction, MeansAndStandardErrorsOfKnownInputs) {
   // vortex density: mean and standard error of the runs' frame values
   std::vector<double> vd;
   for (const auto& d : dirs) {
-    const FrameFile f = read_frame_file(frame_file_path(d / "analysis", 200000));
+    const FrameFile<2> f = read_frame_file<2>(frame_file_path(d / "analysis", 200000));
     vd.push_back(f.frame.vortices.density_plus + f.frame.vortices.density_minus);
   }
   const ScalarStats vs = ensemble_scalar(vd);
@@ -626,8 +626,9 @@ TEST(RunReduction, PostHocFromTrajectory) {
   EXPECT_EQ(r.times, (std::vector<double>{0.0, 1.0, 10.0}));
   const FrameAnalysis fa(frame_analysis_params(c));
   for (const ParticleState& st : states) {
-    const FrameResult direct = fa(st.x, st.y, st.vx, st.vy, s.box, c.analysis.lattice, st.time);
-    const FrameFile f = read_frame_file(frame_file_path(run / "analysis", st.step));
+    const FrameResult<2> direct =
+        fa.compute<2>({st.x, st.y}, {st.vx, st.vy}, s.box, c.analysis.lattice, st.time);
+    const FrameFile<2> f = read_frame_file<2>(frame_file_path(run / "analysis", st.step));
     EXPECT_EQ(f.frame.psi.c_raw, direct.psi.c_raw);
     EXPECT_EQ(f.frame.u.s, direct.u.s);
     EXPECT_EQ(f.frame.velocity.kurtosis, direct.velocity.kurtosis);

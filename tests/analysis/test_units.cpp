@@ -64,7 +64,7 @@ Config write_small_run(const fs::path& dir) {
     const double t = static_cast<double>(step) * c.integrator.dt;
     const auto g = testing::random_gas(1500, 128.0, 40 + i, T_of(t));
     write_frame_file(frame_file_path(dir / "analysis", step),
-                     fa(g.x, g.y, g.vx, g.vy, 128.0, 32, t), step);
+                     fa.compute<2>({g.x, g.y}, {g.vx, g.vy}, 128.0, 32, t), step);
   }
   return c;
 }

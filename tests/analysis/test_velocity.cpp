@@ -67,7 +67,7 @@ TEST(VelocityDistribution, EqualSpeedsInRandomDirections) {
 }
 
 TEST(VelocityDistribution, FramesAreScaledByTheirOwnTemperature) {
-  VelocityDistribution d;
+  VelocityDistribution<2> d;
   const auto cold = testing::random_gas(100000, 10.0, 1, 0.01);
   const auto hot = testing::random_gas(100000, 10.0, 2, 4.0);
   d.accumulate(cold.vx, cold.vy);
@@ -81,9 +81,9 @@ TEST(VelocityDistribution, FramesAreScaledByTheirOwnTemperature) {
 }
 
 TEST(VelocityDistribution, RejectsBadParameters) {
-  expect_input_error([] { VelocityDistribution({.bins = 1}); }, {"bins = 1"});
-  expect_input_error([] { VelocityDistribution({.bins = 10, .range = 0.0}); }, {"range = 0"});
-  VelocityDistribution d;
+  expect_input_error([] { VelocityDistribution<2>({.bins = 1}); }, {"bins = 1"});
+  expect_input_error([] { VelocityDistribution<2>({.bins = 10, .range = 0.0}); }, {"range = 0"});
+  VelocityDistribution<2> d;
   const std::vector<double> a = {1.0, 2.0}, b = {1.0}, e;
   expect_input_error([&] { d.accumulate(a, b); }, {"vy has 1", "vx has 2"});
   expect_input_error([&] { d.accumulate(e, e); }, {"empty"});

@@ -34,7 +34,7 @@ long total_charge(const VortexCount& v) {
 TEST(Vortices, UniformFieldHasNone) {
   std::vector<double> ux, uy;
   field([](int, int) { return 0.7; }, ux, uy);
-  const VortexCount v = count_vortices(ux, uy, Lattice(M * 7.0, M));
+  const VortexCount v = count_vortices(ux, uy, Lattice<2>(M * 7.0, M));
   EXPECT_EQ(v.plus, 0u);
   EXPECT_EQ(v.minus, 0u);
   EXPECT_EQ(v.skipped, 0u);
@@ -42,7 +42,7 @@ TEST(Vortices, UniformFieldHasNone) {
 }
 
 TEST(Vortices, PlantedVortexAndAntivortex) {
-  const Lattice lat(M * 7.0, M);
+  const Lattice<2> lat(M * 7.0, M);
   for (int sign : {+1, -1}) {
     std::vector<double> ux, uy;
     // centred on plaquette (7, 7), whose corners are the boxes (7..8, 7..8)
@@ -63,7 +63,7 @@ TEST(Vortices, PlantedVortexAndAntivortex) {
 }
 
 TEST(Vortices, PairIsCountedExactly) {
-  const Lattice lat(M * 7.0, M);
+  const Lattice<2> lat(M * 7.0, M);
   std::vector<double> ux, uy;
   field([](int ix,
            int iy) { return std::atan2(iy - 7.5, ix - 5.5) - std::atan2(iy - 7.5, ix - 9.5); },
@@ -82,7 +82,7 @@ TEST(Vortices, PlaquettesTouchingEmptyBoxesAreSkipped) {
   std::vector<double> ux, uy;
   field([](int, int) { return 0.0; }, ux, uy);
   ux[0] = uy[0] = 0.0;  // box (0, 0) empty: plaquettes (0,0), (M-1,0), (0,M-1), (M-1,M-1)
-  const Lattice lat(M * 7.0, M);
+  const Lattice<2> lat(M * 7.0, M);
   const VortexCount v = count_vortices(ux, uy, lat);
   EXPECT_EQ(v.skipped, 4u);
   EXPECT_DOUBLE_EQ(v.valid_area, (M * M - 4) * 49.0);
@@ -91,7 +91,7 @@ TEST(Vortices, PlaquettesTouchingEmptyBoxesAreSkipped) {
 
 TEST(Vortices, RejectsBadFields) {
   const std::vector<double> small(10, 1.0), ok(M * M, 1.0);
-  expect_input_error([&] { count_vortices(small, ok, Lattice(M * 7.0, M)); }, {"ux", "M^2"});
+  expect_input_error([&] { count_vortices(small, ok, Lattice<2>(M * 7.0, M)); }, {"ux", "M^2"});
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ std::vector<std::string> reduction_texts(const fs::path& dir) {
 std::vector<std::pair<std::string, int>> frames_of(const fs::path& dir) {
   std::vector<std::pair<std::string, int>> out;
   for (const fs::path& f : analysis::list_frame_files(dir / "analysis"))
-    out.emplace_back(f.filename().string(), analysis::read_frame_file(f).frame.lattice);
+    out.emplace_back(f.filename().string(), analysis::read_frame_file<2>(f).frame.lattice);
   return out;
 }
 

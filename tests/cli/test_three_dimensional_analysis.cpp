@@ -157,8 +157,8 @@ TEST_F(ThreeDimensionalAnalysis, TheRunReducesItsFramesAndAgreesWithDirectSums) 
     EXPECT_NEAR(kurt[at], m.kurtosis, 1e-10);
 
     // C(r) of psi by the direct sum over all pairs of boxes, and L_0.25 read off it.
-    const analysis::Lattice3 lattice(state.box.length, 12);
-    const analysis::CorrelationResult3 ref =
+    const analysis::Lattice<3> lattice(state.box.length, 12);
+    const analysis::CorrelationResult<3> ref =
         analysis::reference_correlation(lattice, hardened_density(state, 12));
     const fs::path curve =
         out / "curves" /
@@ -183,8 +183,8 @@ TEST_F(ThreeDimensionalAnalysis, PostHocFramesOfSpheresEqualTheInSituFrames) {
   ASSERT_EQ(posthoc.size(), 3u);
   for (const fs::path& f : posthoc) {
     SCOPED_TRACE(f.filename().string());
-    const analysis::FrameFile3 a = analysis::read_frame_file3(f);
-    const analysis::FrameFile3 b = analysis::read_frame_file3(out / "analysis" / f.filename());
+    const analysis::FrameFile<3> a = analysis::read_frame_file<3>(f);
+    const analysis::FrameFile<3> b = analysis::read_frame_file<3>(out / "analysis" / f.filename());
     EXPECT_EQ(a.step, b.step);
     EXPECT_EQ(a.frame.psi.c_raw, b.frame.psi.c_raw);
     EXPECT_EQ(a.frame.u.s, b.frame.u.s);

@@ -31,7 +31,7 @@ void require_positions(std::string_view where, std::string_view name, std::span<
 }
 
 void require_field(std::string_view where, std::string_view name, std::span<const double> v,
-                   const Lattice& lattice) {
+                   const Lattice<2>& lattice) {
   if (lattice.size() < 2)
     throw InputError(fmt::format("{}: the lattice is not set (M = {})", where, lattice.size()));
   if (v.size() != lattice.sites())
@@ -46,7 +46,7 @@ void require_positive(std::string_view where, std::string_view name, double valu
 }
 
 void require_field(std::string_view where, std::string_view name, std::span<const double> v,
-                   const Lattice3& lattice) {
+                   const Lattice<3>& lattice) {
   const int M = lattice.size();
   if (M < 2) throw InputError(fmt::format("{}: the 3D lattice is not set (M = {})", where, M));
   if (v.size() == lattice.sites()) return require_finite(where, name, v);

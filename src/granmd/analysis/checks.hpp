@@ -22,10 +22,10 @@ void require_positions(std::string_view where, std::string_view name, std::span<
 
 // A lattice field: exactly M^2 finite values.
 void require_field(std::string_view where, std::string_view name, std::span<const double> v,
-                   const Lattice& lattice);
+                   const Lattice<2>& lattice);
 // A 3D lattice field: exactly M^3 finite values.
 void require_field(std::string_view where, std::string_view name, std::span<const double> v,
-                   const Lattice3& lattice);
+                   const Lattice<3>& lattice);
 
 // A finite, strictly positive parameter.
 void require_positive(std::string_view where, std::string_view name, double value);

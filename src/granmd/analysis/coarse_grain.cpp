@@ -18,9 +18,9 @@ double norm(double a, double b, double c) { return std::hypot(a, b, c); }
 }  // namespace
 
 template <int D>
-CoarseGridD<D> coarse_grain(const std::array<std::span<const double>, D>& positions,
-                            const std::array<std::span<const double>, D>& velocities,
-                            const LatticeD<D>& lattice) {
+CoarseGrid<D> coarse_grain(const std::array<std::span<const double>, D>& positions,
+                           const std::array<std::span<const double>, D>& velocities,
+                           const Lattice<D>& lattice) {
   constexpr std::string_view where = "coarse_grain";
   using detail::kPositionNames;
   using detail::kVelocityNames;
@@ -38,7 +38,7 @@ CoarseGridD<D> coarse_grain(const std::array<std::span<const double>, D>& positi
 
   const int M = lattice.size();
   const std::size_t sites = lattice.sites();
-  CoarseGridD<D> g;
+  CoarseGrid<D> g;
   g.lattice = lattice;
   g.particles = n_particles;
   g.mean_count = static_cast<double>(n_particles) / static_cast<double>(sites);
@@ -80,37 +80,11 @@ CoarseGridD<D> coarse_grain(const std::array<std::span<const double>, D>& positi
   return g;
 }
 
-template CoarseGridD<2> coarse_grain<2>(const std::array<std::span<const double>, 2>&,
-                                        const std::array<std::span<const double>, 2>&,
-                                        const LatticeD<2>&);
-template CoarseGridD<3> coarse_grain<3>(const std::array<std::span<const double>, 3>&,
-                                        const std::array<std::span<const double>, 3>&,
-                                        const LatticeD<3>&);
-
-CoarseGrid coarse_grain(std::span<const double> x, std::span<const double> y,
-                        std::span<const double> vx, std::span<const double> vy,
-                        const Lattice& lattice) {
-  CoarseGridD<2> g = coarse_grain<2>({x, y}, {vx, vy}, lattice);
-  CoarseGrid out;
-  out.lattice = g.lattice;
-  out.particles = g.particles;
-  out.mean_count = g.mean_count;
-  out.empty_boxes = g.empty_boxes;
-  out.zero_velocity_boxes = g.zero_velocity_boxes;
-  out.count = std::move(g.count);
-  out.vx = std::move(g.v[0]);
-  out.vy = std::move(g.v[1]);
-  out.psi = std::move(g.psi);
-  out.ux = std::move(g.u[0]);
-  out.uy = std::move(g.u[1]);
-  return out;
-}
-
-CoarseGrid3 coarse_grain(std::span<const double> x, std::span<const double> y,
-                         std::span<const double> z, std::span<const double> vx,
-                         std::span<const double> vy, std::span<const double> vz,
-                         const Lattice3& lattice) {
-  return coarse_grain<3>({x, y, z}, {vx, vy, vz}, lattice);
-}
+template CoarseGrid<2> coarse_grain<2>(const std::array<std::span<const double>, 2>&,
+                                       const std::array<std::span<const double>, 2>&,
+                                       const Lattice<2>&);
+template CoarseGrid<3> coarse_grain<3>(const std::array<std::span<const double>, 3>&,
+                                       const std::array<std::span<const double>, 3>&,
+                                       const Lattice<3>&);
 
 }  // namespace granmd::analysis

@@ -21,23 +21,10 @@
 
 namespace granmd::analysis {
 
-// The 2D result with named components (what FrameAnalysis, the vortices and the bindings read).
-struct CoarseGrid {
-  Lattice lattice;
-  std::size_t particles = 0;            // N
-  double mean_count = 0.0;              // N / M^2
-  std::size_t empty_boxes = 0;          // boxes with n_b = 0 (u = 0 there)
-  std::size_t zero_velocity_boxes = 0;  // occupied boxes with |V_b| = 0 exactly (u = 0 there)
-  std::vector<std::int32_t> count;      // n_b
-  std::vector<double> vx, vy;           // V_b
-  std::vector<double> psi;              // +-1
-  std::vector<double> ux, uy;           // unit vector or 0
-};
-
-// The D-dimensional result: the same fields, components indexed d = 0 (x), 1 (y), 2 (z).
+// The fields of the lattice, components indexed d = 0 (x), 1 (y), 2 (z).
 template <int D>
-struct CoarseGridD {
-  LatticeD<D> lattice;
+struct CoarseGrid {
+  Lattice<D> lattice;
   std::size_t particles = 0;             // N
   double mean_count = 0.0;               // N / M^D
   std::size_t empty_boxes = 0;           // boxes with n_b = 0 (u = 0 there)
@@ -47,22 +34,12 @@ struct CoarseGridD {
   std::vector<double> psi;               // +-1
   std::array<std::vector<double>, D> u;  // unit vector or 0
 };
-using CoarseGrid3 = CoarseGridD<3>;
 
 // Throws InputError naming the array (x, y, z, vx, vy, vz): mismatched lengths, positions
 // outside [0, L) or not finite, velocities not finite. L is taken from `lattice`.
 template <int D>
-CoarseGridD<D> coarse_grain(const std::array<std::span<const double>, D>& positions,
-                            const std::array<std::span<const double>, D>& velocities,
-                            const LatticeD<D>& lattice);
-
-CoarseGrid coarse_grain(std::span<const double> x, std::span<const double> y,
-                        std::span<const double> vx, std::span<const double> vy,
-                        const Lattice& lattice);
-
-CoarseGrid3 coarse_grain(std::span<const double> x, std::span<const double> y,
-                         std::span<const double> z, std::span<const double> vx,
-                         std::span<const double> vy, std::span<const double> vz,
-                         const Lattice3& lattice);
+CoarseGrid<D> coarse_grain(const std::array<std::span<const double>, D>& positions,
+                           const std::array<std::span<const double>, D>& velocities,
+                           const Lattice<D>& lattice);
 
 }  // namespace granmd::analysis

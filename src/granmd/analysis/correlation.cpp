@@ -37,7 +37,7 @@ CorrelationLengths correlation_lengths(std::span<const double> g, double cell_si
 namespace detail {
 
 template <int D>
-void finish_correlation(CorrelationResultD<D>& res, double variance, double mean_square) {
+void finish_correlation(CorrelationResult<D>& res, double variance, double mean_square) {
   const int nmax = res.lattice.max_shell();
   const double a = res.lattice.cell_side();
   res.r_lattice.resize(nmax + 1);
@@ -55,43 +55,43 @@ void finish_correlation(CorrelationResultD<D>& res, double variance, double mean
   res.lengths = correlation_lengths(res.c, a);
 }
 
-template void finish_correlation<2>(CorrelationResultD<2>&, double, double);
-template void finish_correlation<3>(CorrelationResultD<3>&, double, double);
+template void finish_correlation<2>(CorrelationResult<2>&, double, double);
+template void finish_correlation<3>(CorrelationResult<3>&, double, double);
 
 }  // namespace detail
 
 template <int D>
-FieldCorrelationD<D>::FieldCorrelationD(LatticeD<D> lattice, CorrelationOptions options)
+FieldCorrelation<D>::FieldCorrelation(Lattice<D> lattice, CorrelationOptions options)
     : lattice_(lattice), options_(options) {
   if (lattice_.size() < 2)
     throw InputError("FieldCorrelation: the lattice is not set (M = 0); expected M >= 2");
 }
 
 template <int D>
-CorrelationResultD<D> FieldCorrelationD<D>::scalar(std::span<const double> a) const {
+CorrelationResult<D> FieldCorrelation<D>::scalar(std::span<const double> a) const {
   const std::span<const double> comps[1] = {a};
   return compute(comps);
 }
 
 template <int D>
-CorrelationResultD<D> FieldCorrelationD<D>::vector(std::span<const double> ax,
-                                                   std::span<const double> ay) const
+CorrelationResult<D> FieldCorrelation<D>::vector(std::span<const double> ax,
+                                                 std::span<const double> ay) const
     requires(D == 2) {
   const std::span<const double> comps[2] = {ax, ay};
   return compute(comps);
 }
 
 template <int D>
-CorrelationResultD<D> FieldCorrelationD<D>::vector(std::span<const double> ax,
-                                                   std::span<const double> ay,
-                                                   std::span<const double> az) const
+CorrelationResult<D> FieldCorrelation<D>::vector(std::span<const double> ax,
+                                                 std::span<const double> ay,
+                                                 std::span<const double> az) const
     requires(D == 3) {
   const std::span<const double> comps[3] = {ax, ay, az};
   return compute(comps);
 }
 
 template <int D>
-CorrelationResultD<D> FieldCorrelationD<D>::compute(
+CorrelationResult<D> FieldCorrelation<D>::compute(
     std::span<const std::span<const double>> components) const {
   constexpr std::string_view where = "FieldCorrelation";
   if (components.empty())
@@ -100,12 +100,12 @@ CorrelationResultD<D> FieldCorrelationD<D>::compute(
     detail::require_field(where, fmt::format("component {}", c), components[c], lattice_);
 
   const int M = lattice_.size();
-  const detail::SpectralPlanD<D>& plan = detail::spectral_plan<D>(M);
+  const detail::SpectralPlan<D>& plan = detail::spectral_plan<D>(M);
   const std::size_t sites = lattice_.sites();
   const std::size_t half = plan.half;
   const double inv_sites = 1.0 / static_cast<double>(sites);
 
-  CorrelationResultD<D> res;
+  CorrelationResult<D> res;
   res.lattice = lattice_;
   res.components = static_cast<int>(components.size());
 
@@ -182,7 +182,7 @@ CorrelationResultD<D> FieldCorrelationD<D>::compute(
   return res;
 }
 
-template class FieldCorrelationD<2>;
-template class FieldCorrelationD<3>;
+template class FieldCorrelation<2>;
+template class FieldCorrelation<3>;
 
 }  // namespace granmd::analysis

@@ -56,8 +56,8 @@ LengthScale crossing_length(std::span<const double> g, double threshold, double 
 CorrelationLengths correlation_lengths(std::span<const double> g, double cell_side);
 
 template <int D>
-struct CorrelationResultD {
-  LatticeD<D> lattice;
+struct CorrelationResult {
+  Lattice<D> lattice;
   int components = 0;
   std::vector<double> mean;                              // <a_c>, one per component
   double c0 = std::numeric_limits<double>::quiet_NaN();  // un-normalised C(0)
@@ -76,8 +76,6 @@ struct CorrelationResultD {
   std::vector<double> c_map;
   std::vector<double> s_map;
 };
-using CorrelationResult = CorrelationResultD<2>;
-using CorrelationResult3 = CorrelationResultD<3>;
 
 struct CorrelationOptions {
   bool keep_maps = false;
@@ -86,37 +84,35 @@ struct CorrelationOptions {
 // Computes C and S of lattice fields. Cheap to construct (FFTW plans are cached per M and D,
 // see fft_plans.hpp); compute() is const and thread-safe.
 template <int D>
-class FieldCorrelationD {
+class FieldCorrelation {
  public:
-  explicit FieldCorrelationD(LatticeD<D> lattice, CorrelationOptions options = {});
+  explicit FieldCorrelation(Lattice<D> lattice, CorrelationOptions options = {});
 
-  const LatticeD<D>& lattice() const { return lattice_; }
+  const Lattice<D>& lattice() const { return lattice_; }
 
   // One component (psi).
-  CorrelationResultD<D> scalar(std::span<const double> a) const;
+  CorrelationResult<D> scalar(std::span<const double> a) const;
   // D components (u): C = <u.u'> - <u>.<u>, S summed over components.
-  CorrelationResultD<D> vector(std::span<const double> ax, std::span<const double> ay) const
+  CorrelationResult<D> vector(std::span<const double> ax, std::span<const double> ay) const
       requires(D == 2);
-  CorrelationResultD<D> vector(std::span<const double> ax, std::span<const double> ay,
-                               std::span<const double> az) const requires(D == 3);
+  CorrelationResult<D> vector(std::span<const double> ax, std::span<const double> ay,
+                              std::span<const double> az) const requires(D == 3);
   // Any number of components (>= 1), each M^D finite values; throws InputError otherwise.
-  CorrelationResultD<D> compute(std::span<const std::span<const double>> components) const;
+  CorrelationResult<D> compute(std::span<const std::span<const double>> components) const;
 
  private:
-  LatticeD<D> lattice_;
+  Lattice<D> lattice_;
   CorrelationOptions options_;
 };
-using FieldCorrelation = FieldCorrelationD<2>;
-using FieldCorrelation3 = FieldCorrelationD<3>;
 
-extern template class FieldCorrelationD<2>;
-extern template class FieldCorrelationD<3>;
+extern template class FieldCorrelation<2>;
+extern template class FieldCorrelation<3>;
 
 namespace detail {
 // Fills the normalised curve and the lengths of a result whose c_raw and c0 are set; shared by
 // the FFT path and the direct-sum reference.
 template <int D>
-void finish_correlation(CorrelationResultD<D>& res, double variance, double mean_square);
+void finish_correlation(CorrelationResult<D>& res, double variance, double mean_square);
 }  // namespace detail
 
 }  // namespace granmd::analysis

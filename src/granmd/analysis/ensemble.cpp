@@ -105,7 +105,7 @@ JackknifeResult jackknife(const std::vector<std::vector<double>>& runs,
 }
 
 template <int D>
-void CorrelationEnsembleD<D>::accumulate(const CorrelationResultD<D>& run) {
+void CorrelationEnsemble<D>::accumulate(const CorrelationResult<D>& run) {
   if (c_raw_.empty()) {
     lattice_ = run.lattice;
     components_ = run.components;
@@ -124,7 +124,7 @@ void CorrelationEnsembleD<D>::accumulate(const CorrelationResultD<D>& run) {
 }
 
 template <int D>
-CorrelationEnsembleResult CorrelationEnsembleD<D>::reduce() const {
+CorrelationEnsembleResult CorrelationEnsemble<D>::reduce() const {
   require_runs("CorrelationEnsemble::reduce", c_raw_.size());
   CorrelationEnsembleResult out;
   out.runs = c_raw_.size();
@@ -164,8 +164,8 @@ CorrelationEnsembleResult CorrelationEnsembleD<D>::reduce() const {
   return out;
 }
 
-template class CorrelationEnsembleD<2>;
-template class CorrelationEnsembleD<3>;
+template class CorrelationEnsemble<2>;
+template class CorrelationEnsemble<3>;
 
 double jackknife_stderr(const std::vector<std::vector<double>>& runs,
                         const std::function<double(std::span<const double>)>& estimator) {

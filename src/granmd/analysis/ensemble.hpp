@@ -104,22 +104,21 @@ struct CorrelationEnsembleResult {
 // 2 pi / L) are the same integer shells of the M^D lattice in 2D and 3D, so the result type is
 // one.
 template <int D>
-class CorrelationEnsembleD {
+class CorrelationEnsemble {
  public:
   // Throws InputError if the lattice (M, L) or the components differ from the first run.
-  void accumulate(const CorrelationResultD<D>& run);
+  void accumulate(const CorrelationResult<D>& run);
   // Throws InputError("... empty run list") if nothing was accumulated.
   CorrelationEnsembleResult reduce() const;
   std::size_t runs() const { return c_raw_.size(); }
 
  private:
-  LatticeD<D> lattice_;
+  Lattice<D> lattice_;
   int components_ = 0;
   std::vector<std::vector<double>> c_raw_, c_norm_, s_;
   std::vector<double> c0_;
 };
-using CorrelationEnsemble = CorrelationEnsembleD<2>;
-extern template class CorrelationEnsembleD<2>;
-extern template class CorrelationEnsembleD<3>;
+extern template class CorrelationEnsemble<2>;
+extern template class CorrelationEnsemble<3>;
 
 }  // namespace granmd::analysis

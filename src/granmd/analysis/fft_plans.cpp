@@ -40,14 +40,14 @@ int lattice_shell(long mx, long my) { return shell_of_norm2(mx * mx + my * my); 
 int lattice_shell(long mx, long my, long mz) { return shell_of_norm2(mx * mx + my * my + mz * mz); }
 
 template <int D>
-SpectralPlanD<D>::~SpectralPlanD() {
+SpectralPlan<D>::~SpectralPlan() {
   std::lock_guard<std::mutex> lock(fftw_planner_mutex());
   if (r2c != nullptr) fftw_destroy_plan(r2c);
   if (c2r != nullptr) fftw_destroy_plan(c2r);
 }
 
-template struct SpectralPlanD<2>;
-template struct SpectralPlanD<3>;
+template struct SpectralPlan<2>;
+template struct SpectralPlan<3>;
 
 namespace {
 
@@ -64,8 +64,8 @@ int shell_of(const std::array<long, D>& m) {
 }
 
 template <int D>
-std::unique_ptr<SpectralPlanD<D>> build_plan(int M) {
-  auto p = std::make_unique<SpectralPlanD<D>>();
+std::unique_ptr<SpectralPlan<D>> build_plan(int M) {
+  auto p = std::make_unique<SpectralPlan<D>>();
   p->M = M;
   p->nkx = M / 2 + 1;
   p->max_shell = (M - 1) / 2;
@@ -122,19 +122,19 @@ std::unique_ptr<SpectralPlanD<D>> build_plan(int M) {
 }  // namespace
 
 template <int D>
-const SpectralPlanD<D>& spectral_plan(int M) {
+const SpectralPlan<D>& spectral_plan(int M) {
   // Plans live until the process ends (deliberately never destroyed: no static-destruction-order
   // hazard with the planner mutex, and FFTW needs no cleanup at exit).
   static std::mutex cache_mutex;
-  static auto* cache = new std::map<int, std::unique_ptr<SpectralPlanD<D>>>();
+  static auto* cache = new std::map<int, std::unique_ptr<SpectralPlan<D>>>();
   std::lock_guard<std::mutex> lock(cache_mutex);
   auto it = cache->find(M);
   if (it == cache->end()) it = cache->emplace(M, build_plan<D>(M)).first;
   return *it->second;
 }
 
-template const SpectralPlanD<2>& spectral_plan<2>(int M);
-template const SpectralPlanD<3>& spectral_plan<3>(int M);
+template const SpectralPlan<2>& spectral_plan<2>(int M);
+template const SpectralPlan<3>& spectral_plan<3>(int M);
 
 }  // namespace detail
 }  // namespace granmd::analysis

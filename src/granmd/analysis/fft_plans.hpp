@@ -32,7 +32,7 @@ ComplexBuffer make_complex_buffer(std::size_t n);
 // keeps nkx = M/2 + 1 values of qx (the last, fastest FFTW dimension) for every (qy[, qz]):
 // index ((qz*M + qy) * nkx + qx) (qz absent in 2D), M^(D-1) nkx values.
 template <int D>
-struct SpectralPlanD {
+struct SpectralPlan {
   int M = 0;
   int nkx = 0;              // M/2 + 1 qx values of the r2c half spectrum
   int max_shell = 0;        // floor((M-1)/2)
@@ -51,17 +51,16 @@ struct SpectralPlanD {
   std::vector<double> k_weight;
   std::vector<std::size_t> k_count;
 
-  SpectralPlanD() = default;
-  SpectralPlanD(const SpectralPlanD&) = delete;
-  SpectralPlanD& operator=(const SpectralPlanD&) = delete;
-  ~SpectralPlanD();
+  SpectralPlan() = default;
+  SpectralPlan(const SpectralPlan&) = delete;
+  SpectralPlan& operator=(const SpectralPlan&) = delete;
+  ~SpectralPlan();
 };
-using SpectralPlan = SpectralPlanD<2>;
 
 // The cached plan for lattice size M in D dimensions (created on first use, under
 // fftw_planner_mutex()).
 template <int D>
-const SpectralPlanD<D>& spectral_plan(int M);
+const SpectralPlan<D>& spectral_plan(int M);
 
 // Shell index n of a lattice vector with integer components: n - 1/2 <= |m| < n + 1/2.
 // 4|m|^2 is even and (2n+1)^2 odd, so no vector lies on a shell boundary: the rule is exact in
@@ -69,8 +68,8 @@ const SpectralPlanD<D>& spectral_plan(int M);
 int lattice_shell(long mx, long my);
 int lattice_shell(long mx, long my, long mz);
 
-extern template struct SpectralPlanD<2>;
-extern template struct SpectralPlanD<3>;
+extern template struct SpectralPlan<2>;
+extern template struct SpectralPlan<3>;
 
 }  // namespace detail
 }  // namespace granmd::analysis

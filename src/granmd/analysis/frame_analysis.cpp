@@ -23,55 +23,37 @@ FrameAnalysis::FrameAnalysis(FrameAnalysisParams params) : params_(params) {
   detail::require_positive("FrameAnalysis", "cluster_cut", params.cluster_cut);
   detail::require_positive("FrameAnalysis", "porod_kl_min", params.porod_kl_min);
   detail::require_positive("FrameAnalysis", "porod_kmax_fraction", params.porod_kmax_fraction);
-  VelocityDistribution check(params.velocity);  // validates bins and range
+  VelocityDistribution<2> check(params.velocity);  // validates bins and range
 }
-
-namespace {
-
-// The coarse grid in the form a result keeps: the named 2D grid (what the vortices and the
-// bindings read), or the 3D one; and the components of its direction field u.
-CoarseGrid grid_of(const std::array<std::span<const double>, 2>& pos,
-                   const std::array<std::span<const double>, 2>& vel, const Lattice& lattice) {
-  return coarse_grain(pos[0], pos[1], vel[0], vel[1], lattice);
-}
-CoarseGrid3 grid_of(const std::array<std::span<const double>, 3>& pos,
-                    const std::array<std::span<const double>, 3>& vel, const Lattice3& lattice) {
-  return coarse_grain<3>(pos, vel, lattice);
-}
-std::array<std::span<const double>, 2> direction_of(const CoarseGrid& g) { return {g.ux, g.uy}; }
-std::array<std::span<const double>, 3> direction_of(const CoarseGrid3& g) {
-  return {g.u[0], g.u[1], g.u[2]};
-}
-
-}  // namespace
 
 template <int D>
-FrameResultD<D> FrameAnalysis::compute(const std::array<std::span<const double>, D>& pos,
-                                       const std::array<std::span<const double>, D>& vel, double L,
-                                       int M, double time) const {
+FrameResult<D> FrameAnalysis::compute(const std::array<std::span<const double>, D>& pos,
+                                      const std::array<std::span<const double>, D>& vel, double L,
+                                      int M, double time) const {
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
   if (M <= 0) M = default_lattice(L, params_.cell_side);
-  const LatticeD<D> lattice(L, M);
+  const Lattice<D> lattice(L, M);
 
-  FrameResultD<D> r;
+  FrameResult<D> r;
   r.time = time;
   r.box_length = L;
   r.lattice = M;
   r.particles = pos[0].size();
 
   auto t = clock::now();
-  auto grid = grid_of(pos, vel, lattice);
+  CoarseGrid<D> grid = coarse_grain<D>(pos, vel, lattice);
   r.mean_count = grid.mean_count;
   r.empty_boxes = grid.empty_boxes;
   r.timings.coarse_grain = seconds_since(t);
 
   t = clock::now();
-  const FieldCorrelationD<D> corr(lattice, CorrelationOptions{params_.keep_maps});
+  const FieldCorrelation<D> corr(lattice, CorrelationOptions{params_.keep_maps});
   r.psi = corr.scalar(grid.psi);
-  const auto u = direction_of(grid);
+  std::array<std::span<const double>, D> u;  // the D components of the direction field
+  for (int d = 0; d < D; ++d) u[d] = grid.u[d];
   r.u = corr.compute(u);
-  auto porod = [&](const CorrelationResultD<D>& c) {
+  auto porod = [&](const CorrelationResult<D>& c) {
     if (!c.lengths.quarter.crossed) return PorodFit{};
     return porod_fit(c.k, c.s, c.lengths.quarter.length, params_.porod_kl_min,
                      params_.porod_kmax_fraction);
@@ -81,14 +63,14 @@ FrameResultD<D> FrameAnalysis::compute(const std::array<std::span<const double>,
   r.timings.correlation = seconds_since(t);
 
   t = clock::now();
-  VelocityDistributionD<D> velocity(params_.velocity);
+  VelocityDistribution<D> velocity(params_.velocity);
   velocity.accumulate(vel);
   r.velocity = velocity.reduce();
   r.timings.velocity = seconds_since(t);
 
-  if constexpr (FrameResultD<D>::has_vortices) {
+  if constexpr (FrameResult<D>::has_vortices) {
     t = clock::now();
-    r.vortices = count_vortices(grid.ux, grid.uy, lattice);
+    r.vortices = count_vortices(grid.u[0], grid.u[1], lattice);
     if (!params_.keep_vortex_charges) r.vortices.charge = {};
     r.timings.vortices = seconds_since(t);
   }
@@ -103,25 +85,12 @@ FrameResultD<D> FrameAnalysis::compute(const std::array<std::span<const double>,
   return r;
 }
 
-template FrameResultD<2> FrameAnalysis::compute<2>(const std::array<std::span<const double>, 2>&,
-                                                   const std::array<std::span<const double>, 2>&,
-                                                   double, int, double) const;
-template FrameResultD<3> FrameAnalysis::compute<3>(const std::array<std::span<const double>, 3>&,
-                                                   const std::array<std::span<const double>, 3>&,
-                                                   double, int, double) const;
-
-FrameResult FrameAnalysis::operator()(std::span<const double> x, std::span<const double> y,
-                                      std::span<const double> vx, std::span<const double> vy,
-                                      double L, int M, double time) const {
-  return compute<2>({x, y}, {vx, vy}, L, M, time);
-}
-
-FrameResult3 FrameAnalysis::operator()(std::span<const double> x, std::span<const double> y,
-                                       std::span<const double> z, std::span<const double> vx,
-                                       std::span<const double> vy, std::span<const double> vz,
-                                       double L, int M, double time) const {
-  return compute<3>({x, y, z}, {vx, vy, vz}, L, M, time);
-}
+template FrameResult<2> FrameAnalysis::compute<2>(const std::array<std::span<const double>, 2>&,
+                                                  const std::array<std::span<const double>, 2>&,
+                                                  double, int, double) const;
+template FrameResult<3> FrameAnalysis::compute<3>(const std::array<std::span<const double>, 3>&,
+                                                  const std::array<std::span<const double>, 3>&,
+                                                  double, int, double) const;
 
 namespace {
 
@@ -140,8 +109,7 @@ void add_lengths(Table& t, const CorrelationLengths& l) {
   }
 }
 
-// "M x M" / "M x M x M", "^2" / "^3": the words of a definition that name the dimension (the 2D
-// definitions are those written before 3D, character for character).
+// "M x M" / "M x M x M": the words of a definition that name the dimension.
 template <int D>
 std::string lattice_words() {
   return D == 2 ? "M x M" : "M x M x M";
@@ -149,7 +117,7 @@ std::string lattice_words() {
 
 template <int D>
 void add_field(std::vector<Table>& out, const std::string& prefix, const std::string& field,
-               const CorrelationResultD<D>& c, const PorodFit& porod) {
+               const CorrelationResult<D>& c, const PorodFit& porod) {
   const std::string sym = field == "psi" ? "psi" : "u";
   Table tc(prefix + field + "/correlation",
            "spherically averaged equal-time correlation C(r) = <a(R).a(R+r)> - <a>.<a> of the "
@@ -193,8 +161,10 @@ void add_field(std::vector<Table>& out, const std::string& prefix, const std::st
   out.push_back(std::move(ts));
 }
 
+}  // namespace
+
 template <int D>
-std::vector<Table> tables_of(const FrameResultD<D>& f, const std::string& prefix) {
+std::vector<Table> frame_tables(const FrameResult<D>& f, const std::string& prefix) {
   std::vector<Table> out;
   Table fr(prefix + "frame", "frame analysed and its coarse-graining lattice");
   frame_schema::add_scalars(fr, f, "frame");
@@ -221,7 +191,7 @@ std::vector<Table> tables_of(const FrameResultD<D>& f, const std::string& prefix
   frame_schema::add_scalars(vs, f, "velocity/stats");
   out.push_back(std::move(vs));
 
-  if constexpr (FrameResultD<D>::has_vortices) {
+  if constexpr (FrameResult<D>::has_vortices) {
     Table vt(prefix + "vortices",
              "winding numbers of u around the lattice plaquettes; plaquettes touching a u = 0 box "
              "are skipped");
@@ -251,59 +221,7 @@ std::vector<Table> tables_of(const FrameResultD<D>& f, const std::string& prefix
   return out;
 }
 
-template <int D>
-Json summary_of(const FrameResultD<D>& f) {
-  Json j = Json::object();
-  if constexpr (D != 2) j["dimension"] = D;  // absent: 2, as in every summary written before 3D
-  j["time"] = f.time;
-  j["L"] = f.box_length;
-  j["M"] = f.lattice;
-  j["N"] = f.particles;
-  j["T"] = f.velocity.temperature;
-  j["kurtosis"] = f.velocity.kurtosis;
-  j["tail_weight"] = f.velocity.tail_weight;
-  auto field = [](const CorrelationResultD<D>& c, const PorodFit& p) {
-    Json o = Json::object();
-    o["C0"] = c.c0;
-    o["L_0.25"] = c.lengths.quarter.length;
-    o["L_0.5"] = c.lengths.half.length;
-    o["L_zero"] = c.lengths.zero.length;
-    o["porod_p"] = p.p;
-    o["porod_p_stderr"] = p.p_stderr;
-    return o;
-  };
-  j["psi"] = field(f.psi, f.psi_porod);
-  j["u"] = field(f.u, f.u_porod);
-  Json v = Json::object();
-  if constexpr (FrameResultD<D>::has_vortices) {
-    v["plus"] = f.vortices.plus;
-    v["minus"] = f.vortices.minus;
-    v["skipped"] = f.vortices.skipped;
-  } else {
-    v["measured"] = false;
-    v["reason"] = VorticesNotMeasured::reason;
-  }
-  j["vortices"] = v;
-  if (f.clusters.particles > 0) {
-    Json c = Json::object();
-    c["clusters"] = f.clusters.clusters;
-    c["largest"] = f.clusters.largest;
-    c["mean_size"] = f.clusters.mean_size;
-    c["weight_mean_size"] = f.clusters.weight_mean_size;
-    j["clusters"] = c;
-  }
-  return j;
-}
-
-}  // namespace
-
-std::vector<Table> frame_tables(const FrameResult& f, const std::string& prefix) {
-  return tables_of(f, prefix);
-}
-std::vector<Table> frame_tables(const FrameResult3& f, const std::string& prefix) {
-  return tables_of(f, prefix);
-}
-Json frame_summary(const FrameResult& f) { return summary_of(f); }
-Json frame_summary(const FrameResult3& f) { return summary_of(f); }
+template std::vector<Table> frame_tables<2>(const FrameResult<2>&, const std::string&);
+template std::vector<Table> frame_tables<3>(const FrameResult<3>&, const std::string&);
 
 }  // namespace granmd::analysis

@@ -35,7 +35,7 @@ struct FrameAnalysisParams {
   VelocityHistogramParams velocity{};
   bool clusters = true;  // friends-of-friends (the most expensive part, O(N))
   double cluster_cut = kContactDistance;
-  bool keep_grid = false;            // keep the CoarseGrid (fields) in the result
+  bool keep_grid = false;            // keep the coarse grid (fields) in the result
   bool keep_maps = false;            // keep the full C and S maps
   bool keep_vortex_charges = false;  // keep the per-plaquette charges
   double porod_kl_min = 3.0;         // Porod window, see fits.hpp
@@ -57,7 +57,7 @@ struct VorticesNotMeasured {
 };
 
 template <int D>
-struct FrameResultD {
+struct FrameResult {
   static_assert(D == 2 || D == 3, "frames are two- or three-dimensional");
   static constexpr int dimension = D;
   static constexpr bool has_vortices = D == 2;
@@ -67,37 +67,26 @@ struct FrameResultD {
   std::size_t particles = 0;
   double mean_count = 0.0;  // N / M^D
   std::size_t empty_boxes = 0;
-  CorrelationResultD<D> psi, u;
+  CorrelationResult<D> psi, u;
   PorodFit psi_porod, u_porod;  // window from each field's own L_0.25
   VelocityStats velocity;       // D components pooled; kurtosis_z NaN in 2D
   std::conditional_t<D == 2, VortexCount, VorticesNotMeasured> vortices;
   ClusterResult clusters;  // empty (particles = 0) when params.clusters is false
-  // only with keep_grid: the named 2D grid (ux, uy, ...) or the 3D one (u[0..2], ...)
-  std::conditional_t<D == 2, CoarseGrid, CoarseGridD<3>> grid;
+  CoarseGrid<D> grid;      // only with keep_grid
   FrameTimings timings;
 };
-using FrameResult = FrameResultD<2>;
-using FrameResult3 = FrameResultD<3>;
 
 class FrameAnalysis {
  public:
   explicit FrameAnalysis(FrameAnalysisParams params = {});
 
-  // M <= 0 selects default_lattice(L, params.cell_side). Throws InputError (bad M, positions
-  // outside [0, L), mismatched lengths, ...).
-  FrameResult operator()(std::span<const double> x, std::span<const double> y,
-                         std::span<const double> vx, std::span<const double> vy, double L, int M,
-                         double time) const;
-  // A 3D frame in the cube [0, L)^3: the same, on the M^3 lattice (M <= 1024), without vortices.
-  FrameResult3 operator()(std::span<const double> x, std::span<const double> y,
-                          std::span<const double> z, std::span<const double> vx,
-                          std::span<const double> vy, std::span<const double> vz, double L, int M,
-                          double time) const;
-  // Either dimension, the components of positions and velocities as arrays (x, y[, z]).
+  // A frame in the box [0, L)^D, the components of positions and velocities as arrays
+  // (x, y[, z]), on the M^D lattice (M <= 0 selects default_lattice(L, params.cell_side)); in 3D
+  // without vortices. Throws InputError (bad M, positions outside [0, L), mismatched lengths, ...).
   template <int D>
-  FrameResultD<D> compute(const std::array<std::span<const double>, D>& positions,
-                          const std::array<std::span<const double>, D>& velocities, double L, int M,
-                          double time) const;
+  FrameResult<D> compute(const std::array<std::span<const double>, D>& positions,
+                         const std::array<std::span<const double>, D>& velocities, double L, int M,
+                         double time) const;
 
   const FrameAnalysisParams& params() const { return params_; }
 
@@ -107,8 +96,7 @@ class FrameAnalysis {
 
 // The frame as tables for write_hdf5 / write_csv, under `prefix` (e.g. "t=50/", may be empty):
 //   <prefix>frame                     scalars: time, L, M, N, cell side, mean count, empty boxes
-//                                     (3D also: dimension = 3; a frame without it is 2D, as every
-//                                     frame file written before 3D)
+//                                     (3D also: dimension = 3; a frame without it is 2D)
 //   <prefix>psi/correlation, u/...    columns r_lattice, r, C, C_raw, shell_count; scalars C0,
 //                                      L_0.25, L_0.5, L_zero (+ *_lattice), means
 //   <prefix>psi/structure_factor, u/. columns k, S, shell_count; Porod fit scalars
@@ -117,20 +105,16 @@ class FrameAnalysis {
 //   <prefix>vortices                  scalars (3D: no scalars, attribute measured = "no" and the
 //                                     reason as its definition)
 //   <prefix>clusters                  columns size, count (sizes present only); scalars
-// A 2D frame's tables are what they were before 3D, to the byte.
-std::vector<Table> frame_tables(const FrameResult& frame, const std::string& prefix = "");
-std::vector<Table> frame_tables(const FrameResult3& frame, const std::string& prefix = "");
+template <int D>
+std::vector<Table> frame_tables(const FrameResult<D>& frame, const std::string& prefix = "");
 
-// The frame's scalars as a JSON object (for summary.json); a 3D one also has "dimension": 3 and
-// "vortices": {"measured": false, "reason": ...}.
-Json frame_summary(const FrameResult& frame);
-Json frame_summary(const FrameResult3& frame);
-
-extern template FrameResultD<2> FrameAnalysis::compute<2>(
+extern template FrameResult<2> FrameAnalysis::compute<2>(
     const std::array<std::span<const double>, 2>&, const std::array<std::span<const double>, 2>&,
     double, int, double) const;
-extern template FrameResultD<3> FrameAnalysis::compute<3>(
+extern template FrameResult<3> FrameAnalysis::compute<3>(
     const std::array<std::span<const double>, 3>&, const std::array<std::span<const double>, 3>&,
     double, int, double) const;
+extern template std::vector<Table> frame_tables<2>(const FrameResult<2>&, const std::string&);
+extern template std::vector<Table> frame_tables<3>(const FrameResult<3>&, const std::string&);
 
 }  // namespace granmd::analysis

@@ -1,5 +1,6 @@
 // Frame files (analysis/frame_<step>.h5): naming, writing, reading back, and the post-hoc
-// analysis of trajectory frames. Declared in run_reduction.hpp (2D) and frame_files.hpp (3D).
+// analysis of trajectory frames. Declared in frame_files.hpp and run_reduction.hpp (the post-hoc
+// analysis).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -38,20 +39,13 @@ fs::path frame_file_path(const fs::path& dir, std::int64_t step) {
   return dir / run_layout::frame_file_name(step);
 }
 
-namespace {
 template <int D>
-void write_frame(const fs::path& file, const FrameResultD<D>& frame, std::int64_t step) {
+void write_frame_file(const fs::path& file, const FrameResult<D>& frame, std::int64_t step) {
   write_hdf5(file, frame_tables(frame),
              {{"step", std::to_string(step)}, {"units", units::kStatement}});
 }
-}  // namespace
-
-void write_frame_file(const fs::path& file, const FrameResult& frame, std::int64_t step) {
-  write_frame(file, frame, step);
-}
-void write_frame_file(const fs::path& file, const FrameResult3& frame, std::int64_t step) {
-  write_frame(file, frame, step);
-}
+template void write_frame_file<2>(const fs::path&, const FrameResult<2>&, std::int64_t);
+template void write_frame_file<3>(const fs::path&, const FrameResult<3>&, std::int64_t);
 
 namespace {
 
@@ -72,10 +66,10 @@ LengthScale length_of(const AnalysisFileContent& f, const std::string& table,
 }
 
 template <int D>
-CorrelationResultD<D> read_field(const AnalysisFileContent& f, const std::string& field,
-                                 const LatticeD<D>& lattice, PorodFit& porod) {
+CorrelationResult<D> read_field(const AnalysisFileContent& f, const std::string& field,
+                                const Lattice<D>& lattice, PorodFit& porod) {
   const std::string tc = field + "/correlation", ts = field + "/structure_factor";
-  CorrelationResultD<D> c;
+  CorrelationResult<D> c;
   c.lattice = lattice;
   c.components = field == "psi" ? 1 : D;
   c.r_lattice = f.column(tc, "r_lattice");
@@ -128,7 +122,7 @@ int dimension_of(const AnalysisFileContent& f) {
 
 template <int D>
 void read_frame(const AnalysisFileContent& f, const fs::path& file, std::int64_t& step_out,
-                FrameResultD<D>& r) {
+                FrameResult<D>& r) {
   const std::string* step = f.attribute("step");
   if (!step)
     throw InputError(
@@ -146,11 +140,11 @@ void read_frame(const AnalysisFileContent& f, const fs::path& file, std::int64_t
                     "system.dimension)",
                     file.string(), d, D));
   const bool clusters = f.find("clusters") != nullptr;
-  for (const frame_schema::ScalarD<D>& s : frame_schema::kScalarsD<D>)
+  for (const frame_schema::Scalar<D>& s : frame_schema::kScalars<D>)
     if (s.set && (s.table != "clusters" || clusters)) s.set(r, f.scalar(s.table, s.name));
-  LatticeD<D> lattice;
+  Lattice<D> lattice;
   try {
-    lattice = LatticeD<D>(r.box_length, r.lattice);
+    lattice = Lattice<D>(r.box_length, r.lattice);
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: the frame's lattice (L = {}, M = {}) is invalid: {}",
                                  file.string(), r.box_length, r.lattice, e.what()));
@@ -188,37 +182,27 @@ void read_frame(const AnalysisFileContent& f, const fs::path& file, std::int64_t
 
 }  // namespace
 
-namespace {
-// FrameFile (2D, run_reduction.hpp) or FrameFile3: the file's step and frame.
-template <class Out>
-Out read_frame_file_as(const fs::path& file) {
-  const AnalysisFileContent f = read_hdf5(file, /*descriptions=*/false);
-  Out out;
-  out.file = file;
-  read_frame(f, file, out.step, out.frame);
-  return out;
-}
-}  // namespace
-
 void write_analysed_frame(const fs::path& file, const FrameAnalysis& analyse, int dimension,
                           std::span<const double> x, std::span<const double> y,
                           std::span<const double> z, std::span<const double> vx,
                           std::span<const double> vy, std::span<const double> vz, double L, int M,
                           double time, std::int64_t step) {
   if (dimension == 3)
-    write_frame_file(file, analyse(x, y, z, vx, vy, vz, L, M, time), step);
+    write_frame_file(file, analyse.compute<3>({x, y, z}, {vx, vy, vz}, L, M, time), step);
   else
-    write_frame_file(file, analyse(x, y, vx, vy, L, M, time), step);
+    write_frame_file(file, analyse.compute<2>({x, y}, {vx, vy}, L, M, time), step);
 }
 
-FrameFile read_frame_file(const fs::path& file) { return read_frame_file_as<FrameFile>(file); }
-FrameFile3 read_frame_file3(const fs::path& file) { return read_frame_file_as<FrameFile3>(file); }
 template <int D>
-FrameFileD<D> read_frame_file_d(const fs::path& file) {
-  return read_frame_file_as<FrameFileD<D>>(file);
+FrameFile<D> read_frame_file(const fs::path& file) {
+  const AnalysisFileContent f = read_hdf5(file, /*descriptions=*/false);
+  FrameFile<D> out;
+  out.file = file;
+  read_frame(f, file, out.step, out.frame);
+  return out;
 }
-template FrameFileD<2> read_frame_file_d<2>(const fs::path&);
-template FrameFileD<3> read_frame_file_d<3>(const fs::path&);
+template FrameFile<2> read_frame_file<2>(const fs::path&);
+template FrameFile<3> read_frame_file<3>(const fs::path&);
 
 int frame_file_dimension(const fs::path& file) {
   return dimension_of(read_hdf5(file, /*descriptions=*/false));

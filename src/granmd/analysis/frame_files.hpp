@@ -1,13 +1,11 @@
 #pragma once
-// Frame files of three-dimensional frames (analysis/frame_<step>.h5 of a gas of spheres), beside
-// the 2D ones of run_reduction.hpp (write_frame_file, read_frame_file, FrameFile). Both are
-// written by frame_tables and read by walking frame_schema.hpp; defined in frame_files.cpp.
+// Frame files (analysis/frame_<step>.h5) of either dimension: written by frame_tables and read
+// back by walking frame_schema.hpp; defined in frame_files.cpp.
 //
 // A 3D frame file holds the 2D file's tables with the 3D words (M^3, <v^2>/3, ...), the scalar
 // frame/dimension = 3 and velocity/stats/kurtosis_z; u/correlation has mean_x, mean_y, mean_z;
 // its `vortices` group holds no number, only the attribute measured = "no" and the reason
-// (VorticesNotMeasured). A frame file without frame/dimension is 2D: every file written before
-// 3D, and every 2D file written since (their bytes did not change).
+// (VorticesNotMeasured). A frame file without frame/dimension is 2D.
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -16,8 +14,9 @@
 
 namespace granmd::analysis {
 
-// Writes one 3D frame's tables (frame_tables) to `file`, with the step as a file attribute.
-void write_frame_file(const std::filesystem::path& file, const FrameResult3& frame,
+// Writes one frame's tables (frame_tables) to `file`, with the step as a file attribute.
+template <int D>
+void write_frame_file(const std::filesystem::path& file, const FrameResult<D>& frame,
                       std::int64_t step);
 
 // One frame of either dimension analysed and written to `file`: positions and velocities in id
@@ -30,21 +29,17 @@ void write_analysed_frame(const std::filesystem::path& file, const FrameAnalysis
                           double time, std::int64_t step);
 
 // A frame file read back: the frame as far as the file stores it (no grid, maps, vortex charges,
-// cluster labels or timings). FrameFile (run_reduction.hpp) is FrameFileD<2>.
+// cluster labels or timings).
 template <int D>
-struct FrameFileD {
+struct FrameFile {
   std::filesystem::path file;
   std::int64_t step = 0;
-  FrameResultD<D> frame;
+  FrameResult<D> frame;
 };
-using FrameFile3 = FrameFileD<3>;
-// Throws InputError naming the file if it is not a 3D frame file (read_frame_file of
-// run_reduction.hpp, likewise, refuses a 3D one).
-FrameFile3 read_frame_file3(const std::filesystem::path& file);
-// Either: read_frame_file (D = 2, run_reduction.hpp) or read_frame_file3; InputError naming the
-// file when it holds a frame of the other dimension.
+// Throws InputError naming the file if it is not a frame file of dimension D (a 2D file where a
+// 3D frame is expected, or the other way round, included).
 template <int D>
-FrameFileD<D> read_frame_file_d(const std::filesystem::path& file);
+FrameFile<D> read_frame_file(const std::filesystem::path& file);
 
 // 2 or 3: the dimension of the frame in `file` (frame/dimension, 2 when absent). Throws
 // InputError naming the file if it cannot be read or states another dimension.

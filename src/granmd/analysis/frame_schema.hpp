@@ -16,12 +16,11 @@ namespace granmd::analysis::frame_schema {
 
 // One scalar of a D-dimensional frame file.
 template <int D>
-struct ScalarD {
+struct Scalar {
   std::string_view table, name, units, definition;
-  double (*get)(const FrameResultD<D>&) = nullptr;
-  void (*set)(FrameResultD<D>&, double) = nullptr;  // nullptr: derived from others, written only
+  double (*get)(const FrameResult<D>&) = nullptr;
+  void (*set)(FrameResult<D>&, double) = nullptr;  // nullptr: derived from others, written only
 };
-using Scalar = ScalarD<2>;
 
 template <class T>
 T from_double(double v) {
@@ -39,7 +38,7 @@ struct class_of<T C::*> {
 template <auto P>
 using class_of_t = typename class_of<decltype(P)>::type;
 
-// A member of FrameResultD<D>, or a member of one of its parts (velocity, vortices, clusters).
+// A member of FrameResult<D>, or a member of one of its parts (velocity, vortices, clusters).
 template <auto M>
 double get(const class_of_t<M>& f) {
   return static_cast<double>(f.*M);
@@ -71,113 +70,133 @@ constexpr std::array<T, (N + ...)> concat(const std::array<T, N>&... parts) {
 // The file attribute of the 3D vortices table that marks it as not measured ("no").
 inline constexpr std::string_view kMeasured = "measured";
 
-using V = VelocityStats;
-using C = ClusterResult;
-
-// The scalars of both dimensions; definitions that name the dimension are chosen by D (the 2D
-// ones are the words written before 3D).
+// The scalars of both dimensions; definitions that name the dimension are chosen by D.
 template <int D>
 constexpr auto common_scalars() {
-  using F = FrameResultD<D>;
-  using S = ScalarD<D>;
-  constexpr bool two = D == 2;
+  using Frame = FrameResult<D>;
+  using Entry = Scalar<D>;
+  constexpr bool planar = D == 2;
   return std::array{
-      S{"frame", "time", units::kTime, "time since friction was switched on", get<&F::time>,
-        set<&F::time>},
-      S{"frame", "L", units::kLength, "box side", get<&F::box_length>, set<&F::box_length>},
-      S{"frame", "M", units::kDimensionless, "boxes per side of the coarse-graining lattice",
-        get<&F::lattice>, set<&F::lattice>},
-      S{"frame", "cell_side", units::kLength, "box side a = L/M",
-        [](const F& f) { return f.box_length / f.lattice; }, nullptr},
-      S{"frame", "N", units::kDimensionless, "particles", get<&F::particles>, set<&F::particles>},
-      S{"frame", "mean_count", units::kDimensionless,
-        two ? "mean particles per box N/M^2 (psi = +1 above it)"
-            : "mean particles per box N/M^3 (psi = +1 above it)",
-        get<&F::mean_count>, set<&F::mean_count>},
-      S{"frame", "empty_boxes", units::kDimensionless, "boxes without particles (u = 0 there)",
-        get<&F::empty_boxes>, set<&F::empty_boxes>},
+      Entry{"frame", "time", units::kTime, "time since friction was switched on", get<&Frame::time>,
+            set<&Frame::time>},
+      Entry{"frame", "L", units::kLength, "box side", get<&Frame::box_length>,
+            set<&Frame::box_length>},
+      Entry{"frame", "M", units::kDimensionless, "boxes per side of the coarse-graining lattice",
+            get<&Frame::lattice>, set<&Frame::lattice>},
+      Entry{"frame", "cell_side", units::kLength, "box side a = L/M",
+            [](const Frame& f) { return f.box_length / f.lattice; }, nullptr},
+      Entry{"frame", "N", units::kDimensionless, "particles", get<&Frame::particles>,
+            set<&Frame::particles>},
+      Entry{"frame", "mean_count", units::kDimensionless,
+            planar ? "mean particles per box N/M^2 (psi = +1 above it)"
+                   : "mean particles per box N/M^3 (psi = +1 above it)",
+            get<&Frame::mean_count>, set<&Frame::mean_count>},
+      Entry{"frame", "empty_boxes", units::kDimensionless, "boxes without particles (u = 0 there)",
+            get<&Frame::empty_boxes>, set<&Frame::empty_boxes>},
 
-      S{"velocity/stats", "T", units::kTemperature,
-        two ? "granular temperature <v^2>/2" : "granular temperature <v^2>/3",
-        get<&F::velocity, &V::temperature>, set<&F::velocity, &V::temperature>},
-      S{"velocity/stats", "kurtosis", units::kDimensionless,
-        two ? "<v_i^4>/<v_i^2>^2, x and y pooled (3 Gaussian, 1.5 equal speeds)"
-            : "<v_i^4>/<v_i^2>^2, x, y and z pooled (3 Gaussian, 1.8 equal speeds)",
-        get<&F::velocity, &V::kurtosis>, set<&F::velocity, &V::kurtosis>},
-      S{"velocity/stats", "kurtosis_x", units::kDimensionless, "<vx^4>/<vx^2>^2",
-        get<&F::velocity, &V::kurtosis_x>, set<&F::velocity, &V::kurtosis_x>},
-      S{"velocity/stats", "kurtosis_y", units::kDimensionless, "<vy^4>/<vy^2>^2",
-        get<&F::velocity, &V::kurtosis_y>, set<&F::velocity, &V::kurtosis_y>},
-      S{"velocity/stats", "tail_weight", units::kDimensionless,
-        "P(|v_i| > 3 sqrt(T)) (0.0027 Gaussian)", get<&F::velocity, &V::tail_weight>,
-        set<&F::velocity, &V::tail_weight>},
-      S{"velocity/stats", "outside_fraction", units::kDimensionless,
-        "fraction of components outside the histogram range",
-        get<&F::velocity, &V::outside_fraction>, set<&F::velocity, &V::outside_fraction>},
-      S{"velocity/stats", "chi2", units::kDimensionless,
-        "Pearson chi^2 against MB over bins with expected count >= 10", get<&F::velocity, &V::chi2>,
-        set<&F::velocity, &V::chi2>},
-      S{"velocity/stats", "chi2_bins", units::kDimensionless, "bins in chi2",
-        get<&F::velocity, &V::chi2_bins>, set<&F::velocity, &V::chi2_bins>},
-      S{"velocity/stats", "samples", units::kDimensionless,
-        two ? "pooled components 2N" : "pooled components 3N", get<&F::velocity, &V::samples>,
-        set<&F::velocity, &V::samples>},
+      Entry{"velocity/stats", "T", units::kTemperature,
+            planar ? "granular temperature <v^2>/2" : "granular temperature <v^2>/3",
+            get<&Frame::velocity, &VelocityStats::temperature>,
+            set<&Frame::velocity, &VelocityStats::temperature>},
+      Entry{"velocity/stats", "kurtosis", units::kDimensionless,
+            planar ? "<v_i^4>/<v_i^2>^2, x and y pooled (3 Gaussian, 1.5 equal speeds)"
+                   : "<v_i^4>/<v_i^2>^2, x, y and z pooled (3 Gaussian, 1.8 equal speeds)",
+            get<&Frame::velocity, &VelocityStats::kurtosis>,
+            set<&Frame::velocity, &VelocityStats::kurtosis>},
+      Entry{"velocity/stats", "kurtosis_x", units::kDimensionless, "<vx^4>/<vx^2>^2",
+            get<&Frame::velocity, &VelocityStats::kurtosis_x>,
+            set<&Frame::velocity, &VelocityStats::kurtosis_x>},
+      Entry{"velocity/stats", "kurtosis_y", units::kDimensionless, "<vy^4>/<vy^2>^2",
+            get<&Frame::velocity, &VelocityStats::kurtosis_y>,
+            set<&Frame::velocity, &VelocityStats::kurtosis_y>},
+      Entry{"velocity/stats", "tail_weight", units::kDimensionless,
+            "P(|v_i| > 3 sqrt(T)) (0.0027 Gaussian)",
+            get<&Frame::velocity, &VelocityStats::tail_weight>,
+            set<&Frame::velocity, &VelocityStats::tail_weight>},
+      Entry{"velocity/stats", "outside_fraction", units::kDimensionless,
+            "fraction of components outside the histogram range",
+            get<&Frame::velocity, &VelocityStats::outside_fraction>,
+            set<&Frame::velocity, &VelocityStats::outside_fraction>},
+      Entry{"velocity/stats", "chi2", units::kDimensionless,
+            "Pearson chi^2 against MB over bins with expected count >= 10",
+            get<&Frame::velocity, &VelocityStats::chi2>,
+            set<&Frame::velocity, &VelocityStats::chi2>},
+      Entry{"velocity/stats", "chi2_bins", units::kDimensionless, "bins in chi2",
+            get<&Frame::velocity, &VelocityStats::chi2_bins>,
+            set<&Frame::velocity, &VelocityStats::chi2_bins>},
+      Entry{"velocity/stats", "samples", units::kDimensionless,
+            planar ? "pooled components 2N" : "pooled components 3N",
+            get<&Frame::velocity, &VelocityStats::samples>,
+            set<&Frame::velocity, &VelocityStats::samples>},
   };
 }
 
 // only in frames analysed with clusters (FrameResult::clusters.particles > 0)
 template <int D>
 constexpr auto cluster_scalars() {
-  using F = FrameResultD<D>;
-  using S = ScalarD<D>;
+  using Frame = FrameResult<D>;
+  using Entry = Scalar<D>;
   return std::array{
-      S{"clusters", "cut", units::kLength, "friendship distance", get<&F::clusters, &C::cut>,
-        set<&F::clusters, &C::cut>},
-      S{"clusters", "clusters", units::kDimensionless, "number of clusters (singletons included)",
-        get<&F::clusters, &C::clusters>, set<&F::clusters, &C::clusters>},
-      S{"clusters", "largest", units::kParticles, "largest cluster", get<&F::clusters, &C::largest>,
-        set<&F::clusters, &C::largest>},
-      S{"clusters", "mean_size", units::kParticles, "N / clusters",
-        get<&F::clusters, &C::mean_size>, set<&F::clusters, &C::mean_size>},
-      S{"clusters", "weight_mean_size", units::kParticles, "sum s^2 n_s / N",
-        get<&F::clusters, &C::weight_mean_size>, set<&F::clusters, &C::weight_mean_size>},
+      Entry{"clusters", "cut", units::kLength, "friendship distance",
+            get<&Frame::clusters, &ClusterResult::cut>, set<&Frame::clusters, &ClusterResult::cut>},
+      Entry{"clusters", "clusters", units::kDimensionless,
+            "number of clusters (singletons included)",
+            get<&Frame::clusters, &ClusterResult::clusters>,
+            set<&Frame::clusters, &ClusterResult::clusters>},
+      Entry{"clusters", "largest", units::kParticles, "largest cluster",
+            get<&Frame::clusters, &ClusterResult::largest>,
+            set<&Frame::clusters, &ClusterResult::largest>},
+      Entry{"clusters", "mean_size", units::kParticles, "N / clusters",
+            get<&Frame::clusters, &ClusterResult::mean_size>,
+            set<&Frame::clusters, &ClusterResult::mean_size>},
+      Entry{"clusters", "weight_mean_size", units::kParticles, "sum s^2 n_s / N",
+            get<&Frame::clusters, &ClusterResult::weight_mean_size>,
+            set<&Frame::clusters, &ClusterResult::weight_mean_size>},
   };
 }
 
 // 2D only: the vortex counts.
 constexpr auto vortex_scalars() {
-  using F = FrameResult;
-  using Q = VortexCount;
+  using Frame = FrameResult<2>;
   return std::array{
-      Scalar{"vortices", "plus", units::kDimensionless, "plaquettes with winding +1",
-             get<&F::vortices, &Q::plus>, set<&F::vortices, &Q::plus>},
-      Scalar{"vortices", "minus", units::kDimensionless, "plaquettes with winding -1",
-             get<&F::vortices, &Q::minus>, set<&F::vortices, &Q::minus>},
-      Scalar{"vortices", "other", units::kDimensionless, "plaquettes with |winding| >= 2",
-             get<&F::vortices, &Q::other>, set<&F::vortices, &Q::other>},
-      Scalar{"vortices", "skipped", units::kDimensionless, "plaquettes touching an empty box",
-             get<&F::vortices, &Q::skipped>, set<&F::vortices, &Q::skipped>},
-      Scalar{"vortices", "plaquettes", units::kDimensionless, "M^2",
-             get<&F::vortices, &Q::plaquettes>, set<&F::vortices, &Q::plaquettes>},
-      Scalar{"vortices", "density_plus", units::kAreaDensity, "plus / L^2",
-             get<&F::vortices, &Q::density_plus>, set<&F::vortices, &Q::density_plus>},
-      Scalar{"vortices", "density_minus", units::kAreaDensity, "minus / L^2",
-             get<&F::vortices, &Q::density_minus>, set<&F::vortices, &Q::density_minus>},
-      Scalar{"vortices", "valid_area", units::kArea, "area of the plaquettes not skipped",
-             get<&F::vortices, &Q::valid_area>, set<&F::vortices, &Q::valid_area>},
+      Scalar<2>{"vortices", "plus", units::kDimensionless, "plaquettes with winding +1",
+                get<&Frame::vortices, &VortexCount::plus>,
+                set<&Frame::vortices, &VortexCount::plus>},
+      Scalar<2>{"vortices", "minus", units::kDimensionless, "plaquettes with winding -1",
+                get<&Frame::vortices, &VortexCount::minus>,
+                set<&Frame::vortices, &VortexCount::minus>},
+      Scalar<2>{"vortices", "other", units::kDimensionless, "plaquettes with |winding| >= 2",
+                get<&Frame::vortices, &VortexCount::other>,
+                set<&Frame::vortices, &VortexCount::other>},
+      Scalar<2>{"vortices", "skipped", units::kDimensionless, "plaquettes touching an empty box",
+                get<&Frame::vortices, &VortexCount::skipped>,
+                set<&Frame::vortices, &VortexCount::skipped>},
+      Scalar<2>{"vortices", "plaquettes", units::kDimensionless, "M^2",
+                get<&Frame::vortices, &VortexCount::plaquettes>,
+                set<&Frame::vortices, &VortexCount::plaquettes>},
+      Scalar<2>{"vortices", "density_plus", units::kAreaDensity, "plus / L^2",
+                get<&Frame::vortices, &VortexCount::density_plus>,
+                set<&Frame::vortices, &VortexCount::density_plus>},
+      Scalar<2>{"vortices", "density_minus", units::kAreaDensity, "minus / L^2",
+                get<&Frame::vortices, &VortexCount::density_minus>,
+                set<&Frame::vortices, &VortexCount::density_minus>},
+      Scalar<2>{"vortices", "valid_area", units::kArea, "area of the plaquettes not skipped",
+                get<&Frame::vortices, &VortexCount::valid_area>,
+                set<&Frame::vortices, &VortexCount::valid_area>},
   };
 }
 
 // 3D only: the dimension (a frame file without it is 2D) and the third velocity component.
 constexpr auto three_d_scalars() {
-  using F = FrameResult3;
-  using S = ScalarD<3>;
+  using Frame = FrameResult<3>;
+  using Entry = Scalar<3>;
   return std::array{
-      S{"frame", "dimension", units::kDimensionless,
-        "dimension d of the box and of the lattice (a frame without it is 2D)",
-        [](const F&) { return static_cast<double>(F::dimension); }, nullptr},
-      S{"velocity/stats", "kurtosis_z", units::kDimensionless, "<vz^4>/<vz^2>^2",
-        get<&F::velocity, &V::kurtosis_z>, set<&F::velocity, &V::kurtosis_z>},
+      Entry{"frame", "dimension", units::kDimensionless,
+            "dimension d of the box and of the lattice (a frame without it is 2D)",
+            [](const Frame&) { return static_cast<double>(Frame::dimension); }, nullptr},
+      Entry{"velocity/stats", "kurtosis_z", units::kDimensionless, "<vz^4>/<vz^2>^2",
+            get<&Frame::velocity, &VelocityStats::kurtosis_z>,
+            set<&Frame::velocity, &VelocityStats::kurtosis_z>},
   };
 }
 
@@ -190,14 +209,13 @@ constexpr auto scalars() {
 }
 
 template <int D>
-inline constexpr auto kScalarsD = scalars<D>();
-inline constexpr const auto& kScalars = kScalarsD<2>;
-static_assert(kScalars.size() == 29, "the 2D frame file holds the 29 scalars it held before 3D");
+inline constexpr auto kScalars = scalars<D>();
+static_assert(kScalars<2>.size() == 29, "the 2D frame file holds 29 scalars");
 
 // The scalars of `table` added to t (the writer).
 template <int D>
-void add_scalars(Table& t, const FrameResultD<D>& f, std::string_view table) {
-  for (const ScalarD<D>& s : kScalarsD<D>)
+void add_scalars(Table& t, const FrameResult<D>& f, std::string_view table) {
+  for (const Scalar<D>& s : kScalars<D>)
     if (s.table == table)
       t.scalar(std::string(s.name), std::string(s.units), std::string(s.definition), s.get(f));
 }

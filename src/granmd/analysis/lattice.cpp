@@ -30,7 +30,7 @@ int default_lattice(double box_length, double cell_side) {
 }
 
 template <int D>
-LatticeD<D>::LatticeD(double box_length, int boxes_per_side) : m_(boxes_per_side), l_(box_length) {
+Lattice<D>::Lattice(double box_length, int boxes_per_side) : m_(boxes_per_side), l_(box_length) {
   if (boxes_per_side < 2)
     throw InputError(
         fmt::format("lattice size M = {}: expected M >= 2 boxes per side", boxes_per_side));
@@ -48,11 +48,11 @@ LatticeD<D>::LatticeD(double box_length, int boxes_per_side) : m_(boxes_per_side
 }
 
 template <int D>
-double LatticeD<D>::dk() const {
+double Lattice<D>::dk() const {
   return 2.0 * std::numbers::pi / l_;
 }
 
-template class LatticeD<2>;
-template class LatticeD<3>;
+template class Lattice<2>;
+template class Lattice<3>;
 
 }  // namespace granmd::analysis

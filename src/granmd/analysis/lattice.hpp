@@ -27,21 +27,21 @@ inline constexpr int kMaxLatticeSize = kMaxLatticeSizeIn<2>;
 // M = round(L / cell_side), the physics-notes rule for boxes other than the paper's 912.87.
 // Throws InputError naming `box_length` or `cell_side` if they are not finite and positive, or if
 // the rule gives M < 2. (The rule is the same in 3D; a 3D caller checks the result against
-// kMaxLatticeSizeIn<3> by constructing the Lattice3.)
+// kMaxLatticeSizeIn<3> by constructing the Lattice<3>.)
 int default_lattice(double box_length, double cell_side = kPaperCellSide);
 
 // A validated D-dimensional lattice (M, L), D = 2 or 3. Construction throws InputError naming the
 // parameter: M < 2, M > kMaxLatticeSizeIn<D>, L not finite or <= 0, or L/M < kMinCellSide ("M
 // does not fit"). A default-constructed lattice (M = 0) is only a placeholder in result structs.
 template <int D>
-class LatticeD {
+class Lattice {
   static_assert(D == 2 || D == 3, "the analysis lattices are two- or three-dimensional");
 
  public:
   static constexpr int dimension = D;
 
-  LatticeD() = default;
-  LatticeD(double box_length, int boxes_per_side);
+  Lattice() = default;
+  Lattice(double box_length, int boxes_per_side);
 
   int size() const { return m_; }               // M
   double box_length() const { return l_; }      // L
@@ -79,10 +79,7 @@ class LatticeD {
   double l_ = 0.0;
 };
 
-using Lattice = LatticeD<2>;   // the paper's M x M lattice
-using Lattice3 = LatticeD<3>;  // M x M x M boxes over the periodic cube
-
-extern template class LatticeD<2>;
-extern template class LatticeD<3>;
+extern template class Lattice<2>;
+extern template class Lattice<3>;
 
 }  // namespace granmd::analysis

@@ -34,23 +34,21 @@ namespace granmd::analysis {
 constexpr double porod_exponent(int d, int n) { return static_cast<double>(d + n); }
 
 template <int D>
-struct FieldDescriptionD {
+struct FieldDescription {
   std::string_view name;  // "psi", "u": table paths, CSV names, column suffixes
   int components;         // n: 1 for psi, D for u
   double expected_porod;  // porod_exponent(D, components)
-  CorrelationResultD<D> FrameResultD<D>::*correlation;
-  PorodFit FrameResultD<D>::*porod;
+  CorrelationResult<D> FrameResult<D>::*correlation;
+  PorodFit FrameResult<D>::*porod;
 };
 template <int D>
-inline constexpr std::array<FieldDescriptionD<D>, 2> kFieldsD = {{
-    {"psi", 1, porod_exponent(D, 1), &FrameResultD<D>::psi, &FrameResultD<D>::psi_porod},
-    {"u", D, porod_exponent(D, D), &FrameResultD<D>::u, &FrameResultD<D>::u_porod},
+inline constexpr std::array<FieldDescription<D>, 2> kFields = {{
+    {"psi", 1, porod_exponent(D, 1), &FrameResult<D>::psi, &FrameResult<D>::psi_porod},
+    {"u", D, porod_exponent(D, D), &FrameResult<D>::u, &FrameResult<D>::u_porod},
 }};
-// The 2D fields (3 and 4, as they were before 3D); a reduction in D walks kFieldsD<D>.
-using FieldDescription = FieldDescriptionD<2>;
-inline constexpr const auto& kFields = kFieldsD<2>;
-static_assert(kFields[0].expected_porod == 3.0 && kFields[1].expected_porod == 4.0);
-inline constexpr std::size_t kPsi = 0, kU = 1;  // indices into kFields
+static_assert(kFields<2>[0].expected_porod == 3.0 && kFields<2>[1].expected_porod == 4.0);
+static_assert(kFields<3>[0].expected_porod == 4.0 && kFields<3>[1].expected_porod == 6.0);
+inline constexpr std::size_t kPsi = 0, kU = 1;  // indices into kFields<D>
 
 // ---- lengths -----------------------------------------------------------------------------------
 struct LengthDescription {
@@ -75,15 +73,14 @@ inline constexpr std::size_t kQuarter = 0;  // the paper's L
 enum class InSummary { no, value, value_and_stderr };
 
 template <int D>
-struct FrameScalarD {
+struct FrameScalar {
   std::string_view name, units, definition;  // the column of the per-time table
-  double (*get)(const FrameResultD<D>&);
+  double (*get)(const FrameResult<D>&);
   bool table_stderr;  // the table also has name_stderr (run-to-run standard error)
   InSummary
       summary;  // what summary.json shows (velocity: at the distribution times; others: at the end)
   std::string_view summary_definition = {};  // written after it in summary.json, if not empty
 };
-using FrameScalar = FrameScalarD<2>;
 
 // Velocity statistics (velocity_stats.csv; summary.json velocity.at), vortices of u (columns of
 // lengths.csv; summary.json end) and friends-of-friends clusters (clusters.csv; summary.json
@@ -91,15 +88,15 @@ using FrameScalar = FrameScalarD<2>;
 // kurtosis_z too and T is <v^2>/3; the vortex list is empty (a 3D frame has no vortices:
 // VorticesNotMeasured), so no table or summary has vortex columns there.
 template <int D>
-inline constexpr auto kVelocityScalarsD = [] {
-  using F = FrameResultD<D>;
-  constexpr bool two = D == 2;
-  std::array<FrameScalarD<D>, two ? 7 : 8> list{{
-      {"T", units::kTemperature, two ? "<v^2>/2" : "<v^2>/3",
+inline constexpr auto kVelocityScalars = [] {
+  using F = FrameResult<D>;
+  constexpr bool planar = D == 2;
+  std::array<FrameScalar<D>, planar ? 7 : 8> list{{
+      {"T", units::kTemperature, planar ? "<v^2>/2" : "<v^2>/3",
        [](const F& f) { return f.velocity.temperature; }, true, InSummary::value_and_stderr},
       {"kurtosis", units::kDimensionless,
-       two ? "<c^4>/<c^2>^2, x and y pooled (3 for MB)"
-           : "<c^4>/<c^2>^2, x, y and z pooled (3 for MB)",
+       planar ? "<c^4>/<c^2>^2, x and y pooled (3 for MB)"
+              : "<c^4>/<c^2>^2, x, y and z pooled (3 for MB)",
        [](const F& f) { return f.velocity.kurtosis; }, true, InSummary::value_and_stderr},
       {"kurtosis_x", units::kDimensionless, "<vx^4>/<vx^2>^2",
        [](const F& f) { return f.velocity.kurtosis_x; }, false, InSummary::value},
@@ -122,7 +119,7 @@ inline constexpr auto kVelocityScalarsD = [] {
        },
        true, InSummary::value},
   }};
-  if constexpr (!two)
+  if constexpr (!planar)
     list[7] = {"kurtosis_z",
                units::kDimensionless,
                "<vz^4>/<vz^2>^2",
@@ -133,49 +130,45 @@ inline constexpr auto kVelocityScalarsD = [] {
 }();
 
 template <int D>
-inline constexpr auto kVortexScalarsD = std::array<FrameScalarD<D>, 0>{};
+inline constexpr auto kVortexScalars = std::array<FrameScalar<D>, 0>{};
 template <>
-inline constexpr auto kVortexScalarsD<2> = std::array<FrameScalarD<2>, 4>{{
+inline constexpr auto kVortexScalars<2> = std::array<FrameScalar<2>, 4>{{
     {"vortex_density", units::kAreaDensity,
      "(plus + minus) / L^2: plaquettes of u with winding +-1 per area, mean over runs",
-     [](const FrameResult& f) { return f.vortices.density_plus + f.vortices.density_minus; }, true,
-     InSummary::value_and_stderr, "(plus + minus) / L^2, winding +-1 plaquettes of u per R1^2"},
+     [](const FrameResult<2>& f) { return f.vortices.density_plus + f.vortices.density_minus; },
+     true, InSummary::value_and_stderr,
+     "(plus + minus) / L^2, winding +-1 plaquettes of u per R1^2"},
     {"vortices_plus", units::kDimensionless, "plaquettes with winding +1, mean over runs",
-     [](const FrameResult& f) { return static_cast<double>(f.vortices.plus); }, false,
+     [](const FrameResult<2>& f) { return static_cast<double>(f.vortices.plus); }, false,
      InSummary::value},
     {"vortices_minus", units::kDimensionless, "plaquettes with winding -1, mean over runs",
-     [](const FrameResult& f) { return static_cast<double>(f.vortices.minus); }, false,
+     [](const FrameResult<2>& f) { return static_cast<double>(f.vortices.minus); }, false,
      InSummary::value},
     {"plaquettes_skipped", units::kDimensionless,
      "plaquettes touching an empty box, mean over runs",
-     [](const FrameResult& f) { return static_cast<double>(f.vortices.skipped); }, false,
+     [](const FrameResult<2>& f) { return static_cast<double>(f.vortices.skipped); }, false,
      InSummary::value},
 }};
 
 template <int D>
-inline constexpr std::array<FrameScalarD<D>, 4> kClusterScalarsD = {{
+inline constexpr std::array<FrameScalar<D>, 4> kClusterScalars = {{
     {"clusters", units::kDimensionless, "number of clusters (singletons included)",
-     [](const FrameResultD<D>& f) { return static_cast<double>(f.clusters.clusters); }, true,
+     [](const FrameResult<D>& f) { return static_cast<double>(f.clusters.clusters); }, true,
      InSummary::value_and_stderr},
     {"largest", units::kParticles, "largest cluster",
-     [](const FrameResultD<D>& f) { return static_cast<double>(f.clusters.largest); }, true,
+     [](const FrameResult<D>& f) { return static_cast<double>(f.clusters.largest); }, true,
      InSummary::value_and_stderr},
     {"mean_size", units::kParticles, "N / clusters",
-     [](const FrameResultD<D>& f) { return f.clusters.mean_size; }, true,
+     [](const FrameResult<D>& f) { return f.clusters.mean_size; }, true,
      InSummary::value_and_stderr},
     {"weight_mean_size", units::kParticles, "sum s^2 n_s / N",
-     [](const FrameResultD<D>& f) { return f.clusters.weight_mean_size; }, true,
+     [](const FrameResult<D>& f) { return f.clusters.weight_mean_size; }, true,
      InSummary::value_and_stderr},
 }};
 
-// The 2D lists, as they were before 3D.
-inline constexpr const auto& kVelocityScalars = kVelocityScalarsD<2>;
-inline constexpr const auto& kVortexScalars = kVortexScalarsD<2>;
-inline constexpr const auto& kClusterScalars = kClusterScalarsD<2>;
-
 // Position of a frame scalar in its list, by name (checked at compile time where it is used).
 template <int D, std::size_t N>
-constexpr std::size_t index_of(const std::array<FrameScalarD<D>, N>& list, std::string_view name) {
+constexpr std::size_t index_of(const std::array<FrameScalar<D>, N>& list, std::string_view name) {
   for (std::size_t i = 0; i < N; ++i)
     if (list[i].name == name) return i;
   return N;

@@ -16,8 +16,8 @@ namespace granmd::analysis::reduction {
 namespace {
 
 template <int D>
-const CorrelationResultD<D>& field_of(const FrameResultD<D>& f, std::size_t field) {
-  return f.*(kFieldsD<D>[field].correlation);
+const CorrelationResult<D>& field_of(const FrameResult<D>& f, std::size_t field) {
+  return f.*(kFields<D>[field].correlation);
 }
 
 std::vector<double> normalised(std::span<const double> raw) {
@@ -36,17 +36,17 @@ PorodFit porod_on(const CorrelationEnsembleResult& e, const Settings& set) {
 // The jackknife error of the Porod exponent at frame i (K > 1), else the fit's standard error:
 // each leave-one-out mean of (C_raw, S) gives its own L_0.25, window and fit.
 template <int D>
-double porod_error(const ReductionD<D>& r, std::size_t i, std::size_t field, const PorodFit& fit) {
+double porod_error(const Reduction<D>& r, std::size_t i, std::size_t field, const PorodFit& fit) {
   if (!fit.ok) return nan;
   if (r.K < 2) return fit.p_stderr;
   std::vector<std::vector<double>> blocks;
   for (const auto& run : r.runs) {
-    const CorrelationResultD<D>& c = field_of(run.frames[i].frame, field);
+    const CorrelationResult<D>& c = field_of(run.frames[i].frame, field);
     std::vector<double> b = c.c_raw;
     b.insert(b.end(), c.s.begin(), c.s.end());
     blocks.push_back(std::move(b));
   }
-  const CorrelationResultD<D>& first = field_of(r.runs[0].frames[i].frame, field);
+  const CorrelationResult<D>& first = field_of(r.runs[0].frames[i].frame, field);
   const std::size_t nc = first.c_raw.size();
   return jackknife_stderr(blocks, [&](std::span<const double> m) {
     const LengthScale L = crossing_length(normalised(m.subspan(0, nc)), 0.25, r.cell);
@@ -59,8 +59,8 @@ double porod_error(const ReductionD<D>& r, std::size_t i, std::size_t field, con
 
 // Mean and run-to-run error of each scalar of `list` over the runs' frames i.
 template <int D, std::size_t N>
-FrameScalarStats<N> scalar_stats(const ReductionD<D>& r, std::size_t i,
-                                 const std::array<FrameScalarD<D>, N>& list) {
+FrameScalarStats<N> scalar_stats(const Reduction<D>& r, std::size_t i,
+                                 const std::array<FrameScalar<D>, N>& list) {
   FrameScalarStats<N> out;
   for (std::size_t s = 0; s < N; ++s) {
     std::vector<double> values;
@@ -71,32 +71,32 @@ FrameScalarStats<N> scalar_stats(const ReductionD<D>& r, std::size_t i,
 }
 
 template <int D>
-TimePointD<D> reduce_time(const ReductionD<D>& r, std::size_t i,
-                          const std::set<std::int64_t>& log_steps,
-                          const std::set<std::int64_t>& dist_steps) {
+TimePoint<D> reduce_time(const Reduction<D>& r, std::size_t i,
+                         const std::set<std::int64_t>& log_steps,
+                         const std::set<std::int64_t>& dist_steps) {
   const std::size_t n = r.runs[0].frames.size();
-  const FrameFileD<D>& first = r.runs[0].frames[i];
-  TimePointD<D> p;
+  const FrameFile<D>& first = r.runs[0].frames[i];
+  TimePoint<D> p;
   p.step = first.step;
   p.t = first.frame.time;
   p.log_grid = log_steps.count(p.step) > 0;
   p.distribution = dist_steps.count(p.step) > 0;
   p.histogram = p.distribution || i == 0 || i + 1 == n;
-  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
-    CorrelationEnsembleD<D> e;
+  for (std::size_t f = 0; f < kFields<D>.size(); ++f) {
+    CorrelationEnsemble<D> e;
     for (const auto& run : r.runs) e.accumulate(field_of(run.frames[i].frame, f));
     p.field[f].c = e.reduce();
   }
-  p.velocity = scalar_stats(r, i, kVelocityScalarsD<D>);
-  p.vortices = scalar_stats(r, i, kVortexScalarsD<D>);
-  p.clusters = std::all_of(r.runs.begin(), r.runs.end(), [&](const RunInputD<D>& run) {
+  p.velocity = scalar_stats(r, i, kVelocityScalars<D>);
+  p.vortices = scalar_stats(r, i, kVortexScalars<D>);
+  p.clusters = std::all_of(r.runs.begin(), r.runs.end(), [&](const RunInput<D>& run) {
     return run.frames[i].frame.clusters.particles > 0;
   });
-  if (p.clusters) p.cluster = scalar_stats(r, i, kClusterScalarsD<D>);
+  if (p.clusters) p.cluster = scalar_stats(r, i, kClusterScalars<D>);
   if (p.histogram) {
     std::vector<std::vector<double>> hist;
     for (const auto& run : r.runs) {
-      const FrameResultD<D>& f = run.frames[i].frame;
+      const FrameResult<D>& f = run.frames[i].frame;
       if (!hist.empty() && f.velocity.f.size() != hist[0].size())
         throw InputError(fmt::format("{}: the velocity histogram has {} bins but {} has {}",
                                      run.frames[i].file.string(), f.velocity.f.size(),
@@ -107,7 +107,7 @@ TimePointD<D> reduce_time(const ReductionD<D>& r, std::size_t i,
     p.c = first.frame.velocity.c;
     p.f_mb_c = first.frame.velocity.f_mb;
   }
-  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
+  for (std::size_t f = 0; f < kFields<D>.size(); ++f) {
     FieldPoint& fp = p.field[f];
     fp.porod = porod_on(fp.c, r.settings);
     fp.porod_error = porod_error(r, i, f, fp.porod);
@@ -118,7 +118,7 @@ TimePointD<D> reduce_time(const ReductionD<D>& r, std::size_t i,
 // The growth window: [analysis.growth_start, analysis.growth_end] where set, else from
 // max(t0, t_last/10) (after the crossover, and a decade) to the last analysis time.
 template <int D>
-void growth_window(ReductionD<D>& r) {
+void growth_window(Reduction<D>& r) {
   const double t_last = r.points.back().t;
   const CrossoverSummary& cs = r.result.crossover;
   const Settings& set = r.settings;
@@ -151,7 +151,7 @@ void growth_window(ReductionD<D>& r) {
 // theta of one field and length on the analysis times `used` (K > 1: jackknife over the runs,
 // each leave-one-out mean C giving its own lengths).
 template <int D>
-GrowthSummary fit_one(const ReductionD<D>& r, std::size_t field, std::size_t length,
+GrowthSummary fit_one(const Reduction<D>& r, std::size_t field, std::size_t length,
                       const std::vector<std::size_t>& used, const std::vector<double>& times) {
   const double a = r.result.growth_start, b = r.result.growth_end;
   const LengthDescription& ld = kLengths[length];
@@ -217,18 +217,18 @@ std::string porod_reason(const CorrelationEnsembleResult& c, const Settings& set
 }  // namespace
 
 template <int D>
-void reduce_frames(ReductionD<D>& r) {
+void reduce_frames(Reduction<D>& r) {
   const Config& c = r.runs[0].config;
   std::set<std::int64_t> log_steps, dist_steps;
   if (r.runs[0].bare) {
     // A bare trajectory's frames are whatever the file holds: each is a growth-fit time, and the
     // velocity histograms are those of its first and last frames.
-    for (const FrameFileD<D>& f : r.runs[0].frames) log_steps.insert(f.step);
+    for (const FrameFile<D>& f : r.runs[0].frames) log_steps.insert(f.step);
   } else {
     log_steps = log_grid_steps(c);
     dist_steps = distribution_steps(c);
   }
-  const FrameResultD<D>& f0 = r.runs[0].frames[0].frame;
+  const FrameResult<D>& f0 = r.runs[0].frames[0].frame;
   r.box = f0.box_length;
   r.M = f0.lattice;
   r.N = f0.particles;
@@ -236,7 +236,7 @@ void reduce_frames(ReductionD<D>& r) {
   for (std::size_t i = 0; i < r.runs[0].frames.size(); ++i)
     r.points.push_back(reduce_time(r, i, log_steps, dist_steps));
   r.clusters = std::all_of(r.points.begin(), r.points.end(),
-                           [](const TimePointD<D>& p) { return p.clusters; });
+                           [](const TimePoint<D>& p) { return p.clusters; });
   for (const auto& p : r.points) {
     r.result.times.push_back(p.t);
     r.result.L_psi.push_back(p.field[kPsi].c.lengths.quarter.length);
@@ -245,20 +245,20 @@ void reduce_frames(ReductionD<D>& r) {
 }
 
 template <int D>
-void fit_growth(ReductionD<D>& r) {
+void fit_growth(Reduction<D>& r) {
   growth_window(r);
   const double a = r.result.growth_start, b = r.result.growth_end;
   std::vector<std::size_t> used;
   std::vector<double> times;
   for (std::size_t i = 0; i < r.points.size(); ++i) {
-    TimePointD<D>& p = r.points[i];
+    TimePoint<D>& p = r.points[i];
     if (p.log_grid && p.t > 0 && p.t >= a && p.t <= b) {
       used.push_back(i);
       times.push_back(p.t);
       p.growth_fit = true;
     }
   }
-  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f)
+  for (std::size_t f = 0; f < kFields<D>.size(); ++f)
     for (std::size_t l = 0; l < kLengths.size(); ++l)
       r.growth.push_back({f, l, fit_one(r, f, l, used, times)});
   r.result.theta_psi = r.growth[kPsi * kLengths.size() + kQuarter].g;
@@ -266,9 +266,9 @@ void fit_growth(ReductionD<D>& r) {
 }
 
 template <int D>
-void summarise_porod(ReductionD<D>& r) {
-  const TimePointD<D>& last = r.points.back();
-  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
+void summarise_porod(Reduction<D>& r) {
+  const TimePoint<D>& last = r.points.back();
+  for (std::size_t f = 0; f < kFields<D>.size(); ++f) {
     PorodSummary s;
     s.time = last.t;
     s.fit = last.field[f].porod;
@@ -288,11 +288,11 @@ void summarise_porod(ReductionD<D>& r) {
   }
 }
 
-template void reduce_frames<2>(ReductionD<2>&);
-template void reduce_frames<3>(ReductionD<3>&);
-template void fit_growth<2>(ReductionD<2>&);
-template void fit_growth<3>(ReductionD<3>&);
-template void summarise_porod<2>(ReductionD<2>&);
-template void summarise_porod<3>(ReductionD<3>&);
+template void reduce_frames<2>(Reduction<2>&);
+template void reduce_frames<3>(Reduction<3>&);
+template void fit_growth<2>(Reduction<2>&);
+template void fit_growth<3>(Reduction<3>&);
+template void summarise_porod<2>(Reduction<2>&);
+template void summarise_porod<3>(Reduction<3>&);
 
 }  // namespace granmd::analysis::reduction

@@ -97,7 +97,7 @@ void load_thermo(RunBase& run) {
 }
 
 template <int D>
-void load_frames(RunInputD<D>& run, const fs::path& frames_dir, bool allow_posthoc) {
+void load_frames(RunInput<D>& run, const fs::path& frames_dir, bool allow_posthoc) {
   std::vector<fs::path> files = list_frame_files(frames_dir);
   if (files.empty() && allow_posthoc) {
     const fs::path traj = run.dir / run_layout::kTrajectory;
@@ -121,14 +121,14 @@ void load_frames(RunInputD<D>& run, const fs::path& frames_dir, bool allow_posth
     throw InputError(
         fmt::format("{}: no frame_*.h5 files (no frames to reduce)", frames_dir.string()));
   for (const fs::path& f : files) {
-    FrameFileD<D> ff = read_frame_file_d<D>(f);
+    FrameFile<D> ff = read_frame_file<D>(f);
     if (ff.step < 0) continue;
     run.frames.push_back(std::move(ff));
   }
   if (run.frames.empty())
     throw InputError(fmt::format("{}: no frame files with t >= 0", frames_dir.string()));
-  const FrameResultD<D>& first = run.frames.front().frame;
-  for (const FrameFileD<D>& f : run.frames) {
+  const FrameResult<D>& first = run.frames.front().frame;
+  for (const FrameFile<D>& f : run.frames) {
     if (f.frame.box_length != first.box_length || f.frame.lattice != first.lattice ||
         f.frame.particles != first.particles)
       throw InputError(fmt::format(
@@ -150,8 +150,8 @@ RunBase open_run(const fs::path& dir, const ReductionOptions& options) {
 }
 
 template <int D>
-RunInputD<D> load_run(RunBase opened, const fs::path& frames_dir, bool allow_posthoc) {
-  RunInputD<D> run;
+RunInput<D> load_run(RunBase opened, const fs::path& frames_dir, bool allow_posthoc) {
+  RunInput<D> run;
   static_cast<RunBase&>(run) = std::move(opened);
   run.frames_dir = frames_dir;
   load_thermo(run);
@@ -268,17 +268,17 @@ BareTrajectory analyse_bare_trajectory(const fs::path& file, const fs::path& fra
 }
 
 template <int D>
-RunInputD<D> load_bare_trajectory(BareTrajectory analysed) {
-  RunInputD<D> run;
+RunInput<D> load_bare_trajectory(BareTrajectory analysed) {
+  RunInput<D> run;
   static_cast<RunBase&>(run) = std::move(analysed.run);
   load_frames(run, run.frames_dir, /*allow_posthoc=*/false);
   // The system as the file has it (the configuration's defaults describe no run).
-  const FrameResultD<D>& first = run.frames.front().frame;
+  const FrameResult<D>& first = run.frames.front().frame;
   run.config.system.dimension = D;
   run.config.system.n_particles = static_cast<std::int64_t>(first.particles);
   run.config.system.box_length = first.box_length;
   run.config.system.number_density.reset();
-  for (const FrameFileD<D>& f : run.frames) {
+  for (const FrameFile<D>& f : run.frames) {
     run.t.push_back(f.frame.time);
     run.T.push_back(f.frame.velocity.temperature);
     run.kurtosis_vx.push_back(f.frame.velocity.kurtosis_x);
@@ -307,10 +307,10 @@ void check_same_configuration(const std::vector<RunBase>& runs) {
 }
 
 template <int D>
-void check_same_times(const std::vector<RunInputD<D>>& runs) {
-  const RunInputD<D>& a = runs[0];
+void check_same_times(const std::vector<RunInput<D>>& runs) {
+  const RunInput<D>& a = runs[0];
   for (std::size_t k = 1; k < runs.size(); ++k) {
-    const RunInputD<D>& b = runs[k];
+    const RunInput<D>& b = runs[k];
     const std::size_t n = std::min(a.frames.size(), b.frames.size());
     for (std::size_t i = 0; i <= n; ++i) {
       if (i == n) {
@@ -344,10 +344,10 @@ void check_same_times(const std::vector<RunInputD<D>>& runs) {
   }
 }
 
-#define GRANMD_REDUCTION_INPUTS(D)                                   \
-  template RunInputD<D> load_run<D>(RunBase, const fs::path&, bool); \
-  template RunInputD<D> load_bare_trajectory<D>(BareTrajectory);     \
-  template void check_same_times<D>(const std::vector<RunInputD<D>>&);
+#define GRANMD_REDUCTION_INPUTS(D)                                  \
+  template RunInput<D> load_run<D>(RunBase, const fs::path&, bool); \
+  template RunInput<D> load_bare_trajectory<D>(BareTrajectory);     \
+  template void check_same_times<D>(const std::vector<RunInput<D>>&);
 GRANMD_REDUCTION_INPUTS(2)
 GRANMD_REDUCTION_INPUTS(3)
 #undef GRANMD_REDUCTION_INPUTS

@@ -29,10 +29,9 @@ struct RunBase {
 
 // One run of dimension D (2: disks, 3: spheres; the run's system.dimension) and its frames.
 template <int D>
-struct RunInputD : RunBase {
-  std::vector<FrameFileD<D>> frames;  // sorted by step, t >= 0
+struct RunInput : RunBase {
+  std::vector<FrameFile<D>> frames;  // sorted by step, t >= 0
 };
-using RunInput = RunInputD<2>;
 
 // Only the reduction's keys (kReductionOnly in the key table) may be overridden after a run, and
 // with --from-trajectory (posthoc) also the frame analysis's (kFrameAnalysis).
@@ -49,7 +48,7 @@ RunBase open_run(const std::filesystem::path& dir, const ReductionOptions& optio
 // D-dimensional; without frame files but with trajectory.h5, and allow_posthoc, the frames are
 // first analysed post hoc there.
 template <int D>
-RunInputD<D> load_run(RunBase run, const std::filesystem::path& frames_dir, bool allow_posthoc);
+RunInput<D> load_run(RunBase run, const std::filesystem::path& frames_dir, bool allow_posthoc);
 
 // A trajectory file of any writer (io/trajectory_source.hpp) as a run: its frames analysed into
 // frames_dir with the FrameAnalysis of the default configuration and `options` (the frame
@@ -65,13 +64,13 @@ BareTrajectory analyse_bare_trajectory(const std::filesystem::path& file,
                                        const std::filesystem::path& frames_dir,
                                        const ReductionOptions& options);
 template <int D>
-RunInputD<D> load_bare_trajectory(BareTrajectory analysed);
+RunInput<D> load_bare_trajectory(BareTrajectory analysed);
 
 // The runs of an ensemble: one configuration up to the keys that may differ
 // (kMayDifferInEnsemble; so one dimension), distinct seeds (checked on the opened runs, before
 // any frame is read), the same analysis and thermo times.
 void check_same_configuration(const std::vector<RunBase>& runs);
 template <int D>
-void check_same_times(const std::vector<RunInputD<D>>& runs);
+void check_same_times(const std::vector<RunInput<D>>& runs);
 
 }  // namespace granmd::analysis::reduction

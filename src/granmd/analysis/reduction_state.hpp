@@ -10,7 +10,7 @@
 //   (reduction_summary.cpp) reduction_tables    analysis.h5's tables and the CSV files
 //   (reduction_tables.cpp)
 //
-// Each is a template on the dimension D of the runs (ReductionD<D>), compiled for D = 2 and 3.
+// Each is a template on the dimension D of the runs (Reduction<D>), compiled for D = 2 and 3.
 //
 // Errors: derived numbers of K > 1 runs are jackknife standard errors over the runs, averaged
 // curves carry run-to-run standard errors; K = 1 gives NaN for both and the fit's own standard
@@ -62,17 +62,17 @@ struct FieldPoint {
   double porod_error = nan;     // jackknife (K > 1), else the fit's standard error
 };
 
-// One analysis time, reduced over the runs (3D: no vortex scalars, kVortexScalarsD<3> is empty).
+// One analysis time, reduced over the runs (3D: no vortex scalars, kVortexScalars<3> is empty).
 template <int D>
-struct TimePointD {
+struct TimePoint {
   std::int64_t step = 0;
   double t = nan;
   bool log_grid = false, distribution = false, histogram = false, growth_fit = false;
-  std::array<FieldPoint, kFieldsD<D>.size()> field;
-  FrameScalarStats<kVelocityScalarsD<D>.size()> velocity;
-  FrameScalarStats<kVortexScalarsD<D>.size()> vortices;
+  std::array<FieldPoint, kFields<D>.size()> field;
+  FrameScalarStats<kVelocityScalars<D>.size()> velocity;
+  FrameScalarStats<kVortexScalars<D>.size()> vortices;
   bool clusters = false;  // every run has clusters at this time
-  FrameScalarStats<kClusterScalarsD<D>.size()> cluster;
+  FrameScalarStats<kClusterScalars<D>.size()> cluster;
   CurveStats f_c;  // the velocity histogram (histogram times only)
   std::vector<double> c, f_mb_c;
 };
@@ -81,7 +81,7 @@ struct GrowthEntry {
   std::size_t field = 0, length = 0;  // indices into kFields, kLengths
   GrowthSummary g;
   std::string name() const {
-    return std::string(kFields[field].name) + "_" + std::string(kLengths[length].tag);
+    return std::string(kFields<2>[field].name) + "_" + std::string(kLengths[length].tag);
   }
 };
 
@@ -89,12 +89,12 @@ struct GrowthEntry {
 // for both in their own files; what differs is the frame type, the Porod expectations (d + n)
 // and the words of the definitions (<v^2>/d, the components pooled).
 template <int D>
-struct ReductionD {
+struct Reduction {
   static constexpr int dimension = D;
-  using Run = RunInputD<D>;
-  using Point = TimePointD<D>;
+  using Run = RunInput<D>;
+  using Point = TimePoint<D>;
 
-  ReductionD(const std::vector<Run>& inputs, std::filesystem::path out_dir, std::string kind_name);
+  Reduction(const std::vector<Run>& inputs, std::filesystem::path out_dir, std::string kind_name);
 
   const std::vector<Run>& runs;
   std::filesystem::path out;
@@ -118,7 +118,6 @@ struct ReductionD {
   std::string fit_or_jackknife() const;  // a fitted number's error: jackknife (K > 1) or the fit's
   double t0() const { return result.crossover.found ? result.crossover.crossover.t0 : nan; }
 };
-using Reduction = ReductionD<2>;
 
 // The words of a definition that depend on the dimension.
 template <int D>
@@ -128,22 +127,22 @@ struct DimensionWords {
 };
 
 template <int D>
-void reduce_temperature(ReductionD<D>& r);
+void reduce_temperature(Reduction<D>& r);
 template <int D>
-void reduce_frames(ReductionD<D>& r);
+void reduce_frames(Reduction<D>& r);
 template <int D>
-void fit_growth(ReductionD<D>& r);
+void fit_growth(Reduction<D>& r);
 template <int D>
-void summarise_porod(ReductionD<D>& r);
+void summarise_porod(Reduction<D>& r);
 
 template <int D>
-Json reduction_summary(const ReductionD<D>& r);
+Json reduction_summary(const Reduction<D>& r);
 
 struct Outputs {
   std::vector<Table> tables;                             // analysis.h5
   std::vector<std::pair<Table, std::string>> csv_files;  // table, file relative to the output dir
 };
 template <int D>
-Outputs reduction_tables(const ReductionD<D>& r);
+Outputs reduction_tables(const Reduction<D>& r);
 
 }  // namespace granmd::analysis::reduction

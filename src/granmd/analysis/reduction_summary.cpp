@@ -17,10 +17,10 @@ Json window(double a, double b) { return Json(std::vector<double>{a, b}); }
 
 // The scalars of `list` that summary.json shows, from their statistics at one time.
 template <int D, std::size_t N>
-void put_scalars(Json& o, const std::array<FrameScalarD<D>, N>& list,
+void put_scalars(Json& o, const std::array<FrameScalar<D>, N>& list,
                  const FrameScalarStats<N>& stats) {
   for (std::size_t s = 0; s < N; ++s) {
-    const FrameScalarD<D>& d = list[s];
+    const FrameScalar<D>& d = list[s];
     if (d.summary == InSummary::no) continue;
     const std::string name(d.name);
     o[name] = stats[s].mean;
@@ -30,7 +30,7 @@ void put_scalars(Json& o, const std::array<FrameScalarD<D>, N>& list,
 }
 
 template <int D>
-Json runs_and_system(const ReductionD<D>& r, Json j) {
+Json runs_and_system(const Reduction<D>& r, Json j) {
   const Config& c = r.runs[0].config;
   Json runs = Json::array();
   for (const auto& run : r.runs) {
@@ -101,7 +101,7 @@ Json haff_exponent_json(const HaffSummary& h) {
 }
 
 template <int D>
-Json haff_json(const ReductionD<D>& r) {
+Json haff_json(const Reduction<D>& r) {
   const HaffSummary& h = r.result.haff;
   Json haff = Json::object();
   haff["ok"] = h.ok;
@@ -123,7 +123,7 @@ Json haff_json(const ReductionD<D>& r) {
 }
 
 template <int D>
-Json crossover_json(const ReductionD<D>& r) {
+Json crossover_json(const Reduction<D>& r) {
   const CrossoverSummary& cs = r.result.crossover;
   Json co = Json::object();
   co["found"] = cs.found;
@@ -147,7 +147,7 @@ Json crossover_json(const ReductionD<D>& r) {
 }
 
 template <int D>
-Json growth_json(const ReductionD<D>& r) {
+Json growth_json(const Reduction<D>& r) {
   Json gr = Json::object();
   gr["law"] = "L(t) = A t^theta, least squares of ln L on ln t";
   gr["window"] = window(r.result.growth_start, r.result.growth_end);
@@ -174,11 +174,11 @@ Json growth_json(const ReductionD<D>& r) {
 }
 
 template <int D>
-Json porod_json(const ReductionD<D>& r) {
+Json porod_json(const Reduction<D>& r) {
   Json po = Json::object();
   po["law"] = fmt::format(
       "S(k) ~ k^-p, least squares of ln S on ln k (expected p = {} for psi, {} for u{})",
-      kFieldsD<D>[kPsi].expected_porod, kFieldsD<D>[kU].expected_porod,
+      kFields<D>[kPsi].expected_porod, kFields<D>[kU].expected_porod,
       D == 3 ? ": d + n in d = 3" : "");
   po["rule"] = fmt::format(
       "p is fitted at the last analysis time on the (run-averaged) S(k), k in [kl_min / L_0.25, "
@@ -188,7 +188,7 @@ Json porod_json(const ReductionD<D>& r) {
       "deviation of those over sqrt(count) (neighbouring times are correlated)",
       r.settings.porod_kl_min, r.settings.porod_kmax_fraction);
   po["stderr_method"] = r.stderr_method();
-  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
+  for (std::size_t f = 0; f < kFields<D>.size(); ++f) {
     const PorodSummary& s = f == kPsi ? r.result.porod_psi : r.result.porod_u;
     Json o = Json::object();
     o["ok"] = s.ok;
@@ -202,13 +202,13 @@ Json porod_json(const ReductionD<D>& r) {
     o["late_window_mean"] = s.late_mean;
     o["late_window_stderr"] = s.late_error;
     o["late_window_points"] = s.late_points;
-    po[std::string(kFields[f].name)] = o;
+    po[std::string(kFields<2>[f].name)] = o;
   }
   return po;
 }
 
 template <int D>
-Json velocity_json(const ReductionD<D>& r) {
+Json velocity_json(const Reduction<D>& r) {
   Json at = Json::array();
   std::vector<double> times;
   for (const auto& p : r.points) {
@@ -217,7 +217,7 @@ Json velocity_json(const ReductionD<D>& r) {
     Json o = Json::object();
     o["time"] = p.t;
     o["step"] = static_cast<long long>(p.step);
-    put_scalars(o, kVelocityScalarsD<D>, p.velocity);
+    put_scalars(o, kVelocityScalars<D>, p.velocity);
     at.push_back(o);
   }
   Json vd = Json::object();
@@ -231,16 +231,16 @@ Json velocity_json(const ReductionD<D>& r) {
 }
 
 template <int D>
-Json end_json(const ReductionD<D>& r) {
-  const TimePointD<D>& e = r.points.back();
+Json end_json(const Reduction<D>& r) {
+  const TimePoint<D>& e = r.points.back();
   Json end = Json::object();
   end["time"] = e.t;
   end["L_psi"] = e.field[kPsi].c.lengths.quarter.length;
   end["L_psi_stderr"] = e.field[kPsi].c.quarter_stderr;
   end["L_u"] = e.field[kU].c.lengths.quarter.length;
   end["L_u_stderr"] = e.field[kU].c.quarter_stderr;
-  if constexpr (FrameResultD<D>::has_vortices) {
-    put_scalars(end, kVortexScalarsD<D>, e.vortices);
+  if constexpr (FrameResult<D>::has_vortices) {
+    put_scalars(end, kVortexScalars<D>, e.vortices);
   } else {
     Json v = Json::object();
     v["measured"] = false;
@@ -250,14 +250,14 @@ Json end_json(const ReductionD<D>& r) {
   if (r.clusters) {
     Json cl = Json::object();
     cl["cut"] = r.runs[0].frames.back().frame.clusters.cut;
-    put_scalars(cl, kClusterScalarsD<D>, e.cluster);
+    put_scalars(cl, kClusterScalars<D>, e.cluster);
     end["clusters"] = cl;
   }
   return end;
 }
 
 template <int D>
-Json files_json(const ReductionD<D>& r) {
+Json files_json(const Reduction<D>& r) {
   Json files = Json::object();
   files["hdf5"] = run_layout::kAnalysisFile;
   Json csv = Json::array();
@@ -274,7 +274,7 @@ Json files_json(const ReductionD<D>& r) {
 }  // namespace
 
 template <int D>
-Json reduction_summary(const ReductionD<D>& r) {
+Json reduction_summary(const Reduction<D>& r) {
   Json j = Json::object();
   j["kind"] = r.kind;
   j["granmd_version"] = std::string(kVersion);
@@ -312,7 +312,7 @@ Json reduction_summary(const ReductionD<D>& r) {
   return j;
 }
 
-template Json reduction_summary<2>(const ReductionD<2>&);
-template Json reduction_summary<3>(const ReductionD<3>&);
+template Json reduction_summary<2>(const Reduction<2>&);
+template Json reduction_summary<3>(const Reduction<3>&);
 
 }  // namespace granmd::analysis::reduction

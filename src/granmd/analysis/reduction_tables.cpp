@@ -28,28 +28,28 @@ double interpolate_log(const LocalExponent& a, double t) {
 
 // One value per analysis time.
 template <int D, class F>
-std::vector<double> per_time(const ReductionD<D>& r, F&& value) {
+std::vector<double> per_time(const Reduction<D>& r, F&& value) {
   std::vector<double> v;
   for (const auto& p : r.points) v.push_back(value(p));
   return v;
 }
 
 template <int D>
-std::vector<double> steps(const ReductionD<D>& r) {
+std::vector<double> steps(const Reduction<D>& r) {
   return per_time(r, [](const auto& p) { return static_cast<double>(p.step); });
 }
 template <int D>
-std::vector<double> times(const ReductionD<D>& r) {
+std::vector<double> times(const Reduction<D>& r) {
   return per_time(r, [](const auto& p) { return p.t; });
 }
 
 // The columns of a list of frame scalars (mean over runs, and its run-to-run error where the
 // description asks for one); `stats` picks the list's statistics from a time point.
 template <int D, std::size_t N, class Stats>
-void scalar_columns(Table& t, const ReductionD<D>& r, const std::array<FrameScalarD<D>, N>& list,
+void scalar_columns(Table& t, const Reduction<D>& r, const std::array<FrameScalar<D>, N>& list,
                     Stats&& stats) {
   for (std::size_t s = 0; s < N; ++s) {
-    const FrameScalarD<D>& d = list[s];
+    const FrameScalar<D>& d = list[s];
     t.column(std::string(d.name), std::string(d.units), std::string(d.definition),
              per_time(r, [&](const auto& p) { return stats(p)[s].mean; }));
     if (d.table_stderr)
@@ -59,7 +59,7 @@ void scalar_columns(Table& t, const ReductionD<D>& r, const std::array<FrameScal
 }
 
 template <int D>
-Table temperature_table(const ReductionD<D>& r) {
+Table temperature_table(const Reduction<D>& r) {
   const Temperature& T = r.temperature;
   const bool bare = r.runs[0].bare;
   Table tt("temperature",
@@ -103,7 +103,7 @@ Table temperature_table(const ReductionD<D>& r) {
 }
 
 template <int D>
-Table local_exponent_table(const ReductionD<D>& r) {
+Table local_exponent_table(const Reduction<D>& r) {
   const Temperature& T = r.temperature;
   const CrossoverSummary& cs = r.result.crossover;
   Table ta("local_exponent",
@@ -126,7 +126,7 @@ Table local_exponent_table(const ReductionD<D>& r) {
 }
 
 template <int D>
-Table lengths_table(const ReductionD<D>& r) {
+Table lengths_table(const Reduction<D>& r) {
   Table tl("lengths",
            "correlation lengths of the hardened density field psi and the velocity direction "
            "field u at every analysis time, read off C/C(0) averaged over the runs "
@@ -139,8 +139,8 @@ Table lengths_table(const ReductionD<D>& r) {
               per_time(r, [](const auto& p) { return p.log_grid ? 1.0 : 0.0; }))
       .column("growth_fit", units::kDimensionless, "1 if t is used by the growth-exponent fits",
               per_time(r, [](const auto& p) { return p.growth_fit ? 1.0 : 0.0; }));
-  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
-    const std::string name(kFieldsD<D>[f].name);
+  for (std::size_t f = 0; f < kFields<D>.size(); ++f) {
+    const std::string name(kFields<D>[f].name);
     for (const LengthDescription& ld : kLengths) {
       const std::string column = "L_" + name + "_" + std::string(ld.tag);
       tl.column(column, units::kLength,
@@ -156,7 +156,7 @@ Table lengths_table(const ReductionD<D>& r) {
                 per_time(r, [&](const auto& p) { return p.field[f].c.c0.standard_error; }));
   }
   scalar_columns(
-      tl, r, kVortexScalarsD<D>, [](const auto& p) -> const auto& { return p.vortices; });
+      tl, r, kVortexScalars<D>, [](const auto& p) -> const auto& { return p.vortices; });
   tl.scalar("M", units::kDimensionless, "boxes per side of the coarse-graining lattice", r.M)
       .scalar("cell_side", units::kLength, "box side a = L/M", r.cell)
       .scalar("box_length", units::kLength, "box side L", r.box);
@@ -164,7 +164,7 @@ Table lengths_table(const ReductionD<D>& r) {
 }
 
 template <int D>
-Table porod_table(const ReductionD<D>& r) {
+Table porod_table(const Reduction<D>& r) {
   Table tp("porod",
            fmt::format("Porod exponent p of S(k) ~ k^-p at every analysis time, fitted on the "
                        "run-averaged S over k in [kl_min / L_0.25, kmax_fraction * k_max], "
@@ -173,13 +173,12 @@ Table porod_table(const ReductionD<D>& r) {
                        r.settings.porod_kl_min, r.settings.porod_kmax_fraction));
   tp.column("step", units::kDimensionless, "step", steps(r))
       .column("t", units::kTime, "analysis time", times(r));
-  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
-    const std::string name(kFieldsD<D>[f].name);
+  for (std::size_t f = 0; f < kFields<D>.size(); ++f) {
+    const std::string name(kFields<D>[f].name);
     auto fit = [f](const auto& p) -> const PorodFit& { return p.field[f].porod; };
-    tp.column(
-          "p_" + name, units::kDimensionless,
-          fmt::format("Porod exponent of {} (expected {})", name, kFieldsD<D>[f].expected_porod),
-          per_time(r, [&](const auto& p) { return fit(p).p; }))
+    tp.column("p_" + name, units::kDimensionless,
+              fmt::format("Porod exponent of {} (expected {})", name, kFields<D>[f].expected_porod),
+              per_time(r, [&](const auto& p) { return fit(p).p; }))
         .column("p_" + name + "_stderr", units::kDimensionless,
                 r.K > 1 ? r.jackknifed() : "fit standard error (one run)",
                 per_time(r, [&](const auto& p) { return p.field[f].porod_error; }))
@@ -194,7 +193,7 @@ Table porod_table(const ReductionD<D>& r) {
 }
 
 template <int D>
-Table velocity_stats_table(const ReductionD<D>& r) {
+Table velocity_stats_table(const Reduction<D>& r) {
   Table tv("velocity_stats",
            "velocity distribution statistics at every analysis time (components pooled), mean over "
            "runs");
@@ -204,12 +203,12 @@ Table velocity_stats_table(const ReductionD<D>& r) {
               "1 if t is one of analysis.distribution_times",
               per_time(r, [](const auto& p) { return p.distribution ? 1.0 : 0.0; }));
   scalar_columns(
-      tv, r, kVelocityScalarsD<D>, [](const auto& p) -> const auto& { return p.velocity; });
+      tv, r, kVelocityScalars<D>, [](const auto& p) -> const auto& { return p.velocity; });
   return tv;
 }
 
 template <int D>
-Table clusters_table(const ReductionD<D>& r) {
+Table clusters_table(const Reduction<D>& r) {
   Table tc("clusters",
            fmt::format(
                "friends-of-friends clusters (cut = {} R1) at every analysis time, mean over runs",
@@ -217,13 +216,13 @@ Table clusters_table(const ReductionD<D>& r) {
   tc.column("step", units::kDimensionless, "step", steps(r))
       .column("t", units::kTime, "analysis time", times(r));
   scalar_columns(
-      tc, r, kClusterScalarsD<D>, [](const auto& p) -> const auto& { return p.cluster; });
+      tc, r, kClusterScalars<D>, [](const auto& p) -> const auto& { return p.cluster; });
   return tc;
 }
 
 // The size distribution at the last time: clusters of each size present in some run.
 template <int D>
-Table cluster_sizes_table(const ReductionD<D>& r) {
+Table cluster_sizes_table(const Reduction<D>& r) {
   std::size_t smax = 0;
   for (const auto& run : r.runs)
     smax = std::max(smax, run.frames.back().frame.clusters.size_count.size());
@@ -253,7 +252,7 @@ Table cluster_sizes_table(const ReductionD<D>& r) {
 }
 
 template <int D>
-Table runs_table(const ReductionD<D>& r) {
+Table runs_table(const Reduction<D>& r) {
   Table tr("runs", "the runs reduced here");
   std::vector<double> idx, seed, posthoc;
   for (std::size_t k = 0; k < r.K; ++k) {
@@ -272,7 +271,7 @@ Table runs_table(const ReductionD<D>& r) {
 }
 
 template <int D>
-void fit_tables(const ReductionD<D>& r, std::vector<Table>& tables) {
+void fit_tables(const Reduction<D>& r, std::vector<Table>& tables) {
   const HaffSummary& h = r.result.haff;
   Table th("fits/haff",
            "Haff fit T(t) = T0/(1+t/tau)^2 of the run-averaged T(t), least squares on ln T");
@@ -319,9 +318,9 @@ void fit_tables(const ReductionD<D>& r, std::vector<Table>& tables) {
     if (!e.g.warning.empty()) tg.attribute("warning", e.g.warning);
     tables.push_back(tg);
   }
-  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
+  for (std::size_t f = 0; f < kFields<D>.size(); ++f) {
     const PorodSummary& s = f == kPsi ? r.result.porod_psi : r.result.porod_u;
-    Table tp("fits/porod/" + std::string(kFieldsD<D>[f].name),
+    Table tp("fits/porod/" + std::string(kFields<D>[f].name),
              "Porod exponent at the last analysis time, on the (run-averaged) S(k)");
     tp.scalar("p", units::kDimensionless, "S ~ k^-p", s.fit.p)
         .scalar("p_stderr", units::kDimensionless, r.fit_or_jackknife(), s.p_error)
@@ -344,11 +343,11 @@ void fit_tables(const ReductionD<D>& r, std::vector<Table>& tables) {
 
 // C(r) and S(k) of each field, and the velocity histogram where there is one, at one time.
 template <int D>
-void curve_tables(const ReductionD<D>& r, const TimePointD<D>& p, Outputs& out) {
+void curve_tables(const Reduction<D>& r, const TimePoint<D>& p, Outputs& out) {
   const std::string step = fmt::format("{:012d}", p.step);
   const std::string prefix = "frames/" + step + "/";
-  for (std::size_t f = 0; f < kFieldsD<D>.size(); ++f) {
-    const std::string name(kFieldsD<D>[f].name);
+  for (std::size_t f = 0; f < kFields<D>.size(); ++f) {
+    const std::string name(kFields<D>[f].name);
     const CorrelationEnsembleResult& c = p.field[f].c;
     const double L = c.lengths.quarter.length, Llat = c.lengths.quarter.lattice;
     std::vector<double> rL, kL, SL;
@@ -393,11 +392,11 @@ void curve_tables(const ReductionD<D>& r, const TimePointD<D>& p, Outputs& out) 
     out.csv_files.emplace_back(ts, "curves/" + name + "_structure_factor_" + step + ".csv");
   }
   if (!p.histogram) return;
-  constexpr std::size_t kT = index_of(kVelocityScalarsD<D>, "T"),
-                        kKurtosis = index_of(kVelocityScalarsD<D>, "kurtosis"),
-                        kTail = index_of(kVelocityScalarsD<D>, "tail_weight");
-  static_assert(kT < kVelocityScalarsD<D>.size() && kKurtosis < kVelocityScalarsD<D>.size() &&
-                kTail < kVelocityScalarsD<D>.size());
+  constexpr std::size_t kT = index_of(kVelocityScalars<D>, "T"),
+                        kKurtosis = index_of(kVelocityScalars<D>, "kurtosis"),
+                        kTail = index_of(kVelocityScalars<D>, "tail_weight");
+  static_assert(kT < kVelocityScalars<D>.size() && kKurtosis < kVelocityScalars<D>.size() &&
+                kTail < kVelocityScalars<D>.size());
   const double sT = std::sqrt(p.velocity[kT].mean);
   std::vector<double> v, fv, fvse, fmbv;
   for (std::size_t b = 0; b < p.c.size(); ++b) {
@@ -437,7 +436,7 @@ void curve_tables(const ReductionD<D>& r, const TimePointD<D>& p, Outputs& out) 
 }  // namespace
 
 template <int D>
-Outputs reduction_tables(const ReductionD<D>& r) {
+Outputs reduction_tables(const Reduction<D>& r) {
   Outputs out;
   auto both = [&](Table t, const std::string& file) {
     out.tables.push_back(t);
@@ -458,7 +457,7 @@ Outputs reduction_tables(const ReductionD<D>& r) {
   return out;
 }
 
-template Outputs reduction_tables<2>(const ReductionD<2>&);
-template Outputs reduction_tables<3>(const ReductionD<3>&);
+template Outputs reduction_tables<2>(const Reduction<2>&);
+template Outputs reduction_tables<3>(const Reduction<3>&);
 
 }  // namespace granmd::analysis::reduction

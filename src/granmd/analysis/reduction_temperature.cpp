@@ -30,7 +30,7 @@ std::string crossover_reason(const Crossover& c, const LocalExponent& alpha) {
 }
 
 template <int D>
-void crossover(ReductionD<D>& r) {
+void crossover(Reduction<D>& r) {
   Temperature& T = r.temperature;
   CrossoverSummary& cs = r.result.crossover;
   if (!T.alpha.ok) {
@@ -65,7 +65,7 @@ void crossover(ReductionD<D>& r) {
 // T(t) of many runs has a tiny statistical error; how much the answer depends on where the
 // window is put is then the larger error, and a verdict must include it.
 template <int D>
-void haff_exponent(ReductionD<D>& r, double a, double b) {
+void haff_exponent(Reduction<D>& r, double a, double b) {
   const Temperature& T = r.temperature;
   HaffSummary& h = r.result.haff;
   h.exponent = haff_exponent_fit(T.t, T.T_mean, a, b);
@@ -96,7 +96,7 @@ void haff_exponent(ReductionD<D>& r, double a, double b) {
 // Haff's window: [analysis.haff_start, analysis.haff_end] if set, else up to half the time of
 // the maximum of alpha (Haff's law holds while alpha rises as 2t/(t + tau)).
 template <int D>
-void haff(ReductionD<D>& r) {
+void haff(Reduction<D>& r) {
   const Temperature& T = r.temperature;
   const Settings& set = r.settings;
   const CrossoverSummary& cs = r.result.crossover;
@@ -141,7 +141,7 @@ void haff(ReductionD<D>& r) {
 }  // namespace
 
 template <int D>
-void reduce_temperature(ReductionD<D>& r) {
+void reduce_temperature(Reduction<D>& r) {
   Temperature& T = r.temperature;
   T.t = r.runs[0].t;
   for (const auto& run : r.runs) {
@@ -173,7 +173,7 @@ void reduce_temperature(ReductionD<D>& r) {
   haff(r);
 }
 
-template void reduce_temperature<2>(ReductionD<2>&);
-template void reduce_temperature<3>(ReductionD<3>&);
+template void reduce_temperature<2>(Reduction<2>&);
+template void reduce_temperature<3>(Reduction<3>&);
 
 }  // namespace granmd::analysis::reduction

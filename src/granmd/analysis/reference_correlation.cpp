@@ -13,8 +13,8 @@
 namespace granmd::analysis {
 
 template <int D>
-CorrelationResultD<D> reference_correlation(const LatticeD<D>& lattice,
-                                            std::span<const std::span<const double>> components) {
+CorrelationResult<D> reference_correlation(const Lattice<D>& lattice,
+                                           std::span<const std::span<const double>> components) {
   if (components.empty())
     throw InputError("reference_correlation: components is empty; expected at least one field");
   for (std::size_t c = 0; c < components.size(); ++c)
@@ -22,7 +22,7 @@ CorrelationResultD<D> reference_correlation(const LatticeD<D>& lattice,
                           lattice);
   const int M = lattice.size();
   const std::size_t sites = lattice.sites();
-  CorrelationResultD<D> res;
+  CorrelationResult<D> res;
   res.lattice = lattice;
   res.components = static_cast<int>(components.size());
   res.c_map.assign(sites, 0.0);
@@ -106,29 +106,29 @@ CorrelationResultD<D> reference_correlation(const LatticeD<D>& lattice,
   return res;
 }
 
-template CorrelationResultD<2> reference_correlation<2>(const LatticeD<2>&,
-                                                        std::span<const std::span<const double>>);
-template CorrelationResultD<3> reference_correlation<3>(const LatticeD<3>&,
-                                                        std::span<const std::span<const double>>);
+template CorrelationResult<2> reference_correlation<2>(const Lattice<2>&,
+                                                       std::span<const std::span<const double>>);
+template CorrelationResult<3> reference_correlation<3>(const Lattice<3>&,
+                                                       std::span<const std::span<const double>>);
 
-CorrelationResult reference_correlation(const Lattice& lattice, std::span<const double> a) {
+CorrelationResult<2> reference_correlation(const Lattice<2>& lattice, std::span<const double> a) {
   const std::span<const double> comps[1] = {a};
   return reference_correlation<2>(lattice, comps);
 }
 
-CorrelationResult reference_correlation(const Lattice& lattice, std::span<const double> ax,
-                                        std::span<const double> ay) {
+CorrelationResult<2> reference_correlation(const Lattice<2>& lattice, std::span<const double> ax,
+                                           std::span<const double> ay) {
   const std::span<const double> comps[2] = {ax, ay};
   return reference_correlation<2>(lattice, comps);
 }
 
-CorrelationResult3 reference_correlation(const Lattice3& lattice, std::span<const double> a) {
+CorrelationResult<3> reference_correlation(const Lattice<3>& lattice, std::span<const double> a) {
   const std::span<const double> comps[1] = {a};
   return reference_correlation<3>(lattice, comps);
 }
 
-CorrelationResult3 reference_correlation(const Lattice3& lattice, std::span<const double> ax,
-                                         std::span<const double> ay, std::span<const double> az) {
+CorrelationResult<3> reference_correlation(const Lattice<3>& lattice, std::span<const double> ax,
+                                           std::span<const double> ay, std::span<const double> az) {
   const std::span<const double> comps[3] = {ax, ay, az};
   return reference_correlation<3>(lattice, comps);
 }

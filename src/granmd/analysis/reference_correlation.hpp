@@ -13,14 +13,14 @@
 namespace granmd::analysis {
 
 template <int D>
-CorrelationResultD<D> reference_correlation(const LatticeD<D>& lattice,
-                                            std::span<const std::span<const double>> components);
+CorrelationResult<D> reference_correlation(const Lattice<D>& lattice,
+                                           std::span<const std::span<const double>> components);
 
-CorrelationResult reference_correlation(const Lattice& lattice, std::span<const double> a);
-CorrelationResult reference_correlation(const Lattice& lattice, std::span<const double> ax,
-                                        std::span<const double> ay);
-CorrelationResult3 reference_correlation(const Lattice3& lattice, std::span<const double> a);
-CorrelationResult3 reference_correlation(const Lattice3& lattice, std::span<const double> ax,
-                                         std::span<const double> ay, std::span<const double> az);
+CorrelationResult<2> reference_correlation(const Lattice<2>& lattice, std::span<const double> a);
+CorrelationResult<2> reference_correlation(const Lattice<2>& lattice, std::span<const double> ax,
+                                           std::span<const double> ay);
+CorrelationResult<3> reference_correlation(const Lattice<3>& lattice, std::span<const double> a);
+CorrelationResult<3> reference_correlation(const Lattice<3>& lattice, std::span<const double> ax,
+                                           std::span<const double> ay, std::span<const double> az);
 
 }  // namespace granmd::analysis

@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 namespace reduction {
 
 template <int D>
-ReductionD<D>::ReductionD(const std::vector<Run>& inputs, fs::path out_dir, std::string kind_name)
+Reduction<D>::Reduction(const std::vector<Run>& inputs, fs::path out_dir, std::string kind_name)
     : runs(inputs), out(std::move(out_dir)), kind(std::move(kind_name)), K(inputs.size()) {
   const AnalysisConfig& a = inputs[0].config.analysis;
   settings = {a.haff_start, a.haff_end,     a.growth_start,
@@ -34,26 +34,26 @@ ReductionD<D>::ReductionD(const std::vector<Run>& inputs, fs::path out_dir, std:
 }
 
 template <int D>
-std::string ReductionD<D>::stderr_method() const {
+std::string Reduction<D>::stderr_method() const {
   return K > 1 ? fmt::format("jackknife over the {} runs", K) : "least-squares fit (one run)";
 }
 template <int D>
-std::string ReductionD<D>::run_to_run() const {
+std::string Reduction<D>::run_to_run() const {
   return K > 1 ? fmt::format("run-to-run standard error over K = {} runs", K)
                : "run-to-run standard error (NaN: one run)";
 }
 template <int D>
-std::string ReductionD<D>::jackknifed() const {
+std::string Reduction<D>::jackknifed() const {
   return K > 1 ? fmt::format("jackknife standard error over K = {} runs", K)
                : "jackknife standard error (NaN: one run)";
 }
 template <int D>
-std::string ReductionD<D>::fit_or_jackknife() const {
+std::string Reduction<D>::fit_or_jackknife() const {
   return K > 1 ? jackknifed() : "fit standard error";
 }
 
-template struct ReductionD<2>;
-template struct ReductionD<3>;
+template struct Reduction<2>;
+template struct Reduction<3>;
 
 }  // namespace reduction
 
@@ -112,7 +112,7 @@ void remove_staging(const fs::path& staging) {
 // Every output is written before any is replaced (CommitGroup): a failure (a full disk) leaves
 // the previous reduction whole.
 template <int D>
-void write_outputs(const reduction::ReductionD<D>& r, const reduction::Outputs& outputs) {
+void write_outputs(const reduction::Reduction<D>& r, const reduction::Outputs& outputs) {
   fs::create_directories(r.out / run_layout::kCurves);
   CommitGroup group;
   for (const auto& [table, name] : outputs.csv_files) write_csv(r.out / name, table);
@@ -149,11 +149,11 @@ void write_outputs(const reduction::ReductionD<D>& r, const reduction::Outputs& 
 }
 
 template <int D>
-RunReduction reduce_runs(const std::vector<reduction::RunInputD<D>>& runs, const fs::path& out_dir,
+RunReduction reduce_runs(const std::vector<reduction::RunInput<D>>& runs, const fs::path& out_dir,
                          const std::string& kind, Clock::time_point started) {
   const double read_seconds = since(started);
   const auto start = Clock::now();
-  reduction::ReductionD<D> r(runs, out_dir, kind);
+  reduction::Reduction<D> r(runs, out_dir, kind);
   reduction::reduce_temperature(r);
   reduction::reduce_frames(r);
   reduction::fit_growth(r);
@@ -193,7 +193,7 @@ template <int D>
 RunReduction reduce_one_run(reduction::RunBase opened, const fs::path& frames_dir,
                             bool allow_posthoc, bool posthoc, const fs::path& out_dir,
                             Clock::time_point started, const fs::path& final_frames_dir) {
-  std::vector<reduction::RunInputD<D>> runs;
+  std::vector<reduction::RunInput<D>> runs;
   runs.push_back(reduction::load_run<D>(std::move(opened), frames_dir, allow_posthoc));
   if (posthoc) runs.back().frames_from_trajectory = true;
   runs.back().frames_dir = final_frames_dir;
@@ -241,7 +241,7 @@ RunReduction reduce_bare_trajectory(const fs::path& file, const fs::path& out_di
   CommitGroup frames_and_reduction;  // after the frames are written (a group defers every write)
   stage_frames(frames_and_reduction, list_frame_files(staging), frames_dir);
   RunReduction r = with_dimension(analysed.dimension, [&](auto d) {
-    std::vector<reduction::RunInputD<decltype(d)::value>> runs;
+    std::vector<reduction::RunInput<decltype(d)::value>> runs;
     runs.push_back(reduction::load_bare_trajectory<decltype(d)::value>(std::move(analysed)));
     runs.back().frames_dir = frames_dir;
     return reduce_runs(runs, out_dir, "trajectory", started);
@@ -278,7 +278,7 @@ RunReduction reduce_ensemble(const std::vector<fs::path>& run_dirs, const fs::pa
   reduction::check_same_configuration(opened);
   return with_dimension(opened.front().config.system.dimension, [&](auto dim) {
     constexpr int D = decltype(dim)::value;
-    std::vector<reduction::RunInputD<D>> runs;
+    std::vector<reduction::RunInput<D>> runs;
     for (reduction::RunBase& run : opened) {
       const fs::path frames = run.dir / run_layout::kFrames;
       runs.push_back(reduction::load_run<D>(std::move(run), frames, true));

@@ -45,16 +45,6 @@ FrameAnalysisParams frame_analysis_params(const Config& config);
 // <dir>/frame_<step, 12 digits>.h5, the name the in-situ observer gives a frame file.
 std::filesystem::path frame_file_path(const std::filesystem::path& dir, std::int64_t step);
 
-// Writes one frame's tables (frame_tables) to `file`, with the step as a file attribute.
-void write_frame_file(const std::filesystem::path& file, const FrameResult& frame,
-                      std::int64_t step);
-
-// A 2D frame file read back (FrameFileD of frame_files.hpp): the FrameResult as far as the file
-// stores it (no grid, maps, vortex charges, cluster labels or timings). A 3D file is refused,
-// naming it (read_frame_file3 reads one).
-using FrameFile = FrameFileD<2>;
-FrameFile read_frame_file(const std::filesystem::path& file);
-
 // The frame_<step>.h5 files of a directory, sorted by step (temporary files are ignored); empty
 // if the directory does not exist.
 std::vector<std::filesystem::path> list_frame_files(const std::filesystem::path& dir);

@@ -25,7 +25,7 @@ double gauss_prob(double a, double b) {
 }  // namespace
 
 template <int D>
-VelocityDistributionD<D>::VelocityDistributionD(VelocityHistogramParams params) : params_(params) {
+VelocityDistribution<D>::VelocityDistribution(VelocityHistogramParams params) : params_(params) {
   if (params.bins < 2)
     throw InputError(fmt::format(
         "VelocityDistribution: bins = {}; expected at least 2 histogram bins", params.bins));
@@ -38,7 +38,7 @@ VelocityDistributionD<D>::VelocityDistributionD(VelocityHistogramParams params) 
 }
 
 template <int D>
-void VelocityDistributionD<D>::accumulate(const std::array<std::span<const double>, D>& v) {
+void VelocityDistribution<D>::accumulate(const std::array<std::span<const double>, D>& v) {
   constexpr std::string_view where = "VelocityDistribution::accumulate";
   using detail::kVelocityNames;
   for (int d = 1; d < D; ++d)
@@ -107,7 +107,7 @@ void VelocityDistributionD<D>::accumulate(const std::array<std::span<const doubl
 }
 
 template <int D>
-VelocityStats VelocityDistributionD<D>::reduce() const {
+VelocityStats VelocityDistribution<D>::reduce() const {
   VelocityStats s;
   s.frames = frames_;
   s.samples = samples_;
@@ -158,19 +158,19 @@ VelocityStats VelocityDistributionD<D>::reduce() const {
   return s;
 }
 
-template class VelocityDistributionD<2>;
-template class VelocityDistributionD<3>;
+template class VelocityDistribution<2>;
+template class VelocityDistribution<3>;
 
 VelocityStats velocity_distribution(std::span<const double> vx, std::span<const double> vy,
                                     VelocityHistogramParams params) {
-  VelocityDistribution d(params);
+  VelocityDistribution<2> d(params);
   d.accumulate(vx, vy);
   return d.reduce();
 }
 
 VelocityStats velocity_distribution(std::span<const double> vx, std::span<const double> vy,
                                     std::span<const double> vz, VelocityHistogramParams params) {
-  VelocityDistribution3 d(params);
+  VelocityDistribution<3> d(params);
   d.accumulate(vx, vy, vz);
   return d.reduce();
 }

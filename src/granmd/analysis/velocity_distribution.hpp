@@ -57,12 +57,12 @@ struct VelocityStats {
 };
 
 template <int D>
-class VelocityDistributionD {
+class VelocityDistribution {
   static_assert(D == 2 || D == 3, "velocity distributions are two- or three-dimensional");
 
  public:
   // Throws InputError naming `bins` (< 2) or `range` (not finite and > 0).
-  explicit VelocityDistributionD(VelocityHistogramParams params = {});
+  explicit VelocityDistribution(VelocityHistogramParams params = {});
 
   // Throws InputError on mismatched lengths, an empty frame or non-finite velocities (naming vx,
   // vy, vz). A frame with T = 0 (all velocities zero) is counted in `frames` but adds no samples.
@@ -100,16 +100,14 @@ class VelocityDistributionD {
   double raw_half_width_ = 0.0;
   std::vector<std::size_t> counts_, raw_counts_;
 };
-using VelocityDistribution = VelocityDistributionD<2>;
-using VelocityDistribution3 = VelocityDistributionD<3>;
 
-extern template class VelocityDistributionD<2>;
-extern template class VelocityDistributionD<3>;
+extern template class VelocityDistribution<2>;
+extern template class VelocityDistribution<3>;
 
 // One frame: VelocityDistribution(params).accumulate(vx, vy) then reduce().
 VelocityStats velocity_distribution(std::span<const double> vx, std::span<const double> vy,
                                     VelocityHistogramParams params = {});
-// One 3D frame: VelocityDistribution3(params).accumulate(vx, vy, vz) then reduce().
+// One 3D frame: VelocityDistribution<3>(params).accumulate(vx, vy, vz) then reduce().
 VelocityStats velocity_distribution(std::span<const double> vx, std::span<const double> vy,
                                     std::span<const double> vz,
                                     VelocityHistogramParams params = {});

@@ -8,7 +8,7 @@
 namespace granmd::analysis {
 
 VortexCount count_vortices(std::span<const double> ux, std::span<const double> uy,
-                           const Lattice& lattice) {
+                           const Lattice<2>& lattice) {
   constexpr std::string_view where = "count_vortices";
   detail::require_field(where, "ux", ux, lattice);
   detail::require_field(where, "uy", uy, lattice);

@@ -12,7 +12,7 @@
 // counted in `skipped`. On the torus the total charge sum q vanishes when nothing is skipped.
 // Densities are per unit area of the whole box: count / L^2 (R1^-2).
 // Two-dimensional only (the Lattice argument is the square one): the winding of an angle exists
-// for a planar field. A 3D frame reports no vortices (FrameResult3::vortices is
+// for a planar field. A 3D frame reports no vortices (FrameResult<3>::vortices is
 // VorticesNotMeasured, frame_analysis.hpp), not a count of zero.
 #include <cstddef>
 #include <cstdint>
@@ -37,6 +37,6 @@ struct VortexCount {
 
 // Throws InputError if ux or uy is not an M^2 finite field.
 VortexCount count_vortices(std::span<const double> ux, std::span<const double> uy,
-                           const Lattice& lattice);
+                           const Lattice<2>& lattice);
 
 }  // namespace granmd::analysis

@@ -108,7 +108,7 @@ void check_frame(double box_length, double time) {
 // A frame's result as Python sees it: its tables (those of a frame file), M, the box side and,
 // with `fields`, the lattice fields count, psi, u and v by component (ux, uy[, uz], vx, ...).
 template <int D>
-py::dict frame_dict(const analysis::FrameResultD<D>& r, double box_length, bool fields) {
+py::dict frame_dict(const analysis::FrameResult<D>& r, double box_length, bool fields) {
   py::dict tables;
   for (const analysis::Table& t : analysis::frame_tables(r)) tables[py::str(t.name)] = dict_of(t);
   py::dict out;
@@ -118,23 +118,13 @@ py::dict frame_dict(const analysis::FrameResultD<D>& r, double box_length, bool 
   out["dimension"] = D;
   if (fields) {
     const int m = r.grid.lattice.size();
-    std::array<const std::vector<double>*, D> u, v;
-    if constexpr (D == 2) {
-      u = {&r.grid.ux, &r.grid.uy};
-      v = {&r.grid.vx, &r.grid.vy};
-    } else {
-      for (int d = 0; d < D; ++d) {
-        u[d] = &r.grid.u[d];
-        v[d] = &r.grid.v[d];
-      }
-    }
     py::dict f;
     f["count"] = field_of(r.grid.count, m, D);
     f["psi"] = field_of(r.grid.psi, m, D);
     const char* axis[] = {"x", "y", "z"};
     for (int d = 0; d < D; ++d) {
-      f[py::str(std::string("u") + axis[d])] = field_of(*u[d], m, D);
-      f[py::str(std::string("v") + axis[d])] = field_of(*v[d], m, D);
+      f[py::str(std::string("u") + axis[d])] = field_of(r.grid.u[d], m, D);
+      f[py::str(std::string("v") + axis[d])] = field_of(r.grid.v[d], m, D);
     }
     out["fields"] = f;
   }
@@ -152,15 +142,15 @@ py::dict analyze_frame(const Doubles& x, const Doubles& y, const Doubles& vx, co
   const std::span<const double> vxs = column(vx, "vx", n), vys = column(vy, "vy", n);
   const analysis::FrameAnalysis analyse(
       frame_params(lattice, cell_side, cluster_cut, clusters, fields));
-  analysis::FrameResult r;
+  analysis::FrameResult<2> r;
   {
     py::gil_scoped_release unlocked;  // the analysis touches no Python object
-    r = analyse(xs, ys, vxs, vys, box_length, lattice, time);
+    r = analyse.compute<2>({xs, ys}, {vxs, vys}, box_length, lattice, time);
   }
   return frame_dict(r, box_length, fields);
 }
 
-// The same for a 3D frame: x, y, z in [0, L) (a cube), id order; no vortices (FrameResult3).
+// The same for a 3D frame: x, y, z in [0, L) (a cube), id order; no vortices (FrameResult<3>).
 py::dict analyze_frame3(const Doubles& x, const Doubles& y, const Doubles& z, const Doubles& vx,
                         const Doubles& vy, const Doubles& vz, double box_length, double time,
                         int lattice, double cell_side, double cluster_cut, bool clusters,
@@ -174,10 +164,10 @@ py::dict analyze_frame3(const Doubles& x, const Doubles& y, const Doubles& z, co
                                 vzs = column(vz, "vz", n);
   const analysis::FrameAnalysis analyse(
       frame_params(lattice, cell_side, cluster_cut, clusters, fields));
-  analysis::FrameResult3 r;
+  analysis::FrameResult<3> r;
   {
     py::gil_scoped_release unlocked;
-    r = analyse(xs, ys, zs, vxs, vys, vzs, box_length, lattice, time);
+    r = analyse.compute<3>({xs, ys, zs}, {vxs, vys, vzs}, box_length, lattice, time);
   }
   return frame_dict(r, box_length, fields);
 }
