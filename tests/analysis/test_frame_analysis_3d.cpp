@@ -348,7 +348,7 @@ TEST(FrameFile3, RoundTripsAndIsToldApartFrom2D) {
   const FrameFile<3> back = read_frame_file<3>(file);
   EXPECT_EQ(back.step, 72500);
   const FrameResult<3>& b = back.frame;
-  for (const auto& s : frame_schema::kScalars<3>)
+  for (const auto& s : kFrameNumbers<3>)
     EXPECT_TRUE(same(s.get(b), s.get(r))) << s.table << "/" << s.name;
   for (const auto& [got, want] : {std::pair{&b.psi, &r.psi}, {&b.u, &r.u}}) {
     EXPECT_EQ(got->components, want->components);

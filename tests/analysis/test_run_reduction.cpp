@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -15,6 +17,8 @@
 
 #include "granmd/analysis/analysis_reader.hpp"
 #include "granmd/analysis/ensemble.hpp"
+#include "granmd/analysis/frame_schema.hpp"
+#include "granmd/analysis/observables.hpp"
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/analysis/thermo_log.hpp"
 #include "granmd/config/config_io.hpp"
@@ -234,6 +238,25 @@ TEST(FrameFile, RoundTripsTheFrameResult) {
   EXPECT_EQ(b.vortices.density_minus, r.vortices.density_minus);
   EXPECT_EQ(b.clusters.size_count, r.clusters.size_count);
   EXPECT_EQ(b.clusters.weight_mean_size, r.clusters.weight_mean_size);
+  // Every number the descriptors name comes back: the frame's (stored and derived) and each
+  // field's, per component; what the reader infers (crossed, threshold, ok) too.
+  auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+  for (const FrameNumber<2>& n : kFrameNumbers<2>)
+    EXPECT_TRUE(same(n.get(b), n.get(r))) << n.table << "/" << n.name;
+  for (const auto& [got, got_porod, want, want_porod] :
+       {std::tuple{&b.psi, &b.psi_porod, &r.psi, &r.psi_porod},
+        std::tuple{&b.u, &b.u_porod, &r.u, &r.u_porod}}) {
+    for (const FieldNumber<2>& n : kFieldNumbers<2>)
+      for (int d = 0; d < (n.per_component ? want->components : 1); ++d)
+        EXPECT_TRUE(same(n.get(*got, *got_porod, d), n.get(*want, *want_porod, d))) << n.name << d;
+    for (const LengthDescription& l : kLengths) {
+      EXPECT_EQ((got->lengths.*l.scale).crossed, (want->lengths.*l.scale).crossed) << l.tag;
+      EXPECT_TRUE(same((got->lengths.*l.scale).threshold, (want->lengths.*l.scale).threshold));
+    }
+    EXPECT_EQ(got_porod->ok, want_porod->ok);
+  }
+  EXPECT_EQ(b.u.mean.size(), 2u);
+  EXPECT_EQ(b.psi.mean.size(), 1u);
   // listing ignores temporary and foreign files, sorts by step
   write_frame_file(frame_file_path(tmp.path(), 2000), r, 2000);
   std::ofstream(tmp.path() / "frame_000000002000.h5.tmp.1.2") << "x";
@@ -418,6 +441,20 @@ TEST(RunReduction, SingleRunCurvesAreTheFrameCurves) {
     const auto& C = h5.column("frames/" + step + "/u/correlation", "C");
     for (std::size_t n = 0; n < C.size(); ++n) EXPECT_NEAR(C[n], f.frame.u.c[n], 1e-13);
     EXPECT_EQ(h5.column("frames/" + step + "/psi/structure_factor", "S"), f.frame.psi.s);
+    if (i + 1 == files.size()) {
+      // One definition per number: a velocity statistic or a cluster number reads the same in
+      // the frame file and in the reduction's per-time table (the kurtosis once had two).
+      const AnalysisFileContent frame = read_hdf5(files[i]);
+      std::size_t compared = 0;
+      for (const auto& [stored, reduced] :
+           {std::pair{"velocity/stats", "velocity_stats"}, std::pair{"clusters", "clusters"}})
+        for (const Scalar& sc : frame.table(stored).scalars)
+          if (const Column* c = h5.table(reduced).find_column(sc.name)) {
+            EXPECT_EQ(c->definition, sc.definition) << stored << "/" << sc.name;
+            ++compared;
+          }
+      EXPECT_EQ(compared, 9u);  // T, kurtosis, kurtosis_x, _y, tail_weight; 4 cluster numbers
+    }
     EXPECT_TRUE(std::isnan(h5.column("frames/" + step + "/psi/structure_factor", "S_stderr")[0]));
   }
 }

@@ -94,18 +94,17 @@ template FrameResult<3> FrameAnalysis::compute<3>(const std::array<std::span<con
 
 namespace {
 
-void add_lengths(Table& t, const CorrelationLengths& l) {
-  const std::pair<const LengthScale*, std::string> ls[3] = {
-      {&l.quarter, "0.25"}, {&l.half, "0.5"}, {&l.zero, "zero"}};
-  for (const auto& [p, tag] : ls) {
-    const std::string what =
-        tag == "zero" ? "the first zero of C/C(0)" : "where C/C(0) first falls to " + tag;
-    t.scalar("L_" + tag, units::kLength,
-             "correlation length: " + what +
-                 ", linear interpolation between unit shells; NaN if not crossed",
-             p->length);
-    t.scalar("L_" + tag + "_lattice", units::kLatticeLength,
-             "the same length in units of the box side a = L/M", p->lattice);
+// The numbers of kFieldNumbers<D> in `table` ("correlation", "structure_factor") of one field;
+// a per-component number once per component (psi: "mean"; u: "mean_x", "mean_y"[, "mean_z"]).
+template <int D>
+void add_field_numbers(Table& t, std::string_view table, const CorrelationResult<D>& c,
+                       const PorodFit& porod) {
+  for (const FieldNumber<D>& n : kFieldNumbers<D>) {
+    if (n.table != table) continue;
+    const int components = n.per_component ? static_cast<int>(c.mean.size()) : 1;
+    for (int d = 0; d < components; ++d)
+      t.scalar(field_number_name(n, d, components), std::string(n.units), std::string(n.definition),
+               n.get(c, porod, d));
   }
 }
 
@@ -130,13 +129,8 @@ void add_field(std::vector<Table>& out, const std::string& prefix, const std::st
       .column("C", units::kDimensionless, "C(r)/C(0)", c.c)
       .column("C_raw", units::kDimensionless, "C(r), un-normalised", c.c_raw)
       .column("shell_count", units::kDimensionless, "lattice vectors in the shell",
-              std::span<const std::size_t>(c.r_count))
-      .scalar("C0", units::kDimensionless,
-              "un-normalised C(0) = variance of the field (summed over components)", c.c0);
-  for (std::size_t i = 0; i < c.mean.size(); ++i)
-    tc.scalar(c.mean.size() == 1 ? "mean" : "mean_" + std::string(detail::kPositionNames[i]),
-              units::kDimensionless, "lattice average <a> of the component", c.mean[i]);
-  add_lengths(tc, c.lengths);
+              std::span<const std::size_t>(c.r_count));
+  add_field_numbers(tc, "correlation", c, porod);
   out.push_back(std::move(tc));
 
   Table ts(
@@ -149,15 +143,8 @@ void add_field(std::vector<Table>& out, const std::string& prefix, const std::st
       .column("S", units::kLatticeSites,
               fmt::format("shell-averaged S(k); multiply by a^{0} for R1^{0}", D), c.s)
       .column("shell_count", units::kDimensionless, "wavevectors in the shell",
-              std::span<const std::size_t>(c.k_count))
-      .scalar("porod_p", units::kDimensionless,
-              "Porod exponent p of S ~ k^-p, least squares in log-log over [k_min, k_max]", porod.p)
-      .scalar("porod_p_stderr", units::kDimensionless, "standard error of porod_p", porod.p_stderr)
-      .scalar("porod_k_min", units::kWavenumber, "Porod window start: kl_min / L_0.25", porod.k_min)
-      .scalar("porod_k_max", units::kWavenumber, "Porod window end: kmax_fraction * largest k",
-              porod.k_max)
-      .scalar("porod_points", units::kDimensionless, "shells in the Porod window",
-              static_cast<double>(porod.points));
+              std::span<const std::size_t>(c.k_count));
+  add_field_numbers(ts, "structure_factor", c, porod);
   out.push_back(std::move(ts));
 }
 

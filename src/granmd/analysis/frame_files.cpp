@@ -14,6 +14,7 @@
 #include "granmd/analysis/axis_names.hpp"
 #include "granmd/analysis/frame_files.hpp"
 #include "granmd/analysis/frame_schema.hpp"
+#include "granmd/analysis/observables.hpp"
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
@@ -55,16 +56,6 @@ std::vector<std::size_t> counts_of(const std::vector<double>& v) {
   return out;
 }
 
-LengthScale length_of(const AnalysisFileContent& f, const std::string& table,
-                      const std::string& tag, double threshold) {
-  LengthScale l;
-  l.threshold = threshold;
-  l.length = f.scalar(table, "L_" + tag);
-  l.lattice = f.scalar(table, "L_" + tag + "_lattice");
-  l.crossed = std::isfinite(l.length);
-  return l;
-}
-
 template <int D>
 CorrelationResult<D> read_field(const AnalysisFileContent& f, const std::string& field,
                                 const Lattice<D>& lattice, PorodFit& porod) {
@@ -77,16 +68,6 @@ CorrelationResult<D> read_field(const AnalysisFileContent& f, const std::string&
   c.c = f.column(tc, "C");
   c.c_raw = f.column(tc, "C_raw");
   c.r_count = counts_of(f.column(tc, "shell_count"));
-  c.c0 = f.scalar(tc, "C0");
-  if (c.components == 1) {
-    c.mean = {f.scalar(tc, "mean")};
-  } else {
-    for (int d = 0; d < D; ++d)
-      c.mean.push_back(f.scalar(tc, "mean_" + std::string(detail::kPositionNames[d])));
-  }
-  c.lengths.quarter = length_of(f, tc, "0.25", 0.25);
-  c.lengths.half = length_of(f, tc, "0.5", 0.5);
-  c.lengths.zero = length_of(f, tc, "zero", 0.0);
   c.k = f.column(ts, "k");
   c.s = f.column(ts, "S");
   c.k_count = counts_of(f.column(ts, "shell_count"));
@@ -99,11 +80,18 @@ CorrelationResult<D> read_field(const AnalysisFileContent& f, const std::string&
     throw InputError(fmt::format("{}: '{}' has {} k shells but the lattice M = {} has {}",
                                  f.file.string(), ts, c.k.size(), lattice.size(), shells - 1));
   porod = PorodFit{};
-  porod.p = f.scalar(ts, "porod_p");
-  porod.p_stderr = f.scalar(ts, "porod_p_stderr");
-  porod.k_min = f.scalar(ts, "porod_k_min");
-  porod.k_max = f.scalar(ts, "porod_k_max");
-  porod.points = static_cast<std::size_t>(std::max(0.0, f.scalar(ts, "porod_points")));
+  for (const FieldNumber<D>& n : kFieldNumbers<D>) {
+    const std::string& table = n.table == "correlation" ? tc : ts;
+    const int components = n.per_component ? c.components : 1;
+    for (int d = 0; d < components; ++d)
+      n.set(c, porod, d, f.scalar(table, field_number_name(n, d, components)));
+  }
+  // what the file states only through the values: a NaN length was not crossed, a NaN p not fitted
+  for (const LengthDescription& l : kLengths) {
+    LengthScale& s = c.lengths.*l.scale;
+    s.threshold = l.threshold;
+    s.crossed = std::isfinite(s.length);
+  }
   porod.ok = std::isfinite(porod.p);
   return c;
 }
@@ -140,8 +128,9 @@ void read_frame(const AnalysisFileContent& f, const fs::path& file, std::int64_t
                     "system.dimension)",
                     file.string(), d, D));
   const bool clusters = f.find("clusters") != nullptr;
-  for (const frame_schema::Scalar<D>& s : frame_schema::kScalars<D>)
-    if (s.set && (s.table != "clusters" || clusters)) s.set(r, f.scalar(s.table, s.name));
+  for (const FrameNumber<D>& s : kFrameNumbers<D>)
+    if (s.stored() && s.set && (s.table != "clusters" || clusters))
+      s.set(r, f.scalar(std::string(s.table), std::string(s.name)));
   Lattice<D> lattice;
   try {
     lattice = Lattice<D>(r.box_length, r.lattice);

@@ -60,7 +60,7 @@ double porod_error(const Reduction<D>& r, std::size_t i, std::size_t field, cons
 // Mean and run-to-run error of each scalar of `list` over the runs' frames i.
 template <int D, std::size_t N>
 FrameScalarStats<N> scalar_stats(const Reduction<D>& r, std::size_t i,
-                                 const std::array<FrameScalar<D>, N>& list) {
+                                 const std::array<FrameNumber<D>, N>& list) {
   FrameScalarStats<N> out;
   for (std::size_t s = 0; s < N; ++s) {
     std::vector<double> values;

@@ -17,12 +17,12 @@ Json window(double a, double b) { return Json(std::vector<double>{a, b}); }
 
 // The scalars of `list` that summary.json shows, from their statistics at one time.
 template <int D, std::size_t N>
-void put_scalars(Json& o, const std::array<FrameScalar<D>, N>& list,
+void put_scalars(Json& o, const std::array<FrameNumber<D>, N>& list,
                  const FrameScalarStats<N>& stats) {
   for (std::size_t s = 0; s < N; ++s) {
-    const FrameScalar<D>& d = list[s];
+    const FrameNumber<D>& d = list[s];
     if (d.summary == InSummary::no) continue;
-    const std::string name(d.name);
+    const std::string name(d.reduced_name());
     o[name] = stats[s].mean;
     if (d.summary == InSummary::value_and_stderr) o[name + "_stderr"] = stats[s].standard_error;
     if (!d.summary_definition.empty()) o[name + "_definition"] = std::string(d.summary_definition);

@@ -46,14 +46,15 @@ std::vector<double> times(const Reduction<D>& r) {
 // The columns of a list of frame scalars (mean over runs, and its run-to-run error where the
 // description asks for one); `stats` picks the list's statistics from a time point.
 template <int D, std::size_t N, class Stats>
-void scalar_columns(Table& t, const Reduction<D>& r, const std::array<FrameScalar<D>, N>& list,
-                    Stats&& stats) {
+void scalar_columns(Table& t, const Reduction<D>& r, const std::array<FrameNumber<D>, N>& list,
+                    Stats&& stats, std::string_view reduced = {}) {
   for (std::size_t s = 0; s < N; ++s) {
-    const FrameScalar<D>& d = list[s];
-    t.column(std::string(d.name), std::string(d.units), std::string(d.definition),
+    const FrameNumber<D>& d = list[s];
+    const std::string name(d.reduced_name());
+    t.column(name, std::string(d.units), std::string(d.definition) + std::string(reduced),
              per_time(r, [&](const auto& p) { return stats(p)[s].mean; }));
     if (d.table_stderr)
-      t.column(std::string(d.name) + "_stderr", std::string(d.units), r.run_to_run(),
+      t.column(name + "_stderr", std::string(d.units), r.run_to_run(),
                per_time(r, [&](const auto& p) { return stats(p)[s].standard_error; }));
   }
 }
@@ -155,8 +156,11 @@ Table lengths_table(const Reduction<D>& r) {
         .column("C0_" + name + "_stderr", units::kDimensionless, r.run_to_run(),
                 per_time(r, [&](const auto& p) { return p.field[f].c.c0.standard_error; }));
   }
+  // the table's definition does not say "mean over runs" (its lengths are jackknifed), so the
+  // vortex columns do
   scalar_columns(
-      tl, r, kVortexScalars<D>, [](const auto& p) -> const auto& { return p.vortices; });
+      tl, r, kVortexScalars<D>, [](const auto& p) -> const auto& { return p.vortices; },
+      ", mean over runs");
   tl.scalar("M", units::kDimensionless, "boxes per side of the coarse-graining lattice", r.M)
       .scalar("cell_side", units::kLength, "box side a = L/M", r.cell)
       .scalar("box_length", units::kLength, "box side L", r.box);

@@ -1,7 +1,8 @@
 // The per-frame analysis for Python: FrameAnalysis on numpy columns, its result as the frame
 // file's tables (frame_tables: names, units, definitions), and the readers' rule that puts a
-// coordinate into the box [0, L) (foreign::into_box). python/granmd/analyses.py builds the
-// analysis classes on these; nothing here computes physics of its own.
+// coordinate into the box [0, L) (foreign::into_box), and the descriptions of the per-frame
+// numbers (frame_schema.hpp) so that Python does not retype them. python/granmd/analyses.py builds
+// the analysis classes on these; nothing here computes physics of its own.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -16,6 +17,8 @@
 #include <fmt/format.h>
 
 #include "granmd/analysis/frame_analysis.hpp"
+#include "granmd/analysis/frame_schema.hpp"
+#include "granmd/analysis/observables.hpp"
 #include "granmd/bindings/bindings.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/box.hpp"
@@ -203,6 +206,70 @@ std::pair<py::array_t<double>, py::array_t<std::int64_t>> wrap_into_box(const Do
   return {out, images};
 }
 
+using analysis::FieldDescription;
+using analysis::FieldNumber;
+using analysis::FrameNumber;
+using analysis::InSummary;
+using analysis::kFieldNumbers;
+using analysis::kFields;
+using analysis::kFrameNumbers;
+using analysis::Reduced;
+
+// The reduction's table of a Reduced group, as its CSV is named (run_layout::kTableFiles).
+py::object reduced_table(Reduced r) {
+  switch (r) {
+    case Reduced::velocity: return py::str("velocity_stats");
+    case Reduced::vortices: return py::str("lengths");
+    case Reduced::clusters: return py::str("clusters");
+    case Reduced::no: break;
+  }
+  return py::none();
+}
+
+const char* summary_word(InSummary s) {
+  switch (s) {
+    case InSummary::value: return "value";
+    case InSummary::value_and_stderr: return "value_and_stderr";
+    case InSummary::no: break;
+  }
+  return "no";
+}
+
+// Every single-valued number of a D-dimensional frame (kFrameNumbers<D>, then kFieldNumbers<D>
+// for psi and u), as the frame files and the reductions name and define them.
+template <int D>
+py::list observables() {
+  py::list out;
+  for (const FrameNumber<D>& n : kFrameNumbers<D>) {
+    py::dict o;
+    o["name"] = std::string(n.name);
+    o["table"] = n.stored() ? py::object(py::str(std::string(n.table))) : py::none();
+    o["units"] = std::string(n.units);
+    o["definition"] = std::string(n.definition);
+    o["reduced_table"] = reduced_table(n.reduced);
+    o["reduced_column"] =
+        n.reduced == Reduced::no ? py::object(py::none()) : py::str(std::string(n.reduced_name()));
+    o["stderr_column"] = n.table_stderr;
+    o["summary"] = summary_word(n.summary);
+    out.append(o);
+  }
+  for (const FieldDescription<D>& field : kFields<D>)
+    for (const FieldNumber<D>& n : kFieldNumbers<D>)
+      for (int d = 0; d < (n.per_component ? field.components : 1); ++d) {
+        py::dict o;
+        o["name"] = analysis::field_number_name(n, d, field.components);
+        o["table"] = std::string(field.name) + "/" + std::string(n.table);
+        o["units"] = std::string(n.units);
+        o["definition"] = std::string(n.definition);
+        o["reduced_table"] = py::none();
+        o["reduced_column"] = py::none();
+        o["stderr_column"] = false;
+        o["summary"] = "no";
+        out.append(o);
+      }
+  return out;
+}
+
 }  // namespace
 
 void register_frame_analysis(py::module_& m) {
@@ -226,6 +293,20 @@ void register_frame_analysis(py::module_& m) {
         py::arg("fields") = false,
         "FrameAnalysis of one 3D frame (positions in the cube [0, L)^3, id order): as\n"
         "analyze_frame, on the M^3 lattice, without vortices (a 3D frame file's tables).");
+  m.def(
+      "observables",
+      [](int dimension) {
+        if (dimension != 2 && dimension != 3)
+          throw InputError(fmt::format("dimension = {}: expected 2 or 3", dimension));
+        return dimension == 2 ? observables<2>() : observables<3>();
+      },
+      py::arg("dimension") = 2,
+      "The single-valued numbers of a frame of this dimension (2 or 3), each once, as C++ states\n"
+      "them (analysis/frame_schema.hpp): a list of dicts with 'name', 'table' (its frame-file\n"
+      "table; None: derived by the reductions only), 'units', 'definition', 'reduced_table'\n"
+      "(the reduction's per-time table that averages it over runs, or None), 'reduced_column',\n"
+      "'stderr_column' (that table also has <column>_stderr) and 'summary' ('no', 'value',\n"
+      "'value_and_stderr': what summary.json shows).");
   m.def("wrap_into_box", &wrap_into_box, py::arg("column"), py::arg("box_length"),
         py::arg("origin"), py::arg("name") = "positions",
         "One coordinate column (1D float64, any length unit) put into [0, L) from the box's\n"
