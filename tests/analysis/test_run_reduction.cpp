@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -15,6 +17,8 @@
 
 #include "granmd/analysis/analysis_reader.hpp"
 #include "granmd/analysis/ensemble.hpp"
+#include "granmd/analysis/frame_schema.hpp"
+#include "granmd/analysis/observables.hpp"
 #include "granmd/analysis/run_reduction.hpp"
 #include "granmd/analysis/thermo_log.hpp"
 #include "granmd/config/config_io.hpp"
@@ -117,7 +121,7 @@ void write_thermo(const fs::path& dir, const SyntheticRun& s, const Config& c) {
   }
 }
 
-void manufacture(CorrelationResult& c, double ell, double C0, double p) {
+void manufacture(CorrelationResult<2>& c, double ell, double C0, double p) {
   for (std::size_t n = 0; n < c.c_raw.size(); ++n) {
     const double g = 1.0 - static_cast<double>(n) / (2 * ell);  // linear: interpolation exact
     c.c[n] = g;
@@ -139,7 +143,7 @@ Config write_run(const fs::path& dir, const SyntheticRun& s) {
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const double t = static_cast<double>(steps[i]) * c.integrator.dt;
     const auto g = testing::random_gas(s.particles, s.box, s.seed * 1000 + i, haff(s, t));
-    FrameResult r = fa(g.x, g.y, g.vx, g.vy, s.box, c.analysis.lattice, t);
+    FrameResult<2> r = fa.compute<2>({g.x, g.y}, {g.vx, g.vy}, s.box, c.analysis.lattice, t);
     if (s.psi_ell0 > 0 && t > 0)
       manufacture(r.psi, s.psi_ell0 * std::pow(t, s.psi_theta), s.C0, 3.0);
     if (s.u_ell0 > 0 && t > 0) manufacture(r.u, s.u_ell0 * std::pow(t, s.u_theta), s.C0, 4.0);
@@ -209,13 +213,13 @@ TEST(ReadHdf5, ReadsBackWhatWriteHdf5Wrote) {
 TEST(FrameFile, RoundTripsTheFrameResult) {
   TempDir tmp("framefile");
   const auto g = testing::random_gas(3000, 100.0, 3);
-  const FrameResult r = FrameAnalysis()(g.x, g.y, g.vx, g.vy, 100.0, 0, 12.5);
+  const FrameResult<2> r = FrameAnalysis().compute<2>({g.x, g.y}, {g.vx, g.vy}, 100.0, 0, 12.5);
   const fs::path file = frame_file_path(tmp.path(), 25000);
   EXPECT_EQ(file.filename(), "frame_000000025000.h5");
   write_frame_file(file, r, 25000);
-  const FrameFile back = read_frame_file(file);
+  const FrameFile<2> back = read_frame_file<2>(file);
   EXPECT_EQ(back.step, 25000);
-  const FrameResult& b = back.frame;
+  const FrameResult<2>& b = back.frame;
   EXPECT_EQ(b.time, 12.5);
   EXPECT_EQ(b.lattice, r.lattice);
   EXPECT_EQ(b.particles, 3000u);
@@ -234,6 +238,25 @@ TEST(FrameFile, RoundTripsTheFrameResult) {
   EXPECT_EQ(b.vortices.density_minus, r.vortices.density_minus);
   EXPECT_EQ(b.clusters.size_count, r.clusters.size_count);
   EXPECT_EQ(b.clusters.weight_mean_size, r.clusters.weight_mean_size);
+  // Every number the descriptors name comes back: the frame's (stored and derived) and each
+  // field's, per component; what the reader infers (crossed, threshold, ok) too.
+  auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+  for (const FrameNumber<2>& n : kFrameNumbers<2>)
+    EXPECT_TRUE(same(n.get(b), n.get(r))) << n.table << "/" << n.name;
+  for (const auto& [got, got_porod, want, want_porod] :
+       {std::tuple{&b.psi, &b.psi_porod, &r.psi, &r.psi_porod},
+        std::tuple{&b.u, &b.u_porod, &r.u, &r.u_porod}}) {
+    for (const FieldNumber<2>& n : kFieldNumbers<2>)
+      for (int d = 0; d < (n.per_component ? want->components : 1); ++d)
+        EXPECT_TRUE(same(n.get(*got, *got_porod, d), n.get(*want, *want_porod, d))) << n.name << d;
+    for (const LengthDescription& l : kLengths) {
+      EXPECT_EQ((got->lengths.*l.scale).crossed, (want->lengths.*l.scale).crossed) << l.tag;
+      EXPECT_TRUE(same((got->lengths.*l.scale).threshold, (want->lengths.*l.scale).threshold));
+    }
+    EXPECT_EQ(got_porod->ok, want_porod->ok);
+  }
+  EXPECT_EQ(b.u.mean.size(), 2u);
+  EXPECT_EQ(b.psi.mean.size(), 1u);
   // listing ignores temporary and foreign files, sorts by step
   write_frame_file(frame_file_path(tmp.path(), 2000), r, 2000);
   std::ofstream(tmp.path() / "frame_000000002000.h5.tmp.1.2") << "x";
@@ -406,7 +429,7 @@ TEST(RunReduction, SingleRunCurvesAreTheFrameCurves) {
   const auto& largest = h5.column("clusters", "largest");
   ASSERT_EQ(Lpsi.size(), files.size());
   for (std::size_t i = 0; i < files.size(); ++i) {
-    const FrameFile f = read_frame_file(files[i]);
+    const FrameFile<2> f = read_frame_file<2>(files[i]);
     EXPECT_NEAR(Lpsi[i], f.frame.psi.lengths.quarter.length, 1e-12);
     if (std::isfinite(f.frame.u.lengths.zero.length)) {
       EXPECT_NEAR(Lu[i], f.frame.u.lengths.zero.length, 1e-12);
@@ -418,6 +441,20 @@ TEST(RunReduction, SingleRunCurvesAreTheFrameCurves) {
     const auto& C = h5.column("frames/" + step + "/u/correlation", "C");
     for (std::size_t n = 0; n < C.size(); ++n) EXPECT_NEAR(C[n], f.frame.u.c[n], 1e-13);
     EXPECT_EQ(h5.column("frames/" + step + "/psi/structure_factor", "S"), f.frame.psi.s);
+    if (i + 1 == files.size()) {
+      // One definition per number: a velocity statistic or a cluster number reads the same in
+      // the frame file and in the reduction's per-time table (the kurtosis once had two).
+      const AnalysisFileContent frame = read_hdf5(files[i]);
+      std::size_t compared = 0;
+      for (const auto& [stored, reduced] :
+           {std::pair{"velocity/stats", "velocity_stats"}, std::pair{"clusters", "clusters"}})
+        for (const Scalar& sc : frame.table(stored).scalars)
+          if (const Column* c = h5.table(reduced).find_column(sc.name)) {
+            EXPECT_EQ(c->definition, sc.definition) << stored << "/" << sc.name;
+            ++compared;
+          }
+      EXPECT_EQ(compared, 9u);  // T, kurtosis, kurtosis_x, _y, tail_weight; 4 cluster numbers
+    }
     EXPECT_TRUE(std::isnan(h5.column("frames/" + step + "/psi/structure_factor", "S_stderr")[0]));
   }
 }
@@ -502,7 +539,7 @@ TEST(EnsembleReduction, MeansAndStandardErrorsOfKnownInputs) {
   // vortex density: mean and standard error of the runs' frame values
   std::vector<double> vd;
   for (const auto& d : dirs) {
-    const FrameFile f = read_frame_file(frame_file_path(d / "analysis", 200000));
+    const FrameFile<2> f = read_frame_file<2>(frame_file_path(d / "analysis", 200000));
     vd.push_back(f.frame.vortices.density_plus + f.frame.vortices.density_minus);
   }
   const ScalarStats vs = ensemble_scalar(vd);
@@ -626,8 +663,9 @@ TEST(RunReduction, PostHocFromTrajectory) {
   EXPECT_EQ(r.times, (std::vector<double>{0.0, 1.0, 10.0}));
   const FrameAnalysis fa(frame_analysis_params(c));
   for (const ParticleState& st : states) {
-    const FrameResult direct = fa(st.x, st.y, st.vx, st.vy, s.box, c.analysis.lattice, st.time);
-    const FrameFile f = read_frame_file(frame_file_path(run / "analysis", st.step));
+    const FrameResult<2> direct =
+        fa.compute<2>({st.x, st.y}, {st.vx, st.vy}, s.box, c.analysis.lattice, st.time);
+    const FrameFile<2> f = read_frame_file<2>(frame_file_path(run / "analysis", st.step));
     EXPECT_EQ(f.frame.psi.c_raw, direct.psi.c_raw);
     EXPECT_EQ(f.frame.u.s, direct.u.s);
     EXPECT_EQ(f.frame.velocity.kurtosis, direct.velocity.kurtosis);

@@ -1,7 +1,8 @@
 // The per-frame analysis for Python: FrameAnalysis on numpy columns, its result as the frame
 // file's tables (frame_tables: names, units, definitions), and the readers' rule that puts a
-// coordinate into the box [0, L) (foreign::into_box). python/granmd/analyses.py builds the
-// analysis classes on these; nothing here computes physics of its own.
+// coordinate into the box [0, L) (foreign::into_box), and the descriptions of the per-frame
+// numbers (frame_schema.hpp) so that Python does not retype them. python/granmd/analyses.py builds
+// the analysis classes on these; nothing here computes physics of its own.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -16,6 +17,8 @@
 #include <fmt/format.h>
 
 #include "granmd/analysis/frame_analysis.hpp"
+#include "granmd/analysis/frame_schema.hpp"
+#include "granmd/analysis/observables.hpp"
 #include "granmd/bindings/bindings.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/box.hpp"
@@ -108,7 +111,7 @@ void check_frame(double box_length, double time) {
 // A frame's result as Python sees it: its tables (those of a frame file), M, the box side and,
 // with `fields`, the lattice fields count, psi, u and v by component (ux, uy[, uz], vx, ...).
 template <int D>
-py::dict frame_dict(const analysis::FrameResultD<D>& r, double box_length, bool fields) {
+py::dict frame_dict(const analysis::FrameResult<D>& r, double box_length, bool fields) {
   py::dict tables;
   for (const analysis::Table& t : analysis::frame_tables(r)) tables[py::str(t.name)] = dict_of(t);
   py::dict out;
@@ -118,23 +121,13 @@ py::dict frame_dict(const analysis::FrameResultD<D>& r, double box_length, bool 
   out["dimension"] = D;
   if (fields) {
     const int m = r.grid.lattice.size();
-    std::array<const std::vector<double>*, D> u, v;
-    if constexpr (D == 2) {
-      u = {&r.grid.ux, &r.grid.uy};
-      v = {&r.grid.vx, &r.grid.vy};
-    } else {
-      for (int d = 0; d < D; ++d) {
-        u[d] = &r.grid.u[d];
-        v[d] = &r.grid.v[d];
-      }
-    }
     py::dict f;
     f["count"] = field_of(r.grid.count, m, D);
     f["psi"] = field_of(r.grid.psi, m, D);
     const char* axis[] = {"x", "y", "z"};
     for (int d = 0; d < D; ++d) {
-      f[py::str(std::string("u") + axis[d])] = field_of(*u[d], m, D);
-      f[py::str(std::string("v") + axis[d])] = field_of(*v[d], m, D);
+      f[py::str(std::string("u") + axis[d])] = field_of(r.grid.u[d], m, D);
+      f[py::str(std::string("v") + axis[d])] = field_of(r.grid.v[d], m, D);
     }
     out["fields"] = f;
   }
@@ -152,15 +145,15 @@ py::dict analyze_frame(const Doubles& x, const Doubles& y, const Doubles& vx, co
   const std::span<const double> vxs = column(vx, "vx", n), vys = column(vy, "vy", n);
   const analysis::FrameAnalysis analyse(
       frame_params(lattice, cell_side, cluster_cut, clusters, fields));
-  analysis::FrameResult r;
+  analysis::FrameResult<2> r;
   {
     py::gil_scoped_release unlocked;  // the analysis touches no Python object
-    r = analyse(xs, ys, vxs, vys, box_length, lattice, time);
+    r = analyse.compute<2>({xs, ys}, {vxs, vys}, box_length, lattice, time);
   }
   return frame_dict(r, box_length, fields);
 }
 
-// The same for a 3D frame: x, y, z in [0, L) (a cube), id order; no vortices (FrameResult3).
+// The same for a 3D frame: x, y, z in [0, L) (a cube), id order; no vortices (FrameResult<3>).
 py::dict analyze_frame3(const Doubles& x, const Doubles& y, const Doubles& z, const Doubles& vx,
                         const Doubles& vy, const Doubles& vz, double box_length, double time,
                         int lattice, double cell_side, double cluster_cut, bool clusters,
@@ -174,10 +167,10 @@ py::dict analyze_frame3(const Doubles& x, const Doubles& y, const Doubles& z, co
                                 vzs = column(vz, "vz", n);
   const analysis::FrameAnalysis analyse(
       frame_params(lattice, cell_side, cluster_cut, clusters, fields));
-  analysis::FrameResult3 r;
+  analysis::FrameResult<3> r;
   {
     py::gil_scoped_release unlocked;
-    r = analyse(xs, ys, zs, vxs, vys, vzs, box_length, lattice, time);
+    r = analyse.compute<3>({xs, ys, zs}, {vxs, vys, vzs}, box_length, lattice, time);
   }
   return frame_dict(r, box_length, fields);
 }
@@ -213,6 +206,70 @@ std::pair<py::array_t<double>, py::array_t<std::int64_t>> wrap_into_box(const Do
   return {out, images};
 }
 
+using analysis::FieldDescription;
+using analysis::FieldNumber;
+using analysis::FrameNumber;
+using analysis::InSummary;
+using analysis::kFieldNumbers;
+using analysis::kFields;
+using analysis::kFrameNumbers;
+using analysis::Reduced;
+
+// The reduction's table of a Reduced group, as its CSV is named (run_layout::kTableFiles).
+py::object reduced_table(Reduced r) {
+  switch (r) {
+    case Reduced::velocity: return py::str("velocity_stats");
+    case Reduced::vortices: return py::str("lengths");
+    case Reduced::clusters: return py::str("clusters");
+    case Reduced::no: break;
+  }
+  return py::none();
+}
+
+const char* summary_word(InSummary s) {
+  switch (s) {
+    case InSummary::value: return "value";
+    case InSummary::value_and_stderr: return "value_and_stderr";
+    case InSummary::no: break;
+  }
+  return "no";
+}
+
+// Every single-valued number of a D-dimensional frame (kFrameNumbers<D>, then kFieldNumbers<D>
+// for psi and u), as the frame files and the reductions name and define them.
+template <int D>
+py::list observables() {
+  py::list out;
+  for (const FrameNumber<D>& n : kFrameNumbers<D>) {
+    py::dict o;
+    o["name"] = std::string(n.name);
+    o["table"] = n.stored() ? py::object(py::str(std::string(n.table))) : py::none();
+    o["units"] = std::string(n.units);
+    o["definition"] = std::string(n.definition);
+    o["reduced_table"] = reduced_table(n.reduced);
+    o["reduced_column"] =
+        n.reduced == Reduced::no ? py::object(py::none()) : py::str(std::string(n.reduced_name()));
+    o["stderr_column"] = n.table_stderr;
+    o["summary"] = summary_word(n.summary);
+    out.append(o);
+  }
+  for (const FieldDescription<D>& field : kFields<D>)
+    for (const FieldNumber<D>& n : kFieldNumbers<D>)
+      for (int d = 0; d < (n.per_component ? field.components : 1); ++d) {
+        py::dict o;
+        o["name"] = analysis::field_number_name(n, d, field.components);
+        o["table"] = std::string(field.name) + "/" + std::string(n.table);
+        o["units"] = std::string(n.units);
+        o["definition"] = std::string(n.definition);
+        o["reduced_table"] = py::none();
+        o["reduced_column"] = py::none();
+        o["stderr_column"] = false;
+        o["summary"] = "no";
+        out.append(o);
+      }
+  return out;
+}
+
 }  // namespace
 
 void register_frame_analysis(py::module_& m) {
@@ -236,6 +293,20 @@ void register_frame_analysis(py::module_& m) {
         py::arg("fields") = false,
         "FrameAnalysis of one 3D frame (positions in the cube [0, L)^3, id order): as\n"
         "analyze_frame, on the M^3 lattice, without vortices (a 3D frame file's tables).");
+  m.def(
+      "observables",
+      [](int dimension) {
+        if (dimension != 2 && dimension != 3)
+          throw InputError(fmt::format("dimension = {}: expected 2 or 3", dimension));
+        return dimension == 2 ? observables<2>() : observables<3>();
+      },
+      py::arg("dimension") = 2,
+      "The single-valued numbers of a frame of this dimension (2 or 3), each once, as C++ states\n"
+      "them (analysis/frame_schema.hpp): a list of dicts with 'name', 'table' (its frame-file\n"
+      "table; None: derived by the reductions only), 'units', 'definition', 'reduced_table'\n"
+      "(the reduction's per-time table that averages it over runs, or None), 'reduced_column',\n"
+      "'stderr_column' (that table also has <column>_stderr) and 'summary' ('no', 'value',\n"
+      "'value_and_stderr': what summary.json shows).");
   m.def("wrap_into_box", &wrap_into_box, py::arg("column"), py::arg("box_length"),
         py::arg("origin"), py::arg("name") = "positions",
         "One coordinate column (1D float64, any length unit) put into [0, L) from the box's\n"
