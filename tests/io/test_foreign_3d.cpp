@@ -629,7 +629,7 @@ TEST_F(Foreign3dTest, Granmds3dGsdTrajectoryReadsBackAs3d) {
   s.step = 300;
   const fs::path path = file("own3d.gsd");
   GsdTrajectoryWriter w;
-  w.open(path, s.size(), L, {"granmd test", 1.0});
+  w.open(path, s.size(), L, {.version = "test", .diameter = 1.0, .dimension = 3});
   w.append(s);
   w.close();
   const ParticleState r = read_gsd_frame(path);

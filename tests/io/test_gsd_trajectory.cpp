@@ -35,7 +35,7 @@ ParticleState test_frame(int f) {
 
 void write_test_trajectory(const fs::path& path, int frames) {
   GsdTrajectoryWriter w;
-  w.open(path, kN, kL, {"granmd test", 1.0});
+  w.open(path, kN, kL, {.version = "test", .diameter = 1.0});
   for (int f = 0; f < frames; ++f) w.append(test_frame(f));
   w.close();
 }
@@ -92,7 +92,7 @@ TEST_F(GsdTrajectory, ChunksFollowTheHoomdSchemaAndCentringStaysInTheBox) {
   s.image_y = {-1, 2, 3, 4};
   {
     GsdTrajectoryWriter w;
-    w.open(path, 4, kL, {"granmd test", 1.25});
+    w.open(path, 4, kL, {.version = "test", .diameter = 1.25});
     w.append(s);
     w.close();
   }

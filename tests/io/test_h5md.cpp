@@ -15,8 +15,8 @@ namespace {
 constexpr double kLength = 12.5;
 constexpr std::size_t kN = 40;
 
-H5mdMetadata metadata() {
-  H5mdMetadata m;
+TrajectoryMetadata metadata() {
+  TrajectoryMetadata m;
   m.config_toml = "[system]\nn_particles = 40\n# ünïcode survives\n";
   m.version = "0.1.0";
   m.git_revision = "0123456789ab";

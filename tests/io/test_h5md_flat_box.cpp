@@ -1,7 +1,7 @@
 // The H5MD writer's flavour for readers without a 2D box (`granmd export --format h5md --h5md-box
-// 3d`, H5mdMetadata::flat_z_edge): a 2D system in a box [L, L, 1] with z = 0, which granmd reads
-// back as the same 2D state bit for bit and h5py sees as MDAnalysis needs it (tests/interop/ opens
-// it with MDAnalysis itself).
+// 3d`, TrajectoryMetadata::flat_z_edge): a 2D system in a box [L, L, 1] with z = 0, which granmd
+// reads back as the same 2D state bit for bit and h5py sees as MDAnalysis needs it (tests/interop/
+// opens it with MDAnalysis itself).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -32,7 +32,7 @@ std::vector<ParticleState> frames() {
 }
 
 fs::path write_flat(const fs::path& path, const std::vector<ParticleState>& states) {
-  H5mdMetadata m;
+  TrajectoryMetadata m;
   m.version = "9.9";
   m.flat_z_edge = 1.0;
   H5mdTrajectoryWriter w;
@@ -103,7 +103,7 @@ print('ok')
 }
 
 TEST_F(H5mdFlatBoxTest, OnlyFor2dSystems) {
-  H5mdMetadata m;
+  TrajectoryMetadata m;
   m.dimension = 3;
   m.flat_z_edge = 1.0;
   H5mdTrajectoryWriter w;

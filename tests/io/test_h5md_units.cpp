@@ -15,7 +15,7 @@ class H5mdUnits : public IoTest {};
 
 TEST_F(H5mdUnits, UnitsIdsSpeciesAndAuthorAreWritten) {
   const auto path = file("t.h5");
-  H5mdMetadata meta;
+  TrajectoryMetadata meta;
   meta.author = "A. N. Author";
   meta.diameter = 1.25;
   H5mdTrajectoryWriter w;
@@ -69,7 +69,7 @@ TEST_F(H5mdUnits, AThreeDimensionalStateIsWrittenInTheThreeDimensionalLayout) {
     s.image_y[i] = 0;
     s.image_z[i] = -static_cast<std::int32_t>(k);
   }
-  H5mdMetadata meta;
+  TrajectoryMetadata meta;
   meta.dimension = 3;
   H5mdTrajectoryWriter w;
   w.open(path, 4, 9.0, meta);
@@ -97,7 +97,7 @@ print("ok")
 TEST_F(H5mdUnits, AuthorDefaultsToUnknown) {
   const auto path = file("plain.h5");
   H5mdTrajectoryWriter w;
-  w.open(path, 10, 8.0, H5mdMetadata{});
+  w.open(path, 10, 8.0, TrajectoryMetadata{});
   w.append(shuffled_state(10, 8.0, 1));
   w.close();
   const char* script = R"PY(

@@ -34,7 +34,7 @@ ParticleState test_frame(int f) {
 
 void write_test_trajectory(const fs::path& path, int frames) {
   XyzTrajectoryWriter w;
-  w.open(path, kN, kL);
+  w.open(path, kN, kL, {});
   for (int f = 0; f < frames; ++f) w.append(test_frame(f));
   w.close();
 }
@@ -53,7 +53,7 @@ TEST_F(XyzTrajectory, FrameTextIsExtendedXyz) {
   s.time = 0.02;
   s.dissipated = 1.5;
   XyzTrajectoryWriter w;
-  w.open(path, 2, 10.0);
+  w.open(path, 2, 10.0, {});
   w.append(s);
   w.close();
   EXPECT_EQ(
@@ -106,7 +106,7 @@ TEST_F(XyzTrajectory, FramesLiveInPartialUntilCloseAndInitialFramesComeFirst) {
   write_bytes(partial_path(path), "stale");
   const std::vector<ParticleState> kept{test_frame(0)};
   XyzTrajectoryWriter w;
-  w.open(path, kN, kL, kept);
+  w.open(path, kN, kL, {}, kept);
   w.append(test_frame(1));
   EXPECT_FALSE(fs::exists(path));
   ASSERT_TRUE(fs::exists(partial_path(path)));
@@ -120,14 +120,14 @@ TEST_F(XyzTrajectory, FramesLiveInPartialUntilCloseAndInitialFramesComeFirst) {
 TEST_F(XyzTrajectory, MisuseIsRefused) {
   XyzTrajectoryWriter w;
   EXPECT_THROW(w.append(test_frame(0)), std::logic_error);
-  w.open(file("m.xyz"), kN, kL);
+  w.open(file("m.xyz"), kN, kL, {});
   ParticleState bad_ids = test_frame(1);
   bad_ids.id[3] = bad_ids.id[4];
   EXPECT_THROW(w.append(bad_ids), std::invalid_argument);
   ParticleState other_box = test_frame(1);
   other_box.box = Box(kL * 2);
   EXPECT_THROW(w.append(other_box), std::invalid_argument);
-  EXPECT_THROW(XyzTrajectoryWriter().open(dir_ / "no" / "dir.xyz", kN, kL), std::system_error);
+  EXPECT_THROW(XyzTrajectoryWriter().open(dir_ / "no" / "dir.xyz", kN, kL, {}), std::system_error);
 }
 
 // MDAnalysis reads the positions (it reads the first four columns of any XYZ); the extended

@@ -23,9 +23,7 @@
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/io/foreign_frame.hpp"
-#include "granmd/io/gsd_trajectory.hpp"
-#include "granmd/io/h5md.hpp"
-#include "granmd/io/xyz_trajectory.hpp"
+#include "granmd/io/trajectory_formats.hpp"
 #include "granmd/observe/thermo.hpp"
 #include "granmd/observe/trigger.hpp"
 #include "granmd/run/simulation_start.hpp"
@@ -56,20 +54,22 @@ class TrajectoryWriter {
   TrajectoryWriter(const std::string& path, std::int64_t every, std::vector<double> times,
                    std::string format, bool overwrite)
       : path_(path), every_(every), times_(std::move(times)), format_(std::move(format)) {
+    // The trajectory formats of the registry (io/trajectory_formats.hpp), by name or extension.
+    const auto trajectory = [](const TrajectoryFormatFacts& f) { return f.writes.many_frames; };
     if (format_.empty()) {
       const std::string ext = path_.extension().string();
-      format_ = ext == ".h5" || ext == ".h5md" ? "h5md"
-                : ext == ".gsd"                ? "gsd"
-                : ext == ".xyz"                ? "xyz"
-                                               : "";
+      for (const TrajectoryFormatEntry& e : trajectory_formats())
+        if (trajectory(e.facts) && !ext.empty() &&
+            (ext == e.facts.extension || ext == e.facts.other_extension))
+          format_ = e.facts.name;
       if (format_.empty())
-        throw InputError(
-            fmt::format("path = '{}': give format='h5md', 'gsd' or 'xyz' (the "
-                        "extension '{}' names none)",
-                        path, ext));
+        throw InputError(fmt::format("path = '{}': give format={} (the extension '{}' names none)",
+                                     path, format_names(trajectory, "'"), ext));
     }
-    if (format_ != "h5md" && format_ != "gsd" && format_ != "xyz")
-      throw InputError(fmt::format("format = '{}': expected 'h5md', 'gsd' or 'xyz'", format_));
+    entry_ = find_trajectory_format(format_);
+    if (!entry_ || !trajectory(entry_->facts))
+      throw InputError(
+          fmt::format("format = '{}': expected {}", format_, format_names(trajectory, "'")));
     if ((every_ > 0) == !times_.empty())
       throw InputError("TrajectoryWriter: give either every (steps, > 0) or times (tau), not both");
     if (every_ < 0) throw InputError(fmt::format("every = {}: expected steps > 0", every_));
@@ -95,15 +95,10 @@ class TrajectoryWriter {
       throw InputError(fmt::format("TrajectoryWriter '{}' is already attached", path_.string()));
     if (closed_) throw InputError(fmt::format("TrajectoryWriter '{}' is closed", path_.string()));
     trigger_ = every_ > 0 ? Trigger::every(every_) : Trigger::at_times(times_, dt);
-    const auto n = static_cast<std::size_t>(c.system.n_particles);
-    if (format_ == "h5md")
-      h5md_.open(path_, n, c.box_length(),
-                 {to_toml(c), kVersion, kGitRevision, c.output.author, c.initial.seed,
-                  c.potential.r1, c.system.dimension});
-    else if (format_ == "gsd")
-      gsd_.open(path_, n, c.box_length(), {fmt::format("granmd {}", kVersion), c.potential.r1});
-    else
-      xyz_.open(path_, n, c.box_length());
+    writer_ = entry_->writer();
+    writer_->open(path_, static_cast<std::size_t>(c.system.n_particles), c.box_length(),
+                  {to_toml(c), kVersion, kGitRevision, c.output.author, c.initial.seed,
+                   c.potential.r1, c.system.dimension});
   }
   bool due(std::int64_t step) const { return is_open() && step >= 0 && trigger_(step); }
   // The first step after `step` at which a frame is due (kMaxStep: none).
@@ -113,18 +108,14 @@ class TrajectoryWriter {
     return next > step ? next : kMaxStep;  // an overflowing stride multiple: none
   }
   void write(const ParticleState& s) {
-    if (h5md_.is_open()) h5md_.append(s);
-    if (gsd_.is_open()) gsd_.append(s);
-    if (xyz_.is_open()) xyz_.append(s);
+    if (is_open()) writer_->append(s);
     ++frames_;
   }
   void close() {
-    h5md_.close();
-    gsd_.close();
-    xyz_.close();
+    if (writer_) writer_->close();
     closed_ = true;
   }
-  bool is_open() const { return h5md_.is_open() || gsd_.is_open() || xyz_.is_open(); }
+  bool is_open() const { return writer_ && writer_->is_open(); }
   std::string path() const { return path_.string(); }
   const std::string& format() const { return format_; }
   std::size_t frames() const { return frames_; }
@@ -135,9 +126,8 @@ class TrajectoryWriter {
   std::vector<double> times_;
   std::string format_;
   Trigger trigger_;
-  H5mdTrajectoryWriter h5md_;
-  GsdTrajectoryWriter gsd_;
-  XyzTrajectoryWriter xyz_;
+  const TrajectoryFormatEntry* entry_ = nullptr;      // the format's row in the registry
+  std::unique_ptr<granmd::TrajectoryWriter> writer_;  // from open() on
   std::size_t frames_ = 0;
   bool closed_ = false;
 };

@@ -18,15 +18,15 @@
 #include <CLI/CLI.hpp>
 
 #include "granmd/analysis/run_reduction.hpp"
-#include "granmd/cli/export_command.hpp"
 #include "granmd/config/config.hpp"
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/core/interrupt.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/directory_lock.hpp"
-#include "granmd/io/h5md.hpp"
 #include "granmd/io/run_layout.hpp"
+#include "granmd/io/trajectory_export.hpp"
+#include "granmd/io/trajectory_formats.hpp"
 #include "granmd/io/trajectory_source.hpp"
 #include "granmd/run/run_driver.hpp"
 #include "granmd/version.hpp"
@@ -267,8 +267,8 @@ int cli_main(int argc, char** argv) {
                          "(docs/analysis.md, \"Run and ensemble reduction\")");
   analyze_cmd
       ->add_option("runs", analyze_dirs,
-                   "run directories, or one trajectory file (H5MD of any writer, GSD "
-                   "(HOOMD-blue), a LAMMPS dump or data file; with --out)")
+                   fmt::format("run directories, or one trajectory file ({}; with --out)",
+                               format_titles(granmd_reads, " or ")))
       ->required();
   analyze_cmd->add_option(
       "--out", analyze_out,
@@ -295,10 +295,11 @@ int cli_main(int argc, char** argv) {
   ExportRequest export_request;
   CLI::App* export_cmd = app.add_subcommand(
       "export",
-      "convert a run's trajectory.h5 (or an H5MD file) to GSD, extended XYZ, H5MD (a 3D "
-      "box for MDAnalysis: --h5md-box 3d) or a LAMMPS data file (docs/file-formats.md)");
+      fmt::format("convert a run's trajectory.h5 (or an H5MD file) to {} (H5MD with a 3D box "
+                  "for MDAnalysis: --h5md-box 3d; docs/file-formats.md)",
+                  format_titles(export_writes, " or ")));
   export_cmd->add_option("input", export_request.input, "run directory or H5MD file")->required();
-  export_cmd->add_option("--format", export_request.format, "gsd, xyz, h5md or lammps-data")
+  export_cmd->add_option("--format", export_request.format, format_names(export_writes))
       ->required();
   export_cmd->add_option("--out", export_request.out,
                          "output file (default: RUN/trajectory.gsd or .xyz, RUN/trajectory_3d.h5, "

@@ -16,6 +16,7 @@
 #include "granmd/config/config_io.hpp"
 #include "granmd/config/config_keys.hpp"
 #include "granmd/core/error.hpp"
+#include "granmd/io/trajectory_formats.hpp"
 
 namespace granmd {
 namespace {
@@ -170,7 +171,11 @@ void check_initial(const InitialConfig& i, double dt) {
   require(i.speed > 0, "initial.speed", i.speed, "> 0");
   require(i.relax_time >= 0, "initial.relax_time", i.relax_time, ">= 0");
   check_steps("initial.relax_time", i.relax_time, dt);
-  require_one_of("initial.format", i.format, {"auto", "h5md", "gsd", "lammps-data", "lammps-dump"});
+  if (i.format != "auto" && std::ranges::none_of(kTrajectoryFormatFacts, [&](const auto& f) {
+        return granmd_reads(f) && f.name == i.format;
+      }))
+    require(false, "initial.format", i.format,
+            "one of \"auto\", " + format_names(granmd_reads, "\"", ", "));
   // The frame is chosen by index or by time, not both; without a file the keys would be ignored.
   if (i.time && i.frame != -1)
     throw InputError(
@@ -236,9 +241,13 @@ void check_output(const OutputConfig& o, double dt) {
         fmt::format("output.author must be at most {} bytes (it is written into every "
                     "H5MD file's h5md/author attribute), got {} bytes",
                     kMaxAuthor, o.author.size()));
+  // The names are the trajectory format registry's (io/trajectory_formats.hpp: compile-time data).
   for (std::size_t i = 0; i < o.formats.size(); ++i) {
     const std::string item = fmt::format("output.formats[{}]", i);
-    require_one_of(item, o.formats[i], {"h5md", "gsd", "xyz"});
+    require(
+        std::ranges::any_of(kTrajectoryFormatFacts,
+                            [&](const auto& f) { return run_writes(f) && f.name == o.formats[i]; }),
+        item, o.formats[i], "one of " + format_names(run_writes, "\"", ", "));
     for (std::size_t j = 0; j < i; ++j)
       require(
           o.formats[j] != o.formats[i], "output.formats", o.formats,
@@ -249,7 +258,7 @@ void check_output(const OutputConfig& o, double dt) {
   require(std::find(o.formats.begin(), o.formats.end(), "h5md") != o.formats.end(),
           "output.formats", o.formats,
           "a list that includes \"h5md\" (restarts and analyze --from-trajectory read "
-          "trajectory.h5; \"gsd\" and \"xyz\" are written beside it)");
+          "trajectory.h5; the other formats are written beside it)");
 }
 
 void check_analysis(const AnalysisConfig& a, double dt) {

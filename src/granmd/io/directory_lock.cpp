@@ -21,6 +21,7 @@
 #include "granmd/config/config_io.hpp"
 #include "granmd/core/error.hpp"
 #include "granmd/io/run_layout.hpp"
+#include "granmd/io/trajectory_formats.hpp"
 
 namespace granmd {
 namespace fs = std::filesystem;
@@ -104,11 +105,12 @@ int remove_interrupted_exports(const fs::path& dir) {
     formats = load_config(dir / run_layout::kConfig).output.formats;
   } catch (const std::exception&) { return 0; }
   int removed = 0;
-  for (const auto& [format, name] : {std::pair{"gsd", run_layout::kTrajectoryGsd},
-                                     std::pair{"xyz", run_layout::kTrajectoryXyz}}) {
-    if (std::find(formats.begin(), formats.end(), format) != formats.end()) continue;
+  // The registry's run files (trajectory.h5 is the run's own: always listed, never removed here).
+  for (const TrajectoryFormatFacts& f : kTrajectoryFormatFacts) {
+    if (!run_writes(f) || std::find(formats.begin(), formats.end(), f.name) != formats.end())
+      continue;
     std::error_code rm;
-    if (fs::remove(partial_path(dir / name), rm)) ++removed;
+    if (fs::remove(partial_path(dir / f.run_file), rm)) ++removed;
   }
   return removed;
 }

@@ -6,8 +6,10 @@
 #include <climits>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -40,75 +42,50 @@ const gsd::Schema kSchema{"hoomd", 1, 4};
 // ---- Writer -------------------------------------------------------------------------------------
 
 struct GsdTrajectoryWriter::Impl {
-  std::filesystem::path path, partial;
   std::size_t n = 0;
   double box_length = 0.0;
-  GsdMetadata metadata;
+  double diameter = 1.0;
   gsd::GsdFileWriter file;
   std::vector<float> position, velocity;  // one frame in id order, N x 3
   std::vector<std::int32_t> image;        // N x 3, z = 0
-  std::vector<unsigned char> seen;        // id-permutation check
 };
 
-GsdTrajectoryWriter::GsdTrajectoryWriter() = default;
+GsdTrajectoryWriter::GsdTrajectoryWriter() : TrajectoryWriter("GsdTrajectoryWriter") {}
 GsdTrajectoryWriter::~GsdTrajectoryWriter() = default;
-GsdTrajectoryWriter::GsdTrajectoryWriter(GsdTrajectoryWriter&&) noexcept = default;
-GsdTrajectoryWriter& GsdTrajectoryWriter::operator=(GsdTrajectoryWriter&&) noexcept = default;
 
-bool GsdTrajectoryWriter::is_open() const { return impl_ && impl_->file.is_open(); }
-std::size_t GsdTrajectoryWriter::frames() const {
-  return impl_ ? static_cast<std::size_t>(impl_->file.frames()) : 0;
+std::unique_ptr<TrajectoryWriter> GsdFormat::writer() {
+  return std::make_unique<GsdTrajectoryWriter>();
 }
 
-void GsdTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n_particles,
-                               double box_length, const GsdMetadata& metadata,
-                               std::span<const ParticleState> initial_frames) {
-  if (is_open()) throw std::logic_error("GsdTrajectoryWriter::open: already open");
-  if (n_particles == 0 || n_particles > std::numeric_limits<std::uint32_t>::max())
+void GsdTrajectoryWriter::check_open(std::size_t n_particles, const TrajectoryMetadata&) const {
+  if (n_particles > std::numeric_limits<std::uint32_t>::max())
     throw std::invalid_argument("GsdTrajectoryWriter::open: particles/N is a uint32 > 0");
-  if (!(std::isfinite(box_length) && box_length > 0))
-    throw std::invalid_argument("GsdTrajectoryWriter::open: box length must be positive");
-  auto impl = std::make_unique<Impl>();
-  impl->path = path;
-  impl->partial = partial_path(path);
-  impl->n = n_particles;
-  impl->box_length = box_length;
-  impl->metadata = metadata;
-  impl->position.assign(3 * n_particles, 0.0f);
-  impl->velocity.assign(3 * n_particles, 0.0f);
-  impl->image.assign(3 * n_particles, 0);
-  impl->seen.resize(n_particles);
-  const std::filesystem::path building = temporary_path(impl->partial);
-  try {
-    impl->file = gsd::GsdFileWriter(building, metadata.application, kSchema);
-    impl_ = std::move(impl);
-    for (const ParticleState& frame : initial_frames) append(frame);
-    commit_file(building, impl_->partial);  // the descriptor keeps writing to the renamed file
-  } catch (...) {
-    impl_.reset();  // closes the descriptor
-    std::error_code ignored;
-    std::filesystem::remove(building, ignored);
-    throw;
-  }
 }
 
-void GsdTrajectoryWriter::append(const ParticleState& state) {
-  if (!is_open()) throw std::logic_error("GsdTrajectoryWriter::append: not open");
+void GsdTrajectoryWriter::create(const std::filesystem::path& building, std::size_t n_particles,
+                                 double box_length, const TrajectoryMetadata& metadata) {
+  impl_ = std::make_unique<Impl>();
   Impl& w = *impl_;
-  const std::size_t n = state.size();
-  if (n != w.n || state.y.size() != n || state.vx.size() != n || state.vy.size() != n ||
-      state.id.size() != n)
-    throw std::invalid_argument(fmt::format(
-        "GsdTrajectoryWriter::append: the state has {} particles, the trajectory {}", n, w.n));
-  if (state.box.length != w.box_length)
-    throw std::invalid_argument(
-        fmt::format("GsdTrajectoryWriter::append: box length {} differs from the trajectory's {}",
-                    state.box.length, w.box_length));
+  w.n = n_particles;
+  w.box_length = box_length;
+  w.diameter = metadata.diameter;
+  w.position.assign(3 * n_particles, 0.0f);
+  w.velocity.assign(3 * n_particles, 0.0f);
+  w.image.assign(3 * n_particles, 0);
+  w.file = gsd::GsdFileWriter(building, fmt::format("granmd {}", metadata.version), kSchema);
+}
+
+void GsdTrajectoryWriter::check_frame(const ParticleState& state) const {
   if (state.step < 0)
     throw std::invalid_argument(fmt::format(
         "GsdTrajectoryWriter::append: step {} is negative; GSD's configuration/step is unsigned",
         state.step));
+}
 
+void GsdTrajectoryWriter::write_frame(const ParticleState& state,
+                                      std::span<const std::size_t> slot) {
+  Impl& w = *impl_;
+  const std::size_t n = w.n;
   // HOOMD's box is [-L/2, L/2) in float32 (Lf = float(L)). Centring in double and then rounding
   // can land on +Lf/2 exactly; that point is -Lf/2 of the periodic box, which is written instead.
   // Each such fold by one box length is added to the image count (`image`), so that
@@ -128,15 +105,9 @@ void GsdTrajectoryWriter::append(const ParticleState& state) {
     return f < -half_f ? -half_f : f;  // c = -L/2 - (an ulp of L): rounding, not a position
   };
   const bool images = state.has_images();
-  std::fill(w.seen.begin(), w.seen.end(), 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t id = state.id[i];
-    if (id < 0 || static_cast<std::size_t>(id) >= n || w.seen[id])
-      throw std::invalid_argument(fmt::format(
-          "GsdTrajectoryWriter::append: ids are not a permutation of 0..{} (id {} at {})", n - 1,
-          id, i));
-    w.seen[id] = 1;
-    const std::size_t k = 3 * static_cast<std::size_t>(id);
+  for (std::size_t id = 0; id < n; ++id) {
+    const std::size_t i = slot[id];
+    const std::size_t k = 3 * id;
     w.image[k] = images ? state.image_x[i] : 0;
     w.image[k + 1] = images ? state.image_y[i] : 0;
     w.position[k] = centred(state.x[i], w.image[k]);
@@ -168,8 +139,7 @@ void GsdTrajectoryWriter::append(const ParticleState& state) {
     types.push_back(0);
     f.write_chunk<std::int8_t>(kTypes, types, 1, static_cast<std::uint32_t>(types.size()));
     f.write_chunk<std::uint32_t>(kTypeid, std::vector<std::uint32_t>(n, 0), n, 1);
-    f.write_chunk<float>(kDiameter, std::vector<float>(n, static_cast<float>(w.metadata.diameter)),
-                         n, 1);
+    f.write_chunk<float>(kDiameter, std::vector<float>(n, static_cast<float>(w.diameter)), n, 1);
   }
   f.write_chunk<float>(kPosition, w.position, n, 3);
   f.write_chunk<float>(kVelocity, w.velocity, n, 3);
@@ -179,11 +149,9 @@ void GsdTrajectoryWriter::append(const ParticleState& state) {
   f.end_frame();
 }
 
-void GsdTrajectoryWriter::close() {
-  if (!is_open()) return;
-  impl_->file.close();
-  commit_file(impl_->partial, impl_->path);
-}
+void GsdTrajectoryWriter::finish() { impl_->file.close(); }
+
+void GsdTrajectoryWriter::abandon() { impl_.reset(); }  // closes the descriptor
 
 // ---- Reader -------------------------------------------------------------------------------------
 
@@ -414,6 +382,35 @@ ParticleState read_gsd_frame(const std::filesystem::path& path, int frame) {
   if (const auto t = r.find(f, kTime)) state.time = scalar_real(r, *t);
   if (const auto w = r.find(f, kDissipated)) state.dissipated = scalar_real(r, *w);
   return state;
+}
+
+// ---- The registry's reader
+// -----------------------------------------------------------------------
+
+namespace {
+
+class GsdReader final : public IndexedTrajectoryReader {
+ public:
+  GsdReader(const std::filesystem::path& path, GsdFrameTimes t)
+      : IndexedTrajectoryReader(path, std::move(t.times), t.recorded) {}
+  ParticleState frame(std::size_t k) const override {
+    // A HOOMD-written GSD has no log/granmd/time: the frame's time is its step, as the index
+    // says (times_), not 0 (which made every later frame "after" the first at t = 0).
+    ParticleState s = read_gsd_frame(path_, static_cast<int>(k));
+    if (!has_times_) s.time = times_[k];
+    return s;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<TrajectoryReader> GsdFormat::reader(const std::filesystem::path& path) {
+  return std::make_unique<GsdReader>(path, gsd_frame_times(path));
+}
+
+bool GsdFormat::detect(const FileHead& head) {
+  // GSD's magic number 0x65DF65DF65DF65DF, little-endian, at offset 0 (gsd_file.hpp)
+  return head.bytes == std::string_view("\xdf\x65\xdf\x65\xdf\x65\xdf\x65", 8);
 }
 
 }  // namespace granmd

@@ -22,8 +22,7 @@
 //   particles/image           int32   Nx3  (ix, iy, 0): the box crossings; position + image L is
 //                                          the unwrapped position (relative to the centred box)
 //
-// Crash safety as for H5MD (h5md.hpp): frames go to "<path>.partial", each handed to the
-// operating system as it is appended; close() fsyncs and renames it to `path`.
+// Crash safety: trajectory_writer.hpp.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -33,42 +32,49 @@
 #include <vector>
 
 #include "granmd/core/particle_state.hpp"
+#include "granmd/io/trajectory_format.hpp"
+#include "granmd/io/trajectory_writer.hpp"
 
 namespace granmd {
 
-struct GsdMetadata {
-  std::string application = "granmd";  // the header's application name (< 64 bytes)
-  double diameter = 1.0;               // particles/diameter, in R1: potential.r1
-};
-
-// Misuse (append before open, a state of another size or box, ids that are not a permutation,
-// a negative step, which configuration/step cannot hold) throws std::logic_error /
-// std::invalid_argument; write failures throw std::system_error naming the file.
-class GsdTrajectoryWriter {
+// The run's writer of trajectory.gsd, by the rules of trajectory_writer.hpp; the header's
+// application is "granmd <metadata.version>". Beyond the shared refusals: N must fit particles/N
+// (uint32), and a negative step (the elastic stage) is refused, which configuration/step (uint64)
+// cannot hold.
+class GsdTrajectoryWriter final : public TrajectoryWriter {
  public:
   GsdTrajectoryWriter();
-  // Closes the file without publishing it: "<path>.partial" stays.
-  ~GsdTrajectoryWriter();
-  GsdTrajectoryWriter(GsdTrajectoryWriter&&) noexcept;
-  GsdTrajectoryWriter& operator=(GsdTrajectoryWriter&&) noexcept;
-  GsdTrajectoryWriter(const GsdTrajectoryWriter&) = delete;
-  GsdTrajectoryWriter& operator=(const GsdTrajectoryWriter&) = delete;
-
-  // Creates "<path>.partial" holding `initial_frames` (an earlier leg's frames, on a restart),
-  // built as "<path>.partial.tmp.<pid>" and renamed, so a stale .partial is only ever replaced
-  // by a file that holds its frames.
-  void open(const std::filesystem::path& path, std::size_t n_particles, double box_length,
-            const GsdMetadata& metadata, std::span<const ParticleState> initial_frames = {});
-  void append(const ParticleState& state);
-  // fsyncs and renames "<path>.partial" to `path`. Does nothing when not open.
-  void close();
-
-  bool is_open() const;
-  std::size_t frames() const;
+  ~GsdTrajectoryWriter() override;
 
  private:
+  void check_open(std::size_t n_particles, const TrajectoryMetadata& metadata) const override;
+  void create(const std::filesystem::path& file, std::size_t n_particles, double box_length,
+              const TrajectoryMetadata& metadata) override;
+  void check_frame(const ParticleState& state) const override;
+  void write_frame(const ParticleState& state, std::span<const std::size_t> slot) override;
+  void finish() override;
+  void abandon() override;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+// The registry's row (trajectory_formats.hpp).
+struct GsdFormat {
+  static constexpr TrajectoryFormatFacts facts{.name = "gsd",
+                                               .extension = ".gsd",
+                                               .run_file = "trajectory.gsd",
+                                               .title = "GSD",
+                                               .used_by = "HOOMD-blue, freud, OVITO, MDAnalysis",
+                                               .writes = {.two_d = true,
+                                                          .three_d = true,
+                                                          .velocities = true,
+                                                          .images = true,
+                                                          .many_frames = true},
+                                               .reads = TrajectoryFormat::gsd};
+  static std::unique_ptr<TrajectoryWriter> writer();
+  static std::unique_ptr<TrajectoryReader> reader(const std::filesystem::path& path);
+  static bool detect(const FileHead& head);  // GSD's magic number at offset 0
 };
 
 // One frame of a HOOMD-schema GSD file as a state in id order (memory order = id, forces zero).

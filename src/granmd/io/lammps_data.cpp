@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -445,6 +446,24 @@ ParticleState read_lammps_data(const std::filesystem::path& path) {
     s.id[k] = static_cast<std::int64_t>(k);
   }
   return s;
+}
+
+// ---- The registry's reader ---------------------------------------------------------------------
+
+namespace {
+
+// One state at t = 0 (a data file records no time).
+class LammpsDataReader final : public IndexedTrajectoryReader {
+ public:
+  explicit LammpsDataReader(std::filesystem::path path)
+      : IndexedTrajectoryReader(std::move(path), {0.0}, true) {}
+  ParticleState frame(std::size_t) const override { return read_lammps_data(path_); }
+};
+
+}  // namespace
+
+std::unique_ptr<TrajectoryReader> LammpsDataFormat::reader(const std::filesystem::path& path) {
+  return std::make_unique<LammpsDataReader>(path);
 }
 
 }  // namespace granmd

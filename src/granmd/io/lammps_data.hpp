@@ -22,11 +22,37 @@
 // foreign_frame.hpp's (the file records no boundaries: periodic is assumed). Step and time are 0.
 // Every problem -> InputError "<file>:<line>: <what was found>; <what was expected>".
 #include <filesystem>
+#include <memory>
+#include <string_view>
 
 #include "granmd/core/particle_state.hpp"
+#include "granmd/io/trajectory_format.hpp"
+#include "granmd/io/trajectory_writer.hpp"
 
 namespace granmd {
 
 ParticleState read_lammps_data(const std::filesystem::path& path);
+
+// The registry's row (trajectory_formats.hpp): one state a file; written by
+// lammps_data_writer.hpp (`granmd export --format lammps-data`). Detection's last resort: a text
+// file that no other format claims is read as a data file, whose reader then names the line that
+// is not a data file's.
+struct LammpsDataFormat {
+  static constexpr TrajectoryFormatFacts facts{.name = "lammps-data",
+                                               .extension = ".data",
+                                               .title = "LAMMPS data",
+                                               .used_by = "LAMMPS read_data, OVITO, MDAnalysis",
+                                               .writes = {.two_d = true,
+                                                          .three_d = true,
+                                                          .velocities = true,
+                                                          .images = true,
+                                                          .many_frames = false,
+                                                          .negative_steps = true},
+                                               .reads = TrajectoryFormat::lammps_data,
+                                               .reads_any_text = true};
+  static void write_state(const std::filesystem::path& path, const ParticleState& state,
+                          const TrajectoryMetadata& metadata, std::string_view source);
+  static std::unique_ptr<TrajectoryReader> reader(const std::filesystem::path& path);
+};
 
 }  // namespace granmd

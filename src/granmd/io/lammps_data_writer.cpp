@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "granmd/io/atomic_file.hpp"
+#include "granmd/io/lammps_data.hpp"
 
 namespace granmd {
 
@@ -62,6 +63,11 @@ std::string lammps_data_text(const ParticleState& state, std::string_view versio
 void write_lammps_data(const std::filesystem::path& path, const ParticleState& state,
                        std::string_view version, std::string_view source) {
   write_text_atomically(path, lammps_data_text(state, version, source));
+}
+
+void LammpsDataFormat::write_state(const std::filesystem::path& path, const ParticleState& state,
+                                   const TrajectoryMetadata& metadata, std::string_view source) {
+  write_lammps_data(path, state, metadata.version, source);
 }
 
 }  // namespace granmd

@@ -351,4 +351,40 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
   return s;
 }
 
+// ---- The registry's reader ---------------------------------------------------------------------
+
+namespace {
+
+// The dump's index (where each frame starts) is read once, when the file is opened.
+class LammpsDumpReader final : public IndexedTrajectoryReader {
+ public:
+  LammpsDumpReader(std::filesystem::path path, std::vector<LammpsDumpFrame> index,
+                   std::vector<double> times, bool has_times)
+      : IndexedTrajectoryReader(std::move(path), std::move(times), has_times),
+        index_(std::move(index)) {}
+  ParticleState frame(std::size_t k) const override {
+    return read_lammps_dump_frame(path_, index_[k]);
+  }
+
+ private:
+  std::vector<LammpsDumpFrame> index_;
+};
+
+}  // namespace
+
+// A frame's time is ITEM: TIME; the file records times only if every frame has one, else every
+// frame's time is its step.
+std::unique_ptr<TrajectoryReader> LammpsDumpFormat::reader(const std::filesystem::path& path) {
+  std::vector<LammpsDumpFrame> index = index_lammps_dump(path);
+  std::vector<double> times;
+  bool has_times = true;
+  for (const LammpsDumpFrame& f : index) {
+    has_times = has_times && f.time.has_value();
+    times.push_back(f.time ? *f.time : static_cast<double>(f.step));
+  }
+  return std::make_unique<LammpsDumpReader>(path, std::move(index), std::move(times), has_times);
+}
+
+bool LammpsDumpFormat::detect(const FileHead& head) { return head.first_line.starts_with("ITEM:"); }
+
 }  // namespace granmd

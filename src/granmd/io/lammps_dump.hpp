@@ -20,10 +20,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <ios>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "granmd/core/particle_state.hpp"
+#include "granmd/io/trajectory_format.hpp"
 
 namespace granmd {
 
@@ -43,5 +45,16 @@ std::vector<LammpsDumpFrame> index_lammps_dump(const std::filesystem::path& path
 // ITEM: TIME or, without it, the step (so that frames stay ordered; say so where it matters).
 ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
                                      const LammpsDumpFrame& frame);
+
+// The registry's row (trajectory_formats.hpp): read only.
+struct LammpsDumpFormat {
+  static constexpr TrajectoryFormatFacts facts{.name = "lammps-dump",
+                                               .extension = ".dump",
+                                               .title = "LAMMPS dump",
+                                               .used_by = "LAMMPS dump custom",
+                                               .reads = TrajectoryFormat::lammps_dump};
+  static std::unique_ptr<TrajectoryReader> reader(const std::filesystem::path& path);
+  static bool detect(const FileHead& head);  // a first line starting with "ITEM:"
+};
 
 }  // namespace granmd

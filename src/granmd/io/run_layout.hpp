@@ -32,8 +32,6 @@ inline constexpr const char* kRunInfo = "run.json";
 inline constexpr const char* kTiming = "timing.json";
 inline constexpr const char* kThermo = "thermo.csv";
 inline constexpr const char* kTrajectory = "trajectory.h5";
-inline constexpr const char* kTrajectoryGsd = "trajectory.gsd";
-inline constexpr const char* kTrajectoryXyz = "trajectory.xyz";
 inline constexpr const char* kCheckpoint = "checkpoint.h5";
 inline constexpr const char* kProgress = "progress.json";
 inline constexpr const char* kFrames = "analysis";  // folder of frame_<step>.h5
@@ -52,21 +50,11 @@ inline constexpr std::array<const char*, 2> kClusterTableFiles = {"clusters.csv"
                                                                   "cluster_sizes.csv"};
 
 // What a fresh run in an old directory removes: the run's own files (a ".partial" of a file
-// lives beside it) and everything a reduction writes.
-inline constexpr std::array<const char*, 14> kRunFiles = {"config.toml",
-                                                          "run.json",
-                                                          "timing.json",
-                                                          "thermo.csv",
-                                                          "thermo.csv.partial",
-                                                          "trajectory.h5",
-                                                          "trajectory.h5.partial",
-                                                          "trajectory.gsd",
-                                                          "trajectory.gsd.partial",
-                                                          "trajectory.xyz",
-                                                          "trajectory.xyz.partial",
-                                                          "checkpoint.h5",
-                                                          "progress.json",
-                                                          "analysis"};
+// lives beside it), its trajectory files (each format's run_file in io/trajectory_formats.hpp,
+// trajectory.h5 the first, and their .partial) and everything a reduction writes.
+inline constexpr std::array<const char*, 8> kRunFiles = {
+    "config.toml",        "run.json",      "timing.json",   "thermo.csv",
+    "thermo.csv.partial", "checkpoint.h5", "progress.json", "analysis"};
 // (each CSV with its <name>.csv-metadata.json, analysis_file.hpp)
 inline constexpr std::array<const char*, 20> kReductionOutputs = {
     "analysis.h5",

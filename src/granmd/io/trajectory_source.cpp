@@ -9,35 +9,37 @@
 #include <fmt/format.h>
 
 #include "granmd/core/error.hpp"
-#include "granmd/io/gsd_trajectory.hpp"
-#include "granmd/io/h5md_reader.hpp"
-#include "granmd/io/lammps_data.hpp"
+#include "granmd/io/trajectory_formats.hpp"
 
 namespace granmd {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The files of a run directory that granmd reads back ("trajectory.h5 or trajectory.gsd").
+std::string run_files_read() {
+  std::vector<std::string> files;
+  for (const TrajectoryFormatFacts& f : kTrajectoryFormatFacts)
+    if (granmd_reads(f) && run_writes(f)) files.emplace_back(f.run_file);
+  std::string out;
+  for (std::size_t k = 0; k < files.size(); ++k)
+    out += (k == 0 ? "" : k + 1 == files.size() ? " or " : ", ") + files[k];
+  return out;
+}
+
+}  // namespace
+
 TrajectoryFormat parse_trajectory_format(std::string_view name, std::string_view key) {
   if (name == "auto") return TrajectoryFormat::automatic;
-  if (name == "h5md") return TrajectoryFormat::h5md;
-  if (name == "lammps-data") return TrajectoryFormat::lammps_data;
-  if (name == "lammps-dump") return TrajectoryFormat::lammps_dump;
-  if (name == "gsd") return TrajectoryFormat::gsd;
-  throw InputError(
-      fmt::format("{} must be one of \"auto\", \"h5md\", \"gsd\", \"lammps-data\", "
-                  "\"lammps-dump\", got \"{}\"",
-                  key, name));
+  if (const TrajectoryFormatEntry* e = find_trajectory_format(name); e && e->reader)
+    return e->facts.reads;
+  throw InputError(fmt::format("{} must be one of \"auto\", {}, got \"{}\"", key,
+                               format_names(granmd_reads, "\"", ", "), name));
 }
 
 std::string_view format_name(TrajectoryFormat format) {
-  switch (format) {
-    case TrajectoryFormat::automatic: return "auto";
-    case TrajectoryFormat::h5md: return "h5md";
-    case TrajectoryFormat::lammps_data: return "lammps-data";
-    case TrajectoryFormat::lammps_dump: return "lammps-dump";
-    case TrajectoryFormat::gsd: return "gsd";
-  }
-  return "auto";
+  return format == TrajectoryFormat::automatic ? "auto" : reader_format(format).facts.name;
 }
 
 // Only regular files are read: a FIFO blocks in open until a writer comes, and a device such as
@@ -63,21 +65,16 @@ TrajectoryFormat detect_trajectory_format(const fs::path& path) {
     throw InputError(path.string() + ": the file is empty (0 bytes); nothing to read");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot be opened for reading");
-  // HDF5's signature is at offset 0 for every file granmd and LAMMPS write (HDF5 also allows
-  // 512, 1024, ... after a user block; h5py and these writers do not make one).
-  constexpr char kHdf5[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
   char head[8] = {};
   in.read(head, sizeof head);
-  if (in.gcount() == 8 && std::equal(head, head + 8, kHdf5)) return TrajectoryFormat::h5md;
-  // GSD's magic number 0x65DF65DF65DF65DF, little-endian, at offset 0 (gsd_file.hpp)
-  constexpr char kGsd[8] = {'\xdf', '\x65', '\xdf', '\x65', '\xdf', '\x65', '\xdf', '\x65'};
-  if (in.gcount() == 8 && std::equal(head, head + 8, kGsd)) return TrajectoryFormat::gsd;
+  const std::string_view bytes(head, static_cast<std::size_t>(in.gcount()));
+  const std::string readable = format_titles(granmd_reads);
   // Compressed files are refused by name (the readers seek in a file; decompress it first).
   const auto starts = [&](std::initializer_list<unsigned char> magic) {
-    if (in.gcount() < static_cast<std::streamsize>(magic.size())) return false;
+    if (bytes.size() < magic.size()) return false;
     std::size_t k = 0;
     for (unsigned char m : magic)
-      if (static_cast<unsigned char>(head[k++]) != m) return false;
+      if (static_cast<unsigned char>(bytes[k++]) != m) return false;
     return true;
   };
   const char* compression = starts({0x1f, 0x8b})                       ? "gzip"
@@ -88,33 +85,33 @@ TrajectoryFormat detect_trajectory_format(const fs::path& path) {
   if (compression)
     throw InputError(
         fmt::format("{}: a {}-compressed file; granmd reads trajectories uncompressed "
-                    "(H5MD, GSD, LAMMPS dumps and data files): decompress it first "
-                    "(e.g. {} -dk {}) and give the decompressed file",
-                    path.string(), compression,
-                    std::string_view(compression) == "gzip" ? "gzip" : compression, path.string()));
+                    "({}): decompress it first (e.g. {} -dk {}) and give the decompressed file",
+                    path.string(), compression, readable, compression, path.string()));
   in.clear();
   in.seekg(0);
   std::string line, second;
   while (std::getline(in, line))
     if (line.find_first_not_of(" \t\r") != std::string::npos) break;
   std::getline(in, second);
-  if (line.rfind("ITEM:", 0) == 0) return TrajectoryFormat::lammps_dump;
-  // Extended XYZ (granmd export --format xyz, ASE, OVITO): a count line, then Lattice=/Properties=
-  const bool count_line =
-      !line.empty() && line.find_first_not_of(" \t\r0123456789") == std::string::npos;
-  if (count_line && (second.find("Lattice=") != std::string::npos ||
-                     second.find("Properties=") != std::string::npos))
-    throw InputError(
-        fmt::format("{}: an extended XYZ file (granmd export --format xyz writes them for "
-                    "OVITO and ASE); granmd reads H5MD, GSD, LAMMPS dumps and data files: "
-                    "give the run's trajectory.h5 or trajectory.gsd instead",
-                    path.string()));
+  const FileHead file_head{bytes, line, second};
+  for (const TrajectoryFormatEntry& e : trajectory_formats()) {
+    if (!e.detect || !e.detect(file_head)) continue;
+    if (e.reader) return e.facts.reads;
+    // A format granmd writes for other programs but does not read back.
+    const std::string_view title = e.facts.title;
+    throw InputError(fmt::format(
+        "{}: {} {} file (granmd export --format {} writes them for {}); granmd reads {}: give "
+        "the run's {} instead",
+        path.string(),
+        std::string_view("aeiouAEIOU").find(title.front()) != std::string_view::npos ? "an" : "a",
+        title, e.facts.name, e.facts.used_by, readable, run_files_read()));
+  }
   if (line.find('\0') != std::string::npos)
-    throw InputError(
-        fmt::format("{}: a binary file that is neither HDF5 (H5MD) nor GSD; granmd reads "
-                    "H5MD, GSD, LAMMPS dumps and data files",
-                    path.string()));
-  return TrajectoryFormat::lammps_data;
+    throw InputError(fmt::format("{}: a binary file of none of the formats granmd reads ({})",
+                                 path.string(), readable));
+  for (const TrajectoryFormatEntry& e : trajectory_formats())
+    if (e.facts.reads_any_text) return e.facts.reads;
+  throw std::logic_error("detect_trajectory_format: no format reads text");
 }
 
 TrajectorySource::TrajectorySource(fs::path path, TrajectoryFormat format)
@@ -123,57 +120,20 @@ TrajectorySource::TrajectorySource(fs::path path, TrajectoryFormat format)
     format_ = detect_trajectory_format(path_);  // checks the file
   else
     require_regular_file(path_);
-  switch (format_) {
-    case TrajectoryFormat::h5md:
-      frames_ = static_cast<std::size_t>(h5md_frame_count(path_));
-      times_ = h5md_frame_times(path_);
-      has_times_ = h5md_records_times(path_);
-      break;
-    case TrajectoryFormat::lammps_data:
-      frames_ = 1;
-      times_ = {0.0};
-      break;
-    case TrajectoryFormat::gsd: {
-      GsdFrameTimes t = gsd_frame_times(path_);
-      frames_ = t.times.size();
-      times_ = std::move(t.times);
-      has_times_ = t.recorded;
-      break;
-    }
-    case TrajectoryFormat::lammps_dump:
-      dump_ = index_lammps_dump(path_);
-      frames_ = dump_.size();
-      for (const LammpsDumpFrame& f : dump_) {
-        has_times_ = has_times_ && f.time.has_value();
-        times_.push_back(f.time ? *f.time : static_cast<double>(f.step));
-      }
-      break;
-    case TrajectoryFormat::automatic: break;
-  }
-  if (frames_ == 0) throw InputError(fmt::format("{}: holds no frames", path_.string()));
+  reader_ = reader_format(format_).reader(path_);
+  if (reader_->frames() == 0) throw InputError(fmt::format("{}: holds no frames", path_.string()));
 }
 
 ParticleState TrajectorySource::frame(std::size_t k) const {
-  if (k >= frames_)
-    throw std::out_of_range(fmt::format("TrajectorySource::frame({}) of {} frames", k, frames_));
-  switch (format_) {
-    case TrajectoryFormat::h5md: return read_h5md_frame(path_, static_cast<int>(k));
-    case TrajectoryFormat::lammps_data: return read_lammps_data(path_);
-    case TrajectoryFormat::lammps_dump: return read_lammps_dump_frame(path_, dump_[k]);
-    case TrajectoryFormat::gsd: {
-      // A HOOMD-written GSD has no log/granmd/time: the frame's time is its step, as the index
-      // says (times_), not 0 (which made every later frame "after" the first at t = 0).
-      ParticleState s = read_gsd_frame(path_, static_cast<int>(k));
-      if (!has_times_) s.time = times_[k];
-      return s;
-    }
-    case TrajectoryFormat::automatic: break;
-  }
-  throw std::logic_error("TrajectorySource: format not resolved");
+  if (k >= frames())
+    throw std::out_of_range(fmt::format("TrajectorySource::frame({}) of {} frames", k, frames()));
+  return reader_->frame(k);
 }
 
 std::size_t TrajectorySource::select(const FrameSelection& selection, std::string_view keys) const {
-  const auto n = static_cast<std::int64_t>(frames_);
+  const std::size_t count = frames();
+  const std::vector<double>& frame_times = times();
+  const auto n = static_cast<std::int64_t>(count);
   if (!selection.time) {
     const std::int64_t index = selection.index < 0 ? n + selection.index : selection.index;
     if (index < 0 || index >= n)
@@ -184,27 +144,27 @@ std::size_t TrajectorySource::select(const FrameSelection& selection, std::strin
     return static_cast<std::size_t>(index);
   }
   const double t = *selection.time;
-  if (!has_times_)
+  if (!has_times())
     throw InputError(
         fmt::format("{}: time {} requested ({}), but the file records no times "
                     "(a LAMMPS dump writes them with dump_modify ID time yes); "
                     "choose the frame by index instead",
                     path_.string(), t, keys));
   const double tolerance = kTimeTolerance * std::max(1.0, std::abs(t));
-  std::size_t found = frames_;
-  for (std::size_t k = 0; k < frames_; ++k) {
-    if (std::abs(times_[k] - t) > tolerance) continue;
-    if (found != frames_)
+  std::size_t found = count;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (std::abs(frame_times[k] - t) > tolerance) continue;
+    if (found != count)
       throw InputError(
           fmt::format("{}: time {} requested ({}), and frames {} and {} both have "
                       "it; choose the frame by index instead",
                       path_.string(), t, keys, found, k));
     found = k;
   }
-  if (found == frames_) {
+  if (found == count) {
     // The frames just before and after, to say what is there.
     double below = -std::numeric_limits<double>::infinity(), above = -below;
-    for (double tk : times_) {
+    for (double tk : frame_times) {
       if (tk < t) below = std::max(below, tk);
       if (tk > t) above = std::min(above, tk);
     }
@@ -212,11 +172,12 @@ std::size_t TrajectorySource::select(const FrameSelection& selection, std::strin
         fmt::format("{}{}{}", std::isfinite(below) ? fmt::format("{}", below) : "",
                     std::isfinite(below) && std::isfinite(above) ? " and " : "",
                     std::isfinite(above) ? fmt::format("{}", above) : "");
-    throw InputError(fmt::format(
-        "{}: no frame at time {} ({}); the nearest frames are at {} "
-        "({} frame(s) from {} to {}; a frame's time must equal it within "
-        "{:g} relative)",
-        path_.string(), t, keys, around, frames_, times_.front(), times_.back(), kTimeTolerance));
+    throw InputError(
+        fmt::format("{}: no frame at time {} ({}); the nearest frames are at {} "
+                    "({} frame(s) from {} to {}; a frame's time must equal it within "
+                    "{:g} relative)",
+                    path_.string(), t, keys, around, count, frame_times.front(), frame_times.back(),
+                    kTimeTolerance));
   }
   return found;
 }

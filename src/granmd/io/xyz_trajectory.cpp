@@ -17,63 +17,33 @@ namespace {
   throw std::system_error(errno, std::generic_category(), file.string() + ": " + what);
 }
 
-constexpr std::size_t kUnset = std::numeric_limits<std::size_t>::max();
-
 }  // namespace
 
-XyzTrajectoryWriter::XyzTrajectoryWriter() = default;
+XyzTrajectoryWriter::XyzTrajectoryWriter() : TrajectoryWriter("XyzTrajectoryWriter") {}
 XyzTrajectoryWriter::~XyzTrajectoryWriter() = default;
-XyzTrajectoryWriter::XyzTrajectoryWriter(XyzTrajectoryWriter&&) noexcept = default;
-XyzTrajectoryWriter& XyzTrajectoryWriter::operator=(XyzTrajectoryWriter&&) noexcept = default;
 
-void XyzTrajectoryWriter::open(const std::filesystem::path& path, std::size_t n_particles,
-                               double box_length, std::span<const ParticleState> initial_frames) {
-  if (is_open()) throw std::logic_error("XyzTrajectoryWriter::open: already open");
-  if (n_particles == 0) throw std::invalid_argument("XyzTrajectoryWriter::open: no particles");
-  if (!(std::isfinite(box_length) && box_length > 0))
-    throw std::invalid_argument("XyzTrajectoryWriter::open: box length must be positive");
-  path_ = path;
-  partial_ = partial_path(path);
-  writing_ = temporary_path(partial_);
-  n_ = n_particles;
-  box_length_ = box_length;
-  frames_ = 0;
-  slot_.assign(n_particles, kUnset);
-  file_.reset(std::fopen(writing_.c_str(), "wb"));
-  if (!file_) throw_errno(writing_, "cannot create");
-  try {
-    for (const ParticleState& frame : initial_frames) append(frame);
-    commit_file(writing_, partial_);  // the stream keeps writing to the renamed file
-    writing_ = partial_;
-  } catch (...) {
-    file_.reset();
-    std::error_code ignored;
-    std::filesystem::remove(writing_, ignored);
-    throw;
-  }
+std::unique_ptr<TrajectoryWriter> XyzFormat::writer() {
+  return std::make_unique<XyzTrajectoryWriter>();
 }
 
-void XyzTrajectoryWriter::append(const ParticleState& state) {
-  if (!is_open()) throw std::logic_error("XyzTrajectoryWriter::append: not open");
-  const std::size_t n = state.size();
-  if (n != n_ || state.y.size() != n || state.vx.size() != n || state.vy.size() != n ||
-      state.id.size() != n)
-    throw std::invalid_argument(fmt::format(
-        "XyzTrajectoryWriter::append: the state has {} particles, the trajectory {}", n, n_));
-  if (state.box.length != box_length_)
-    throw std::invalid_argument(
-        fmt::format("XyzTrajectoryWriter::append: box length {} differs from the trajectory's {}",
-                    state.box.length, box_length_));
-  std::fill(slot_.begin(), slot_.end(), kUnset);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t id = state.id[i];
-    if (id < 0 || static_cast<std::size_t>(id) >= n || slot_[id] != kUnset)
-      throw std::invalid_argument(fmt::format(
-          "XyzTrajectoryWriter::append: ids are not a permutation of 0..{} (id {} at {})", n - 1,
-          id, i));
-    slot_[id] = i;
-  }
+bool XyzFormat::detect(const FileHead& head) {
+  const std::string_view line = head.first_line;
+  const bool count_line =
+      !line.empty() && line.find_first_not_of(" \t\r0123456789") == std::string_view::npos;
+  return count_line && (head.second_line.find("Lattice=") != std::string_view::npos ||
+                        head.second_line.find("Properties=") != std::string_view::npos);
+}
 
+void XyzTrajectoryWriter::create(const std::filesystem::path& file, std::size_t, double box_length,
+                                 const TrajectoryMetadata&) {
+  box_length_ = box_length;
+  file_.reset(std::fopen(file.c_str(), "wb"));
+  if (!file_) throw_errno(file, "cannot create");
+}
+
+void XyzTrajectoryWriter::write_frame(const ParticleState& state,
+                                      std::span<const std::size_t> slot) {
+  const std::size_t n = slot.size();
   fmt::memory_buffer out;
   auto put = std::back_inserter(out);
   // "{}" is the shortest text that reads back to the same double. 2D: the cell's third vector
@@ -87,7 +57,7 @@ void XyzTrajectoryWriter::append(const ParticleState& state) {
                  n, box_length_, box_length_, c, state.time, state.step, state.dissipated,
                  three ? "T" : "F");
   for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t i = slot_[k];
+    const std::size_t i = slot[k];
     // momenta = m v with m = 1 (ASE's column: atoms.get_velocities() and the kinetic energy come
     // from it; species X has mass 1 there); velo for OVITO, which reads velocities by that name
     if (three)
@@ -100,14 +70,11 @@ void XyzTrajectoryWriter::append(const ParticleState& state) {
   }
   if (std::fwrite(out.data(), 1, out.size(), file_.get()) != out.size() ||
       std::fflush(file_.get()) != 0)
-    throw_errno(writing_, "cannot write");
-  ++frames_;
+    throw_errno(file_name(), "cannot write");
 }
 
-void XyzTrajectoryWriter::close() {
-  if (!is_open()) return;
-  if (std::fclose(file_.release()) != 0) throw_errno(partial_, "cannot write");
-  commit_file(partial_, path_);
+void XyzTrajectoryWriter::finish() {
+  if (std::fclose(file_.release()) != 0) throw_errno(file_name(), "cannot write");
 }
 
 }  // namespace granmd

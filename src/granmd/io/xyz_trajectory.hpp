@@ -15,53 +15,57 @@
 // file holds the simulation's values exactly. Units: lengths R1, velocities R1/tau, Time in tau,
 // dissipated_energy (W, total) in eps (docs/analysis.md, "Units").
 //
-// Crash safety as for H5MD (h5md.hpp): frames go to "<path>.partial", flushed to the operating
-// system after each frame; close() fsyncs and renames it to `path`.
+// Crash safety: trajectory_writer.hpp (each frame is flushed to the operating system).
 #include <cstddef>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <span>
-#include <vector>
 
 #include "granmd/core/particle_state.hpp"
+#include "granmd/io/trajectory_format.hpp"
+#include "granmd/io/trajectory_writer.hpp"
 
 namespace granmd {
 
-// Misuse (append before open, a state of another size or box, ids that are not a permutation)
-// throws std::logic_error / std::invalid_argument; write failures throw std::system_error
-// naming the file.
-class XyzTrajectoryWriter {
+// The run's writer of trajectory.xyz, by the rules of trajectory_writer.hpp; failures of the C
+// library's writes throw std::system_error naming the file.
+class XyzTrajectoryWriter final : public TrajectoryWriter {
  public:
   XyzTrajectoryWriter();
-  // Closes the file without publishing it: "<path>.partial" stays.
-  ~XyzTrajectoryWriter();
-  XyzTrajectoryWriter(XyzTrajectoryWriter&&) noexcept;
-  XyzTrajectoryWriter& operator=(XyzTrajectoryWriter&&) noexcept;
-  XyzTrajectoryWriter(const XyzTrajectoryWriter&) = delete;
-  XyzTrajectoryWriter& operator=(const XyzTrajectoryWriter&) = delete;
-
-  // Creates "<path>.partial" holding `initial_frames` (an earlier leg's frames, on a restart),
-  // built as "<path>.partial.tmp.<pid>" and renamed, so a stale .partial is only ever replaced
-  // by a file that holds its frames.
-  void open(const std::filesystem::path& path, std::size_t n_particles, double box_length,
-            std::span<const ParticleState> initial_frames = {});
-  void append(const ParticleState& state);
-  // fsyncs and renames "<path>.partial" to `path`. Does nothing when not open.
-  void close();
-
-  bool is_open() const { return file_ != nullptr; }
-  std::size_t frames() const { return frames_; }
+  ~XyzTrajectoryWriter() override;
 
  private:
+  void create(const std::filesystem::path& file, std::size_t n_particles, double box_length,
+              const TrajectoryMetadata& metadata) override;
+  void write_frame(const ParticleState& state, std::span<const std::size_t> slot) override;
+  void finish() override;
+  void abandon() override { file_.reset(); }
+
   struct FileCloser {
     void operator()(std::FILE* f) const { std::fclose(f); }
   };
-  std::filesystem::path path_, partial_, writing_;  // writing_: the name the file has now
   std::unique_ptr<std::FILE, FileCloser> file_;
-  std::size_t n_ = 0, frames_ = 0;
   double box_length_ = 0.0;
-  std::vector<std::size_t> slot_;  // id -> memory slot of the frame being written
+};
+
+// The registry's row (trajectory_formats.hpp). granmd does not read it back: detect() tells it
+// only to refuse it with a message that says what to give instead.
+struct XyzFormat {
+  static constexpr TrajectoryFormatFacts facts{.name = "xyz",
+                                               .extension = ".xyz",
+                                               .run_file = "trajectory.xyz",
+                                               .title = "extended XYZ",
+                                               .used_by = "OVITO, ASE",
+                                               .writes = {.two_d = true,
+                                                          .three_d = true,
+                                                          .velocities = true,
+                                                          .images = false,
+                                                          .many_frames = true,
+                                                          .negative_steps = true}};
+  static std::unique_ptr<TrajectoryWriter> writer();
+  // A count line, then a line with Lattice= or Properties=.
+  static bool detect(const FileHead& head);
 };
 
 }  // namespace granmd

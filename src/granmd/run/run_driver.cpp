@@ -11,7 +11,6 @@
 #include <fstream>
 #include <memory>
 #include <optional>
-#include <set>
 
 #include <fmt/format.h>
 
@@ -26,15 +25,15 @@
 #include "granmd/io/checkpoint.hpp"
 #include "granmd/io/csv_writer.hpp"
 #include "granmd/io/directory_lock.hpp"
-#include "granmd/io/gsd_trajectory.hpp"
-#include "granmd/io/h5md.hpp"
 #include "granmd/io/run_layout.hpp"
-#include "granmd/io/xyz_trajectory.hpp"
+#include "granmd/io/trajectory_formats.hpp"
 #include "granmd/observe/in_situ_analysis.hpp"
 #include "granmd/observe/progress.hpp"
 #include "granmd/observe/progress_file.hpp"
 #include "granmd/observe/trigger.hpp"
 #include "granmd/run/memory_estimate.hpp"
+#include "granmd/run/run_driver_timing.hpp"
+#include "granmd/run/run_driver_trajectories.hpp"
 #include "granmd/run/simulation.hpp"
 #include "granmd/run/simulation_start.hpp"
 #include "granmd/run/thread_governor.hpp"
@@ -159,6 +158,10 @@ class RunDriver {
             dir_.string(), dir_.string()));
       }
       for (const char* name : run_layout::kRunFiles) fs::remove_all(dir_ / name);
+      for (const TrajectoryFormatFacts& f : kTrajectoryFormatFacts)
+        if (run_writes(f))
+          for (const fs::path& p : {dir_ / f.run_file, partial_path(dir_ / f.run_file)})
+            fs::remove_all(p);
       for (const char* name : run_layout::kReductionOutputs) fs::remove_all(dir_ / name);
     }
     for (const char* sub : {"", run_layout::kFrames, run_layout::kCurves})
@@ -197,64 +200,15 @@ class RunDriver {
         config_.output.checkpoint_every > 0
             ? std::max<std::int64_t>(1, steps_of(config_.output.checkpoint_every, dt))
             : last_step_ + 1);
-    metadata_ = {to_toml(config_),
-                 kVersion,
-                 kGitRevision,
-                 config_.output.author,
-                 config_.initial.seed,
-                 config_.potential.r1,
-                 config_.system.dimension};
-
     std::vector<ParticleState> kept_frames;
-    if (restarting) kept_frames = frames_up_to(current_step);
+    if (restarting) kept_frames = frames_of_earlier_legs(dir_, current_step, frames_at_.steps());
     thermo_csv_.open(dir_ / run_layout::kThermo, thermo_columns());
     for (const auto& row : thermo_rows_) write_thermo_row(row);
-    if (!frames_at_.steps().empty()) {
-      trajectory_.open(dir_ / run_layout::kTrajectory,
-                       static_cast<std::size_t>(config_.system.n_particles), config_.box_length(),
-                       metadata_, kept_frames);
-      // The other formats hold the same frames: on a restart they are rebuilt from the frames
-      // kept in trajectory.h5, so no format gains or loses one against the others.
-      const auto& formats = config_.output.formats;
-      const auto n = static_cast<std::size_t>(config_.system.n_particles);
-      if (std::find(formats.begin(), formats.end(), "gsd") != formats.end())
-        gsd_.open(dir_ / run_layout::kTrajectoryGsd, n, config_.box_length(),
-                  {fmt::format("granmd {}", kVersion), config_.potential.r1}, kept_frames);
-      if (std::find(formats.begin(), formats.end(), "xyz") != formats.end())
-        xyz_.open(dir_ / run_layout::kTrajectoryXyz, n, config_.box_length(), kept_frames);
-    }
+    if (!frames_at_.steps().empty()) trajectories_.open(dir_, config_, kept_frames);
     if (config_.analysis.enabled) {
       analysis_ = std::make_unique<InSituAnalysis>(config_, dir_ / run_layout::kFrames);
       if (restarting) analysis_->forget_after(current_step);
     }
-  }
-
-  // Frames earlier legs wrote, up to the checkpoint (later ones are redone), from trajectory.h5
-  // and trajectory.h5.partial together (read_frames_of_legs). A file that cannot be read (killed
-  // inside an HDF5 write) costs only the frames found nowhere else, and the user is told which.
-  std::vector<ParticleState> frames_up_to(std::int64_t step) const {
-    const fs::path legs[] = {partial_path(dir_ / run_layout::kTrajectory),
-                             dir_ / run_layout::kTrajectory};
-    std::vector<std::string> unreadable;
-    std::vector<ParticleState> frames = read_frames_of_legs(legs, step, &unreadable);
-    for (const std::string& why : unreadable)
-      std::fprintf(stderr,
-                   "granmd: warning: --restart: %s; its frames are taken from the other "
-                   "trajectory file where it has them\n",
-                   why.c_str());
-    std::set<std::int64_t> have;
-    for (const ParticleState& f : frames) have.insert(f.step);
-    std::string missing;
-    for (std::int64_t s : frames_at_.steps())
-      if (s <= step && !have.count(s)) missing += (missing.empty() ? "" : ", ") + std::to_string(s);
-    if (!missing.empty()) {
-      std::fprintf(stderr,
-                   "granmd: warning: --restart: the trajectory frames at step(s) %s are "
-                   "in no readable trajectory file and are before the checkpoint, so they "
-                   "cannot be recomputed; trajectory.h5 will lack them\n",
-                   missing.c_str());
-    }
-    return frames;
   }
 
   // ---- the loop ---------------------------------------------------------------------------
@@ -266,12 +220,12 @@ class RunDriver {
     progress_file_.emplace(dir_ / run_layout::kProgress, last_step_, sim_->state().size(),
                            config_.integrator.dt);
     progress_file_->update(first);
-    max_threads_ = omp_get_max_threads();
+    threads_.max_threads = omp_get_max_threads();
     // Below kParallelMin particles the engine runs on one thread whatever the setting: nothing
     // to govern.
-    const bool govern =
-        config_.run.adapt_threads && max_threads_ > 1 && sim_->state().size() > kParallelMin;
-    ThreadGovernor governor(govern ? max_threads_ : 1);
+    const bool govern = config_.run.adapt_threads && threads_.max_threads > 1 &&
+                        sim_->state().size() > kParallelMin;
+    ThreadGovernor governor(govern ? threads_.max_threads : 1);
     const double particles = static_cast<double>(sim_->state().size());
     while (sim_->state().step < last_step_) {
       const std::int64_t step = sim_->state().step;
@@ -292,25 +246,23 @@ class RunDriver {
       if (const int sig = interrupt_signal()) stop_on_request(sig);
     }
     progress.finish();
-    omp_set_num_threads(max_threads_);
+    omp_set_num_threads(threads_.max_threads);
     // What really ran: the governor's record when it governed; otherwise every step ran on
-    // max_threads_ threads, or on one below kParallelMin particles (the engine's own rule).
-    governed_ = govern;
-    thread_switches_ = governor.switches();
-    threads_used_ = sim_->state().size() > kParallelMin ? max_threads_ : 1;
-    steps_on_one_fraction_ =
-        govern ? governor.steps_on_one_fraction() : (threads_used_ == 1 ? 1.0 : 0.0);
-    thread_note_ = governor.switches() > 0
-                       ? fmt::format(" ({:.0f} % of the steps on 1 thread: the cores were shared)",
-                                     100.0 * governor.steps_on_one_fraction())
-                       : std::string();
+    // max_threads threads, or on one below kParallelMin particles (the engine's own rule).
+    threads_.governed = govern;
+    threads_.switches = governor.switches();
+    threads_.threads_used = sim_->state().size() > kParallelMin ? threads_.max_threads : 1;
+    threads_.steps_on_one_fraction =
+        govern ? governor.steps_on_one_fraction() : (threads_.threads_used == 1 ? 1.0 : 0.0);
+    threads_.note = governor.switches() > 0
+                        ? fmt::format(" ({:.0f} % of the steps on 1 thread: the cores were shared)",
+                                      100.0 * governor.steps_on_one_fraction())
+                        : std::string();
     {
       ScopedTimer timer(sim_->timers(), Activity::output);
       if (!checkpoint_every_(sim_->state().step)) write_checkpoint_now();
       thermo_csv_.close();
-      if (trajectory_.is_open()) trajectory_.close();
-      gsd_.close();
-      xyz_.close();
+      trajectories_.close();
     }
     if (analysis_) {
       ScopedTimer timer(sim_->timers(), Activity::analysis);
@@ -326,7 +278,7 @@ class RunDriver {
         wall > 0
             ? static_cast<double>(summary.steps) * static_cast<double>(sim_->state().size()) / wall
             : 0.0;
-    report_timing(summary);
+    report_timing(summary, sim_->timers(), sim_->state().size(), threads_, dir_);
     progress_file_->finish(sim_->state().step, "finished");
     return summary;
   }
@@ -339,7 +291,8 @@ class RunDriver {
                  "\ngranmd: %d threads ran slower than 1 (other processes share the "
                  "cores): continuing on %d, trying %d again from time to time (same results "
                  "either way)\n",
-                 max_threads_, governor.threads(), governor.threads() == 1 ? max_threads_ : 1);
+                 threads_.max_threads, governor.threads(),
+                 governor.threads() == 1 ? threads_.max_threads : 1);
   }
 
   // A requested stop: the steps of this chunk are done and observed; write a checkpoint here
@@ -387,11 +340,7 @@ class RunDriver {
       thermo_rows_.push_back(thermo_row(t));
       write_thermo_row(thermo_rows_.back());
     }
-    if (trajectory_.is_open() && frames_at_(step)) {
-      trajectory_.append(s);
-      if (gsd_.is_open()) gsd_.append(s);
-      if (xyz_.is_open()) xyz_.append(s);
-    }
+    if (trajectories_.is_open() && frames_at_(step)) trajectories_.append(s);
     if (analysis_ && analysis_->due(step)) {
       ScopedTimer analysis_timer(sim_->timers(), Activity::analysis);
       analysis_->analyze(s);
@@ -435,64 +384,19 @@ class RunDriver {
     }
   }
 
-  void report_timing(const RunSummary& summary) const {
-    Timers& t = sim_->timers();
-    const double accounted = t.total();
-    t.add(Activity::other, std::max(0.0, summary.wall_seconds - accounted));
-    std::string table = fmt::format("\nTiming breakdown ({} steps, {} particles, {} threads):\n",
-                                    summary.steps, sim_->state().size(), max_threads_);
-    table += fmt::format("  {:<12} {:>10} {:>7}\n", "section", "seconds", "%");
-    analysis::Json j = analysis::Json::object();
-    for (int a = 0; a < static_cast<int>(Activity::count); ++a) {
-      const auto act = static_cast<Activity>(a);
-      const double sec = t.get(act);
-      table += fmt::format("  {:<12} {:>10.3f} {:>6.1f}%\n", Timers::name(act), sec,
-                           summary.wall_seconds > 0 ? 100.0 * sec / summary.wall_seconds : 0.0);
-      j[std::string(Timers::name(act)) + "_seconds"] = sec;
-    }
-    const double steps_per_s =
-        summary.wall_seconds > 0 ? summary.steps / summary.wall_seconds : 0.0;
-    table += fmt::format("  {:<12} {:>10.3f}\n", "total", summary.wall_seconds);
-    table += fmt::format("Performance: {:.4g} particle-steps/s, {:.4g} steps/s{}\n",
-                         summary.particle_steps_per_second, steps_per_s, thread_note_);
-    j["wall_seconds"] = summary.wall_seconds;
-    j["steps"] = static_cast<long long>(summary.steps);
-    j["particles"] = static_cast<unsigned long>(sim_->state().size());
-    j["threads"] = max_threads_;
-    j["threads_used"] =
-        threads_used_;  // the most threads a step ran on (1 below kParallelMin particles)
-    // The OpenMP wait policy in force ("passive" unless the user set another: apps/granmd.cpp).
-    const char* wait_policy = std::getenv("OMP_WAIT_POLICY");
-    j["omp_wait_policy"] = wait_policy ? wait_policy : "";
-    j["threads_governed"] = governed_;  // run.adapt_threads and more than one thread to choose from
-    j["thread_switches"] = thread_switches_;
-    j["steps_on_one_thread_fraction"] = steps_on_one_fraction_;
-    j["particle_steps_per_second"] = summary.particle_steps_per_second;
-    fmt::print("{}", table);
-    analysis::write_json(dir_ / run_layout::kTiming, j);
-  }
-
   RunRequest request_;
   fs::path dir_;
   DirectoryLock lock_;  // held from before the first write until the last one
   FaultInjection fault_;
-  int max_threads_ = 1;                 // run.threads (or all cores), what the governor may use
-  double steps_on_one_fraction_ = 0.0;  // of the loop's steps, run on 1 thread
-  bool governed_ = false;
-  int threads_used_ = 1;
-  long long thread_switches_ = 0;
+  ThreadUse threads_;
   bool thread_switch_reported_ = false;
-  std::string thread_note_;
   Config config_;
   std::unique_ptr<Engine> sim_;
   std::int64_t last_step_ = 0;
   Trigger thermo_every_, frames_at_, checkpoint_every_;
-  H5mdMetadata metadata_;
   std::vector<std::vector<double>> thermo_rows_;
   CsvWriter thermo_csv_;
-  H5mdTrajectoryWriter trajectory_;
-  GsdTrajectoryWriter gsd_;  // output.formats "gsd", "xyz": the frames of trajectory_ again
-  XyzTrajectoryWriter xyz_;
+  RunTrajectories trajectories_;  // trajectory.h5 and the other output.formats
   std::unique_ptr<InSituAnalysis> analysis_;
   std::optional<ProgressFile> progress_file_;  // progress.json, from the first step on
 };

@@ -1,4 +1,4 @@
-#include "granmd/cli/export_command.hpp"
+#include "granmd/io/trajectory_export.hpp"
 
 #include <fmt/format.h>
 
@@ -17,11 +17,8 @@
 #include "granmd/core/error.hpp"
 #include "granmd/io/atomic_file.hpp"
 #include "granmd/io/directory_lock.hpp"
-#include "granmd/io/gsd_trajectory.hpp"
-#include "granmd/io/h5md.hpp"
-#include "granmd/io/lammps_data_writer.hpp"
 #include "granmd/io/run_layout.hpp"
-#include "granmd/io/xyz_trajectory.hpp"
+#include "granmd/io/trajectory_formats.hpp"
 #include "granmd/version.hpp"
 
 namespace granmd {
@@ -77,47 +74,58 @@ std::string file_text(const fs::path& path) {
   return s.str();
 }
 
-// The default output of a format: beside the run's trajectory, or the input file renamed.
-std::string default_out(const ExportRequest& r, bool run_directory) {
+// The default output of a format: in a run directory the run's file of that format, else the
+// input renamed with the format's extension. An H5MD output, the input's own format, is named
+// after its flavour instead (trajectory_2d.h5, <stem>_3d.h5).
+std::string default_out(const ExportRequest& r, const TrajectoryFormatFacts& format,
+                        bool run_directory) {
   const fs::path input = r.input;
-  if (r.format == "gsd" || r.format == "xyz")
-    return run_directory ? (input / (r.format == "gsd" ? run_layout::kTrajectoryGsd
-                                                       : run_layout::kTrajectoryXyz))
-                               .string()
-                         : fs::path(input).replace_extension(r.format).string();
-  if (r.format == "h5md") {
-    const std::string name = fmt::format("trajectory_{}.h5", r.h5md_box);
-    return run_directory
-               ? (input / name).string()
-               : (input.parent_path() / fmt::format("{}_{}.h5", input.stem().string(), r.h5md_box))
-                     .string();
+  if (!format.writes.many_frames) return {};  // one state: named after its step, once it is read
+  if (format.name == H5mdFormat::facts.name) {
+    const std::string name = fmt::format("trajectory_{}{}", r.h5md_box, format.extension);
+    return run_directory ? (input / name).string()
+                         : (input.parent_path() / fmt::format("{}_{}{}", input.stem().string(),
+                                                              r.h5md_box, format.extension))
+                               .string();
   }
-  return {};  // lammps-data: named after the frame's step, once it is read
+  return run_directory ? (input / format.run_file).string()
+                       : fs::path(input).replace_extension(format.extension).string();
+}
+
+// "h5md (H5MD: ...), gsd (GSD: HOOMD-blue, freud, OVITO, MDAnalysis), ... and lammps-data (...)"
+std::string export_formats() {
+  std::vector<std::string> items;
+  for (const TrajectoryFormatEntry& e : trajectory_formats())
+    if (export_writes(e.facts))
+      items.push_back(fmt::format("{} ({}: {})", e.facts.name, e.facts.title, e.facts.used_by));
+  std::string list;
+  for (std::size_t k = 0; k < items.size(); ++k)
+    list += (k == 0 ? "" : k + 1 == items.size() ? " and " : ", ") + items[k];
+  return list;
 }
 
 }  // namespace
 
 // Frames are read from the H5MD file one at a time (a trajectory may not fit in memory) and
-// written by the format's writer: the trajectories as "<out>.partial" renamed when complete, the
-// LAMMPS data file through write_text_atomically, so an existing output is replaced whole or not
-// at all. A run directory is locked meanwhile (a restart extending it must not race the export).
+// written by the format's writer: a trajectory as "<out>.partial" renamed when complete, one state
+// (a LAMMPS data file) through write_text_atomically, so an existing output is replaced whole or
+// not at all. A run directory is locked meanwhile (a restart extending it must not race the
+// export).
 void export_trajectory(const ExportRequest& request) {
-  const std::string& format = request.format;
-  if (format != "gsd" && format != "xyz" && format != "h5md" && format != "lammps-data")
-    throw InputError(
-        fmt::format("granmd export --format {}: unknown format; the formats are gsd "
-                    "(HOOMD-blue, freud, OVITO, MDAnalysis), xyz (extended XYZ: OVITO, "
-                    "ASE), h5md (with --h5md-box 3d: MDAnalysis) and lammps-data (one "
-                    "frame as a LAMMPS data file: LAMMPS read_data, OVITO, MDAnalysis)",
-                    format));
+  const TrajectoryFormatEntry* entry = find_trajectory_format(request.format);
+  if (!entry || !export_writes(entry->facts))
+    throw InputError(fmt::format("granmd export --format {}: unknown format; the formats are {}",
+                                 request.format, export_formats()));
+  const TrajectoryFormatFacts& format = entry->facts;
+  const bool h5md = format.name == H5mdFormat::facts.name;
   if (request.h5md_box != "2d" && request.h5md_box != "3d")
     throw InputError(
         fmt::format("granmd export --h5md-box {}: expected 2d (granmd's layout) or 3d (a "
                     "flat system in a box [L, L, 1], for MDAnalysis)",
                     request.h5md_box));
-  if (request.h5md_box != "2d" && format != "h5md")
+  if (request.h5md_box != "2d" && !h5md)
     throw InputError(fmt::format("granmd export --h5md-box {}: only for --format h5md, not {}",
-                                 request.h5md_box, format));
+                                 request.h5md_box, request.format));
   const std::string& input = request.input;
   std::error_code ec;
   if (!fs::exists(input, ec))
@@ -158,7 +166,7 @@ void export_trajectory(const ExportRequest& request) {
                       input, std::strerror(errno)));
     if (!read_only) lock = DirectoryLock(input, "granmd export");
   }
-  std::string out = request.out.empty() ? default_out(request, run_directory) : request.out;
+  std::string out = request.out.empty() ? default_out(request, format, run_directory) : request.out;
   const auto same_as_input = [&](const std::string& o) {
     if (fs::exists(o, ec) && fs::equivalent(o, file, ec))
       throw InputError(fmt::format("granmd export --out {}: that is the input file", o));
@@ -169,22 +177,38 @@ void export_trajectory(const ExportRequest& request) {
   if (lock.held()) remove_stale_temporaries(input);
   if (!out.empty()) remove_orphaned_temporaries(out);
   const int count = h5md_frame_count(file);
-  const bool lammps = format == "lammps-data";
-  // A LAMMPS data file holds one state: the last frame unless --frames names one.
-  const std::string spec = !request.frames.empty() ? request.frames : lammps ? "-1" : "all";
+  const bool one_state = !format.writes.many_frames;
+  // A one-state format (a LAMMPS data file): the last frame unless --frames names one.
+  const std::string spec = !request.frames.empty() ? request.frames : one_state ? "-1" : "all";
   const std::vector<int> frames = export_frames(spec, count, file.string());
   if (frames.empty())
     throw InputError(fmt::format("granmd export {}: {} holds no frames", input, file.string()));
-  if (lammps && frames.size() != 1)
+  if (one_state && frames.size() != 1)
     throw InputError(
-        fmt::format("granmd export --frames {}: a LAMMPS data file holds one state; name "
+        fmt::format("granmd export --frames {}: a {} file holds one state; name "
                     "one frame (--frame K, default -1: the last)",
-                    spec));
+                    spec, format.title));
+  TrajectoryMetadata metadata{config_toml, kVersion, kGitRevision, "", seed, diameter};
+  // What the format cannot hold is refused naming the frame, before it is written.
+  const auto check = [&](const ParticleState& state, int k) {
+    if (!(state.dimension == 3 ? format.writes.three_d : format.writes.two_d))
+      throw InputError(fmt::format("{}: frame {} is a {}D state, which {} cannot hold",
+                                   file.string(), k, state.dimension, format.title));
+    if (state.step < 0 && !format.writes.negative_steps)
+      throw InputError(
+          fmt::format("{}: frame {} has step {}, but {}'s step is unsigned (a frame of the elastic "
+                      "stage?); leave it out with --frames, or export as {}",
+                      file.string(), k, state.step, format.title,
+                      format_names([](const TrajectoryFormatFacts& f) {
+                        return export_writes(f) && f.writes.negative_steps;
+                      })));
+  };
 
-  if (lammps) {
+  if (one_state) {
     const ParticleState state = read_h5md_frame(file, frames[0]);
+    check(state, frames[0]);
     if (out.empty()) {
-      const std::string name = fmt::format("state_{}.data", state.step);
+      const std::string name = fmt::format("state_{}{}", state.step, format.extension);
       out = run_directory ? (fs::path(input) / name).string()
                           : (fs::path(input).parent_path() /
                              fmt::format("{}_{}", fs::path(input).stem().string(), name))
@@ -192,50 +216,32 @@ void export_trajectory(const ExportRequest& request) {
       same_as_input(out);
       remove_orphaned_temporaries(out);
     }
-    write_lammps_data(out, state, kVersion, fmt::format("{} frame {}", file.string(), frames[0]));
+    metadata.dimension = state.dimension;
+    entry->write_state(out, state, metadata, fmt::format("{} frame {}", file.string(), frames[0]));
     fmt::print("granmd: exported frame {} (step {}) of {} to {}\n", frames[0], state.step,
                file.string(), out);
     return;
   }
 
   // A failure on the way removes "<out>.partial" and leaves `out` as it was.
-  GsdTrajectoryWriter gsd_writer;
-  XyzTrajectoryWriter xyz_writer;
-  H5mdTrajectoryWriter h5md_writer;
+  const std::unique_ptr<TrajectoryWriter> writer = entry->writer();
   try {
     for (std::size_t k = 0; k < frames.size(); ++k) {
       const ParticleState state = read_h5md_frame(file, frames[k]);
-      if (format == "gsd" && state.step < 0)
-        throw InputError(
-            fmt::format("{}: frame {} has step {}, but GSD's configuration/step is "
-                        "unsigned (a frame of the elastic stage?); leave it out with "
-                        "--frames, or export as xyz",
-                        file.string(), frames[k], state.step));
-      if (k == 0 && format == "gsd")
-        gsd_writer.open(out, state.size(), state.box.length,
-                        {fmt::format("granmd {}", kVersion), diameter});
-      if (k == 0 && format == "xyz") xyz_writer.open(out, state.size(), state.box.length);
-      if (k == 0 && format == "h5md") {
+      check(state, frames[k]);
+      if (k == 0) {
         if (request.h5md_box == "3d" && state.dimension != 2)
           throw InputError(
               fmt::format("granmd export --h5md-box 3d: {} holds a 3D system, whose H5MD "
                           "file has a 3D box already; export it with --h5md-box 2d (the default)",
                           file.string()));
-        H5mdMetadata metadata{config_toml, kVersion, kGitRevision,   "",
-                              seed,        diameter, state.dimension};
+        metadata.dimension = state.dimension;
         if (request.h5md_box == "3d") metadata.flat_z_edge = kFlatZEdge;
-        h5md_writer.open(out, state.size(), state.box.length, metadata);
+        writer->open(out, state.size(), state.box.length, metadata);
       }
-      if (format == "gsd")
-        gsd_writer.append(state);
-      else if (format == "xyz")
-        xyz_writer.append(state);
-      else
-        h5md_writer.append(state);
+      writer->append(state);
     }
-    gsd_writer.close();
-    xyz_writer.close();
-    h5md_writer.close();
+    writer->close();
   } catch (...) {
     fs::remove(partial_path(out), ec);
     throw;
