@@ -1,4 +1,6 @@
-// Reading H5MD files: granmd's own trajectories and other programs' (docs/file-formats.md).
+// Reading H5MD files: granmd's own trajectories and other programs' (docs/file-formats.md). The
+// elements and their frames are found by h5md_elements.hpp; here: the box, the images, W and the
+// state of a frame, and the public readers.
 #include "granmd/io/h5md_reader.hpp"
 
 #include <fmt/format.h>
@@ -13,179 +15,14 @@
 
 #include "granmd/core/error.hpp"
 #include "granmd/io/foreign_frame.hpp"
+#include "granmd/io/h5md_elements.hpp"
 #include "granmd/io/h5md_layout.hpp"
 #include "granmd/io/hdf5_handle.hpp"
 
 namespace granmd {
 namespace {
 using namespace h5md_layout;
-
-constexpr std::string_view kExpected =
-    " (an H5MD 1.1 file with particles/all/{box,position,velocity} is expected)";
-
-// The particles group: particles/all (granmd, and LAMMPS's `dump ID all h5md`), else the one
-// group under particles/ (LAMMPS names it after the dump's atom group).
-struct Layout {
-  std::string group;
-  std::string position() const { return group + "/position"; }
-  std::string velocity() const { return group + "/velocity"; }
-  std::string box() const { return group + "/box"; }
-  std::string image() const { return group + "/image"; }
-};
-
-Layout find_layout(const h5::Reader& reader) {
-  constexpr std::string_view kAll = "particles/all";
-  if (reader.has_group(std::string(kAll)) || !reader.has_group("particles"))
-    return {std::string(kAll)};
-  std::vector<std::string> groups;
-  for (const std::string& child : reader.children("particles"))
-    if (reader.has_group("particles/" + child)) groups.push_back("particles/" + child);
-  if (groups.size() == 1) return {groups.front()};
-  std::string listed;
-  for (const std::string& g : groups) listed += (listed.empty() ? "'" : ", '") + g + "'";
-  reader.fail(
-      fmt::format("no 'particles/all' group, and {} other particles groups ({}); one "
-                  "particles group (particles/all) is expected",
-                  groups.size(), groups.empty() ? std::string("none") : listed));
-}
-
-// A particles/<group>/<name> element: value is [N, d] (fixed in time) or [frames, N, d], d = 2 or
-// 3 (a 3D file: a 2D or a 3D state by foreign_frame.hpp's rule).
-struct Element {
-  std::string group;
-  h5::Dataset value;
-  bool time_dependent = false;
-  hsize_t frames = 1;
-  hsize_t n = 0;
-  hsize_t dim = 2;
-};
-
-Element open_element(const h5::Reader& reader, const std::string& group) {
-  Element e;
-  e.group = group;
-  e.value = reader.dataset(join(group, "value"), kExpected);
-  const h5::Dims& d = e.value.dims;
-  const bool planar = !d.empty() && (d.back() == 2 || d.back() == 3);
-  if (d.size() == 2 && planar) {
-    e.n = d[0];
-  } else if (d.size() == 3 && planar) {
-    e.time_dependent = true;
-    e.frames = d[0];
-    e.n = d[1];
-  } else {
-    reader.fail(
-        fmt::format("dataset '{}' has shape {}; [N, d] or [frames, N, d] with d = 2 or 3 "
-                    "is expected",
-                    e.value.path, h5::format_dims(d)));
-  }
-  e.dim = d.back();
-  if (e.value.type_class != H5T_FLOAT)
-    reader.fail(
-        fmt::format("dataset '{}' does not hold floating-point values; float32 or "
-                    "float64 is expected",
-                    e.value.path));
-  if (e.n == 0) reader.fail(fmt::format("dataset '{}' holds no particles", e.value.path));
-  return e;
-}
-
-// The values of one frame, [N, dim] row-major.
-std::vector<double> read_frame(const h5::Reader& reader, const Element& e, hsize_t frame) {
-  if (!e.time_dependent) return reader.read<double>(e.value);
-  const std::array<hsize_t, 3> start{frame, 0, 0}, count{1, e.n, e.dim};
-  return reader.read<double>(e.value, start, count);
-}
-
-// The step or time of every frame of an element whose value has `frames` frames. H5MD stores
-// them as a dataset [frames], or as a scalar interval with an optional `offset` attribute (value
-// of frame i = offset + i * interval). Absent (allowed for time, and for a fixed-in-time element)
-// -> zeros.
-template <class T>
-std::vector<T> frame_series(const h5::Reader& reader, const std::string& group, bool time_dependent,
-                            hsize_t frames, const std::string& value_path,
-                            const std::string& name) {
-  const std::string path = join(group, name);
-  std::vector<T> values(frames, T{0});
-  if (!time_dependent || !reader.has_dataset(path)) return values;
-  const h5::Dataset ds = reader.dataset(path);
-  if (ds.rank() == 0) {
-    const T interval = reader.read<T>(ds).front();
-    T offset{0};
-    if (reader.has_attribute(path, "offset")) {
-      const std::vector<T> o = reader.template read_attribute<T>(path, "offset");
-      if (o.size() != 1) reader.fail("attribute 'offset' of '" + path + "' is not one value");
-      offset = o.front();
-    }
-    for (hsize_t i = 0; i < frames; ++i) values[i] = offset + static_cast<T>(i) * interval;
-    return values;
-  }
-  if (ds.rank() != 1 || ds.dims[0] != frames)
-    reader.fail(
-        fmt::format("dataset '{}' has shape {}; [{}] is expected (one entry per frame of "
-                    "'{}')",
-                    path, h5::format_dims(ds.dims), frames, value_path));
-  return reader.read<T>(ds);
-}
-
-template <class T>
-std::vector<T> frame_series(const h5::Reader& reader, const Element& e, const std::string& name) {
-  return frame_series<T>(reader, e.group, e.time_dependent, e.frames, e.value.path, name);
-}
-
-hsize_t resolve_frame(const h5::Reader& reader, const Element& e, int frame) {
-  const long long frames = static_cast<long long>(e.frames);
-  if (frames == 0) reader.fail(fmt::format("dataset '{}' holds no frames", e.value.path));
-  const long long index = frame < 0 ? frames + frame : frame;
-  if (index < 0 || index >= frames)
-    reader.fail(
-        fmt::format("frame {} requested, but dataset '{}' has {} frame(s) (0..{}, or -1 "
-                    "for the last)",
-                    frame, e.value.path, frames, frames - 1));
-  return static_cast<hsize_t>(index);
-}
-
-// The frame of a second element (the velocity, the box) that goes with frame f of the position:
-// the one of the same step where both record steps (LAMMPS samples each element on its own
-// interval), else the same index, which then must exist.
-hsize_t matching_frame(const h5::Reader& reader, const Element& position, hsize_t f,
-                       const std::string& group, bool time_dependent, hsize_t frames,
-                       const std::string& value_path) {
-  if (!time_dependent) return 0;
-  const std::string step = join(group, "step");
-  if (position.time_dependent && reader.has_dataset(join(position.group, "step")) &&
-      reader.has_dataset(step)) {
-    const auto wanted = frame_series<std::int64_t>(reader, position, "step")[f];
-    const auto steps = frame_series<std::int64_t>(reader, group, true, frames, value_path, "step");
-    const auto it = std::find(steps.begin(), steps.end(), wanted);
-    if (it == steps.end())
-      reader.fail(
-          fmt::format("frame {} of '{}' is step {}, and '{}' has no frame of that step "
-                      "({} frame(s), steps {} to {}); every element must be sampled at "
-                      "the frame that is read",
-                      f, position.value.path, wanted, value_path, steps.size(),
-                      steps.empty() ? 0 : steps.front(), steps.empty() ? 0 : steps.back()));
-    return static_cast<hsize_t>(it - steps.begin());
-  }
-  if (frames != position.frames)
-    reader.fail(fmt::format("dataset '{}' has {} frame(s) but '{}' has {}", position.value.path,
-                            position.frames, value_path, frames));
-  return f;
-}
-
-Element open_velocity_like(const h5::Reader& reader, const Layout& layout,
-                           const Element& position) {
-  Element velocity = open_element(reader, layout.velocity());
-  if (velocity.n != position.n)
-    reader.fail(fmt::format("dataset '{}' has {} particles but '{}' has {}", position.value.path,
-                            position.n, velocity.value.path, velocity.n));
-  if (velocity.dim != position.dim)
-    reader.fail(fmt::format("dataset '{}' has shape {} but '{}' has {}; one dimension is expected",
-                            position.value.path, h5::format_dims(position.value.dims),
-                            velocity.value.path, h5::format_dims(velocity.value.dims)));
-  if (velocity.time_dependent != position.time_dependent)
-    reader.fail(fmt::format("dataset '{}' has {} frame(s) but '{}' has {}", position.value.path,
-                            position.frames, velocity.value.path, velocity.frames));
-  return velocity;
-}
+using namespace h5md_elements;
 
 // The box at frame f of the position: its square side L and, for three-dimensional positions,
 // what foreign::frame_dimension needs of the third side.
@@ -461,17 +298,6 @@ bool granmd_3d(const h5::Reader& reader, const Layout& layout, const Element& po
     reader.fail(fmt::format("dataset '{}' is not a cube [L, L, L]; granmd's 3D box is a cube",
                             join(layout.box(), "edges")));
   return true;
-}
-
-// The first `count` entries of a 1D series dataset (shorter -> InputError).
-template <class T>
-std::vector<T> series_head(const h5::Reader& reader, const std::string& path, hsize_t count) {
-  const h5::Dataset ds = reader.dataset(path, kExpected);
-  if (ds.rank() != 1 || ds.dims[0] < count)
-    reader.fail(fmt::format("dataset '{}' has shape {}; at least [{}] is expected", path,
-                            h5::format_dims(ds.dims), count));
-  const std::array<hsize_t, 1> start{0}, n{count};
-  return reader.read<T>(ds, start, n);
 }
 
 }  // namespace
