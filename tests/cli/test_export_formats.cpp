@@ -15,6 +15,7 @@
 #include "cli_support.hpp"
 #include "granmd/io/h5md.hpp"
 #include "granmd/io/lammps_data.hpp"
+#include "granmd/io/trajectory_formats.hpp"
 
 namespace granmd {
 namespace {
@@ -148,6 +149,14 @@ TEST_F(ExportFormats, ErrorsAreClearAndWriteNothing) {
   expect_error("--format gsd --h5md-box 3d", {"--h5md-box 3d", "only for --format h5md"});
   expect_error("--format h5md --h5md-box 4d", {"--h5md-box 4d", "2d", "3d"});
   expect_error("--format pdb", {"pdb", "gsd", "xyz", "h5md", "lammps-data"});
+  // The list is the registry's: every format with a writer, with its title; a format granmd only
+  // reads (a LAMMPS dump) is not one export writes.
+  std::vector<std::string> writable;
+  for (const TrajectoryFormatFacts& f : kTrajectoryFormatFacts)
+    if (export_writes(f)) writable.push_back(fmt::format("{} ({}: ", f.name, f.title));
+  ASSERT_EQ(writable.size(), 4u);
+  expect_error("--format pdb", writable);
+  expect_error("--format lammps-dump", {"--format lammps-dump: unknown format"});
   expect_error(fmt::format("--format h5md --out {}", quoted(run_ / "trajectory.h5")),
                {"that is the input file"});
   EXPECT_EQ(read_file(dir_ / "keep.data"), "an older output");

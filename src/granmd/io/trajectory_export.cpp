@@ -88,7 +88,11 @@ std::string default_out(const ExportRequest& r, const TrajectoryFormatFacts& for
                                                               r.h5md_box, format.extension))
                                .string();
   }
-  return run_directory ? (input / format.run_file).string()
+  // A format no run writes is named as a run's file would be.
+  const std::string run_name = format.run_file.empty()
+                                   ? fmt::format("trajectory{}", format.extension)
+                                   : std::string(format.run_file);
+  return run_directory ? (input / run_name).string()
                        : fs::path(input).replace_extension(format.extension).string();
 }
 
