@@ -201,8 +201,7 @@ TEST_F(FormatWriters, WhatIsWrittenIsDetectedAndReadBack) {
     }
     if (!e->reader) {  // written for other programs: detection refuses it, naming what is read
       expect_input_error([&] { (void)detect_trajectory_format(path); },
-                         {path.string(), std::string(e->facts.title),
-                          format_titles(granmd_reads)});
+                         {path.string(), std::string(e->facts.title), format_titles(granmd_reads)});
       continue;
     }
     EXPECT_EQ(detect_trajectory_format(path), e->facts.reads);

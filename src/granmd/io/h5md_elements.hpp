@@ -95,8 +95,7 @@ hsize_t matching_frame(const h5::Reader& reader, const Element& position, hsize_
                        const std::string& value_path);
 
 // The velocity element, checked against the position's particles, dimension and frames.
-Element open_velocity_like(const h5::Reader& reader, const Layout& layout,
-                           const Element& position);
+Element open_velocity_like(const h5::Reader& reader, const Layout& layout, const Element& position);
 
 // The first `count` entries of a 1D series dataset (shorter -> InputError).
 template <class T>

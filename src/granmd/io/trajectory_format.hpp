@@ -32,10 +32,10 @@ enum class TrajectoryFormat { automatic, h5md, gsd, lammps_data, lammps_dump };
 
 // What a format's writer can hold.
 struct FormatCapabilities {
-  bool two_d = false;       // a 2D state (a square box)
-  bool three_d = false;     // a 3D state (a cube)
-  bool velocities = false;  // the velocities
-  bool images = false;      // the periodic image counts (unwrapped positions)
+  bool two_d = false;           // a 2D state (a square box)
+  bool three_d = false;         // a 3D state (a cube)
+  bool velocities = false;      // the velocities
+  bool images = false;          // the periodic image counts (unwrapped positions)
   bool many_frames = false;     // a trajectory (false: one state per file)
   bool negative_steps = false;  // frames of the elastic stage (t < 0)
 };
@@ -43,11 +43,13 @@ struct FormatCapabilities {
 struct TrajectoryFormatFacts {
   std::string_view name = {};       // output.formats, --format, initial.format
   std::string_view extension = {};  // of `granmd export`'s default output; Python's writer by path
-  std::string_view other_extension = {};  // also taken as this format by Python's writer ("" if none)
-  std::string_view run_file = {};   // in a run directory (output.formats), "" if a run never writes it
-  std::string_view title = {};      // "GSD", in messages
-  std::string_view used_by = {};    // the programs that open it, in messages
-  FormatCapabilities writes = {};   // all false: granmd does not write it
+  std::string_view other_extension =
+      {};  // also taken as this format by Python's writer ("" if none)
+  std::string_view run_file =
+      {};                       // in a run directory (output.formats), "" if a run never writes it
+  std::string_view title = {};  // "GSD", in messages
+  std::string_view used_by = {};   // the programs that open it, in messages
+  FormatCapabilities writes = {};  // all false: granmd does not write it
   // For formats granmd reads: its value (TrajectoryFormat::automatic: not read).
   TrajectoryFormat reads = TrajectoryFormat::automatic;
   // Detection's last resort: text that no format's detect() claims is read as this format.

@@ -20,8 +20,9 @@ TrajectoryFormatEntry entry_of() {
 template <class... Format>
 std::vector<TrajectoryFormatEntry> entries_of(FormatList<Format...>) {
   // A format that says it writes must have a writer; one that says it reads, a reader.
-  static_assert(((Format::facts.writes.two_d == (requires { &Format::writer; } ||
-                                                 requires { &Format::write_state; })) &&
+  static_assert(((Format::facts.writes.two_d ==
+                  (
+                      requires { &Format::writer; } || requires { &Format::write_state; })) &&
                  ...));
   static_assert(((granmd_reads(Format::facts) == requires { &Format::reader; }) && ...));
   return {entry_of<Format>()...};

@@ -56,11 +56,11 @@ void TrajectoryWriter::append(const ParticleState& state) {
   const std::size_t n = state.size();
   if (n != n_ || state.y.size() != n || state.vx.size() != n || state.vy.size() != n ||
       state.id.size() != n)
-    throw std::invalid_argument(fmt::format(
-        "{}::append: the state has {} particles, the trajectory {}", name_, n, n_));
+    throw std::invalid_argument(
+        fmt::format("{}::append: the state has {} particles, the trajectory {}", name_, n, n_));
   if (state.dimension != dimension_)
-    throw std::invalid_argument(fmt::format("{}::append: a {}D state for a {}D trajectory",
-                                            name_, state.dimension, dimension_));
+    throw std::invalid_argument(fmt::format("{}::append: a {}D state for a {}D trajectory", name_,
+                                            state.dimension, dimension_));
   if (state.box.length != box_length_)
     throw std::invalid_argument(
         fmt::format("{}::append: box length {} differs from the trajectory's {}", name_,
@@ -71,9 +71,8 @@ void TrajectoryWriter::append(const ParticleState& state) {
   for (std::size_t i = 0; i < n; ++i) {
     const std::int64_t id = state.id[i];
     if (id < 0 || static_cast<std::size_t>(id) >= n || slot_[id] != kUnset)
-      throw std::invalid_argument(
-          fmt::format("{}::append: ids are not a permutation of 0..{} (id {} at {})", name_,
-                      n - 1, id, i));
+      throw std::invalid_argument(fmt::format(
+          "{}::append: ids are not a permutation of 0..{} (id {} at {})", name_, n - 1, id, i));
     slot_[id] = i;
   }
   write_frame(state, slot_);

@@ -30,10 +30,10 @@ struct TrajectoryMetadata {
   std::string config_toml = {};  // the resolved configuration (H5MD parameters/config_toml)
   std::string version = {};  // granmd version (H5MD creator@version; GSD application "granmd V")
   std::string git_revision = {};  // H5MD parameters@git_revision
-  std::string author = {};  // H5MD h5md/author@name ("unknown" when empty; H5MD requires one)
-  std::uint64_t seed = 0;    // H5MD parameters@seed
-  double diameter = 1.0;     // every disk's: potential.r1, in R1 (H5MD, GSD particles/diameter)
-  int dimension = 2;         // of the states appended: 2 (square box) or 3 (cube)
+  std::string author = {};        // H5MD h5md/author@name ("unknown" when empty; H5MD requires one)
+  std::uint64_t seed = 0;         // H5MD parameters@seed
+  double diameter = 1.0;  // every disk's: potential.r1, in R1 (H5MD, GSD particles/diameter)
+  int dimension = 2;      // of the states appended: 2 (square box) or 3 (cube)
   // H5MD only, 2D only, `granmd export --format h5md --h5md-box 3d`: a flat system stored in a 3D
   // box, for readers that know no 2D box (MDAnalysis: "only supports 3-dimensional simulation
   // boxes"). > 0: box@dimension = 3, edges [L, L, flat_z_edge], boundary [periodic, periodic,
@@ -52,8 +52,7 @@ class TrajectoryWriter {
 
   // Creates "<path>.partial" holding `initial_frames` (see above).
   void open(const std::filesystem::path& path, std::size_t n_particles, double box_length,
-            const TrajectoryMetadata& metadata,
-            std::span<const ParticleState> initial_frames = {});
+            const TrajectoryMetadata& metadata, std::span<const ParticleState> initial_frames = {});
   // One frame, in id order whatever the state's memory order.
   void append(const ParticleState& state);
   // Flushes, closes and renames "<path>.partial" to `path`. Does nothing when not open.
@@ -67,10 +66,11 @@ class TrajectoryWriter {
   explicit TrajectoryWriter(const char* name) : name_(name) {}
 
   // The format's refusals at open beyond the shared ones (N > 0, L > 0 finite, dimension 2 or 3).
-  virtual void check_open(std::size_t /*n_particles*/, const TrajectoryMetadata& /*metadata*/) const {}
+  virtual void check_open(std::size_t /*n_particles*/,
+                          const TrajectoryMetadata& /*metadata*/) const {}
   // Creates `file` with the static part of the format (the header, the layout).
-  virtual void create(const std::filesystem::path& file, std::size_t n_particles,
-                      double box_length, const TrajectoryMetadata& metadata) = 0;
+  virtual void create(const std::filesystem::path& file, std::size_t n_particles, double box_length,
+                      const TrajectoryMetadata& metadata) = 0;
   // The format's refusals of a frame beyond the shared ones.
   virtual void check_frame(const ParticleState& /*state*/) const {}
   // Writes one frame and hands it to the operating system; slot[k] is the memory index of id k.

@@ -11,8 +11,8 @@ namespace granmd {
 
 // How the run's steps were spread over threads.
 struct ThreadUse {
-  int max_threads = 1;   // run.threads (or all cores), what the governor may use
-  int threads_used = 1;  // the most threads a step ran on (1 below kParallelMin particles)
+  int max_threads = 1;    // run.threads (or all cores), what the governor may use
+  int threads_used = 1;   // the most threads a step ran on (1 below kParallelMin particles)
   bool governed = false;  // run.adapt_threads and more than one thread to choose from
   long long switches = 0;
   double steps_on_one_fraction = 0.0;  // of the loop's steps, run on 1 thread

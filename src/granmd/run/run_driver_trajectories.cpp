@@ -17,12 +17,9 @@ namespace fs = std::filesystem;
 
 void RunTrajectories::open(const fs::path& dir, const Config& config,
                            std::span<const ParticleState> kept_frames) {
-  const TrajectoryMetadata metadata{to_toml(config),
-                                    kVersion,
-                                    kGitRevision,
-                                    config.output.author,
-                                    config.initial.seed,
-                                    config.potential.r1,
+  const TrajectoryMetadata metadata{to_toml(config),        kVersion,
+                                    kGitRevision,           config.output.author,
+                                    config.initial.seed,    config.potential.r1,
                                     config.system.dimension};
   const auto& formats = config.output.formats;
   const auto n = static_cast<std::size_t>(config.system.n_particles);
