@@ -30,7 +30,7 @@ the in-situ observer and `granmd analyze` call, giving the same tables as a run'
 analysis/frame_<step>.h5 bit for bit for the same arrays in the same order (docs/python.md).
 
 Subpackages: granmd.figures (figures and report from a reduction, no physics computed there),
-granmd.plot / granmd.report / granmd.reproduce (what `granmd plot` and `granmd reproduce` run).
+granmd.plot / granmd.report_only / granmd.reproduce (what `granmd plot` and `granmd reproduce` run).
 Importing granmd needs neither numpy nor the extension; the analysis and Simulation do.
 """
 from __future__ import annotations

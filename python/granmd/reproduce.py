@@ -31,255 +31,41 @@ command that would (re)do it, for other workflow tools, and runs nothing.
 array with a task per unfinished run, requeued after a SIGTERM before its wall-time limit, and a
 dependent job for the reductions, figures and report (granmd.slurm; docs/reproduce.md, "On a
 Slurm cluster"). With --dry-run it writes the scripts and submits nothing.
+
+The parts: reproduce_plan (the preset, its runs and their state on disk), reproduce_local (the
+runs done here), reproduce_collect (analyses, figures, report), granmd.slurm (the batch scripts)
+and granmd.run_status (--status); this module picks what to do from the options.
 """
 from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import shutil
 import signal
-import subprocess
 import sys
 import time
-import tomllib
 from pathlib import Path
 
 from granmd import paths, run_status, slurm
-from granmd.figures.tables import DataError, read_csv
+from granmd.reproduce_collect import collect
+from granmd.reproduce_local import LocalRuns, format_seconds
+from granmd.reproduce_plan import (
+    Preset,
+    ReproduceError,
+    Run,
+    find_preset,
+    key_defaults,
+    keys_with_fact,
+    last_thermo_time,
+    parse_override,
+    parse_value,
+    run_progress,
+)
 
-
-def key_defaults(granmd):
-    """{key: default value} of every configuration key, from `granmd keys --json` (the values a
-    run gets for the keys its configuration does not set)."""
-    try:
-        out = subprocess.run([granmd, "keys", "--json"], capture_output=True, text=True, check=True).stdout
-        return {k["key"]: parse_value(k["default"]) for k in json.loads(out) if k.get("default") not in (None, "")}
-    except (OSError, subprocess.CalledProcessError, ValueError, KeyError) as e:
-        raise ReproduceError(f"{granmd} keys --json failed ({e}); is the binary from this source tree?") from e
-
-
-def keys_with_fact(granmd, fact):
-    """The configuration keys with `fact` in the key table, as `granmd keys --json` lists them.
-
-    Run.state() compares the configuration the preset asks of a run with the config.toml of the
-    run directory already on disk and refuses the directory as a different run if the two differ
-    in any key but those `granmd run --restart` may change ("may_change_on_restart": how long the
-    run goes, threads, progress output, checkpoint interval); a shorter run is then continued with
-    --restart to the preset's duration. The table in src/granmd/config/config_keys.hpp is the
-    only list of them.
-    """
-    try:
-        out = subprocess.run([granmd, "keys", "--json"], capture_output=True, text=True, check=True).stdout
-        return {k["key"] for k in json.loads(out) if fact in k["facts"]}
-    except (OSError, subprocess.CalledProcessError, ValueError, KeyError) as e:
-        raise ReproduceError(f"{granmd} keys --json failed ({e}); is the binary from this source tree?") from e
-
-
-class ReproduceError(RuntimeError):
-    pass
-
-
-def run_progress(run_dir):
-    """(fraction done, t now, t at the end) of a run in progress, from the last row of its
-    thermo.csv.partial and its config.toml; None before the first row. Reads ~4 kB."""
-    try:
-        cfg = tomllib.loads((Path(run_dir) / "config.toml").read_text())
-        dt = float(cfg["integrator"]["dt"])
-        relax, duration = float(cfg["initial"]["relax_time"]), float(cfg["run"]["duration"])
-        with open(Path(run_dir) / "thermo.csv.partial", "rb") as f:
-            f.seek(0, os.SEEK_END)
-            f.seek(max(0, f.tell() - 4096))
-            last = f.read().decode("utf-8", "replace").rstrip("\n").rsplit("\n", 1)[-1]
-        step = int(last.split(",", 1)[0])
-    except (OSError, KeyError, ValueError, tomllib.TOMLDecodeError):
-        return None
-    first, end = -round(relax / dt), round(duration / dt)
-    return (step - first) / max(1, end - first), step * dt, duration
-
-
-
-# ------------------------------------------------------------------------------ preset --
-def find_preset(name):
-    p = Path(name)
-    if p.suffix == ".toml" or p.is_file():
-        if not p.is_file():
-            raise ReproduceError(f"{p}: preset file not found")
-        return p.resolve()
-    cand = paths.presets_dir() / f"{name}.toml"
-    if cand.is_file():
-        return cand
-    known = sorted(q.stem for q in paths.presets_dir().glob("*.toml"))
-    raise ReproduceError(f"unknown preset '{name}' (known: {', '.join(known)}; or give the path of a preset file)")
-
-
-def parse_value(text):
-    """A --set value as TOML (bare words that are not TOML are strings), as granmd does."""
-    try:
-        return tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
-        return text
-
-
-def parse_override(o, where):
-    if "=" not in o or "." not in o.split("=", 1)[0]:
-        raise ReproduceError(f"{where}: '{o}': expected section.key=value")
-    k, v = o.split("=", 1)
-    return k.strip(), parse_value(v.strip())
-
-
-class Preset:
-    def __init__(self, path):
-        self.path = Path(path)
-        try:
-            with open(self.path, "rb") as f:
-                d = tomllib.load(f)
-        except tomllib.TOMLDecodeError as e:
-            raise ReproduceError(f"{self.path}: not valid TOML ({e})") from None
-        self.name = str(d.get("name") or self.path.stem)
-        self.description = str(d.get("description", ""))
-        self.overrides = [str(o) for o in d.get("overrides", [])]
-        plot = d.get("plot", {})
-        self.times = [float(t) for t in plot.get("times", [])]
-        self.corner = float(plot.get("corner", 600.0))
-        self.velocity_corner = int(plot.get("velocity_corner", 48))
-        sets = d.get("sets", [])
-        if not sets:
-            raise ReproduceError(f"{self.path}: no [[sets]]: a preset needs at least one set "
-                                 "(name, config, seeds)")
-        self.sets = []
-        names = set()
-        for i, s in enumerate(sets):
-            for key in ("name", "config", "seeds"):
-                if key not in s:
-                    raise ReproduceError(f"{self.path}: sets[{i}] has no '{key}'")
-            name = str(s["name"])
-            if name in names or "/" in name or name in ("report", "logs"):
-                raise ReproduceError(f"{self.path}: sets[{i}]: bad or repeated name '{name}'")
-            names.add(name)
-            cfg = Path(s["config"])
-            if not cfg.is_absolute():
-                data = paths.data_dir()
-                cfg = (data / cfg) if (data / cfg).is_file() else (self.path.parent / cfg)
-            if not cfg.is_file():
-                raise ReproduceError(f"{self.path}: sets[{i}] ('{name}'): config {s['config']} not found")
-            seeds = [int(x) for x in s["seeds"]]
-            if not seeds or len(set(seeds)) != len(seeds):
-                raise ReproduceError(f"{self.path}: sets[{i}] ('{name}'): seeds must be distinct and non-empty")
-            self.sets.append({"name": name, "config": cfg.resolve(), "seeds": seeds,
-                              "overrides": [str(o) for o in s.get("overrides", [])]})
-        primary = d.get("primary", self.sets[0]["name"])
-        if primary not in names:
-            raise ReproduceError(f"{self.path}: primary = '{primary}' is not one of the sets ({', '.join(names)})")
-        self.primary = primary
-
-
-# ---------------------------------------------------------------------- run directories --
-def flatten(d, prefix=""):
-    out = {}
-    for k, v in d.items():
-        if isinstance(v, dict):
-            out.update(flatten(v, f"{prefix}{k}."))
-        else:
-            out[f"{prefix}{k}"] = v
-    return out
-
-
-def same_value(a, b):
-    if isinstance(a, bool) or isinstance(b, bool):
-        return a == b
-    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
-        return math.isclose(float(a), float(b), rel_tol=1e-12, abs_tol=0.0)
-    if isinstance(a, list) and isinstance(b, list):
-        return len(a) == len(b) and all(same_value(x, y) for x, y in zip(a, b))
-    return a == b
-
-
-class Run:
-    restart_keys = set()  # keys a restart may change, from the binary (Reproduce sets it)
-    defaults = {}  # every key's default, from the binary (Reproduce sets it)
-
-    def __init__(self, preset, pset, seed, runs_dir, extra):
-        self.set = pset["name"]
-        self.seed = seed
-        self.config = pset["config"]
-        self.dir = runs_dir / preset.name / self.set / f"seed{seed}"
-        self.overrides = list(preset.overrides) + list(pset["overrides"]) + list(extra) + [f"initial.seed={seed}"]
-        with open(self.config, "rb") as f:
-            self.expected = flatten(tomllib.load(f))
-        for o in self.overrides:
-            k, v = parse_override(o, f"preset {preset.path.name}, set {self.set}")
-            self.expected[k] = v
-            # the box is one of number_density / box_length: an override of one drops the other
-            other = {"system.number_density": "system.box_length",
-                     "system.box_length": "system.number_density"}.get(k)
-            if other:
-                self.expected.pop(other, None)
-        self.expected.setdefault("run.duration", 500.0)
-        self.duration = float(self.expected["run.duration"])
-
-    def value(self, key):
-        """The value the preset gives `key` in this run (its configuration, overrides, else the
-        key's default)."""
-        return self.expected.get(key, self.defaults.get(key))
-
-    @property
-    def label(self):
-        return f"{self.set}/seed{self.seed}"
-
-    def state(self):
-        """('missing' | 'finished' | 'restart' | 'rerun', reason)."""
-        d = self.dir
-        if not d.exists() or (d.is_dir() and not any(d.iterdir())):
-            return "missing", "no run directory yet"
-        cfg = d / "config.toml"
-        if not cfg.is_file():
-            if (d / "checkpoint.h5").is_file():
-                raise ReproduceError(f"{d}: a checkpoint but no config.toml: not a granmd run directory?")
-            return "rerun", "no config.toml (the run died at its start)"
-        with open(cfg, "rb") as f:
-            have = flatten(tomllib.load(f))
-        for k, v in self.expected.items():
-            if k in self.restart_keys:
-                continue
-            if k not in have:
-                raise ReproduceError(f"{cfg}: no key {k}; not a run of this granmd (remove {d} to start it again)")
-            if not same_value(have[k], v):
-                raise ReproduceError(
-                    f"{d} is a different run: {k} = {have[k]!r} there but the preset asks for {v!r}; "
-                    f"remove the directory (or give another --runs-dir) to start it again")
-        finished = (d / "timing.json").is_file() and (d / "thermo.csv").is_file()
-        last = last_thermo_time(d / "thermo.csv") if (d / "thermo.csv").is_file() else math.nan
-        if finished and last >= self.duration - 1e-9 * max(1.0, self.duration):
-            return "finished", f"finished (thermo.csv to t = {last:g})"
-        if (d / "checkpoint.h5").is_file():
-            if finished:
-                return "restart", f"finished at t = {last:g}; the preset asks for t = {self.duration:g}"
-            return "restart", "unfinished, continuing from checkpoint.h5"
-        return "rerun", "unfinished and no checkpoint.h5 (killed before its first checkpoint)"
-
-    def command(self, granmd, kind, threads):
-        if kind == "restart":
-            cmd = [granmd, "run", "--restart", str(self.dir), "--set", f"run.duration={self.duration!r}"]
-        else:
-            cmd = [granmd, "run", str(self.config), "--out", str(self.dir)]
-            for o in self.overrides:
-                cmd += ["--set", o]
-            if kind == "rerun":
-                cmd.append("--force")
-        if threads:
-            cmd += ["--threads", str(threads)]
-        return cmd
-
-
-def last_thermo_time(path):
-    """The time column of the last row of thermo.csv (read, not computed); NaN if it has none."""
-    try:
-        times = read_csv(path)["time"]
-    except (OSError, DataError):
-        return math.nan
-    return float(times[-1]) if len(times) else math.nan
+# The names other code and users' scripts import from granmd.reproduce (it was one module).
+__all__ = ["main", "Reproduce", "Preset", "Run", "ReproduceError", "find_preset", "parse_value",
+           "parse_override", "run_progress", "last_thermo_time", "format_seconds", "LocalRuns"]
 
 
 # ------------------------------------------------------------------------------ driver --
@@ -292,8 +78,9 @@ class Reproduce:
         self.granmd = self.find_granmd(args.granmd)
         Run.restart_keys = keys_with_fact(self.granmd, "may_change_on_restart")
         Run.defaults = key_defaults(self.granmd)
-        self.children = []
         self.log_path = self.base / "reproduce.log"
+        self.local = LocalRuns(self.granmd, self.base, self.log, args.threads, args.jobs,
+                               args.progress_every)
 
     @staticmethod
     def find_granmd(given):
@@ -320,42 +107,6 @@ class Reproduce:
                 f.write(time.strftime("%Y-%m-%d %H:%M:%S ") + msg + "\n")
         except OSError:
             pass
-
-    def terminate(self, signum, frame):
-        for p in self.children:
-            if p.poll() is None:
-                p.send_signal(signal.SIGTERM)
-        for p in self.children:
-            try:
-                p.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                p.kill()
-        self.log(f"stopped by signal {signum}: the runs in progress continue from their last "
-                 "checkpoint when you run this again")
-        sys.exit(128 + signum)
-
-    def run_cmd(self, cmd, log_file=None, echo=True):
-        """Runs a command; its output goes to log_file (and to stdout when echo). Returns rc."""
-        if log_file:
-            Path(log_file).parent.mkdir(parents=True, exist_ok=True)
-        out = open(log_file, "a", encoding="utf-8") if log_file else None
-        try:
-            if out:
-                out.write("$ " + " ".join(cmd) + "\n")
-                out.flush()
-            p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                                 errors="replace")
-            self.children.append(p)
-            for line in p.stdout:
-                if out:
-                    out.write(line)
-                if echo:
-                    sys.stdout.write("    " + line)
-                    sys.stdout.flush()
-            return p.wait()
-        finally:
-            if out:
-                out.close()
 
     def select(self, runs):
         """The runs --only names (all without it), in the preset's order."""
@@ -392,8 +143,8 @@ class Reproduce:
             return self.task(runs)
         if a.scheduler == "slurm":
             return self.submit_slurm(selected)
-        signal.signal(signal.SIGTERM, self.terminate)
-        signal.signal(signal.SIGINT, self.terminate)
+        signal.signal(signal.SIGTERM, self.local.terminate)
+        signal.signal(signal.SIGINT, self.local.terminate)
         self.log(f"preset {p.name} ({p.path}): {len(p.sets)} set(s), {len(runs)} run(s) in {self.base}")
         self.log(f"granmd: {self.granmd}")
         # 1. runs
@@ -432,10 +183,10 @@ class Reproduce:
                      f"{len(todo)} left out: " + ", ".join(sorted(pending)))
             p.sets = kept
             todo = []
-        failed = self.run_all(todo)
+        failed = self.local.run_all(todo)
         if failed:
             for r, rc in failed:
-                self.log(f"[failed]  {r.label}: granmd exited with {rc} (log: {self.run_log(r)})")
+                self.log(f"[failed]  {r.label}: granmd exited with {rc} (log: {self.local.run_log(r)})")
             self.log("some runs failed; no ensemble analysis, figures or report. Fix and run again "
                      "(finished runs are kept)")
             return 1
@@ -444,55 +195,8 @@ class Reproduce:
                      "not finished, so no ensemble analysis, figures or report yet: "
                      + ", ".join(r.label for r, _, _ in waiting))
             return 0
-        # 2. analysis of each run, then of each set
-        ensembles = {}
-        for s in p.sets:
-            set_runs = [r for r in runs if r.set == s["name"]]
-            for r in set_runs:
-                if a.reanalyze or self.stale(r.dir):
-                    self.log(f"[analyze] {r.label}")
-                    rc = self.run_cmd([self.granmd, "analyze", str(r.dir)], self.run_log(r), echo=False)
-                    if rc != 0:
-                        self.log(f"[failed]  granmd analyze {r.dir} exited with {rc} (log: {self.run_log(r)})")
-                        return 1
-                else:
-                    self.log(f"[skip]    analysis of {r.label}: summary.json is up to date")
-            ens = self.base / s["name"] / ("ensemble-partial" if a.finished_only else "ensemble")
-            self.log(f"[analyze] ensemble {s['name']} ({len(set_runs)} run(s)) -> {ens}")
-            cmd = [self.granmd, "analyze"] + [str(r.dir) for r in set_runs] + ["--out", str(ens)]
-            rc = self.run_cmd(cmd, self.base / "logs" / f"{s['name']}-ensemble.log", echo=True)
-            if rc != 0:
-                self.log(f"[failed]  ensemble analysis of {s['name']} exited with {rc}")
-                return 1
-            ensembles[s["name"]] = ens
-        # 3. figures and report
-        order = [p.primary] + [s["name"] for s in p.sets if s["name"] != p.primary]
-        out = self.base / ("report-partial" if a.finished_only else "report")
-        argv = [str(ensembles[n]) for n in order] + ["--out", str(out), "--preset", p.name,
-                                                     "--corner", str(p.corner),
-                                                     "--velocity-corner", str(p.velocity_corner),
-                                                     "--title", f"granmd reproduction report: preset {p.name}"
-                                                     + (f" (partial: the {len(runs)} finished runs)" if a.finished_only else "")]
-        if p.times:
-            argv += ["--times", ",".join(f"{t:g}" for t in p.times)]
-        if a.no_figures:
-            argv.append("--report-only")
-        self.log("[plot]    " + " ".join(["granmd plot"] + argv))
-        from granmd import plot
-
-        rc = plot.main(argv)
-        report = out / "report.md"
-        if rc == 2:  # an input error (named above): a report.md left by an earlier plot is stale
-            self.log("[failed]  the report could not be written (see above)")
-            return 1
-        if not report.is_file():
-            self.log("[failed]  no report was written")
-            return 1
-        if rc != 0:
-            self.log("some figures could not be drawn (see above); the report lists those that were")
-        self.log(f"done: {report}")
-        print(report)
-        return 0
+        return collect(p, runs, self.base, self.local, self.log, reanalyze=a.reanalyze,
+                       partial=a.finished_only, no_figures=a.no_figures)
 
     # --------------------------------------------------------- status, plan, task, slurm --
     def status(self, runs):
@@ -590,92 +294,6 @@ class Reproduce:
         print(f"granmd reproduce: follow with: granmd reproduce {self.preset.path} --runs-dir {self.runs_dir} --status")
         print(f"{record.get('array_job') or ''} {record['collect_job']}".strip())
         return 0
-
-    def run_log(self, r):
-        d = self.base / "logs"
-        d.mkdir(parents=True, exist_ok=True)
-        return d / f"{r.set}-seed{r.seed}.log"
-
-    @staticmethod
-    def stale(d):
-        s = d / "summary.json"
-        if not s.is_file():
-            return True
-        # the run reduces itself after closing thermo.csv (before writing timing.json)
-        t = d / "thermo.csv"
-        return not t.is_file() or s.stat().st_mtime < t.stat().st_mtime
-
-    def run_all(self, todo):
-        """Runs the pending runs, --jobs at a time; returns [(run, rc)] of the failures."""
-        a = self.args
-        failed = []
-        pending = list(todo)
-        active = []  # (run, popen, start, logfile handle)
-        n_total = len(todo)
-        done = 0
-        last_report = time.time()
-        started_at = {}  # run label -> (wall time, fraction) when first seen running
-        while pending or active:
-            while pending and len(active) < max(1, a.jobs):
-                r, kind, why = pending.pop(0)
-                if kind == "rerun" and r.dir.exists():
-                    # granmd --force replaces its own files; the reason is logged
-                    pass
-                cmd = r.command(self.granmd, kind, a.threads)
-                self.log(f"[{kind:7s}] {r.label}: {why}")
-                self.log("          " + " ".join(cmd))
-                r.dir.parent.mkdir(parents=True, exist_ok=True)
-                lf = open(self.run_log(r), "a", encoding="utf-8")
-                lf.write("$ " + " ".join(cmd) + "\n")
-                lf.flush()
-                proc = subprocess.Popen(cmd, stdout=lf, stderr=subprocess.STDOUT)
-                self.children.append(proc)
-                active.append((r, proc, time.time(), lf))
-            time.sleep(0.2)
-            if a.progress_every > 0 and time.time() - last_report >= a.progress_every:
-                self.report_progress(active, started_at)
-                last_report = time.time()
-            still = []
-            for r, proc, t0, lf in active:
-                rc = proc.poll()
-                if rc is None:
-                    still.append((r, proc, t0, lf))
-                    continue
-                lf.close()
-                done += 1
-                if rc == 0:
-                    self.log(f"[done]    {r.label} in {time.time() - t0:.0f} s ({done}/{n_total})")
-                else:
-                    failed.append((r, rc))
-                    self.log(f"[failed]  {r.label}: exit code {rc} ({done}/{n_total})")
-            active = still
-        return failed
-
-
-    def report_progress(self, active, started_at):
-        """One line per report: each run in progress with its fraction, t and an ETA from its
-        own rate since this reproduce first saw it running (a restarted run starts part way)."""
-        parts = []
-        for r, _proc, _t0, _lf in active:
-            p = run_progress(r.dir)
-            if p is None:
-                parts.append(f"{r.label} starting")
-                continue
-            fraction, t, t_end = p
-            now = time.time()
-            t_first, f_first = started_at.setdefault(r.label, (now, fraction))
-            eta = ""
-            if fraction > f_first and now > t_first:
-                left = (1 - fraction) * (now - t_first) / (fraction - f_first)
-                eta = f", ETA {format_seconds(left)}"
-            parts.append(f"{r.label} {100 * fraction:.0f}% (t = {t:.4g} of {t_end:.4g}{eta})")
-        if parts:
-            self.log("[running] " + " | ".join(parts))
-
-
-def format_seconds(s):
-    s = max(0, int(round(s)))
-    return f"{s // 3600} h {s % 3600 // 60:02d} min" if s >= 3600 else (f"{s // 60} min {s % 60:02d} s" if s >= 60 else f"{s} s")
 
 
 def main(argv=None):

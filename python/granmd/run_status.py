@@ -56,7 +56,7 @@ def run_size(run):
 
 def status_of(run, now=None, host=None):
     """A dict: label, state, t, t_end, rate (particle-steps/s), eta_s, left (particle-steps), note."""
-    from granmd.reproduce import ReproduceError, run_progress
+    from granmd.reproduce_plan import ReproduceError, run_progress
 
     now = time.time() if now is None else now
     host = socket.gethostname() if host is None else host

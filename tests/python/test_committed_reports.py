@@ -19,19 +19,21 @@ SOURCE = Path(__file__).resolve().parents[2]
 REPORTS = ["docs/figures/paper", "docs/figures/paper-small", "docs/figures/paper-3d"]
 
 
-@pytest.mark.parametrize("report", REPORTS)
-def test_committed_report_follows_the_rules(report, tmp_path):
+def write_report(report, out, module="granmd.plot", extra=("--report-only",)):
+    """The committed report.json of `report` and the one written again by `python3 -m module`."""
     committed = json.loads((SOURCE / report / "report.json").read_text(encoding="utf-8"))
     dirs = [str(SOURCE / s["dir"]) for s in committed["sets"]]
     for d in dirs:
         assert (Path(d) / "summary.json").is_file(), f"{report}/report.json names {d}, which is not committed"
-    out = tmp_path / "report"
-    cmd = [sys.executable, "-m", "granmd.plot", *dirs, "--out", str(out), "--report-only",
+    cmd = [sys.executable, "-m", module, *dirs, "--out", str(out), *extra,
            "--title", committed["title"]] + (["--preset", committed["preset"]] if committed.get("preset") else [])
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=SOURCE,
                        env={"PYTHONPATH": str(SOURCE / "python"), "PATH": "/usr/bin:/bin", "MPLBACKEND": "Agg"})
     assert r.returncode == 0, r.stdout + r.stderr
-    fresh = json.loads((out / "report.json").read_text(encoding="utf-8"))
+    return committed, json.loads((out / "report.json").read_text(encoding="utf-8"))
+
+
+def assert_same_verdicts(report, committed, fresh):
     assert len(fresh["sets"]) == len(committed["sets"])
     for a, b in zip(committed["sets"], fresh["sets"]):
         assert [c["key"] for c in a["claims"]] == [c["key"] for c in b["claims"]], a["label"]
@@ -45,3 +47,19 @@ def test_committed_report_follows_the_rules(report, tmp_path):
                     assert math.isclose(x, y, rel_tol=1e-12, abs_tol=0.0), f"{where}: {k} {x} against {y}"
     for cross in ("t0_ordering", "collapse_T"):
         assert committed[cross]["verdict"] == fresh[cross]["verdict"], f"{report}: {cross}"
+
+
+@pytest.mark.parametrize("report", REPORTS)
+def test_committed_report_follows_the_rules(report, tmp_path):
+    committed, fresh = write_report(report, tmp_path / "report")
+    assert_same_verdicts(report, committed, fresh)
+
+
+def test_report_only_module_is_plot_report_only(tmp_path):
+    """`python3 -m granmd.report_only DIRS` (docs/reproduce.md) writes the report alone, as
+    `granmd plot DIRS --report-only` does: the same verdicts and values, and no figure."""
+    report = "docs/figures/paper-small"
+    committed, fresh = write_report(report, tmp_path / "report", module="granmd.report_only", extra=())
+    assert_same_verdicts(report, committed, fresh)
+    assert (tmp_path / "report" / "report.md").is_file()
+    assert not list((tmp_path / "report").rglob("*.png")), "report_only drew figures"
