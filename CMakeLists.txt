@@ -196,14 +196,17 @@ endforeach()
 # It builds the program a second time (the native ISA, without tests or the extension): minutes.
 set_tests_properties(python.test_portable_build PROPERTIES TIMEOUT 1800)
 
-# The gates (label gate): the formatting of every C++ file, and the sanitizer + fuzzing build of
-# scripts/sanitize_and_fuzz.sh (clang, its own build tree under this one: minutes). Not inside a
-# sanitizer build itself.
+# The gates (label gate): the formatting of every C++ file, clang-tidy's checks (.clang-tidy) on
+# the sources with this build's compile_commands.json (scripts/check_tidy.sh: minutes), and the
+# sanitizer + fuzzing build of scripts/sanitize_and_fuzz.sh (clang, its own build tree under this
+# one: minutes). Not inside a sanitizer build itself.
 if(NOT GRANMD_SANITIZE AND NOT GRANMD_FUZZ)
   add_test(NAME gate.format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_format.sh)
+  add_test(NAME gate.tidy COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_tidy.sh ${CMAKE_BINARY_DIR})
   add_test(NAME gate.sanitize_and_fuzz
     COMMAND ${CMAKE_SOURCE_DIR}/scripts/sanitize_and_fuzz.sh ${CMAKE_BINARY_DIR}/sanitize)
-  set_tests_properties(gate.format gate.sanitize_and_fuzz PROPERTIES LABELS gate)
+  set_tests_properties(gate.format gate.tidy gate.sanitize_and_fuzz PROPERTIES LABELS gate)
+  set_tests_properties(gate.tidy PROPERTIES TIMEOUT 1200)
   set_tests_properties(gate.sanitize_and_fuzz PROPERTIES TIMEOUT 2400)
 endif()
 # The interop tests: granmd's files opened by OVITO, freud, MDAnalysis, gsd and ASE from PyPI, in

@@ -24,7 +24,7 @@ pkgs=(build-essential cmake ninja-build pkg-config git
       python3 python3-numpy python3-matplotlib python3-h5py python3-markdown python3-pytest
       python3-pandas python3-scipy python3-gsd python3-mdanalysis python3-ase
       slurm-wlm munge
-      clang clang-format libomp-dev libclang-rt-dev lammps
+      clang clang-format clang-tidy libomp-dev libclang-rt-dev lammps
       python3-venv libgl1 libegl1 libopengl0 libglib2.0-0 libxkbcommon0 libfontconfig1 libdbus-1-3)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -62,7 +62,7 @@ double cgroup_available() {
   }
   std::vector<std::string> dirs;
   if (!own.empty() && own != "/") dirs.push_back("/sys/fs/cgroup" + own);
-  dirs.push_back("/sys/fs/cgroup");
+  dirs.emplace_back("/sys/fs/cgroup");
   for (const std::string& dir : dirs) {
     double limit = 0;
     if (!parse_count(first_word(dir + "/memory.max"), limit)) continue;

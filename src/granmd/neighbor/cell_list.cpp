@@ -85,9 +85,10 @@ void CellList::build_parallel(std::span<const double> x, std::span<const double>
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    // With fewer threads than asked, thread 0 does every share in order (same result).
+    // With fewer threads than asked, thread 0 does every share in order (same result); the
+    // others get the empty range [T, T).
     const std::size_t first_share = nt == T ? t : (t == 0 ? 0 : T);
-    const std::size_t last_share = nt == T ? t + 1 : (t == 0 ? T : T);
+    const std::size_t last_share = nt == T ? t + 1 : T;
     for (std::size_t u = first_share; u < last_share; ++u) {
       std::int32_t* count = counts_.data() + u * rows;
       for (std::size_t i = n * u / T; i < n * (u + 1) / T; ++i) {

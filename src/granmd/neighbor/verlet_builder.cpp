@@ -116,7 +116,7 @@ void build_from_cells(const ParticleState& s, CellList& cells, NeighborList& lis
           d2 += dz * dz;
         }
         out[kept] = j;
-        kept += (d2 < range2) & (static_cast<std::size_t>(j) != i) ? 1 : 0;
+        kept += ((d2 < range2) & (static_cast<std::size_t>(j) != i)) ? 1 : 0;
       }
     }
     buf.resize(first + kept);

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include <fmt/format.h>
@@ -19,7 +20,7 @@ ProgressLine::ProgressLine(std::string mode, std::int64_t first_step, std::int64
 
 std::string ProgressLine::format_duration(double s) {
   if (!(s >= 0.0) || s > 1e8) return "--";
-  const auto total = static_cast<long long>(s + 0.5);
+  const long long total = std::llround(s);  // s in [0, 1e8] seconds
   if (total >= 3600) return fmt::format("{}h{:02d}m", total / 3600, (total % 3600) / 60);
   if (total >= 60) return fmt::format("{}m{:02d}s", total / 60, total % 60);
   return fmt::format("{}s", total);

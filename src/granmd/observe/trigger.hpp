@@ -27,6 +27,7 @@ class Trigger {
   // Times -> nearest steps.
   static Trigger at_times(const std::vector<double>& times, double dt) {
     std::vector<std::int64_t> steps;
+    steps.reserve(times.size());
     for (double time : times) steps.push_back(std::llround(time / dt));
     return at_steps(std::move(steps));
   }
