@@ -23,26 +23,8 @@ if [ ! -f "$build/compile_commands.json" ]; then
   exit 1
 fi
 
-# Translation units left out for now, each with its reason. Empty when every finding is fixed.
-# These files are being rewritten on other branches of issue 24 (analysis: one 2D/3D surface; io,
-# cli, run_driver: the writer registry); their findings, listed here, are fixed after the merge.
-excluded=(
-  src/granmd/analysis/clusters.cpp           # clusters.hpp:51,53,58,60 inconsistent-declaration-parameter-name
-  src/granmd/analysis/frame_files.cpp        # :237 inefficient-vector-operation, :279 no-automatic-move
-  src/granmd/analysis/reduction_frames.cpp   # :160 inefficient-vector-operation
-  src/granmd/analysis/reduction_inputs.cpp   # :350 macro-parentheses, .hpp:52 inconsistent-...-parameter-name
-  src/granmd/analysis/reduction_tables.cpp   # :375, :393 inefficient-string-concatenation
-  src/granmd/analysis/run_reduction.cpp      # :277 inefficient-vector-operation, .hpp:142 exception-escape
-  src/granmd/analysis/time_series.cpp        # :51 misplaced-widening-cast
-  src/granmd/analysis/velocity_distribution.cpp  # .hpp:69 inconsistent-declaration-parameter-name
-  src/granmd/cli/cli.cpp                     # :109 inefficient-vector-operation
-  src/granmd/io/checkpoint.cpp               # :39 use-emplace
-  src/granmd/io/directory_lock.cpp           # :6 deprecated-headers (signal.h)
-  src/granmd/io/h5md_reader.cpp              # :543 inefficient-vector-operation
-  src/granmd/io/hdf5_reader.cpp              # :352, :360 inefficient-string-concatenation
-  src/granmd/io/lammps_dump.cpp              # :225 unnecessary-copy-initialization
-  src/granmd/run/run_driver.cpp              # :454 narrowing-conversions (int64 steps / seconds)
-)
+# Translation units left out, each with its reason. Empty: every finding is fixed.
+excluded=()
 
 mapfile -t units < <(/usr/bin/env python3 - "$build/compile_commands.json" "$root" "${excluded[@]}" <<'EOF'
 import json, os, sys

@@ -45,20 +45,21 @@ struct ClusterResult {
   std::vector<std::int32_t> labels;
 };
 
+// The positions pos (x, y[, z]) in a periodic box of side L, linked at distances below p.cut.
 // Throws InputError: mismatched lengths, positions outside [0, L), L or cut not finite and > 0,
 // cut >= L/2, more than 2^31 - 1 particles (arrays named x, y, z).
 template <int D>
-ClusterResult find_clusters(const std::array<std::span<const double>, D>& positions,
-                            double box_length, ClusterParams params = {});
-ClusterResult find_clusters(std::span<const double> x, std::span<const double> y, double box_length,
-                            ClusterParams params = {});
+ClusterResult find_clusters(const std::array<std::span<const double>, D>& pos, double L,
+                            ClusterParams p = {});
+ClusterResult find_clusters(std::span<const double> x, std::span<const double> y, double L,
+                            ClusterParams p = {});
 
 // O(N^2) reference: every pair, same predicate; for tests.
 template <int D>
-ClusterResult find_clusters_brute_force(const std::array<std::span<const double>, D>& positions,
-                                        double box_length, ClusterParams params = {});
+ClusterResult find_clusters_brute_force(const std::array<std::span<const double>, D>& pos, double L,
+                                        ClusterParams p = {});
 ClusterResult find_clusters_brute_force(std::span<const double> x, std::span<const double> y,
-                                        double box_length, ClusterParams params = {});
+                                        double L, ClusterParams p = {});
 
 extern template ClusterResult find_clusters<2>(const std::array<std::span<const double>, 2>&,
                                                double, ClusterParams);

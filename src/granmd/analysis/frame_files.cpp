@@ -207,6 +207,7 @@ std::vector<fs::path> list_frame_files(const fs::path& dir) {
   }
   std::sort(found.begin(), found.end());
   std::vector<fs::path> out;
+  out.reserve(found.size());
   for (auto& [s, p] : found) out.push_back(std::move(p));
   return out;
 }
@@ -238,7 +239,7 @@ void stop_if_interrupted(const fs::path& frames_dir) {
 fs::path analyse_and_write(const FrameAnalysis& analyse, const ParticleState& s,
                            const Config& config, const std::string& file, std::size_t k,
                            const std::string& lattice_from, const fs::path& frames_dir) {
-  const fs::path out = frame_file_path(frames_dir, s.step);
+  fs::path out = frame_file_path(frames_dir, s.step);
   try {
     write_analysed_frame(out, analyse, s.dimension, s.x, s.y, s.z, s.vx, s.vy, s.vz, s.box.length,
                          config.analysis.lattice, s.time, s.step);

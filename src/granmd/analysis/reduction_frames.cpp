@@ -157,6 +157,7 @@ GrowthSummary fit_one(const Reduction<D>& r, std::size_t field, std::size_t leng
   const LengthDescription& ld = kLengths[length];
   GrowthSummary g;
   std::vector<double> L;
+  L.reserve(used.size());
   for (std::size_t i : used) L.push_back((r.points[i].field[field].c.lengths.*ld.scale).length);
   if (!(a < b)) {
     g.reason = fmt::format("empty window [{:.4g}, {:.4g}]", a, b);

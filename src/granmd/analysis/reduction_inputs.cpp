@@ -344,10 +344,10 @@ void check_same_times(const std::vector<RunInput<D>>& runs) {
   }
 }
 
-#define GRANMD_REDUCTION_INPUTS(D)                                  \
-  template RunInput<D> load_run<D>(RunBase, const fs::path&, bool); \
-  template RunInput<D> load_bare_trajectory<D>(BareTrajectory);     \
-  template void check_same_times<D>(const std::vector<RunInput<D>>&);
+#define GRANMD_REDUCTION_INPUTS(D)                                      \
+  template RunInput<(D)> load_run<(D)>(RunBase, const fs::path&, bool); \
+  template RunInput<(D)> load_bare_trajectory<(D)>(BareTrajectory);     \
+  template void check_same_times<(D)>(const std::vector<RunInput<(D)>>&);
 GRANMD_REDUCTION_INPUTS(2)
 GRANMD_REDUCTION_INPUTS(3)
 #undef GRANMD_REDUCTION_INPUTS

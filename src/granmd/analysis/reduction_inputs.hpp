@@ -48,7 +48,7 @@ RunBase open_run(const std::filesystem::path& dir, const ReductionOptions& optio
 // D-dimensional; without frame files but with trajectory.h5, and allow_posthoc, the frames are
 // first analysed post hoc there.
 template <int D>
-RunInput<D> load_run(RunBase run, const std::filesystem::path& frames_dir, bool allow_posthoc);
+RunInput<D> load_run(RunBase opened, const std::filesystem::path& frames_dir, bool allow_posthoc);
 
 // A trajectory file of any writer (io/trajectory_source.hpp) as a run: its frames analysed into
 // frames_dir with the FrameAnalysis of the default configuration and `options` (the frame

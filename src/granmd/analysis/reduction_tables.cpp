@@ -375,7 +375,7 @@ void curve_tables(const Reduction<D>& r, const TimePoint<D>& p, Outputs& out) {
         .scalar("L_0.25", units::kLength, "C/C(0) = 0.25", c.lengths.quarter.length)
         .scalar("L_0.25_stderr", units::kLength, r.jackknifed(), c.quarter_stderr);
     out.tables.push_back(tc);
-    out.csv_files.emplace_back(tc, "curves/" + name + "_correlation_" + step + ".csv");
+    out.csv_files.emplace_back(tc, fmt::format("curves/{}_correlation_{}.csv", name, step));
     Table ts(prefix + name + "/structure_factor",
              "S(k) of " + name + " per lattice site, mean over runs; shells of width 2 pi / L");
     ts.column("k", units::kWavenumber, "shell centre 2 pi n / L", c.k)
@@ -393,7 +393,7 @@ void curve_tables(const Reduction<D>& r, const TimePoint<D>& p, Outputs& out) {
         .scalar("porod_p_stderr", units::kDimensionless, r.fit_or_jackknife(),
                 p.field[f].porod_error);
     out.tables.push_back(ts);
-    out.csv_files.emplace_back(ts, "curves/" + name + "_structure_factor_" + step + ".csv");
+    out.csv_files.emplace_back(ts, fmt::format("curves/{}_structure_factor_{}.csv", name, step));
   }
   if (!p.histogram) return;
   constexpr std::size_t kT = index_of(kVelocityScalars<D>, "T"),

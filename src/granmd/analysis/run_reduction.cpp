@@ -274,6 +274,7 @@ RunReduction reduce_ensemble(const std::vector<fs::path>& run_dirs, const fs::pa
   }
   // One configuration (so one dimension) and distinct seeds, before any frame is read.
   std::vector<reduction::RunBase> opened;
+  opened.reserve(run_dirs.size());
   for (const fs::path& d : run_dirs) opened.push_back(reduction::open_run(d, options));
   reduction::check_same_configuration(opened);
   return with_dimension(opened.front().config.system.dimension, [&](auto dim) {

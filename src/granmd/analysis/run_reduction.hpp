@@ -129,7 +129,9 @@ struct PorodSummary {
   std::size_t late_points = 0;
 };
 
-struct RunReduction {
+// The implicit noexcept move reaches nlohmann::json's move constructor, whose invariant check
+// clang-tidy 14 sees as throwing; it throws nothing.
+struct RunReduction {  // NOLINT(bugprone-exception-escape)
   std::size_t runs = 0;
   std::filesystem::path out_dir;
   std::vector<double> times;       // analysis times (frames)

@@ -48,7 +48,7 @@ LocalExponent local_exponent(std::span<const double> t, std::span<const double> 
   const int K = std::max(1, static_cast<int>(std::lround(params.window / h)));
   const auto n =
       static_cast<std::size_t>(std::floor((s.back() - s.front()) / h * (1.0 + 1e-12))) + 1;
-  if (n < static_cast<std::size_t>(2 * K + 1)) {
+  if (n < 2 * static_cast<std::size_t>(K) + 1) {
     out.reason = fmt::format(
         "local_exponent: ln t spans {} but the window needs 2 K h = {} (window = {}, step = {})",
         s.back() - s.front(), 2 * K * h, params.window, h);

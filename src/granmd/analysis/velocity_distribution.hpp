@@ -66,7 +66,7 @@ class VelocityDistribution {
 
   // Throws InputError on mismatched lengths, an empty frame or non-finite velocities (naming vx,
   // vy, vz). A frame with T = 0 (all velocities zero) is counted in `frames` but adds no samples.
-  void accumulate(const std::array<std::span<const double>, D>& components);
+  void accumulate(const std::array<std::span<const double>, D>& v);  // (vx, vy[, vz])
   // (The components are assigned one by one, not braced: clang 14 instantiates a constrained
   // member's body in an explicit instantiation even when its constraint fails.)
   void accumulate(std::span<const double> vx, std::span<const double> vy) requires(D == 2) {

@@ -106,6 +106,7 @@ int run_python(const std::string& module, const std::vector<std::string>& args, 
   if (module == "reproduce") words.insert(words.end(), {"--granmd", self.string()});
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> c_args;
+  c_args.reserve(words.size() + 1);
   for (std::string& w : words) c_args.push_back(w.data());
   c_args.push_back(nullptr);
   execvp(python.c_str(), c_args.data());

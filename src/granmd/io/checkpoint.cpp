@@ -36,7 +36,7 @@ std::vector<std::pair<const char*, std::vector<std::int32_t> ParticleState::*>> 
     int d) {
   std::vector<std::pair<const char*, std::vector<std::int32_t> ParticleState::*>> a = {
       {"state/image_x", &ParticleState::image_x}, {"state/image_y", &ParticleState::image_y}};
-  if (d == 3) a.push_back({"state/image_z", &ParticleState::image_z});
+  if (d == 3) a.emplace_back("state/image_z", &ParticleState::image_z);
   return a;
 }
 

@@ -32,7 +32,7 @@ class H5mdTrajectoryWriter final : public TrajectoryWriter {
 
  private:
   void check_open(std::size_t n_particles, const TrajectoryMetadata& metadata) const override;
-  void create(const std::filesystem::path& file, std::size_t n_particles, double box_length,
+  void create(const std::filesystem::path& building, std::size_t n_particles, double box_length,
               const TrajectoryMetadata& metadata) override;
   void write_frame(const ParticleState& state, std::span<const std::size_t> slot) override;
   void flush_created() override;

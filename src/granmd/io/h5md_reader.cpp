@@ -366,6 +366,7 @@ std::vector<ParticleState> read_frames_of_legs(std::span<const std::filesystem::
     }
   }
   std::vector<ParticleState> frames;
+  frames.reserve(by_step.size());
   for (auto& [step, f] : by_step) frames.push_back(std::move(f));
   return frames;
 }

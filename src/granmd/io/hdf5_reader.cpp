@@ -349,7 +349,7 @@ StringAttributes Reader::string_attributes(const Handle& object, const std::stri
     Handle attribute(H5Aopen(object.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
     Handle type(attribute ? H5Aget_type(attribute.get()) : H5I_INVALID_HID, H5Tclose);
     Handle space(attribute ? H5Aget_space(attribute.get()) : H5I_INVALID_HID, H5Sclose);
-    const std::string what = "attribute '" + name + "' of '" + path + "'";
+    const std::string what = fmt::format("attribute '{}' of '{}'", name, path);
     if (!attribute || !type || !space) fail("cannot read " + what + detail());
     if (H5Tget_class(type.get()) == H5T_STRING && H5Sget_simple_extent_npoints(space.get()) == 1) {
       std::vector<std::string> value =
@@ -357,7 +357,7 @@ StringAttributes Reader::string_attributes(const Handle& object, const std::stri
       out.emplace_back(name, std::move(value.front()));
     }
     if (std::string why; !close_all(why, type, space, attribute))
-      fail("cannot close " + what + why);
+      fail(fmt::format("cannot close {}{}", what, why));
   }
   return out;
 }

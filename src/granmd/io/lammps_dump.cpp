@@ -222,7 +222,8 @@ ParticleState read_lammps_dump_frame(const std::filesystem::path& path,
   constexpr std::string_view kAxis[3] = {"x", "y", "z"};
   for (int d = 0; d < 3; ++d) {
     const std::string a(kAxis[d]);
-    const std::string plain = a, unwrapped = a + "u", s = a + "s", su = a + "su", v = "v" + a;
+    const std::string& plain = a;
+    const std::string unwrapped = a + "u", s = a + "s", su = a + "su", v = "v" + a;
     pos[d] = column(h, {plain, unwrapped, s, su});
     scaled[d] = pos[d] != npos && (h.columns[pos[d]] == s || h.columns[pos[d]] == su);
     vel[d] = column(h, {v});

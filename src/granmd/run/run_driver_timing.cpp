@@ -25,7 +25,8 @@ void report_timing(const RunSummary& summary, Timers& t, std::size_t particles,
                          summary.wall_seconds > 0 ? 100.0 * sec / summary.wall_seconds : 0.0);
     j[std::string(Timers::name(act)) + "_seconds"] = sec;
   }
-  const double steps_per_s = summary.wall_seconds > 0 ? summary.steps / summary.wall_seconds : 0.0;
+  const double steps_per_s =
+      summary.wall_seconds > 0 ? static_cast<double>(summary.steps) / summary.wall_seconds : 0.0;
   table += fmt::format("  {:<12} {:>10.3f}\n", "total", summary.wall_seconds);
   table += fmt::format("Performance: {:.4g} particle-steps/s, {:.4g} steps/s{}\n",
                        summary.particle_steps_per_second, steps_per_s, threads.note);
