@@ -58,7 +58,7 @@ struct LengthDescription {
   std::string_view crossing;  // "C/C(0) = 0.25", "first zero of C/C(0)"
   std::string_view summary;   // how summary.json names it
   LengthScale CorrelationLengths::*scale;
-  double CorrelationEnsembleResult::*stderr_;  // jackknife standard error over runs
+  double CorrelationEnsembleResult::*standard_error;  // jackknife standard error over runs
 };
 inline constexpr std::array<LengthDescription, 3> kLengths = {{
     {"0.25", 0.25, "C/C(0) = 0.25", "L at C/C(0) = 0.25 (the paper's L)",

@@ -148,7 +148,7 @@ Table lengths_table(const Reduction<D>& r) {
                 "length of " + name + " at " + std::string(ld.crossing) + "; NaN if not crossed",
                 per_time(r, [&](const auto& p) { return (p.field[f].c.lengths.*ld.scale).length; }))
           .column(column + "_stderr", units::kLength, r.jackknifed(),
-                  per_time(r, [&](const auto& p) { return p.field[f].c.*ld.stderr_; }));
+                  per_time(r, [&](const auto& p) { return p.field[f].c.*ld.standard_error; }));
     }
     tl.column("C0_" + name, units::kDimensionless,
               "C(0) of " + name + " (variance), mean over runs",
