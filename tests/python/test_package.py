@@ -276,3 +276,21 @@ def test_simulation_from_toml_text_and_its_errors(tmp_path):
         granmd.Simulation(tmp_path / "nope.toml")
     with pytest.raises(ValueError, match="steps = -1: expected >= 0"):
         sim.advance(-1)
+
+
+def test_importing_the_figures_changes_no_matplotlib_state(tmp_path):
+    """`import granmd.figures.figures` (and granmd.plot, granmd.figures.report) leaves matplotlib's
+    rcParams and backend as they were: the report's style and the Agg backend are set by
+    figures.draw when a figure is drawn (figure_style.use_figure_style), not on import."""
+    # (reading rcParams["backend"] would itself resolve the backend: it is left out of the copy)
+    code = ("import matplotlib; rc = matplotlib.rcParams\n"
+            "before = {k: rc[k] for k in rc if k != 'backend'}\n"
+            "import granmd.figures.figures, granmd.figures.report, granmd.plot\n"
+            "changed = sorted(k for k in before if before[k] != rc[k])\n"
+            "print(changed, rc._get_backend_or_none())\n")
+    env = {"PYTHONPATH": str(SOURCE / "python"), "PATH": os.environ.get("PATH", "/usr/bin:/bin")}
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, env=env)
+    assert r.returncode == 0, r.stderr
+    changed, backend = r.stdout.rsplit(" ", 1)
+    assert changed == "[]", f"rcParams set on import: {changed}"
+    assert backend.strip().lower() != "agg", "matplotlib.use('Agg') on import"
