@@ -24,41 +24,22 @@ import markdown.treeprocessors
 from . import atomic
 from .data import num
 from .report_cross import decidable, t0_ordering, temperature_collapse
-from .report_numbers import Claim, Number, exact, fmt, fmt_number, not_resolved
+from .report_numbers import Claim, exact, fmt, fmt_number
+from .report_numbers import Number as Number  # re-exported: these names were defined in this module
+from .report_numbers import not_resolved as not_resolved
+from .report_rules import *  # noqa: F403  (re-exported: the rules were defined in this module)
 from .report_rules import (
     AGREES,
-    COLLAPSE_X,
     DISAGREES,
-    FLAT_FRACTION,
     INCONCLUSIVE,
-    MAX_LENGTH_FRACTION,
-    MIN_GROWTH_POINTS,
-    MIN_GROWTH_RATIO,
-    MIN_L_BOXES,
-    MIN_L_RANGE,
-    MIN_POROD_POINTS,
-    MIN_POROD_RATIO,
-    MIN_RUNS_FOR_ERRORS,
     PAPER_SLIPS,
-    PLATEAU_RATIO,
     READINGS,
-    SCALING_KL,
-    SCALING_R,
     THREE_D_NOTE,
-    TOLERANCE,
-    TWO_D_CLAIMS,
-    TWO_D_MARK,
-    VERDICT_RULES,
     verdict_rules,
 )
-from .report_set import SetReport, friction_law, relax_time
-
-__all__ = ["AGREES", "COLLAPSE_X", "DISAGREES", "FLAT_FRACTION", "INCONCLUSIVE", "MAX_LENGTH_FRACTION",
-           "MIN_GROWTH_POINTS", "MIN_GROWTH_RATIO", "MIN_L_BOXES", "MIN_L_RANGE", "MIN_POROD_POINTS",
-           "MIN_POROD_RATIO", "MIN_RUNS_FOR_ERRORS", "PAPER_SLIPS", "PLATEAU_RATIO", "READINGS", "SCALING_KL",
-           "SCALING_R", "THREE_D_NOTE", "TOLERANCE", "TWO_D_CLAIMS", "TWO_D_MARK", "VERDICT_RULES", "verdict_rules",
-           "Claim", "Number", "exact", "fmt", "fmt_number", "not_resolved", "SetReport", "friction_law",
-           "relax_time", "decidable", "temperature_collapse", "t0_ordering", "cell", "build"]
+from .report_set import SetReport as SetReport
+from .report_set import friction_law
+from .report_set import relax_time as relax_time
 
 
 # ------------------------------------------------------------------------ output --
