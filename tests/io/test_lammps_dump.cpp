@@ -59,6 +59,29 @@ TEST_F(LammpsDumpTest, TheLammpsWrittenDumpIsIndexedAndReadExactly) {
   }
 }
 
+// "ITEM:" without the space is an ITEM line too: its flags and columns are the words after the
+// item's name (they were counted from the line's third word, which dropped the id column).
+TEST_F(LammpsDumpTest, ItemLinesWithoutTheSpaceReadTheSame) {
+  std::string tight = small_dump();
+  for (const std::string item : {"ITEM: BOX BOUNDS", "ITEM: ATOMS"}) {
+    const std::size_t at = tight.find(item);
+    ASSERT_NE(at, std::string::npos);
+    tight.erase(at + 5, 1);
+  }
+  ASSERT_NE(tight.find("ITEM:ATOMS id type"), std::string::npos);
+  write_bytes(file("spaced.dump"), small_dump());
+  write_bytes(file("tight.dump"), tight);
+  const ParticleState a =
+      read_lammps_dump_frame(file("spaced.dump"), index_lammps_dump(file("spaced.dump"))[0]);
+  const ParticleState b =
+      read_lammps_dump_frame(file("tight.dump"), index_lammps_dump(file("tight.dump"))[0]);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.vy, b.vy);
+  EXPECT_EQ(a.id, b.id);
+}
+
 TEST_F(LammpsDumpTest, ScaledAndUnwrappedColumnsWithoutTime) {
   write_bytes(file("scaled.dump"),
               small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id xs ys vx vy z vz",
@@ -145,6 +168,11 @@ TEST_F(LammpsDumpTest, EveryBadDumpNamesFileLineAndExpectation) {
        small_dump("ITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\n", "id type x y vx vy",
                   "2 1 4.5 -4.5 0.5\n1 1 -1 1 -0.5 -0.25\n"),
        {":10: ", "5 values; expected 6"}},
+      // an item name that runs on into its last word: the reader counted the line's words and
+      // erased three that were not there (ASan, the fuzzer, issue 24's merge)
+      {"item_runs_on",
+       small_dump("ITEM:BOX BOUNDS0\n-5 5\n-5 5\n-0.5 0.5\n"),
+       {":5: ", "expected 'ITEM: BOX BOUNDS' followed by a space", "got 'ITEM:BOX BOUNDS0'"}},
       {"not_a_dump", "x y z\n1 2 3\n", {":1: ", "expected ITEM: TIMESTEP", "got 'x y z'"}},
       {"no_timestep",
        "ITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ATOMS id x y vx "

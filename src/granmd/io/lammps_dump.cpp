@@ -44,10 +44,21 @@ void value_line(LineReader& in, std::string_view item) {
   if (!in.next()) in.fail_at_end(fmt::format("expected the value of '{}' on the next line", item));
 }
 
+// The words that follow `item` in an ITEM line's name ("BOX BOUNDS pp pp pp" -> pp pp pp),
+// whatever the spacing after "ITEM:"; a name that runs on into the item's last word
+// ("BOX BOUNDS0", "ATOMSx") is refused, naming the line. (Counting the words of the whole line
+// instead read past their end for "ITEM:BOX BOUNDS0": the fuzzer's find.)
+Words words_after(const LineReader& in, std::string_view name, std::string_view item) {
+  std::string_view rest = name.substr(item.size());
+  if (!rest.empty() && rest.front() != ' ' && rest.front() != '\t' && rest.front() != '#')
+    in.fail(fmt::format("expected 'ITEM: {}' followed by a space or the end of the line, got '{}'",
+                        item, in.line()));
+  return LineReader::split_words(rest);
+}
+
 void box_bounds(LineReader& in, std::string_view flags_text, Header& h) {
   h.box_line = in.number();
-  Words flags = in.words();
-  flags.erase(flags.begin(), flags.begin() + 3);  // ITEM: BOX BOUNDS
+  const Words flags = words_after(in, flags_text, "BOX BOUNDS");
   for (std::string_view f : flags)
     if (f == "xy" || f == "xz" || f == "yz" || f == "abc" || f == "origin")
       in.fail(
@@ -136,8 +147,7 @@ bool read_header(LineReader& in, Header& h, LammpsDumpFrame& start) {
       box_bounds(in, name, h);
     } else if (starts_with(name, "ATOMS")) {
       h.atoms_line = in.number();
-      const Words w = in.words();
-      for (std::size_t i = 2; i < w.size(); ++i) h.columns.emplace_back(w[i]);
+      for (std::string_view column : words_after(in, name, "ATOMS")) h.columns.emplace_back(column);
       const char* missing = !h.step    ? "ITEM: TIMESTEP"
                             : !h.atoms ? "ITEM: NUMBER OF ATOMS"
                             : !h.box   ? "ITEM: BOX BOUNDS"

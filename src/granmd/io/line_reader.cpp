@@ -39,8 +39,9 @@ void LineReader::seek(std::streamoff offset, std::size_t line_number) {
   number_ = line_number;
 }
 
-std::vector<std::string_view> LineReader::words() const {
-  std::string_view s(line_);
+std::vector<std::string_view> LineReader::words() const { return split_words(line_); }
+
+std::vector<std::string_view> LineReader::split_words(std::string_view s) {
   s = s.substr(0, s.find('#'));
   std::vector<std::string_view> out;
   std::size_t i = 0;
