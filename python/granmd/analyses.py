@@ -96,7 +96,8 @@ def _value(table, name, doc, needs_velocities=False):
         self._check(needs_velocities)
         t = self._raw["tables"][table]
         return t["columns"][name] if name in t["columns"] else t["scalars"][name]
-    return property(get, doc=doc)
+    get.frame_entry = (table, name)  # where it lives: tests/python/test_api_analysis.py checks
+    return property(get, doc=doc)  # each scalar against the descriptors (_granmd.observables)
 
 
 class _FrameMeasurement:

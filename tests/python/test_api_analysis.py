@@ -308,3 +308,34 @@ def test_mdanalysis_velocities_and_atom_groups_are_read_from_the_frame(run_dir):
     u.trajectory.ts.dimensions = [L, L, L, 90, 90, 80]
     with pytest.raises(ValueError, match="only orthogonal boxes"):
         granmd.Lengths().compute(u)
+
+
+@pytest.mark.parametrize("dimensions", [2, 3])
+def test_every_scalar_property_is_a_described_frame_number(dimensions):
+    """The classes name their properties for users (box_length, psi_L_quarter, ...); where each
+    reads from is the frame file's (table, name), which the C++ descriptors state once
+    (_granmd.observables). A scalar property whose number is renamed or dropped there fails
+    here, instead of reading a stale name."""
+    rng = np.random.default_rng(11)
+    L, n = 40.0, 400
+    x = rng.uniform(0, L, (n, dimensions))
+    v = rng.normal(size=(n, dimensions))
+    from granmd import _granmd
+    described = {(o["table"], o["name"]) for o in _granmd.observables(dimensions)}
+    classes = [granmd.Lengths, granmd.StructureFactor, granmd.VelocityDistribution,
+               granmd.Clusters] + ([granmd.Vortices] if dimensions == 2 else [])
+    checked = 0
+    for cls in classes:
+        measured = cls().compute((L, x), velocities=v)
+        for name in dir(cls):
+            prop = getattr(cls, name)
+            if not (isinstance(prop, property) and hasattr(prop.fget, "frame_entry")):
+                continue
+            table, column = prop.fget.frame_entry
+            assert table in measured._raw["tables"], f"{cls.__name__}.{name}: no table {table}"
+            tab = measured._raw["tables"][table]
+            assert column in tab["scalars"] or column in tab["columns"], f"{cls.__name__}.{name}"
+            if column in tab["scalars"]:
+                checked += 1
+                assert (table, column) in described, f"{cls.__name__}.{name}: {table}/{column}"
+    assert checked >= (50 if dimensions == 2 else 40)
