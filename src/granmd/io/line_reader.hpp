@@ -30,8 +30,8 @@ class LineReader {
 
   // The whitespace-separated words of the current line, without a comment ('#' to the end).
   std::vector<std::string_view> words() const;
-  // The whitespace-separated words of `text` (a view into it), without a comment.
-  static std::vector<std::string_view> split_words(std::string_view text);
+  // The whitespace-separated words of `s` (views into it), without a comment ('#' to the end).
+  static std::vector<std::string_view> split_words(std::string_view s);
   // The text after '#' (trimmed), "" without one.
   std::string comment() const;
 
