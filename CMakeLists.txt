@@ -197,6 +197,11 @@ foreach(t ${GRANMD_PYTESTS})
 endforeach()
 # It builds the program a second time (the native ISA, without tests or the extension): minutes.
 set_tests_properties(python.test_portable_build PROPERTIES TIMEOUT 1800)
+# The longest tests first (ctest -j starts tests in descending COST where it has no timings of
+# its own, as on a fresh clone): numbered last, the gates ran alone at the end of a CI run for
+# ~10 minutes (25 min in all on 2 cores); started first, they run beside the short tests.
+set_tests_properties(python.test_portable_build PROPERTIES COST 300)
+set_tests_properties(python.test_slurm PROPERTIES COST 150)
 
 # The gates (label gate): the formatting of every C++ file, clang-tidy's checks (.clang-tidy) on
 # the sources with this build's compile_commands.json (scripts/check_tidy.sh: minutes), and the
@@ -209,7 +214,8 @@ if(NOT GRANMD_SANITIZE AND NOT GRANMD_FUZZ)
     COMMAND ${CMAKE_SOURCE_DIR}/scripts/sanitize_and_fuzz.sh ${CMAKE_BINARY_DIR}/sanitize)
   set_tests_properties(gate.format gate.tidy gate.sanitize_and_fuzz PROPERTIES LABELS gate)
   set_tests_properties(gate.tidy PROPERTIES TIMEOUT 1200)
-  set_tests_properties(gate.sanitize_and_fuzz PROPERTIES TIMEOUT 2400)
+  set_tests_properties(gate.sanitize_and_fuzz PROPERTIES TIMEOUT 2400 COST 1000)
+  set_tests_properties(gate.tidy PROPERTIES COST 500)
 endif()
 # The interop tests: granmd's files opened by OVITO, freud, MDAnalysis, gsd and ASE from PyPI, in
 # the virtual environment of `scripts/install_deps.sh --test-venv` (make test makes it); one ctest
